@@ -1,0 +1,58 @@
+//! The one protocol every estimator implements: a sensed sample in, a
+//! set-valued estimate with a best guess out.
+
+use crate::sample::SensedSample;
+use crate::states::{StateIndex, StateSet};
+
+/// A state estimate.
+///
+/// * `config_candidates`: states compatible with the configuration alone
+///   (for estimators without such a stage, equal to `candidates`);
+/// * `candidates`: states compatible with configuration and force; empty
+///   means the data is inconsistent with the model;
+/// * `decision`: the estimator's single answer, if it gives one (the
+///   analytical method only when exactly one candidate remains).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Estimate {
+    /// States compatible with configuration and force.
+    pub candidates: StateSet,
+    /// States compatible with the configuration alone.
+    pub config_candidates: StateSet,
+    /// The single decided state, if any.
+    pub decision: Option<StateIndex>,
+}
+
+impl Estimate {
+    /// An estimate that names one state.
+    pub fn single(s: StateIndex) -> Self {
+        Estimate {
+            candidates: StateSet::single(s),
+            config_candidates: StateSet::single(s),
+            decision: Some(s),
+        }
+    }
+}
+
+/// Why an estimator could not answer.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum EstimateError {
+    /// A sensed value is NaN or infinite.
+    #[error("sensed value `{field}` is not finite ({value})")]
+    NotFinite {
+        /// Field name (`x`, `y`, `phi`, `fx`, `fy`, `tau`).
+        field: &'static str,
+        /// The value.
+        value: f64,
+    },
+}
+
+/// A contact-state estimator: the analytical, neural and hybrid methods all
+/// implement it, so they can be compared line by line.
+pub trait Estimator {
+    /// Short name (`analytic`, `net`, `hybrid`).
+    fn name(&self) -> &str;
+
+    /// Estimate the state of one sensed sample. Non-finite input is an
+    /// error, never a guess.
+    fn estimate(&self, sample: &SensedSample) -> Result<Estimate, EstimateError>;
+}
