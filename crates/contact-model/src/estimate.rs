@@ -56,3 +56,11 @@ pub trait Estimator {
     /// error, never a guess.
     fn estimate(&self, sample: &SensedSample) -> Result<Estimate, EstimateError>;
 }
+
+/// An estimator that also grades every state (higher is more likely), such
+/// as the neural net; the hybrid estimator ranks analytical candidates by it.
+pub trait Scorer {
+    /// Write one score per state (in [`crate::StateIndex`] order) into `out`,
+    /// whose length is the number of states.
+    fn scores(&self, sample: &SensedSample, out: &mut [f64]) -> Result<(), EstimateError>;
+}

@@ -46,7 +46,7 @@ pub mod task;
 pub mod uncertainty;
 
 pub use contacts::{BasicContact, ContactSet};
-pub use estimate::{Estimate, EstimateError, Estimator};
+pub use estimate::{Estimate, EstimateError, Estimator, Scorer};
 pub use sample::{LabelledSample, SensedSample};
 pub use states::{ContactState, StateIndex, StateSet, States};
 pub use task::{Task, TaskError, TaskSpec};
