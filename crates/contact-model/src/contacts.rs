@@ -32,7 +32,9 @@ impl BasicContact {
 }
 
 /// A set of basic contacts, as a bit mask over [`BasicContact::id`].
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize,
+)]
 pub struct ContactSet(pub u64);
 
 impl ContactSet {
@@ -150,7 +152,10 @@ mod tests {
         let seated = ContactSet::from_contacts([c(0, 0), c(1, 0), c(0, 1), c(3, 1)]);
         let r = seated.realizations();
         assert_eq!(r.len(), 4);
-        assert!(r.iter().all(|s| s.len() == 3 && s.is_proper_subset_of(seated)));
+        assert!(
+            r.iter()
+                .all(|s| s.len() == 3 && s.is_proper_subset_of(seated))
+        );
     }
 
     #[test]

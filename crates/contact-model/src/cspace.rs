@@ -93,7 +93,12 @@ impl CellDims {
 
 /// Orientation at which vertices `a` and `b` both lie on `line`, within
 /// `range` (rad), if any: `n . R(phi) (v_a - v_b) = 0`.
-fn phi_for_pair(line: &Line, va: &Vector2<f64>, vb: &Vector2<f64>, range: (f64, f64)) -> Option<f64> {
+fn phi_for_pair(
+    line: &Line,
+    va: &Vector2<f64>,
+    vb: &Vector2<f64>,
+    range: (f64, f64),
+) -> Option<f64> {
     let u = va - vb;
     let n = line.normal.into_inner();
     let phi0 = (-n.dot(&u)).atan2(n.dot(&perp(&u)));
@@ -132,13 +137,20 @@ pub fn place(
     let mut phi = None;
     for e in 0..N_EDGES {
         if let (Some(a), Some(b)) = (first[e], second[e]) {
-            phi = Some(phi_for_pair(&geom.lines[e], &geom.vertices[a], &geom.vertices[b], region.phi)?);
+            phi = Some(phi_for_pair(
+                &geom.lines[e],
+                &geom.vertices[a],
+                &geom.vertices[b],
+                region.phi,
+            )?);
             break;
         }
     }
     let phi = phi.unwrap_or(region.phi.0 + u_phi * (region.phi.1 - region.phi.0));
     // position
-    let rhs = |e: usize, v: usize| geom.lines[e].offset - geom.lines[e].normal.dot(&rotate(&geom.vertices[v], phi));
+    let rhs = |e: usize, v: usize| {
+        geom.lines[e].offset - geom.lines[e].normal.dot(&rotate(&geom.vertices[v], phi))
+    };
     let p = match (first[0], first[1]) {
         (Some(v0), Some(v1)) => {
             let n0 = geom.lines[0].normal;
@@ -175,7 +187,13 @@ pub fn place(
 /// the sampling region: every contact of the set holds (to
 /// [`CONTACT_TOLERANCE`]) at a point of its edge segment, and every other
 /// vertex is farther than [`TOUCH_TOLERANCE`] from every edge line.
-pub fn realizes(geom: &Geometry, edges: &[Edge; N_EDGES], region: &SamplingRegion, set: ContactSet, pose: &Pose) -> bool {
+pub fn realizes(
+    geom: &Geometry,
+    edges: &[Edge; N_EDGES],
+    region: &SamplingRegion,
+    set: ContactSet,
+    pose: &Pose,
+) -> bool {
     let phi = pose.rotation.angle();
     if phi < region.phi.0 - 1e-12 || phi > region.phi.1 + 1e-12 {
         return false;

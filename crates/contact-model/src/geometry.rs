@@ -52,7 +52,12 @@ pub fn wrap_angle(a: f64) -> f64 {
 ///
 /// Requires `lo <= hi`.
 #[inline]
-pub fn rotated_projection_range(a: &Vector2<f64>, c: &Vector2<f64>, lo: f64, hi: f64) -> (f64, f64) {
+pub fn rotated_projection_range(
+    a: &Vector2<f64>,
+    c: &Vector2<f64>,
+    lo: f64,
+    hi: f64,
+) -> (f64, f64) {
     let ca = a.dot(c);
     let cb = a.dot(&perp(c));
     let (sl, cl) = lo.sin_cos();

@@ -47,7 +47,10 @@ pub fn sensed_pose(gripper: &Pose, grasp: &Point2<f64>, dev: &Deviations) -> Pos
 /// Wrench `(fx, fy, tau)` of world-frame contact forces `(point, force)`
 /// acting on the block: the force in the gripper frame, the torque about
 /// the gripper origin (N, N mm).
-pub fn wrench_in_gripper<'a>(gripper: &Pose, contacts: impl IntoIterator<Item = (&'a Point2<f64>, &'a Vector2<f64>)>) -> [f64; 3] {
+pub fn wrench_in_gripper<'a>(
+    gripper: &Pose,
+    contacts: impl IntoIterator<Item = (&'a Point2<f64>, &'a Vector2<f64>)>,
+) -> [f64; 3] {
     let o = Point2::from(gripper.translation.vector);
     let mut f = Vector2::zeros();
     let mut tau = 0.0;

@@ -47,7 +47,10 @@ impl SensedSample {
     pub fn check_finite(&self) -> Result<(), EstimateError> {
         for (name, v) in FIELDS.iter().zip(self.to_array()) {
             if !v.is_finite() {
-                return Err(EstimateError::NotFinite { field: name, value: v });
+                return Err(EstimateError::NotFinite {
+                    field: name,
+                    value: v,
+                });
             }
         }
         Ok(())

@@ -148,11 +148,19 @@ pub fn contact_name(block: &Block, edges: &[Edge; N_EDGES], c: BasicContact) -> 
 }
 
 fn set_name(block: &Block, edges: &[Edge; N_EDGES], s: ContactSet) -> String {
-    s.iter().map(|c| contact_name(block, edges, c)).collect::<Vec<_>>().join("+")
+    s.iter()
+        .map(|c| contact_name(block, edges, c))
+        .collect::<Vec<_>>()
+        .join("+")
 }
 
 /// Whether `set` has a configuration in the region of the nominal geometry.
-fn feasible(geom: &Geometry, edges: &[Edge; N_EDGES], region: &SamplingRegion, set: ContactSet) -> bool {
+fn feasible(
+    geom: &Geometry,
+    edges: &[Edge; N_EDGES],
+    region: &SamplingRegion,
+    set: ContactSet,
+) -> bool {
     let d = CellDims::of(set);
     let np = if d.phi { PHI_STEPS } else { 1 };
     let na = if d.along { ALONG_STEPS } else { 1 };
@@ -173,7 +181,11 @@ fn feasible(geom: &Geometry, edges: &[Edge; N_EDGES], region: &SamplingRegion, s
 impl States {
     /// Derive the states of the nominal geometry in the sampling region,
     /// numbered 1, 2, ... by contact count, then by contact ids.
-    pub fn derive(block: &Block, edges: &[Edge; N_EDGES], region: &SamplingRegion) -> Result<States, String> {
+    pub fn derive(
+        block: &Block,
+        edges: &[Edge; N_EDGES],
+        region: &SamplingRegion,
+    ) -> Result<States, String> {
         let geom = Geometry::nominal(block, edges);
         let n = block.vertices.len();
         // per edge: no vertex, one vertex, or a pair
@@ -199,7 +211,10 @@ impl States {
         }
         found.sort_by_key(|s| (s.len(), s.0));
         if found.len() > 32 {
-            return Err(format!("derives {} states; at most 32 are supported", found.len()));
+            return Err(format!(
+                "derives {} states; at most 32 are supported",
+                found.len()
+            ));
         }
         let states = found
             .into_iter()
@@ -217,7 +232,12 @@ impl States {
     /// Renumber the states from the task file's labels. Every label must
     /// name a derived state and every derived state must be labelled, with
     /// distinct numbers. No labels keeps the derived numbering.
-    pub fn with_labels(mut self, labels: &[LabelSpec], block: &Block, edges: &[Edge; N_EDGES]) -> Result<States, String> {
+    pub fn with_labels(
+        mut self,
+        labels: &[LabelSpec],
+        block: &Block,
+        edges: &[Edge; N_EDGES],
+    ) -> Result<States, String> {
         if labels.is_empty() {
             return Ok(self);
         }
@@ -236,19 +256,30 @@ impl States {
                 })?);
             }
             let set = ContactSet::from_contacts(cs);
-            let pos = self.states.iter().position(|s| s.contacts == set).ok_or_else(|| {
-                format!(
-                    "[{k}] (state {}) is {:?}, which is not a derived state; derived: {}",
-                    l.state,
-                    set_name(block, edges, set),
-                    self.states.iter().map(|s| s.name.as_str()).collect::<Vec<_>>().join(", ")
-                )
-            })?;
+            let pos = self
+                .states
+                .iter()
+                .position(|s| s.contacts == set)
+                .ok_or_else(|| {
+                    format!(
+                        "[{k}] (state {}) is {:?}, which is not a derived state; derived: {}",
+                        l.state,
+                        set_name(block, edges, set),
+                        self.states
+                            .iter()
+                            .map(|s| s.name.as_str())
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    )
+                })?;
             if numbered.iter().any(|(n, _)| *n == l.state) {
                 return Err(format!("[{k}] repeats state number {}", l.state));
             }
             if numbered.iter().any(|(_, p)| *p == pos) {
-                return Err(format!("[{k}] labels {} a second time", self.states[pos].name));
+                return Err(format!(
+                    "[{k}] labels {} a second time",
+                    self.states[pos].name
+                ));
             }
             numbered.push((l.state, pos));
         }
@@ -257,13 +288,19 @@ impl States {
                 .filter(|p| !numbered.iter().any(|(_, q)| q == p))
                 .map(|p| self.states[p].name.as_str())
                 .collect();
-            return Err(format!("leave derived states unlabelled: {}", missing.join(", ")));
+            return Err(format!(
+                "leave derived states unlabelled: {}",
+                missing.join(", ")
+            ));
         }
         numbered.sort();
         let old = std::mem::take(&mut self.states);
         self.states = numbered
             .into_iter()
-            .map(|(n, p)| ContactState { number: n, ..old[p].clone() })
+            .map(|(n, p)| ContactState {
+                number: n,
+                ..old[p].clone()
+            })
             .collect();
         Ok(self)
     }
@@ -285,12 +322,18 @@ impl States {
 
     /// All states in index order.
     pub fn iter(&self) -> impl Iterator<Item = (StateIndex, &ContactState)> {
-        self.states.iter().enumerate().map(|(i, s)| (StateIndex(i), s))
+        self.states
+            .iter()
+            .enumerate()
+            .map(|(i, s)| (StateIndex(i), s))
     }
 
     /// Index of the state with number `number`.
     pub fn index_of_number(&self, number: u32) -> Option<StateIndex> {
-        self.states.iter().position(|s| s.number == number).map(StateIndex)
+        self.states
+            .iter()
+            .position(|s| s.number == number)
+            .map(StateIndex)
     }
 
     /// The basic contacts that occur in some state, in id order.
@@ -309,17 +352,27 @@ impl States {
     /// The contiguity matrix, `m[a][b] = contiguous(a, b)`.
     pub fn contiguity_matrix(&self) -> Vec<Vec<bool>> {
         (0..self.len())
-            .map(|a| (0..self.len()).map(|b| self.contiguous(StateIndex(a), StateIndex(b))).collect())
+            .map(|a| {
+                (0..self.len())
+                    .map(|b| self.contiguous(StateIndex(a), StateIndex(b)))
+                    .collect()
+            })
             .collect()
     }
 
     /// The state numbers of a set, joined by `|` (e.g. `1|2`).
     pub fn format_set(&self, set: StateSet) -> String {
-        set.iter().map(|s| self.states[s.0].number.to_string()).collect::<Vec<_>>().join("|")
+        set.iter()
+            .map(|s| self.states[s.0].number.to_string())
+            .collect::<Vec<_>>()
+            .join("|")
     }
 
     /// Parse a state number written as text.
     pub fn parse_number(&self, text: &str) -> Option<StateIndex> {
-        text.trim().parse::<u32>().ok().and_then(|n| self.index_of_number(n))
+        text.trim()
+            .parse::<u32>()
+            .ok()
+            .and_then(|n| self.index_of_number(n))
     }
 }

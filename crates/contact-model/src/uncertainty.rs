@@ -91,7 +91,9 @@ impl Deviations {
     /// relative tolerance for rounding).
     pub fn within(&self, u: &Uncertainty, slack: f64) -> bool {
         let ok = |v: f64, b: f64| v.abs() <= b * (1.0 + slack) + 1e-15;
-        self.vertex.iter().all(|d| d.norm() <= u.vertex_radius * (1.0 + slack) + 1e-15)
+        self.vertex
+            .iter()
+            .all(|d| d.norm() <= u.vertex_radius * (1.0 + slack) + 1e-15)
             && self.edge_turn.iter().all(|&t| ok(t, u.edge_turn))
             && self.edge_offset.iter().all(|&t| ok(t, u.edge_offset))
             && ok(self.position.x, u.position.x)

@@ -18,8 +18,16 @@ fn default_task() -> Task {
 fn default_task_has_the_nine_states_of_the_paper() {
     let t = default_task();
     let s = t.states();
-    assert_eq!(s.len(), 9, "states: {:?}", s.iter().map(|(_, x)| x.name.clone()).collect::<Vec<_>>());
-    let names: Vec<_> = s.iter().map(|(_, x)| (x.number, x.name.clone(), x.kind().to_string())).collect();
+    assert_eq!(
+        s.len(),
+        9,
+        "states: {:?}",
+        s.iter().map(|(_, x)| x.name.clone()).collect::<Vec<_>>()
+    );
+    let names: Vec<_> = s
+        .iter()
+        .map(|(_, x)| (x.number, x.name.clone(), x.kind().to_string()))
+        .collect();
     assert_eq!(names[0], (1, "A-floor".to_string(), "C-face".to_string()));
     assert_eq!(names[8].2, "C-vertex");
     assert_eq!(s.get(StateIndex(8)).realizations.len(), 4);
@@ -30,12 +38,21 @@ fn contiguity_matrix_equals_figure_6_left() {
     let t = default_task();
     let text = std::fs::read_to_string(repo("data/paper/figure6-contiguity.csv")).unwrap();
     let mut rows = text.lines();
-    let header: Vec<u32> = rows.next().unwrap().split(',').skip(1).map(|x| x.parse().unwrap()).collect();
+    let header: Vec<u32> = rows
+        .next()
+        .unwrap()
+        .split(',')
+        .skip(1)
+        .map(|x| x.parse().unwrap())
+        .collect();
     let m = t.states().contiguity_matrix();
     let mut checked = 0;
     for line in rows.filter(|l| !l.trim().is_empty()) {
         let cells: Vec<&str> = line.split(',').collect();
-        let a = t.states().index_of_number(cells[0].parse().unwrap()).unwrap();
+        let a = t
+            .states()
+            .index_of_number(cells[0].parse().unwrap())
+            .unwrap();
         for (k, cell) in cells[1..].iter().enumerate() {
             let b = t.states().index_of_number(header[k]).unwrap();
             let expect = match *cell {
@@ -58,7 +75,8 @@ fn drops_reach_only_derived_states(task: &Task, seed: u64) {
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
     let mut seen = std::collections::BTreeSet::new();
     for _ in 0..3000 {
-        let phi = task.sampling.phi.0 + rng.random::<f64>() * (task.sampling.phi.1 - task.sampling.phi.0);
+        let phi =
+            task.sampling.phi.0 + rng.random::<f64>() * (task.sampling.phi.1 - task.sampling.phi.0);
         let start = Vector2::new(20.0, 20.0);
         let a = rng.random::<f64>() * std::f64::consts::FRAC_PI_2 + std::f64::consts::PI;
         let dir = Vector2::new(a.cos(), a.sin());
@@ -77,7 +95,9 @@ fn drops_reach_only_derived_states(task: &Task, seed: u64) {
         }
         let pose = Isometry2::new(start + dir * step, phi);
         let p = pose.translation.vector;
-        if task.edges.iter().any(|e| e.line().signed_distance(&nalgebra::Point2::from(p)).abs() > task.sampling.max_distance) {
+        if task.edges.iter().any(|e| {
+            e.line().signed_distance(&nalgebra::Point2::from(p)).abs() > task.sampling.max_distance
+        }) {
             continue;
         }
         let set = contacts_at(&geom, &pose, 1e-9).unwrap();
@@ -114,6 +134,9 @@ fn other_geometries_derive_states_consistent_with_drops() {
     // and A can sit in the corner with the block tilted: different states
     assert!(!names.contains(&"A-wall+D-wall".to_string()), "{names:?}");
     assert!(names.contains(&"A-floor+A-wall".to_string()), "{names:?}");
-    assert!(names.contains(&"A-floor+A-wall+B-floor".to_string()), "{names:?}");
+    assert!(
+        names.contains(&"A-floor+A-wall+B-floor".to_string()),
+        "{names:?}"
+    );
     drops_reach_only_derived_states(&t100, 3);
 }

@@ -61,13 +61,17 @@ impl Checker<'_> {
             ));
         }
         if lo < min || hi > max {
-            return Err(self.err(key, format!("is [{lo}, {hi}]; allowed: within [{min}, {max}] {unit}")));
+            return Err(self.err(
+                key,
+                format!("is [{lo}, {hi}]; allowed: within [{min}, {max}] {unit}"),
+            ));
         }
         Ok((lo, hi))
     }
 
     fn name(&self, key: &str, s: &str) -> Result<(), TaskError> {
-        if s.is_empty() || s.len() > 32 || !s.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
+        if s.is_empty() || s.len() > 32 || !s.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
+        {
             return Err(self.err(
                 key,
                 format!("is {s:?}; a name of 1 to 32 letters, digits or '_' is required"),
@@ -89,14 +93,25 @@ pub(super) fn build(spec: TaskSpec, file: &str) -> Result<Task, TaskError> {
     let sampling = sampling(&c, &spec)?;
     let states = States::derive(&block, &edges, &sampling)
         .map_err(|m| c.err("labels", m))
-        .and_then(|s| s.with_labels(&spec.labels, &block, &edges).map_err(|m| c.err("labels", m)))?;
+        .and_then(|s| {
+            s.with_labels(&spec.labels, &block, &edges)
+                .map_err(|m| c.err("labels", m))
+        })?;
     if states.is_empty() {
         return Err(c.err(
             "sampling",
             "admits no contact at all: the block never touches the corner within the sampling region",
         ));
     }
-    Ok(Task::assemble(spec, file, block, edges, uncertainty, sampling, states))
+    Ok(Task::assemble(
+        spec,
+        file,
+        block,
+        edges,
+        uncertainty,
+        sampling,
+        states,
+    ))
 }
 
 fn block_scale(b: &Block) -> f64 {
@@ -120,7 +135,10 @@ fn block(c: &Checker, spec: &TaskSpec) -> Result<Block, TaskError> {
     if b.names.len() != n {
         return Err(c.err(
             "block.names",
-            format!("has {} names for {n} vertices; one name per vertex is required", b.names.len()),
+            format!(
+                "has {} names for {n} vertices; one name per vertex is required",
+                b.names.len()
+            ),
         ));
     }
     let mut vertices = Vec::with_capacity(n);
@@ -129,7 +147,10 @@ fn block(c: &Checker, spec: &TaskSpec) -> Result<Block, TaskError> {
         vertices.push(Point2::new(c.finite(&key, v[0])?, c.finite(&key, v[1])?));
         c.name(&format!("block.names[{i}]"), &b.names[i])?;
         if b.names[..i].contains(&b.names[i]) {
-            return Err(c.err(&format!("block.names[{i}]"), format!("repeats {:?}; names must be unique", b.names[i])));
+            return Err(c.err(
+                &format!("block.names[{i}]"),
+                format!("repeats {:?}; names must be unique", b.names[i]),
+            ));
         }
     }
     // strictly convex, counter-clockwise, no repeated vertex
@@ -167,9 +188,15 @@ fn block(c: &Checker, spec: &TaskSpec) -> Result<Block, TaskError> {
         total += cross(&d0, &d1).atan2(d0.dot(&d1));
     }
     if (total - std::f64::consts::TAU).abs() > 1e-6 {
-        return Err(c.err("block.vertices", "must be a simple convex polygon (its sides wind more than once)"));
+        return Err(c.err(
+            "block.vertices",
+            "must be a simple convex polygon (its sides wind more than once)",
+        ));
     }
-    let grasp = Point2::new(c.finite("block.grasp", b.grasp[0])?, c.finite("block.grasp", b.grasp[1])?);
+    let grasp = Point2::new(
+        c.finite("block.grasp", b.grasp[0])?,
+        c.finite("block.grasp", b.grasp[1])?,
+    );
     Ok(Block {
         vertices,
         names: b.names.clone(),
@@ -181,9 +208,15 @@ fn corner(c: &Checker, spec: &TaskSpec) -> Result<[Edge; 2], TaskError> {
     let k = &spec.corner;
     let angle = c.finite("corner.angle_deg", k.angle_deg)?;
     if !(angle > 10.0 && angle < 170.0) {
-        return Err(c.err("corner.angle_deg", format!("is {angle}; allowed: more than 10 and less than 170 degrees")));
+        return Err(c.err(
+            "corner.angle_deg",
+            format!("is {angle}; allowed: more than 10 and less than 170 degrees"),
+        ));
     }
-    for (key, l) in [("corner.floor_length", k.floor_length), ("corner.wall_length", k.wall_length)] {
+    for (key, l) in [
+        ("corner.floor_length", k.floor_length),
+        ("corner.wall_length", k.wall_length),
+    ] {
         let l = c.finite(key, l)?;
         if l <= 0.0 {
             return Err(c.err(key, format!("is {l}; a positive length in mm is required")));
@@ -225,18 +258,39 @@ fn uncertainty(c: &Checker, spec: &TaskSpec, scale: f64) -> Result<Uncertainty, 
     let mm = "mm (a tenth of the block's shortest side)";
     let deg = "degrees";
     let pair = |key: &str, v: [f64; 2], max: f64, unit: &str| -> Result<Vector2<f64>, TaskError> {
-        Ok(Vector2::new(c.bound(key, v[0], max, unit)?, c.bound(key, v[1], max, unit)?))
+        Ok(Vector2::new(
+            c.bound(key, v[0], max, unit)?,
+            c.bound(key, v[1], max, unit)?,
+        ))
     };
     let friction = c.range("uncertainty.friction", u.friction, 0.0, 2.0, false, "")?;
-    let force_magnitude = c.range("uncertainty.force_magnitude", u.force_magnitude, 1e-6, 1e6, false, "N")?;
+    let force_magnitude = c.range(
+        "uncertainty.force_magnitude",
+        u.force_magnitude,
+        1e-6,
+        1e6,
+        false,
+        "N",
+    )?;
     let out = Uncertainty {
         vertex_radius: c.bound("uncertainty.vertex_radius", u.vertex_radius, lmax, mm)?,
         edge_offset: c.bound("uncertainty.edge_offset", u.edge_offset, lmax, mm)?,
-        edge_turn: c.bound("uncertainty.edge_turn_deg", u.edge_turn_deg, amax, deg)?.to_radians(),
+        edge_turn: c
+            .bound("uncertainty.edge_turn_deg", u.edge_turn_deg, amax, deg)?
+            .to_radians(),
         position: pair("uncertainty.position", u.position, lmax, mm)?,
-        position_turn: c.bound("uncertainty.position_turn_deg", u.position_turn_deg, amax, deg)?.to_radians(),
+        position_turn: c
+            .bound(
+                "uncertainty.position_turn_deg",
+                u.position_turn_deg,
+                amax,
+                deg,
+            )?
+            .to_radians(),
         slip: pair("uncertainty.slip", u.slip, lmax, mm)?,
-        slip_turn: c.bound("uncertainty.slip_turn_deg", u.slip_turn_deg, amax, deg)?.to_radians(),
+        slip_turn: c
+            .bound("uncertainty.slip_turn_deg", u.slip_turn_deg, amax, deg)?
+            .to_radians(),
         friction,
         force_magnitude,
         sensor_force: pair("uncertainty.sensor_force", u.sensor_force, 1e6, "N")?,
@@ -250,7 +304,10 @@ fn sampling(c: &Checker, spec: &TaskSpec) -> Result<SamplingRegion, TaskError> {
     let (lo, hi) = c.range("sampling.phi_deg", s.phi_deg, -80.0, 80.0, true, "degrees")?;
     let d = c.finite("sampling.max_distance", s.max_distance)?;
     if d <= 0.0 || d > 1e4 {
-        return Err(c.err("sampling.max_distance", format!("is {d}; allowed: more than 0 and at most 10000 mm")));
+        return Err(c.err(
+            "sampling.max_distance",
+            format!("is {d}; allowed: more than 0 and at most 10000 mm"),
+        ));
     }
     Ok(SamplingRegion {
         phi: (lo.to_radians(), hi.to_radians()),
