@@ -1,0 +1,177 @@
+//! The on-line analytical estimate: configuration first, force when more
+//! than one state remains (the order of the paper).
+
+use crate::config::ConfigDomain;
+use crate::force::{ContactForce, MAX_CONTACTS, WrenchBox, compatible};
+use contact_model::geometry::wrap_angle;
+use contact_model::{
+    BasicContact, ContactSet, Estimate, EstimateError, Estimator, SensedSample, StateIndex,
+    StateSet, Task,
+};
+use nalgebra::Vector2;
+
+/// One realization of a state: its contacts as indices into the
+/// estimator's basic-contact table, and as a bit mask over that table.
+#[derive(Clone, Debug)]
+struct Realization {
+    contacts: Vec<usize>,
+    mask: u64,
+}
+
+/// The analytical estimator: the domains of every basic contact of a task,
+/// computed off-line in closed form from the task's bounds.
+#[derive(Clone, Debug)]
+pub struct AnalyticEstimator {
+    config: Vec<ConfigDomain>,
+    force: Vec<ContactForce>,
+    states: Vec<Vec<Realization>>,
+    force_err: Vector2<f64>,
+    torque_err: f64,
+}
+
+/// The analytical answer for one sample, with the intermediate sets.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct AnalyticEstimate {
+    /// Basic contacts (bits over [`AnalyticEstimator::basic_contacts`])
+    /// whose configuration domain holds the sample.
+    pub contacts_in_config: u64,
+    /// The estimate.
+    pub estimate: Estimate,
+}
+
+impl AnalyticEstimator {
+    /// Build the domains of `task` (off-line phase).
+    pub fn new(task: &Task) -> Self {
+        let basic: Vec<BasicContact> = task.states().basic_contacts();
+        let index = |c: BasicContact| basic.iter().position(|b| *b == c).unwrap_or(0);
+        let states = task
+            .states()
+            .iter()
+            .map(|(_, s)| {
+                s.realizations
+                    .iter()
+                    .map(|r: &ContactSet| {
+                        let contacts: Vec<usize> = r.iter().map(index).collect();
+                        let mask = contacts.iter().fold(0u64, |m, &i| m | (1 << i));
+                        Realization { contacts, mask }
+                    })
+                    .collect()
+            })
+            .collect();
+        AnalyticEstimator {
+            config: basic.iter().map(|&c| ConfigDomain::new(task, c)).collect(),
+            force: basic.iter().map(|&c| ContactForce::new(task, c)).collect(),
+            states,
+            force_err: task.uncertainty.sensor_force,
+            torque_err: task.uncertainty.sensor_torque,
+        }
+    }
+
+    /// The basic contacts the estimator tests, in table order.
+    pub fn basic_contacts(&self) -> Vec<BasicContact> {
+        self.config.iter().map(|d| d.contact).collect()
+    }
+
+    /// The configuration domain of table entry `i`.
+    pub fn config_domain(&self, i: usize) -> &ConfigDomain {
+        &self.config[i]
+    }
+
+    /// The force model of table entry `i`.
+    pub fn contact_force(&self, i: usize) -> &ContactForce {
+        &self.force[i]
+    }
+
+    /// States compatible with the configuration alone, and the contact
+    /// mask behind them.
+    #[inline]
+    fn config_states(&self, s: &SensedSample, sin: f64, cos: f64) -> (StateSet, u64) {
+        let mut mask = 0u64;
+        for (i, d) in self.config.iter().enumerate() {
+            if d.contains(s.x, s.y, sin, cos) {
+                mask |= 1 << i;
+            }
+        }
+        let mut set = StateSet::EMPTY;
+        for (k, rs) in self.states.iter().enumerate() {
+            if rs.iter().any(|r| r.mask & mask == r.mask) {
+                set.insert(StateIndex(k));
+            }
+        }
+        (set, mask)
+    }
+
+    /// Whether the wrench of `s` is compatible with state `k` through one of
+    /// its configuration-compatible realizations.
+    fn force_state(&self, k: usize, mask: u64, b: &WrenchBox, sin: f64, cos: f64) -> bool {
+        self.states[k]
+            .iter()
+            .filter(|r| r.mask & mask == r.mask)
+            .any(|r| {
+                let mut cs: [&ContactForce; MAX_CONTACTS] = [&self.force[0]; MAX_CONTACTS];
+                let n = r.contacts.len().min(MAX_CONTACTS);
+                for (slot, &i) in cs.iter_mut().zip(&r.contacts) {
+                    *slot = &self.force[i];
+                }
+                if r.contacts.len() > MAX_CONTACTS {
+                    return true; // beyond the exact test: stay sound
+                }
+                compatible(&cs[..n], b, sin, cos)
+            })
+    }
+
+    /// The full analytical answer for a sample whose values are finite.
+    pub fn estimate_detailed(&self, s: &SensedSample) -> Result<AnalyticEstimate, EstimateError> {
+        s.check_finite()?;
+        let (sin, cos) = wrap_angle(s.phi).sin_cos();
+        let (config_candidates, mask) = self.config_states(s, sin, cos);
+        let candidates = if config_candidates.len() <= 1 {
+            config_candidates
+        } else {
+            let b = WrenchBox {
+                force: Vector2::new(s.fx, s.fy),
+                torque: s.tau,
+                force_err: self.force_err,
+                torque_err: self.torque_err,
+            };
+            let mut out = StateSet::EMPTY;
+            for k in config_candidates.iter() {
+                if self.force_state(k.0, mask, &b, sin, cos) {
+                    out.insert(k);
+                }
+            }
+            out
+        };
+        Ok(AnalyticEstimate {
+            contacts_in_config: mask,
+            estimate: Estimate {
+                candidates,
+                config_candidates,
+                decision: candidates.single_state(),
+            },
+        })
+    }
+
+    /// Whether the wrench of `s` is compatible with state `k` (through any
+    /// realization), ignoring the configuration: the force test alone.
+    pub fn force_compatible(&self, k: StateIndex, s: &SensedSample) -> bool {
+        let (sin, cos) = s.phi.sin_cos();
+        let b = WrenchBox {
+            force: Vector2::new(s.fx, s.fy),
+            torque: s.tau,
+            force_err: self.force_err,
+            torque_err: self.torque_err,
+        };
+        self.force_state(k.0, u64::MAX, &b, sin, cos)
+    }
+}
+
+impl Estimator for AnalyticEstimator {
+    fn name(&self) -> &str {
+        "analytic"
+    }
+
+    fn estimate(&self, s: &SensedSample) -> Result<Estimate, EstimateError> {
+        Ok(self.estimate_detailed(s)?.estimate)
+    }
+}

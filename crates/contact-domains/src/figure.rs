@@ -1,0 +1,1 @@
+//! Data for the paper's Figure 3 (filled in next).
