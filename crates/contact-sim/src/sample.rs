@@ -1,7 +1,9 @@
 //! A simulated sample and its truth.
 
 use contact_model::cspace::Pose;
-use contact_model::{BasicContact, ContactSet, Deviations, LabelledSample, SensedSample, StateIndex};
+use contact_model::{
+    BasicContact, ContactSet, Deviations, LabelledSample, SensedSample, StateIndex,
+};
 use nalgebra::{Point2, Vector2};
 use serde::{Deserialize, Serialize};
 
