@@ -77,6 +77,14 @@ impl AnalyticEstimator {
         &self.config[i]
     }
 
+    /// The realizations of state `k`, as lists of table entries.
+    pub fn realizations(&self, k: StateIndex) -> Vec<Vec<usize>> {
+        self.states[k.0]
+            .iter()
+            .map(|r| r.contacts.clone())
+            .collect()
+    }
+
     /// The force model of table entry `i`.
     pub fn contact_force(&self, i: usize) -> &ContactForce {
         &self.force[i]
