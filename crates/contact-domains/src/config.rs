@@ -22,8 +22,8 @@
 //! The boundary of the section `phi = phi_o` is two curves parametrized in
 //! `phi_o`: testing a sensed `(x, y)` takes a few operations in the plane.
 
-use crate::regions::SensedVertexRegion;
-use contact_model::geometry::{rotate, rotated_projection_range};
+use crate::regions::{Arc, SensedVertexRegion};
+use contact_model::geometry::rotate;
 use contact_model::{BasicContact, Task};
 use nalgebra::{Point2, Vector2};
 
@@ -40,6 +40,8 @@ pub struct ConfigDomain {
     origin: Point2<f64>,
     normal: Vector2<f64>,
     turn: f64,
+    /// The edge normal turned by up to the edge turn (for the extrema).
+    turned_normal: Arc,
     offset: f64,
     region: SensedVertexRegion,
 }
@@ -56,6 +58,7 @@ impl ConfigDomain {
             origin: edge.origin,
             normal: edge.normal.into_inner(),
             turn: u.edge_turn,
+            turned_normal: Arc::new(edge.normal.into_inner(), u.edge_turn),
             offset: u.edge_offset,
             region: SensedVertexRegion::new(
                 v - task.block.grasp.coords,
@@ -76,7 +79,9 @@ impl ConfigDomain {
             sin_phi * self.vertex.x + cos_phi * self.vertex.y,
         );
         let yv = Vector2::new(x, y) + rv - self.origin.coords;
-        let (m_lo, m_hi) = rotated_projection_range(&yv, &self.normal, -self.turn, self.turn);
+        // extrema over the edge turn of n_psi . y
+        let m_hi = self.turned_normal.max_dot(&yv);
+        let m_lo = -self.turned_normal.max_dot(&-yv);
         // the edge normal seen from the sensed block frame: R(phi)^T n
         let u = Vector2::new(
             cos_phi * self.normal.x + sin_phi * self.normal.y,
