@@ -21,7 +21,10 @@
 //! Every random process takes a seed: [`Simulator::balanced`] gives the
 //! same samples for the same task, seed and count on any thread count.
 
+pub mod codec;
 mod draw;
+pub mod files;
+pub mod format;
 mod sample;
 
 pub use sample::{ContactTruth, Sample, Truth};
