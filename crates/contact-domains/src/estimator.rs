@@ -2,7 +2,7 @@
 //! than one state remains (the order of the paper).
 
 use crate::config::ConfigDomain;
-use crate::force::{ContactForce, MAX_CONTACTS, WrenchBox, compatible};
+use crate::force::{ConeAt, ContactForce, MAX_CONTACTS, WrenchBox, compatible_cones};
 use contact_model::geometry::wrap_angle;
 use contact_model::{
     BasicContact, ContactSet, Estimate, EstimateError, Estimator, SensedSample, StateIndex,
@@ -27,6 +27,8 @@ pub struct AnalyticEstimator {
     states: Vec<Vec<Realization>>,
     force_err: Vector2<f64>,
     torque_err: f64,
+    /// Placeholder for unused slots of a realization's cone list.
+    zero_cone: ConeAt,
 }
 
 /// The analytical answer for one sample, with the intermediate sets.
@@ -64,6 +66,7 @@ impl AnalyticEstimator {
             states,
             force_err: task.uncertainty.sensor_force,
             torque_err: task.uncertainty.sensor_torque,
+            zero_cone: ConeAt::default(),
         }
     }
 
@@ -109,22 +112,32 @@ impl AnalyticEstimator {
         (set, mask)
     }
 
-    /// Whether the wrench of `s` is compatible with state `k` through one of
-    /// its configuration-compatible realizations.
-    fn force_state(&self, k: usize, mask: u64, b: &WrenchBox, sin: f64, cos: f64) -> bool {
+    /// The cones of the contacts in `mask` at the sensed orientation.
+    fn cones_at(&self, mask: u64, sin: f64, cos: f64) -> Vec<Option<ConeAt>> {
+        self.force
+            .iter()
+            .enumerate()
+            .map(|(i, f)| (mask & (1 << i) != 0).then(|| f.at(sin, cos)))
+            .collect()
+    }
+
+    /// Whether the wrench box is compatible with state `k` through one of
+    /// its realizations whose contacts are all in `mask`.
+    fn force_state(&self, k: usize, mask: u64, b: &WrenchBox, cones: &[Option<ConeAt>]) -> bool {
         self.states[k]
             .iter()
             .filter(|r| r.mask & mask == r.mask)
             .any(|r| {
-                let mut cs: [&ContactForce; MAX_CONTACTS] = [&self.force[0]; MAX_CONTACTS];
-                let n = r.contacts.len().min(MAX_CONTACTS);
-                for (slot, &i) in cs.iter_mut().zip(&r.contacts) {
-                    *slot = &self.force[i];
-                }
                 if r.contacts.len() > MAX_CONTACTS {
                     return true; // beyond the exact test: stay sound
                 }
-                compatible(&cs[..n], b, sin, cos)
+                // every contact of r is in mask, so its cone was evaluated
+                let mut list: [&ConeAt; MAX_CONTACTS] = [&self.zero_cone; MAX_CONTACTS];
+                for (slot, &i) in list.iter_mut().zip(&r.contacts) {
+                    let Some(c) = &cones[i] else { return true };
+                    *slot = c;
+                }
+                compatible_cones(&list[..r.contacts.len()], b)
             })
     }
 
@@ -142,9 +155,10 @@ impl AnalyticEstimator {
                 force_err: self.force_err,
                 torque_err: self.torque_err,
             };
+            let cones = self.cones_at(mask, sin, cos);
             let mut out = StateSet::EMPTY;
             for k in config_candidates.iter() {
-                if self.force_state(k.0, mask, &b, sin, cos) {
+                if self.force_state(k.0, mask, &b, &cones) {
                     out.insert(k);
                 }
             }
@@ -170,7 +184,8 @@ impl AnalyticEstimator {
             force_err: self.force_err,
             torque_err: self.torque_err,
         };
-        self.force_state(k.0, u64::MAX, &b, sin, cos)
+        let cones = self.cones_at(u64::MAX, sin, cos);
+        self.force_state(k.0, u64::MAX, &b, &cones)
     }
 }
 

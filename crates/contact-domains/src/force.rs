@@ -109,28 +109,65 @@ pub struct WrenchBox {
 /// Most contacts in one realization.
 pub const MAX_CONTACTS: usize = 3;
 
+/// A contact's cone at one sensed orientation: its two generators and
+/// their torque supports `h_U(J g)`, `h_U(-J g)`. Computed once per sample
+/// and shared by every realization that holds the contact.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct ConeAt {
+    gens: [Vector2<f64>; 2],
+    hi: [f64; 2],
+    lo: [f64; 2],
+    region: GripperVertexRegion,
+}
+
+impl ContactForce {
+    /// The cone of this contact at sensed orientation `(sin_phi, cos_phi)`.
+    #[inline]
+    pub fn at(&self, sin_phi: f64, cos_phi: f64) -> ConeAt {
+        let gens = self.generators_at(sin_phi, cos_phi);
+        let j0 = jf(&gens[0]);
+        let j1 = jf(&gens[1]);
+        ConeAt {
+            gens,
+            hi: [self.region.support(&j0), self.region.support(&j1)],
+            lo: [self.region.support(&-j0), self.region.support(&-j1)],
+            region: self.region,
+        }
+    }
+}
+
 /// Whether some wrench of the sum of the given contacts' sets lies in the
 /// box, at sensed orientation `(sin_phi, cos_phi)`.
 pub fn compatible(contacts: &[&ContactForce], b: &WrenchBox, sin_phi: f64, cos_phi: f64) -> bool {
-    let k = contacts.len();
+    if contacts.len() > MAX_CONTACTS {
+        return true; // beyond the exact test: stay sound
+    }
+    let mut cones = [ConeAt::default(); MAX_CONTACTS];
+    for (slot, c) in cones.iter_mut().zip(contacts) {
+        *slot = c.at(sin_phi, cos_phi);
+    }
+    let refs = [&cones[0], &cones[1], &cones[2]];
+    compatible_cones(&refs[..contacts.len()], b)
+}
+
+/// [`compatible`] on cones already evaluated at the sensed orientation.
+pub fn compatible_cones(cones: &[&ConeAt], b: &WrenchBox) -> bool {
+    let k = cones.len();
     if k == 0 || k > MAX_CONTACTS {
         // no contact exerts no force; more than the model allows: stay sound
         return k > MAX_CONTACTS;
     }
-    // generators and their torque supports: a = h_U(J g), b = h_U(-J g)
     let mut gens = [Vector2::zeros(); 2 * MAX_CONTACTS];
     let mut owner = [0usize; 2 * MAX_CONTACTS];
     let mut hi = [0.0; 2 * MAX_CONTACTS];
     let mut lo = [0.0; 2 * MAX_CONTACTS];
-    for (c, cf) in contacts.iter().enumerate() {
-        let g = cf.generators_at(sin_phi, cos_phi);
-        for (s, gs) in g.iter().enumerate() {
+    for (c, cone) in cones.iter().enumerate() {
+        for s in 0..2 {
             let m = 2 * c + s;
-            gens[m] = *gs;
+            gens[m] = cone.gens[s];
             owner[m] = c;
-            let j = jf(gs);
-            hi[m] = cf.region.support(&j);
-            lo[m] = cf.region.support(&-j);
+            hi[m] = cone.hi[s];
+            lo[m] = cone.lo[s];
         }
     }
     let n = 2 * k;
@@ -146,15 +183,22 @@ pub fn compatible(contacts: &[&ContactForce], b: &WrenchBox, sin_phi: f64, cos_p
     let eps = FORCE_SLACK * scale;
     let mut best_hi = f64::NEG_INFINITY; // max over G of sum h(J f_k)
     let mut best_lo = f64::NEG_INFINITY; // max over G of sum h(-J f_k)
-    let mut any = false;
-    let mut consider = |v_hi: f64, v_lo: f64| {
-        any = true;
+    // the torque interval [-best_lo, best_hi] must meet [tau - e, tau + e];
+    // both ends only grow, so stop as soon as it does
+    let t_lo = b.torque - b.torque_err;
+    let t_hi = b.torque + b.torque_err;
+    let t_eps = FORCE_SLACK * (b.torque.abs() + b.torque_err + 1.0);
+    let mut consider = |v_hi: f64, v_lo: f64| -> bool {
         best_hi = best_hi.max(v_hi);
         best_lo = best_lo.max(v_lo);
+        let slack = t_eps + FORCE_SLACK * (best_hi.abs() + best_lo.abs());
+        -best_lo <= t_hi + slack && best_hi >= t_lo - slack
     };
     // (a) zero force
     if x0 <= eps && x1 >= -eps && y0 <= eps && y1 >= -eps {
-        consider(0.0, 0.0);
+        if consider(0.0, 0.0) {
+            return true;
+        }
     }
     // (b) a generator ray crossing a side of the box
     for m in 0..n {
@@ -173,7 +217,9 @@ pub fn compatible(contacts: &[&ContactForce], b: &WrenchBox, sin_phi: f64, cos_p
             let other = p[1 - axis];
             let (o0, o1) = if axis == 0 { (y0, y1) } else { (x0, x1) };
             if other >= o0 - eps && other <= o1 + eps {
-                consider(lam * hi[m], lam * lo[m]);
+                if consider(lam * hi[m], lam * lo[m]) {
+                    return true;
+                }
             }
         }
     }
@@ -200,28 +246,29 @@ pub fn compatible(contacts: &[&ContactForce], b: &WrenchBox, sin_phi: f64, cos_p
                 let (l1, l2) = (l1.max(0.0), l2.max(0.0));
                 if owner[m] == owner[q] {
                     let f = g * l1 + h * l2;
-                    let region = &contacts[owner[m]].region;
+                    let region = &cones[owner[m]].region;
                     let j = jf(&f);
-                    consider(region.support(&j), region.support(&-j));
-                } else {
-                    consider(l1 * hi[m] + l2 * hi[q], l1 * lo[m] + l2 * lo[q]);
+                    if consider(region.support(&j), region.support(&-j)) {
+                        return true;
+                    }
+                } else if consider(l1 * hi[m] + l2 * hi[q], l1 * lo[m] + l2 * lo[q]) {
+                    return true;
                 }
             }
         }
     }
-    if !any {
-        return false;
-    }
-    let t_eps = FORCE_SLACK * (b.torque.abs() + b.torque_err + best_hi.abs() + best_lo.abs() + 1.0);
-    // torque interval [-best_lo, best_hi] must meet [tau - e, tau + e]
-    -best_lo <= b.torque + b.torque_err + t_eps && best_hi >= b.torque - b.torque_err - t_eps
+    false
 }
 
 /// Whether all vectors lie strictly on one side of a line through the
 /// origin (their cone is pointed, so bounded combinations stay bounded).
 fn in_open_half_plane(v: &[Vector2<f64>]) -> bool {
-    // the sum direction works for cones narrower than a half-plane; else test
-    // every vector's angle relative to the first
+    // sufficient and cheap: all on the positive side of their sum
+    let sum: Vector2<f64> = v.iter().sum();
+    if v.iter().all(|w| w.dot(&sum) > 1e-12) {
+        return true;
+    }
+    // otherwise test every vector's angle relative to the first
     let base = v[0];
     let (mut lo, mut hi) = (0.0f64, 0.0f64);
     for w in &v[1..] {

@@ -21,7 +21,7 @@ use contact_model::geometry::perp;
 use nalgebra::Vector2;
 
 /// Rotations `R(s)` of a fixed vector `c` for `s` in `[-b, b]`, `b < pi/2`.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, Default)]
 pub struct Arc {
     c: Vector2<f64>,
     cos_b: f64,
@@ -107,7 +107,7 @@ impl SensedVertexRegion {
 }
 
 /// Where a contact vertex can be in the actual gripper frame (the set `U`).
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, Default)]
 pub struct GripperVertexRegion {
     arc: Arc,
     disc: f64,
