@@ -1,0 +1,74 @@
+//! One estimate (scaling, forward pass, competitive layer) of the paper's
+//! 6-15-9 net, and its parts.
+//!
+//! `cargo bench -p contact-nn --bench estimate`
+
+use contact_model::{Estimator, SensedSample, Task};
+use contact_nn::estimator::{NetEstimator, SampleSets};
+use contact_nn::train::Algorithm;
+use contact_nn::{Preset, train_net};
+use contact_sim::Simulator;
+use criterion::{Criterion, criterion_group, criterion_main};
+use std::hint::black_box;
+
+fn setup() -> (NetEstimator, Vec<SensedSample>) {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../data/tasks/block-corner.toml"
+    );
+    let task = Task::from_toml_str(&std::fs::read_to_string(path).expect("task file"), path)
+        .expect("task");
+    let sim = Simulator::new(&task);
+    let train: Vec<_> = sim
+        .balanced(112, 1)
+        .expect("samples")
+        .iter()
+        .map(|s| s.labelled())
+        .collect();
+    let mut cfg = Preset::Paper.config(&task, 15).expect("config");
+    if let Algorithm::Gdx(g) = &mut cfg.algorithm {
+        g.epochs = 200;
+    }
+    let sets = SampleSets {
+        train: &train,
+        validation: None,
+        test: None,
+    };
+    let t = train_net(&task, sets, &cfg, "paper", 1, &mut |_| {}).expect("training");
+    let samples = sim
+        .balanced(30, 2)
+        .expect("samples")
+        .iter()
+        .map(|s| s.sensed)
+        .collect();
+    (t.estimator, samples)
+}
+
+fn bench(c: &mut Criterion) {
+    let (est, samples) = setup();
+    let n = samples.len();
+    let mut i = 0;
+    c.bench_function("estimate_6_15_9", |b| {
+        b.iter(|| {
+            i = (i + 1) % n;
+            black_box(est.estimate(black_box(&samples[i])))
+        })
+    });
+    let xs: Vec<f64> = (0..256).map(|k| (k as f64 - 128.0) * 0.03).collect();
+    let mut k = 0;
+    c.bench_function("tanh_fast", |b| {
+        b.iter(|| {
+            k = (k + 1) & 255;
+            black_box(contact_nn::tanh::tanh(black_box(xs[k])))
+        })
+    });
+    c.bench_function("tanh_std", |b| {
+        b.iter(|| {
+            k = (k + 1) & 255;
+            black_box(black_box(xs[k]).tanh())
+        })
+    });
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

@@ -1,0 +1,454 @@
+//! The thin contact layer: sensed samples to net inputs, net outputs to
+//! states, the two presets, and [`NetEstimator`].
+
+use crate::init::InitConfig;
+use crate::mlp::{Mlp, MlpError};
+use crate::scaling::{Scaling, ScalingError};
+use crate::train::{
+    self, AdamConfig, Algorithm, CostMatrix, Dataset, EpochRecord, GdxConfig, History, Loss, Sets,
+    TrainConfig, TrainError,
+};
+use contact_model::{
+    Estimate, EstimateError, Estimator, LabelledSample, Scorer, SensedSample, StateIndex, Task,
+};
+use serde::{Deserialize, Serialize};
+
+/// Inputs of the net: the six sensed values, in [`contact_model::sample::FIELDS`] order.
+pub const N_INPUTS: usize = 6;
+/// Most states a net can have (a [`contact_model::StateSet`] is 32 bits).
+pub const MAX_STATES: usize = 32;
+
+/// A state as the model file records it.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct StateLabel {
+    /// State number (the paper's).
+    pub number: u32,
+    /// Its contacts, e.g. `A-floor+B-floor`.
+    pub name: String,
+}
+
+/// A trained net for one task: what a model file holds.
+#[derive(Clone, Debug, PartialEq)]
+pub struct NetModel {
+    /// The net.
+    pub net: Mlp,
+    /// Input scaling from the training set.
+    pub scaling: Scaling,
+    /// One label per output, in [`StateIndex`] order.
+    pub states: Vec<StateLabel>,
+    /// Name of the task it was trained for.
+    pub task_name: String,
+    /// [`Task::fingerprint`] of that task.
+    pub task_fingerprint: String,
+    /// The preset it was trained with (`paper`, `modern`, or `custom`).
+    pub preset: String,
+}
+
+/// Why a net could not be trained or used for a task.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum NetError {
+    /// The model was trained for a different task.
+    #[error(
+        "the model was trained for task `{model_task}` (fingerprint {model_fingerprint}), not for `{task}` (fingerprint {task_fingerprint})"
+    )]
+    WrongTask {
+        /// The model's task name.
+        model_task: String,
+        /// The model's task fingerprint.
+        model_fingerprint: String,
+        /// The given task's name.
+        task: String,
+        /// The given task's fingerprint.
+        task_fingerprint: String,
+    },
+    /// The model's shape or states do not fit the task.
+    #[error("the model does not fit the task: {0}")]
+    Shape(String),
+    /// A sample's state is not one of the task's.
+    #[error("sample {row} has state index {state}; the task has {n_states} states")]
+    Label {
+        /// Row.
+        row: usize,
+        /// Its state index.
+        state: usize,
+        /// States of the task.
+        n_states: usize,
+    },
+    /// A sample's sensed value is not finite.
+    #[error("sample {row}: {source}")]
+    NotFinite {
+        /// Row.
+        row: usize,
+        /// Which value.
+        source: EstimateError,
+    },
+    /// Input scaling.
+    #[error(transparent)]
+    Scaling(#[from] ScalingError),
+    /// Training.
+    #[error(transparent)]
+    Train(#[from] TrainError),
+    /// The net.
+    #[error(transparent)]
+    Net(#[from] MlpError),
+}
+
+/// The two training presets.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum Preset {
+    /// The paper's net: linear outputs, sum of squares, MATLAB's
+    /// `traingdx` with its defaults.
+    Paper,
+    /// Softmax outputs, cross-entropy plus the contiguity expected cost,
+    /// mini-batch Adam with early stopping.
+    Modern,
+}
+
+/// Cost of confusing two non-contiguous states in the modern preset (a
+/// contiguous confusion costs 1).
+pub const NONCONTIGUOUS_COST: f64 = 3.0;
+/// Weight of the expected-cost term in the modern preset's loss.
+pub const COST_WEIGHT: f64 = 1.0;
+/// Epoch limit of the paper preset.
+pub const PAPER_EPOCHS: usize = 2000;
+
+impl Preset {
+    /// Its name (`paper`, `modern`).
+    pub fn name(&self) -> &'static str {
+        match self {
+            Preset::Paper => "paper",
+            Preset::Modern => "modern",
+        }
+    }
+
+    /// The preset by name.
+    pub fn from_name(name: &str) -> Option<Preset> {
+        match name {
+            "paper" => Some(Preset::Paper),
+            "modern" => Some(Preset::Modern),
+            _ => None,
+        }
+    }
+
+    /// The training configuration of this preset for `task` with `hidden`
+    /// hidden neurons.
+    pub fn config(&self, task: &Task, hidden: usize) -> Result<TrainConfig, NetError> {
+        Ok(match self {
+            Preset::Paper => TrainConfig {
+                hidden,
+                loss: Loss::SumSquares,
+                algorithm: Algorithm::Gdx(GdxConfig {
+                    epochs: PAPER_EPOCHS,
+                    ..GdxConfig::default()
+                }),
+                init: InitConfig::default(),
+            },
+            Preset::Modern => TrainConfig {
+                hidden,
+                loss: Loss::CrossEntropy {
+                    cost: Some(cost_matrix(task, NONCONTIGUOUS_COST)?),
+                    cost_weight: COST_WEIGHT,
+                },
+                algorithm: Algorithm::Adam(AdamConfig::default()),
+                init: InitConfig::default(),
+            },
+        })
+    }
+}
+
+/// The contiguity cost matrix of a task: `C[t][d]` is 0 for `d == t`, 1
+/// when states `t` and `d` are contiguous, `noncontiguous` otherwise (which
+/// must be finite and non-negative).
+pub fn cost_matrix(task: &Task, noncontiguous: f64) -> Result<CostMatrix, NetError> {
+    let states = task.states();
+    let n = states.len();
+    let mut c = vec![0.0; n * n];
+    for t in 0..n {
+        for d in 0..n {
+            if t != d {
+                c[t * n + d] = if states.contiguous(StateIndex(t), StateIndex(d)) {
+                    1.0
+                } else {
+                    noncontiguous
+                };
+            }
+        }
+    }
+    Ok(CostMatrix::new(n, c)?)
+}
+
+/// Raw inputs of samples, row-major, in [`contact_model::sample::FIELDS`] order; checks
+/// finiteness and labels.
+fn raw_inputs(
+    samples: &[LabelledSample],
+    n_states: usize,
+) -> Result<(Vec<f64>, Vec<usize>), NetError> {
+    let mut x = Vec::with_capacity(samples.len() * N_INPUTS);
+    let mut y = Vec::with_capacity(samples.len());
+    for (row, s) in samples.iter().enumerate() {
+        s.sensed
+            .check_finite()
+            .map_err(|source| NetError::NotFinite { row, source })?;
+        if s.state.0 >= n_states {
+            return Err(NetError::Label {
+                row,
+                state: s.state.0,
+                n_states,
+            });
+        }
+        x.extend_from_slice(&s.sensed.to_array());
+        y.push(s.state.0);
+    }
+    Ok((x, y))
+}
+
+/// A data set of labelled samples, scaled by `scaling`.
+pub fn dataset(
+    samples: &[LabelledSample],
+    scaling: &Scaling,
+    n_states: usize,
+) -> Result<Dataset, NetError> {
+    let (x, y) = raw_inputs(samples, n_states)?;
+    Ok(Dataset::new(scaling.apply_rows(&x), y, N_INPUTS, n_states)?)
+}
+
+/// The samples a training run sees.
+#[derive(Clone, Copy, Debug)]
+pub struct SampleSets<'a> {
+    /// Training samples (their ranges fix the scaling).
+    pub train: &'a [LabelledSample],
+    /// Validation samples for early stopping.
+    pub validation: Option<&'a [LabelledSample]>,
+    /// Independent test samples, measured every epoch.
+    pub test: Option<&'a [LabelledSample]>,
+}
+
+/// A trained estimator and its training history.
+#[derive(Clone, Debug)]
+pub struct TrainedNet {
+    /// The estimator.
+    pub estimator: NetEstimator,
+    /// Per-epoch record.
+    pub history: History,
+}
+
+/// Train a net for `task` on `sets` with `cfg` and `seed`; `preset` names
+/// the configuration in the model. Calls `progress` after every epoch.
+pub fn train_net(
+    task: &Task,
+    sets: SampleSets<'_>,
+    cfg: &TrainConfig,
+    preset: &str,
+    seed: u64,
+    progress: &mut dyn FnMut(&EpochRecord),
+) -> Result<TrainedNet, NetError> {
+    let n_states = task.states().len();
+    if n_states > MAX_STATES {
+        return Err(NetError::Shape(format!(
+            "{n_states} states; at most {MAX_STATES} are supported"
+        )));
+    }
+    let (x, y) = raw_inputs(sets.train, n_states)?;
+    let scaling = Scaling::fit(&x, N_INPUTS)?;
+    let train_set = Dataset::new(scaling.apply_rows(&x), y, N_INPUTS, n_states)?;
+    let validation = sets
+        .validation
+        .map(|v| dataset(v, &scaling, n_states))
+        .transpose()?;
+    let test = sets
+        .test
+        .map(|t| dataset(t, &scaling, n_states))
+        .transpose()?;
+    let data = Sets {
+        train: &train_set,
+        validation: validation.as_ref(),
+        test: test.as_ref(),
+    };
+    let (net, history) = train::fit(data, &scaling.active(), cfg, seed, progress)?;
+    let model = NetModel {
+        net,
+        scaling,
+        states: task
+            .states()
+            .iter()
+            .map(|(_, s)| StateLabel {
+                number: s.number,
+                name: s.name.clone(),
+            })
+            .collect(),
+        task_name: task.name.clone(),
+        task_fingerprint: task.fingerprint().to_string(),
+        preset: preset.to_string(),
+    };
+    Ok(TrainedNet {
+        estimator: NetEstimator::new(model, task)?,
+        history,
+    })
+}
+
+/// The neural estimator: a trained net for one task, with the competitive
+/// layer (the state of the largest output).
+#[derive(Clone, Debug)]
+pub struct NetEstimator {
+    model: NetModel,
+}
+
+impl NetEstimator {
+    /// An estimator from a model, for `task`: the model must have been
+    /// trained for it (same fingerprint, same states) and have its shape.
+    pub fn new(model: NetModel, task: &Task) -> Result<NetEstimator, NetError> {
+        if model.task_fingerprint != task.fingerprint() {
+            return Err(NetError::WrongTask {
+                model_task: model.task_name.clone(),
+                model_fingerprint: model.task_fingerprint.clone(),
+                task: task.name.clone(),
+                task_fingerprint: task.fingerprint().to_string(),
+            });
+        }
+        let s = model.net.shape();
+        let n_states = task.states().len();
+        if s.n_in != N_INPUTS || model.scaling.len() != N_INPUTS {
+            return Err(NetError::Shape(format!(
+                "{} inputs and {} input ranges; the sensed sample has {N_INPUTS}",
+                s.n_in,
+                model.scaling.len()
+            )));
+        }
+        if s.n_out != n_states || model.states.len() != n_states || n_states > MAX_STATES {
+            return Err(NetError::Shape(format!(
+                "{} outputs and {} state labels for a task of {n_states} states",
+                s.n_out,
+                model.states.len()
+            )));
+        }
+        for ((_, st), l) in task.states().iter().zip(&model.states) {
+            if st.number != l.number {
+                return Err(NetError::Shape(format!(
+                    "output for state {} where the task has state {}",
+                    l.number, st.number
+                )));
+            }
+        }
+        Ok(NetEstimator { model })
+    }
+
+    /// The model.
+    pub fn model(&self) -> &NetModel {
+        &self.model
+    }
+
+    /// The model, consumed.
+    pub fn into_model(self) -> NetModel {
+        self.model
+    }
+
+    /// The decided state of one sample: scaling, forward pass, competitive
+    /// layer. Allocation-free.
+    #[inline]
+    pub fn decide(&self, sample: &SensedSample) -> Result<StateIndex, EstimateError> {
+        sample.check_finite()?;
+        let mut u = [0.0; N_INPUTS];
+        self.model.scaling.apply(&sample.to_array(), &mut u);
+        let mut z = [0.0; MAX_STATES];
+        let n = self.model.net.shape().n_out;
+        Ok(StateIndex(self.model.net.argmax(&u, &mut z[..n])))
+    }
+
+    /// Decisions for many samples (`None` for a non-finite one).
+    pub fn decide_all(&self, samples: &[LabelledSample]) -> Vec<Option<StateIndex>> {
+        samples
+            .iter()
+            .map(|s| self.decide(&s.sensed).ok())
+            .collect()
+    }
+}
+
+impl Estimator for NetEstimator {
+    fn name(&self) -> &str {
+        "net"
+    }
+
+    fn estimate(&self, sample: &SensedSample) -> Result<Estimate, EstimateError> {
+        self.decide(sample).map(Estimate::single)
+    }
+}
+
+impl Scorer for NetEstimator {
+    /// The net's outputs per state: linear outputs for the paper preset,
+    /// softmax probabilities for the modern one. Writes the first
+    /// `min(out.len(), n_states)` of them.
+    fn scores(&self, sample: &SensedSample, out: &mut [f64]) -> Result<(), EstimateError> {
+        sample.check_finite()?;
+        let mut u = [0.0; N_INPUTS];
+        self.model.scaling.apply(&sample.to_array(), &mut u);
+        let mut z = [0.0; MAX_STATES];
+        let n = self.model.net.shape().n_out;
+        self.model.net.forward(&u, &mut z[..n]);
+        let k = n.min(out.len());
+        out[..k].copy_from_slice(&z[..k]);
+        Ok(())
+    }
+}
+
+/// A confusion matrix: `counts[t][d]` samples of true state `t` decided as
+/// `d` (the paper's Figure 6 shows its columns as percentages).
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Confusion {
+    /// `counts[true][decided]`.
+    pub counts: Vec<Vec<u64>>,
+}
+
+impl Confusion {
+    /// Count the decisions of `est` on `samples` (a non-finite sample
+    /// counts as misclassified, into no column).
+    pub fn of(est: &NetEstimator, samples: &[LabelledSample]) -> Confusion {
+        let n = est.model.states.len();
+        let mut counts = vec![vec![0u64; n]; n];
+        for s in samples {
+            if let (Ok(d), true) = (est.decide(&s.sensed), s.state.0 < n) {
+                counts[s.state.0][d.0] += 1;
+            }
+        }
+        Confusion { counts }
+    }
+
+    /// Fraction of samples decided wrongly.
+    pub fn misclassification(&self) -> f64 {
+        let total: u64 = self.counts.iter().flatten().sum();
+        let right: u64 = (0..self.counts.len()).map(|i| self.counts[i][i]).sum();
+        if total == 0 {
+            0.0
+        } else {
+            (total - right) as f64 / total as f64
+        }
+    }
+
+    /// Fraction of samples decided as a state not contiguous with (and not
+    /// equal to) the true one: the confusions the paper calls serious.
+    pub fn noncontiguous_rate(&self, task: &Task) -> f64 {
+        let st = task.states();
+        let total: u64 = self.counts.iter().flatten().sum();
+        let mut bad = 0;
+        for (t, row) in self.counts.iter().enumerate() {
+            for (d, &c) in row.iter().enumerate() {
+                if t != d
+                    && t < st.len()
+                    && d < st.len()
+                    && !st.contiguous(StateIndex(t), StateIndex(d))
+                {
+                    bad += c;
+                }
+            }
+        }
+        if total == 0 {
+            0.0
+        } else {
+            bad as f64 / total as f64
+        }
+    }
+}
+
+/// Test misclassification of a net's decisions on `samples` (0..1).
+pub fn misclassification(est: &NetEstimator, samples: &[LabelledSample]) -> f64 {
+    Confusion::of(est, samples).misclassification()
+}

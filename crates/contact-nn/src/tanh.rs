@@ -1,0 +1,207 @@
+//! A fast, accurate hyperbolic tangent.
+//!
+//! glibc's `tanh` costs about 16 ns a call on these machines, which would be
+//! most of a 6-15-9 forward pass. This one is branch-free (apart from the
+//! clamp, which compiles to a select), inlines, and needs no libm call:
+//!
+//! * `tanh(x) = sign(x) * t(|x|)` with `t(a) = -m / (2 + m)`,
+//!   `m = expm1(-2a)`, which keeps relative accuracy near zero (no `1 - e`
+//!   cancellation);
+//! * `expm1(y)` by Cody-Waite range reduction `y = k ln 2 + r`,
+//!   `|r| <= ln 2 / 2`, an Estrin-evaluated Taylor polynomial of degree 13
+//!   for `expm1(r)` (truncation error below `1e-17` relative), and
+//!   `expm1(y) = 2^k expm1(r) + (2^k - 1)`, both terms exact in `2^k`;
+//! * `|x|` is clamped at 20, where `tanh` is 1 to within `1e-17`; NaN fails
+//!   the comparison and passes through unchanged.
+//!
+//! Measured against `f64::tanh` (see the tests): absolute error below
+//! `4e-16`, relative error below `1e-15`, over the whole real line (the
+//! net needs no better than `1e-7`).
+
+/// `|x|` beyond which `tanh(x)` is `±1` in `f64` (`1 - tanh(20) ≈ 8.5e-18`).
+const CLAMP: f64 = 20.0;
+/// `1.5 * 2^52`: adding and subtracting it rounds to the nearest integer.
+const SHIFTER: f64 = 6_755_399_441_055_744.0;
+/// `ln 2` split so that `k * LN2_HI` is exact for `|k| < 2^20` (fdlibm).
+const LN2_HI: f64 = 6.931_471_803_691_238e-1;
+const LN2_LO: f64 = 1.908_214_929_270_587_7e-10;
+
+// Taylor coefficients 1/n! of expm1(r) = r (C1 + C2 r + ... + C13 r^12).
+const C1: f64 = 1.0;
+const C2: f64 = 1.0 / 2.0;
+const C3: f64 = 1.0 / 6.0;
+const C4: f64 = 1.0 / 24.0;
+const C5: f64 = 1.0 / 120.0;
+const C6: f64 = 1.0 / 720.0;
+const C7: f64 = 1.0 / 5_040.0;
+const C8: f64 = 1.0 / 40_320.0;
+const C9: f64 = 1.0 / 362_880.0;
+const C10: f64 = 1.0 / 3_628_800.0;
+const C11: f64 = 1.0 / 39_916_800.0;
+const C12: f64 = 1.0 / 479_001_600.0;
+const C13: f64 = 1.0 / 6_227_020_800.0;
+
+/// `(2^k, expm1(r))` with `y = k ln 2 + r`, `|r| <= ln 2 / 2`, for
+/// `y` in `[-1000, 0]` (NaN gives `(1, NaN)`).
+#[inline(always)]
+fn reduce(y: f64) -> (f64, f64) {
+    let kf = (y * std::f64::consts::LOG2_E + SHIFTER) - SHIFTER;
+    let r = (y - kf * LN2_HI) - kf * LN2_LO;
+    // Estrin's scheme for q(r) = C1 + C2 r + ... + C13 r^12.
+    let r2 = r * r;
+    let r4 = r2 * r2;
+    let r8 = r4 * r4;
+    let a0 = C1 + C2 * r;
+    let a1 = C3 + C4 * r;
+    let a2 = C5 + C6 * r;
+    let a3 = C7 + C8 * r;
+    let a4 = C9 + C10 * r;
+    let a5 = C11 + C12 * r;
+    let b0 = a0 + a1 * r2;
+    let b1 = a2 + a3 * r2;
+    let b2 = a4 + a5 * r2;
+    let d0 = b0 + b1 * r4;
+    let d1 = b2 + C13 * r4;
+    let q = d0 + d1 * r8;
+    // 2^k for k in [-1022, 0] (NaN converts to k = 0, harmless: r is NaN).
+    let scale = f64::from_bits(((kf as i64 + 1023) as u64) << 52);
+    (scale, r * q)
+}
+
+/// The hyperbolic tangent of `x`, to within `4e-16` absolute (`1e-15`
+/// relative) of `f64::tanh`; NaN in, NaN out; `±inf` give `±1`.
+#[inline(always)]
+pub fn tanh(x: f64) -> f64 {
+    let a = x.abs();
+    // NaN > CLAMP is false: NaN passes through.
+    let a = if a > CLAMP { CLAMP } else { a };
+    let (scale, p) = reduce(-2.0 * a);
+    let m = scale * p + (scale - 1.0); // expm1(-2a), in (-1, 0]
+    let t = -m / (2.0 + m);
+    t.copysign(x)
+}
+
+/// `exp(y)` for `y <= 0` (softmax after the max shift), within `1e-14`
+/// relative of `f64::exp` down to `y = -700`; below that (where the true
+/// value is under `1e-304`) it returns `exp(-700)`. NaN in, NaN out; a
+/// positive `y` is treated as 0.
+#[inline(always)]
+pub fn exp_nonpositive(y: f64) -> f64 {
+    // clamp keeps NaN
+    let y = y.clamp(-700.0, 0.0);
+    let (scale, p) = reduce(y);
+    scale * p + scale
+}
+
+/// `tanh` of every element, in place.
+#[inline]
+pub fn tanh_in_place(v: &mut [f64]) {
+    for x in v {
+        *x = tanh(*x);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{RngExt, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    fn check(x: f64, worst_abs: &mut f64, worst_rel: &mut f64) {
+        let want = x.tanh();
+        let got = tanh(x);
+        let abs = (got - want).abs();
+        assert!(
+            abs < 4e-16,
+            "tanh({x:e}) = {got:e}, want {want:e}, abs error {abs:e}"
+        );
+        if want != 0.0 {
+            let rel = abs / want.abs();
+            assert!(
+                rel < 1e-15,
+                "tanh({x:e}) = {got:e}, want {want:e}, rel error {rel:e}"
+            );
+            *worst_rel = worst_rel.max(rel);
+        }
+        *worst_abs = worst_abs.max(abs);
+    }
+
+    #[test]
+    fn matches_std_tanh_on_a_dense_grid() {
+        let (mut wa, mut wr) = (0.0f64, 0.0f64);
+        // step 1e-4 over [-25, 25]: through every range-reduction interval
+        for i in -250_000..=250_000 {
+            check(i as f64 * 1e-4, &mut wa, &mut wr);
+        }
+        assert!(wa < 4e-16 && wr < 1e-15, "worst abs {wa:e}, rel {wr:e}");
+        eprintln!("worst abs {wa:e}, rel {wr:e}");
+    }
+
+    #[test]
+    fn matches_std_tanh_on_random_and_tiny_inputs() {
+        let (mut wa, mut wr) = (0.0f64, 0.0f64);
+        let mut rng = ChaCha8Rng::seed_from_u64(1);
+        for _ in 0..200_000 {
+            let u: f64 = rng.random();
+            // log-uniform magnitudes from 1e-300 to 1e3, random sign
+            let x = 10f64.powf(-300.0 + 303.0 * u);
+            let x = if rng.random::<bool>() { x } else { -x };
+            check(x, &mut wa, &mut wr);
+        }
+        for x in [
+            f64::MIN_POSITIVE,
+            5e-324,
+            1e-20,
+            1e-8,
+            0.17,
+            0.1733,
+            0.35,
+            0.3466,
+        ] {
+            check(x, &mut wa, &mut wr);
+            check(-x, &mut wa, &mut wr);
+        }
+    }
+
+    #[test]
+    fn saturates_for_large_inputs_and_keeps_signs() {
+        for x in [19.0, 20.0, 20.5, 40.0, 1e3, 1e300, f64::MAX, f64::INFINITY] {
+            assert_eq!(tanh(x), 1.0, "tanh({x:e})");
+            assert_eq!(tanh(-x), -1.0, "tanh(-{x:e})");
+        }
+        assert_eq!(tanh(0.0).to_bits(), 0.0f64.to_bits());
+        assert_eq!(tanh(-0.0).to_bits(), (-0.0f64).to_bits());
+    }
+
+    #[test]
+    fn exp_matches_std_exp_for_nonpositive_inputs() {
+        for i in 0..=700_000 {
+            let y = -(i as f64) * 1e-3;
+            let (got, want) = (exp_nonpositive(y), y.exp());
+            assert!(
+                (got - want).abs() <= 1e-14 * want,
+                "exp({y}) = {got:e}, want {want:e}"
+            );
+        }
+        assert_eq!(exp_nonpositive(0.0), 1.0);
+        assert_eq!(exp_nonpositive(3.0), 1.0);
+        assert!(exp_nonpositive(-1e9) > 0.0 && exp_nonpositive(-1e9) < 1e-300);
+        assert!(exp_nonpositive(f64::NAN).is_nan());
+    }
+
+    #[test]
+    fn ln2_split_is_fdlibms() {
+        assert_eq!(LN2_HI.to_bits(), 0x3fe6_2e42_fee0_0000);
+        assert_eq!(LN2_LO.to_bits(), 0x3dea_39ef_3579_3c76);
+    }
+
+    #[test]
+    fn nan_passes_through() {
+        assert!(tanh(f64::NAN).is_nan());
+        assert!(tanh(-f64::NAN).is_nan());
+        let mut v = [f64::NAN, 0.5];
+        tanh_in_place(&mut v);
+        assert!(v[0].is_nan());
+        assert!((v[1] - 0.5f64.tanh()).abs() < 4e-16);
+    }
+}

@@ -1,0 +1,219 @@
+//! Losses on one-hot targets, and the cost matrix of the modern preset.
+
+use super::TrainError;
+use crate::mlp::OutputKind;
+use crate::tanh::exp_nonpositive;
+use serde::{Deserialize, Serialize};
+
+/// `C[true][decided]`: the cost of deciding class `decided` when the truth
+/// is `true`; zero on the diagonal. Row-major, `n x n`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CostMatrix {
+    n: usize,
+    c: Vec<f64>,
+}
+
+impl CostMatrix {
+    /// A cost matrix from `n * n` row-major entries; each must be finite and
+    /// non-negative, the diagonal zero.
+    pub fn new(n: usize, c: Vec<f64>) -> Result<CostMatrix, TrainError> {
+        if c.len() != n * n {
+            return Err(TrainError::Cost(format!(
+                "{} entries for {n} classes",
+                c.len()
+            )));
+        }
+        for t in 0..n {
+            for d in 0..n {
+                let v = c[t * n + d];
+                if !(v.is_finite() && v >= 0.0) || (t == d && v != 0.0) {
+                    return Err(TrainError::Cost(format!(
+                        "C[{t}][{d}] = {v}; entries must be finite, >= 0 and 0 on the diagonal"
+                    )));
+                }
+            }
+        }
+        Ok(CostMatrix { n, c })
+    }
+
+    /// Number of classes.
+    pub fn len(&self) -> usize {
+        self.n
+    }
+
+    /// Whether there are no classes.
+    pub fn is_empty(&self) -> bool {
+        self.n == 0
+    }
+
+    /// Row `t` (the costs of each decision when the truth is `t`).
+    #[inline]
+    pub fn row(&self, t: usize) -> &[f64] {
+        &self.c[t * self.n..(t + 1) * self.n]
+    }
+}
+
+/// A loss on one-hot targets.
+///
+/// * `SumSquares`: `E = sum_k (z_k - t_k)^2` on linear outputs `z` (the
+///   paper's; summed over rows, not averaged, as MATLAB's `sse`).
+/// * `CrossEntropy`: softmax `p = softmax(z)`, per row
+///   `L = -ln p_t + lambda * sum_d C[t][d] p_d`, averaged over rows by the
+///   trainer. The second term is the expected cost of the decision the
+///   output distribution implies: it pushes probability away from the
+///   decisions that cost most (non-contiguous states), in proportion to
+///   their cost, while cross-entropy keeps the outputs calibrated. Its
+///   gradient is `lambda * p_j (C[t][j] - sum_d C[t][d] p_d)`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum Loss {
+    /// Sum of squared errors on linear outputs.
+    SumSquares,
+    /// Softmax cross-entropy plus `cost_weight` times the expected cost.
+    CrossEntropy {
+        /// The cost matrix; `None` for plain cross-entropy.
+        cost: Option<CostMatrix>,
+        /// `lambda`, the weight of the expected-cost term.
+        cost_weight: f64,
+    },
+}
+
+impl Loss {
+    /// Plain softmax cross-entropy.
+    pub fn cross_entropy() -> Loss {
+        Loss::CrossEntropy {
+            cost: None,
+            cost_weight: 0.0,
+        }
+    }
+
+    /// The output layer this loss is defined on.
+    pub fn output_kind(&self) -> OutputKind {
+        match self {
+            Loss::SumSquares => OutputKind::Linear,
+            Loss::CrossEntropy { .. } => OutputKind::Softmax,
+        }
+    }
+
+    /// The loss of one row with logits `z` and label `t`. May overwrite `z`
+    /// (with the softmax probabilities).
+    #[inline]
+    pub(crate) fn value(&self, z: &mut [f64], t: usize) -> f64 {
+        match self {
+            Loss::SumSquares => z
+                .iter()
+                .enumerate()
+                .map(|(k, &v)| {
+                    let e = v - (k == t) as u8 as f64;
+                    e * e
+                })
+                .sum(),
+            Loss::CrossEntropy { cost, cost_weight } => {
+                let log_pt = softmax_log(z, t);
+                let mut l = -log_pt;
+                if let Some(c) = cost {
+                    l += cost_weight * dot(c.row(t), z);
+                }
+                l
+            }
+        }
+    }
+
+    /// The loss of one row and its gradient with respect to the logits,
+    /// written into `delta`. May overwrite `z`.
+    #[inline]
+    pub(crate) fn value_and_delta(&self, z: &mut [f64], t: usize, delta: &mut [f64]) -> f64 {
+        match self {
+            Loss::SumSquares => {
+                let mut l = 0.0;
+                for (k, (d, &v)) in delta.iter_mut().zip(z.iter()).enumerate() {
+                    let e = v - (k == t) as u8 as f64;
+                    l += e * e;
+                    *d = 2.0 * e;
+                }
+                l
+            }
+            Loss::CrossEntropy { cost, cost_weight } => {
+                let log_pt = softmax_log(z, t);
+                let p = &*z;
+                for (d, &pk) in delta.iter_mut().zip(p) {
+                    *d = pk;
+                }
+                delta[t] -= 1.0;
+                let mut l = -log_pt;
+                if let Some(c) = cost {
+                    let row = c.row(t);
+                    let expected = dot(row, p);
+                    l += cost_weight * expected;
+                    for ((d, &pk), &ck) in delta.iter_mut().zip(p).zip(row) {
+                        *d += cost_weight * pk * (ck - expected);
+                    }
+                }
+                l
+            }
+        }
+    }
+}
+
+#[inline]
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+/// Turn logits into softmax probabilities in place and return `ln p_t`.
+#[inline]
+fn softmax_log(z: &mut [f64], t: usize) -> f64 {
+    let m = z.iter().fold(f64::NEG_INFINITY, |a, &b| a.max(b));
+    let zt = z[t] - m;
+    let mut sum = 0.0;
+    for v in z.iter_mut() {
+        *v = exp_nonpositive(*v - m);
+        sum += *v;
+    }
+    let inv = 1.0 / sum;
+    for v in z.iter_mut() {
+        *v *= inv;
+    }
+    zt - sum.ln()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sum_squares_on_one_hot_targets() {
+        let mut z = [0.5, 1.0, -1.0];
+        assert!((Loss::SumSquares.value(&mut z, 1) - (0.25 + 0.0 + 1.0)).abs() < 1e-15);
+    }
+
+    #[test]
+    fn cross_entropy_of_a_confident_right_answer_is_small() {
+        let mut z = [10.0, 0.0, 0.0];
+        let l = Loss::cross_entropy().value(&mut z, 0);
+        assert!(l > 0.0 && l < 1e-4);
+        let mut z = [10.0, 0.0, 0.0];
+        let l = Loss::cross_entropy().value(&mut z, 1);
+        assert!((l - 10.0).abs() < 1e-3);
+    }
+
+    #[test]
+    fn expected_cost_weighs_far_confusions_more() {
+        let cost = CostMatrix::new(3, vec![0.0, 1.0, 3.0, 1.0, 0.0, 1.0, 3.0, 1.0, 0.0]).unwrap();
+        let loss = Loss::CrossEntropy {
+            cost: Some(cost),
+            cost_weight: 1.0,
+        };
+        // same probability on the wrong class, near vs far confusion
+        let near = loss.value(&mut [0.0, 2.0, -20.0], 0);
+        let far = loss.value(&mut [0.0, -20.0, 2.0], 0);
+        assert!(far > near + 1.0, "far {far}, near {near}");
+    }
+
+    #[test]
+    fn bad_cost_matrices_are_rejected() {
+        assert!(CostMatrix::new(2, vec![0.0, 1.0, 1.0]).is_err());
+        assert!(CostMatrix::new(2, vec![1.0, 1.0, 1.0, 0.0]).is_err());
+        assert!(CostMatrix::new(2, vec![0.0, -1.0, 1.0, 0.0]).is_err());
+        assert!(CostMatrix::new(2, vec![0.0, f64::NAN, 1.0, 0.0]).is_err());
+    }
+}

@@ -1,0 +1,585 @@
+//! Training: data sets, losses, the per-epoch history, and the two
+//! algorithms ([`gdx`], the paper's MATLAB `traingdx`; [`adam`], the modern
+//! preset).
+//!
+//! Every hot loop here is scalar, sequential and allocation-free (buffers
+//! are made once per training run), so a seed fixes the result bit for bit
+//! whatever the number of threads.
+
+pub mod adam;
+pub mod gdx;
+mod loss;
+
+pub use adam::AdamConfig;
+pub use gdx::GdxConfig;
+pub use loss::{CostMatrix, Loss};
+
+use crate::init::{InitConfig, init_net};
+use crate::mlp::{Mlp, MlpError, Shape};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+
+/// Inputs (already scaled) and class labels, row-major.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Dataset {
+    n_in: usize,
+    n_classes: usize,
+    x: Vec<f64>,
+    y: Vec<usize>,
+}
+
+/// A data set or training run that cannot be used.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum TrainError {
+    /// The training set has no rows.
+    #[error("the {0} set is empty")]
+    Empty(&'static str),
+    /// Inputs and labels disagree in count or width.
+    #[error("{rows} labels for {values} input values of width {n_in}")]
+    Ragged {
+        /// Labels.
+        rows: usize,
+        /// Input values.
+        values: usize,
+        /// Inputs per row.
+        n_in: usize,
+    },
+    /// A label is not a class of the net.
+    #[error("row {row} has label {label}, but there are only {n_classes} classes")]
+    Label {
+        /// Row.
+        row: usize,
+        /// Its label.
+        label: usize,
+        /// Classes.
+        n_classes: usize,
+    },
+    /// An input is NaN or infinite.
+    #[error("input {input} of row {row} is not finite ({value})")]
+    NotFinite {
+        /// Row.
+        row: usize,
+        /// Input index.
+        input: usize,
+        /// The value.
+        value: f64,
+    },
+    /// A set does not fit the net (`what` names it).
+    #[error(
+        "the {what} set has {got_in} inputs and {got_classes} classes; the net has {n_in} and {n_out}"
+    )]
+    Mismatch {
+        /// Which set.
+        what: &'static str,
+        /// Its inputs.
+        got_in: usize,
+        /// Its classes.
+        got_classes: usize,
+        /// Net inputs.
+        n_in: usize,
+        /// Net outputs.
+        n_out: usize,
+    },
+    /// A cost matrix of the wrong size or with a bad entry.
+    #[error("cost matrix: {0}")]
+    Cost(String),
+    /// A hyper-parameter out of range.
+    #[error("`{name}` = {value} is out of range: {allowed}")]
+    Param {
+        /// Parameter name.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+        /// What is allowed.
+        allowed: &'static str,
+    },
+    /// The net's shape or parameters.
+    #[error(transparent)]
+    Net(#[from] MlpError),
+}
+
+impl Dataset {
+    /// A data set from row-major inputs `x` (`y.len()` rows of `n_in`) and
+    /// labels `y` in `0..n_classes`. Checks sizes, labels and finiteness.
+    pub fn new(
+        x: Vec<f64>,
+        y: Vec<usize>,
+        n_in: usize,
+        n_classes: usize,
+    ) -> Result<Dataset, TrainError> {
+        if n_in == 0 || x.len() != y.len() * n_in {
+            return Err(TrainError::Ragged {
+                rows: y.len(),
+                values: x.len(),
+                n_in,
+            });
+        }
+        if let Some((row, &label)) = y.iter().enumerate().find(|(_, l)| **l >= n_classes) {
+            return Err(TrainError::Label {
+                row,
+                label,
+                n_classes,
+            });
+        }
+        if let Some((k, &value)) = x.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+            return Err(TrainError::NotFinite {
+                row: k / n_in,
+                input: k % n_in,
+                value,
+            });
+        }
+        Ok(Dataset {
+            n_in,
+            n_classes,
+            x,
+            y,
+        })
+    }
+
+    /// Number of rows.
+    pub fn len(&self) -> usize {
+        self.y.len()
+    }
+
+    /// Whether there are no rows.
+    pub fn is_empty(&self) -> bool {
+        self.y.is_empty()
+    }
+
+    /// Inputs per row.
+    pub fn n_in(&self) -> usize {
+        self.n_in
+    }
+
+    /// Number of classes.
+    pub fn n_classes(&self) -> usize {
+        self.n_classes
+    }
+
+    /// Row `i`'s inputs.
+    #[inline]
+    pub fn row(&self, i: usize) -> &[f64] {
+        &self.x[i * self.n_in..(i + 1) * self.n_in]
+    }
+
+    /// Row `i`'s label.
+    #[inline]
+    pub fn label(&self, i: usize) -> usize {
+        self.y[i]
+    }
+
+    /// All inputs, row-major.
+    pub fn inputs(&self) -> &[f64] {
+        &self.x
+    }
+
+    /// All labels.
+    pub fn labels(&self) -> &[usize] {
+        &self.y
+    }
+
+    fn check_fits(&self, what: &'static str, net: &Mlp) -> Result<(), TrainError> {
+        let s = net.shape();
+        if self.n_in != s.n_in || self.n_classes != s.n_out {
+            return Err(TrainError::Mismatch {
+                what,
+                got_in: self.n_in,
+                got_classes: self.n_classes,
+                n_in: s.n_in,
+                n_out: s.n_out,
+            });
+        }
+        Ok(())
+    }
+}
+
+/// The three sets a training run sees. The test set never influences
+/// training: it is only measured, for the history (Figure 4).
+#[derive(Clone, Copy, Debug)]
+pub struct Sets<'a> {
+    /// Training set.
+    pub train: &'a Dataset,
+    /// Validation set for early stopping (optional).
+    pub validation: Option<&'a Dataset>,
+    /// Independent test set, measured every epoch (optional).
+    pub test: Option<&'a Dataset>,
+}
+
+impl Sets<'_> {
+    fn check(&self, net: &Mlp) -> Result<(), TrainError> {
+        if self.train.is_empty() {
+            return Err(TrainError::Empty("training"));
+        }
+        self.train.check_fits("training", net)?;
+        if let Some(v) = self.validation {
+            if v.is_empty() {
+                return Err(TrainError::Empty("validation"));
+            }
+            v.check_fits("validation", net)?;
+        }
+        if let Some(t) = self.test {
+            t.check_fits("test", net)?;
+        }
+        Ok(())
+    }
+}
+
+/// Why training stopped.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum StopReason {
+    /// The epoch limit was reached.
+    Epochs,
+    /// The training error reached the goal.
+    Goal,
+    /// The gradient norm fell under the minimum.
+    MinGradient,
+    /// The validation error did not improve for `max_fail` epochs.
+    Validation,
+}
+
+/// One epoch of a training run: the data for Figure 4.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct EpochRecord {
+    /// Epoch number (0 = the initial weights).
+    pub epoch: usize,
+    /// Training error, in the loss's own measure (see [`Loss`]).
+    pub train_error: f64,
+    /// Fraction of training rows misclassified (0..1).
+    pub train_misclass: f64,
+    /// Validation error, if there is a validation set.
+    pub validation_error: Option<f64>,
+    /// Fraction of test rows misclassified, if there is a test set.
+    pub test_misclass: Option<f64>,
+    /// Learning rate in force after the epoch.
+    pub learning_rate: f64,
+}
+
+/// The record of a training run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct History {
+    /// One record per epoch, from epoch 0.
+    pub epochs: Vec<EpochRecord>,
+    /// Why training stopped.
+    pub stop: StopReason,
+    /// The epoch whose weights were returned (the best validation epoch when
+    /// there is a validation set, else the last).
+    pub best_epoch: usize,
+}
+
+impl History {
+    /// The record of the returned weights.
+    pub fn best(&self) -> Option<&EpochRecord> {
+        self.epochs.iter().find(|r| r.epoch == self.best_epoch)
+    }
+}
+
+/// Buffers for one sample's forward and backward pass.
+pub(crate) struct Workspace {
+    h: Vec<f64>,
+    z: Vec<f64>,
+    delta: Vec<f64>,
+}
+
+impl Workspace {
+    pub(crate) fn new(net: &Mlp) -> Workspace {
+        let s = net.shape();
+        Workspace {
+            h: vec![0.0; s.n_hidden],
+            z: vec![0.0; s.n_out],
+            delta: vec![0.0; s.n_out],
+        }
+    }
+}
+
+/// Sum of the loss and count of misclassified rows over some rows.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct Totals {
+    pub loss: f64,
+    pub wrong: usize,
+    pub rows: usize,
+}
+
+impl Totals {
+    pub(crate) fn misclass(&self) -> f64 {
+        if self.rows == 0 {
+            0.0
+        } else {
+            self.wrong as f64 / self.rows as f64
+        }
+    }
+}
+
+/// Loss and misclassification of `net` on every row of `data`, forward
+/// only (the loss summed over rows, not yet averaged).
+pub(crate) fn evaluate(net: &Mlp, data: &Dataset, loss: &Loss, ws: &mut Workspace) -> Totals {
+    let mut t = Totals::default();
+    for i in 0..data.len() {
+        net.logits(data.row(i), &mut ws.z);
+        let label = data.label(i);
+        t.loss += loss.value(&mut ws.z, label);
+        // loss.value may have turned the logits into probabilities: the
+        // argmax is the same either way.
+        t.wrong += (crate::mlp::argmax(&ws.z) != label) as usize;
+        t.rows += 1;
+    }
+    t
+}
+
+/// Add the gradient of the loss summed over `rows` of `data`, times
+/// `scale`, into `grad` (same layout as the parameters), and return the
+/// totals. One forward and one backward pass per row, allocation-free.
+pub(crate) fn accumulate_gradient(
+    net: &Mlp,
+    data: &Dataset,
+    rows: impl Iterator<Item = usize>,
+    loss: &Loss,
+    scale: f64,
+    grad: &mut [f64],
+    ws: &mut Workspace,
+) -> Totals {
+    let s = net.shape();
+    let p = net.params();
+    let (n_in, nh, n_out) = (s.n_in, s.n_hidden, s.n_out);
+    let (w1, rest) = p.split_at(s.b1_at());
+    let (b1, rest) = rest.split_at(nh);
+    let (w2, b2) = rest.split_at(nh * n_out);
+    let (gw1, grest) = grad.split_at_mut(s.b1_at());
+    let (gb1, grest) = grest.split_at_mut(nh);
+    let (gw2, gb2) = grest.split_at_mut(nh * n_out);
+    let mut t = Totals::default();
+    for i in rows {
+        let x = data.row(i);
+        let label = data.label(i);
+        // forward
+        for j in 0..nh {
+            let row = &w1[j * n_in..(j + 1) * n_in];
+            let mut a = b1[j];
+            for (w, xi) in row.iter().zip(x) {
+                a += w * xi;
+            }
+            ws.h[j] = a;
+        }
+        for h in ws.h.iter_mut() {
+            *h = crate::tanh::tanh(*h);
+        }
+        ws.z.copy_from_slice(b2);
+        for (j, &hj) in ws.h.iter().enumerate() {
+            for (z, w) in ws.z.iter_mut().zip(&w2[j * n_out..(j + 1) * n_out]) {
+                *z += hj * w;
+            }
+        }
+        t.wrong += (crate::mlp::argmax(&ws.z) != label) as usize;
+        t.rows += 1;
+        t.loss += loss.value_and_delta(&mut ws.z, label, &mut ws.delta);
+        for d in ws.delta.iter_mut() {
+            *d *= scale;
+        }
+        // backward
+        for (g, d) in gb2.iter_mut().zip(&ws.delta) {
+            *g += d;
+        }
+        for j in 0..nh {
+            let hj = ws.h[j];
+            let w2j = &w2[j * n_out..(j + 1) * n_out];
+            let gw2j = &mut gw2[j * n_out..(j + 1) * n_out];
+            let mut back = 0.0;
+            for ((g, w), d) in gw2j.iter_mut().zip(w2j).zip(&ws.delta) {
+                *g += hj * d;
+                back += w * d;
+            }
+            let dh = back * (1.0 - hj * hj);
+            gb1[j] += dh;
+            for (g, xi) in gw1[j * n_in..(j + 1) * n_in].iter_mut().zip(x) {
+                *g += dh * xi;
+            }
+        }
+    }
+    t
+}
+
+/// The optimizer and its parameters.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum Algorithm {
+    /// MATLAB's `traingdx` (batch, momentum, adaptive learning rate).
+    Gdx(GdxConfig),
+    /// Mini-batch Adam with early stopping.
+    Adam(AdamConfig),
+}
+
+/// Everything that defines a training run but the data and the seed.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TrainConfig {
+    /// Hidden neurons.
+    pub hidden: usize,
+    /// The loss (it fixes the output layer: linear for sum of squares,
+    /// softmax for cross-entropy).
+    pub loss: Loss,
+    /// The optimizer.
+    pub algorithm: Algorithm,
+    /// Initialization.
+    pub init: InitConfig,
+}
+
+/// Initialize a net for `sets.train` and train it. `active` marks the
+/// inputs that vary in the training set (see [`crate::init`]). The seed
+/// fixes everything: the initial weights come from ChaCha8 stream 0 of
+/// `seed`, the mini-batch order from stream 1.
+pub fn fit(
+    sets: Sets<'_>,
+    active: &[bool],
+    cfg: &TrainConfig,
+    seed: u64,
+    progress: &mut dyn FnMut(&EpochRecord),
+) -> Result<(Mlp, History), TrainError> {
+    let shape = Shape {
+        n_in: sets.train.n_in(),
+        n_hidden: cfg.hidden,
+        n_out: sets.train.n_classes(),
+    };
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut net = init_net(shape, cfg.loss.output_kind(), active, &cfg.init, &mut rng)?;
+    if let Loss::CrossEntropy {
+        cost: Some(c),
+        cost_weight,
+    } = &cfg.loss
+    {
+        if c.len() != shape.n_out {
+            return Err(TrainError::Cost(format!(
+                "{} classes for a net of {} outputs",
+                c.len(),
+                shape.n_out
+            )));
+        }
+        if !(cost_weight.is_finite() && *cost_weight >= 0.0) {
+            return Err(TrainError::Param {
+                name: "cost_weight",
+                value: *cost_weight,
+                allowed: ">= 0",
+            });
+        }
+    }
+    let history = match &cfg.algorithm {
+        Algorithm::Gdx(g) => gdx::train(&mut net, sets, &cfg.loss, g, progress)?,
+        Algorithm::Adam(a) => {
+            rng.set_stream(1);
+            adam::train(&mut net, sets, &cfg.loss, a, &mut rng, progress)?
+        }
+    };
+    Ok((net, history))
+}
+
+/// Euclidean norm.
+pub(crate) fn norm(v: &[f64]) -> f64 {
+    v.iter().map(|x| x * x).sum::<f64>().sqrt()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mlp::OutputKind;
+    use rand::RngExt;
+
+    pub(crate) fn toy(n: usize, seed: u64) -> Dataset {
+        // three classes by the sign pattern of two inputs, one noise input
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let mut x = Vec::new();
+        let mut y = Vec::new();
+        for _ in 0..n {
+            let a: f64 = 2.0 * rng.random::<f64>() - 1.0;
+            let b: f64 = 2.0 * rng.random::<f64>() - 1.0;
+            let c: f64 = 2.0 * rng.random::<f64>() - 1.0;
+            x.extend_from_slice(&[a, b, c]);
+            y.push(if a + b > 0.3 {
+                0
+            } else if a - b > 0.0 {
+                1
+            } else {
+                2
+            });
+        }
+        Dataset::new(x, y, 3, 3).unwrap()
+    }
+
+    /// Finite-difference check of the analytic gradient of `loss`.
+    fn gradient_check(output: OutputKind, loss: Loss) {
+        let data = toy(20, 1);
+        let shape = Shape {
+            n_in: 3,
+            n_hidden: 5,
+            n_out: 3,
+        };
+        let mut net = init_net(
+            shape,
+            output,
+            &[true; 3],
+            &InitConfig { output_range: 1.0 },
+            &mut ChaCha8Rng::seed_from_u64(2),
+        )
+        .unwrap();
+        let mut ws = Workspace::new(&net);
+        let mut grad = vec![0.0; shape.n_params()];
+        accumulate_gradient(&net, &data, 0..data.len(), &loss, 1.0, &mut grad, &mut ws);
+        let h = 1e-6;
+        for (k, &g) in grad.iter().enumerate() {
+            let v = net.params()[k];
+            net.params_mut()[k] = v + h;
+            let up = evaluate(&net, &data, &loss, &mut ws).loss;
+            net.params_mut()[k] = v - h;
+            let down = evaluate(&net, &data, &loss, &mut ws).loss;
+            net.params_mut()[k] = v;
+            let fd = (up - down) / (2.0 * h);
+            assert!(
+                (fd - g).abs() < 1e-6 * (1.0 + fd.abs()),
+                "param {k}: analytic {g}, finite difference {fd}"
+            );
+        }
+    }
+
+    #[test]
+    fn sum_of_squares_gradient_matches_finite_differences() {
+        gradient_check(OutputKind::Linear, Loss::SumSquares);
+    }
+
+    #[test]
+    fn cross_entropy_gradient_matches_finite_differences() {
+        gradient_check(OutputKind::Softmax, Loss::cross_entropy());
+    }
+
+    #[test]
+    fn cost_weighted_cross_entropy_gradient_matches_finite_differences() {
+        let cost = CostMatrix::new(3, vec![0.0, 1.0, 3.0, 1.0, 0.0, 1.0, 3.0, 1.0, 0.0]).unwrap();
+        gradient_check(
+            OutputKind::Softmax,
+            Loss::CrossEntropy {
+                cost: Some(cost),
+                cost_weight: 0.7,
+            },
+        );
+    }
+
+    #[test]
+    fn bad_datasets_are_rejected() {
+        assert!(matches!(
+            Dataset::new(vec![0.0; 5], vec![0, 1], 3, 2),
+            Err(TrainError::Ragged { .. })
+        ));
+        assert!(matches!(
+            Dataset::new(vec![0.0; 6], vec![0, 2], 3, 2),
+            Err(TrainError::Label { row: 1, .. })
+        ));
+        assert!(matches!(
+            Dataset::new(
+                vec![0.0, 0.0, 0.0, 0.0, f64::INFINITY, 0.0],
+                vec![0, 1],
+                3,
+                2
+            ),
+            Err(TrainError::NotFinite {
+                row: 1,
+                input: 1,
+                ..
+            })
+        ));
+    }
+}
