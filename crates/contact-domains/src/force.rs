@@ -195,10 +195,8 @@ pub fn compatible_cones(cones: &[&ConeAt], b: &WrenchBox) -> bool {
         -best_lo <= t_hi + slack && best_hi >= t_lo - slack
     };
     // (a) zero force
-    if x0 <= eps && x1 >= -eps && y0 <= eps && y1 >= -eps {
-        if consider(0.0, 0.0) {
-            return true;
-        }
+    if x0 <= eps && x1 >= -eps && y0 <= eps && y1 >= -eps && consider(0.0, 0.0) {
+        return true;
     }
     // (b) a generator ray crossing a side of the box
     for m in 0..n {
@@ -216,10 +214,8 @@ pub fn compatible_cones(cones: &[&ConeAt], b: &WrenchBox) -> bool {
             let p = g * lam;
             let other = p[1 - axis];
             let (o0, o1) = if axis == 0 { (y0, y1) } else { (x0, x1) };
-            if other >= o0 - eps && other <= o1 + eps {
-                if consider(lam * hi[m], lam * lo[m]) {
-                    return true;
-                }
+            if other >= o0 - eps && other <= o1 + eps && consider(lam * hi[m], lam * lo[m]) {
+                return true;
             }
         }
     }
