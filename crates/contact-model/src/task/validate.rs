@@ -31,7 +31,12 @@ impl Checker<'_> {
 
     /// A finite bound in `[0, max]`.
     fn bound(&self, key: &str, v: f64, max: f64, unit: &str) -> Result<f64, TaskError> {
-        let v = self.finite(key, v)?;
+        if !v.is_finite() {
+            return Err(self.err(
+                key,
+                format!("is {v}; a finite number is required, allowed: 0 to {max} {unit}"),
+            ));
+        }
         if !(0.0..=max).contains(&v) {
             return Err(self.err(key, format!("is {v}; allowed: 0 to {max} {unit}")));
         }
@@ -49,13 +54,23 @@ impl Checker<'_> {
         strict: bool,
         unit: &str,
     ) -> Result<(f64, f64), TaskError> {
-        let lo = self.finite(key, r[0])?;
-        let hi = self.finite(key, r[1])?;
+        let unit = if unit.is_empty() {
+            String::new()
+        } else {
+            format!(" {unit}")
+        };
+        let (lo, hi) = (r[0], r[1]);
+        if !lo.is_finite() || !hi.is_finite() {
+            return Err(self.err(
+                key,
+                format!("is [{lo}, {hi}]; finite numbers are required, allowed: [min, max] within [{min}, {max}]{unit}"),
+            ));
+        }
         if lo > hi || (strict && lo == hi) {
             return Err(self.err(
                 key,
                 format!(
-                    "is the empty range [{lo}, {hi}]; the first value must be {} the second",
+                    "is the empty range [{lo}, {hi}]; allowed: [min, max] with min {} max, within [{min}, {max}]{unit}",
                     if strict { "less than" } else { "at most" }
                 ),
             ));
@@ -63,7 +78,7 @@ impl Checker<'_> {
         if lo < min || hi > max {
             return Err(self.err(
                 key,
-                format!("is [{lo}, {hi}]; allowed: within [{min}, {max}] {unit}"),
+                format!("is [{lo}, {hi}]; allowed: within [{min}, {max}]{unit}"),
             ));
         }
         Ok((lo, hi))
@@ -158,23 +173,38 @@ fn block(c: &Checker, spec: &TaskSpec) -> Result<Block, TaskError> {
     for v in &vertices {
         extent = extent.max(v.coords.norm());
     }
+    let required = "a strictly convex polygon listed counter-clockwise is required";
+    for i in 0..n {
+        for j in i + 1..n {
+            if (vertices[j] - vertices[i]).norm() <= 1e-6 * extent.max(1.0) {
+                return Err(c.err(
+                    "block.vertices",
+                    format!("is degenerate: vertices {i} and {j} coincide; {required}"),
+                ));
+            }
+        }
+    }
     for i in 0..n {
         let a = vertices[i];
         let bq = vertices[(i + 1) % n];
         let cq = vertices[(i + 2) % n];
-        let side = (bq - a).norm();
-        if side <= 1e-6 * extent.max(1.0) {
-            return Err(c.err(
-                "block.vertices",
-                format!("is degenerate: vertices {i} and {} coincide", (i + 1) % n),
-            ));
-        }
         let turn = cross(&(bq - a), &(cq - bq));
-        if turn <= 1e-9 * extent.max(1.0).powi(2) {
+        let tiny = 1e-9 * extent.max(1.0).powi(2);
+        if turn.abs() <= tiny {
             return Err(c.err(
                 "block.vertices",
                 format!(
-                    "must be a strictly convex polygon listed counter-clockwise; the turn at vertex {} is not a left turn",
+                    "is degenerate: vertices {i}, {} and {} are collinear; {required}",
+                    (i + 1) % n,
+                    (i + 2) % n
+                ),
+            ));
+        }
+        if turn < 0.0 {
+            return Err(c.err(
+                "block.vertices",
+                format!(
+                    "is not convex, or is listed clockwise: the turn at vertex {} is a right turn; {required}",
                     (i + 1) % n
                 ),
             ));
@@ -190,7 +220,7 @@ fn block(c: &Checker, spec: &TaskSpec) -> Result<Block, TaskError> {
     if (total - std::f64::consts::TAU).abs() > 1e-6 {
         return Err(c.err(
             "block.vertices",
-            "must be a simple convex polygon (its sides wind more than once)",
+            "is not a simple polygon: its sides wind around more than once; a strictly convex polygon listed counter-clockwise is required",
         ));
     }
     let grasp = Point2::new(
@@ -302,8 +332,9 @@ fn uncertainty(c: &Checker, spec: &TaskSpec, scale: f64) -> Result<Uncertainty, 
 fn sampling(c: &Checker, spec: &TaskSpec) -> Result<SamplingRegion, TaskError> {
     let s = &spec.sampling;
     let (lo, hi) = c.range("sampling.phi_deg", s.phi_deg, -80.0, 80.0, true, "degrees")?;
-    let d = c.finite("sampling.max_distance", s.max_distance)?;
-    if d <= 0.0 || d > 1e4 {
+    let d = s.max_distance;
+    // written so that NaN fails too
+    if !(d > 0.0 && d <= 1e4) {
         return Err(c.err(
             "sampling.max_distance",
             format!("is {d}; allowed: more than 0 and at most 10000 mm"),
