@@ -1,0 +1,103 @@
+//! Property test over random valid task files: block size, tolerances,
+//! friction and force range vary; every task must derive its states and
+//! simulate physically consistent samples of each.
+
+mod common;
+
+use common::{check_sample, default_task};
+use contact_model::Task;
+use contact_sim::Simulator;
+use proptest::prelude::*;
+
+/// A task text like the default one, with the given numbers.
+#[allow(clippy::too_many_arguments)]
+fn task_text(
+    width: f64,
+    height: f64,
+    tol: f64,
+    angle_tol_deg: f64,
+    friction: (f64, f64),
+    force: (f64, f64),
+    sensor: f64,
+) -> String {
+    format!(
+        r#"
+name = "random"
+[block]
+vertices = [[0.0, 0.0], [{width}, 0.0], [{width}, {height}], [0.0, {height}]]
+names = ["A", "B", "C", "D"]
+grasp = [{gx}, {height}]
+[corner]
+angle_deg = 90.0
+floor_length = 200.0
+wall_length = 200.0
+names = ["floor", "wall"]
+[uncertainty]
+vertex_radius = {tol}
+edge_offset = {tol}
+edge_turn_deg = {angle_tol_deg}
+position = [{tol}, {tol}]
+position_turn_deg = {angle_tol_deg}
+slip = [{slip}, {slip}]
+slip_turn_deg = {slip_turn}
+friction = [{f0}, {f1}]
+force_magnitude = [{m0}, {m1}]
+sensor_force = [{sensor}, {sensor}]
+sensor_torque = {torque}
+[sampling]
+phi_deg = [-5.0, 5.0]
+max_distance = 10.0
+"#,
+        gx = width / 2.0,
+        slip = 2.0 * tol,
+        slip_turn = 2.0 * angle_tol_deg,
+        f0 = friction.0,
+        f1 = friction.1,
+        m0 = force.0,
+        m1 = force.1,
+        torque = 30.0 * sensor,
+    )
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 12, ..ProptestConfig::default() })]
+
+    #[test]
+    fn random_tasks_derive_states_and_simulate_consistent_samples(
+        width in 40.0..120.0f64,
+        height in 30.0..90.0f64,
+        tol in 0.0..0.5f64,
+        angle_tol_deg in 0.0..0.5f64,
+        mu0 in 0.0..0.6f64,
+        dmu in 0.0..0.3f64,
+        m0 in 1.0..20.0f64,
+        dm in 0.0..30.0f64,
+        sensor in 0.0..1.0f64,
+        seed in any::<u64>(),
+    ) {
+        let text = task_text(width, height, tol, angle_tol_deg, (mu0, mu0 + dmu), (m0, m0 + dm), sensor);
+        let task = Task::from_toml_str(&text, "random.toml").map_err(|e| TestCaseError::fail(e.to_string()))?;
+        // a rectangle in a right-angled corner: the nine states of the paper
+        prop_assert_eq!(task.states().len(), 9);
+        let samples = Simulator::new(&task).balanced(20, seed).map_err(|e| TestCaseError::fail(e.to_string()))?;
+        for s in &samples {
+            if let Err(why) = check_sample(&task, s) {
+                return Err(TestCaseError::fail(format!("state {}: {why}", task.states().get(s.state).number)));
+            }
+        }
+    }
+}
+
+#[test]
+fn the_generated_text_of_the_default_numbers_is_the_default_task() {
+    // the generator writes what the default task file says
+    let t = Task::from_toml_str(
+        &task_text(80.0, 50.0, 0.1, 0.1, (0.15, 0.25), (5.0, 30.0), 0.5),
+        "x",
+    )
+    .expect("valid");
+    let d = default_task();
+    assert_eq!(t.uncertainty, d.uncertainty);
+    assert_eq!(t.block, d.block);
+    assert_eq!(t.states().len(), d.states().len());
+}
