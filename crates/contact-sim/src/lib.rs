@@ -36,8 +36,10 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 
-/// Samples drawn from one random stream before the next stream starts.
-const CHUNK: usize = 256;
+/// Samples drawn from one random stream before the next stream starts: a
+/// balanced set is a sequence of such chunks, chunk `c` from ChaCha8 stream
+/// `c` of the seed.
+pub const CHUNK: usize = 256;
 
 /// Why the simulator could not produce a sample.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -102,14 +104,36 @@ impl<'a> Simulator<'a> {
     /// whatever the number of threads: samples are drawn in chunks of a
     /// fixed size, each from its own ChaCha8 stream.
     pub fn balanced(&self, per_state: usize, seed: u64) -> Result<Vec<Sample>, SimError> {
+        let total = per_state * self.task.states().len();
+        let mut out = Vec::with_capacity(total);
+        for part in self.balanced_parts(per_state, seed, total) {
+            out.extend(part?);
+        }
+        Ok(out)
+    }
+
+    /// The balanced set of [`Self::balanced`], in consecutive parts of
+    /// about `part_len` samples (rounded up to whole chunks of [`CHUNK`]),
+    /// each drawn in parallel: for progress reports and for writing large
+    /// sets without holding them whole. The concatenated parts are exactly
+    /// `balanced(per_state, seed)`.
+    pub fn balanced_parts(
+        &self,
+        per_state: usize,
+        seed: u64,
+        part_len: usize,
+    ) -> BalancedParts<'_, 'a> {
         let n_states = self.task.states().len();
         let total = per_state * n_states;
-        let chunks: Vec<usize> = (0..total.div_ceil(CHUNK)).collect();
-        let parts: Result<Vec<Vec<Sample>>, SimError> = chunks
-            .par_iter()
-            .map(|&c| self.chunk(seed, c, total, n_states))
-            .collect();
-        Ok(parts?.into_iter().flatten().collect())
+        BalancedParts {
+            sim: self,
+            seed,
+            total,
+            n_states,
+            next: 0,
+            n_chunks: total.div_ceil(CHUNK),
+            per_part: part_len.div_ceil(CHUNK).max(1),
+        }
     }
 
     /// Samples `c * CHUNK ..` of a balanced set.
@@ -142,6 +166,48 @@ impl<'a> Simulator<'a> {
         (0..count)
             .map(|_| self.sample_with(state, &mut rng, &mut geom))
             .collect()
+    }
+}
+
+/// The parts of a balanced set; see [`Simulator::balanced_parts`].
+pub struct BalancedParts<'s, 'a> {
+    sim: &'s Simulator<'a>,
+    seed: u64,
+    total: usize,
+    n_states: usize,
+    next: usize,
+    n_chunks: usize,
+    per_part: usize,
+}
+
+impl BalancedParts<'_, '_> {
+    /// Number of samples in the whole set.
+    pub fn total(&self) -> usize {
+        self.total
+    }
+}
+
+impl Iterator for BalancedParts<'_, '_> {
+    type Item = Result<Vec<Sample>, SimError>;
+
+    fn next(&mut self) -> Option<Self::Item> {
+        if self.next >= self.n_chunks {
+            return None;
+        }
+        let end = (self.next + self.per_part).min(self.n_chunks);
+        let chunks: Vec<usize> = (self.next..end).collect();
+        self.next = end;
+        let parts: Result<Vec<Vec<Sample>>, SimError> = chunks
+            .par_iter()
+            .map(|&c| self.sim.chunk(self.seed, c, self.total, self.n_states))
+            .collect();
+        match parts {
+            Ok(p) => Some(Ok(p.into_iter().flatten().collect())),
+            Err(e) => {
+                self.next = self.n_chunks;
+                Some(Err(e))
+            }
+        }
     }
 }
 

@@ -56,3 +56,17 @@ fn a_smaller_set_is_a_prefix_of_a_larger_one_with_the_same_seed() {
     let large = sim.balanced(100, 3).expect("simulates");
     assert_eq!(small[..256], large[..256]);
 }
+
+#[test]
+fn a_set_drawn_in_parts_is_the_set_drawn_whole() {
+    let task = default_task();
+    let sim = Simulator::new(&task);
+    let whole = sim.balanced(120, 11).expect("simulates");
+    for part_len in [1, 256, 700, 5000] {
+        let mut joined = Vec::new();
+        for p in sim.balanced_parts(120, 11, part_len) {
+            joined.extend(p.expect("simulates"));
+        }
+        assert!(joined == whole, "parts of {part_len}");
+    }
+}
