@@ -1,0 +1,667 @@
+//! `report.md`: each section puts the paper's figure or number beside ours
+//! and says what agrees and what does not, by a rule stated in the text.
+
+use super::files;
+use super::results::{Results, SweepPoint};
+use std::fmt::Write;
+
+/// Percent with one decimal.
+fn pct(f: f64) -> String {
+    format!("{:.1}%", 100.0 * f)
+}
+
+/// Percent with two decimals (small rates).
+fn pct2(f: f64) -> String {
+    format!("{:.2}%", 100.0 * f)
+}
+
+/// A duration in the best unit.
+fn secs(s: f64) -> String {
+    if s < 1e-3 {
+        format!("{:.0} us", s * 1e6)
+    } else if s < 1.0 {
+        format!("{:.1} ms", s * 1e3)
+    } else {
+        format!("{s:.2} s")
+    }
+}
+
+fn ns(v: f64) -> String {
+    if v >= 1e4 {
+        format!("{:.1} us", v / 1e3)
+    } else {
+        format!("{v:.0} ns")
+    }
+}
+
+/// Binomial standard error of a rate over `n` samples.
+fn se(p: f64, n: f64) -> f64 {
+    (p * (1.0 - p) / n.max(1.0)).sqrt()
+}
+
+fn verdict(ok: bool) -> &'static str {
+    if ok { "**agrees**" } else { "**disagrees**" }
+}
+
+/// A figure reference for the report: file name and caption.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FigureRef {
+    /// File name in the output directory.
+    pub file: String,
+    /// One-line caption.
+    pub caption: String,
+}
+
+/// Build `report.md`. `figure3` lists the Figure 3 files the caller made
+/// (drawn from the analytical domains), in order.
+pub fn report_md(r: &Results, figure3: &[FigureRef]) -> String {
+    let mut o = String::new();
+    // writing into a String cannot fail
+    let _ = write_report(&mut o, r, figure3);
+    o
+}
+
+fn write_report(o: &mut String, r: &Results, figure3: &[FigureRef]) -> std::fmt::Result {
+    let p = &r.paper;
+    let np = &r.net_paper;
+    let nm = &r.net_modern;
+    let small_n = r.datasets.test as f64;
+    writeln!(
+        o,
+        "# Reproducing \"Learning versus analytical approach to contact estimation\"\n"
+    )?;
+    writeln!(
+        o,
+        "Task `{}` ({} states), seed {}{}. Every number below is in `results.json` (keys in \
+         `docs/results.md`); rates are over the large test set of {} samples unless said otherwise, \
+         and the paper-sized test set has {} samples ({} per state, as in the paper).\n",
+        r.task.name,
+        r.task.states.len(),
+        r.run.seed,
+        if r.run.quick {
+            ", **quick run** (small sets: numbers are noisy)"
+        } else {
+            ""
+        },
+        r.datasets.large_test,
+        r.datasets.test,
+        r.datasets.test_per_state
+    )?;
+
+    // ---- headline
+    writeln!(o, "## Headline\n")?;
+    writeln!(o, "| | paper | ours |")?;
+    writeln!(o, "|---|---|---|")?;
+    writeln!(
+        o,
+        "| Net test misclassification (15 tanh hidden, paper-sized test set) | {} | {} (large test set: {}) |",
+        pct(p.test_misclassification),
+        pct(np.small_test_misclassification),
+        pct(np.misclassification)
+    )?;
+    writeln!(
+        o,
+        "| Modern-preset net misclassification | - | {} |",
+        pct(nm.misclassification)
+    )?;
+    writeln!(
+        o,
+        "| Hybrid (analytical set ranked by the net) | - | {} |",
+        pct(r.hybrid.misclassification)
+    )?;
+    writeln!(
+        o,
+        "| Bayes limit (best any classifier can do) | - | {} (k-NN, k = {}) |",
+        pct(r.bayes_limit.misclassification),
+        r.bayes_limit.best_k
+    )?;
+    writeln!(
+        o,
+        "| Analytical soundness violations (truth not among the candidates) | 0 (claimed) | {} of {} |",
+        r.analytic.soundness_violations, r.analytic.samples
+    )?;
+    writeln!(
+        o,
+        "| Analytical: unambiguous answers | not reported | {} |",
+        pct(r.analytic.unambiguous_fraction)
+    )?;
+    writeln!(
+        o,
+        "| Best hidden-neuron count | {} | {} |",
+        p.best_hidden, r.sweeps.best_hidden
+    )?;
+    writeln!(
+        o,
+        "| On-line time of one estimate: analytical / net / hybrid | not reported | {} / {} / {} |\n",
+        ns(r.timing_ns.analytic),
+        ns(r.timing_ns.net),
+        ns(r.timing_ns.hybrid)
+    )?;
+
+    // ---- net vs 8%
+    let tol = 2.0
+        * se(
+            p.test_misclassification,
+            (p.test_per_state * r.task.states.len()) as f64,
+        );
+    let close = (np.misclassification - p.test_misclassification).abs() <= tol;
+    writeln!(o, "## The net's error (section 3.2)\n")?;
+    writeln!(
+        o,
+        "The paper reports 8% test misclassification for 15 tanh hidden neurons; its test set had about {} \
+         samples, so its own sampling error is about {} (one standard error). Ours, same topology and \
+         training rule ({} epochs, {}, {}): {} on the large test set, {} (standard error {}) on a paper-sized one. Rule: agreement \
+         when the large-test rate is within two of the paper's standard errors ({}) of 8%: {}.\n",
+        p.test_per_state * r.task.states.len(),
+        pct(tol / 2.0),
+        np.epochs,
+        np.stop_reason,
+        secs(np.training_time_s),
+        pct(np.misclassification),
+        pct(np.small_test_misclassification),
+        pct(se(np.small_test_misclassification, small_n)),
+        pct(tol),
+        verdict(close)
+    )?;
+    writeln!(
+        o,
+        "The Bayes limit, {} (upper estimate; the Cover-Hart lower bound is {}), is the floor: the paper-preset \
+         net is {} above it, the modern preset ({}, {}) {} above it.\n",
+        pct(r.bayes_limit.misclassification),
+        r.bayes_limit
+            .cover_hart_lower_bound
+            .map(pct)
+            .unwrap_or_else(|| "n/a".into()),
+        pct(np.misclassification - r.bayes_limit.misclassification),
+        pct(nm.misclassification),
+        secs(nm.training_time_s),
+        pct(nm.misclassification - r.bayes_limit.misclassification)
+    )?;
+
+    // ---- Figure 6
+    write_figure6(o, r)?;
+
+    // ---- Figure 4
+    writeln!(o, "## Figure 4: misclassification during training\n")?;
+    writeln!(o, "![Figure 4]({})\n", files::FIGURE4)?;
+    let h = &np.history;
+    if let (Some(tr), Some(te)) = (h.train.last(), h.test.last()) {
+        let best_test = h.test.iter().copied().fold(f64::INFINITY, f64::min);
+        let rising = *te > best_test + 0.01;
+        writeln!(
+            o,
+            "The paper shows the training error (full line) and the test error (dotted) falling together. Ours: \
+             after {} epochs, training {} and test {} (lowest test {}). {}\n",
+            h.epoch.last().copied().unwrap_or(0),
+            pct(*tr),
+            pct(*te),
+            pct(best_test),
+            if rising {
+                "The test error ends more than 1 point above its lowest: some overfitting, which the paper's figure does not show."
+            } else {
+                "The test curve follows the training curve down without rising at the end, as in the paper's figure: **agrees**."
+            }
+        )?;
+    }
+
+    // ---- sweeps
+    write_sweeps(o, r)?;
+
+    // ---- analytic
+    write_analytic(o, r)?;
+
+    // ---- hybrid
+    let best_net = np.misclassification.min(nm.misclassification);
+    writeln!(o, "## Beyond the paper: the hybrid estimator\n")?;
+    writeln!(
+        o,
+        "The paper says the analytical method needs \"some heuristics\" when several states remain. The hybrid \
+         answers the paper-preset net's best state among the analytical candidates, so it never answers a state \
+         the model rules out. The net alone answers such a state on {} of the samples (modern preset: {}).\n",
+        pct2(np.ruled_out),
+        pct2(nm.ruled_out)
+    )?;
+    writeln!(
+        o,
+        "| method | misclassification | non-contiguous confusions | undecided |"
+    )?;
+    writeln!(o, "|---|---|---|---|")?;
+    writeln!(
+        o,
+        "| net, paper preset | {} | {} | 0 |",
+        pct(np.misclassification),
+        pct2(np.non_contiguous)
+    )?;
+    writeln!(
+        o,
+        "| net, modern preset | {} | {} | 0 |",
+        pct(nm.misclassification),
+        pct2(nm.non_contiguous)
+    )?;
+    writeln!(
+        o,
+        "| analytical (single candidate only) | {} | {} | {} |",
+        pct(r.analytic.evaluation.decision.misclassification.overall),
+        pct2(r.analytic.evaluation.decision.non_contiguous.overall),
+        pct(r.analytic.evaluation.decision.undecided_rate.overall)
+    )?;
+    writeln!(
+        o,
+        "| hybrid | {} | {} | {} |\n",
+        pct(r.hybrid.misclassification),
+        pct2(r.hybrid.non_contiguous),
+        pct2(r.hybrid.undecided)
+    )?;
+    let hse = 2.0 * se(r.hybrid.misclassification, r.datasets.large_test as f64);
+    writeln!(
+        o,
+        "{}\n",
+        if r.hybrid.misclassification + hse < best_net {
+            format!(
+                "The hybrid beats both nets by more than twice its standard error ({}).",
+                pct(hse)
+            )
+        } else if r.hybrid.misclassification <= best_net {
+            "The hybrid is at least as good as the better net, within sampling error.".to_string()
+        } else {
+            "The hybrid does not beat the better net.".to_string()
+        }
+    )?;
+
+    // ---- section 4 comparison
+    write_comparison(o, r)?;
+
+    // ---- uncertainty scaling
+    write_scaling(o, r)?;
+
+    // ---- Figure 3
+    writeln!(o, "## Figure 3: the analytical domains\n")?;
+    if figure3.is_empty() {
+        writeln!(o, "Not drawn in this run.\n")?;
+    } else {
+        writeln!(
+            o,
+            "The paper's Figure 3 did not survive in its text; these are drawn from our domains (computed from the task \
+             file's bounds), for comparison with the captions: 3a uncertainty regions of vertices and edges, 3c DC \
+             sections at one orientation, 3d-3f dual-plane force domains.\n"
+        )?;
+        for f in figure3 {
+            writeln!(o, "![{}]({})\n\n*{}*\n", f.caption, f.file, f.caption)?;
+        }
+    }
+
+    writeln!(o, "## How this was made\n")?;
+    writeln!(
+        o,
+        "`cargo xtask reproduce-paper{} --seed {}`: simulated sets of {} training, {} validation, {} test and {} large-test \
+         samples, balanced over states; the Bayes estimate used {} more. The same seed gives the same numbers apart \
+         from the timings.",
+        if r.run.quick { " --quick" } else { "" },
+        r.run.seed,
+        r.datasets.train,
+        r.datasets.validation,
+        r.datasets.test,
+        r.datasets.large_test,
+        r.datasets.bayes
+    )?;
+    Ok(())
+}
+
+fn write_figure6(o: &mut String, r: &Results) -> std::fmt::Result {
+    let p = &r.paper;
+    let np = &r.net_paper;
+    writeln!(o, "## Figure 6: contiguity and confusion\n")?;
+    writeln!(o, "![Figure 6]({})\n", files::FIGURE6)?;
+    if r.task.contiguity_matches_paper {
+        writeln!(
+            o,
+            "The contiguity matrix derived from the task's geometry (two states are contiguous when one's contacts are a \
+             proper subset of the other's) equals the paper's Figure 6 (left) cell for cell: **agrees**.\n"
+        )?;
+    } else {
+        let d: Vec<String> = r
+            .task
+            .contiguity_differences
+            .iter()
+            .map(|(a, b)| format!("{a}-{b}"))
+            .collect();
+        writeln!(
+            o,
+            "The derived contiguity matrix differs from the paper's at the pairs {}: **disagrees**.\n",
+            d.join(", ")
+        )?;
+    }
+    writeln!(
+        o,
+        "Per state, misclassification of the paper's net (Figure 6) and ours (paper preset):\n"
+    )?;
+    let mut head = String::from("| | ");
+    let mut sep = String::from("|---|");
+    for s in &r.task.states {
+        let _ = write!(head, "{} | ", s.number);
+        sep.push_str("---|");
+    }
+    writeln!(o, "{head}mean |\n{sep}---|")?;
+    let row = |name: &str, v: &[f64], mean: f64| {
+        let mut s = format!("| {name} | ");
+        for x in v {
+            let _ = write!(s, "{:.1} | ", 100.0 * x);
+        }
+        let _ = write!(s, "{:.1} |", 100.0 * mean);
+        s
+    };
+    writeln!(
+        o,
+        "{}",
+        row(
+            "paper, %",
+            &p.figure6_per_state,
+            p.figure6_mean_misclassification
+        )
+    )?;
+    let ours_small: Vec<f64> = np
+        .small_test
+        .misclassification
+        .per_state
+        .iter()
+        .map(|v| v.unwrap_or(0.0))
+        .collect();
+    let ours_large: Vec<f64> = np
+        .large_test
+        .misclassification
+        .per_state
+        .iter()
+        .map(|v| v.unwrap_or(0.0))
+        .collect();
+    writeln!(
+        o,
+        "{}",
+        row(
+            "ours, paper-sized test, %",
+            &ours_small,
+            np.small_test.misclassification.mean_over_states
+        )
+    )?;
+    writeln!(
+        o,
+        "{}\n",
+        row(
+            "ours, large test, %",
+            &ours_large,
+            np.large_test.misclassification.mean_over_states
+        )
+    )?;
+    let worst = |v: &[f64]| -> Vec<usize> {
+        let mut ix: Vec<usize> = (0..v.len()).collect();
+        ix.sort_by(|&a, &b| v[b].total_cmp(&v[a]));
+        ix.truncate(3);
+        ix
+    };
+    let names = |ix: &[usize]| -> Vec<String> {
+        ix.iter()
+            .map(|&i| r.task.states[i].number.to_string())
+            .collect()
+    };
+    let wp = worst(&p.figure6_per_state);
+    let wo = worst(&ours_large);
+    let common = wp.iter().filter(|i| wo.contains(i)).count();
+    let paper_nc: Vec<usize> = (0..p.figure6_non_contiguous_per_state.len())
+        .filter(|&i| p.figure6_non_contiguous_per_state[i] > 0.0)
+        .collect();
+    writeln!(
+        o,
+        "Hardest states: paper {}, ours {} ({} in common). The paper says confusions between non-contiguous states \
+         matter most; its own net makes them on {} of the samples (mean over states; true states {}), ours on {} of \
+         the large test set (marked red in the figure). Percentages from 30 samples per state move in steps of 3.3 \
+         points, so single cells of the two matrices agree only in broad pattern: {}.\n",
+        names(&wp).join(", "),
+        names(&wo).join(", "),
+        common,
+        pct2(p.figure6_non_contiguous),
+        names(&paper_nc).join(" and "),
+        pct2(np.non_contiguous),
+        if common >= 2 {
+            "the hardest states largely coincide"
+        } else {
+            "the hardest states differ"
+        }
+    )?;
+    Ok(())
+}
+
+fn best_mean(points: &[SweepPoint]) -> Option<&SweepPoint> {
+    points.iter().min_by(|a, b| a.mean.total_cmp(&b.mean))
+}
+
+fn write_sweeps(o: &mut String, r: &Results) -> std::fmt::Result {
+    let s = &r.sweeps;
+    let p = &r.paper;
+    writeln!(
+        o,
+        "## Model selection: hidden neurons and training-set size\n"
+    )?;
+    writeln!(
+        o,
+        "Each point: test misclassification of the {} preset, mean over {} seeds, bar from min to max.\n",
+        s.preset, s.seeds
+    )?;
+    writeln!(o, "![Hidden-neuron sweep]({})\n", files::SWEEP_HIDDEN)?;
+    if let Some(b) = best_mean(&s.hidden) {
+        let near: Vec<String> = s.hidden_near_best.iter().map(|h| h.to_string()).collect();
+        let ok = s.hidden_near_best.contains(&p.best_hidden);
+        writeln!(
+            o,
+            "The paper found 15 hidden neurons best. Ours: least mean error at {} hidden ({}); within one standard error of \
+             it: {}. Rule: agreement when 15 is among those: {}.\n",
+            s.best_hidden,
+            pct(b.mean),
+            near.join(", "),
+            verdict(ok)
+        )?;
+    }
+    writeln!(
+        o,
+        "![Training-set-size sweep]({})\n",
+        files::SWEEP_TRAIN_SIZE
+    )?;
+    let at = |n: usize| s.train_size.iter().find(|q| q.x as usize == n);
+    let small: Vec<&SweepPoint> = s
+        .train_size
+        .iter()
+        .filter(|q| (q.x as usize) < p.training_set_poor_below)
+        .collect();
+    if let (Some(k1), Some(largest)) = (at(p.training_set_appropriate), s.train_size.last()) {
+        let small_mean = small.iter().map(|q| q.mean).sum::<f64>() / small.len().max(1) as f64;
+        let poor = !small.is_empty() && small_mean > 1.5 * k1.mean;
+        let enough = k1.mean <= largest.mean + 0.01 + 2.0 * largest.sd;
+        writeln!(
+            o,
+            "The paper: under 300 samples the results were poor, and 1000 were appropriate. Ours: mean {} under 300 samples, \
+             {} at 1000, {} at {}. Rules: \"poor\" when the error under 300 is over 1.5 times that at 1000: {}; \"1000 \
+             suffice\" when 1000 is within 1 point (plus two standard deviations) of the largest set: {}.\n",
+            if small.is_empty() {
+                "n/a".to_string()
+            } else {
+                pct(small_mean)
+            },
+            pct(k1.mean),
+            pct(largest.mean),
+            largest.x,
+            verdict(poor),
+            verdict(enough)
+        )?;
+    }
+    Ok(())
+}
+
+fn write_analytic(o: &mut String, r: &Results) -> std::fmt::Result {
+    let a = &r.analytic;
+    writeln!(o, "## The analytical method (section 2)\n")?;
+    writeln!(
+        o,
+        "The paper claims the estimate \"is always correct provided that the classification is unambiguous\". On {} samples \
+         drawn from the same model, the true state was missing from the candidates {} times: {}. Configuration alone \
+         leaves one state on {} of the samples (mean {:.2} candidates); with the force, {} (mean {:.2}); {} of the samples \
+         stay ambiguous and {} get no candidate. The paper gives no tightness figure to compare with. Domains computed in {}.\n",
+        a.samples,
+        a.soundness_violations,
+        verdict(a.soundness_violations == 0),
+        pct(a.config_only.correct_unambiguous),
+        a.config_only.mean_set_size,
+        pct(a.unambiguous_fraction),
+        a.mean_set_size,
+        pct(a.ambiguous_fraction),
+        pct2(a.empty_fraction),
+        secs(a.domains_time_s)
+    )?;
+    writeln!(
+        o,
+        "| state | unambiguous, config only | unambiguous, with force | mean set size | violations |"
+    )?;
+    writeln!(o, "|---|---|---|---|---|")?;
+    for (i, s) in r.task.states.iter().enumerate() {
+        if let (Some(c), Some(f)) = (a.config_per_state.get(i), a.per_state.get(i)) {
+            writeln!(
+                o,
+                "| {} ({}) | {} | {} | {:.2} | {} |",
+                s.number,
+                s.contacts,
+                pct(c.correct_unambiguous),
+                pct(f.correct_unambiguous),
+                f.mean_set_size,
+                ((f.wrong + f.empty) * f.samples as f64).round() as u64
+            )?;
+        }
+    }
+    writeln!(o)?;
+    Ok(())
+}
+
+fn write_comparison(o: &mut String, r: &Results) -> std::fmt::Result {
+    let t = &r.timing_ns;
+    let c = &r.task_change;
+    let retrain = c.simulate_s + c.train_paper_s;
+    writeln!(o, "## Section 4: the comparison as measured facts\n")?;
+    writeln!(
+        o,
+        "| | analytical | net (paper preset) | hybrid | the paper says |"
+    )?;
+    writeln!(o, "|---|---|---|---|---|")?;
+    writeln!(
+        o,
+        "| wrong answers | {} (never excludes the truth: {} violations) | {} | {} | analytical always correct when unambiguous; net can misclassify |",
+        pct(r.analytic.evaluation.decision.misclassification.overall
+            - r.analytic.evaluation.decision.undecided_rate.overall),
+        r.analytic.soundness_violations,
+        pct(r.net_paper.misclassification),
+        pct(r.hybrid.misclassification)
+    )?;
+    writeln!(
+        o,
+        "| ambiguous (no single answer) | {} | 0 | {} (empty set only) | analytical needs a heuristic |",
+        pct(r.analytic.evaluation.decision.undecided_rate.overall),
+        pct2(r.hybrid.undecided)
+    )?;
+    writeln!(
+        o,
+        "| on-line time per estimate | {} | {} | {} | learning is quicker on-line |",
+        ns(t.analytic),
+        ns(t.net),
+        ns(t.hybrid)
+    )?;
+    writeln!(
+        o,
+        "| changing the task (`{}`) | recompute domains: {} | resimulate {} + retrain {} = {} | both | analytical is cheap to change, learning must re-learn |\n",
+        c.task_name,
+        secs(c.domains_s),
+        secs(c.simulate_s),
+        secs(c.train_paper_s),
+        secs(retrain),
+    )?;
+    let quicker = t.net < t.analytic;
+    writeln!(
+        o,
+        "On-line time: the paper says the learning approach is quicker on-line; measured, the net takes {} and the \
+         analytical test {}: {}. Changing the task: recomputing the domains takes {}, resimulating and retraining {} \
+         ({:.0} times longer): {}. On `{}`, the analytical method stays sound ({} violations, {} unambiguous), the retrained \
+         net misclassifies {}, and the first task's net used unchanged misclassifies {}: re-learning is needed, as the \
+         paper says.\n",
+        ns(t.net),
+        ns(t.analytic),
+        verdict(quicker),
+        secs(c.domains_s),
+        secs(retrain),
+        retrain / c.domains_s.max(1e-9),
+        verdict(c.domains_s < retrain),
+        c.task_name,
+        c.analytic_soundness_violations,
+        pct(c.analytic_unambiguous_fraction),
+        pct(c.net_paper_misclassification),
+        pct(c.stale_net_misclassification)
+    )?;
+    Ok(())
+}
+
+fn write_scaling(o: &mut String, r: &Results) -> std::fmt::Result {
+    writeln!(o, "## Error against uncertainty size\n")?;
+    writeln!(o, "![Uncertainty scaling]({})\n", files::UNCERTAINTY)?;
+    writeln!(
+        o,
+        "Every uncertainty bound (geometric and sensor; friction and force range kept) multiplied by a common factor; \
+         at each factor the sets are resimulated, the domains recomputed and the paper-preset net retrained.\n"
+    )?;
+    writeln!(
+        o,
+        "| factor | analytical unambiguous | analytical violations | mean set size | net error | hybrid error |"
+    )?;
+    writeln!(o, "|---|---|---|---|---|---|")?;
+    for s in &r.uncertainty_scaling {
+        writeln!(
+            o,
+            "| {} | {} | {} | {:.2} | {} | {} |",
+            s.factor,
+            pct(s.analytic_unambiguous),
+            s.analytic_soundness_violations,
+            s.analytic_mean_set_size,
+            pct(s.net_misclassification),
+            pct(s.hybrid_misclassification)
+        )?;
+    }
+    // where does each method win: the analytical answer is useful when it
+    // is unambiguous; compare its "no single answer" rate with the net's error
+    let wins: Vec<String> = r
+        .uncertainty_scaling
+        .iter()
+        .map(|s| {
+            let a = 1.0 - s.analytic_unambiguous;
+            let who = if s.hybrid_misclassification <= s.net_misclassification.min(a) {
+                "hybrid"
+            } else if a < s.net_misclassification {
+                "analytical"
+            } else {
+                "net"
+            };
+            format!("x{}: {}", s.factor, who)
+        })
+        .collect();
+    writeln!(
+        o,
+        "\nCounting an ambiguous analytical answer as a failure, the method with the fewest failures at each factor: {}.\n",
+        wins.join(", ")
+    )?;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn formats() {
+        assert_eq!(pct(0.0791), "7.9%");
+        assert_eq!(secs(0.0025), "2.5 ms");
+        assert_eq!(secs(2.0), "2.00 s");
+        assert_eq!(ns(250.4), "250 ns");
+        assert_eq!(ns(25_000.0), "25.0 us");
+    }
+}

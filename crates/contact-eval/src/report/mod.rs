@@ -1,0 +1,298 @@
+//! The report of `cargo xtask reproduce-paper`: `report.md`, `results.json`
+//! and the SVG figures, built from a [`Results`].
+//!
+//! Building is pure ([`Outputs::build`] returns the files' bytes); the one
+//! function that writes is [`Outputs::write_dir`], which takes the output
+//! directory and a writer for each file (e.g. an atomic write), or
+//! [`Outputs::write_dir_plain`] with a temporary-file-and-rename writer.
+
+pub mod markdown;
+pub mod paper;
+pub mod results;
+
+pub use markdown::{FigureRef, report_md};
+pub use paper::{PaperFigure6, PaperNumbers};
+pub use results::*;
+
+use crate::error::EvalError;
+use crate::figures::{Legend, LineChart, LineStyle, Series, confusion_pair, figure6, line_chart};
+use std::path::Path;
+
+/// File names in the output directory.
+pub mod files {
+    /// The report.
+    pub const REPORT: &str = "report.md";
+    /// Every number of the report.
+    pub const RESULTS: &str = "results.json";
+    /// Figure 6: contiguity, the paper's and our confusion matrices.
+    pub const FIGURE6: &str = "figure6.svg";
+    /// The paper's and our confusion matrices side by side (README).
+    pub const CONFUSION: &str = "confusion.svg";
+    /// Figure 4: misclassification per epoch.
+    pub const FIGURE4: &str = "figure4.svg";
+    /// Hidden-neuron sweep.
+    pub const SWEEP_HIDDEN: &str = "sweep-hidden.svg";
+    /// Training-set-size sweep.
+    pub const SWEEP_TRAIN_SIZE: &str = "sweep-train-size.svg";
+    /// Error against uncertainty size.
+    pub const UNCERTAINTY: &str = "uncertainty-scaling.svg";
+}
+
+/// One output file.
+#[derive(Clone, Debug, PartialEq)]
+pub struct OutputFile {
+    /// Name in the output directory.
+    pub name: String,
+    /// Contents.
+    pub bytes: Vec<u8>,
+}
+
+/// All output files of a run.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Outputs {
+    /// The files, report first.
+    pub files: Vec<OutputFile>,
+}
+
+fn labels(r: &Results) -> Vec<String> {
+    r.task.states.iter().map(|s| s.number.to_string()).collect()
+}
+
+fn pct_points(xs: &[usize], ys: &[f64]) -> Vec<(f64, f64)> {
+    xs.iter()
+        .zip(ys)
+        .map(|(&x, &y)| (x as f64, 100.0 * y))
+        .collect()
+}
+
+/// Figure 4: training and test misclassification per epoch, both presets
+/// (the paper's: training full, test dotted).
+pub fn figure4_svg(r: &Results) -> Result<String, EvalError> {
+    let mut c = LineChart::new(
+        "Figure 4: misclassification during training",
+        "epoch",
+        "misclassification (%)",
+    );
+    c.log_x = true;
+    for (net, color) in [(&r.net_paper, 0), (&r.net_modern, 1)] {
+        let h = &net.history;
+        if h.epoch.is_empty() {
+            continue;
+        }
+        c.series.push(Series {
+            label: format!("{} preset, training set", net.preset),
+            points: pct_points(&h.epoch, &h.train),
+            color,
+            ..Default::default()
+        });
+        c.series.push(Series {
+            label: format!("{} preset, test set", net.preset),
+            points: pct_points(&h.epoch, &h.test),
+            style: LineStyle::Dotted,
+            color,
+            ..Default::default()
+        });
+    }
+    c.hlines.push((
+        100.0 * r.paper.test_misclassification,
+        "paper: 8% (test)".into(),
+    ));
+    c.hlines.push((
+        100.0 * r.bayes_limit.misclassification,
+        "Bayes limit (k-NN)".into(),
+    ));
+    line_chart(&c)
+}
+
+fn sweep_series(label: &str, pts: &[SweepPoint], color: usize) -> Series {
+    Series {
+        label: label.to_string(),
+        points: pts.iter().map(|p| (p.x, 100.0 * p.mean)).collect(),
+        spread: Some(pts.iter().map(|p| (100.0 * p.min, 100.0 * p.max)).collect()),
+        markers: true,
+        color,
+        ..Default::default()
+    }
+}
+
+/// The hidden-neuron sweep.
+pub fn sweep_hidden_svg(r: &Results) -> Result<String, EvalError> {
+    let mut c = LineChart::new(
+        "Test misclassification against hidden neurons",
+        "hidden neurons",
+        "test misclassification (%)",
+    );
+    c.series.push(sweep_series(
+        &format!(
+            "{} preset, mean and min-max of {} seeds",
+            r.sweeps.preset, r.sweeps.seeds
+        ),
+        &r.sweeps.hidden,
+        0,
+    ));
+    c.hlines.push((
+        100.0 * r.paper.test_misclassification,
+        "paper: 8% at 15 hidden".into(),
+    ));
+    c.hlines.push((
+        100.0 * r.bayes_limit.misclassification,
+        "Bayes limit (k-NN)".into(),
+    ));
+    line_chart(&c)
+}
+
+/// The training-set-size sweep.
+pub fn sweep_train_size_svg(r: &Results) -> Result<String, EvalError> {
+    let mut c = LineChart::new(
+        "Test misclassification against training-set size",
+        "training samples (log scale)",
+        "test misclassification (%)",
+    );
+    c.log_x = true;
+    c.series.push(sweep_series(
+        &format!(
+            "{} preset, mean and min-max of {} seeds",
+            r.sweeps.preset, r.sweeps.seeds
+        ),
+        &r.sweeps.train_size,
+        0,
+    ));
+    c.hlines.push((
+        100.0 * r.paper.test_misclassification,
+        "paper: 8% at 1000 samples".into(),
+    ));
+    c.hlines.push((
+        100.0 * r.bayes_limit.misclassification,
+        "Bayes limit (k-NN)".into(),
+    ));
+    line_chart(&c)
+}
+
+/// Error against uncertainty size, every method.
+pub fn uncertainty_svg(r: &Results) -> Result<String, EvalError> {
+    let mut c = LineChart::new(
+        "Error against uncertainty size",
+        "all uncertainty bounds times (log scale)",
+        "rate (%)",
+    );
+    c.log_x = true;
+    c.legend = Legend::UpperLeft;
+    let s = &r.uncertainty_scaling;
+    let pts = |f: &dyn Fn(&ScalingPoint) -> f64| {
+        s.iter()
+            .map(|p| (p.factor, 100.0 * f(p)))
+            .collect::<Vec<_>>()
+    };
+    c.series.push(Series {
+        label: "net (paper preset): misclassification".into(),
+        points: pts(&|p| p.net_misclassification),
+        markers: true,
+        color: 0,
+        ..Default::default()
+    });
+    c.series.push(Series {
+        label: "hybrid: misclassification".into(),
+        points: pts(&|p| p.hybrid_misclassification),
+        markers: true,
+        color: 2,
+        ..Default::default()
+    });
+    c.series.push(Series {
+        label: "analytical: not unambiguous".into(),
+        points: pts(&|p| 1.0 - p.analytic_unambiguous),
+        markers: true,
+        style: LineStyle::Dashed,
+        color: 1,
+        ..Default::default()
+    });
+    line_chart(&c)
+}
+
+impl Outputs {
+    /// Build every file from the results. `figure3` are SVGs the caller
+    /// drew from the analytical domains, as `(file name, caption, svg)`.
+    pub fn build(r: &Results, figure3: &[(String, String, String)]) -> Result<Outputs, EvalError> {
+        let paper6 = paper::figure6()?;
+        let lab = labels(r);
+        let ours = &r.net_paper.small_test.percent;
+        let ours_title = format!(
+            "Ours, paper preset ({} per state)",
+            r.datasets.test_per_state
+        );
+        let mut files = Vec::new();
+        let refs: Vec<FigureRef> = figure3
+            .iter()
+            .map(|(f, c, _)| FigureRef {
+                file: f.clone(),
+                caption: c.clone(),
+            })
+            .collect();
+        let mut push = |name: &str, text: String| {
+            files.push(OutputFile {
+                name: name.to_string(),
+                bytes: text.into_bytes(),
+            })
+        };
+        push(files::REPORT, report_md(r, &refs));
+        push(files::RESULTS, serde_json::to_string_pretty(r)? + "\n");
+        push(
+            files::FIGURE6,
+            figure6(
+                &lab,
+                &r.task.contiguity,
+                &paper6.confusion,
+                (&ours_title, ours),
+            )?,
+        );
+        push(
+            files::CONFUSION,
+            confusion_pair(
+                "Confusion matrices: the paper's net and ours",
+                &lab,
+                ("Paper, Figure 6", &paper6.confusion),
+                (&ours_title, ours),
+                Some(&r.task.contiguity),
+            )?,
+        );
+        push(files::FIGURE4, figure4_svg(r)?);
+        push(files::SWEEP_HIDDEN, sweep_hidden_svg(r)?);
+        push(files::SWEEP_TRAIN_SIZE, sweep_train_size_svg(r)?);
+        push(files::UNCERTAINTY, uncertainty_svg(r)?);
+        for (name, _, svg) in figure3 {
+            push(name, svg.clone());
+        }
+        Ok(Outputs { files })
+    }
+
+    /// The file called `name`.
+    pub fn get(&self, name: &str) -> Option<&OutputFile> {
+        self.files.iter().find(|f| f.name == name)
+    }
+
+    /// Write every file into `dir` (created if missing) with `write`, which
+    /// gets the full path and the bytes (e.g. an atomic write).
+    pub fn write_dir<W>(&self, dir: &Path, mut write: W) -> Result<(), EvalError>
+    where
+        W: FnMut(&Path, &[u8]) -> std::io::Result<()>,
+    {
+        std::fs::create_dir_all(dir).map_err(|source| EvalError::Io {
+            path: dir.to_path_buf(),
+            source,
+        })?;
+        for f in &self.files {
+            let path = dir.join(&f.name);
+            write(&path, &f.bytes).map_err(|source| EvalError::Io { path, source })?;
+        }
+        Ok(())
+    }
+
+    /// [`Outputs::write_dir`] with a plain atomic write: a temporary file
+    /// beside the target, then a rename.
+    pub fn write_dir_plain(&self, dir: &Path) -> Result<(), EvalError> {
+        self.write_dir(dir, |path, bytes| {
+            let tmp = path.with_extension("tmp-write");
+            std::fs::write(&tmp, bytes)?;
+            std::fs::rename(&tmp, path)
+        })
+    }
+}

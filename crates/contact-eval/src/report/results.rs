@@ -1,0 +1,307 @@
+//! The machine-readable results (`results.json`): every number in the
+//! report. Keys are documented in `docs/results.md`. Rates are fractions
+//! in `[0, 1]`, times in the unit their key names (`_s` seconds, `_ns`
+//! nanoseconds).
+
+use super::paper::PaperNumbers;
+use crate::bayes::BayesEstimate;
+use crate::metrics::{ClassificationSummary, EvaluationSummary, SetFractions};
+use crate::timing::Timing;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+/// Version of the `results.json` layout.
+pub const SCHEMA_VERSION: u32 = 1;
+
+/// Everything `cargo xtask reproduce-paper` measured.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Results {
+    /// Layout version ([`SCHEMA_VERSION`]).
+    pub schema_version: u32,
+    /// How the run was made.
+    pub run: RunInfo,
+    /// The task and its derived states.
+    pub task: TaskInfo,
+    /// Sizes of the simulated sets.
+    pub datasets: Datasets,
+    /// The paper's numbers, for comparison.
+    pub paper: PaperNumbers,
+    /// The paper-preset net (15 tanh hidden, linear outputs, traingdx).
+    pub net_paper: NetResult,
+    /// The modern-preset net.
+    pub net_modern: NetResult,
+    /// The analytical estimator.
+    pub analytic: AnalyticResult,
+    /// The hybrid estimator (analytical set ranked by the paper-preset net).
+    pub hybrid: HybridResult,
+    /// The Bayes-error estimate.
+    pub bayes_limit: BayesEstimate,
+    /// Median on-line time of one estimate, ns.
+    pub timing_ns: TimingNs,
+    /// Cost of changing the task.
+    pub task_change: TaskChange,
+    /// The model-selection sweeps.
+    pub sweeps: Sweeps,
+    /// Error against uncertainty size.
+    pub uncertainty_scaling: Vec<ScalingPoint>,
+}
+
+/// How the run was made.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RunInfo {
+    /// Master seed; every random process derives its seed from it.
+    pub seed: u64,
+    /// Whether this was the small `--quick` run.
+    pub quick: bool,
+    /// Task file used.
+    pub task_file: String,
+}
+
+/// One derived state.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct StateInfo {
+    /// State number.
+    pub number: u32,
+    /// Its basic contacts, e.g. `A-floor+B-floor`.
+    pub contacts: String,
+    /// `C-face`, `C-edge` or `C-vertex`.
+    pub cell: String,
+}
+
+/// The task and its states.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TaskInfo {
+    /// Task name.
+    pub name: String,
+    /// Fingerprint of the task file.
+    pub fingerprint: String,
+    /// The derived states in number order.
+    pub states: Vec<StateInfo>,
+    /// Derived contiguity matrix.
+    pub contiguity: Vec<Vec<bool>>,
+    /// Whether it equals the paper's Figure 6 (left).
+    pub contiguity_matches_paper: bool,
+    /// State-number pairs `(a, b)`, `a < b`, where the two differ.
+    pub contiguity_differences: Vec<(u32, u32)>,
+}
+
+/// Sizes of the simulated sets (samples).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Datasets {
+    /// Training set (balanced).
+    pub train: usize,
+    /// Validation set (early stopping).
+    pub validation: usize,
+    /// The paper-sized test set.
+    pub test: usize,
+    /// Its samples per state.
+    pub test_per_state: usize,
+    /// The large test set, for stable figures.
+    pub large_test: usize,
+    /// Samples of the Bayes-error estimate.
+    pub bayes: usize,
+}
+
+/// Misclassification per epoch, fractions.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct EpochHistory {
+    /// Epoch numbers (1-based).
+    pub epoch: Vec<usize>,
+    /// On the training set.
+    pub train: Vec<f64>,
+    /// On the independent test set.
+    pub test: Vec<f64>,
+}
+
+/// One trained net.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct NetResult {
+    /// Preset name (`paper`, `modern`).
+    pub preset: String,
+    /// Hidden neurons.
+    pub hidden: usize,
+    /// Epochs trained.
+    pub epochs: usize,
+    /// Why training stopped.
+    pub stop_reason: String,
+    /// Wall-clock training time, s.
+    pub training_time_s: f64,
+    /// Misclassification on the large test set (overall).
+    pub misclassification: f64,
+    /// Decisions in a state not contiguous with the truth, large test set.
+    pub non_contiguous: f64,
+    /// Misclassification on the paper-sized test set.
+    pub small_test_misclassification: f64,
+    /// Fraction of large-test decisions that the analytical method rules
+    /// out (outside its candidates).
+    pub ruled_out: f64,
+    /// Large test set: the confusion matrix and rates.
+    pub large_test: ClassificationSummary,
+    /// Paper-sized test set: the confusion matrix and rates.
+    pub small_test: ClassificationSummary,
+    /// Per epoch (Figure 4).
+    pub history: EpochHistory,
+}
+
+/// The analytical estimator on the large test set.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct AnalyticResult {
+    /// Samples estimated.
+    pub samples: u64,
+    /// Samples whose candidates exclude the true state (wrong or empty):
+    /// zero if the method is sound.
+    pub soundness_violations: u64,
+    /// Configuration-and-force candidates exactly `{truth}`.
+    pub unambiguous_fraction: f64,
+    /// Several candidates including the truth.
+    pub ambiguous_fraction: f64,
+    /// No candidate.
+    pub empty_fraction: f64,
+    /// Mean number of candidates.
+    pub mean_set_size: f64,
+    /// The same with the configuration alone.
+    pub config_only: SetFractions,
+    /// Per state, with force.
+    pub per_state: Vec<SetFractions>,
+    /// Per state, configuration alone.
+    pub config_per_state: Vec<SetFractions>,
+    /// Off-line computation of the domains, s.
+    pub domains_time_s: f64,
+    /// Full evaluation (decision = the single candidate).
+    pub evaluation: EvaluationSummary,
+}
+
+/// The hybrid estimator on the large test set.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct HybridResult {
+    /// Misclassification (an empty analytical set counts as an error).
+    pub misclassification: f64,
+    /// Decisions in a state not contiguous with the truth.
+    pub non_contiguous: f64,
+    /// Samples without a decision (empty analytical set).
+    pub undecided: f64,
+    /// The confusion matrix and rates.
+    pub summary: ClassificationSummary,
+    /// Misclassification on the paper-sized test set.
+    pub small_test_misclassification: f64,
+}
+
+/// Median on-line time of one estimate, ns (machine-dependent: the one
+/// part of `results.json` a seed does not fix).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TimingNs {
+    /// The analytical estimator.
+    pub analytic: f64,
+    /// The paper-preset net.
+    pub net: f64,
+    /// The modern-preset net.
+    pub net_modern: f64,
+    /// The hybrid estimator.
+    pub hybrid: f64,
+    /// Each measurement in full, by method name.
+    pub details: BTreeMap<String, Timing>,
+}
+
+/// Cost of changing the task: the analytical method recomputes its
+/// domains; the learning method resimulates and retrains.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TaskChange {
+    /// The second task file.
+    pub task_file: String,
+    /// Its name.
+    pub task_name: String,
+    /// Recomputing the analytical domains, s.
+    pub domains_s: f64,
+    /// Simulating the training, validation and test sets, s.
+    pub simulate_s: f64,
+    /// Training the paper-preset net, s.
+    pub train_paper_s: f64,
+    /// Training the modern-preset net, s.
+    pub train_modern_s: f64,
+    /// Analytical soundness violations on the second task's test set.
+    pub analytic_soundness_violations: u64,
+    /// Analytical unambiguous fraction on the second task.
+    pub analytic_unambiguous_fraction: f64,
+    /// Paper-preset net misclassification on the second task.
+    pub net_paper_misclassification: f64,
+    /// The first task's paper net applied unchanged to the second task.
+    pub stale_net_misclassification: f64,
+    /// Test samples of the second task.
+    pub test_samples: usize,
+}
+
+/// One point of a sweep: a setting and the test misclassification over
+/// several seeds.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SweepPoint {
+    /// The setting (hidden neurons, or training-set size in samples).
+    pub x: f64,
+    /// Mean over seeds.
+    pub mean: f64,
+    /// Sample standard deviation over seeds.
+    pub sd: f64,
+    /// Smallest.
+    pub min: f64,
+    /// Largest.
+    pub max: f64,
+    /// Every seed's value.
+    pub values: Vec<f64>,
+}
+
+impl SweepPoint {
+    /// Summarize the values of one setting.
+    pub fn from_values(x: f64, values: Vec<f64>) -> SweepPoint {
+        let n = values.len().max(1) as f64;
+        let mean = values.iter().sum::<f64>() / n;
+        let sd = if values.len() > 1 {
+            (values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
+        } else {
+            0.0
+        };
+        SweepPoint {
+            x,
+            mean,
+            sd,
+            min: values.iter().copied().fold(f64::INFINITY, f64::min),
+            max: values.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+            values,
+        }
+    }
+}
+
+/// The paper's model selection, measured.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Sweeps {
+    /// Seeds per setting.
+    pub seeds: usize,
+    /// Preset used.
+    pub preset: String,
+    /// Test misclassification against hidden neurons (training set of the
+    /// paper's size).
+    pub hidden: Vec<SweepPoint>,
+    /// Test misclassification against training-set size (15 hidden).
+    pub train_size: Vec<SweepPoint>,
+    /// Hidden neurons of least mean error.
+    pub best_hidden: usize,
+    /// Hidden counts whose mean is within one standard error of the best.
+    pub hidden_near_best: Vec<usize>,
+}
+
+/// One uncertainty scale: every bound multiplied by `factor`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ScalingPoint {
+    /// Scale factor of all uncertainty bounds.
+    pub factor: f64,
+    /// Analytical: candidates exactly `{truth}`.
+    pub analytic_unambiguous: f64,
+    /// Analytical: soundness violations (count).
+    pub analytic_soundness_violations: u64,
+    /// Analytical: mean number of candidates.
+    pub analytic_mean_set_size: f64,
+    /// Paper-preset net retrained at this scale: misclassification.
+    pub net_misclassification: f64,
+    /// Hybrid at this scale: misclassification.
+    pub hybrid_misclassification: f64,
+    /// Test samples.
+    pub samples: usize,
+}
