@@ -1,0 +1,353 @@
+//! `contact estimate`: run an estimator on every line of a sample file.
+//!
+//! The machinery is generic: any `&dyn Estimator` runs on the records of a
+//! [`SampleReader`], one output row per input line. Which crate implements
+//! which method is decided in one place, [`build_estimator`].
+
+use crate::common::{CliError, EXIT_SOME_FAILED, load_task};
+use contact_model::{Estimate, Estimator, Task};
+use contact_sim::format::SampleReader;
+use std::io::{BufReader, BufWriter, Read, Write};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+/// Estimation methods.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Method {
+    /// The analytical estimator (configuration and force domains under the
+    /// task's uncertainty bounds).
+    Analytic,
+    /// The neural net (needs --model).
+    Net,
+    /// Analytical candidates ranked by the net (needs --model).
+    Hybrid,
+}
+
+impl Method {
+    fn name(self) -> &'static str {
+        match self {
+            Method::Analytic => "analytic",
+            Method::Net => "net",
+            Method::Hybrid => "hybrid",
+        }
+    }
+}
+
+/// The output header.
+pub const HEADER: [&str; 5] = ["row", "state", "candidates", "config_candidates", "error"];
+
+/// Arguments of `contact estimate`.
+#[derive(clap::Args, Debug)]
+#[command(after_help = "\
+Input: sample CSV with the columns x, y (mm), phi (rad), fx, fy (N), tau (N mm) in any order; \
+a state column and any other columns are allowed and ignored. Read from --input or, without \
+it (or with --input -), from standard input, line by line.
+
+Output (standard output), CSV with the header row,state,candidates,config_candidates,error:
+  row                1-based data line of the input (the header is not counted)
+  state              the estimator's decision (a state number), empty when it gives none
+  candidates         the states compatible with configuration and force, joined by '|'
+                     (e.g. 1|2), empty when none is
+  config_candidates  the states compatible with the configuration alone, joined by '|'
+  error              empty on success; otherwise why the line could not be estimated
+                     (then state and both candidate fields are empty)
+
+A malformed line (missing field, not a number, NaN or infinite value, unknown state) gives \
+an error row and estimation goes on with the next line; --strict stops after the first \
+one.
+
+Exit status: 0 every line estimated; 1 some lines gave error rows; 2 the command could not \
+run (bad task file, unreadable input or header, method not available).")]
+pub struct Args {
+    /// Task file (TOML), e.g. data/tasks/block-corner.toml.
+    #[arg(long, value_name = "FILE")]
+    pub task: PathBuf,
+    /// Estimation method.
+    #[arg(long, value_enum, value_name = "M")]
+    pub method: Method,
+    /// Sample CSV to read; standard input when absent or `-`.
+    #[arg(long, value_name = "FILE")]
+    pub input: Option<PathBuf>,
+    /// Trained model file (for net and hybrid).
+    #[arg(long, value_name = "FILE")]
+    pub model: Option<PathBuf>,
+    /// Stop at the first malformed line.
+    #[arg(long)]
+    pub strict: bool,
+}
+
+// ---------------------------------------------------------------------------
+// Dispatch: the one place that knows which crate implements which method.
+// ---------------------------------------------------------------------------
+
+fn not_available(method: Method, needs: &str) -> CliError {
+    CliError::Method(format!(
+        "method `{}` is not available yet: {needs}; available: analytic, net",
+        method.name()
+    ))
+}
+
+/// The estimator of `method` for `task`; `model` is the model file of the
+/// methods that need one. Reading the model file is I/O, so it happens
+/// here, not in the estimator crates.
+pub fn build_estimator(
+    method: Method,
+    task: &Task,
+    model: Option<&Path>,
+) -> Result<Box<dyn Estimator>, CliError> {
+    match method {
+        Method::Analytic => {
+            if let Some(m) = model {
+                return Err(CliError::Method(format!(
+                    "method `analytic` takes no model file (got --model {})",
+                    m.display()
+                )));
+            }
+            Ok(Box::new(contact_domains::AnalyticEstimator::new(task)))
+        }
+        Method::Net => {
+            let path = model.ok_or_else(|| {
+                CliError::Method(
+                    "method `net` needs --model FILE, a model file trained for this task"
+                        .to_string(),
+                )
+            })?;
+            let bytes = std::fs::read(path).map_err(|source| CliError::Read {
+                path: path.to_path_buf(),
+                source,
+            })?;
+            let model = contact_nn::model_file::from_bytes(&bytes, task)
+                .map_err(|e| CliError::Method(format!("{}: {e}", path.display())))?;
+            let net = contact_nn::NetEstimator::new(model, task)
+                .map_err(|e| CliError::Method(format!("{}: {e}", path.display())))?;
+            Ok(Box::new(net))
+        }
+        // No crate implements the hybrid estimator yet; wire it here when
+        // one does.
+        Method::Hybrid => Err(not_available(
+            method,
+            "no crate implements the hybrid estimator (analytical candidates ranked by the net) yet",
+        )),
+    }
+}
+
+// ---------------------------------------------------------------------------
+// The generic machinery.
+// ---------------------------------------------------------------------------
+
+/// What [`estimate_stream`] did.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Summary {
+    /// Data lines read.
+    pub lines: usize,
+    /// Lines that gave an error row.
+    pub failed: usize,
+    /// Stopped early at this data line (`strict`).
+    pub stopped_at: Option<usize>,
+}
+
+/// Run `estimator` on every record of `input`, writing one row per data
+/// line to `output` (see the command's help for the format). Line errors
+/// become error rows; with `strict` the first one ends the run. An error
+/// that is not about one line (unreadable input) is returned.
+pub fn estimate_stream<R: Read, W: Write>(
+    input: R,
+    output: W,
+    task: &Task,
+    estimator: &dyn Estimator,
+    strict: bool,
+    input_name: &str,
+) -> Result<Summary, CliError> {
+    let records = SampleReader::new(input, task).map_err(|source| CliError::Format {
+        context: input_name.to_string(),
+        source,
+    })?;
+    let mut out = csv::Writer::from_writer(output);
+    let csv_err = |e: csv::Error| CliError::Output(std::io::Error::other(e.to_string()));
+    out.write_record(HEADER).map_err(csv_err)?;
+    let states = task.states();
+    let mut summary = Summary::default();
+    for record in records {
+        summary.lines += 1;
+        let (row, outcome): (usize, Result<Estimate, String>) = match record {
+            Ok(r) => (
+                r.line,
+                estimator.estimate(&r.sensed).map_err(|e| e.to_string()),
+            ),
+            Err(e) => match e.line() {
+                Some(line) => (line, Err(e.to_string())),
+                None => {
+                    return Err(CliError::Format {
+                        context: input_name.to_string(),
+                        source: e,
+                    });
+                }
+            },
+        };
+        let row_text = row.to_string();
+        match outcome {
+            Ok(est) => {
+                let decision = est
+                    .decision
+                    .map(|s| states.get(s).number.to_string())
+                    .unwrap_or_default();
+                out.write_record([
+                    row_text.as_str(),
+                    decision.as_str(),
+                    states.format_set(est.candidates).as_str(),
+                    states.format_set(est.config_candidates).as_str(),
+                    "",
+                ])
+                .map_err(csv_err)?;
+            }
+            Err(message) => {
+                summary.failed += 1;
+                out.write_record([row_text.as_str(), "", "", "", message.as_str()])
+                    .map_err(csv_err)?;
+                if strict {
+                    summary.stopped_at = Some(row);
+                    break;
+                }
+            }
+        }
+    }
+    out.flush().map_err(CliError::Output)?;
+    Ok(summary)
+}
+
+/// Run `contact estimate`.
+pub fn run(a: &Args) -> Result<ExitCode, CliError> {
+    let task = load_task(&a.task)?;
+    let estimator = build_estimator(a.method, &task, a.model.as_deref())?;
+    let stdout = std::io::stdout();
+    let output = BufWriter::new(stdout.lock());
+    let summary = match a.input.as_deref() {
+        Some(p) if p != Path::new("-") => {
+            let file = std::fs::File::open(p).map_err(|source| CliError::Read {
+                path: p.to_path_buf(),
+                source,
+            })?;
+            let name = p.display().to_string();
+            estimate_stream(
+                BufReader::new(file),
+                output,
+                &task,
+                estimator.as_ref(),
+                a.strict,
+                &name,
+            )?
+        }
+        _ => {
+            let stdin = std::io::stdin();
+            estimate_stream(
+                stdin.lock(),
+                output,
+                &task,
+                estimator.as_ref(),
+                a.strict,
+                "standard input",
+            )?
+        }
+    };
+    if summary.failed == 0 {
+        return Ok(ExitCode::SUCCESS);
+    }
+    match summary.stopped_at {
+        Some(line) => eprintln!(
+            "contact estimate: stopped at data line {line}, which could not be estimated (--strict)"
+        ),
+        None => eprintln!(
+            "contact estimate: {} of {} lines could not be estimated (see the error column)",
+            summary.failed, summary.lines
+        ),
+    }
+    Ok(ExitCode::from(EXIT_SOME_FAILED))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use contact_model::{EstimateError, SensedSample, StateIndex, StateSet};
+
+    /// Decides state index `x` when `x` is a whole number, else gives the
+    /// candidates {0, 1} without a decision; fails on negative `y`.
+    struct Fake;
+
+    impl Estimator for Fake {
+        fn name(&self) -> &str {
+            "fake"
+        }
+        fn estimate(&self, s: &SensedSample) -> Result<Estimate, EstimateError> {
+            if s.y < 0.0 {
+                return Err(EstimateError::NotFinite {
+                    field: "y",
+                    value: s.y,
+                });
+            }
+            if s.x.fract() == 0.0 {
+                Ok(Estimate::single(StateIndex(s.x as usize)))
+            } else {
+                Ok(Estimate {
+                    candidates: StateSet(0b11),
+                    config_candidates: StateSet(0b111),
+                    decision: None,
+                })
+            }
+        }
+    }
+
+    fn task() -> Task {
+        let text = include_str!("../../../data/tasks/block-corner.toml");
+        Task::from_toml_str(text, "block-corner.toml").expect("default task")
+    }
+
+    fn run(input: &str, strict: bool) -> (Summary, String) {
+        let t = task();
+        let mut out = Vec::new();
+        let s =
+            estimate_stream(input.as_bytes(), &mut out, &t, &Fake, strict, "test").expect("runs");
+        (s, String::from_utf8(out).expect("utf-8"))
+    }
+
+    #[test]
+    fn rows_carry_decision_and_candidate_sets_as_state_numbers() {
+        let (s, out) = run("x,y,phi,fx,fy,tau\n2,0,0,0,0,0\n0.5,0,0,0,0,0\n", false);
+        assert_eq!(
+            s,
+            Summary {
+                lines: 2,
+                failed: 0,
+                stopped_at: None
+            }
+        );
+        // state index 2 is state number 3
+        assert_eq!(
+            out,
+            "row,state,candidates,config_candidates,error\n1,3,3,3,\n2,,1|2,1|2|3,\n"
+        );
+    }
+
+    #[test]
+    fn estimator_errors_and_bad_lines_become_error_rows() {
+        let (s, out) = run(
+            "x,y,phi,fx,fy,tau\n1,-1,0,0,0,0\n1,0,0,0,0\n1,0,0,0,0,0\n",
+            false,
+        );
+        assert_eq!(s.failed, 2);
+        let rows: Vec<&str> = out.lines().collect();
+        assert!(
+            rows[1].starts_with("1,,,,") && rows[1].contains("`y`"),
+            "{}",
+            rows[1]
+        );
+        assert!(
+            rows[2].starts_with("2,,,,") && rows[2].contains("fields"),
+            "{}",
+            rows[2]
+        );
+        assert_eq!(rows[3], "3,2,2,2,");
+        let (s, out) = run("x,y,phi,fx,fy,tau\n1,-1,0,0,0,0\n1,0,0,0,0,0\n", true);
+        assert_eq!(s.stopped_at, Some(1));
+        assert_eq!(out.lines().count(), 2);
+    }
+}

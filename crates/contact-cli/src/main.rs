@@ -1,0 +1,45 @@
+//! `contact`: simulate labelled contact samples and run contact-state
+//! estimators on sample files.
+//!
+//! A thin layer over the libraries: it parses arguments, reads and writes
+//! files, shows progress, and leaves the science to `contact-sim`,
+//! `contact-domains` and `contact-nn`. One module per subcommand.
+
+mod common;
+mod estimate;
+mod simulate;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// Contact-state estimation for the block-in-corner task.
+#[derive(Parser, Debug)]
+#[command(name = "contact", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Draw a balanced set of labelled samples from the task's uncertainty
+    /// model and write it to a file.
+    Simulate(simulate::Args),
+    /// Estimate the contact state of every sample of a sample file.
+    Estimate(estimate::Args),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Simulate(a) => simulate::run(&a),
+        Command::Estimate(a) => estimate::run(&a),
+    };
+    match result {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("contact: {e}");
+            ExitCode::from(common::EXIT_FAILURE)
+        }
+    }
+}
