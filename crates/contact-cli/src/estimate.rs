@@ -80,11 +80,26 @@ pub struct Args {
 // Dispatch: the one place that knows which crate implements which method.
 // ---------------------------------------------------------------------------
 
-fn not_available(method: Method, needs: &str) -> CliError {
-    CliError::Method(format!(
-        "method `{}` is not available yet: {needs}; available: analytic, net",
-        method.name()
-    ))
+/// The net of the model file at `model`, checked against `task`.
+fn load_net(
+    method: Method,
+    task: &Task,
+    model: Option<&Path>,
+) -> Result<contact_nn::NetEstimator, CliError> {
+    let path = model.ok_or_else(|| {
+        CliError::Method(format!(
+            "method `{}` needs --model FILE, a model file trained for this task",
+            method.name()
+        ))
+    })?;
+    let bytes = std::fs::read(path).map_err(|source| CliError::Read {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let model = contact_nn::model_file::from_bytes(&bytes, task)
+        .map_err(|e| CliError::Method(format!("{}: {e}", path.display())))?;
+    contact_nn::NetEstimator::new(model, task)
+        .map_err(|e| CliError::Method(format!("{}: {e}", path.display())))
 }
 
 /// The estimator of `method` for `task`; `model` is the model file of the
@@ -105,29 +120,14 @@ pub fn build_estimator(
             }
             Ok(Box::new(contact_domains::AnalyticEstimator::new(task)))
         }
-        Method::Net => {
-            let path = model.ok_or_else(|| {
-                CliError::Method(
-                    "method `net` needs --model FILE, a model file trained for this task"
-                        .to_string(),
-                )
-            })?;
-            let bytes = std::fs::read(path).map_err(|source| CliError::Read {
-                path: path.to_path_buf(),
-                source,
-            })?;
-            let model = contact_nn::model_file::from_bytes(&bytes, task)
-                .map_err(|e| CliError::Method(format!("{}: {e}", path.display())))?;
-            let net = contact_nn::NetEstimator::new(model, task)
-                .map_err(|e| CliError::Method(format!("{}: {e}", path.display())))?;
-            Ok(Box::new(net))
+        Method::Net => Ok(Box::new(load_net(method, task, model)?)),
+        Method::Hybrid => {
+            let net = load_net(method, task, model)?;
+            let analytic = contact_domains::AnalyticEstimator::new(task);
+            let hybrid = contact_eval::HybridEstimator::new(analytic, net, task.states().len())
+                .map_err(|e| CliError::Method(e.to_string()))?;
+            Ok(Box::new(hybrid))
         }
-        // No crate implements the hybrid estimator yet; wire it here when
-        // one does.
-        Method::Hybrid => Err(not_available(
-            method,
-            "no crate implements the hybrid estimator (analytical candidates ranked by the net) yet",
-        )),
     }
 }
 

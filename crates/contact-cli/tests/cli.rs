@@ -236,35 +236,34 @@ fn estimate_rejects_a_file_without_the_sensed_columns() {
 }
 
 #[test]
-fn methods_without_an_implementation_say_so() {
+fn methods_with_a_net_need_a_readable_model_file() {
     let d = tempfile::tempdir().expect("temp dir");
     let input = d.path().join("in.csv");
     std::fs::write(&input, "x,y,phi,fx,fy,tau\n").expect("writes");
+    let garbage = d.path().join("garbage.model");
+    std::fs::write(&garbage, "not a model").expect("writes");
     let task = task_path();
-    let r = contact(&[
-        "estimate",
-        "--task",
-        task.to_str().expect("utf-8"),
-        "--method",
-        "hybrid",
-        "--input",
-        input.to_str().expect("utf-8"),
-    ]);
-    assert_eq!(r.status.code(), Some(2));
-    assert!(
-        text(&r.stderr).contains("not available yet"),
-        "{}",
-        text(&r.stderr)
-    );
-    let r = contact(&[
-        "estimate",
-        "--task",
-        task.to_str().expect("utf-8"),
-        "--method",
-        "net",
-        "--input",
-        input.to_str().expect("utf-8"),
-    ]);
-    assert_eq!(r.status.code(), Some(2));
-    assert!(text(&r.stderr).contains("--model"), "{}", text(&r.stderr));
+    for method in ["net", "hybrid"] {
+        let base = [
+            "estimate",
+            "--task",
+            task.to_str().expect("utf-8"),
+            "--method",
+            method,
+            "--input",
+            input.to_str().expect("utf-8"),
+        ];
+        let r = contact(&base);
+        assert_eq!(r.status.code(), Some(2));
+        assert!(text(&r.stderr).contains("--model"), "{}", text(&r.stderr));
+        let mut with_model = base.to_vec();
+        with_model.extend(["--model", garbage.to_str().expect("utf-8")]);
+        let r = contact(&with_model);
+        assert_eq!(r.status.code(), Some(2));
+        assert!(
+            text(&r.stderr).contains("garbage.model"),
+            "{}",
+            text(&r.stderr)
+        );
+    }
 }
