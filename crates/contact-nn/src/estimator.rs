@@ -3,6 +3,7 @@
 
 use crate::init::InitConfig;
 use crate::mlp::{Mlp, MlpError};
+use crate::packed::PackedMlp;
 use crate::scaling::{Scaling, ScalingError};
 use crate::train::{
     self, AdamConfig, Algorithm, CostMatrix, Dataset, EpochRecord, GdxConfig, History, Loss, Sets,
@@ -291,6 +292,7 @@ pub fn train_net(
 #[derive(Clone, Debug)]
 pub struct NetEstimator {
     model: NetModel,
+    packed: PackedMlp,
 }
 
 impl NetEstimator {
@@ -329,7 +331,8 @@ impl NetEstimator {
                 )));
             }
         }
-        Ok(NetEstimator { model })
+        let packed = PackedMlp::new(&model.net).map_err(|e| NetError::Shape(e.to_string()))?;
+        Ok(NetEstimator { model, packed })
     }
 
     /// The model.
@@ -349,9 +352,7 @@ impl NetEstimator {
         sample.check_finite()?;
         let mut u = [0.0; N_INPUTS];
         self.model.scaling.apply(&sample.to_array(), &mut u);
-        let mut z = [0.0; MAX_STATES];
-        let n = self.model.net.shape().n_out;
-        Ok(StateIndex(self.model.net.argmax(&u, &mut z[..n])))
+        Ok(StateIndex(self.packed.argmax(&u)))
     }
 
     /// Decisions for many samples (`None` for a non-finite one).
@@ -383,7 +384,7 @@ impl Scorer for NetEstimator {
         self.model.scaling.apply(&sample.to_array(), &mut u);
         let mut z = [0.0; MAX_STATES];
         let n = self.model.net.shape().n_out;
-        self.model.net.forward(&u, &mut z[..n]);
+        self.packed.forward(&u, &mut z[..n]);
         let k = n.min(out.len());
         out[..k].copy_from_slice(&z[..k]);
         Ok(())

@@ -6,6 +6,8 @@
 //! * [`tanh`]: a fast, accurate `tanh` (and `exp` for `x <= 0`), no libm.
 //! * [`mlp`]: the net: one hidden tanh layer of any width, linear or softmax
 //!   outputs, one flat parameter vector; allocation-free forward pass.
+//! * [`packed`]: a trained net re-laid out for one-sample speed (the
+//!   estimation hot path), same bits as [`mlp`].
 //! * [`scaling`]: inputs to [-1, 1] from the training set's ranges.
 //! * [`init`]: Nguyen-Widrow initialization as MATLAB's `initnw`.
 //! * [`train`]: data sets, losses (sum of squares; cross-entropy with an
@@ -32,6 +34,7 @@ pub mod estimator;
 pub mod init;
 pub mod mlp;
 pub mod model_file;
+pub mod packed;
 pub mod scaling;
 pub mod sweep;
 pub mod tanh;

@@ -5,13 +5,12 @@
 //! plain `&mut [f64]`), laid out as
 //!
 //! ```text
-//! [ W1 (n_hidden x n_in, row j = hidden neuron j) | b1 (n_hidden)
-//! | W2 (n_hidden x n_out, row j = the weights *from* hidden j) | b2 (n_out) ]
+//! [ W1 (n_hidden x n_in, row j = the weights into hidden neuron j) | b1 (n_hidden)
+//! | W2 (n_out x n_hidden, row k = the weights into output k)        | b2 (n_out) ]
 //! ```
 //!
-//! W2 is stored hidden-major (the transpose of the usual output-major
-//! matrix) so that both the forward accumulation `out += h_j W2[j]` and the
-//! backward `delta_h_j = W2[j] . delta_out` run over contiguous memory.
+//! so hidden neuron `j` computes `h_j = tanh(b1_j + W1[j] . x)` and output
+//! `k` the logit `z_k = b2_k + W2[k] . h`.
 
 use crate::tanh::tanh;
 use serde::{Deserialize, Serialize};
@@ -165,9 +164,13 @@ impl Mlp {
     /// Output-layer net inputs (logits) for one input vector, written into
     /// `out` (length `n_out`). Allocation-free. `x` has length `n_in`.
     ///
+    /// Every sum runs in the order the training kernel uses (bias first,
+    /// then the terms in index order), so this gives the same bits as
+    /// training's evaluation and as [`crate::packed::PackedMlp`], the fast
+    /// copy for estimation.
+    ///
     /// # Panics
     /// If `x` or `out` has the wrong length (a programming error).
-    #[inline]
     pub fn logits(&self, x: &[f64], out: &mut [f64]) {
         let s = self.shape;
         assert!(
@@ -185,21 +188,18 @@ impl Mlp {
             let nb = BLOCK.min(s.n_hidden - j0);
             for (jj, hj) in h[..nb].iter_mut().enumerate() {
                 let j = j0 + jj;
-                let row = &w1[j * s.n_in..(j + 1) * s.n_in];
                 let mut a = b1[j];
-                for (w, xi) in row.iter().zip(x) {
+                for (w, xi) in w1[j * s.n_in..(j + 1) * s.n_in].iter().zip(x) {
                     a += w * xi;
                 }
-                *hj = a;
+                *hj = tanh(a);
             }
-            for hj in &mut h[..nb] {
-                *hj = tanh(*hj);
-            }
-            for (jj, &hj) in h[..nb].iter().enumerate() {
-                let j = j0 + jj;
-                let row = &w2[j * s.n_out..(j + 1) * s.n_out];
-                for (o, w) in out.iter_mut().zip(row) {
-                    *o += hj * w;
+            for (k, o) in out.iter_mut().enumerate() {
+                for (w, hj) in w2[k * s.n_hidden + j0..k * s.n_hidden + j0 + nb]
+                    .iter()
+                    .zip(&h[..nb])
+                {
+                    *o += w * hj;
                 }
             }
             j0 += nb;
@@ -224,6 +224,43 @@ impl Mlp {
         self.logits(x, scratch);
         argmax(scratch)
     }
+}
+
+/// `sum_i a[i] b[i]` with four accumulators, in a fixed order (so every
+/// machine gets the same bits), vectorizable.
+#[inline(always)]
+pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    let (ra, rb) = (ca.remainder(), cb.remainder());
+    let mut acc = [0.0f64; 4];
+    for (x, y) in ca.zip(cb) {
+        for l in 0..4 {
+            acc[l] += x[l] * y[l];
+        }
+    }
+    let mut s = (acc[0] + acc[1]) + (acc[2] + acc[3]);
+    for (x, y) in ra.iter().zip(rb) {
+        s += x * y;
+    }
+    s
+}
+
+/// `sum_i a[i]` with four accumulators, in a fixed order.
+#[inline(always)]
+pub(crate) fn sum(a: &[f64]) -> f64 {
+    let c = a.chunks_exact(4);
+    let r = c.remainder();
+    let mut acc = [0.0f64; 4];
+    for x in c {
+        for l in 0..4 {
+            acc[l] += x[l];
+        }
+    }
+    let mut s = (acc[0] + acc[1]) + (acc[2] + acc[3]);
+    for x in r {
+        s += x;
+    }
+    s
 }
 
 /// Index of the largest value (the first on ties; NaN never wins).
@@ -285,7 +322,7 @@ mod tests {
             .map(|k| {
                 p[s.b2_at() + k]
                     + (0..s.n_hidden)
-                        .map(|j| p[s.w2_at() + j * s.n_out + k] * h[j])
+                        .map(|j| p[s.w2_at() + k * s.n_hidden + j] * h[j])
                         .sum::<f64>()
             })
             .collect()
@@ -366,6 +403,17 @@ mod tests {
             Mlp::zeros(empty, OutputKind::Linear),
             Err(MlpError::EmptyLayer { .. })
         ));
+    }
+
+    #[test]
+    fn reductions_handle_every_remainder() {
+        for n in 0..11 {
+            let a: Vec<f64> = (0..n).map(|i| i as f64 + 1.0).collect();
+            let b: Vec<f64> = (0..n).map(|i| 2.0 - i as f64).collect();
+            let want_dot: f64 = a.iter().zip(&b).map(|(x, y)| x * y).sum();
+            assert_eq!(dot(&a, &b), want_dot);
+            assert_eq!(sum(&a), a.iter().sum::<f64>());
+        }
     }
 
     #[test]

@@ -14,6 +14,8 @@ pub struct Scaling {
     max: Vec<f64>,
     /// `2 / (max - min)`, or 0 for a zero-width range.
     gain: Vec<f64>,
+    /// 1, or 0 for a zero-width range (so that the map is branch-free).
+    one: Vec<f64>,
 }
 
 /// Why a scaling could not be made.
@@ -113,7 +115,16 @@ impl Scaling {
             let zero = width <= ZERO_WIDTH * lo.abs().max(hi.abs()).max(f64::MIN_POSITIVE);
             gain.push(if zero { 0.0 } else { 2.0 / width });
         }
-        Ok(Scaling { min, max, gain })
+        let one = gain
+            .iter()
+            .map(|&g| if g == 0.0 { 0.0 } else { 1.0 })
+            .collect();
+        Ok(Scaling {
+            min,
+            max,
+            gain,
+            one,
+        })
     }
 
     /// Number of inputs.
@@ -147,8 +158,15 @@ impl Scaling {
     /// [-1, 1], linearly.
     #[inline]
     pub fn apply(&self, x: &[f64], out: &mut [f64]) {
-        for (((o, &v), &lo), &g) in out.iter_mut().zip(x).zip(&self.min).zip(&self.gain) {
-            *o = if g == 0.0 { 0.0 } else { g * (v - lo) - 1.0 };
+        for ((((o, &v), &lo), &g), &one) in out
+            .iter_mut()
+            .zip(x)
+            .zip(&self.min)
+            .zip(&self.gain)
+            .zip(&self.one)
+        {
+            // 0 * (v - lo) - 0 = 0 for a constant input with finite v
+            *o = g * (v - lo) - one;
         }
     }
 

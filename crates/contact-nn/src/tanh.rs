@@ -45,7 +45,8 @@ const C13: f64 = 1.0 / 6_227_020_800.0;
 /// `y` in `[-1000, 0]` (NaN gives `(1, NaN)`).
 #[inline(always)]
 fn reduce(y: f64) -> (f64, f64) {
-    let kf = (y * std::f64::consts::LOG2_E + SHIFTER) - SHIFTER;
+    let t = y * std::f64::consts::LOG2_E + SHIFTER;
+    let kf = t - SHIFTER;
     let r = (y - kf * LN2_HI) - kf * LN2_LO;
     // Estrin's scheme for q(r) = C1 + C2 r + ... + C13 r^12.
     let r2 = r * r;
@@ -63,8 +64,10 @@ fn reduce(y: f64) -> (f64, f64) {
     let d0 = b0 + b1 * r4;
     let d1 = b2 + C13 * r4;
     let q = d0 + d1 * r8;
-    // 2^k for k in [-1022, 0] (NaN converts to k = 0, harmless: r is NaN).
-    let scale = f64::from_bits(((kf as i64 + 1023) as u64) << 52);
+    // 2^k for k in [-1010, 0], from the bits of t = 1.5 2^52 + k, whose low
+    // bits hold k: integer add and shift only, so a loop of these
+    // vectorizes (a NaN t gives some finite scale, harmless: r is NaN).
+    let scale = f64::from_bits(t.to_bits().wrapping_add(1023) << 52);
     (scale, r * q)
 }
 

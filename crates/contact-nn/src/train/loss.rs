@@ -3,6 +3,7 @@
 use super::TrainError;
 use crate::mlp::OutputKind;
 use crate::tanh::exp_nonpositive;
+
 use serde::{Deserialize, Serialize};
 
 /// `C[true][decided]`: the cost of deciding class `decided` when the truth
@@ -94,87 +95,113 @@ impl Loss {
         }
     }
 
-    /// The loss of one row with logits `z` and label `t`. May overwrite `z`
-    /// (with the softmax probabilities).
-    #[inline]
+    /// The loss of one row with logits `z` and label `t`.
+    #[cfg(test)]
     pub(crate) fn value(&self, z: &mut [f64], t: usize) -> f64 {
-        match self {
-            Loss::SumSquares => z
-                .iter()
-                .enumerate()
-                .map(|(k, &v)| {
-                    let e = v - (k == t) as u8 as f64;
-                    e * e
-                })
-                .sum(),
-            Loss::CrossEntropy { cost, cost_weight } => {
-                let log_pt = softmax_log(z, t);
-                let mut l = -log_pt;
-                if let Some(c) = cost {
-                    l += cost_weight * dot(c.row(t), z);
-                }
-                l
-            }
-        }
+        self.block(z, 1, &[t], 1, 1.0, false).0
     }
 
-    /// The loss of one row and its gradient with respect to the logits,
-    /// written into `delta`. May overwrite `z`.
-    #[inline]
-    pub(crate) fn value_and_delta(&self, z: &mut [f64], t: usize, delta: &mut [f64]) -> f64 {
+    /// Losses of the first `b` samples of a block of logits stored
+    /// output-major (`z[k * stride + s]`), labels `labels[s]`: returns the
+    /// loss summed over the samples and how many are misclassified (the
+    /// argmax of the logits is not the label). With `delta`, overwrites `z`
+    /// with `scale` times the gradient of each sample's loss with respect
+    /// to its logits. Every loop runs over the samples, so it vectorizes.
+    #[inline(always)]
+    pub(crate) fn block(
+        &self,
+        z: &mut [f64],
+        stride: usize,
+        labels: &[usize],
+        b: usize,
+        scale: f64,
+        delta: bool,
+    ) -> (f64, usize) {
+        debug_assert!(b <= MAX_BLOCK && labels.len() >= b);
+        let n_out = z.len() / stride;
+        let labels = &labels[..b];
+        // competitive layer: first largest logit
+        let mut best = [f64::NEG_INFINITY; MAX_BLOCK];
+        let mut idx = [0usize; MAX_BLOCK];
+        for k in 0..n_out {
+            let zk = &z[k * stride..k * stride + b];
+            for s in 0..b {
+                if zk[s] > best[s] {
+                    best[s] = zk[s];
+                    idx[s] = k;
+                }
+            }
+        }
+        let wrong = (0..b).filter(|&s| idx[s] != labels[s]).count();
+        let mut loss = 0.0;
         match self {
             Loss::SumSquares => {
-                let mut l = 0.0;
-                for (k, (d, &v)) in delta.iter_mut().zip(z.iter()).enumerate() {
-                    let e = v - (k == t) as u8 as f64;
-                    l += e * e;
-                    *d = 2.0 * e;
-                }
-                l
-            }
-            Loss::CrossEntropy { cost, cost_weight } => {
-                let log_pt = softmax_log(z, t);
-                let p = &*z;
-                for (d, &pk) in delta.iter_mut().zip(p) {
-                    *d = pk;
-                }
-                delta[t] -= 1.0;
-                let mut l = -log_pt;
-                if let Some(c) = cost {
-                    let row = c.row(t);
-                    let expected = dot(row, p);
-                    l += cost_weight * expected;
-                    for ((d, &pk), &ck) in delta.iter_mut().zip(p).zip(row) {
-                        *d += cost_weight * pk * (ck - expected);
+                for k in 0..n_out {
+                    let zk = &mut z[k * stride..k * stride + b];
+                    for s in 0..b {
+                        let e = zk[s] - (labels[s] == k) as u8 as f64;
+                        loss += e * e;
+                        if delta {
+                            zk[s] = scale * (2.0 * e);
+                        }
                     }
                 }
-                l
+            }
+            Loss::CrossEntropy { cost, cost_weight } => {
+                // softmax over the outputs of each sample, shifted by its max
+                let mut sum = [0.0f64; MAX_BLOCK];
+                let mut zt = [0.0f64; MAX_BLOCK];
+                for s in 0..b {
+                    zt[s] = z[labels[s] * stride + s] - best[s];
+                }
+                for k in 0..n_out {
+                    let zk = &mut z[k * stride..k * stride + b];
+                    for s in 0..b {
+                        zk[s] = exp_nonpositive(zk[s] - best[s]);
+                        sum[s] += zk[s];
+                    }
+                }
+                for s in 0..b {
+                    let inv = 1.0 / sum[s];
+                    for k in 0..n_out {
+                        z[k * stride + s] *= inv;
+                    }
+                    // -ln p_t
+                    loss += sum[s].ln() - zt[s];
+                }
+                let mut expected = [0.0f64; MAX_BLOCK];
+                if let Some(c) = cost {
+                    for k in 0..n_out {
+                        let pk = &z[k * stride..k * stride + b];
+                        for s in 0..b {
+                            expected[s] += c.c[labels[s] * c.n + k] * pk[s];
+                        }
+                    }
+                    for &e in &expected[..b] {
+                        loss += cost_weight * e;
+                    }
+                }
+                if delta {
+                    for k in 0..n_out {
+                        let pk = &mut z[k * stride..k * stride + b];
+                        for s in 0..b {
+                            let p = pk[s];
+                            let mut d = p - (labels[s] == k) as u8 as f64;
+                            if let Some(c) = cost {
+                                d += cost_weight * p * (c.c[labels[s] * c.n + k] - expected[s]);
+                            }
+                            pk[s] = scale * d;
+                        }
+                    }
+                }
             }
         }
+        (loss, wrong)
     }
 }
 
-#[inline]
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
-}
-
-/// Turn logits into softmax probabilities in place and return `ln p_t`.
-#[inline]
-fn softmax_log(z: &mut [f64], t: usize) -> f64 {
-    let m = z.iter().fold(f64::NEG_INFINITY, |a, &b| a.max(b));
-    let zt = z[t] - m;
-    let mut sum = 0.0;
-    for v in z.iter_mut() {
-        *v = exp_nonpositive(*v - m);
-        sum += *v;
-    }
-    let inv = 1.0 / sum;
-    for v in z.iter_mut() {
-        *v *= inv;
-    }
-    zt - sum.ln()
-}
+/// Largest block [`Loss::block`] takes.
+pub(crate) const MAX_BLOCK: usize = super::kernel::BLOCK;
 
 #[cfg(test)]
 mod tests {

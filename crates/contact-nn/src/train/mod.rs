@@ -8,11 +8,14 @@
 
 pub mod adam;
 pub mod gdx;
+mod kernel;
 mod loss;
 
 pub use adam::AdamConfig;
 pub use gdx::GdxConfig;
 pub use loss::{CostMatrix, Loss};
+
+pub(crate) use kernel::{Workspace, accumulate_gradient, evaluate};
 
 use crate::init::{InitConfig, init_net};
 use crate::mlp::{Mlp, MlpError, Shape};
@@ -274,24 +277,6 @@ impl History {
     }
 }
 
-/// Buffers for one sample's forward and backward pass.
-pub(crate) struct Workspace {
-    h: Vec<f64>,
-    z: Vec<f64>,
-    delta: Vec<f64>,
-}
-
-impl Workspace {
-    pub(crate) fn new(net: &Mlp) -> Workspace {
-        let s = net.shape();
-        Workspace {
-            h: vec![0.0; s.n_hidden],
-            z: vec![0.0; s.n_out],
-            delta: vec![0.0; s.n_out],
-        }
-    }
-}
-
 /// Sum of the loss and count of misclassified rows over some rows.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub(crate) struct Totals {
@@ -308,94 +293,6 @@ impl Totals {
             self.wrong as f64 / self.rows as f64
         }
     }
-}
-
-/// Loss and misclassification of `net` on every row of `data`, forward
-/// only (the loss summed over rows, not yet averaged).
-pub(crate) fn evaluate(net: &Mlp, data: &Dataset, loss: &Loss, ws: &mut Workspace) -> Totals {
-    let mut t = Totals::default();
-    for i in 0..data.len() {
-        net.logits(data.row(i), &mut ws.z);
-        let label = data.label(i);
-        t.loss += loss.value(&mut ws.z, label);
-        // loss.value may have turned the logits into probabilities: the
-        // argmax is the same either way.
-        t.wrong += (crate::mlp::argmax(&ws.z) != label) as usize;
-        t.rows += 1;
-    }
-    t
-}
-
-/// Add the gradient of the loss summed over `rows` of `data`, times
-/// `scale`, into `grad` (same layout as the parameters), and return the
-/// totals. One forward and one backward pass per row, allocation-free.
-pub(crate) fn accumulate_gradient(
-    net: &Mlp,
-    data: &Dataset,
-    rows: impl Iterator<Item = usize>,
-    loss: &Loss,
-    scale: f64,
-    grad: &mut [f64],
-    ws: &mut Workspace,
-) -> Totals {
-    let s = net.shape();
-    let p = net.params();
-    let (n_in, nh, n_out) = (s.n_in, s.n_hidden, s.n_out);
-    let (w1, rest) = p.split_at(s.b1_at());
-    let (b1, rest) = rest.split_at(nh);
-    let (w2, b2) = rest.split_at(nh * n_out);
-    let (gw1, grest) = grad.split_at_mut(s.b1_at());
-    let (gb1, grest) = grest.split_at_mut(nh);
-    let (gw2, gb2) = grest.split_at_mut(nh * n_out);
-    let mut t = Totals::default();
-    for i in rows {
-        let x = data.row(i);
-        let label = data.label(i);
-        // forward
-        for j in 0..nh {
-            let row = &w1[j * n_in..(j + 1) * n_in];
-            let mut a = b1[j];
-            for (w, xi) in row.iter().zip(x) {
-                a += w * xi;
-            }
-            ws.h[j] = a;
-        }
-        for h in ws.h.iter_mut() {
-            *h = crate::tanh::tanh(*h);
-        }
-        ws.z.copy_from_slice(b2);
-        for (j, &hj) in ws.h.iter().enumerate() {
-            for (z, w) in ws.z.iter_mut().zip(&w2[j * n_out..(j + 1) * n_out]) {
-                *z += hj * w;
-            }
-        }
-        t.wrong += (crate::mlp::argmax(&ws.z) != label) as usize;
-        t.rows += 1;
-        t.loss += loss.value_and_delta(&mut ws.z, label, &mut ws.delta);
-        for d in ws.delta.iter_mut() {
-            *d *= scale;
-        }
-        // backward
-        for (g, d) in gb2.iter_mut().zip(&ws.delta) {
-            *g += d;
-        }
-        for j in 0..nh {
-            let hj = ws.h[j];
-            let w2j = &w2[j * n_out..(j + 1) * n_out];
-            let gw2j = &mut gw2[j * n_out..(j + 1) * n_out];
-            let mut back = 0.0;
-            for ((g, w), d) in gw2j.iter_mut().zip(w2j).zip(&ws.delta) {
-                *g += hj * d;
-                back += w * d;
-            }
-            let dh = back * (1.0 - hj * hj);
-            gb1[j] += dh;
-            for (g, xi) in gw1[j * n_in..(j + 1) * n_in].iter_mut().zip(x) {
-                *g += dh * xi;
-            }
-        }
-    }
-    t
 }
 
 /// The optimizer and its parameters.
