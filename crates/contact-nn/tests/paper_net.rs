@@ -1,0 +1,172 @@
+//! The paper's net trained on simulated samples of the block-corner task:
+//! it must beat chance by far, survive its model file, and refuse another
+//! task.
+
+use contact_model::{Estimator, LabelledSample, Scorer, SensedSample, Task};
+use contact_nn::estimator::{NetEstimator, SampleSets};
+use contact_nn::model_file::{self, ModelFileError};
+use contact_nn::train::Algorithm;
+use contact_nn::{Confusion, Preset, StopReason, train_net};
+use contact_sim::Simulator;
+
+fn task() -> Task {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../data/tasks/block-corner.toml"
+    );
+    Task::from_toml_str(&std::fs::read_to_string(path).unwrap(), "block-corner.toml").unwrap()
+}
+
+fn samples(task: &Task, per_state: usize, seed: u64) -> Vec<LabelledSample> {
+    Simulator::new(task)
+        .balanced(per_state, seed)
+        .unwrap()
+        .iter()
+        .map(|s| s.labelled())
+        .collect()
+}
+
+fn trained(task: &Task, epochs: usize) -> (contact_nn::TrainedNet, Vec<LabelledSample>) {
+    let train = samples(task, 112, 11);
+    let test = samples(task, 30, 12);
+    let mut cfg = Preset::Paper.config(task, 15).unwrap();
+    if let Algorithm::Gdx(g) = &mut cfg.algorithm {
+        g.epochs = epochs;
+    }
+    let sets = SampleSets {
+        train: &train,
+        validation: None,
+        test: Some(&test),
+    };
+    let t = train_net(task, sets, &cfg, "paper", 5, &mut |_| {}).unwrap();
+    (t, test)
+}
+
+#[test]
+fn paper_net_beats_chance_by_far_on_an_independent_test_set() {
+    let task = task();
+    let (t, test) = trained(&task, 300);
+    let c = Confusion::of(&t.estimator, &test);
+    let mis = c.misclassification();
+    // chance is 8/9; the paper reports 8% after full training
+    assert!(mis < 0.4, "test misclassification {mis}");
+    // the recorded history is Figure 4's data and agrees with the estimator
+    let h = &t.history;
+    assert_eq!(h.stop, StopReason::Epochs);
+    assert_eq!(h.epochs.len(), 301);
+    let last = h.epochs.last().unwrap();
+    assert_eq!(last.test_misclass, Some(mis));
+    assert!(last.train_error < h.epochs[0].train_error);
+    assert!(h.epochs[0].test_misclass.unwrap() > last.test_misclass.unwrap());
+}
+
+#[test]
+fn a_model_file_gives_back_the_same_estimator_and_refuses_another_task() {
+    let task = task();
+    let (t, test) = trained(&task, 30);
+    let bytes = model_file::to_bytes(t.estimator.model()).unwrap();
+    let model = model_file::from_bytes(&bytes, &task).unwrap();
+    assert_eq!(&model, t.estimator.model());
+    let est = NetEstimator::new(model, &task).unwrap();
+    let (mut a, mut b) = (vec![0.0; 9], vec![0.0; 9]);
+    for s in &test {
+        assert_eq!(est.estimate(&s.sensed), t.estimator.estimate(&s.sensed));
+        est.scores(&s.sensed, &mut a).unwrap();
+        t.estimator.scores(&s.sensed, &mut b).unwrap();
+        assert_eq!(a, b);
+    }
+    // the same geometry with other uncertainty bounds is another task
+    let other = task.with_uncertainty_scaled(2.0).unwrap();
+    assert_ne!(other.fingerprint(), task.fingerprint());
+    match model_file::from_bytes(&bytes, &other) {
+        Err(ModelFileError::WrongTask { model_task, .. }) => assert_eq!(model_task, "block-corner"),
+        r => panic!("expected WrongTask, got {r:?}"),
+    }
+    assert!(NetEstimator::new(t.estimator.model().clone(), &other).is_err());
+}
+
+#[test]
+fn non_finite_input_is_an_error_not_a_guess() {
+    let task = task();
+    let (t, _) = trained(&task, 5);
+    assert_eq!(t.estimator.name(), "net");
+    let s = SensedSample {
+        fx: f64::NAN,
+        ..SensedSample::default()
+    };
+    assert!(matches!(
+        t.estimator.estimate(&s),
+        Err(contact_model::EstimateError::NotFinite { field: "fx", .. })
+    ));
+    let s = SensedSample {
+        tau: f64::INFINITY,
+        ..SensedSample::default()
+    };
+    assert!(t.estimator.scores(&s, &mut [0.0; 9]).is_err());
+}
+
+#[test]
+fn same_seed_same_model_bytes_on_any_thread_count() {
+    let task = task();
+    let train = samples(&task, 20, 3);
+    let cfg = Preset::Modern.config(&task, 8).unwrap();
+    let run = || {
+        let sets = SampleSets {
+            train: &train,
+            validation: Some(&train[..60]),
+            test: None,
+        };
+        let t = train_net(&task, sets, &cfg, "modern", 9, &mut |_| {}).unwrap();
+        model_file::to_bytes(t.estimator.model()).unwrap()
+    };
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap()
+        .install(run);
+    let two = rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .build()
+        .unwrap()
+        .install(run);
+    assert_eq!(one, two);
+    assert_eq!(one, run());
+}
+
+/// Full trainings of both presets (about a second in release; run with
+/// `cargo test --release -p contact-nn -- --ignored`).
+#[test]
+#[ignore]
+fn both_presets_fully_trained_come_near_the_papers_eight_percent() {
+    let task = task();
+    let train = samples(&task, 112, 21);
+    let val = samples(&task, 28, 22);
+    let test = samples(&task, 30, 23);
+    let mut rates = Vec::new();
+    for preset in [Preset::Paper, Preset::Modern] {
+        let cfg = preset.config(&task, 15).unwrap();
+        let validation = (preset == Preset::Modern).then_some(&val[..]);
+        let sets = SampleSets {
+            train: &train,
+            validation,
+            test: Some(&test),
+        };
+        let t = train_net(&task, sets, &cfg, preset.name(), 1, &mut |_| {}).unwrap();
+        let c = Confusion::of(&t.estimator, &test);
+        eprintln!(
+            "{}: test {:.4}, non-contiguous {:.4}",
+            preset.name(),
+            c.misclassification(),
+            c.noncontiguous_rate(&task)
+        );
+        rates.push((c.misclassification(), c.noncontiguous_rate(&task)));
+    }
+    assert!(rates[0].0 < 0.15, "paper preset: {:?}", rates[0]);
+    assert!(rates[1].0 < 0.10, "modern preset: {:?}", rates[1]);
+    assert!(
+        rates[1].1 <= rates[0].1 + 0.01,
+        "modern non-contiguous {:?} vs paper {:?}",
+        rates[1],
+        rates[0]
+    );
+}
