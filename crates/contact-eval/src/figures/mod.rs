@@ -9,10 +9,13 @@
 //!   confusion matrices side by side).
 //! * [`lines`]: line charts: Figure 4 (misclassification per epoch), the
 //!   sweeps (mean with a spread bar), error against uncertainty size.
+//! * [`fig3`]: Figure 3, from the analytical domains.
 
+pub mod fig3;
 pub mod heatmap;
 pub mod lines;
 
+pub use fig3::{Figure3Config, figure3};
 pub use heatmap::{confusion_pair, contiguity_heatmap, figure6};
 pub use lines::{Legend, LineChart, LineStyle, Series, line_chart};
 
