@@ -201,11 +201,39 @@ pub fn read_header<const LIMIT: usize>(
     Ok((version, rest))
 }
 
-/// Decode a payload with bincode, every length capped by `LIMIT` bytes.
+/// Decode a payload with bincode, every length capped before allocation:
+/// by `LIMIT` bytes, and by a small multiple of the payload's own size (a
+/// valid payload never declares more than it holds, while a corrupt length
+/// must not make the decoder allocate gigabytes).
 pub fn decode_payload<T: DeserializeOwned, const LIMIT: usize>(
     payload: &[u8],
 ) -> Result<T, CodecError> {
-    let config = bincode::config::standard().with_limit::<LIMIT>();
+    // bincode's limit is a type parameter: take the smallest bucket that
+    // holds 4 times the payload, or LIMIT itself if that is smaller
+    let want = payload.len().saturating_mul(4);
+    macro_rules! bucket {
+        ($($b:expr),*) => {{
+            $(
+                if $b < LIMIT && want <= $b {
+                    return decode_at::<T, { $b }>(payload);
+                }
+            )*
+            decode_at::<T, LIMIT>(payload)
+        }};
+    }
+    bucket!(
+        1 << 12,
+        1 << 16,
+        1 << 20,
+        1 << 24,
+        1 << 28,
+        1 << 30,
+        1 << 32
+    )
+}
+
+fn decode_at<T: DeserializeOwned, const BUCKET: usize>(payload: &[u8]) -> Result<T, CodecError> {
+    let config = bincode::config::standard().with_limit::<BUCKET>();
     let (value, used) =
         bincode::serde::decode_from_slice(payload, config).map_err(|e| CodecError::Corrupt {
             message: e.to_string(),
@@ -403,5 +431,23 @@ mod tests {
                 assert_eq!(v.len(), s.len());
             }
         }
+    }
+
+    /// Fuzz finding (cargo fuzz, samples_bincode): a string length of
+    /// gigabytes in a 21-byte payload made bincode allocate it before
+    /// reading. The limit now follows the payload's size.
+    #[test]
+    fn huge_declared_string_length_is_refused_without_allocating() {
+        let bytes = [
+            0x43, 0x4e, 0x54, 0x43, 0x54, 0x53, 0x4d, 0x50, 0x01, 0x00, 0x00, 0x00, 0x15, 0x00,
+            0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0xfc, 0xff, 0xff, 0xd6, 0xb2, 0xaf, 0xfe, 0xff,
+            0xff, 0xff, 0xff, 0xd5, 0x00, 0xff, 0xd5, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00,
+        ];
+        let text = include_str!("../../../data/tasks/block-corner.toml");
+        let task = contact_model::Task::from_toml_str(text, "block-corner.toml").unwrap();
+        assert!(matches!(
+            decode_samples(&bytes, &task),
+            Err(CodecError::Corrupt { .. })
+        ));
     }
 }
