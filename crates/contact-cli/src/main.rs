@@ -8,6 +8,7 @@
 mod common;
 mod estimate;
 mod simulate;
+mod train;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -27,6 +28,9 @@ enum Command {
     Simulate(simulate::Args),
     /// Estimate the contact state of every sample of a sample file.
     Estimate(estimate::Args),
+    /// Train the neural estimator on labelled sample files and write its
+    /// model file.
+    Train(train::Args),
 }
 
 fn main() -> ExitCode {
@@ -34,6 +38,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Simulate(a) => simulate::run(&a),
         Command::Estimate(a) => estimate::run(&a),
+        Command::Train(a) => train::run(&a),
     };
     match result {
         Ok(code) => code,

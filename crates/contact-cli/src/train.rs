@@ -1,0 +1,173 @@
+//! `contact train`: train the neural estimator on labelled sample files and
+//! write its model file.
+
+use crate::common::{CliError, load_task};
+use contact_model::{LabelledSample, Task};
+use contact_nn::estimator::SampleSets;
+use contact_nn::{Confusion, Preset, model_file, train_net};
+use contact_sim::files;
+use contact_sim::format::read_labelled;
+use indicatif::{ProgressBar, ProgressStyle};
+use std::io::{BufReader, IsTerminal};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Instant;
+
+/// Training presets.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PresetArg {
+    /// The paper's net: linear outputs, sum of squares, MATLAB's traingdx
+    /// (momentum and variable learning rate), 2000 epochs.
+    Paper,
+    /// Softmax outputs, cross-entropy plus a contiguity cost, Adam, early
+    /// stopping on the validation set.
+    Modern,
+}
+
+/// Arguments of `contact train`.
+#[derive(clap::Args, Debug)]
+#[command(after_help = "\
+Inputs: labelled sample CSV files (columns state, x, y (mm), phi (rad), fx, fy (N), tau (N mm), \
+as `contact simulate` writes them). The test set is only measured (every epoch, for the \
+learning curve), never trained on. The validation set, if given, stops training early and \
+picks the weights: the modern preset without one trains for its full epoch budget.
+
+The same files, preset, hidden size and seed give the same model file on any machine and \
+thread count. An existing output file is never replaced unless --force is given.")]
+pub struct Args {
+    /// Task file (TOML) the samples were drawn for.
+    #[arg(long, value_name = "FILE")]
+    pub task: PathBuf,
+    /// Training samples (CSV).
+    #[arg(long, value_name = "TRAIN.csv")]
+    pub data: PathBuf,
+    /// Independent test samples (CSV).
+    #[arg(long, value_name = "TEST.csv")]
+    pub test: PathBuf,
+    /// Validation samples for early stopping (CSV).
+    #[arg(long, value_name = "VAL.csv")]
+    pub validation: Option<PathBuf>,
+    /// Hidden (tanh) neurons.
+    #[arg(long, value_name = "N", default_value_t = 15, value_parser = clap::value_parser!(u32).range(1..=10_000))]
+    pub hidden: u32,
+    /// Training preset.
+    #[arg(long, value_enum, default_value_t = PresetArg::Paper)]
+    pub preset: PresetArg,
+    /// Seed of the initial weights and the mini-batch order.
+    #[arg(long, value_name = "S", default_value_t = 1)]
+    pub seed: u64,
+    /// Output model file.
+    #[arg(long, value_name = "FILE")]
+    pub out: PathBuf,
+    /// Replace the output file if it exists.
+    #[arg(long)]
+    pub force: bool,
+}
+
+fn read(path: &Path, task: &Task) -> Result<Vec<LabelledSample>, CliError> {
+    let file = std::fs::File::open(path).map_err(|source| CliError::Read {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    read_labelled(BufReader::new(file), task).map_err(|source| CliError::Format {
+        context: path.display().to_string(),
+        source,
+    })
+}
+
+fn progress_bar(epochs: u64) -> ProgressBar {
+    if !std::io::stderr().is_terminal() {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::new(epochs);
+    if let Ok(style) =
+        ProgressStyle::with_template("{spinner} training [{bar:40}] epoch {pos}/{len} {msg}")
+    {
+        bar.set_style(style.progress_chars("=> "));
+    }
+    bar
+}
+
+/// Run `contact train`.
+pub fn run(a: &Args) -> Result<ExitCode, CliError> {
+    let task = load_task(&a.task)?;
+    if !a.force && std::fs::symlink_metadata(&a.out).is_ok() {
+        return Err(files::FileError::Exists {
+            path: a.out.clone(),
+        }
+        .into());
+    }
+    let train = read(&a.data, &task)?;
+    let test = read(&a.test, &task)?;
+    let validation = a
+        .validation
+        .as_deref()
+        .map(|p| read(p, &task))
+        .transpose()?;
+    let preset = match a.preset {
+        PresetArg::Paper => Preset::Paper,
+        PresetArg::Modern => Preset::Modern,
+    };
+    let cfg = preset
+        .config(&task, a.hidden as usize)
+        .map_err(|e| CliError::Method(e.to_string()))?;
+    let epochs = match &cfg.algorithm {
+        contact_nn::train::Algorithm::Gdx(g) => g.epochs,
+        contact_nn::train::Algorithm::Adam(c) => c.epochs,
+    };
+    let bar = progress_bar(epochs as u64);
+    let sets = SampleSets {
+        train: &train,
+        validation: validation.as_deref(),
+        test: Some(&test),
+    };
+    let start = Instant::now();
+    let trained = train_net(&task, sets, &cfg, preset.name(), a.seed, &mut |r| {
+        bar.set_position(r.epoch as u64);
+        if r.epoch % 10 == 0 {
+            let test = r
+                .test_misclass
+                .map_or(String::new(), |t| format!(", test {:.1}%", 100.0 * t));
+            bar.set_message(format!("train {:.1}%{test}", 100.0 * r.train_misclass));
+        }
+    })
+    .map_err(|e| CliError::Method(e.to_string()))?;
+    let seconds = start.elapsed().as_secs_f64();
+    bar.finish_and_clear();
+    let bytes = model_file::to_bytes(trained.estimator.model())
+        .map_err(|e| CliError::Method(e.to_string()))?;
+    files::write_atomic(&a.out, a.force, &bytes)?;
+    let h = &trained.history;
+    let last = h.epochs.last().map_or(0, |r| r.epoch);
+    let train_c = Confusion::of(&trained.estimator, &train);
+    let test_c = Confusion::of(&trained.estimator, &test);
+    println!(
+        "trained {} preset, 6-{}-{} net, on {} samples in {:.3} s: {} epochs ({:?}), weights of epoch {}",
+        preset.name(),
+        a.hidden,
+        task.states().len(),
+        train.len(),
+        seconds,
+        last,
+        h.stop,
+        h.best_epoch
+    );
+    println!(
+        "training misclassification: {:.2}%",
+        100.0 * train_c.misclassification()
+    );
+    if let Some(v) = &validation {
+        println!(
+            "validation misclassification: {:.2}%",
+            100.0 * Confusion::of(&trained.estimator, v).misclassification()
+        );
+    }
+    println!(
+        "test misclassification: {:.2}% ({} samples), non-contiguous confusions: {:.2}%",
+        100.0 * test_c.misclassification(),
+        test.len(),
+        100.0 * test_c.noncontiguous_rate(&task)
+    );
+    println!("model written to {}", a.out.display());
+    Ok(ExitCode::SUCCESS)
+}
