@@ -1,0 +1,297 @@
+//! `cargo xtask reproduce-paper`: the paper's data sets, simulated from the
+//! default task.
+//!
+//! | set          | per state      | why                                        |
+//! |--------------|----------------|--------------------------------------------|
+//! | `train`      | 112            | the paper's 1000 training examples, rounded up to a balanced 1008 |
+//! | `validation` | 112            | as large as the training set, for early stopping and model choice |
+//! | `test`       | 30             | the paper's independent test set (Figure 6's percentages are multiples of 1/30) |
+//! | `test-large` | 10,000 (1,000 with `--quick`) | tight confidence intervals for the comparison |
+//!
+//! Each set has its own seed, derived from `--seed` (see [`set_seed`]), and
+//! is written as CSV with the truth columns, plus `manifest.json`
+//! describing all of them. Files in the output folder are replaced: it is
+//! a build output.
+
+use contact_model::Task;
+use contact_sim::format::SampleWriter;
+use contact_sim::{Simulator, files};
+use serde::Serialize;
+use std::path::{Path, PathBuf};
+
+/// Arguments of `cargo xtask reproduce-paper`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Output folder [default: target/reproduce-paper in the workspace].
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Base seed; each set's seed is derived from it.
+    #[arg(long, value_name = "S", default_value_t = 2026)]
+    pub seed: u64,
+    /// A smaller large test set (1,000 per state instead of 10,000).
+    #[arg(long)]
+    pub quick: bool,
+    /// Task file [default: data/tasks/block-corner.toml in the workspace].
+    #[arg(long, value_name = "FILE")]
+    pub task: Option<PathBuf>,
+}
+
+/// Why the task failed.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// A file could not be read.
+    #[error("cannot read {path}: {source}")]
+    Read {
+        /// The file.
+        path: PathBuf,
+        /// The system's error.
+        source: std::io::Error,
+    },
+    /// The task file is invalid.
+    #[error("{0}")]
+    Task(#[from] contact_model::TaskError),
+    /// The simulator failed.
+    #[error("{0}")]
+    Sim(#[from] contact_sim::SimError),
+    /// An output file could not be written.
+    #[error("{0}")]
+    File(#[from] files::FileError),
+    /// The output folder could not be made.
+    #[error("cannot create {path}: {source}")]
+    Folder {
+        /// The folder.
+        path: PathBuf,
+        /// The system's error.
+        source: std::io::Error,
+    },
+    /// A sample file could not be written.
+    #[error("cannot write {path}: {source}")]
+    Format {
+        /// The file.
+        path: PathBuf,
+        /// The problem.
+        source: contact_sim::format::FormatError,
+    },
+    /// The manifest could not be encoded.
+    #[error("cannot encode the manifest: {0}")]
+    Manifest(#[from] serde_json::Error),
+}
+
+/// One data set to simulate.
+#[derive(Debug, Clone, Serialize)]
+pub struct SetSpec {
+    /// Name, also the file stem.
+    pub name: &'static str,
+    /// Samples per state.
+    pub per_state: usize,
+    /// Index of the set, for its seed.
+    pub index: u64,
+}
+
+/// The paper's sets.
+pub fn paper_sets(quick: bool) -> Vec<SetSpec> {
+    vec![
+        SetSpec {
+            name: "train",
+            per_state: 112,
+            index: 0,
+        },
+        SetSpec {
+            name: "validation",
+            per_state: 112,
+            index: 1,
+        },
+        SetSpec {
+            name: "test",
+            per_state: 30,
+            index: 2,
+        },
+        SetSpec {
+            name: "test-large",
+            per_state: if quick { 1_000 } else { 10_000 },
+            index: 3,
+        },
+    ]
+}
+
+/// Seed of set `index` under base seed `seed`: one SplitMix64 step of
+/// `seed + index * golden`, so sets of neighbouring base seeds do not share
+/// seeds.
+pub fn set_seed(seed: u64, index: u64) -> u64 {
+    let mut z = seed.wrapping_add(index.wrapping_add(1).wrapping_mul(0x9E37_79B9_7F4A_7C15));
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+#[derive(Serialize)]
+struct WrittenSet {
+    name: &'static str,
+    file: String,
+    per_state: usize,
+    samples: usize,
+    seed: u64,
+}
+
+#[derive(Serialize)]
+struct Manifest {
+    task: String,
+    task_file: String,
+    task_fingerprint: String,
+    base_seed: u64,
+    states: Vec<u32>,
+    format: &'static str,
+    /// File names relative to the manifest's folder.
+    sets: Vec<WrittenSet>,
+}
+
+fn workspace_root() -> PathBuf {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    std::fs::canonicalize(&root).unwrap_or(root)
+}
+
+/// Run `cargo xtask reproduce-paper`.
+pub fn run(a: &Args) -> Result<(), Error> {
+    let root = workspace_root();
+    let task_path = a
+        .task
+        .clone()
+        .unwrap_or_else(|| root.join("data/tasks/block-corner.toml"));
+    let out = a
+        .out
+        .clone()
+        .unwrap_or_else(|| root.join("target/reproduce-paper"));
+    let text = std::fs::read_to_string(&task_path).map_err(|source| Error::Read {
+        path: task_path.clone(),
+        source,
+    })?;
+    let task = Task::from_toml_str(&text, &task_path.display().to_string())?;
+    std::fs::create_dir_all(&out).map_err(|source| Error::Folder {
+        path: out.clone(),
+        source,
+    })?;
+    let written = write_sets(&task, &out, a.seed, &paper_sets(a.quick))?;
+    let manifest = Manifest {
+        task: task.name.clone(),
+        task_file: task_path.display().to_string(),
+        task_fingerprint: task.fingerprint().to_string(),
+        base_seed: a.seed,
+        states: task.states().iter().map(|(_, s)| s.number).collect(),
+        format: "CSV with truth columns (contact_sim::format)",
+        sets: written,
+    };
+    let manifest_path = out.join("manifest.json");
+    files::write_atomic(&manifest_path, true, &serde_json::to_vec_pretty(&manifest)?)?;
+    println!(
+        "reproduce-paper: task {} ({} states), base seed {}",
+        task.name,
+        task.states().len(),
+        a.seed
+    );
+    for s in &manifest.sets {
+        println!(
+            "  {:<11} {:>7} samples ({:>6} per state, seed {:>20}) -> {}",
+            s.name,
+            s.samples,
+            s.per_state,
+            s.seed,
+            out.join(&s.file).display()
+        );
+    }
+    println!("  manifest: {}", manifest_path.display());
+    println!("The estimators' training and evaluation on these sets come with the full harness.");
+    Ok(())
+}
+
+fn write_csv<W: std::io::Write>(
+    w: W,
+    task: &Task,
+    samples: &[contact_sim::Sample],
+) -> Result<(), contact_sim::format::FormatError> {
+    let mut writer = SampleWriter::new(w, task, true)?;
+    for x in samples {
+        writer.write(x)?;
+    }
+    writer.finish()?;
+    Ok(())
+}
+
+fn write_sets(
+    task: &Task,
+    out: &Path,
+    seed: u64,
+    sets: &[SetSpec],
+) -> Result<Vec<WrittenSet>, Error> {
+    let sim = Simulator::new(task);
+    let mut written = Vec::new();
+    for set in sets {
+        let s = set_seed(seed, set.index);
+        let samples = sim.balanced(set.per_state, s)?;
+        let path = out.join(format!("{}.csv", set.name));
+        let mut failure = None;
+        let result = files::write_atomic_with(&path, true, |w| {
+            write_csv(w, task, &samples).map_err(|e| {
+                let m = e.to_string();
+                failure = Some(e);
+                std::io::Error::other(m)
+            })
+        });
+        if let Err(e) = result {
+            return Err(match failure {
+                Some(source) => Error::Format { path, source },
+                None => Error::File(e),
+            });
+        }
+        written.push(WrittenSet {
+            name: set.name,
+            file: format!("{}.csv", set.name),
+            per_state: set.per_state,
+            samples: samples.len(),
+            seed: s,
+        });
+    }
+    Ok(written)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn set_seeds_differ_between_sets_and_base_seeds() {
+        let mut seen = std::collections::BTreeSet::new();
+        for base in 0..50 {
+            for i in 0..4 {
+                assert!(seen.insert(set_seed(base, i)), "seed {base}/{i} repeats");
+            }
+        }
+    }
+
+    #[test]
+    fn the_training_set_is_the_papers_thousand_rounded_up_to_balanced() {
+        let sets = paper_sets(false);
+        let train = &sets[0];
+        assert_eq!(train.per_state, 1000usize.div_ceil(9));
+        assert_eq!(
+            sets.iter().find(|s| s.name == "test").map(|s| s.per_state),
+            Some(30)
+        );
+    }
+
+    #[test]
+    fn writes_every_set_with_its_row_count() {
+        let d = tempfile::tempdir().expect("temp dir");
+        let text = std::fs::read_to_string(workspace_root().join("data/tasks/block-corner.toml"))
+            .expect("task");
+        let task = Task::from_toml_str(&text, "block-corner.toml").expect("valid");
+        let sets = [SetSpec {
+            name: "tiny",
+            per_state: 2,
+            index: 0,
+        }];
+        let w = write_sets(&task, d.path(), 1, &sets).expect("writes");
+        assert_eq!(w[0].samples, 18);
+        let csv = std::fs::read_to_string(d.path().join("tiny.csv")).expect("reads");
+        assert_eq!(csv.lines().count(), 19);
+    }
+}
