@@ -6,6 +6,7 @@
 //! `contact-domains` and `contact-nn`. One module per subcommand.
 
 mod common;
+mod domains;
 mod estimate;
 mod simulate;
 mod train;
@@ -31,6 +32,8 @@ enum Command {
     /// Train the neural estimator on labelled sample files and write its
     /// model file.
     Train(train::Args),
+    /// Draw the analytical domains of a task (the paper's Figure 3) as SVG.
+    Domains(domains::Args),
 }
 
 fn main() -> ExitCode {
@@ -39,6 +42,7 @@ fn main() -> ExitCode {
         Command::Simulate(a) => simulate::run(&a),
         Command::Estimate(a) => estimate::run(&a),
         Command::Train(a) => train::run(&a),
+        Command::Domains(a) => domains::run(&a),
     };
     match result {
         Ok(code) => code,

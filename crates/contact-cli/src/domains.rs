@@ -1,0 +1,71 @@
+//! `contact domains`: the analytical domains of a task drawn as the paper's
+//! Figure 3 (SVG files in a folder).
+
+use crate::common::{CliError, load_task};
+use contact_domains::AnalyticEstimator;
+use contact_eval::figures::fig3::{Figure3Config, figure3};
+use contact_sim::files;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Arguments of `contact domains`.
+#[derive(clap::Args, Debug)]
+#[command(after_help = "\
+Writes figure3a.svg (uncertainty regions of the block vertices and obstacle edges), \
+figure3c.svg (sections phi = P of the configuration domains DC, with the sensed point), \
+figure3d.svg (dual-plane force domain of a single contact with the contact-point and \
+direction conditions), figure3e.svg (two single contacts at one orientation) and \
+figure3f.svg (their two-contact state). Existing files are kept unless --force is given.")]
+pub struct Args {
+    /// Task file (TOML).
+    #[arg(long, value_name = "FILE")]
+    pub task: PathBuf,
+    /// Sensed orientation of the sections, degrees.
+    #[arg(
+        long,
+        value_name = "P",
+        default_value_t = 2.0,
+        allow_negative_numbers = true
+    )]
+    pub phi_deg: f64,
+    /// Output folder (created if missing).
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Replace existing figure files.
+    #[arg(long)]
+    pub force: bool,
+}
+
+/// Run `contact domains`.
+pub fn run(a: &Args) -> Result<ExitCode, CliError> {
+    if !a.phi_deg.is_finite() || a.phi_deg.abs() > 80.0 {
+        return Err(CliError::Method(format!(
+            "--phi-deg is {}; allowed: a finite angle within [-80, 80] degrees",
+            a.phi_deg
+        )));
+    }
+    let task = load_task(&a.task)?;
+    let t = std::time::Instant::now();
+    let est = AnalyticEstimator::new(&task);
+    let build = t.elapsed();
+    let cfg = Figure3Config {
+        phi_deg: a.phi_deg,
+        ..Figure3Config::default()
+    };
+    let panels = figure3(&task, &est, &cfg).map_err(|e| CliError::Method(e.to_string()))?;
+    std::fs::create_dir_all(&a.out).map_err(|source| CliError::Read {
+        path: a.out.clone(),
+        source,
+    })?;
+    for (name, caption, svg) in &panels {
+        let path = a.out.join(name);
+        files::write_atomic(&path, a.force, svg.as_bytes())?;
+        println!("wrote {} ({caption})", path.display());
+    }
+    eprintln!(
+        "domains of {} basic contacts built in {:.1} us",
+        est.basic_contacts().len(),
+        build.as_secs_f64() * 1e6
+    );
+    Ok(ExitCode::SUCCESS)
+}
