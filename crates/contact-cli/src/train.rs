@@ -8,7 +8,7 @@ use contact_nn::{Confusion, Preset, model_file, train_net};
 use contact_sim::files;
 use contact_sim::format::read_labelled;
 use indicatif::{ProgressBar, ProgressStyle};
-use std::io::{BufReader, IsTerminal};
+use std::io::{BufReader, IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
@@ -139,9 +139,10 @@ pub fn run(a: &Args) -> Result<ExitCode, CliError> {
     files::write_atomic(&a.out, a.force, &bytes)?;
     let h = &trained.history;
     let last = h.epochs.last().map_or(0, |r| r.epoch);
+    let mut report: Vec<String> = Vec::new();
     let train_c = Confusion::of(&trained.estimator, &train);
     let test_c = Confusion::of(&trained.estimator, &test);
-    println!(
+    report.push(format!(
         "trained {} preset, 6-{}-{} net, on {} samples in {:.3} s: {} epochs ({:?}), weights of epoch {}",
         preset.name(),
         a.hidden,
@@ -151,23 +152,27 @@ pub fn run(a: &Args) -> Result<ExitCode, CliError> {
         last,
         h.stop,
         h.best_epoch
-    );
-    println!(
+    ));
+    report.push(format!(
         "training misclassification: {:.2}%",
         100.0 * train_c.misclassification()
-    );
+    ));
     if let Some(v) = &validation {
-        println!(
+        report.push(format!(
             "validation misclassification: {:.2}%",
             100.0 * Confusion::of(&trained.estimator, v).misclassification()
-        );
+        ));
     }
-    println!(
+    report.push(format!(
         "test misclassification: {:.2}% ({} samples), non-contiguous confusions: {:.2}%",
         100.0 * test_c.misclassification(),
         test.len(),
         100.0 * test_c.noncontiguous_rate(&task)
-    );
-    println!("model written to {}", a.out.display());
+    ));
+    report.push(format!("model written to {}", a.out.display()));
+    let mut out = std::io::stdout().lock();
+    for line in report {
+        writeln!(out, "{line}").map_err(CliError::Output)?;
+    }
     Ok(ExitCode::SUCCESS)
 }
