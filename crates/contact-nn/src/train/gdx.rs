@@ -61,7 +61,7 @@ impl Default for GdxConfig {
             lr_dec: 0.7,
             max_perf_inc: 1.04,
             mc: 0.9,
-            min_grad: 1e-10,
+            min_grad: 1e-5,
             max_fail: 6,
         }
     }
