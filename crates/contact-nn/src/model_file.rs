@@ -131,6 +131,30 @@ fn config() -> impl bincode::config::Config {
         .with_limit::<MAX_PAYLOAD>()
 }
 
+/// Decode the payload with every length bincode reads capped before it
+/// allocates: by the smallest limit that holds 4 times the payload (a valid
+/// payload never declares more than it holds), at most [`MAX_PAYLOAD`].
+/// Only a crafted file (one with a valid checksum) gets this far.
+fn decode_payload(body: &[u8]) -> Result<(PayloadV1, usize), ModelFileError> {
+    fn at<const LIMIT: usize>(body: &[u8]) -> Result<(PayloadV1, usize), ModelFileError> {
+        let cfg = bincode::config::standard()
+            .with_little_endian()
+            .with_limit::<LIMIT>();
+        bincode::serde::decode_from_slice(body, cfg)
+            .map_err(|e| ModelFileError::Decode(e.to_string()))
+    }
+    let want = body.len().saturating_mul(4);
+    if want <= 1 << 12 {
+        at::<{ 1 << 12 }>(body)
+    } else if want <= 1 << 16 {
+        at::<{ 1 << 16 }>(body)
+    } else if want <= 1 << 20 {
+        at::<{ 1 << 20 }>(body)
+    } else {
+        at::<MAX_PAYLOAD>(body)
+    }
+}
+
 /// Encode a model as the bytes of a model file.
 pub fn to_bytes(model: &NetModel) -> Result<Vec<u8>, ModelFileError> {
     let s = model.net.shape();
@@ -214,9 +238,7 @@ pub fn decode(bytes: &[u8]) -> Result<NetModel, ModelFileError> {
     if Sha256::digest(content).as_slice() != sum {
         return Err(ModelFileError::Checksum);
     }
-    let (payload, used): (PayloadV1, usize) =
-        bincode::serde::decode_from_slice(&content[HEADER..], config())
-            .map_err(|e| ModelFileError::Decode(e.to_string()))?;
+    let (payload, used) = decode_payload(&content[HEADER..])?;
     if used != len {
         return Err(ModelFileError::Decode(format!(
             "payload has {} unused bytes",
@@ -418,6 +440,28 @@ mod tests {
         let mut c = b.clone();
         c[12..20].copy_from_slice(&u64::MAX.to_le_bytes());
         assert_eq!(decode(&c), Err(ModelFileError::TooLarge(u64::MAX)));
+    }
+
+    #[test]
+    fn a_crafted_huge_length_is_refused_without_allocating_it() {
+        // a valid checksum over a payload whose first vector claims 2^40
+        // parameters: bincode must refuse before allocating
+        let b = to_bytes(&model(1)).unwrap();
+        let mut body = b[HEADER..b.len() - CHECKSUM].to_vec();
+        // n_in, n_hidden, n_out (varints), output kind, then the params length
+        body[4] = 253; // varint marker for a u64 length
+        body.splice(5..5, [0u8; 8]);
+        body[5..13].copy_from_slice(&(1u64 << 40).to_le_bytes());
+        let mut c = MAGIC.to_vec();
+        c.extend_from_slice(&VERSION.to_le_bytes());
+        c.extend_from_slice(&(body.len() as u64).to_le_bytes());
+        c.extend_from_slice(&body);
+        c.extend_from_slice(&Sha256::digest(&c));
+        assert!(
+            matches!(decode(&c), Err(ModelFileError::Decode(_))),
+            "{:?}",
+            decode(&c)
+        );
     }
 
     #[test]
