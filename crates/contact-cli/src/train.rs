@@ -17,7 +17,10 @@ use std::time::Instant;
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
 pub enum PresetArg {
     /// The paper's net: linear outputs, sum of squares, MATLAB's traingdx
-    /// (momentum and variable learning rate), 2000 epochs.
+    /// (momentum and variable learning rate), 2000 epochs. With
+    /// --validation it stops as MATLAB does (6 epochs without a new best),
+    /// which on the block-corner task is early and poor: the paper's
+    /// figures come without one.
     Paper,
     /// Softmax outputs, cross-entropy plus a contiguity cost, Adam, early
     /// stopping on the validation set.

@@ -25,6 +25,39 @@
 //! module does I/O: model files are bytes in and bytes out. Every random
 //! process takes a seed, and results do not depend on the thread count.
 //!
+//! # The two presets ([`Preset`])
+//!
+//! * **Paper**: 6-15-9, tanh hidden, linear outputs, one-hot targets, sum of
+//!   squared errors over the whole training set, Nguyen-Widrow
+//!   initialization, MATLAB's `traingdx` with its defaults (lr 0.01,
+//!   momentum 0.9, lr x1.05 after a decrease, x0.7 and the step rejected
+//!   after a rise of more than 4%), 2000 epochs. With a validation set it
+//!   stops as MATLAB does after 6 epochs without a new best validation
+//!   error and keeps the best weights; on the block-corner task that stops
+//!   it early (1008 training samples, seed 1: after 106 epochs, at 24% test
+//!   error), so run it without one to reproduce the paper (9-10% test
+//!   error after 2000 epochs, 5 seeds, example `sweep`).
+//! * **Modern**: softmax outputs, cross-entropy plus `lambda = 1` times the
+//!   expected contiguity cost `sum_d C[t][d] p_d` (`C` is 0 on the
+//!   diagonal, 1 between contiguous states, 3 between non-contiguous ones;
+//!   [`cost_matrix`]), mini-batch Adam (batch 32, step 0.01, L2 1e-4) with
+//!   early stopping (patience 40 epochs) on the validation set, keeping the
+//!   best weights.
+//!
+//! Why an expected-cost term rather than a class-weighted cross-entropy: a
+//! class weight can only say which *true* states matter, while the paper's
+//! concern is which *confusions* matter; the expected cost penalizes
+//! exactly the probability put on a costly decision, in proportion to its
+//! cost, and its gradient `lambda p_j (C[t][j] - E[C])` is cheap. The
+//! decision stays the argmax (the competitive layer). Measured (example
+//! `cost_ablation`, 5 seeds, 900 test samples each): on this task
+//! non-contiguous confusions are already rare without it (0.04% to 0.1% of
+//! test samples at 1x, 2x and 4x the uncertainty bounds), and
+//! `lambda = 0, 1, 3` give the same misclassification and non-contiguous
+//! rates within the seed spread: the states a net confuses are the
+//! neighbouring ones. The term is kept (it costs nothing) for tasks where
+//! that is not so.
+//!
 //! # Units
 //! The net's inputs are the sensed sample `(x, y)` mm, `phi` rad,
 //! `(fx, fy)` N, `tau` N mm, scaled per input to [-1, 1] over the training

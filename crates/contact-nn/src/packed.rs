@@ -219,6 +219,38 @@ mod tests {
         }
     }
 
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn avx2_and_baseline_code_agree_bit_for_bit() {
+        if !std::is_x86_feature_detected!("avx2") {
+            return;
+        }
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        let shape = Shape {
+            n_in: 6,
+            n_hidden: 15,
+            n_out: 9,
+        };
+        let net = init_net(
+            shape,
+            OutputKind::Linear,
+            &[true; 6],
+            &InitConfig { output_range: 1.0 },
+            &mut rng,
+        )
+        .unwrap();
+        let packed = PackedMlp::new(&net).unwrap();
+        for _ in 0..500 {
+            let x: Vec<f64> = (0..6).map(|_| 4.0 * rng.random::<f64>() - 2.0).collect();
+            let mut a = [[0.0; LANES_O]; MAX_OUT / LANES_O];
+            let mut b = a;
+            logits_impl(&packed, &x, &mut a);
+            // SAFETY: AVX2 is present, checked above.
+            unsafe { logits_avx2(&packed, &x, &mut b) };
+            assert_eq!(a, b);
+        }
+    }
+
     #[test]
     fn too_many_outputs_are_refused() {
         let shape = Shape {

@@ -217,3 +217,61 @@ fn accumulate_impl(
     }
     t
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::train::CostMatrix;
+    use crate::train::tests::toy;
+
+    /// The AVX2 and the baseline code give the same bits (no fused
+    /// multiply-add, the same order), so a model does not depend on the
+    /// processor it was trained on.
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn avx2_and_baseline_kernels_agree_bit_for_bit() {
+        if !std::is_x86_feature_detected!("avx2") {
+            return;
+        }
+        use crate::init::{InitConfig, init_net};
+        use rand::SeedableRng;
+        use rand_chacha::ChaCha8Rng;
+        let data = toy(300, 1);
+        let shape = Shape {
+            n_in: 3,
+            n_hidden: 13,
+            n_out: 3,
+        };
+        let cost = CostMatrix::new(3, vec![0.0, 1.0, 3.0, 1.0, 0.0, 1.0, 3.0, 1.0, 0.0]).unwrap();
+        for loss in [
+            Loss::SumSquares,
+            Loss::CrossEntropy {
+                cost: Some(cost),
+                cost_weight: 0.5,
+            },
+        ] {
+            let net = init_net(
+                shape,
+                loss.output_kind(),
+                &[true; 3],
+                &InitConfig::default(),
+                &mut ChaCha8Rng::seed_from_u64(2),
+            )
+            .unwrap();
+            let mut ws = Workspace::new(&net);
+            let mut g1 = vec![0.0; shape.n_params()];
+            let mut g2 = vec![0.0; shape.n_params()];
+            let t1 = accumulate_impl(&net, &data, &mut (0..300), &loss, 0.01, &mut g1, &mut ws);
+            // SAFETY: AVX2 is present, checked above.
+            let t2 = unsafe {
+                accumulate_avx2(&net, &data, &mut (0..300), &loss, 0.01, &mut g2, &mut ws)
+            };
+            assert_eq!(t1, t2);
+            assert_eq!(g1, g2);
+            let e1 = evaluate_impl(&net, &data, &loss, &mut ws);
+            // SAFETY: as above.
+            let e2 = unsafe { evaluate_avx2(&net, &data, &loss, &mut ws) };
+            assert_eq!(e1, e2);
+        }
+    }
+}
