@@ -3,6 +3,8 @@
 //! Each task is a module that calls the library crates directly (never
 //! the `contact` binary). Run `cargo xtask --help` for the list.
 
+mod harness;
+mod regression;
 mod reproduce;
 
 use clap::{Parser, Subcommand};
@@ -20,15 +22,22 @@ struct Cli {
 
 #[derive(Subcommand, Debug)]
 enum Task {
-    /// Simulate the paper's data sets (training, validation, test, large
-    /// test) into target/reproduce-paper/.
+    /// Reproduce the paper end to end: simulate its data sets, train the
+    /// nets, run the analytical, neural and hybrid estimators, the sweeps,
+    /// the Bayes limit and the timings, and write report.md, results.json
+    /// and the figures into target/reproduce-paper/.
     ReproducePaper(reproduce::Args),
+    /// Run the quick reproduction at the fixed seed of data/regression.toml
+    /// and fail if a misclassification rate rises past its bound or the
+    /// analytical method excludes a true state.
+    Regression(regression::Args),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.task {
-        Task::ReproducePaper(a) => reproduce::run(&a),
+        Task::ReproducePaper(a) => reproduce::run(&a).map_err(|e| e.to_string()),
+        Task::Regression(a) => regression::run(&a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -12,7 +12,13 @@
 //! is written as CSV with the truth columns, plus `manifest.json`
 //! describing all of them. Files in the output folder are replaced: it is
 //! a build output.
+//!
+//! Then the comparison harness ([`crate::harness`]) trains and runs every
+//! estimator on these sets and writes `report.md`, `results.json` and the
+//! SVG figures beside them (see `docs/results.md`).
 
+use crate::harness::{self, HarnessError, Plan, Progress, RunSpec, Sets};
+use contact_eval::report::{Outputs, Results};
 use contact_model::Task;
 use contact_sim::format::SampleWriter;
 use contact_sim::{Simulator, files};
@@ -75,6 +81,12 @@ pub enum Error {
     /// The manifest could not be encoded.
     #[error("cannot encode the manifest: {0}")]
     Manifest(#[from] serde_json::Error),
+    /// The comparison harness failed.
+    #[error("{0}")]
+    Harness(#[from] HarnessError),
+    /// The report could not be built.
+    #[error("{0}")]
+    Eval(#[from] contact_eval::EvalError),
 }
 
 /// One data set to simulate.
@@ -145,13 +157,29 @@ struct Manifest {
     sets: Vec<WrittenSet>,
 }
 
-fn workspace_root() -> PathBuf {
+/// The workspace root (where `Cargo.toml` of the workspace is).
+pub fn workspace_root() -> PathBuf {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
     std::fs::canonicalize(&root).unwrap_or(root)
 }
 
 /// Run `cargo xtask reproduce-paper`.
 pub fn run(a: &Args) -> Result<(), Error> {
+    let progress = Progress::new(STEPS);
+    let (results, out) = reproduce(a, &progress)?;
+    let secs = progress.finish();
+    print_summary(&results, &out, secs);
+    Ok(())
+}
+
+/// Steps shown by the progress bar: the data sets, the harness's steps,
+/// the report.
+const STEPS: u64 = 13;
+
+/// Simulate and write the data sets, run the harness, write the report,
+/// `results.json` and the figures into the output folder; returns the
+/// results and the folder.
+pub fn reproduce(a: &Args, progress: &Progress) -> Result<(Results, PathBuf), Error> {
     let root = workspace_root();
     let task_path = a
         .task
@@ -170,7 +198,9 @@ pub fn run(a: &Args) -> Result<(), Error> {
         path: out.clone(),
         source,
     })?;
-    let written = write_sets(&task, &out, a.seed, &paper_sets(a.quick))?;
+    progress.step("simulating and writing the data sets");
+    let specs = paper_sets(a.quick);
+    let (written, mut samples) = write_sets(&task, &out, a.seed, &specs)?;
     let manifest = Manifest {
         task: task.name.clone(),
         task_file: task_path.display().to_string(),
@@ -182,25 +212,87 @@ pub fn run(a: &Args) -> Result<(), Error> {
     };
     let manifest_path = out.join("manifest.json");
     files::write_atomic(&manifest_path, true, &serde_json::to_vec_pretty(&manifest)?)?;
+    let mut take = |name: &str| -> Vec<contact_model::LabelledSample> {
+        let k = specs.iter().position(|s| s.name == name).unwrap_or(0);
+        std::mem::take(&mut samples[k])
+            .iter()
+            .map(|s| s.labelled())
+            .collect()
+    };
+    let test_per_state = specs
+        .iter()
+        .find(|s| s.name == "test")
+        .map_or(0, |s| s.per_state);
+    let sets = Sets {
+        train: take("train"),
+        validation: take("validation"),
+        test: take("test"),
+        test_per_state,
+        large: take("test-large"),
+    };
+    let spec = RunSpec {
+        seed: a.seed,
+        plan: Plan::new(a.quick),
+        task_file: display_relative(&task_path, &root),
+        second_task: root.join("data/tasks/big-block.toml"),
+    };
+    let (results, fig3) = harness::run(&task, &sets, &spec, progress)?;
+    progress.step("writing the report and figures");
+    let outputs = Outputs::build(&results, &fig3)?;
+    outputs.write_dir(&out, |path, bytes| {
+        files::write_atomic(path, true, bytes).map_err(std::io::Error::other)
+    })?;
+    Ok((results, out))
+}
+
+/// `path` relative to the workspace root when inside it.
+fn display_relative(path: &Path, root: &Path) -> String {
+    let p = std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf());
+    p.strip_prefix(root)
+        .map(|r| r.display().to_string())
+        .unwrap_or_else(|_| path.display().to_string())
+}
+
+fn print_summary(r: &Results, out: &Path, secs: f64) {
+    let pct = |f: f64| format!("{:.1}%", 100.0 * f);
     println!(
-        "reproduce-paper: task {} ({} states), base seed {}",
-        task.name,
-        task.states().len(),
-        a.seed
+        "reproduce-paper: task {} ({} states), seed {}{}, {:.1} s",
+        r.task.name,
+        r.task.states.len(),
+        r.run.seed,
+        if r.run.quick { ", quick" } else { "" },
+        secs
     );
-    for s in &manifest.sets {
-        println!(
-            "  {:<11} {:>7} samples ({:>6} per state, seed {:>20}) -> {}",
-            s.name,
-            s.samples,
-            s.per_state,
-            s.seed,
-            out.join(&s.file).display()
-        );
-    }
-    println!("  manifest: {}", manifest_path.display());
-    println!("The estimators' training and evaluation on these sets come with the full harness.");
-    Ok(())
+    println!(
+        "  net, paper preset    misclassification {:>6} (paper: {}), paper-sized test set {}",
+        pct(r.net_paper.misclassification),
+        pct(r.paper.test_misclassification),
+        pct(r.net_paper.small_test_misclassification)
+    );
+    println!(
+        "  net, modern preset   misclassification {:>6}",
+        pct(r.net_modern.misclassification)
+    );
+    println!(
+        "  hybrid (paper/modern) misclassification {} / {}",
+        pct(r.hybrid.misclassification),
+        pct(r.hybrid_modern.misclassification)
+    );
+    println!(
+        "  Bayes limit (k-NN)   misclassification {:>6}",
+        pct(r.bayes_limit.misclassification)
+    );
+    println!(
+        "  analytical           {} soundness violations in {} samples, {} unambiguous",
+        r.analytic.soundness_violations,
+        r.analytic.samples,
+        pct(r.analytic.unambiguous_fraction)
+    );
+    println!(
+        "  on-line time         analytical {:.0} ns, net {:.0} ns, hybrid {:.0} ns",
+        r.timing_ns.analytic, r.timing_ns.net, r.timing_ns.hybrid
+    );
+    println!("  report: {}", out.join("report.md").display());
 }
 
 fn write_csv<W: std::io::Write>(
@@ -216,14 +308,17 @@ fn write_csv<W: std::io::Write>(
     Ok(())
 }
 
+/// Simulate and write each set; returns what was written and the samples,
+/// in the order of `sets`.
 fn write_sets(
     task: &Task,
     out: &Path,
     seed: u64,
     sets: &[SetSpec],
-) -> Result<Vec<WrittenSet>, Error> {
+) -> Result<(Vec<WrittenSet>, Vec<Vec<contact_sim::Sample>>), Error> {
     let sim = Simulator::new(task);
     let mut written = Vec::new();
+    let mut all = Vec::new();
     for set in sets {
         let s = set_seed(seed, set.index);
         let samples = sim.balanced(set.per_state, s)?;
@@ -249,8 +344,9 @@ fn write_sets(
             samples: samples.len(),
             seed: s,
         });
+        all.push(samples);
     }
-    Ok(written)
+    Ok((written, all))
 }
 
 #[cfg(test)]
@@ -289,7 +385,8 @@ mod tests {
             per_state: 2,
             index: 0,
         }];
-        let w = write_sets(&task, d.path(), 1, &sets).expect("writes");
+        let (w, samples) = write_sets(&task, d.path(), 1, &sets).expect("writes");
+        assert_eq!(samples[0].len(), 18);
         assert_eq!(w[0].samples, 18);
         let csv = std::fs::read_to_string(d.path().join("tiny.csv")).expect("reads");
         assert_eq!(csv.lines().count(), 19);

@@ -106,8 +106,9 @@ fn write_report(o: &mut String, r: &Results, figure3: &[FigureRef]) -> std::fmt:
     )?;
     writeln!(
         o,
-        "| Hybrid (analytical set ranked by the net) | - | {} |",
-        pct(r.hybrid.misclassification)
+        "| Hybrid (analytical set ranked by the net): paper / modern preset | - | {} / {} |",
+        pct(r.hybrid.misclassification),
+        pct(r.hybrid_modern.misclassification)
     )?;
     writeln!(
         o,
@@ -247,25 +248,60 @@ fn write_report(o: &mut String, r: &Results, figure3: &[FigureRef]) -> std::fmt:
     )?;
     writeln!(
         o,
-        "| hybrid | {} | {} | {} |\n",
+        "| hybrid (ranked by the paper-preset net) | {} | {} | {} |",
         pct(r.hybrid.misclassification),
         pct2(r.hybrid.non_contiguous),
         pct2(r.hybrid.undecided)
     )?;
-    let hse = 2.0 * se(r.hybrid.misclassification, r.datasets.large_test as f64);
     writeln!(
         o,
-        "{}\n",
-        if r.hybrid.misclassification + hse < best_net {
+        "| hybrid (ranked by the modern-preset net) | {} | {} | {} |\n",
+        pct(r.hybrid_modern.misclassification),
+        pct2(r.hybrid_modern.non_contiguous),
+        pct2(r.hybrid_modern.undecided)
+    )?;
+    let n_large = r.datasets.large_test as f64;
+    let judge = |name: &str, h: f64, own: f64| -> String {
+        let hse = 2.0 * se(h, n_large);
+        if h + hse < best_net {
             format!(
-                "The hybrid beats both nets by more than twice its standard error ({}).",
+                "The hybrid ranked by the {name} net ({}) beats both nets by more than twice its standard error ({}).",
+                pct(h),
                 pct(hse)
             )
-        } else if r.hybrid.misclassification <= best_net {
-            "The hybrid is at least as good as the better net, within sampling error.".to_string()
+        } else if h + hse < own {
+            format!(
+                "The hybrid ranked by the {name} net ({}) beats that net ({}) but not the better net ({}).",
+                pct(h),
+                pct(own),
+                pct(best_net)
+            )
+        } else if h <= own + hse {
+            format!(
+                "The hybrid ranked by the {name} net ({}) equals that net within sampling error.",
+                pct(h)
+            )
         } else {
-            "The hybrid does not beat the better net.".to_string()
+            format!(
+                "The hybrid ranked by the {name} net ({}) is worse than that net ({}).",
+                pct(h),
+                pct(own)
+            )
         }
+    };
+    writeln!(
+        o,
+        "{} {}\n",
+        judge(
+            "paper-preset",
+            r.hybrid.misclassification,
+            np.misclassification
+        ),
+        judge(
+            "modern-preset",
+            r.hybrid_modern.misclassification,
+            nm.misclassification
+        )
     )?;
 
     // ---- section 4 comparison
@@ -627,27 +663,59 @@ fn write_scaling(o: &mut String, r: &Results) -> std::fmt::Result {
             pct(s.hybrid_misclassification)
         )?;
     }
-    // where does each method win: the analytical answer is useful when it
-    // is unambiguous; compare its "no single answer" rate with the net's error
-    let wins: Vec<String> = r
+    // where does each method win: the analytical method fails by giving no
+    // single answer (never a wrong one), the net by a wrong answer
+    let versus: Vec<String> = r
         .uncertainty_scaling
         .iter()
         .map(|s| {
             let a = 1.0 - s.analytic_unambiguous;
-            let who = if s.hybrid_misclassification <= s.net_misclassification.min(a) {
-                "hybrid"
-            } else if a < s.net_misclassification {
+            let who = if a < s.net_misclassification {
                 "analytical"
             } else {
                 "net"
             };
-            format!("x{}: {}", s.factor, who)
+            format!(
+                "x{}: {who} ({} undecided vs {} wrong)",
+                s.factor,
+                pct(a),
+                pct(s.net_misclassification)
+            )
         })
         .collect();
+    let hybrid_best = r
+        .uncertainty_scaling
+        .iter()
+        .filter(|s| s.hybrid_misclassification <= s.net_misclassification)
+        .count();
+    let crossover = r
+        .uncertainty_scaling
+        .iter()
+        .find(|s| 1.0 - s.analytic_unambiguous > s.net_misclassification)
+        .map(|s| {
+            format!(
+                "from x{} on the net fails less often than the analytical method",
+                s.factor
+            )
+        })
+        .unwrap_or_else(|| "the analytical method fails less often at every factor".to_string());
     writeln!(
         o,
-        "\nCounting an ambiguous analytical answer as a failure, the method with the fewest failures at each factor: {}.\n",
-        wins.join(", ")
+        "\nFailures of each method alone (an analytical failure is an undecided sample, never a wrong one; a net \
+         failure is a wrong answer): {}. So {}; the hybrid, which is never undecided unless the data contradicts the \
+         model, is at or under the net's error at {} of {} factors. {}\n",
+        versus.join("; "),
+        crossover,
+        hybrid_best,
+        r.uncertainty_scaling.len(),
+        if r.uncertainty_scaling
+            .iter()
+            .all(|s| s.analytic_soundness_violations == 0)
+        {
+            "The analytical method stays sound (no true state excluded) at every scale."
+        } else {
+            "The analytical method excluded a true state at some scale: **a soundness violation**."
+        }
     )?;
     Ok(())
 }

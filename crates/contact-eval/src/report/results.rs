@@ -34,6 +34,8 @@ pub struct Results {
     pub analytic: AnalyticResult,
     /// The hybrid estimator (analytical set ranked by the paper-preset net).
     pub hybrid: HybridResult,
+    /// The hybrid ranked by the modern-preset net instead.
+    pub hybrid_modern: HybridResult,
     /// The Bayes-error estimate.
     pub bayes_limit: BayesEstimate,
     /// Median on-line time of one estimate, ns.

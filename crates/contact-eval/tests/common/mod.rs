@@ -142,6 +142,13 @@ pub fn results() -> Results {
             misclassification: hybrid.misclassification.overall,
             non_contiguous: hybrid.non_contiguous.overall,
             undecided: hybrid.undecided_rate.overall,
+            summary: hybrid.clone(),
+            small_test_misclassification: 0.04,
+        },
+        hybrid_modern: HybridResult {
+            misclassification: hybrid.misclassification.overall,
+            non_contiguous: hybrid.non_contiguous.overall,
+            undecided: hybrid.undecided_rate.overall,
             summary: hybrid,
             small_test_misclassification: 0.04,
         },

@@ -1,0 +1,175 @@
+//! The parts of the harness beyond the main comparison: the model-selection
+//! sweeps, the cost of changing the task, and the uncertainty scaling.
+
+use super::nets::{HIDDEN, train_on};
+use super::{HarnessError, Plan, Sets, median_secs, seeds, simulate};
+use crate::reproduce::set_seed;
+use contact_domains::AnalyticEstimator;
+use contact_eval::HybridEstimator;
+use contact_eval::metrics::evaluate_par;
+use contact_eval::report::{ScalingPoint, SweepPoint, Sweeps, TaskChange};
+use contact_model::Task;
+use contact_nn::sweep::{SweepData, SweepSpec, run as run_sweep};
+use contact_nn::{NetEstimator, Preset};
+use rayon::prelude::*;
+use std::path::Path;
+use std::time::Instant;
+
+/// The paper's model selection: hidden neurons at the paper's training-set
+/// size, then training-set size at 15 hidden; paper preset, several seeds,
+/// test misclassification on the large test set.
+pub fn sweeps(task: &Task, sets: &Sets, plan: &Plan, seed: u64) -> Result<Sweeps, HarnessError> {
+    let n = task.states().len();
+    let pool = simulate(task, plan.pool_per_state, set_seed(seed, seeds::POOL))?;
+    let seeds: Vec<u64> = (0..plan.sweep_seeds as u64)
+        .map(|k| set_seed(seed, seeds::SWEEP + k))
+        .collect();
+    let config = Preset::Paper.config(task, HIDDEN)?;
+    let data = SweepData {
+        pool: &pool,
+        validation: None,
+        test: &sets.large,
+    };
+    let train_size = sets.train.len().min(plan.pool_per_state * n);
+    let hidden = run_sweep(
+        task,
+        data,
+        &SweepSpec {
+            config: config.clone(),
+            preset: "paper".into(),
+            hidden: plan.sweep_hidden.clone(),
+            train_sizes: vec![train_size],
+            seeds: seeds.clone(),
+        },
+    )?;
+    let sizes = run_sweep(
+        task,
+        data,
+        &SweepSpec {
+            config,
+            preset: "paper".into(),
+            hidden: vec![HIDDEN],
+            train_sizes: plan.sweep_sizes.clone(),
+            seeds: seeds.clone(),
+        },
+    )?;
+    let points = |r: &contact_nn::sweep::SweepResult, by_hidden: bool| -> Vec<SweepPoint> {
+        r.points
+            .iter()
+            .map(|p| {
+                let values: Vec<f64> = r
+                    .runs
+                    .iter()
+                    .filter(|x| x.hidden == p.hidden && x.train_size == p.train_size)
+                    .map(|x| x.test_misclass)
+                    .collect();
+                let x = if by_hidden { p.hidden } else { p.train_size } as f64;
+                SweepPoint::from_values(x, values)
+            })
+            .collect()
+    };
+    let hidden = points(&hidden, true);
+    let train_size = points(&sizes, false);
+    let best = hidden
+        .iter()
+        .min_by(|a, b| a.mean.total_cmp(&b.mean))
+        .cloned()
+        .unwrap_or_else(|| SweepPoint::from_values(HIDDEN as f64, vec![]));
+    let se = best.sd / (plan.sweep_seeds.max(1) as f64).sqrt();
+    Ok(Sweeps {
+        seeds: plan.sweep_seeds,
+        preset: "paper".into(),
+        best_hidden: best.x as usize,
+        hidden_near_best: hidden
+            .iter()
+            .filter(|p| p.mean <= best.mean + se)
+            .map(|p| p.x as usize)
+            .collect(),
+        hidden,
+        train_size,
+    })
+}
+
+fn load(path: &Path) -> Result<Task, HarnessError> {
+    let text = std::fs::read_to_string(path).map_err(|source| HarnessError::Read {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    Ok(Task::from_toml_str(&text, &path.display().to_string())?)
+}
+
+/// Cost of changing the task: the analytical method recomputes its
+/// domains; the learning method resimulates its sets and retrains. `stale`
+/// is the first task's paper net, applied unchanged to the second task.
+pub fn task_change(
+    path: &Path,
+    stale: &NetEstimator,
+    plan: &Plan,
+    seed: u64,
+) -> Result<TaskChange, HarnessError> {
+    let task = load(path)?;
+    let n = task.states().len();
+    let domains_s = median_secs(21, || AnalyticEstimator::new(&task));
+    let analytic = AnalyticEstimator::new(&task);
+    let s = |k: u64| set_seed(seed, seeds::TASK_CHANGE + k);
+    let t0 = Instant::now();
+    let train = simulate(&task, 112, s(0))?;
+    let validation = simulate(&task, 112, s(1))?;
+    let test = simulate(&task, plan.side_test_per_state, s(2))?;
+    let simulate_s = t0.elapsed().as_secs_f64();
+    let paper = train_on(&task, Preset::Paper, &train, None, None, s(3))?;
+    let modern = train_on(&task, Preset::Modern, &train, Some(&validation), None, s(4))?;
+    let a = evaluate_par(&analytic, &test, n)?;
+    let net = evaluate_par(&paper.net.estimator, &test, n)?;
+    // the stale net's decisions, by index: meaningful when both tasks number
+    // their states alike (the same corner task with another block)
+    let stale_wrong = test
+        .iter()
+        .filter(|x| stale.decide(&x.sensed) != Ok(x.state))
+        .count();
+    Ok(TaskChange {
+        task_file: path.display().to_string(),
+        task_name: task.name.clone(),
+        domains_s,
+        simulate_s,
+        train_paper_s: paper.secs,
+        train_modern_s: modern.secs,
+        analytic_soundness_violations: a.candidates.soundness_violations(),
+        analytic_unambiguous_fraction: a.candidates.overall().fractions().correct_unambiguous,
+        net_paper_misclassification: net.decision.misclassification().overall,
+        stale_net_misclassification: stale_wrong as f64 / test.len().max(1) as f64,
+        test_samples: test.len(),
+    })
+}
+
+/// Error against uncertainty size: every bound scaled by each factor; at
+/// each, new sets, new domains and a retrained paper-preset net.
+pub fn scaling(task: &Task, plan: &Plan, seed: u64) -> Result<Vec<ScalingPoint>, HarnessError> {
+    let n = task.states().len();
+    plan.scale_factors
+        .par_iter()
+        .enumerate()
+        .map(|(k, &factor)| {
+            let t = task.with_uncertainty_scaled(factor)?;
+            let s = |j: u64| set_seed(seed, seeds::SCALING + 4 * k as u64 + j);
+            let train = simulate(&t, 112, s(0))?;
+            let test = simulate(&t, plan.side_test_per_state, s(1))?;
+            let analytic = AnalyticEstimator::new(&t);
+            let net = train_on(&t, Preset::Paper, &train, None, None, s(2))?;
+            let a = evaluate_par(&analytic, &test, n)?;
+            let nv = evaluate_par(&net.net.estimator, &test, n)?;
+            let h = HybridEstimator::new(analytic, net.net.estimator, n)?;
+            let hv = evaluate_par(&h, &test, n)?;
+            let af = a.candidates.overall().fractions();
+            Ok(ScalingPoint {
+                factor,
+                analytic_unambiguous: af.correct_unambiguous,
+                analytic_soundness_violations: a.candidates.soundness_violations(),
+                analytic_mean_set_size: af.mean_set_size,
+                net_misclassification: nv.decision.misclassification().overall,
+                hybrid_misclassification: hv.decision.misclassification().overall,
+                samples: test.len(),
+            })
+        })
+        .collect()
+}

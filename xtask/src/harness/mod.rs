@@ -1,0 +1,367 @@
+//! The comparison harness behind `cargo xtask reproduce-paper`: trains the
+//! nets, runs the analytical, neural and hybrid estimators, the sweeps, the
+//! Bayes limit, the timings, the cost of changing the task and the
+//! uncertainty scaling, and returns a [`contact_eval::report::Results`]
+//! with the Figure 3 panels. No file I/O here (the caller writes).
+//!
+//! Every random process takes a seed derived from the base seed with
+//! [`crate::reproduce::set_seed`], so the same seed gives the same numbers
+//! on any thread count (wall-clock timings aside).
+
+mod extras;
+mod nets;
+mod progress;
+
+pub use progress::Progress;
+
+use crate::reproduce::set_seed;
+use contact_domains::AnalyticEstimator;
+use contact_eval::bayes::{KnnConfig, knn_bayes_samples};
+use contact_eval::figures::{Figure3Config, fig3::Figure3File, figure3};
+use contact_eval::metrics::evaluate_par;
+use contact_eval::report::paper;
+use contact_eval::report::*;
+use contact_eval::timing::time_estimator;
+use contact_eval::{EvalError, HybridEstimator};
+use contact_model::{Estimate, Estimator, LabelledSample, StateSet, Task};
+use contact_nn::NetError;
+use contact_sim::{SimError, Simulator};
+use rayon::prelude::*;
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// Why the harness failed.
+#[derive(Debug, thiserror::Error)]
+pub enum HarnessError {
+    /// Metrics, figures or report.
+    #[error("{0}")]
+    Eval(#[from] EvalError),
+    /// Training a net.
+    #[error("training: {0}")]
+    Net(#[from] NetError),
+    /// Simulating samples.
+    #[error("simulating: {0}")]
+    Sim(#[from] SimError),
+    /// The analytical estimator refused a sample.
+    #[error("analytical estimate: {0}")]
+    Estimate(#[from] contact_model::EstimateError),
+    /// A task file.
+    #[error("{0}")]
+    Task(#[from] contact_model::TaskError),
+    /// A file could not be read.
+    #[error("cannot read {path}: {source}")]
+    Read {
+        /// The file.
+        path: PathBuf,
+        /// The system's error.
+        source: std::io::Error,
+    },
+}
+
+/// The sizes of everything the harness does, full or `--quick`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Plan {
+    /// Whether this is the quick plan.
+    pub quick: bool,
+    /// Samples per state of the Bayes-limit set.
+    pub bayes_per_state: usize,
+    /// Samples per state of the sweeps' training pool.
+    pub pool_per_state: usize,
+    /// Hidden counts of the hidden-neuron sweep.
+    pub sweep_hidden: Vec<usize>,
+    /// Training-set sizes of the size sweep.
+    pub sweep_sizes: Vec<usize>,
+    /// Seeds per sweep point.
+    pub sweep_seeds: usize,
+    /// Uncertainty scale factors.
+    pub scale_factors: Vec<f64>,
+    /// Test samples per state at each scale and for the second task.
+    pub side_test_per_state: usize,
+    /// Samples timed per method.
+    pub timing_samples: usize,
+    /// Grid of the Figure 3 dual-plane rasters.
+    pub figure3_grid: usize,
+}
+
+impl Plan {
+    /// The full plan (under 2 minutes on 2 cores) or the quick one (CI).
+    pub fn new(quick: bool) -> Plan {
+        if quick {
+            Plan {
+                quick,
+                bayes_per_state: 4_000,
+                pool_per_state: 112,
+                sweep_hidden: vec![5, 15, 30],
+                sweep_sizes: vec![100, 300, 1000],
+                sweep_seeds: 1,
+                scale_factors: vec![0.5, 1.0, 2.0],
+                side_test_per_state: 100,
+                timing_samples: 5_000,
+                figure3_grid: 160,
+            }
+        } else {
+            Plan {
+                quick,
+                bayes_per_state: 33_334,
+                pool_per_state: 334,
+                sweep_hidden: vec![3, 5, 8, 10, 15, 20, 30, 40],
+                sweep_sizes: vec![100, 200, 300, 500, 1000, 2000, 3000],
+                sweep_seeds: 3,
+                scale_factors: vec![0.25, 0.5, 1.0, 2.0, 4.0],
+                side_test_per_state: 300,
+                timing_samples: 20_000,
+                figure3_grid: 320,
+            }
+        }
+    }
+}
+
+/// Seed indices of the harness's random processes (the data sets of
+/// `reproduce` use 0 to 3).
+pub mod seeds {
+    /// The Bayes-limit set.
+    pub const BAYES: u64 = 10;
+    /// The sweeps' training pool.
+    pub const POOL: u64 = 11;
+    /// Training of the paper-preset net.
+    pub const NET_PAPER: u64 = 12;
+    /// Training of the modern-preset net.
+    pub const NET_MODERN: u64 = 13;
+    /// Sweep seeds start here.
+    pub const SWEEP: u64 = 20;
+    /// The second task's sets and nets.
+    pub const TASK_CHANGE: u64 = 40;
+    /// The uncertainty-scaling sets and nets (one block per factor).
+    pub const SCALING: u64 = 60;
+}
+
+/// The simulated sets the harness works on.
+#[derive(Clone, Debug)]
+pub struct Sets {
+    /// Training set (balanced).
+    pub train: Vec<LabelledSample>,
+    /// Validation set.
+    pub validation: Vec<LabelledSample>,
+    /// The paper-sized test set.
+    pub test: Vec<LabelledSample>,
+    /// Its samples per state.
+    pub test_per_state: usize,
+    /// The large test set.
+    pub large: Vec<LabelledSample>,
+}
+
+/// What the harness needs to know about the run.
+#[derive(Clone, Debug)]
+pub struct RunSpec {
+    /// Base seed.
+    pub seed: u64,
+    /// The plan.
+    pub plan: Plan,
+    /// The task file, as given.
+    pub task_file: String,
+    /// The second task file (for the cost of changing the task).
+    pub second_task: PathBuf,
+}
+
+/// Labelled samples of a balanced simulated set.
+pub fn simulate(task: &Task, per_state: usize, seed: u64) -> Result<Vec<LabelledSample>, SimError> {
+    Ok(Simulator::new(task)
+        .balanced(per_state, seed)?
+        .iter()
+        .map(|s| s.labelled())
+        .collect())
+}
+
+/// Median wall-clock seconds of `f` over `reps` calls.
+pub fn median_secs<T>(reps: usize, mut f: impl FnMut() -> T) -> f64 {
+    let mut t: Vec<f64> = (0..reps.max(1))
+        .map(|_| {
+            let t0 = Instant::now();
+            std::hint::black_box(f());
+            t0.elapsed().as_secs_f64()
+        })
+        .collect();
+    t.sort_by(f64::total_cmp);
+    t[t.len() / 2]
+}
+
+/// The analytical estimates of samples, in order.
+fn analytic_sets(
+    est: &AnalyticEstimator,
+    samples: &[LabelledSample],
+) -> Result<Vec<StateSet>, HarnessError> {
+    let r: Result<Vec<Estimate>, _> = samples
+        .par_iter()
+        .map(|s| est.estimate(&s.sensed))
+        .collect();
+    Ok(r?.into_iter().map(|e| e.candidates).collect())
+}
+
+fn task_info(task: &Task) -> Result<TaskInfo, HarnessError> {
+    let st = task.states();
+    let contiguity = st.contiguity_matrix();
+    let paper = paper::figure6()?.contiguity_bool();
+    let numbers: Vec<u32> = st.iter().map(|(_, s)| s.number).collect();
+    let mut differences = Vec::new();
+    let same_shape = paper.len() == contiguity.len();
+    if same_shape {
+        for a in 0..contiguity.len() {
+            for b in a + 1..contiguity.len() {
+                if contiguity[a][b] != paper[a][b] {
+                    differences.push((numbers[a], numbers[b]));
+                }
+            }
+        }
+    }
+    Ok(TaskInfo {
+        name: task.name.clone(),
+        fingerprint: task.fingerprint().to_string(),
+        states: st
+            .iter()
+            .map(|(_, s)| StateInfo {
+                number: s.number,
+                contacts: s.name.clone(),
+                cell: s.kind().to_string(),
+            })
+            .collect(),
+        contiguity,
+        contiguity_matches_paper: same_shape && differences.is_empty(),
+        contiguity_differences: differences,
+    })
+}
+
+/// Run the whole harness on the simulated `sets` of `task`.
+pub fn run(
+    task: &Task,
+    sets: &Sets,
+    spec: &RunSpec,
+    progress: &Progress,
+) -> Result<(Results, Vec<Figure3File>), HarnessError> {
+    let plan = &spec.plan;
+    let n = task.states().len();
+    let states = task.states();
+
+    progress.step("analytical domains and estimates");
+    let domains_time_s = median_secs(21, || AnalyticEstimator::new(task));
+    let analytic = AnalyticEstimator::new(task);
+    let a_eval = evaluate_par(&analytic, &sets.large, n)?;
+    let a_sum = a_eval.summary("analytic", states)?;
+    let allowed = analytic_sets(&analytic, &sets.large)?;
+    let analytic_result = AnalyticResult {
+        samples: a_sum.samples,
+        soundness_violations: a_sum.candidates.soundness_violations,
+        unambiguous_fraction: a_sum.candidates.overall.correct_unambiguous,
+        ambiguous_fraction: a_sum.candidates.overall.ambiguous_with_truth,
+        empty_fraction: a_sum.candidates.overall.empty,
+        mean_set_size: a_sum.candidates.overall.mean_set_size,
+        config_only: a_sum.config_candidates.overall,
+        per_state: a_sum.candidates.per_state.clone(),
+        config_per_state: a_sum.config_candidates.per_state.clone(),
+        domains_time_s,
+        evaluation: a_sum,
+    };
+
+    progress.step("training the paper-preset net (15 tanh hidden, traingdx)");
+    let paper_net = nets::train(
+        task,
+        nets::Which::Paper,
+        sets,
+        set_seed(spec.seed, seeds::NET_PAPER),
+    )?;
+    progress.step("training the modern-preset net");
+    let modern_net = nets::train(
+        task,
+        nets::Which::Modern,
+        sets,
+        set_seed(spec.seed, seeds::NET_MODERN),
+    )?;
+    let net_paper = nets::result(task, &paper_net, sets, &allowed)?;
+    let net_modern = nets::result(task, &modern_net, sets, &allowed)?;
+
+    progress.step("hybrid estimators");
+    let hybrid_est = HybridEstimator::new(analytic.clone(), paper_net.net.estimator.clone(), n)?;
+    let hybrid_modern_est =
+        HybridEstimator::new(analytic.clone(), modern_net.net.estimator.clone(), n)?;
+    let hybrid = nets::hybrid_result(&hybrid_est, task, sets)?;
+    let hybrid_modern = nets::hybrid_result(&hybrid_modern_est, task, sets)?;
+
+    progress.step("on-line timing");
+    let timed = &sets.large[..plan.timing_samples.min(sets.large.len())];
+    let mut details = BTreeMap::new();
+    let mut time = |name: &str, e: &(dyn Estimator + Sync)| -> Result<f64, EvalError> {
+        let t = time_estimator(e, timed, 500)?;
+        details.insert(name.to_string(), t);
+        Ok(t.median_ns)
+    };
+    let t_analytic = time("analytic", &analytic)?;
+    let t_net = time("net", &paper_net.net.estimator)?;
+    let t_modern = time("net_modern", &modern_net.net.estimator)?;
+    let t_hybrid = time("hybrid", &hybrid_est)?;
+    time("hybrid_modern", &hybrid_modern_est)?;
+    let timing_ns = TimingNs {
+        analytic: t_analytic,
+        net: t_net,
+        net_modern: t_modern,
+        hybrid: t_hybrid,
+        details,
+    };
+
+    progress.step("Bayes limit (k-NN on a large sample)");
+    let bayes_set = simulate(
+        task,
+        plan.bayes_per_state,
+        set_seed(spec.seed, seeds::BAYES),
+    )?;
+    let bayes_limit = knn_bayes_samples(&bayes_set, n, &KnnConfig::default())?;
+
+    progress.step("sweeps: hidden neurons and training-set size");
+    let sweeps = extras::sweeps(task, sets, plan, spec.seed)?;
+
+    progress.step("changing the task");
+    let task_change =
+        extras::task_change(&spec.second_task, &paper_net.net.estimator, plan, spec.seed)?;
+
+    progress.step("uncertainty scaling");
+    let uncertainty_scaling = extras::scaling(task, plan, spec.seed)?;
+
+    progress.step("Figure 3");
+    let fig3 = figure3(
+        task,
+        &analytic,
+        &Figure3Config {
+            grid: plan.figure3_grid,
+            ..Figure3Config::default()
+        },
+    )?;
+
+    let results = Results {
+        schema_version: SCHEMA_VERSION,
+        run: RunInfo {
+            seed: spec.seed,
+            quick: plan.quick,
+            task_file: spec.task_file.clone(),
+        },
+        task: task_info(task)?,
+        datasets: Datasets {
+            train: sets.train.len(),
+            validation: sets.validation.len(),
+            test: sets.test.len(),
+            test_per_state: sets.test_per_state,
+            large_test: sets.large.len(),
+            bayes: bayes_set.len(),
+        },
+        paper: paper::figure6()?.numbers(),
+        net_paper,
+        net_modern,
+        analytic: analytic_result,
+        hybrid,
+        hybrid_modern,
+        bayes_limit,
+        timing_ns,
+        task_change,
+        sweeps,
+        uncertainty_scaling,
+    };
+    Ok((results, fig3))
+}
