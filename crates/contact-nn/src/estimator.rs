@@ -293,6 +293,10 @@ pub fn train_net(
 pub struct NetEstimator {
     model: NetModel,
     packed: PackedMlp,
+    /// The scaling's coefficients as fixed arrays (see `Scaling::apply`).
+    lo: [f64; N_INPUTS],
+    gain: [f64; N_INPUTS],
+    one: [f64; N_INPUTS],
 }
 
 impl NetEstimator {
@@ -332,7 +336,18 @@ impl NetEstimator {
             }
         }
         let packed = PackedMlp::new(&model.net).map_err(|e| NetError::Shape(e.to_string()))?;
-        Ok(NetEstimator { model, packed })
+        let (mut lo, mut gain, mut one) = ([0.0; N_INPUTS], [0.0; N_INPUTS], [0.0; N_INPUTS]);
+        let (l, g, o) = model.scaling.coefficients();
+        lo.copy_from_slice(l);
+        gain.copy_from_slice(g);
+        one.copy_from_slice(o);
+        Ok(NetEstimator {
+            model,
+            packed,
+            lo,
+            gain,
+            one,
+        })
     }
 
     /// The model.
@@ -349,10 +364,21 @@ impl NetEstimator {
     /// layer. Allocation-free.
     #[inline]
     pub fn decide(&self, sample: &SensedSample) -> Result<StateIndex, EstimateError> {
-        sample.check_finite()?;
+        Ok(StateIndex(self.packed.argmax(&self.inputs(sample)?)))
+    }
+
+    /// The scaled inputs of a sample (the same bits as `Scaling::apply`).
+    #[inline(always)]
+    fn inputs(&self, sample: &SensedSample) -> Result<[f64; N_INPUTS], EstimateError> {
+        let x = sample.to_array();
+        if !x.iter().all(|v| v.is_finite()) {
+            sample.check_finite()?;
+        }
         let mut u = [0.0; N_INPUTS];
-        self.model.scaling.apply(&sample.to_array(), &mut u);
-        Ok(StateIndex(self.packed.argmax(&u)))
+        for i in 0..N_INPUTS {
+            u[i] = self.gain[i] * (x[i] - self.lo[i]) - self.one[i];
+        }
+        Ok(u)
     }
 
     /// Decisions for many samples (`None` for a non-finite one).
@@ -379,9 +405,7 @@ impl Scorer for NetEstimator {
     /// softmax probabilities for the modern one. Writes the first
     /// `min(out.len(), n_states)` of them.
     fn scores(&self, sample: &SensedSample, out: &mut [f64]) -> Result<(), EstimateError> {
-        sample.check_finite()?;
-        let mut u = [0.0; N_INPUTS];
-        self.model.scaling.apply(&sample.to_array(), &mut u);
+        let u = self.inputs(sample)?;
         let mut z = [0.0; MAX_STATES];
         let n = self.model.net.shape().n_out;
         self.packed.forward(&u, &mut z[..n]);

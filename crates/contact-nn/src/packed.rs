@@ -12,7 +12,7 @@
 //! kernel (bias first, then terms in index order; no fused multiply-add),
 //! so all three give the same bits.
 
-use crate::mlp::{Mlp, OutputKind, Shape, argmax, softmax_in_place};
+use crate::mlp::{Mlp, OutputKind, Shape, softmax_in_place};
 use crate::tanh::tanh;
 
 /// Hidden neurons per block.
@@ -20,7 +20,7 @@ pub const LANES_H: usize = 16;
 /// Outputs per chunk.
 pub const LANES_O: usize = 4;
 /// Most outputs a packed net may have.
-pub const MAX_OUT: usize = 64;
+pub const MAX_OUT: usize = 32;
 
 /// A net packed for fast one-sample evaluation (see the module docs).
 #[derive(Clone, Debug, PartialEq)]
@@ -99,19 +99,28 @@ impl PackedMlp {
     /// If `x` or `out` is too short (a programming error).
     #[inline]
     pub fn logits(&self, x: &[f64], out: &mut [f64]) {
-        assert!(
-            x.len() >= self.shape.n_in && out.len() >= self.shape.n_out,
-            "input/output length mismatch"
-        );
+        assert!(out.len() >= self.shape.n_out, "output length mismatch");
         let mut z = [[0.0f64; LANES_O]; MAX_OUT / LANES_O];
+        self.chunks(x, &mut z);
+        for (k, o) in out[..self.shape.n_out].iter_mut().enumerate() {
+            *o = z[k / LANES_O][k % LANES_O];
+        }
+    }
+
+    /// The logits in output chunks (those past `n_out` are zero).
+    ///
+    /// # Panics
+    /// If `x` is too short (a programming error).
+    #[inline(always)]
+    fn chunks(&self, x: &[f64], z: &mut [[f64; LANES_O]; MAX_OUT / LANES_O]) {
+        assert!(x.len() >= self.shape.n_in, "input length mismatch");
         #[cfg(target_arch = "x86_64")]
         if std::is_x86_feature_detected!("avx2") {
             // SAFETY: the processor has AVX2, checked just above.
-            unsafe { logits_avx2(self, x, &mut z) };
-            return unpack(&z, &mut out[..self.shape.n_out]);
+            unsafe { logits_avx2(self, x, z) };
+            return;
         }
-        logits_impl(self, x, &mut z);
-        unpack(&z, &mut out[..self.shape.n_out]);
+        logits_impl(self, x, z);
     }
 
     /// The outputs (softmaxed for [`OutputKind::Softmax`]) into `out`.
@@ -123,19 +132,22 @@ impl PackedMlp {
         }
     }
 
-    /// Index of the largest output (the competitive layer).
+    /// Index of the largest output (the competitive layer; as
+    /// [`crate::mlp::argmax`], the first largest, and NaN never wins).
     #[inline]
     pub fn argmax(&self, x: &[f64]) -> usize {
-        let mut z = [0.0f64; MAX_OUT];
-        self.logits(x, &mut z);
-        argmax(&z[..self.shape.n_out])
-    }
-}
-
-#[inline(always)]
-fn unpack(z: &[[f64; LANES_O]], out: &mut [f64]) {
-    for (k, o) in out.iter_mut().enumerate() {
-        *o = z[k / LANES_O][k % LANES_O];
+        let mut z = [[0.0f64; LANES_O]; MAX_OUT / LANES_O];
+        self.chunks(x, &mut z);
+        let mut best = 0;
+        let mut best_v = f64::NEG_INFINITY;
+        for k in 0..self.shape.n_out {
+            let v = z[k / LANES_O][k % LANES_O];
+            if v > best_v {
+                best = k;
+                best_v = v;
+            }
+        }
+        best
     }
 }
 
@@ -179,6 +191,7 @@ fn logits_impl(net: &PackedMlp, x: &[f64], z: &mut [[f64; LANES_O]; MAX_OUT / LA
 mod tests {
     use super::*;
     use crate::init::{InitConfig, init_net};
+    use crate::mlp::argmax;
     use rand::{RngExt, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 
@@ -191,7 +204,7 @@ mod tests {
             (6, 17, 9),
             (3, 40, 13),
             (1, 1, 1),
-            (6, 3, 64),
+            (6, 3, 32),
         ] {
             let shape = Shape {
                 n_in,
@@ -256,9 +269,9 @@ mod tests {
         let shape = Shape {
             n_in: 1,
             n_hidden: 1,
-            n_out: 65,
+            n_out: 33,
         };
         let net = Mlp::zeros(shape, OutputKind::Linear).unwrap();
-        assert_eq!(PackedMlp::new(&net), Err(TooManyOutputs(65)));
+        assert_eq!(PackedMlp::new(&net), Err(TooManyOutputs(33)));
     }
 }

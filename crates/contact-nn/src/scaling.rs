@@ -170,6 +170,12 @@ impl Scaling {
         }
     }
 
+    /// `(min, gain, one)` per input: `apply` computes
+    /// `gain * (x - min) - one`.
+    pub(crate) fn coefficients(&self) -> (&[f64], &[f64], &[f64]) {
+        (&self.min, &self.gain, &self.one)
+    }
+
     /// Scale rows stored back to back.
     pub fn apply_rows(&self, data: &[f64]) -> Vec<f64> {
         let n = self.len();
