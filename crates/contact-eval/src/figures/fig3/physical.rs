@@ -1,0 +1,230 @@
+//! Figures 3a and 3c: the physical plane and the configuration domains.
+
+use super::{Figure3Config, Figure3File, Window, clip, square_chart, svg_panels};
+use crate::error::EvalError;
+use crate::figures::{PALETTE, plot_err};
+use contact_domains::AnalyticEstimator;
+use contact_domains::figure::{edge_region, vertex_region};
+use contact_model::Task;
+use contact_model::cspace::Pose;
+use nalgebra::{Point2, Vector2};
+use plotters::prelude::*;
+
+/// The sensed pose of 3a/3c: orientation `phi`, translated so that the
+/// block's lowest vertex is `gap` above the floor line and its leftmost
+/// `gap` right of the wall line (for the default corner).
+fn sensed_pose(task: &Task, phi: f64, gap: f64) -> Pose {
+    let rot = nalgebra::Rotation2::new(phi);
+    let pts: Vec<Vector2<f64>> = task.block.vertices.iter().map(|v| rot * v.coords).collect();
+    // distance of each vertex from each edge line, along its normal
+    let shift = |e: usize| {
+        let edge = &task.edges[e];
+        let n = edge.normal.into_inner();
+        pts.iter()
+            .map(|p| n.dot(&(p - edge.origin.coords)))
+            .fold(f64::INFINITY, f64::min)
+    };
+    // solve n0 . t = gap - s0, n1 . t = gap - s1
+    let (n0, n1) = (
+        task.edges[0].normal.into_inner(),
+        task.edges[1].normal.into_inner(),
+    );
+    let (b0, b1) = (gap - shift(0), gap - shift(1));
+    let det = n0.x * n1.y - n0.y * n1.x;
+    let t = if det.abs() > 1e-12 {
+        Vector2::new((b0 * n1.y - b1 * n0.y) / det, (n0.x * b1 - n1.x * b0) / det)
+    } else {
+        n0 * b0
+    };
+    Pose::new(t, phi)
+}
+
+/// Figure 3a: the block at the sensed pose, and zooms on the contact
+/// vertices with the vertex and edge uncertainty regions.
+pub(super) fn fig3a(task: &Task, cfg: &Figure3Config) -> Result<Figure3File, EvalError> {
+    let fig = "figure 3a";
+    let pose = sensed_pose(task, cfg.phi_deg.to_radians(), cfg.gap);
+    let block: Vec<Point2<f64>> = task.block.vertices.iter().map(|v| pose * v).collect();
+    // vertices that take part in some contact, in id order
+    let mut verts: Vec<usize> = task
+        .states()
+        .basic_contacts()
+        .iter()
+        .map(|c| c.vertex)
+        .collect();
+    verts.dedup();
+    verts.sort_unstable();
+    verts.dedup();
+    verts.truncate(3);
+    let (lo, hi) = block.iter().fold(
+        (
+            (f64::INFINITY, f64::INFINITY),
+            (f64::NEG_INFINITY, f64::NEG_INFINITY),
+        ),
+        |(l, h), p| ((l.0.min(p.x), l.1.min(p.y)), (h.0.max(p.x), h.1.max(p.y))),
+    );
+    let size = (hi.0 - lo.0).max(hi.1 - lo.1) * 1.2;
+    let scene = Window {
+        x: (lo.0.min(0.0) - 0.1 * size, lo.0.min(0.0) + size),
+        y: (lo.1.min(0.0) - 0.1 * size, lo.1.min(0.0) + size),
+    };
+    let edges: Vec<Vec<Point2<f64>>> = (0..2).map(|e| edge_region(task, e)).collect();
+    let edge_lines: Vec<(Point2<f64>, Point2<f64>)> = task
+        .edges
+        .iter()
+        .map(|e| (e.origin, e.origin + e.direction.into_inner() * e.length))
+        .collect();
+    let count = 1 + verts.len();
+    let zoom = 4.0
+        * (task.uncertainty.vertex_radius
+            + task.uncertainty.slip.norm()
+            + task.uncertainty.position.norm())
+        .max(0.05);
+    let title = format!(
+        "Figure 3a: uncertainty regions, sensed phi = {} deg",
+        cfg.phi_deg
+    );
+    let svg = svg_panels(fig, &title, count, |k, area| {
+        let err = plot_err(fig);
+        let (win, caption) = if k == 0 {
+            (scene, "block at the sensed pose".to_string())
+        } else {
+            let v = verts[k - 1];
+            (
+                Window::around(block[v], zoom),
+                format!("vertex {} (zoom)", task.block.names[v]),
+            )
+        };
+        let mut chart = square_chart(area, fig, &caption, win, ("x (mm)", "y (mm)"))?;
+        let ch = &mut chart;
+        {
+            for (e, poly) in edges.iter().enumerate() {
+                let pts = clip(poly, &win);
+                if pts.len() >= 3 {
+                    ch.draw_series(std::iter::once(Polygon::new(
+                        pts,
+                        PALETTE[5 + e % 2].mix(0.45),
+                    )))
+                    .map_err(&err)?;
+                }
+            }
+            for (a, b) in &edge_lines {
+                let seg = clip(&[*a, *b, *b + Vector2::new(1e-9, 1e-9)], &win);
+                if seg.len() >= 2 {
+                    ch.draw_series(std::iter::once(PathElement::new(
+                        seg,
+                        BLACK.stroke_width(2),
+                    )))
+                    .map_err(&err)?;
+                }
+            }
+            let outline = clip(&block, &win);
+            if outline.len() >= 3 {
+                let mut closed = outline.clone();
+                closed.push(outline[0]);
+                ch.draw_series(std::iter::once(PathElement::new(
+                    closed,
+                    PALETTE[0].stroke_width(2),
+                )))
+                .map_err(&err)?;
+            }
+            for &v in &verts {
+                let region = vertex_region(task, v, &pose, 64);
+                let pts = clip(&region, &win);
+                if pts.len() >= 3 {
+                    ch.draw_series(std::iter::once(Polygon::new(pts, PALETTE[1].mix(0.6))))
+                        .map_err(&err)?;
+                }
+            }
+            Ok(())
+        }
+    })?;
+    let caption = "Figure 3a: the block at a sensed pose near the corner (blue), the regions where its contact \
+                   vertices can be (vermillion) and where the floor and wall edges can lie (shaded)";
+    Ok(("figure3a.svg".into(), caption.into(), svg))
+}
+
+/// Figure 3c: sections of the configuration domains at the sensed
+/// orientation, with the sensed reference point.
+pub(super) fn fig3c(
+    task: &Task,
+    est: &AnalyticEstimator,
+    cfg: &Figure3Config,
+) -> Result<Figure3File, EvalError> {
+    let fig = "figure 3c";
+    let phi = cfg.phi_deg.to_radians();
+    let pose = sensed_pose(task, phi, cfg.gap);
+    let p = Point2::from(pose.translation.vector);
+    let rot = nalgebra::Rotation2::new(phi);
+    let half =
+        3.0 * (cfg.gap + task.uncertainty.vertex_radius + task.uncertainty.slip.norm()).max(0.2);
+    let win = Window::around(p, half);
+    let contacts = est.basic_contacts();
+    let mut inside = Vec::new();
+    let title = format!("Figure 3c: DC sections at phi = {} deg", cfg.phi_deg);
+    let svg = svg_panels(fig, &title, 1, |_, area| {
+        let err = plot_err(fig);
+        let mut chart = square_chart(
+            area,
+            fig,
+            "reference point (x, y)",
+            win,
+            ("x (mm)", "y (mm)"),
+        )?;
+        let ch = &mut chart;
+        {
+            for (i, c) in contacts.iter().enumerate() {
+                let d = est.config_domain(i);
+                let (lo, hi) = d.band_at(phi);
+                let edge = &task.edges[c.edge];
+                let (n, dir) = (edge.normal.into_inner(), edge.direction.into_inner());
+                let base = edge.origin.coords - rot * task.block.vertices[c.vertex].coords;
+                let l = 10.0 * half + 1000.0;
+                let strip: Vec<Point2<f64>> = [(lo, -l), (lo, l), (hi, l), (hi, -l)]
+                    .iter()
+                    .map(|&(s, t)| Point2::from(base + n * s + dir * t))
+                    .collect();
+                let pts = clip(&strip, &win);
+                let name = format!("{}-{}", task.block.names[c.vertex], edge.name);
+                if d.contains_at(p.x, p.y, phi) {
+                    inside.push(name.clone());
+                }
+                if pts.len() >= 3 {
+                    let color = PALETTE[i % PALETTE.len()];
+                    ch.draw_series(std::iter::once(Polygon::new(pts, color.mix(0.35))))
+                        .map_err(&err)?
+                        .label(format!("DC of {name}"))
+                        .legend(move |(x, y)| {
+                            Rectangle::new([(x, y - 5), (x + 14, y + 5)], color.mix(0.5).filled())
+                        });
+                }
+            }
+            ch.draw_series(std::iter::once(Circle::new(
+                (p.x, p.y),
+                5,
+                BLACK.stroke_width(2),
+            )))
+            .map_err(&err)?
+            .label("sensed configuration")
+            .legend(|(x, y)| Circle::new((x + 7, y), 4, BLACK.stroke_width(2)));
+            ch.configure_series_labels()
+                .position(SeriesLabelPosition::LowerRight)
+                .background_style(WHITE.mix(0.85))
+                .border_style(RGBColor(200, 200, 200))
+                .draw()
+                .map_err(&err)?;
+            Ok(())
+        }
+    })?;
+    let caption = format!(
+        "Figure 3c: sections phi = {} deg of the configuration domains DC of the single contacts (bands at edge \
+         turn 0; the on-line test widens them by the turn); the circle is the sensed configuration, which lies in {}",
+        cfg.phi_deg,
+        if inside.is_empty() {
+            "no domain DC, as in the paper's figure".to_string()
+        } else {
+            format!("DC of {}", inside.join(", "))
+        }
+    );
+    Ok(("figure3c.svg".into(), caption, svg))
+}
