@@ -17,6 +17,47 @@
 //! Architecture invariant: estimators and metrics never read or write
 //! files; the only file I/O is the documented `write_*` helper of
 //! [`report`], which takes a directory from its caller.
+//!
+//! # Example
+//!
+//! A confusion matrix in the paper's orientation, then the hybrid of the
+//! analytical estimator and a scorer (here a toy one that prefers the
+//! highest state number; in the harness, the net):
+//!
+//! ```
+//! use contact_domains::AnalyticEstimator;
+//! use contact_eval::metrics::{ConfusionMatrix, evaluate};
+//! use contact_eval::HybridEstimator;
+//! use contact_model::{EstimateError, Scorer, SensedSample, StateIndex, Task};
+//!
+//! let mut m = ConfusionMatrix::new(2).unwrap();
+//! m.add(StateIndex(0), Some(StateIndex(0))).unwrap();
+//! m.add(StateIndex(0), Some(StateIndex(1))).unwrap();
+//! m.add(StateIndex(1), Some(StateIndex(1))).unwrap();
+//! assert_eq!(m.percent()[1][0], 50.0); // row: decision 2; column: true state 1
+//! assert!((m.misclassification().overall - 1.0 / 3.0).abs() < 1e-12);
+//!
+//! struct Highest;
+//! impl Scorer for Highest {
+//!     fn scores(&self, _: &SensedSample, out: &mut [f64]) -> Result<(), EstimateError> {
+//!         for (k, o) in out.iter_mut().enumerate() {
+//!             *o = k as f64;
+//!         }
+//!         Ok(())
+//!     }
+//! }
+//! let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/tasks/block-corner.toml");
+//! let task = Task::from_toml_str(&std::fs::read_to_string(path).unwrap(), path).unwrap();
+//! let n = task.states().len();
+//! let hybrid = HybridEstimator::new(AnalyticEstimator::new(&task), Highest, n).unwrap();
+//! let sim = contact_sim::Simulator::new(&task);
+//! let samples: Vec<_> = sim.balanced(50, 3).unwrap().iter().map(|s| s.labelled()).collect();
+//! let ev = evaluate(&hybrid, &samples, n).unwrap();
+//! // never a state the model rules out: no truth excluded from the candidates
+//! assert_eq!(ev.candidates.soundness_violations(), 0);
+//! let summary = ev.decision.summary(task.states()).unwrap();
+//! println!("hybrid misclassification {:.1}%", 100.0 * summary.misclassification.overall);
+//! ```
 
 pub mod bayes;
 pub mod error;

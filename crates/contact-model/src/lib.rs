@@ -34,6 +34,24 @@
 //!   [`kinematics`] for the exact composition of slip and positioning error.
 //!
 //! `docs/model.md` explains every uncertainty parameter physically.
+//!
+//! # Example
+//!
+//! A task file in, the derived states and their contiguity out:
+//!
+//! ```
+//! use contact_model::Task;
+//! let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/tasks/block-corner.toml");
+//! let task = Task::from_toml_str(&std::fs::read_to_string(path).unwrap(), path).unwrap();
+//! let states = task.states();
+//! assert_eq!(states.len(), 9);
+//! let one = states.index_of_number(1).unwrap(); // A on the floor
+//! let two = states.index_of_number(2).unwrap(); // bottom side flat on the floor
+//! let five = states.index_of_number(5).unwrap(); // A against the wall
+//! assert!(states.contiguous(one, two));
+//! assert!(!states.contiguous(one, five));
+//! assert_eq!(states.get(two).name, "A-floor+B-floor");
+//! ```
 
 pub mod contacts;
 pub mod cspace;

@@ -62,6 +62,30 @@
 //! The net's inputs are the sensed sample `(x, y)` mm, `phi` rad,
 //! `(fx, fy)` N, `tau` N mm, scaled per input to [-1, 1] over the training
 //! set; its outputs are unitless scores, one per state.
+//!
+//! # Example
+//!
+//! Train the modern preset on simulated samples (a short run here) and
+//! estimate a sample:
+//!
+//! ```
+//! use contact_model::{Estimator, Task};
+//! use contact_nn::estimator::SampleSets;
+//! use contact_nn::train::Algorithm;
+//! use contact_nn::{Preset, train_net};
+//! let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/tasks/block-corner.toml");
+//! let task = Task::from_toml_str(&std::fs::read_to_string(path).unwrap(), path).unwrap();
+//! let sim = contact_sim::Simulator::new(&task);
+//! let train: Vec<_> = sim.balanced(30, 1).unwrap().iter().map(|s| s.labelled()).collect();
+//! let mut cfg = Preset::Modern.config(&task, 15).unwrap();
+//! if let Algorithm::Adam(a) = &mut cfg.algorithm {
+//!     a.epochs = 30;
+//! }
+//! let sets = SampleSets { train: &train, validation: None, test: None };
+//! let trained = train_net(&task, sets, &cfg, "modern", 1, &mut |_| {}).unwrap();
+//! let e = trained.estimator.estimate(&train[0].sensed).unwrap();
+//! assert!(e.decision.is_some()); // the net always answers one state
+//! ```
 
 pub mod estimator;
 pub mod init;

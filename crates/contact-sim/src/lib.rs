@@ -20,6 +20,21 @@
 //!
 //! Every random process takes a seed: [`Simulator::balanced`] gives the
 //! same samples for the same task, seed and count on any thread count.
+//!
+//! # Example
+//!
+//! ```
+//! use contact_model::Task;
+//! use contact_sim::Simulator;
+//! let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/tasks/block-corner.toml");
+//! let task = Task::from_toml_str(&std::fs::read_to_string(path).unwrap(), path).unwrap();
+//! let sim = Simulator::new(&task);
+//! let samples = sim.balanced(10, 7).unwrap(); // 10 per state, seed 7
+//! assert_eq!(samples.len(), 10 * task.states().len());
+//! assert_eq!(samples, sim.balanced(10, 7).unwrap()); // same seed, same samples
+//! let first = samples[0].labelled(); // what the sensors saw, and the true state
+//! assert!(first.sensed.check_finite().is_ok());
+//! ```
 
 pub mod codec;
 mod draw;
