@@ -226,37 +226,52 @@ impl Mlp {
     }
 }
 
-/// `sum_i a[i] b[i]` with four accumulators, in a fixed order (so every
+/// Accumulators of [`dot`] and [`sum`]: four vector registers of four, so
+/// that the additions of consecutive chunks do not wait on each other.
+const ACC: usize = 16;
+
+/// Add up the accumulators pairwise, in a fixed order.
+#[inline(always)]
+fn reduce(acc: [f64; ACC]) -> f64 {
+    let mut h = [0.0f64; ACC / 2];
+    for l in 0..ACC / 2 {
+        h[l] = acc[l] + acc[l + ACC / 2];
+    }
+    let q = [h[0] + h[4], h[1] + h[5], h[2] + h[6], h[3] + h[7]];
+    (q[0] + q[2]) + (q[1] + q[3])
+}
+
+/// `sum_i a[i] b[i]` with [`ACC`] accumulators, in a fixed order (so every
 /// machine gets the same bits), vectorizable.
 #[inline(always)]
 pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
-    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    let (ca, cb) = (a.chunks_exact(ACC), b.chunks_exact(ACC));
     let (ra, rb) = (ca.remainder(), cb.remainder());
-    let mut acc = [0.0f64; 4];
+    let mut acc = [0.0f64; ACC];
     for (x, y) in ca.zip(cb) {
-        for l in 0..4 {
+        for l in 0..ACC {
             acc[l] += x[l] * y[l];
         }
     }
-    let mut s = (acc[0] + acc[1]) + (acc[2] + acc[3]);
+    let mut s = reduce(acc);
     for (x, y) in ra.iter().zip(rb) {
         s += x * y;
     }
     s
 }
 
-/// `sum_i a[i]` with four accumulators, in a fixed order.
+/// `sum_i a[i]` with [`ACC`] accumulators, in a fixed order.
 #[inline(always)]
 pub(crate) fn sum(a: &[f64]) -> f64 {
-    let c = a.chunks_exact(4);
+    let c = a.chunks_exact(ACC);
     let r = c.remainder();
-    let mut acc = [0.0f64; 4];
+    let mut acc = [0.0f64; ACC];
     for x in c {
-        for l in 0..4 {
+        for l in 0..ACC {
             acc[l] += x[l];
         }
     }
-    let mut s = (acc[0] + acc[1]) + (acc[2] + acc[3]);
+    let mut s = reduce(acc);
     for x in r {
         s += x;
     }
@@ -407,7 +422,7 @@ mod tests {
 
     #[test]
     fn reductions_handle_every_remainder() {
-        for n in 0..11 {
+        for n in 0..40 {
             let a: Vec<f64> = (0..n).map(|i| i as f64 + 1.0).collect();
             let b: Vec<f64> = (0..n).map(|i| 2.0 - i as f64).collect();
             let want_dot: f64 = a.iter().zip(&b).map(|(x, y)| x * y).sum();
