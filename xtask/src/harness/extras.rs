@@ -128,7 +128,11 @@ pub fn task_change(
         .filter(|x| stale.decide(&x.sensed) != Ok(x.state))
         .count();
     Ok(TaskChange {
-        task_file: path.display().to_string(),
+        task_file: path
+            .strip_prefix(crate::reproduce::workspace_root())
+            .unwrap_or(path)
+            .display()
+            .to_string(),
         task_name: task.name.clone(),
         domains_s,
         simulate_s,

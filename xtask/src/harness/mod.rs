@@ -136,6 +136,9 @@ pub mod seeds {
     pub const SCALING: u64 = 60;
 }
 
+/// Timing rounds over all methods.
+const TIMING_ROUNDS: usize = 3;
+
 /// The simulated sets the harness works on.
 #[derive(Clone, Debug)]
 pub struct Sets {
@@ -288,23 +291,34 @@ pub fn run(
 
     progress.step("on-line timing");
     let timed = &sets.large[..plan.timing_samples.min(sets.large.len())];
-    let mut details = BTreeMap::new();
-    let mut time = |name: &str, e: &(dyn Estimator + Sync)| -> Result<f64, EvalError> {
-        let t = time_estimator(e, timed, 500)?;
-        details.insert(name.to_string(), t);
-        Ok(t.median_ns)
-    };
-    let t_analytic = time("analytic", &analytic)?;
-    let t_net = time("net", &paper_net.net.estimator)?;
-    let t_modern = time("net_modern", &modern_net.net.estimator)?;
-    let t_hybrid = time("hybrid", &hybrid_est)?;
-    time("hybrid_modern", &hybrid_modern_est)?;
+    let methods: [(&str, &(dyn Estimator + Sync)); 5] = [
+        ("analytic", &analytic),
+        ("net", &paper_net.net.estimator),
+        ("net_modern", &modern_net.net.estimator),
+        ("hybrid", &hybrid_est),
+        ("hybrid_modern", &hybrid_modern_est),
+    ];
+    // rounds interleave the methods, so a change of machine load hits all
+    // alike; each method keeps its least median (the least disturbed round)
+    let mut details: BTreeMap<String, contact_eval::timing::Timing> = BTreeMap::new();
+    for _ in 0..TIMING_ROUNDS {
+        for (name, e) in methods {
+            let t = time_estimator(e, timed, 500)?;
+            let keep = details
+                .get(name)
+                .is_none_or(|old| t.median_ns < old.median_ns);
+            if keep {
+                details.insert(name.to_string(), t);
+            }
+        }
+    }
+    let median = |name: &str| details.get(name).map_or(f64::NAN, |t| t.median_ns);
     let timing_ns = TimingNs {
-        analytic: t_analytic,
-        net: t_net,
-        net_modern: t_modern,
-        hybrid: t_hybrid,
-        details,
+        analytic: median("analytic"),
+        net: median("net"),
+        net_modern: median("net_modern"),
+        hybrid: median("hybrid"),
+        details: details.clone(),
     };
 
     progress.step("Bayes limit (k-NN on a large sample)");
