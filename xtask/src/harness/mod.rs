@@ -379,3 +379,77 @@ pub fn run(
     };
     Ok((results, fig3))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::reproduce::{paper_sets, workspace_root};
+
+    #[test]
+    fn the_quick_plan_is_smaller_than_the_full_one() {
+        let (q, f) = (Plan::new(true), Plan::new(false));
+        assert!(q.bayes_per_state < f.bayes_per_state);
+        assert!(q.sweep_hidden.len() * q.sweep_seeds < f.sweep_hidden.len() * f.sweep_seeds);
+        assert!(f.sweep_hidden.contains(&15) && q.sweep_hidden.contains(&15));
+        assert!(f.sweep_sizes.contains(&1000) && q.sweep_sizes.contains(&1000));
+        assert!(f.scale_factors.contains(&1.0) && q.scale_factors.contains(&1.0));
+    }
+
+    /// Drop the wall-clock measurements (`timing_ns`, keys ending `_s`).
+    fn without_timings(v: serde_json::Value) -> serde_json::Value {
+        match v {
+            serde_json::Value::Object(m) => m
+                .into_iter()
+                .filter(|(k, _)| k != "timing_ns" && !k.ends_with("_s"))
+                .map(|(k, v)| (k, without_timings(v)))
+                .collect(),
+            serde_json::Value::Array(a) => a.into_iter().map(without_timings).collect(),
+            other => other,
+        }
+    }
+
+    /// The whole quick harness on 1 and on 2 threads: the same results
+    /// apart from timings. Slow in a debug build: run with
+    /// `cargo test --release -p xtask -- --ignored`.
+    #[test]
+    #[ignore]
+    fn same_seed_same_results_on_any_thread_count() {
+        let root = workspace_root();
+        let path = root.join("data/tasks/block-corner.toml");
+        let task = Task::from_toml_str(
+            &std::fs::read_to_string(&path).unwrap(),
+            "block-corner.toml",
+        )
+        .unwrap();
+        let specs = paper_sets(true);
+        let seed = 5;
+        let mut sets: Vec<Vec<LabelledSample>> = specs
+            .iter()
+            .map(|s| simulate(&task, s.per_state, set_seed(seed, s.index)).unwrap())
+            .collect();
+        let sets = Sets {
+            large: sets.pop().unwrap(),
+            test: sets.pop().unwrap(),
+            validation: sets.pop().unwrap(),
+            train: sets.pop().unwrap(),
+            test_per_state: 30,
+        };
+        let spec = RunSpec {
+            seed,
+            plan: Plan::new(true),
+            task_file: "block-corner.toml".into(),
+            second_task: root.join("data/tasks/big-block.toml"),
+        };
+        let run_on = |threads: usize| {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            let (r, _) = pool
+                .install(|| run(&task, &sets, &spec, &Progress::new(1)))
+                .unwrap();
+            without_timings(serde_json::to_value(&r).unwrap())
+        };
+        assert_eq!(run_on(1), run_on(2));
+    }
+}
