@@ -57,6 +57,9 @@ pub struct LineChart {
     pub hlines: Vec<(f64, String)>,
     /// Where the legend goes.
     pub legend: Legend,
+    /// Explicit x tick positions on a logarithmic axis (e.g. the data's
+    /// x); `None`, or a linear axis, lets plotters choose.
+    pub x_ticks: Option<Vec<f64>>,
     /// Size in px.
     pub size: (u32, u32),
 }
@@ -186,10 +189,16 @@ fn bounds(chart: &LineChart) -> Result<(Span, Span), EvalError> {
 /// Draw a line chart as SVG.
 pub fn line_chart(chart: &LineChart) -> Result<String, EvalError> {
     let ((x0, x1), (y0, y1)) = bounds(chart)?;
-    if chart.log_x {
-        draw(chart, (x0..x1).log_scale(), y0..y1)
-    } else {
-        draw(chart, x0..x1, y0..y1)
+    let ticks: Option<Vec<f64>> = chart.x_ticks.as_ref().map(|t| {
+        t.iter()
+            .copied()
+            .filter(|v| (x0..=x1).contains(v))
+            .collect()
+    });
+    match (chart.log_x, ticks) {
+        (true, Some(t)) => draw(chart, (x0..x1).log_scale().with_key_points(t), y0..y1),
+        (true, None) => draw(chart, (x0..x1).log_scale(), y0..y1),
+        (false, _) => draw(chart, x0..x1, y0..y1),
     }
 }
 
@@ -213,7 +222,12 @@ where
         ctx.configure_mesh()
             .x_desc(&chart.x_label)
             .y_desc(&chart.y_label)
-            .x_labels(if chart.log_x { 12 } else { 10 })
+            .x_labels(
+                chart
+                    .x_ticks
+                    .as_ref()
+                    .map_or(if chart.log_x { 12 } else { 10 }, |t| t.len().max(2)),
+            )
             .x_label_formatter(&|v| tick(*v))
             .y_label_formatter(&|v| tick(*v))
             .max_light_lines(if chart.log_x { 0 } else { 4 })

@@ -74,6 +74,7 @@ pub fn figure4_svg(r: &Results) -> Result<String, EvalError> {
         "misclassification (%)",
     );
     c.log_x = true;
+    c.x_ticks = Some(vec![1.0, 10.0, 100.0, 1000.0, 10000.0]);
     for (net, color) in [(&r.net_paper, 0), (&r.net_modern, 1)] {
         let h = &net.history;
         if h.epoch.is_empty() {
@@ -149,6 +150,7 @@ pub fn sweep_train_size_svg(r: &Results) -> Result<String, EvalError> {
         "test misclassification (%)",
     );
     c.log_x = true;
+    c.x_ticks = Some(r.sweeps.train_size.iter().map(|p| p.x).collect());
     c.series.push(sweep_series(
         &format!(
             "{} preset, mean and min-max of {} seeds",
@@ -177,6 +179,7 @@ pub fn uncertainty_svg(r: &Results) -> Result<String, EvalError> {
     );
     c.log_x = true;
     c.legend = Legend::UpperLeft;
+    c.x_ticks = Some(r.uncertainty_scaling.iter().map(|p| p.factor).collect());
     let s = &r.uncertainty_scaling;
     let pts = |f: &dyn Fn(&ScalingPoint) -> f64| {
         s.iter()

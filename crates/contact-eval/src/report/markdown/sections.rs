@@ -350,17 +350,20 @@ pub(super) fn write_scaling(o: &mut String, r: &Results) -> std::fmt::Result {
         .iter()
         .filter(|s| s.hybrid_misclassification <= s.net_misclassification)
         .count();
-    let crossover = r
-        .uncertainty_scaling
-        .iter()
-        .find(|s| 1.0 - s.analytic_unambiguous > s.net_misclassification)
-        .map(|s| {
-            format!(
-                "from x{} on the net fails less often than the analytical method",
-                s.factor
-            )
-        })
-        .unwrap_or_else(|| "the analytical method fails less often at every factor".to_string());
+    let scales = &r.uncertainty_scaling;
+    let net_better = |s: &&crate::report::results::ScalingPoint| {
+        1.0 - s.analytic_unambiguous > s.net_misclassification
+    };
+    let crossover = match scales.iter().position(|s| net_better(&s)) {
+        None => "the analytical method fails less often at every factor".to_string(),
+        Some(0) if scales.iter().all(|s| net_better(&s)) => {
+            "the net fails less often at every factor".to_string()
+        }
+        Some(k) => format!(
+            "from x{} on the net fails less often than the analytical method",
+            scales[k].factor
+        ),
+    };
     writeln!(
         o,
         "\nFailures of each method alone (an analytical failure is an undecided sample, never a wrong one; a net \
