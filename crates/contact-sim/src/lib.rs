@@ -82,7 +82,15 @@ pub struct Simulator<'a> {
     task: &'a Task,
     /// Configuration draws per draw of the deviations.
     pub config_tries: usize,
-    /// Draws of the deviations before giving up.
+    /// Draws of the deviations before giving up (each followed by up to
+    /// `config_tries` configuration draws). Every round is independent and
+    /// the sample comes from the first successful one, so raising this
+    /// never changes the distribution of the samples, only how thin a
+    /// state's cell may be before the state is reported unreachable: at
+    /// 5000 x 200 draws, a cell that one configuration draw in 50,000 hits
+    /// fails with probability about e^-20 per sample (such slivers occur,
+    /// e.g. A alone against a wall leaning 5 degrees with a tilt range of
+    /// +-5 degrees). A truly unreachable state costs about 50 ms to report.
     pub deviation_tries: usize,
     /// Per state: every realization is a cell without a free coordinate.
     fixed: Vec<bool>,
@@ -94,7 +102,7 @@ impl<'a> Simulator<'a> {
         Simulator {
             task,
             config_tries: 200,
-            deviation_tries: 50,
+            deviation_tries: 5000,
             fixed: draw::fixed_cells(task),
         }
     }

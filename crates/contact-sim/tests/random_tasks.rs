@@ -101,3 +101,32 @@ fn the_generated_text_of_the_default_numbers_is_the_default_task() {
     assert_eq!(t.block, d.block);
     assert_eq!(t.states().len(), d.states().len());
 }
+
+/// A state whose cell is a sliver of the sampling region (A alone against a
+/// wall leaning 5 degrees, reachable only for tilts within 0.09 degrees of
+/// the range's end and heights within 0.4 mm of its top): found by the
+/// analytical estimator's soundness proptest, where the simulator gave up.
+#[test]
+fn a_state_with_a_sliver_of_a_cell_is_still_simulated() {
+    let mut spec = default_task().spec().clone();
+    spec.labels.clear();
+    let (w, h) = (111.07089802507797, 30.0);
+    spec.block.vertices = vec![[0.0, 0.0], [w, 0.0], [w, h], [0.0, h]];
+    spec.block.grasp = [w / 2.0, h];
+    spec.corner.angle_deg = 85.08955070629953;
+    let mut spec = spec.with_uncertainty_scaled(0.2);
+    spec.uncertainty.friction = [0.0, 0.0];
+    let task = Task::from_spec(spec, "sliver").expect("valid");
+    let state = task
+        .states()
+        .iter()
+        .find(|(_, s)| s.name == "A-wall")
+        .map(|(i, _)| i)
+        .expect("A alone against the wall is a derived state");
+    let samples = Simulator::new(&task)
+        .of_state(state, 20, 0)
+        .expect("the sliver is reached");
+    for s in &samples {
+        check_sample(&task, s).expect("consistent");
+    }
+}
