@@ -54,18 +54,27 @@ fn bench(c: &mut Criterion) {
             black_box(est.estimate(black_box(&samples[i])))
         })
     });
-    let xs: Vec<f64> = (0..256).map(|k| (k as f64 - 128.0) * 0.03).collect();
+    // a block of 16 pre-activations, as the forward pass computes them
+    let xs: Vec<[f64; 16]> = (0..64)
+        .map(|k| std::array::from_fn(|l| ((k * 16 + l) as f64 - 512.0) * 0.01))
+        .collect();
     let mut k = 0;
-    c.bench_function("tanh_fast", |b| {
+    c.bench_function("tanh_block16_fast", |b| {
         b.iter(|| {
-            k = (k + 1) & 255;
-            black_box(contact_nn::tanh::tanh(black_box(xs[k])))
+            k = (k + 1) & 63;
+            let mut v = black_box(xs[k]);
+            contact_nn::tanh::tanh_in_place(&mut v);
+            black_box(v)
         })
     });
-    c.bench_function("tanh_std", |b| {
+    c.bench_function("tanh_block16_std", |b| {
         b.iter(|| {
-            k = (k + 1) & 255;
-            black_box(black_box(xs[k]).tanh())
+            k = (k + 1) & 63;
+            let mut v = black_box(xs[k]);
+            for x in v.iter_mut() {
+                *x = x.tanh();
+            }
+            black_box(v)
         })
     });
 }
