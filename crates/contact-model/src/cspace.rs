@@ -183,10 +183,20 @@ pub fn place(
     Some(Isometry2::new(p, phi))
 }
 
+/// The actual corner point of `geom`: where its two edge lines meet.
+pub fn corner_point(geom: &Geometry) -> Point2<f64> {
+    let (n0, n1) = (geom.lines[0].normal, geom.lines[1].normal);
+    let (b0, b1) = (geom.lines[0].offset, geom.lines[1].offset);
+    let det = n0.x * n1.y - n0.y * n1.x;
+    Point2::new((b0 * n1.y - b1 * n0.y) / det, (n0.x * b1 - n1.x * b0) / det)
+}
+
 /// Whether `pose` realizes exactly the contacts of `set` in `geom`, inside
 /// the sampling region: every contact of the set holds (to
-/// [`CONTACT_TOLERANCE`]) at a point of its edge segment, and every other
-/// vertex is farther than [`TOUCH_TOLERANCE`] from every edge line.
+/// [`CONTACT_TOLERANCE`]) at a point of its actual edge segment (measured
+/// along the actual line from the actual corner point, where the two
+/// actual edges meet), and every other vertex is farther than
+/// [`TOUCH_TOLERANCE`] from every edge line.
 pub fn realizes(
     geom: &Geometry,
     edges: &[Edge; N_EDGES],
@@ -204,13 +214,22 @@ pub fn realizes(
             return false;
         }
     }
+    let corner = corner_point(geom);
     for i in 0..geom.vertices.len() {
         let w = geom.vertex_at(pose, i);
         for (j, edge) in edges.iter().enumerate() {
             let d = geom.lines[j].signed_distance(&w);
             if set.contains(BasicContact { vertex: i, edge: j }) {
-                let along = edge.along(&w);
-                if d.abs() > CONTACT_TOLERANCE || along < 0.0 || along > edge.length {
+                // the actual edge's direction: its line's tangent, oriented
+                // as the nominal edge
+                let n = geom.lines[j].normal;
+                let mut t = Vector2::new(-n.y, n.x);
+                if t.dot(&edge.direction) < 0.0 {
+                    t = -t;
+                }
+                let along = t.dot(&(w - corner));
+                if d.abs() > CONTACT_TOLERANCE || along < -CONTACT_TOLERANCE || along > edge.length
+                {
                     return false;
                 }
             } else if d <= TOUCH_TOLERANCE {

@@ -79,3 +79,42 @@ fn the_check_catches_a_broken_sample() {
     bad.truth.deviations.sensor[2] = 2.0 * task.uncertainty.sensor_torque;
     assert!(check_sample(&task, &bad).is_err());
 }
+
+/// The seated block with vertex A in the actual corner occurs whatever the
+/// edge offsets: a contact's place on its edge is measured from the actual
+/// corner, not from the nominal one (which an edge offset towards the
+/// obstacle would put out of reach).
+#[test]
+fn seated_samples_with_a_in_the_corner_occur_under_any_edge_offset() {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../data/tasks/block-corner.toml"
+    ))
+    .unwrap();
+    let task = contact_model::Task::from_toml_str(&text, "block-corner.toml").unwrap();
+    let seated = task.states().index_of_number(9).unwrap();
+    let samples = contact_sim::Simulator::new(&task)
+        .of_state(seated, 8000, 11)
+        .unwrap();
+    let a_floor = contact_model::BasicContact { vertex: 0, edge: 0 };
+    let a_wall = contact_model::BasicContact { vertex: 0, edge: 1 };
+    let in_corner: Vec<_> = samples
+        .iter()
+        .filter(|s| s.truth.realization.contains(a_floor) && s.truth.realization.contains(a_wall))
+        .collect();
+    let offset_in = in_corner
+        .iter()
+        .filter(|s| s.truth.deviations.edge_offset.iter().any(|&d| d < 0.0))
+        .count();
+    assert!(
+        in_corner.len() > 1000,
+        "only {} of 8000 with A in the corner",
+        in_corner.len()
+    );
+    // offsets are independent of the realization: about 3 in 4 have one negative
+    let frac = offset_in as f64 / in_corner.len() as f64;
+    assert!(
+        frac > 0.6 && frac < 0.9,
+        "fraction with an edge offset towards the obstacle: {frac}"
+    );
+}
