@@ -96,9 +96,27 @@ pub fn exp_nonpositive(y: f64) -> f64 {
     scale * p + scale
 }
 
-/// `tanh` of every element, in place.
+/// `tanh` of every element, in place; four at a time with AVX2 where the
+/// processor has it (the same bits either way).
 #[inline]
 pub fn tanh_in_place(v: &mut [f64]) {
+    #[cfg(target_arch = "x86_64")]
+    if std::is_x86_feature_detected!("avx2") {
+        // SAFETY: the processor has AVX2, checked just above.
+        unsafe { tanh_in_place_avx2(v) };
+        return;
+    }
+    tanh_in_place_impl(v);
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn tanh_in_place_avx2(v: &mut [f64]) {
+    tanh_in_place_impl(v);
+}
+
+#[inline(always)]
+fn tanh_in_place_impl(v: &mut [f64]) {
     for x in v {
         *x = tanh(*x);
     }
@@ -196,6 +214,25 @@ mod tests {
     fn ln2_split_is_fdlibms() {
         assert_eq!(LN2_HI.to_bits(), 0x3fe6_2e42_fee0_0000);
         assert_eq!(LN2_LO.to_bits(), 0x3dea_39ef_3579_3c76);
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn avx2_and_baseline_agree_bit_for_bit() {
+        if !std::is_x86_feature_detected!("avx2") {
+            return;
+        }
+        let xs: Vec<f64> = (-4000..4000)
+            .map(|i| i as f64 * 0.0061)
+            .chain([f64::NAN, f64::INFINITY, -0.0])
+            .collect();
+        let (mut a, mut b) = (xs.clone(), xs);
+        tanh_in_place_impl(&mut a);
+        // SAFETY: AVX2 is present, checked above.
+        unsafe { tanh_in_place_avx2(&mut b) };
+        for (x, y) in a.iter().zip(&b) {
+            assert_eq!(x.to_bits(), y.to_bits());
+        }
     }
 
     #[test]
