@@ -8,7 +8,7 @@ use contact_nn::estimator::{NetEstimator, SampleSets};
 use contact_nn::train::Algorithm;
 use contact_nn::{Preset, train_net};
 use contact_sim::Simulator;
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use std::hint::black_box;
 
 fn setup() -> (NetEstimator, Vec<SensedSample>) {
@@ -46,14 +46,23 @@ fn setup() -> (NetEstimator, Vec<SensedSample>) {
 
 fn bench(c: &mut Criterion) {
     let (est, samples) = setup();
-    let n = samples.len();
-    let mut i = 0;
-    c.bench_function("estimate_6_15_9", |b| {
+    // one estimate of one fixed sample, repeated
+    let s0 = samples[0];
+    c.bench_function("estimate_6_15_9_one", |b| {
+        b.iter(|| black_box(est.estimate(black_box(&s0))))
+    });
+    // every sample of a 270-sample test set once per iteration: the time
+    // per estimate is the reported time / 270 (throughput in elements/s)
+    let mut g = c.benchmark_group("estimate_6_15_9_set");
+    g.throughput(Throughput::Elements(samples.len() as u64));
+    g.bench_function("270", |b| {
         b.iter(|| {
-            i = (i + 1) % n;
-            black_box(est.estimate(black_box(&samples[i])))
+            for s in &samples {
+                black_box(est.estimate(black_box(s)).ok());
+            }
         })
     });
+    g.finish();
     // a block of 16 pre-activations, as the forward pass computes them
     let xs: Vec<[f64; 16]> = (0..64)
         .map(|k| std::array::from_fn(|l| ((k * 16 + l) as f64 - 512.0) * 0.01))
