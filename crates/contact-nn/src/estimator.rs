@@ -370,9 +370,13 @@ impl NetEstimator {
     /// The scaled inputs of a sample (the same bits as `Scaling::apply`).
     #[inline(always)]
     fn inputs(&self, sample: &SensedSample) -> Result<[f64; N_INPUTS], EstimateError> {
-        let x = sample.to_array();
+        let mut x = sample.to_array();
         if !x.iter().all(|v| v.is_finite()) {
             sample.check_finite()?;
+        }
+        // an orientation is an angle: the same pose whatever the turn count
+        if x[2].abs() > std::f64::consts::PI {
+            x[2] = contact_model::geometry::wrap_angle(x[2]);
         }
         let mut u = [0.0; N_INPUTS];
         for i in 0..N_INPUTS {
