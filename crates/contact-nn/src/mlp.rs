@@ -349,8 +349,9 @@ mod tests {
         let x = [0.3, -0.8];
         let mut out = [0.0; 2];
         m.forward(&x, &mut out);
+        // the net's tanh is within 2.5e-11 of std's
         for (a, b) in out.iter().zip(reference(&m, &x)) {
-            assert!((a - b).abs() < 1e-14);
+            assert!((a - b).abs() < 1e-10);
         }
     }
 
@@ -369,7 +370,7 @@ mod tests {
         let mut out = [0.0; 4];
         m.forward(&x, &mut out);
         for (a, b) in out.iter().zip(reference(&m, &x)) {
-            assert!((a - b).abs() < 1e-13);
+            assert!((a - b).abs() < 1e-9);
         }
     }
 

@@ -1,22 +1,43 @@
-//! A fast, accurate hyperbolic tangent.
+//! A fast, accurate hyperbolic tangent, and `exp` for `x <= 0`, without
+//! libm.
 //!
 //! glibc's `tanh` costs about 16 ns a call on these machines, which would be
-//! most of a 6-15-9 forward pass. This one is branch-free (apart from the
-//! clamp, which compiles to a select), inlines, and needs no libm call:
+//! most of a 6-15-9 forward pass. Both functions here are branch-free (the
+//! clamps compile to selects), inline, and vectorize in a loop:
 //!
-//! * `tanh(x) = sign(x) * t(|x|)` with `t(a) = -m / (2 + m)`,
-//!   `m = expm1(-2a)`, which keeps relative accuracy near zero (no `1 - e`
-//!   cancellation);
-//! * `expm1(y)` by Cody-Waite range reduction `y = k ln 2 + r`,
+//! * [`tanh`], the net's: `x P(x^2) / Q(x^2)` with `P`, `Q` of degree 6
+//!   (Estrin-evaluated), fitted on `|x| <= 13` by `tools/fit_tanh.py`
+//!   (Lawson-weighted least squares, near minimax), and exactly `±1` beyond,
+//!   where `1 - tanh(13) = 1e-11`. Measured against `f64::tanh` over the
+//!   whole real line (see the tests): absolute error below `2.5e-11`,
+//!   relative error below `1.1e-10`, `tanh(-x) = -tanh(x)` exactly. One
+//!   division and about 30 operations, half the latency of the exp-based
+//!   form.
+//! * [`tanh_precise`]: `sign(x) * (-m / (2 + m))` with `m = expm1(-2|x|)`,
+//!   `expm1` by Cody-Waite range reduction `y = k ln 2 + r`,
 //!   `|r| <= ln 2 / 2`, an Estrin-evaluated Taylor polynomial of degree 13
-//!   for `expm1(r)` (truncation error below `1e-17` relative), and
-//!   `expm1(y) = 2^k expm1(r) + (2^k - 1)`, both terms exact in `2^k`;
-//! * `|x|` is clamped at 20, where `tanh` is 1 to within `1e-17`; NaN fails
-//!   the comparison and passes through unchanged.
+//!   and `expm1(y) = 2^k expm1(r) + (2^k - 1)`: absolute error below
+//!   `4e-16`, relative below `1e-15` (the net needs no better than `1e-7`,
+//!   so it uses the faster one).
+//! * [`exp_nonpositive`]: the same reduction, for the softmax.
 //!
-//! Measured against `f64::tanh` (see the tests): absolute error below
-//! `4e-16`, relative error below `1e-15`, over the whole real line (the
-//! net needs no better than `1e-7`).
+//! NaN passes through all of them unchanged (it fails every comparison).
+
+// Rational tanh on |x| <= RC (tools/fit_tanh.py 13).
+const RC: f64 = 13.0;
+const P0: f64 = 0.99999999989918;
+const P1: f64 = 0.14429149272336633;
+const P2: f64 = 0.0048832165616702885;
+const P3: f64 = 5.582875419553624e-05;
+const P4: f64 = 2.2429548005023917e-07;
+const P5: f64 = 2.5944847727431965e-10;
+const P6: f64 = 3.772754615611644e-14;
+const Q1: f64 = 0.47762482559852487;
+const Q2: f64 = 0.030758159032245398;
+const Q3: f64 = 0.0005934919094010906;
+const Q4: f64 = 4.056614188768795e-06;
+const Q5: f64 = 9.144611200737963e-09;
+const Q6: f64 = 4.5747868939331875e-12;
 
 /// `|x|` beyond which `tanh(x)` is `±1` in `f64` (`1 - tanh(20) ≈ 8.5e-18`).
 const CLAMP: f64 = 20.0;
@@ -71,10 +92,28 @@ fn reduce(y: f64) -> (f64, f64) {
     (scale, r * q)
 }
 
-/// The hyperbolic tangent of `x`, to within `4e-16` absolute (`1e-15`
-/// relative) of `f64::tanh`; NaN in, NaN out; `±inf` give `±1`.
+/// The hyperbolic tangent of `x`, to within `2.5e-11` absolute (`1.1e-10`
+/// relative) of `f64::tanh`; NaN in, NaN out; `±1` exactly for `|x| > 13`.
 #[inline(always)]
 pub fn tanh(x: f64) -> f64 {
+    let a0 = x.abs();
+    // NaN > RC is false: NaN passes through.
+    let a = if a0 > RC { RC } else { a0 };
+    let u = a * a;
+    let u2 = u * u;
+    let u4 = u2 * u2;
+    let p = (P0 + P1 * u) + (P2 + P3 * u) * u2 + ((P4 + P5 * u) + P6 * u2) * u4;
+    let q = (1.0 + Q1 * u) + (Q2 + Q3 * u) * u2 + ((Q4 + Q5 * u) + Q6 * u2) * u4;
+    let t = a * p / q;
+    let t = if a0 > RC { 1.0 } else { t };
+    t.copysign(x)
+}
+
+/// The hyperbolic tangent of `x`, to within `4e-16` absolute (`1e-15`
+/// relative) of `f64::tanh`, exp-based (see the module docs); NaN in, NaN
+/// out; `±inf` give `±1`.
+#[inline(always)]
+pub fn tanh_precise(x: f64) -> f64 {
     let a = x.abs();
     // NaN > CLAMP is false: NaN passes through.
     let a = if a > CLAMP { CLAMP } else { a };
@@ -130,7 +169,7 @@ mod tests {
 
     fn check(x: f64, worst_abs: &mut f64, worst_rel: &mut f64) {
         let want = x.tanh();
-        let got = tanh(x);
+        let got = tanh_precise(x);
         let abs = (got - want).abs();
         assert!(
             abs < 4e-16,
@@ -145,6 +184,65 @@ mod tests {
             *worst_rel = worst_rel.max(rel);
         }
         *worst_abs = worst_abs.max(abs);
+    }
+
+    /// The net's rational tanh against std's.
+    fn check_fast(x: f64, worst_abs: &mut f64, worst_rel: &mut f64) {
+        let want = x.tanh();
+        let got = tanh(x);
+        let abs = (got - want).abs();
+        assert!(
+            abs < 2.5e-11,
+            "tanh({x:e}) = {got:e}, want {want:e}, abs error {abs:e}"
+        );
+        if want != 0.0 {
+            let rel = abs / want.abs();
+            assert!(
+                rel < 1.1e-10,
+                "tanh({x:e}) = {got:e}, want {want:e}, rel error {rel:e}"
+            );
+            *worst_rel = worst_rel.max(rel);
+        }
+        assert_eq!(
+            tanh(-x).to_bits(),
+            (-got).to_bits(),
+            "odd symmetry at {x:e}"
+        );
+        assert!(got.abs() <= 1.0);
+        *worst_abs = worst_abs.max(abs);
+    }
+
+    #[test]
+    fn rational_tanh_is_within_its_bound_everywhere() {
+        let (mut wa, mut wr) = (0.0f64, 0.0f64);
+        for i in -300_000..=300_000 {
+            check_fast(i as f64 * 1e-4, &mut wa, &mut wr);
+        }
+        let mut rng = ChaCha8Rng::seed_from_u64(2);
+        for _ in 0..200_000 {
+            let u: f64 = rng.random();
+            let x = 10f64.powf(-300.0 + 303.0 * u);
+            check_fast(if rng.random::<bool>() { x } else { -x }, &mut wa, &mut wr);
+        }
+        for x in [
+            5e-324,
+            f64::MIN_POSITIVE,
+            1e-8,
+            12.999,
+            13.0,
+            13.0001,
+            19.0,
+            1e300,
+            f64::MAX,
+            f64::INFINITY,
+        ] {
+            check_fast(x, &mut wa, &mut wr);
+        }
+        assert!(wa < 2.5e-11 && wr < 1.1e-10, "worst abs {wa:e}, rel {wr:e}");
+        assert_eq!(tanh(14.0), 1.0);
+        assert_eq!(tanh(f64::NEG_INFINITY), -1.0);
+        assert_eq!(tanh(0.0).to_bits(), 0.0f64.to_bits());
+        assert_eq!(tanh(-0.0).to_bits(), (-0.0f64).to_bits());
     }
 
     #[test]
@@ -187,11 +285,11 @@ mod tests {
     #[test]
     fn saturates_for_large_inputs_and_keeps_signs() {
         for x in [19.0, 20.0, 20.5, 40.0, 1e3, 1e300, f64::MAX, f64::INFINITY] {
-            assert_eq!(tanh(x), 1.0, "tanh({x:e})");
-            assert_eq!(tanh(-x), -1.0, "tanh(-{x:e})");
+            assert_eq!(tanh_precise(x), 1.0, "tanh({x:e})");
+            assert_eq!(tanh_precise(-x), -1.0, "tanh(-{x:e})");
         }
-        assert_eq!(tanh(0.0).to_bits(), 0.0f64.to_bits());
-        assert_eq!(tanh(-0.0).to_bits(), (-0.0f64).to_bits());
+        assert_eq!(tanh_precise(0.0).to_bits(), 0.0f64.to_bits());
+        assert_eq!(tanh_precise(-0.0).to_bits(), (-0.0f64).to_bits());
     }
 
     #[test]
@@ -239,9 +337,10 @@ mod tests {
     fn nan_passes_through() {
         assert!(tanh(f64::NAN).is_nan());
         assert!(tanh(-f64::NAN).is_nan());
+        assert!(tanh_precise(f64::NAN).is_nan());
         let mut v = [f64::NAN, 0.5];
         tanh_in_place(&mut v);
         assert!(v[0].is_nan());
-        assert!((v[1] - 0.5f64.tanh()).abs() < 4e-16);
+        assert!((v[1] - 0.5f64.tanh()).abs() < 2.5e-11);
     }
 }
