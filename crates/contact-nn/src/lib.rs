@@ -34,9 +34,9 @@
 //!   after a rise of more than 4%), 2000 epochs. With a validation set it
 //!   stops as MATLAB does after 6 epochs without a new best validation
 //!   error and keeps the best weights; on the block-corner task that stops
-//!   it early (1008 training samples, seed 1: after 106 epochs, at 24% test
-//!   error), so run it without one to reproduce the paper (9-10% test
-//!   error after 2000 epochs, 5 seeds, example `sweep`).
+//!   it early (1008 training samples, seed 1: after 107 epochs, at 25% test
+//!   error), so run it without one to reproduce the paper (8.7% +- 1.4%
+//!   test error after 2000 epochs, 5 seeds, example `sweep`).
 //! * **Modern**: softmax outputs, cross-entropy plus `lambda = 1` times the
 //!   expected contiguity cost `sum_d C[t][d] p_d` (`C` is 0 on the
 //!   diagonal, 1 between contiguous states, 3 between non-contiguous ones;
@@ -51,12 +51,12 @@
 //! cost, and its gradient `lambda p_j (C[t][j] - E[C])` is cheap. The
 //! decision stays the argmax (the competitive layer). Measured (example
 //! `cost_ablation`, 5 seeds, 900 test samples each): on this task
-//! non-contiguous confusions are already rare without it (0.04% to 0.1% of
-//! test samples at 1x, 2x and 4x the uncertainty bounds), and
-//! `lambda = 0, 1, 3` give the same misclassification and non-contiguous
-//! rates within the seed spread: the states a net confuses are the
-//! neighbouring ones. The term is kept (it costs nothing) for tasks where
-//! that is not so.
+//! non-contiguous confusions are already rare without it (0.07% to 0.18%
+//! of test samples at 1x, 2x and 4x the uncertainty bounds), and
+//! `lambda = 0, 1, 3` give the same misclassification (5.7-6.0%, 7.1-7.8%,
+//! 11.2-11.8%) and non-contiguous rates within the seed spread: the states
+//! a net confuses are the neighbouring ones. The term is kept (it costs
+//! nothing) for tasks where that is not so.
 //!
 //! # Units
 //! The net's inputs are the sensed sample `(x, y)` mm, `phi` rad,
