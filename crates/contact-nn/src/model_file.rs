@@ -416,6 +416,28 @@ mod tests {
     }
 
     #[test]
+    fn a_model_for_another_task_is_refused() {
+        let text = include_str!("../../../data/tasks/block-corner.toml");
+        let task = Task::from_toml_str(text, "block-corner.toml").unwrap();
+        let mut m = model(2);
+        m.task_fingerprint = task.fingerprint().to_string();
+        let b = to_bytes(&m).unwrap();
+        assert_eq!(from_bytes(&b, &task).unwrap(), m);
+        let other = task.with_uncertainty_scaled(0.5).unwrap();
+        match from_bytes(&b, &other) {
+            Err(ModelFileError::WrongTask {
+                model_fingerprint,
+                task_fingerprint,
+                ..
+            }) => {
+                assert_eq!(model_fingerprint, task.fingerprint());
+                assert_eq!(task_fingerprint, other.fingerprint());
+            }
+            r => panic!("expected WrongTask, got {r:?}"),
+        }
+    }
+
+    #[test]
     fn foreign_newer_and_trailing_files_are_named() {
         let b = to_bytes(&model(2)).unwrap();
         let mut c = b.clone();
