@@ -197,7 +197,12 @@ fn raw_inputs(
                 n_states,
             });
         }
-        x.extend_from_slice(&s.sensed.to_array());
+        let mut a = s.sensed.to_array();
+        // as at estimation: an orientation is an angle
+        if a[2].abs() > std::f64::consts::PI {
+            a[2] = contact_model::geometry::wrap_angle(a[2]);
+        }
+        x.extend_from_slice(&a);
         y.push(s.state.0);
     }
     Ok((x, y))
