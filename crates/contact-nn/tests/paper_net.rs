@@ -2,29 +2,14 @@
 //! it must beat chance by far, survive its model file, and refuse another
 //! task.
 
+mod common;
+
+use common::{samples, task};
 use contact_model::{Estimator, LabelledSample, Scorer, SensedSample, Task};
 use contact_nn::estimator::{NetEstimator, SampleSets};
 use contact_nn::model_file::{self, ModelFileError};
 use contact_nn::train::Algorithm;
 use contact_nn::{Confusion, Preset, StopReason, train_net};
-use contact_sim::Simulator;
-
-fn task() -> Task {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../data/tasks/block-corner.toml"
-    );
-    Task::from_toml_str(&std::fs::read_to_string(path).unwrap(), "block-corner.toml").unwrap()
-}
-
-fn samples(task: &Task, per_state: usize, seed: u64) -> Vec<LabelledSample> {
-    Simulator::new(task)
-        .balanced(per_state, seed)
-        .unwrap()
-        .iter()
-        .map(|s| s.labelled())
-        .collect()
-}
 
 fn trained(task: &Task, epochs: usize) -> (contact_nn::TrainedNet, Vec<LabelledSample>) {
     let train = samples(task, 112, 11);

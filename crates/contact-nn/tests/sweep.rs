@@ -1,28 +1,13 @@
 //! Sweeps: balanced training subsets, one summary per configuration, and
 //! results independent of the thread count.
 
-use contact_model::{LabelledSample, Task};
+mod common;
+
+use common::{samples, task};
+
 use contact_nn::Preset;
 use contact_nn::sweep::{SweepData, SweepSpec, balanced_subset, run};
 use contact_nn::train::Algorithm;
-use contact_sim::Simulator;
-
-fn task() -> Task {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../data/tasks/block-corner.toml"
-    );
-    Task::from_toml_str(&std::fs::read_to_string(path).unwrap(), "block-corner.toml").unwrap()
-}
-
-fn samples(task: &Task, per_state: usize, seed: u64) -> Vec<LabelledSample> {
-    Simulator::new(task)
-        .balanced(per_state, seed)
-        .unwrap()
-        .iter()
-        .map(|s| s.labelled())
-        .collect()
-}
 
 #[test]
 fn balanced_subsets_are_balanced_and_seeded() {

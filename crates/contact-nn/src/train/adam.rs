@@ -58,17 +58,7 @@ impl Default for AdamConfig {
 
 impl AdamConfig {
     fn check(&self) -> Result<(), TrainError> {
-        let p = |name, value: f64, ok: bool, allowed| {
-            if ok {
-                Ok(())
-            } else {
-                Err(TrainError::Param {
-                    name,
-                    value,
-                    allowed,
-                })
-            }
-        };
+        let p = super::require;
         p(
             "lr",
             self.lr,

@@ -102,6 +102,25 @@ pub enum TrainError {
     Net(#[from] MlpError),
 }
 
+/// A hyper-parameter check: `Ok` when `ok`, else the error naming the
+/// parameter, its value and what is allowed.
+pub(crate) fn require(
+    name: &'static str,
+    value: f64,
+    ok: bool,
+    allowed: &'static str,
+) -> Result<(), TrainError> {
+    if ok {
+        Ok(())
+    } else {
+        Err(TrainError::Param {
+            name,
+            value,
+            allowed,
+        })
+    }
+}
+
 impl Dataset {
     /// A data set from row-major inputs `x` (`y.len()` rows of `n_in`) and
     /// labels `y` in `0..n_classes`. Checks sizes, labels and finiteness.
