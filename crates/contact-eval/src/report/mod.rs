@@ -118,51 +118,53 @@ fn sweep_series(label: &str, pts: &[SweepPoint], color: usize) -> Series {
 
 /// The hidden-neuron sweep.
 pub fn sweep_hidden_svg(r: &Results) -> Result<String, EvalError> {
-    let mut c = LineChart::new(
+    sweep_svg(
+        r,
         "Test misclassification against hidden neurons",
         "hidden neurons",
-        "test misclassification (%)",
-    );
-    c.series.push(sweep_series(
-        &format!(
-            "{} preset, mean and min-max of {} seeds",
-            r.sweeps.preset, r.sweeps.seeds
-        ),
         &r.sweeps.hidden,
-        0,
-    ));
-    c.hlines.push((
-        100.0 * r.paper.test_misclassification,
-        "paper: 8% at 15 hidden".into(),
-    ));
-    c.hlines.push((
-        100.0 * r.bayes_limit.misclassification,
-        "Bayes limit (k-NN)".into(),
-    ));
-    line_chart(&c)
+        "paper: 8% at 15 hidden",
+        false,
+    )
 }
 
 /// The training-set-size sweep.
 pub fn sweep_train_size_svg(r: &Results) -> Result<String, EvalError> {
-    let mut c = LineChart::new(
+    sweep_svg(
+        r,
         "Test misclassification against training-set size",
         "training samples (log scale)",
-        "test misclassification (%)",
-    );
-    c.log_x = true;
-    c.x_ticks = Some(r.sweeps.train_size.iter().map(|p| p.x).collect());
+        &r.sweeps.train_size,
+        "paper: 8% at 1000 samples",
+        true,
+    )
+}
+
+/// One sweep's chart: mean and min-max over seeds, with the paper's rate
+/// and the Bayes limit as horizontal lines.
+fn sweep_svg(
+    r: &Results,
+    title: &str,
+    x_label: &str,
+    points: &[SweepPoint],
+    paper_label: &str,
+    log_x: bool,
+) -> Result<String, EvalError> {
+    let mut c = LineChart::new(title, x_label, "test misclassification (%)");
+    if log_x {
+        c.log_x = true;
+        c.x_ticks = Some(points.iter().map(|p| p.x).collect());
+    }
     c.series.push(sweep_series(
         &format!(
             "{} preset, mean and min-max of {} seeds",
             r.sweeps.preset, r.sweeps.seeds
         ),
-        &r.sweeps.train_size,
+        points,
         0,
     ));
-    c.hlines.push((
-        100.0 * r.paper.test_misclassification,
-        "paper: 8% at 1000 samples".into(),
-    ));
+    c.hlines
+        .push((100.0 * r.paper.test_misclassification, paper_label.into()));
     c.hlines.push((
         100.0 * r.bayes_limit.misclassification,
         "Bayes limit (k-NN)".into(),
