@@ -244,32 +244,15 @@ pub fn train<R: Rng + ?Sized>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::init::{InitConfig, init_net};
-    use crate::mlp::{OutputKind, Shape};
-    use crate::train::tests::toy;
+    use crate::mlp::OutputKind;
+    use crate::train::tests::{toy, toy_net};
     use rand::SeedableRng;
     use rand_chacha::ChaCha8Rng;
-
-    fn toy_net(seed: u64) -> Mlp {
-        let shape = Shape {
-            n_in: 3,
-            n_hidden: 6,
-            n_out: 3,
-        };
-        init_net(
-            shape,
-            OutputKind::Softmax,
-            &[true; 3],
-            &InitConfig::default(),
-            &mut ChaCha8Rng::seed_from_u64(seed),
-        )
-        .unwrap()
-    }
 
     #[test]
     fn adam_learns_the_toy_problem_and_keeps_the_best_weights() {
         let (train_set, val) = (toy(300, 1), toy(200, 2));
-        let mut net = toy_net(3);
+        let mut net = toy_net(OutputKind::Softmax, 3);
         let cfg = AdamConfig {
             epochs: 100,
             patience: 10,
@@ -305,7 +288,7 @@ mod tests {
     fn same_seed_same_history() {
         let data = toy(100, 1);
         let run = || {
-            let mut net = toy_net(7);
+            let mut net = toy_net(OutputKind::Softmax, 7);
             let cfg = AdamConfig {
                 epochs: 20,
                 ..AdamConfig::default()

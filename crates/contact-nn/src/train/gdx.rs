@@ -262,11 +262,8 @@ pub fn train(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::init::{InitConfig, init_net};
-    use crate::mlp::{OutputKind, Shape};
-    use crate::train::tests::toy;
-    use rand::SeedableRng;
-    use rand_chacha::ChaCha8Rng;
+    use crate::mlp::OutputKind;
+    use crate::train::tests::{toy, toy_net};
 
     #[test]
     fn a_step_that_raises_the_error_more_than_four_percent_is_rejected() {
@@ -297,26 +294,10 @@ mod tests {
         );
     }
 
-    fn toy_net(seed: u64) -> Mlp {
-        let shape = Shape {
-            n_in: 3,
-            n_hidden: 6,
-            n_out: 3,
-        };
-        init_net(
-            shape,
-            OutputKind::Linear,
-            &[true; 3],
-            &InitConfig::default(),
-            &mut ChaCha8Rng::seed_from_u64(seed),
-        )
-        .unwrap()
-    }
-
     #[test]
     fn the_learning_rate_follows_the_rule_and_the_error_never_jumps() {
         let data = toy(200, 1);
-        let mut net = toy_net(2);
+        let mut net = toy_net(OutputKind::Linear, 2);
         let cfg = GdxConfig {
             epochs: 300,
             ..GdxConfig::default()
@@ -360,7 +341,7 @@ mod tests {
     fn validation_stop_returns_the_best_weights() {
         let data = toy(60, 3);
         let val = toy(200, 4);
-        let mut net = toy_net(5);
+        let mut net = toy_net(OutputKind::Linear, 5);
         let cfg = GdxConfig {
             epochs: 5000,
             max_fail: 5,
@@ -390,7 +371,7 @@ mod tests {
     fn same_seed_same_history() {
         let data = toy(100, 1);
         let run = || {
-            let mut net = toy_net(7);
+            let mut net = toy_net(OutputKind::Linear, 7);
             let cfg = GdxConfig {
                 epochs: 50,
                 ..GdxConfig::default()
@@ -415,7 +396,7 @@ mod tests {
     #[test]
     fn bad_parameters_are_rejected() {
         let data = toy(10, 1);
-        let mut net = toy_net(1);
+        let mut net = toy_net(OutputKind::Linear, 1);
         let sets = Sets {
             train: &data,
             validation: None,

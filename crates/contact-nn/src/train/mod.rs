@@ -396,6 +396,23 @@ mod tests {
     use crate::mlp::OutputKind;
     use rand::RngExt;
 
+    /// A small net for the toy problem, Nguyen-Widrow initialized.
+    pub(crate) fn toy_net(output: OutputKind, seed: u64) -> crate::mlp::Mlp {
+        let shape = crate::mlp::Shape {
+            n_in: 3,
+            n_hidden: 6,
+            n_out: 3,
+        };
+        crate::init::init_net(
+            shape,
+            output,
+            &[true; 3],
+            &crate::init::InitConfig::default(),
+            &mut ChaCha8Rng::seed_from_u64(seed),
+        )
+        .unwrap()
+    }
+
     pub(crate) fn toy(n: usize, seed: u64) -> Dataset {
         // three classes by the sign pattern of two inputs, one noise input
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
