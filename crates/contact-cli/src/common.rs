@@ -56,3 +56,29 @@ pub fn load_task(path: &Path) -> Result<Task, CliError> {
     })?;
     Ok(Task::from_toml_str(&text, &path.display().to_string())?)
 }
+
+/// A progress bar of `len` steps on a terminal (hidden otherwise), drawn
+/// with `template` (indicatif's syntax).
+pub fn progress_bar(len: u64, template: &str) -> indicatif::ProgressBar {
+    use std::io::IsTerminal;
+    if !std::io::stderr().is_terminal() {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new(len);
+    if let Ok(style) = indicatif::ProgressStyle::with_template(template) {
+        bar.set_style(style.progress_chars("=> "));
+    }
+    bar
+}
+
+/// Refuse an existing output file before any work unless `force`
+/// (`files::write_atomic` checks again when it writes).
+pub fn refuse_existing(out: &Path, force: bool) -> Result<(), CliError> {
+    if !force && std::fs::symlink_metadata(out).is_ok() {
+        return Err(contact_sim::files::FileError::Exists {
+            path: out.to_path_buf(),
+        }
+        .into());
+    }
+    Ok(())
+}

@@ -1,7 +1,7 @@
 //! `contact domains`: the analytical domains of a task drawn as the paper's
 //! Figure 3 (SVG files in a folder).
 
-use crate::common::{CliError, load_task};
+use crate::common::{self, CliError, load_task};
 use contact_domains::AnalyticEstimator;
 use contact_eval::figures::fig3::{Figure3Config, figure3};
 use contact_sim::files;
@@ -57,6 +57,10 @@ pub fn run(a: &Args) -> Result<ExitCode, CliError> {
         path: a.out.clone(),
         source,
     })?;
+    // refuse before writing any panel, so that a refusal leaves no mix
+    for (name, _, _) in &panels {
+        common::refuse_existing(&a.out.join(name), a.force)?;
+    }
     for (name, caption, svg) in &panels {
         let path = a.out.join(name);
         files::write_atomic(&path, a.force, svg.as_bytes())?;

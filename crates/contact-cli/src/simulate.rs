@@ -1,10 +1,9 @@
 //! `contact simulate`: a balanced sample set of a task, written to a file.
 
-use crate::common::{CliError, load_task};
+use crate::common::{self, CliError, load_task};
 use contact_sim::format::SampleWriter;
 use contact_sim::{Simulator, codec, files};
-use indicatif::{ProgressBar, ProgressStyle};
-use std::io::IsTerminal;
+use indicatif::ProgressBar;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -59,28 +58,19 @@ pub struct Args {
 }
 
 fn progress_bar(total: usize) -> ProgressBar {
-    if total < PROGRESS_FROM || !std::io::stderr().is_terminal() {
+    if total < PROGRESS_FROM {
         return ProgressBar::hidden();
     }
-    let bar = ProgressBar::new(total as u64);
-    if let Ok(style) = ProgressStyle::with_template(
+    common::progress_bar(
+        total as u64,
         "{spinner} simulating [{bar:40}] {human_pos}/{human_len} samples, eta {eta}",
-    ) {
-        bar.set_style(style.progress_chars("=> "));
-    }
-    bar
+    )
 }
 
 /// Run `contact simulate`.
 pub fn run(a: &Args) -> Result<ExitCode, CliError> {
     let task = load_task(&a.task)?;
-    // refuse early, before any work; write_atomic checks again at the end
-    if !a.force && std::fs::symlink_metadata(&a.out).is_ok() {
-        return Err(files::FileError::Exists {
-            path: a.out.clone(),
-        }
-        .into());
-    }
+    common::refuse_existing(&a.out, a.force)?;
     let per_state = usize::try_from(a.per_state).map_err(|_| {
         CliError::Method(format!(
             "--per-state {} is too large for this machine",

@@ -1,14 +1,13 @@
 //! `contact train`: train the neural estimator on labelled sample files and
 //! write its model file.
 
-use crate::common::{CliError, load_task};
+use crate::common::{self, CliError, load_task};
 use contact_model::{LabelledSample, Task};
 use contact_nn::estimator::SampleSets;
 use contact_nn::{Confusion, Preset, model_file, train_net};
 use contact_sim::files;
 use contact_sim::format::read_labelled;
-use indicatif::{ProgressBar, ProgressStyle};
-use std::io::{BufReader, IsTerminal, Write};
+use std::io::{BufReader, Write};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
@@ -78,28 +77,10 @@ fn read(path: &Path, task: &Task) -> Result<Vec<LabelledSample>, CliError> {
     })
 }
 
-fn progress_bar(epochs: u64) -> ProgressBar {
-    if !std::io::stderr().is_terminal() {
-        return ProgressBar::hidden();
-    }
-    let bar = ProgressBar::new(epochs);
-    if let Ok(style) =
-        ProgressStyle::with_template("{spinner} training [{bar:40}] epoch {pos}/{len} {msg}")
-    {
-        bar.set_style(style.progress_chars("=> "));
-    }
-    bar
-}
-
 /// Run `contact train`.
 pub fn run(a: &Args) -> Result<ExitCode, CliError> {
     let task = load_task(&a.task)?;
-    if !a.force && std::fs::symlink_metadata(&a.out).is_ok() {
-        return Err(files::FileError::Exists {
-            path: a.out.clone(),
-        }
-        .into());
-    }
+    common::refuse_existing(&a.out, a.force)?;
     let train = read(&a.data, &task)?;
     let test = read(&a.test, &task)?;
     let validation = a
@@ -118,7 +99,10 @@ pub fn run(a: &Args) -> Result<ExitCode, CliError> {
         contact_nn::train::Algorithm::Gdx(g) => g.epochs,
         contact_nn::train::Algorithm::Adam(c) => c.epochs,
     };
-    let bar = progress_bar(epochs as u64);
+    let bar = common::progress_bar(
+        epochs as u64,
+        "{spinner} training [{bar:40}] epoch {pos}/{len} {msg}",
+    );
     let sets = SampleSets {
         train: &train,
         validation: validation.as_deref(),

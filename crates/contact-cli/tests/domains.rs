@@ -37,6 +37,20 @@ fn domains_writes_figure_3_and_refuses_to_overwrite() {
             "figure3{panel}"
         );
     }
+    // one existing panel, not the first: nothing at all is written
+    std::fs::remove_file(out.join("figure3a.svg")).unwrap();
+    std::fs::write(out.join("figure3d.svg"), "mine").unwrap();
+    let refused = run(&out, &[]);
+    assert!(!refused.status.success());
+    assert!(
+        !out.join("figure3a.svg").exists(),
+        "a panel was written before the refusal"
+    );
+    assert_eq!(
+        std::fs::read_to_string(out.join("figure3d.svg")).unwrap(),
+        "mine"
+    );
+    assert!(run(&out, &["--force"]).status.success());
     std::fs::write(out.join("figure3a.svg"), "mine").unwrap();
     let second = run(&out, &[]);
     assert!(!second.status.success());
