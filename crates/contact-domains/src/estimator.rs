@@ -16,6 +16,57 @@ use nalgebra::Vector2;
 struct Realization {
     contacts: Vec<usize>,
     mask: u64,
+    /// Orientation windows of its pairs of contacts on one edge.
+    pairs: Vec<PairWindow>,
+}
+
+/// Two contacts on one edge hold together only near one orientation: with
+/// `u = v_1 - v_2`, `n . R(phi_s + eps - psi) (u + delta_12) = 0`, where the
+/// turn `eps` (slip minus orientation error), the edge turn `psi` and the
+/// vertex deviations are shared by both contacts. So the sensed `phi_s` is
+/// within `eps_max + psi_max + asin(2 r_v / |u|)` of the nominal pair angle
+/// (modulo pi). A necessary condition, hence sound, and tighter than the
+/// two contacts' domains tested separately.
+#[derive(Clone, Copy, Debug)]
+struct PairWindow {
+    phi0: f64,
+    half: f64,
+}
+
+impl PairWindow {
+    fn new(task: &Task, a: BasicContact, b: BasicContact) -> Self {
+        let u_b = &task.uncertainty;
+        let u = task.block.vertices[a.vertex] - task.block.vertices[b.vertex];
+        let n = task.edges[a.edge].normal.into_inner();
+        let phi0 = (-n.dot(&u)).atan2(n.dot(&contact_model::geometry::perp(&u)));
+        let ratio = 2.0 * u_b.vertex_radius / u.norm();
+        let spread = if ratio >= 1.0 {
+            std::f64::consts::FRAC_PI_2
+        } else {
+            ratio.asin()
+        };
+        PairWindow {
+            phi0,
+            half: u_b.slip_turn + u_b.position_turn + u_b.edge_turn + spread + 1e-12,
+        }
+    }
+
+    #[inline]
+    fn contains(&self, phi: f64) -> bool {
+        let pi = std::f64::consts::PI;
+        // distance from phi0 modulo pi, in [-pi/2, pi/2)
+        let d = (phi - self.phi0 + pi / 2.0).rem_euclid(pi) - pi / 2.0;
+        d.abs() <= self.half
+    }
+}
+
+impl Realization {
+    /// Whether the configuration test admits this realization: all its
+    /// contacts' domains hold the sample and its pairs' windows its angle.
+    #[inline]
+    fn admits(&self, mask: u64, phi: f64) -> bool {
+        self.mask & mask == self.mask && self.pairs.iter().all(|w| w.contains(phi))
+    }
 }
 
 /// The analytical estimator: the domains of every basic contact of a task,
@@ -55,7 +106,20 @@ impl AnalyticEstimator {
                     .map(|r: &ContactSet| {
                         let contacts: Vec<usize> = r.iter().map(index).collect();
                         let mask = contacts.iter().fold(0u64, |m, &i| m | (1 << i));
-                        Realization { contacts, mask }
+                        let mut pairs = Vec::new();
+                        for e in 0..contact_model::contacts::N_EDGES {
+                            let on: Vec<BasicContact> = r.on_edge(e).collect();
+                            for (k, a) in on.iter().enumerate() {
+                                for b in &on[k + 1..] {
+                                    pairs.push(PairWindow::new(task, *a, *b));
+                                }
+                            }
+                        }
+                        Realization {
+                            contacts,
+                            mask,
+                            pairs,
+                        }
                     })
                     .collect()
             })
@@ -96,7 +160,7 @@ impl AnalyticEstimator {
     /// States compatible with the configuration alone, and the contact
     /// mask behind them.
     #[inline]
-    fn config_states(&self, s: &SensedSample, sin: f64, cos: f64) -> (StateSet, u64) {
+    fn config_states(&self, s: &SensedSample, phi: f64, sin: f64, cos: f64) -> (StateSet, u64) {
         let mut mask = 0u64;
         for (i, d) in self.config.iter().enumerate() {
             if d.contains(s.x, s.y, sin, cos) {
@@ -105,7 +169,7 @@ impl AnalyticEstimator {
         }
         let mut set = StateSet::EMPTY;
         for (k, rs) in self.states.iter().enumerate() {
-            if rs.iter().any(|r| r.mask & mask == r.mask) {
+            if rs.iter().any(|r| r.admits(mask, phi)) {
                 set.insert(StateIndex(k));
             }
         }
@@ -122,30 +186,34 @@ impl AnalyticEstimator {
     }
 
     /// Whether the wrench box is compatible with state `k` through one of
-    /// its realizations whose contacts are all in `mask`.
-    fn force_state(&self, k: usize, mask: u64, b: &WrenchBox, cones: &[Option<ConeAt>]) -> bool {
-        self.states[k]
-            .iter()
-            .filter(|r| r.mask & mask == r.mask)
-            .any(|r| {
-                if r.contacts.len() > MAX_CONTACTS {
-                    return true; // beyond the exact test: stay sound
-                }
-                // every contact of r is in mask, so its cone was evaluated
-                let mut list: [&ConeAt; MAX_CONTACTS] = [&self.zero_cone; MAX_CONTACTS];
-                for (slot, &i) in list.iter_mut().zip(&r.contacts) {
-                    let Some(c) = &cones[i] else { return true };
-                    *slot = c;
-                }
-                compatible_cones(&list[..r.contacts.len()], b)
-            })
+    /// its realizations that `admit` lets through.
+    fn force_state(
+        &self,
+        k: usize,
+        admit: impl Fn(&Realization) -> bool,
+        b: &WrenchBox,
+        cones: &[Option<ConeAt>],
+    ) -> bool {
+        self.states[k].iter().filter(|r| admit(r)).any(|r| {
+            if r.contacts.len() > MAX_CONTACTS {
+                return true; // beyond the exact test: stay sound
+            }
+            // every contact of r is in mask, so its cone was evaluated
+            let mut list: [&ConeAt; MAX_CONTACTS] = [&self.zero_cone; MAX_CONTACTS];
+            for (slot, &i) in list.iter_mut().zip(&r.contacts) {
+                let Some(c) = &cones[i] else { return true };
+                *slot = c;
+            }
+            compatible_cones(&list[..r.contacts.len()], b)
+        })
     }
 
     /// The full analytical answer for a sample whose values are finite.
     pub fn estimate_detailed(&self, s: &SensedSample) -> Result<AnalyticEstimate, EstimateError> {
         s.check_finite()?;
-        let (sin, cos) = wrap_angle(s.phi).sin_cos();
-        let (config_candidates, mask) = self.config_states(s, sin, cos);
+        let phi = wrap_angle(s.phi);
+        let (sin, cos) = phi.sin_cos();
+        let (config_candidates, mask) = self.config_states(s, phi, sin, cos);
         let candidates = if config_candidates.len() <= 1 {
             config_candidates
         } else {
@@ -158,7 +226,7 @@ impl AnalyticEstimator {
             let cones = self.cones_at(mask, sin, cos);
             let mut out = StateSet::EMPTY;
             for k in config_candidates.iter() {
-                if self.force_state(k.0, mask, &b, &cones) {
+                if self.force_state(k.0, |r| r.admits(mask, phi), &b, &cones) {
                     out.insert(k);
                 }
             }
@@ -185,7 +253,7 @@ impl AnalyticEstimator {
             torque_err: self.torque_err,
         };
         let cones = self.cones_at(u64::MAX, sin, cos);
-        self.force_state(k.0, u64::MAX, &b, &cones)
+        self.force_state(k.0, |_| true, &b, &cones)
     }
 }
 

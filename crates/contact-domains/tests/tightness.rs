@@ -152,3 +152,56 @@ fn zero_torque_wrenches_are_handled_exactly() {
     assert!(!est.force_compatible(n(1), &s));
     assert!(figure::wrench_to_dual(&Vector2::new(0.0, 20.0), 0.0).is_none());
 }
+
+#[test]
+fn a_tilted_block_is_not_flat_on_the_floor_even_when_both_vertices_could_touch() {
+    // A 0.4 mm below and B 0.44 mm above the floor line at a 0.6 degree tilt:
+    // each vertex alone is within its domain, but both on the floor at once
+    // would need the tilt within 0.54 degrees of flat (the pair's window)
+    let task = task();
+    let est = AnalyticEstimator::new(&task);
+    let n = |k: u32| task.states().index_of_number(k).unwrap();
+    let s = SensedSample {
+        x: 5.0,
+        y: -0.4,
+        phi: 0.6f64.to_radians(),
+        fx: 0.0,
+        fy: 10.0,
+        tau: -400.0,
+    };
+    let d = est.estimate_detailed(&s).unwrap();
+    let contacts = est.basic_contacts();
+    let bit = |v, e| {
+        1u64 << contacts
+            .iter()
+            .position(|c| *c == BasicContact { vertex: v, edge: e })
+            .unwrap()
+    };
+    assert_ne!(
+        d.contacts_in_config & bit(0, 0),
+        0,
+        "A-floor's domain holds the sample"
+    );
+    assert_ne!(
+        d.contacts_in_config & bit(1, 0),
+        0,
+        "B-floor's domain holds the sample"
+    );
+    assert!(d.estimate.config_candidates.contains(n(1)));
+    assert!(
+        !d.estimate.config_candidates.contains(n(2)),
+        "state 2 needs the block flat within the pair's window"
+    );
+    // at 0.5 degrees the pair is possible
+    let flat = SensedSample {
+        phi: 0.5f64.to_radians(),
+        ..s
+    };
+    assert!(
+        est.estimate_detailed(&flat)
+            .unwrap()
+            .estimate
+            .config_candidates
+            .contains(n(2))
+    );
+}
