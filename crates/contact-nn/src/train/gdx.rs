@@ -245,18 +245,7 @@ pub fn train(
         progress(&r);
         epochs.push(r);
     }
-    let best_epoch = match best {
-        Some((_, bx, be)) => {
-            net.params_mut().copy_from_slice(&bx);
-            be
-        }
-        None => epochs.last().map_or(0, |r| r.epoch),
-    };
-    Ok(History {
-        epochs,
-        stop,
-        best_epoch,
-    })
+    Ok(History::finish(net, best, epochs, stop))
 }
 
 #[cfg(test)]

@@ -290,6 +290,29 @@ pub struct History {
 }
 
 impl History {
+    /// The end of a training run: put the best validation weights `best`
+    /// (error, parameters, epoch) back into `net`, if there were any, and
+    /// record which epoch's weights it holds.
+    pub(crate) fn finish(
+        net: &mut crate::mlp::Mlp,
+        best: Option<(f64, Vec<f64>, usize)>,
+        epochs: Vec<EpochRecord>,
+        stop: StopReason,
+    ) -> History {
+        let best_epoch = match best {
+            Some((_, params, epoch)) => {
+                net.params_mut().copy_from_slice(&params);
+                epoch
+            }
+            None => epochs.last().map_or(0, |r| r.epoch),
+        };
+        History {
+            epochs,
+            stop,
+            best_epoch,
+        }
+    }
+
     /// The record of the returned weights.
     pub fn best(&self) -> Option<&EpochRecord> {
         self.epochs.iter().find(|r| r.epoch == self.best_epoch)
