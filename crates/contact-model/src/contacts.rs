@@ -1,140 +1,193 @@
-//! Basic contacts (a block vertex against an obstacle edge) and sets of them.
+//! Basic contacts (principal contacts, in Xiao's terms) between the part
+//! and the environment, their table, and sets of them.
+//!
+//! Two kinds touch in a planar task:
+//! * [`BasicContact::VertexEdge`]: a part vertex on a (real) environment edge;
+//! * [`BasicContact::EdgeVertex`]: a part edge on a convex environment vertex.
+//!
+//! A flush edge-on-edge contact is a set of these (both part vertices on
+//! the edge, or one of them and the edge's convex end on the part edge);
+//! vertex-on-vertex is not a contact of its own. The task's
+//! [`ContactTable`] lists every candidate contact once and gives it a
+//! [`ContactId`]; a [`ContactSet`] is a set of ids.
 
+use crate::bitset::BitSet;
+use crate::environment::Environment;
+use crate::part::Part;
 use serde::{Deserialize, Serialize};
 
-/// Number of obstacle edges of a corner task.
-pub const N_EDGES: usize = 2;
-
-/// One block vertex against one obstacle edge.
+/// One basic contact, by feature indices.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
-pub struct BasicContact {
-    /// Index of the block vertex.
-    pub vertex: usize,
-    /// Index of the obstacle edge (0 floor, 1 wall).
-    pub edge: usize,
+pub enum BasicContact {
+    /// Part vertex `vertex` on environment edge `edge`.
+    VertexEdge {
+        /// Index of the part vertex.
+        vertex: usize,
+        /// Index of the environment edge.
+        edge: usize,
+    },
+    /// Part edge `edge` (from part vertex `edge` to `edge + 1`) on
+    /// environment vertex `vertex`.
+    EdgeVertex {
+        /// Index of the part edge.
+        edge: usize,
+        /// Index of the environment vertex.
+        vertex: usize,
+    },
 }
 
-impl BasicContact {
-    /// Bit index of this contact in a [`ContactSet`].
-    #[inline]
-    pub fn id(self) -> usize {
-        self.vertex * N_EDGES + self.edge
-    }
+/// Index of a contact in the task's [`ContactTable`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+pub struct ContactId(pub usize);
 
-    /// The contact with bit index `id`.
-    #[inline]
-    pub fn from_id(id: usize) -> Self {
-        BasicContact {
-            vertex: id / N_EDGES,
-            edge: id % N_EDGES,
+/// Every candidate basic contact of a task: each part vertex against each
+/// real environment edge, then each part edge against each feature vertex.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ContactTable {
+    contacts: Vec<BasicContact>,
+    names: Vec<String>,
+}
+
+impl ContactTable {
+    /// The table of `part` against `env`.
+    pub fn new(part: &Part, env: &Environment) -> Self {
+        let mut contacts = Vec::new();
+        for v in 0..part.len() {
+            for e in env.real_edges() {
+                contacts.push(BasicContact::VertexEdge { vertex: v, edge: e });
+            }
         }
+        for pe in 0..part.len() {
+            for w in env.feature_vertices() {
+                contacts.push(BasicContact::EdgeVertex {
+                    edge: pe,
+                    vertex: w,
+                });
+            }
+        }
+        let names = contacts
+            .iter()
+            .map(|c| match *c {
+                BasicContact::VertexEdge { vertex, edge } => {
+                    format!("{}-{}", part.names()[vertex], env.edges()[edge].name)
+                }
+                BasicContact::EdgeVertex { edge, vertex } => {
+                    format!("{}-{}", part.edge_names()[edge], env.vertices()[vertex].name)
+                }
+            })
+            .collect();
+        ContactTable { contacts, names }
+    }
+
+    /// Number of candidate contacts.
+    pub fn len(&self) -> usize {
+        self.contacts.len()
+    }
+
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.contacts.is_empty()
+    }
+
+    /// The contact with id `id`.
+    pub fn get(&self, id: ContactId) -> BasicContact {
+        self.contacts[id.0]
+    }
+
+    /// Its name: `vertex-edge` or `edge-vertex` with the task's names
+    /// (part feature first), e.g. `A-floor`.
+    pub fn name(&self, id: ContactId) -> &str {
+        &self.names[id.0]
+    }
+
+    /// The id of a contact, if it is in the table.
+    pub fn id_of(&self, c: BasicContact) -> Option<ContactId> {
+        self.contacts.iter().position(|x| *x == c).map(ContactId)
+    }
+
+    /// The id of a contact name.
+    pub fn parse(&self, name: &str) -> Option<ContactId> {
+        self.names.iter().position(|n| n == name).map(ContactId)
+    }
+
+    /// All ids with their contacts.
+    pub fn iter(&self) -> impl Iterator<Item = (ContactId, BasicContact)> + '_ {
+        self.contacts
+            .iter()
+            .enumerate()
+            .map(|(i, c)| (ContactId(i), *c))
+    }
+
+    /// Name of a set: its contacts' names joined by `+`, in id order.
+    pub fn set_name(&self, s: &ContactSet) -> String {
+        s.iter()
+            .map(|c| self.name(c))
+            .collect::<Vec<_>>()
+            .join("+")
     }
 }
 
-/// A set of basic contacts, as a bit mask over [`BasicContact::id`].
-#[derive(
-    Clone, Copy, Debug, Default, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize,
-)]
-pub struct ContactSet(pub u64);
+/// A set of basic contacts (by [`ContactId`]).
+#[derive(Clone, Debug, Default, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+pub struct ContactSet(BitSet);
 
 impl ContactSet {
     /// The empty set.
-    pub const EMPTY: ContactSet = ContactSet(0);
+    pub const fn new() -> Self {
+        ContactSet(BitSet::new())
+    }
 
-    /// Set of the given contacts.
-    pub fn from_contacts(cs: impl IntoIterator<Item = BasicContact>) -> Self {
-        ContactSet(cs.into_iter().fold(0, |m, c| m | (1 << c.id())))
+    /// The set of the given ids.
+    pub fn from_ids(ids: impl IntoIterator<Item = ContactId>) -> Self {
+        ContactSet(ids.into_iter().map(|c| c.0).collect())
+    }
+
+    /// Add a contact.
+    pub fn insert(&mut self, c: ContactId) {
+        self.0.insert(c.0);
     }
 
     /// Whether `c` is in the set.
     #[inline]
-    pub fn contains(self, c: BasicContact) -> bool {
-        self.0 & (1 << c.id()) != 0
+    pub fn contains(&self, c: ContactId) -> bool {
+        self.0.contains(c.0)
     }
 
     /// Number of contacts.
     #[inline]
-    pub fn len(self) -> usize {
-        self.0.count_ones() as usize
+    pub fn len(&self) -> usize {
+        self.0.len()
     }
 
     /// Whether the set is empty.
     #[inline]
-    pub fn is_empty(self) -> bool {
-        self.0 == 0
+    pub fn is_empty(&self) -> bool {
+        self.0.is_empty()
+    }
+
+    /// Whether every contact of `self` is in `other`.
+    pub fn is_subset_of(&self, other: &ContactSet) -> bool {
+        self.0.is_subset(&other.0)
     }
 
     /// Whether `self` is a proper subset of `other`.
-    #[inline]
-    pub fn is_proper_subset_of(self, other: ContactSet) -> bool {
-        self.0 != other.0 && self.0 & other.0 == self.0
+    pub fn is_proper_subset_of(&self, other: &ContactSet) -> bool {
+        self.0.is_proper_subset(&other.0)
+    }
+
+    /// The union of two sets.
+    pub fn union(&self, other: &ContactSet) -> ContactSet {
+        ContactSet(self.0.union(&other.0))
     }
 
     /// The contacts in increasing id order.
-    pub fn iter(self) -> impl Iterator<Item = BasicContact> {
-        let mut m = self.0;
-        std::iter::from_fn(move || {
-            if m == 0 {
-                None
-            } else {
-                let id = m.trailing_zeros() as usize;
-                m &= m - 1;
-                Some(BasicContact::from_id(id))
-            }
-        })
+    pub fn iter(&self) -> impl Iterator<Item = ContactId> + '_ {
+        self.0.iter().map(ContactId)
     }
 
-    /// Contacts on edge `e`, in increasing vertex order.
-    pub fn on_edge(self, e: usize) -> impl Iterator<Item = BasicContact> {
-        self.iter().filter(move |c| c.edge == e)
-    }
-
-    /// Count of contacts on each edge.
-    pub fn per_edge(self) -> [usize; N_EDGES] {
-        let mut k = [0; N_EDGES];
-        for c in self.iter() {
-            k[c.edge] += 1;
-        }
-        k
-    }
-
-    /// Whether the set stays solvable under generic deviations of the
-    /// geometry: at most two contacts per edge (two fix the orientation),
-    /// and not two on both edges (that fixes the orientation twice).
-    pub fn is_generic(self) -> bool {
-        let k = self.per_edge();
-        k.iter().all(|&n| n <= 2) && !(k[0] == 2 && k[1] == 2) && self.len() <= 3
-    }
-
-    /// The contact sets in which this nominal set is realized under
-    /// deviations: itself when it is generic, otherwise its largest generic
-    /// subsets (for the seated block, the four triples of its contacts).
-    pub fn realizations(self) -> Vec<ContactSet> {
-        if self.is_generic() {
-            return vec![self];
-        }
-        let ids: Vec<usize> = self.iter().map(BasicContact::id).collect();
-        let mut subsets: Vec<ContactSet> = Vec::new();
-        let n = ids.len();
-        for mask in 1u64..(1 << n) {
-            let s = ContactSet(
-                ids.iter()
-                    .enumerate()
-                    .filter(|(k, _)| mask & (1 << k) != 0)
-                    .fold(0, |m, (_, id)| m | (1 << id)),
-            );
-            if s.is_generic() {
-                subsets.push(s);
-            }
-        }
-        let maximal: Vec<ContactSet> = subsets
-            .iter()
-            .copied()
-            .filter(|s| !subsets.iter().any(|t| s.is_proper_subset_of(*t)))
-            .collect();
-        let mut out = maximal;
-        out.sort();
-        out
+    /// The underlying index set.
+    pub fn bits(&self) -> &BitSet {
+        &self.0
     }
 }
 
@@ -142,34 +195,12 @@ impl ContactSet {
 mod tests {
     use super::*;
 
-    fn c(v: usize, e: usize) -> BasicContact {
-        BasicContact { vertex: v, edge: e }
-    }
-
-    #[test]
-    fn seated_block_is_realized_by_its_four_triples() {
-        // A on floor, B on floor, A on wall, D on wall
-        let seated = ContactSet::from_contacts([c(0, 0), c(1, 0), c(0, 1), c(3, 1)]);
-        let r = seated.realizations();
-        assert_eq!(r.len(), 4);
-        assert!(
-            r.iter()
-                .all(|s| s.len() == 3 && s.is_proper_subset_of(seated))
-        );
-    }
-
-    #[test]
-    fn generic_sets_are_their_own_realization() {
-        let s = ContactSet::from_contacts([c(1, 0), c(0, 1)]);
-        assert_eq!(s.realizations(), vec![s]);
-    }
-
     #[test]
     fn iteration_and_subsets() {
-        let s = ContactSet::from_contacts([c(2, 1), c(0, 0)]);
+        let s = ContactSet::from_ids([ContactId(5), ContactId(0)]);
         let v: Vec<_> = s.iter().collect();
-        assert_eq!(v, vec![c(0, 0), c(2, 1)]);
-        assert!(ContactSet::from_contacts([c(0, 0)]).is_proper_subset_of(s));
-        assert!(!s.is_proper_subset_of(s));
+        assert_eq!(v, vec![ContactId(0), ContactId(5)]);
+        assert!(ContactSet::from_ids([ContactId(0)]).is_proper_subset_of(&s));
+        assert!(!s.is_proper_subset_of(&s));
     }
 }

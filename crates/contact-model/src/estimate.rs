@@ -6,18 +6,19 @@ use crate::states::{StateIndex, StateSet};
 
 /// A state estimate.
 ///
-/// * `config_candidates`: states compatible with the configuration alone
-///   (for estimators without such a stage, equal to `candidates`);
-/// * `candidates`: states compatible with configuration and force; empty
-///   means the data is inconsistent with the model;
+/// * `candidates`: the states the estimator keeps (for the analytical
+///   method, those compatible with configuration and force; empty means
+///   the data is inconsistent with the model; for a net, its decision);
 /// * `decision`: the estimator's single answer, if it gives one (the
 ///   analytical method only when exactly one candidate remains).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+///
+/// The analytical method's configuration-only stage is part of its own,
+/// detailed answer (`contact_domains::AnalyticEstimate`), not of this
+/// protocol: estimators without such a stage do not invent one.
+#[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Estimate {
-    /// States compatible with configuration and force.
+    /// The states kept.
     pub candidates: StateSet,
-    /// States compatible with the configuration alone.
-    pub config_candidates: StateSet,
     /// The single decided state, if any.
     pub decision: Option<StateIndex>,
 }
@@ -27,7 +28,6 @@ impl Estimate {
     pub fn single(s: StateIndex) -> Self {
         Estimate {
             candidates: StateSet::single(s),
-            config_candidates: StateSet::single(s),
             decision: Some(s),
         }
     }

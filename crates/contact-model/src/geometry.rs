@@ -119,47 +119,6 @@ impl Line {
     }
 }
 
-/// A nominal obstacle edge: a segment starting at `origin`, running along
-/// `direction` for `length` mm, with the unit normal `normal` pointing into
-/// free space.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Edge {
-    /// Name from the task file (e.g. `floor`).
-    pub name: String,
-    /// Start point (the corner point for both corner edges), mm.
-    pub origin: Point2<f64>,
-    /// Unit direction along the edge.
-    pub direction: Unit<Vector2<f64>>,
-    /// Unit normal into free space.
-    pub normal: Unit<Vector2<f64>>,
-    /// Length in mm.
-    pub length: f64,
-}
-
-impl Edge {
-    /// The edge's supporting line, oriented towards free space.
-    pub fn line(&self) -> Line {
-        Line::through(&self.origin, self.normal)
-    }
-
-    /// The line of this edge after it is turned by `turn` radians about its
-    /// origin and moved by `offset` mm along its (turned) normal into free
-    /// space.
-    pub fn deviated_line(&self, turn: f64, offset: f64) -> Line {
-        let n = Unit::new_unchecked(rotate(&self.normal, turn));
-        Line {
-            normal: n,
-            offset: n.dot(&self.origin.coords) + offset,
-        }
-    }
-
-    /// Position of `p` along the edge, mm from its origin.
-    #[inline]
-    pub fn along(&self, p: &Point2<f64>) -> f64 {
-        self.direction.dot(&(p - self.origin))
-    }
-}
-
 /// Rotation matrix of `angle` radians (a convenience over nalgebra's type).
 #[inline]
 pub fn rotation(angle: f64) -> Rotation2<f64> {
@@ -207,18 +166,5 @@ mod tests {
             let a = wrap_angle(k as f64 * 1.3);
             assert!(a > -std::f64::consts::PI && a <= std::f64::consts::PI);
         }
-    }
-
-    #[test]
-    fn deviated_line_moves_into_free_space() {
-        let e = Edge {
-            name: "floor".into(),
-            origin: Point2::origin(),
-            direction: Vector2::x_axis(),
-            normal: Vector2::y_axis(),
-            length: 200.0,
-        };
-        let l = e.deviated_line(0.0, 0.1);
-        assert!((l.signed_distance(&Point2::new(5.0, 0.1))).abs() < 1e-12);
     }
 }

@@ -53,19 +53,28 @@
 //! assert_eq!(states.get(two).name, "A-floor+B-floor");
 //! ```
 
+pub mod bitset;
 pub mod contacts;
 pub mod cspace;
+pub mod derive;
+pub mod environment;
 pub mod estimate;
 pub mod geometry;
 pub mod kinematics;
+pub mod part;
+pub mod region;
 pub mod sample;
 pub mod states;
 pub mod task;
+pub mod tolerance;
 pub mod uncertainty;
 
-pub use contacts::{BasicContact, ContactSet};
+pub use contacts::{BasicContact, ContactId, ContactSet, ContactTable};
+pub use environment::Environment;
 pub use estimate::{Estimate, EstimateError, Estimator, Scorer};
+pub use part::Part;
+pub use region::SamplingRegion;
 pub use sample::{LabelledSample, SensedSample};
 pub use states::{ContactState, StateIndex, StateSet, States};
 pub use task::{Task, TaskError, TaskSpec};
-pub use uncertainty::Deviations;
+pub use uncertainty::{Deviations, Uncertainty};

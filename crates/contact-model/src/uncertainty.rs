@@ -1,21 +1,51 @@
-//! One draw of every uncertainty source ([`Deviations`]), uniform within
-//! the task's bounds.
+//! The uncertainty model: the bounds of every source ([`Uncertainty`]) and
+//! one draw of every deviation ([`Deviations`]), uniform within them.
 
-use crate::task::Uncertainty;
+use crate::environment::Environment;
 use nalgebra::Vector2;
 use rand::{Rng, RngExt};
 use serde::{Deserialize, Serialize};
 
+/// Validated uncertainty bounds, in code units (mm, rad, N, N mm). Each
+/// deviation is uniform in `[-bound, bound]` (per component for pairs).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Uncertainty {
+    /// Part vertex disc radius, mm.
+    pub vertex_radius: f64,
+    /// Edge offset bound (every real environment edge), mm.
+    pub edge_offset: f64,
+    /// Edge turn bound (about each edge's pivot), rad.
+    pub edge_turn: f64,
+    /// Positioning error bound in the gripper frame, mm.
+    pub position: Vector2<f64>,
+    /// Orientation error bound, rad.
+    pub position_turn: f64,
+    /// Slip bound in the gripper frame, mm.
+    pub slip: Vector2<f64>,
+    /// Rotational slip bound, rad.
+    pub slip_turn: f64,
+    /// Friction coefficient range, `min <= max`.
+    pub friction: (f64, f64),
+    /// Total force magnitude range, N, `0 < min <= max`.
+    pub force_magnitude: (f64, f64),
+    /// Force sensor error bound `[fx, fy]`, N.
+    pub sensor_force: Vector2<f64>,
+    /// Torque sensor error bound, N mm.
+    pub sensor_torque: f64,
+}
+
 /// Every deviation of one sample, in code units (mm, rad, N, N mm).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Deviations {
-    /// Displacement of each block vertex from its nominal place, block
+    /// Displacement of each part vertex from its nominal place, part
     /// frame, mm (uniform in a disc).
     pub vertex: Vec<Vector2<f64>>,
-    /// Turn of each edge about its origin, rad.
-    pub edge_turn: [f64; 2],
-    /// Offset of each (turned) edge along its normal, into free space, mm.
-    pub edge_offset: [f64; 2],
+    /// Turn of each environment edge about its pivot, rad (zero for the
+    /// virtual edges that close a chain).
+    pub edge_turn: Vec<f64>,
+    /// Offset of each (turned) environment edge along its normal, into
+    /// free space, mm (zero for virtual edges).
+    pub edge_offset: Vec<f64>,
     /// Robot positioning error: the sensed gripper pose is the actual one
     /// composed with this displacement, in the gripper frame, mm.
     pub position: Vector2<f64>,
@@ -46,12 +76,13 @@ fn between<R: Rng + ?Sized>(rng: &mut R, lo: f64, hi: f64) -> f64 {
 }
 
 impl Deviations {
-    /// No deviation at all, with friction coefficient `friction`.
-    pub fn zero(n_vertices: usize, friction: f64) -> Self {
+    /// No deviation at all, with friction coefficient `friction`, for a
+    /// part of `n_vertices` and an environment of `n_edges` edges.
+    pub fn zero(n_vertices: usize, n_edges: usize, friction: f64) -> Self {
         Deviations {
             vertex: vec![Vector2::zeros(); n_vertices],
-            edge_turn: [0.0; 2],
-            edge_offset: [0.0; 2],
+            edge_turn: vec![0.0; n_edges],
+            edge_offset: vec![0.0; n_edges],
             position: Vector2::zeros(),
             position_turn: 0.0,
             slip: Vector2::zeros(),
@@ -61,8 +92,16 @@ impl Deviations {
         }
     }
 
-    /// Draw every deviation uniformly within `u`'s bounds.
-    pub fn draw<R: Rng + ?Sized>(u: &Uncertainty, n_vertices: usize, rng: &mut R) -> Self {
+    /// Draw every deviation uniformly within `u`'s bounds, for a part of
+    /// `n_vertices` in `env`. The order of the draws: each part vertex's
+    /// disc, each real edge's turn, each real edge's offset, then the
+    /// robot, friction and sensor terms.
+    pub fn draw<R: Rng + ?Sized>(
+        u: &Uncertainty,
+        n_vertices: usize,
+        env: &Environment,
+        rng: &mut R,
+    ) -> Self {
         let mut vertex = Vec::with_capacity(n_vertices);
         for _ in 0..n_vertices {
             // uniform in the disc: radius ~ sqrt(U)
@@ -70,10 +109,19 @@ impl Deviations {
             let a = std::f64::consts::TAU * rng.random::<f64>();
             vertex.push(Vector2::new(r * a.cos(), r * a.sin()));
         }
+        let n_edges = env.edges().len();
+        let mut edge_turn = vec![0.0; n_edges];
+        let mut edge_offset = vec![0.0; n_edges];
+        for e in env.real_edges() {
+            edge_turn[e] = sym(rng, u.edge_turn);
+        }
+        for e in env.real_edges() {
+            edge_offset[e] = sym(rng, u.edge_offset);
+        }
         Deviations {
             vertex,
-            edge_turn: [sym(rng, u.edge_turn), sym(rng, u.edge_turn)],
-            edge_offset: [sym(rng, u.edge_offset), sym(rng, u.edge_offset)],
+            edge_turn,
+            edge_offset,
             position: Vector2::new(sym(rng, u.position.x), sym(rng, u.position.y)),
             position_turn: sym(rng, u.position_turn),
             slip: Vector2::new(sym(rng, u.slip.x), sym(rng, u.slip.y)),
@@ -85,6 +133,37 @@ impl Deviations {
                 sym(rng, u.sensor_torque),
             ],
         }
+    }
+
+    /// A draw of the geometric deviations at the extremes of their bounds
+    /// (each vertex on its disc's rim, each edge turned and offset by its
+    /// full bound with a random sign); the other terms are zero. Used to
+    /// search for contact sets that only some deviations allow.
+    pub fn draw_extreme<R: Rng + ?Sized>(
+        u: &Uncertainty,
+        n_vertices: usize,
+        env: &Environment,
+        rng: &mut R,
+    ) -> Self {
+        let sign = |rng: &mut R, b: f64| if rng.random::<bool>() { b } else { -b };
+        let vertex = (0..n_vertices)
+            .map(|_| {
+                let a = std::f64::consts::TAU * rng.random::<f64>();
+                Vector2::new(a.cos(), a.sin()) * u.vertex_radius
+            })
+            .collect();
+        let n_edges = env.edges().len();
+        let mut edge_turn = vec![0.0; n_edges];
+        let mut edge_offset = vec![0.0; n_edges];
+        for e in env.real_edges() {
+            edge_turn[e] = sign(rng, u.edge_turn);
+            edge_offset[e] = sign(rng, u.edge_offset);
+        }
+        let mut d = Deviations::zero(n_vertices, n_edges, u.friction.0);
+        d.vertex = vertex;
+        d.edge_turn = edge_turn;
+        d.edge_offset = edge_offset;
+        d
     }
 
     /// Whether every deviation is within `u`'s bounds (with `slack`

@@ -5,11 +5,17 @@
 mod spec;
 mod validate;
 
-pub use spec::{BlockSpec, CornerSpec, LabelSpec, SamplingSpec, TaskSpec, UncertaintySpec};
+pub use spec::{
+    LabelSpec, ObstacleSpec, PartSpec, SamplingSpec, Side, TaskSpec, UncertaintySpec,
+};
 
-use crate::geometry::Edge;
+use crate::contacts::ContactTable;
+use crate::cspace::Scene;
+use crate::environment::Environment;
+use crate::part::Part;
+use crate::region::SamplingRegion;
 use crate::states::States;
-use nalgebra::{Point2, Vector2};
+use crate::uncertainty::Uncertainty;
 use sha2::{Digest, Sha256};
 
 /// An invalid or unreadable task file. Every message names the file and,
@@ -37,70 +43,18 @@ pub enum TaskError {
     },
 }
 
-/// The block: a strictly convex polygon, counter-clockwise, in its frame.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Block {
-    /// Nominal vertices in the block frame, mm.
-    pub vertices: Vec<Point2<f64>>,
-    /// Vertex names.
-    pub names: Vec<String>,
-    /// Gripper origin in the block frame, mm.
-    pub grasp: Point2<f64>,
-}
-
-/// Validated uncertainty bounds, in code units (mm, rad, N, N mm). Each
-/// deviation is uniform in `[-bound, bound]` (per component for pairs).
-#[derive(Clone, Debug, PartialEq)]
-pub struct Uncertainty {
-    /// Block vertex disc radius, mm.
-    pub vertex_radius: f64,
-    /// Edge offset bound, mm.
-    pub edge_offset: f64,
-    /// Edge turn bound, rad.
-    pub edge_turn: f64,
-    /// Positioning error bound in the gripper frame, mm.
-    pub position: Vector2<f64>,
-    /// Orientation error bound, rad.
-    pub position_turn: f64,
-    /// Slip bound in the gripper frame, mm.
-    pub slip: Vector2<f64>,
-    /// Rotational slip bound, rad.
-    pub slip_turn: f64,
-    /// Friction coefficient range, `min <= max`.
-    pub friction: (f64, f64),
-    /// Total force magnitude range, N, `0 < min <= max`.
-    pub force_magnitude: (f64, f64),
-    /// Force sensor error bound `[fx, fy]`, N.
-    pub sensor_force: Vector2<f64>,
-    /// Torque sensor error bound, N mm.
-    pub sensor_torque: f64,
-}
-
-/// The region near the goal where configurations are sampled.
-#[derive(Clone, Debug, PartialEq)]
-pub struct SamplingRegion {
-    /// Orientation range `(min, max)`, rad, `min < max`.
-    pub phi: (f64, f64),
-    /// Largest distance of the reference point from each edge line, mm.
-    pub max_distance: f64,
-}
-
-/// A validated task: geometry, uncertainty bounds, sampling region and the
-/// contact states derived from them.
+/// A validated task: geometry, uncertainty bounds, sampling region, the
+/// candidate contacts and the contact states derived from them. Its
+/// fields are private: the invariants checked at validation hold.
 #[derive(Clone, Debug)]
 pub struct Task {
-    /// The task file's name field.
-    pub name: String,
-    /// Where the task came from (a file name), used in messages.
-    pub source: String,
-    /// The block.
-    pub block: Block,
-    /// The two obstacle edges, floor first.
-    pub edges: [Edge; 2],
-    /// Uncertainty bounds.
-    pub uncertainty: Uncertainty,
-    /// Sampling region.
-    pub sampling: SamplingRegion,
+    name: String,
+    source: String,
+    part: Part,
+    env: Environment,
+    contacts: ContactTable,
+    uncertainty: Uncertainty,
+    sampling: SamplingRegion,
     states: States,
     spec: TaskSpec,
     fingerprint: String,
@@ -137,9 +91,54 @@ impl Task {
         &self.fingerprint
     }
 
-    /// Number of block vertices.
+    /// The task file's name field.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// Where the task came from (a file name), used in messages.
+    pub fn source(&self) -> &str {
+        &self.source
+    }
+
+    /// The part.
+    pub fn part(&self) -> &Part {
+        &self.part
+    }
+
+    /// The environment.
+    pub fn environment(&self) -> &Environment {
+        &self.env
+    }
+
+    /// Every candidate basic contact.
+    pub fn contacts(&self) -> &ContactTable {
+        &self.contacts
+    }
+
+    /// Uncertainty bounds.
+    pub fn uncertainty(&self) -> &Uncertainty {
+        &self.uncertainty
+    }
+
+    /// Sampling region.
+    pub fn sampling(&self) -> &SamplingRegion {
+        &self.sampling
+    }
+
+    /// The fixed geometry that placing and checking configurations need.
+    pub fn scene(&self) -> Scene<'_> {
+        Scene {
+            part: &self.part,
+            env: &self.env,
+            contacts: &self.contacts,
+            region: &self.sampling,
+        }
+    }
+
+    /// Number of part vertices.
     pub fn n_vertices(&self) -> usize {
-        self.block.vertices.len()
+        self.part.len()
     }
 
     /// The same task with every uncertainty bound scaled by `factor`
@@ -148,11 +147,13 @@ impl Task {
         Task::from_spec(self.spec.with_uncertainty_scaled(factor), &self.source)
     }
 
+    #[allow(clippy::too_many_arguments)]
     pub(crate) fn assemble(
         spec: TaskSpec,
         source: &str,
-        block: Block,
-        edges: [Edge; 2],
+        part: Part,
+        env: Environment,
+        contacts: ContactTable,
         uncertainty: Uncertainty,
         sampling: SamplingRegion,
         states: States,
@@ -163,8 +164,9 @@ impl Task {
         Task {
             name: spec.name.clone(),
             source: source.to_string(),
-            block,
-            edges,
+            part,
+            env,
+            contacts,
             uncertainty,
             sampling,
             states,

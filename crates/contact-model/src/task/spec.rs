@@ -10,45 +10,75 @@ use serde::{Deserialize, Serialize};
 pub struct TaskSpec {
     /// Short name of the task.
     pub name: String,
-    /// The moving object.
-    pub block: BlockSpec,
-    /// The fixed obstacle: two edges meeting at a corner.
-    pub corner: CornerSpec,
+    /// The moving part.
+    pub part: PartSpec,
+    /// The fixed obstacles (`[[obstacle]]` tables), at least one.
+    #[serde(rename = "obstacle")]
+    pub obstacles: Vec<ObstacleSpec>,
     /// Bounds of every uncertainty source.
     pub uncertainty: UncertaintySpec,
-    /// Where gross motion leaves the block.
+    /// Where gross motion leaves the part.
     pub sampling: SamplingSpec,
     /// Optional mapping of derived contact sets to state numbers.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub labels: Vec<LabelSpec>,
 }
 
-/// The block: a convex polygon in its own frame.
+/// The part: a strictly convex polygon in its own frame.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct BlockSpec {
-    /// Vertices `[x, y]` in mm, counter-clockwise, in the block frame.
+pub struct PartSpec {
+    /// Vertices `[x, y]` in mm, counter-clockwise, in the part frame.
     pub vertices: Vec<[f64; 2]>,
     /// One name per vertex (e.g. `A`).
     pub names: Vec<String>,
-    /// Gripper (and force/torque sensor) origin in the block frame, mm; the
-    /// gripper axes are parallel to the block frame's.
+    /// One name per edge, edge `i` from vertex `i` to `i + 1`; by default
+    /// the two vertex names joined (`AB`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub edge_names: Option<Vec<String>>,
+    /// Gripper (and force/torque sensor) origin in the part frame, mm; the
+    /// gripper axes are parallel to the part frame's.
     pub grasp: [f64; 2],
 }
 
-/// Two straight obstacle edges from a common corner point at the world
-/// origin: the first along `+x`, the second at `angle_deg` from it.
+/// Which side of a boundary chain free space is on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Side {
+    /// To the left of the direction from one vertex to the next.
+    Left,
+    /// To the right.
+    Right,
+}
+
+/// One obstacle: a closed polygon (free space outside) or an open boundary
+/// chain with free space on a stated side.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct CornerSpec {
-    /// Angle between the edges measured through free space, degrees.
-    pub angle_deg: f64,
-    /// Length of the first edge (the floor), mm.
-    pub floor_length: f64,
-    /// Length of the second edge (the wall), mm.
-    pub wall_length: f64,
-    /// Names of the two edges, first the floor.
-    pub names: [String; 2],
+pub struct ObstacleSpec {
+    /// Name of the obstacle (for messages).
+    pub name: String,
+    /// Vertices `[x, y]` in mm, world frame, in boundary order.
+    pub vertices: Vec<[f64; 2]>,
+    /// One name per vertex.
+    pub names: Vec<String>,
+    /// One name per edge, edge `k` from vertex `k` to `k + 1` (and, when
+    /// closed, the last back to the first); by default the vertex names
+    /// joined by `_`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub edge_names: Option<Vec<String>>,
+    /// A closed polygon (true) or an open chain (false, the default).
+    #[serde(default)]
+    pub closed: bool,
+    /// For a chain: the side of free space, `left` or `right` of the
+    /// direction from one vertex to the next. Not used for closed polygons.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub free_side: Option<Side>,
+    /// The named vertex every edge of this obstacle turns about under
+    /// `uncertainty.edge_turn_deg`; by default each edge turns about its
+    /// midpoint.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub turn_about: Option<String>,
 }
 
 /// Bounds of the uncertainty sources. Every deviation is uniform within
@@ -56,20 +86,20 @@ pub struct CornerSpec {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct UncertaintySpec {
-    /// Radius of the disc around its nominal place in which each block
-    /// vertex lies, mm (shape and size of the block).
+    /// Radius of the disc around its nominal place in which each part
+    /// vertex lies, mm (shape and size of the part).
     pub vertex_radius: f64,
     /// Offset of each obstacle edge along its normal, up to, mm.
     pub edge_offset: f64,
-    /// Turn of each obstacle edge about the corner point, up to, degrees.
+    /// Turn of each obstacle edge about its pivot, up to, degrees.
     pub edge_turn_deg: f64,
     /// Robot positioning error in the gripper frame, `[x, y]` up to, mm.
     pub position: [f64; 2],
     /// Robot orientation error, up to, degrees.
     pub position_turn_deg: f64,
-    /// Slip of the block in the gripper, `[x, y]` up to, mm (gripper frame).
+    /// Slip of the part in the gripper, `[x, y]` up to, mm (gripper frame).
     pub slip: [f64; 2],
-    /// Rotational slip of the block in the gripper, up to, degrees.
+    /// Rotational slip of the part in the gripper, up to, degrees.
     pub slip_turn_deg: f64,
     /// Coulomb friction coefficient range `[min, max]`.
     pub friction: [f64; 2],
@@ -81,15 +111,28 @@ pub struct UncertaintySpec {
     pub sensor_torque: f64,
 }
 
-/// The sampling region near the goal.
+/// The sampling region near the goal: a range of `phi` and a convex region
+/// of the reference point (the part frame's origin), the intersection of
+/// every constraint given (at least a bounded one).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SamplingSpec {
-    /// Range of the block orientation `phi`, degrees.
+    /// Range of the part orientation `phi`, degrees.
     pub phi_deg: [f64; 2],
-    /// Largest distance, mm, of the block's reference point from each edge
-    /// line (on either side).
-    pub max_distance: f64,
+    /// Range of the reference point's `x`, mm.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub x: Option<[f64; 2]>,
+    /// Range of the reference point's `y`, mm.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub y: Option<[f64; 2]>,
+    /// Names of obstacle edges whose lines the reference point stays within
+    /// `max_distance` of (on either side).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub near_edges: Vec<String>,
+    /// Largest distance, mm, of the reference point from each line of
+    /// `near_edges`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_distance: Option<f64>,
 }
 
 /// Names a derived state: its contact set and its number.
@@ -98,7 +141,8 @@ pub struct SamplingSpec {
 pub struct LabelSpec {
     /// State number (as in the paper's Figure 2).
     pub state: u32,
-    /// Basic contacts as `vertex-edge`, e.g. `A-floor`.
+    /// Basic contacts as `vertex-edge` or `edge-vertex` (part feature
+    /// first), e.g. `A-floor`.
     pub contacts: Vec<String>,
 }
 

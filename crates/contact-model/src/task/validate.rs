@@ -1,12 +1,20 @@
 //! Checks on a [`TaskSpec`]; on success, the validated [`Task`].
 
-use super::{Block, SamplingRegion, Task, TaskError, TaskSpec, Uncertainty};
-use crate::geometry::{Edge, cross};
+use super::{Side, Task, TaskError, TaskSpec};
+use crate::contacts::ContactTable;
+use crate::environment::{Environment, ObstacleInput};
+use crate::geometry::cross;
+use crate::part::Part;
+use crate::region::{HalfPlane, SamplingRegion};
 use crate::states::States;
-use nalgebra::{Point2, Unit, Vector2};
+use crate::uncertainty::Uncertainty;
+use nalgebra::{Point2, Vector2};
 
-/// Most block vertices a task may have (contact sets are bit masks).
-pub const MAX_VERTICES: usize = 16;
+/// Most part vertices a task may have: a sanity bound on the derivation's
+/// cost, not a limit of any type.
+pub const MAX_VERTICES: usize = 64;
+/// Most environment vertices a task may have (the same kind of bound).
+pub const MAX_ENV_VERTICES: usize = 512;
 
 struct Checker<'a> {
     file: &'a str,
@@ -101,73 +109,100 @@ pub(super) fn build(spec: TaskSpec, file: &str) -> Result<Task, TaskError> {
     if spec.name.trim().is_empty() {
         return Err(c.err("name", "is empty; a task name is required"));
     }
-    let block = block(&c, &spec)?;
-    let edges = corner(&c, &spec)?;
-    let scale = block_scale(&block);
-    let uncertainty = uncertainty(&c, &spec, scale)?;
-    let sampling = sampling(&c, &spec)?;
-    let states = States::derive(&block, &edges, &sampling)
-        .map_err(|m| c.err("labels", m))
-        .and_then(|s| {
-            s.with_labels(&spec.labels, &block, &edges)
-                .map_err(|m| c.err("labels", m))
-        })?;
+    let part = part(&c, &spec)?;
+    let env = environment(&c, &spec, &part)?;
+    let uncertainty = uncertainty(&c, &spec, part.shortest_edge())?;
+    let sampling = sampling(&c, &spec, &env)?;
+    let contacts = ContactTable::new(&part, &env);
+    let scene = crate::cspace::Scene {
+        part: &part,
+        env: &env,
+        contacts: &contacts,
+        region: &sampling,
+    };
+    let states = States::derive(&scene, &uncertainty)
+        .with_labels(&spec.labels, &contacts)
+        .map_err(|m| c.err("labels", m))?;
     if states.is_empty() {
         return Err(c.err(
             "sampling",
-            "admits no contact at all: the block never touches the corner within the sampling region",
+            "admits no contact at all: the part never touches the environment within the sampling region",
         ));
     }
     Ok(Task::assemble(
         spec,
         file,
-        block,
-        edges,
+        part,
+        env,
+        contacts,
         uncertainty,
         sampling,
         states,
     ))
 }
 
-fn block_scale(b: &Block) -> f64 {
-    let mut m = f64::INFINITY;
-    let n = b.vertices.len();
-    for i in 0..n {
-        m = m.min((b.vertices[(i + 1) % n] - b.vertices[i]).norm());
-    }
-    m
-}
-
-fn block(c: &Checker, spec: &TaskSpec) -> Result<Block, TaskError> {
-    let b = &spec.block;
-    let n = b.vertices.len();
-    if !(3..=MAX_VERTICES).contains(&n) {
+/// Check a list of feature names: one per item, valid, unique within
+/// `taken` (names already used in the same namespace).
+fn names(
+    c: &Checker,
+    key: &str,
+    given: &[String],
+    n: usize,
+    what: &str,
+    taken: &mut Vec<String>,
+) -> Result<(), TaskError> {
+    if given.len() != n {
         return Err(c.err(
-            "block.vertices",
-            format!("has {n} vertices; a polygon of 3 to {MAX_VERTICES} vertices is required"),
-        ));
-    }
-    if b.names.len() != n {
-        return Err(c.err(
-            "block.names",
+            key,
             format!(
-                "has {} names for {n} vertices; one name per vertex is required",
-                b.names.len()
+                "has {} names for {n} {what}; one name per {} is required",
+                given.len(),
+                what.trim_end_matches('s')
             ),
         ));
     }
-    let mut vertices = Vec::with_capacity(n);
-    for (i, v) in b.vertices.iter().enumerate() {
-        let key = format!("block.vertices[{i}]");
-        vertices.push(Point2::new(c.finite(&key, v[0])?, c.finite(&key, v[1])?));
-        c.name(&format!("block.names[{i}]"), &b.names[i])?;
-        if b.names[..i].contains(&b.names[i]) {
+    for (i, name) in given.iter().enumerate() {
+        let k = format!("{key}[{i}]");
+        c.name(&k, name)?;
+        if taken.contains(name) {
             return Err(c.err(
-                &format!("block.names[{i}]"),
-                format!("repeats {:?}; names must be unique", b.names[i]),
+                &k,
+                format!("repeats {name:?}; feature names must be unique (vertices and edges alike)"),
             ));
         }
+        taken.push(name.clone());
     }
+    Ok(())
+}
+
+fn points(c: &Checker, key: &str, v: &[[f64; 2]]) -> Result<Vec<Point2<f64>>, TaskError> {
+    v.iter()
+        .enumerate()
+        .map(|(i, p)| {
+            let k = format!("{key}[{i}]");
+            Ok(Point2::new(c.finite(&k, p[0])?, c.finite(&k, p[1])?))
+        })
+        .collect()
+}
+
+fn part(c: &Checker, spec: &TaskSpec) -> Result<Part, TaskError> {
+    let b = &spec.part;
+    let n = b.vertices.len();
+    if !(3..=MAX_VERTICES).contains(&n) {
+        return Err(c.err(
+            "part.vertices",
+            format!("has {n} vertices; a polygon of 3 to {MAX_VERTICES} vertices is required"),
+        ));
+    }
+    let mut taken = Vec::new();
+    names(c, "part.names", &b.names, n, "vertices", &mut taken)?;
+    let edge_names = b.edge_names.clone().unwrap_or_else(|| {
+        (0..n)
+            .map(|i| format!("{}{}", b.names[i], b.names[(i + 1) % n]))
+            .collect()
+    });
+    names(c, "part.edge_names", &edge_names, n, "edges", &mut taken)?;
+    let vertices = points(c, "part.vertices", &b.vertices)?;
     // strictly convex, counter-clockwise, no repeated vertex
     let mut extent: f64 = 0.0;
     for v in &vertices {
@@ -178,7 +213,7 @@ fn block(c: &Checker, spec: &TaskSpec) -> Result<Block, TaskError> {
         for j in i + 1..n {
             if (vertices[j] - vertices[i]).norm() <= 1e-6 * extent.max(1.0) {
                 return Err(c.err(
-                    "block.vertices",
+                    "part.vertices",
                     format!("is degenerate: vertices {i} and {j} coincide; {required}"),
                 ));
             }
@@ -192,7 +227,7 @@ fn block(c: &Checker, spec: &TaskSpec) -> Result<Block, TaskError> {
         let tiny = 1e-9 * extent.max(1.0).powi(2);
         if turn.abs() <= tiny {
             return Err(c.err(
-                "block.vertices",
+                "part.vertices",
                 format!(
                     "is degenerate: vertices {i}, {} and {} are collinear; {required}",
                     (i + 1) % n,
@@ -202,7 +237,7 @@ fn block(c: &Checker, spec: &TaskSpec) -> Result<Block, TaskError> {
         }
         if turn < 0.0 {
             return Err(c.err(
-                "block.vertices",
+                "part.vertices",
                 format!(
                     "is not convex, or is listed clockwise: the turn at vertex {} is a right turn; {required}",
                     (i + 1) % n
@@ -219,73 +254,94 @@ fn block(c: &Checker, spec: &TaskSpec) -> Result<Block, TaskError> {
     }
     if (total - std::f64::consts::TAU).abs() > 1e-6 {
         return Err(c.err(
-            "block.vertices",
+            "part.vertices",
             "is not a simple polygon: its sides wind around more than once; a strictly convex polygon listed counter-clockwise is required",
         ));
     }
     let grasp = Point2::new(
-        c.finite("block.grasp", b.grasp[0])?,
-        c.finite("block.grasp", b.grasp[1])?,
+        c.finite("part.grasp", b.grasp[0])?,
+        c.finite("part.grasp", b.grasp[1])?,
     );
-    Ok(Block {
-        vertices,
-        names: b.names.clone(),
-        grasp,
-    })
+    Ok(Part::new(vertices, b.names.clone(), edge_names, grasp))
 }
 
-fn corner(c: &Checker, spec: &TaskSpec) -> Result<[Edge; 2], TaskError> {
-    let k = &spec.corner;
-    let angle = c.finite("corner.angle_deg", k.angle_deg)?;
-    if !(angle > 10.0 && angle < 170.0) {
+fn environment(c: &Checker, spec: &TaskSpec, part: &Part) -> Result<Environment, TaskError> {
+    if spec.obstacles.is_empty() {
         return Err(c.err(
-            "corner.angle_deg",
-            format!("is {angle}; allowed: more than 10 and less than 170 degrees"),
+            "obstacle",
+            "is missing; at least one [[obstacle]] (a closed polygon or a boundary chain) is required",
         ));
     }
-    for (key, l) in [
-        ("corner.floor_length", k.floor_length),
-        ("corner.wall_length", k.wall_length),
-    ] {
-        let l = c.finite(key, l)?;
-        if l <= 0.0 {
-            return Err(c.err(key, format!("is {l}; a positive length in mm is required")));
+    let total: usize = spec.obstacles.iter().map(|o| o.vertices.len()).sum();
+    if total > MAX_ENV_VERTICES {
+        return Err(c.err(
+            "obstacle",
+            format!("has {total} vertices in all; at most {MAX_ENV_VERTICES} are allowed"),
+        ));
+    }
+    // environment feature names share one namespace; part names another
+    let _ = part;
+    let mut taken = Vec::new();
+    let mut inputs = Vec::new();
+    for (o, ob) in spec.obstacles.iter().enumerate() {
+        let key = format!("obstacle[{o}]");
+        let n = ob.vertices.len();
+        let min = if ob.closed { 3 } else { 2 };
+        if n < min {
+            return Err(c.err(
+                &format!("{key}.vertices"),
+                format!(
+                    "has {n} vertices; a {} needs at least {min}",
+                    if ob.closed { "closed polygon" } else { "boundary chain" }
+                ),
+            ));
         }
+        let n_edges = if ob.closed { n } else { n - 1 };
+        names(c, &format!("{key}.names"), &ob.names, n, "vertices", &mut taken)?;
+        let edge_names = ob.edge_names.clone().unwrap_or_else(|| {
+            (0..n_edges)
+                .map(|k| format!("{}_{}", ob.names[k], ob.names[(k + 1) % n]))
+                .collect()
+        });
+        names(c, &format!("{key}.edge_names"), &edge_names, n_edges, "edges", &mut taken)?;
+        let free_left = match (ob.closed, ob.free_side) {
+            (true, _) => true,
+            (false, Some(side)) => side == Side::Left,
+            (false, None) => {
+                return Err(c.err(
+                    &format!("{key}.free_side"),
+                    "is missing; a boundary chain needs free_side = \"left\" or \"right\"",
+                ));
+            }
+        };
+        let turn_about = match &ob.turn_about {
+            None => None,
+            Some(name) => Some(ob.names.iter().position(|x| x == name).ok_or_else(|| {
+                c.err(
+                    &format!("{key}.turn_about"),
+                    format!("is {name:?}, which is not one of this obstacle's vertex names"),
+                )
+            })?),
+        };
+        inputs.push(ObstacleInput {
+            name: ob.name.clone(),
+            points: points(c, &format!("{key}.vertices"), &ob.vertices)?,
+            names: ob.names.clone(),
+            edge_names,
+            closed: ob.closed,
+            free_left,
+            turn_about,
+        });
     }
-    c.name("corner.names[0]", &k.names[0])?;
-    c.name("corner.names[1]", &k.names[1])?;
-    if k.names[0] == k.names[1] {
-        return Err(c.err("corner.names", "must be two different names"));
-    }
-    let a = angle.to_radians();
-    let floor_dir = Vector2::new(1.0, 0.0);
-    let wall_dir = Vector2::new(a.cos(), a.sin());
-    Ok([
-        Edge {
-            name: k.names[0].clone(),
-            origin: Point2::origin(),
-            direction: Unit::new_normalize(floor_dir),
-            // free space to the left of the floor
-            normal: Unit::new_normalize(Vector2::new(0.0, 1.0)),
-            length: k.floor_length,
-        },
-        Edge {
-            name: k.names[1].clone(),
-            origin: Point2::origin(),
-            direction: Unit::new_normalize(wall_dir),
-            // free space to the right of the wall
-            normal: Unit::new_normalize(Vector2::new(a.sin(), -a.cos())),
-            length: k.wall_length,
-        },
-    ])
+    Environment::build(inputs).map_err(|(o, m)| c.err(&format!("obstacle[{o}]"), m))
 }
 
 fn uncertainty(c: &Checker, spec: &TaskSpec, scale: f64) -> Result<Uncertainty, TaskError> {
     let u = &spec.uncertainty;
-    // Tolerances must stay small against the block: a tenth of its shortest side.
+    // Tolerances must stay small against the part: a tenth of its shortest side.
     let lmax = 0.1 * scale;
     let amax = 10.0;
-    let mm = "mm (a tenth of the block's shortest side)";
+    let mm = "mm (a tenth of the part's shortest side)";
     let deg = "degrees";
     let pair = |key: &str, v: [f64; 2], max: f64, unit: &str| -> Result<Vector2<f64>, TaskError> {
         Ok(Vector2::new(
@@ -302,7 +358,7 @@ fn uncertainty(c: &Checker, spec: &TaskSpec, scale: f64) -> Result<Uncertainty, 
         false,
         "N",
     )?;
-    let out = Uncertainty {
+    Ok(Uncertainty {
         vertex_radius: c.bound("uncertainty.vertex_radius", u.vertex_radius, lmax, mm)?,
         edge_offset: c.bound("uncertainty.edge_offset", u.edge_offset, lmax, mm)?,
         edge_turn: c
@@ -325,23 +381,65 @@ fn uncertainty(c: &Checker, spec: &TaskSpec, scale: f64) -> Result<Uncertainty, 
         force_magnitude,
         sensor_force: pair("uncertainty.sensor_force", u.sensor_force, 1e6, "N")?,
         sensor_torque: c.bound("uncertainty.sensor_torque", u.sensor_torque, 1e9, "N mm")?,
-    };
-    Ok(out)
+    })
 }
 
-fn sampling(c: &Checker, spec: &TaskSpec) -> Result<SamplingRegion, TaskError> {
+fn sampling(c: &Checker, spec: &TaskSpec, env: &Environment) -> Result<SamplingRegion, TaskError> {
     let s = &spec.sampling;
     let (lo, hi) = c.range("sampling.phi_deg", s.phi_deg, -80.0, 80.0, true, "degrees")?;
-    let d = s.max_distance;
-    // written so that NaN fails too
-    if !(d > 0.0 && d <= 1e4) {
-        return Err(c.err(
-            "sampling.max_distance",
-            format!("is {d}; allowed: more than 0 and at most 10000 mm"),
-        ));
+    let mut half_planes = Vec::new();
+    for (key, r, axis) in [("sampling.x", s.x, Vector2::x()), ("sampling.y", s.y, Vector2::y())] {
+        if let Some(r) = r {
+            let (a, b) = c.range(key, r, -1e5, 1e5, true, "mm")?;
+            half_planes.push(HalfPlane { normal: axis, bound: b });
+            half_planes.push(HalfPlane { normal: -axis, bound: -a });
+        }
     }
+    match (s.near_edges.is_empty(), s.max_distance) {
+        (true, None) => {}
+        (false, Some(d)) => {
+            // written so that NaN fails too
+            if !(d > 0.0 && d <= 1e4) {
+                return Err(c.err(
+                    "sampling.max_distance",
+                    format!("is {d}; allowed: more than 0 and at most 10000 mm"),
+                ));
+            }
+            for (k, name) in s.near_edges.iter().enumerate() {
+                let e = env.edge_named(name).ok_or_else(|| {
+                    c.err(
+                        &format!("sampling.near_edges[{k}]"),
+                        format!("is {name:?}, which is not an obstacle edge's name"),
+                    )
+                })?;
+                let l = env.line(e);
+                let n = l.normal.into_inner();
+                half_planes.push(HalfPlane { normal: n, bound: l.offset + d });
+                half_planes.push(HalfPlane { normal: -n, bound: -l.offset + d });
+            }
+        }
+        (true, Some(_)) => {
+            return Err(c.err(
+                "sampling.max_distance",
+                "is given without sampling.near_edges; name the edges it applies to",
+            ));
+        }
+        (false, None) => {
+            return Err(c.err(
+                "sampling.near_edges",
+                "is given without sampling.max_distance; give the distance in mm",
+            ));
+        }
+    }
+    let corners = SamplingRegion::polygon(&half_planes).ok_or_else(|| {
+        c.err(
+            "sampling",
+            "is empty or unbounded: give x and y ranges, or near_edges whose lines bound the reference point",
+        )
+    })?;
     Ok(SamplingRegion {
         phi: (lo.to_radians(), hi.to_radians()),
-        max_distance: d,
+        half_planes,
+        corners,
     })
 }
