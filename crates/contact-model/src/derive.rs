@@ -50,7 +50,10 @@ const ALONG_STEPS: usize = 101;
 /// several values).
 const FIXED_PHI_CHOICES: usize = 6;
 /// Deviation draws of the search under the bounds.
-const DEVIATION_DRAWS: usize = 64;
+const DEVIATION_DRAWS: usize = 48;
+/// Grid resolutions of the search under deviations (coarser: it only looks
+/// at sets that are nearly realized nominally).
+const DEVIATED_STEPS: (usize, usize) = (61, 31);
 /// Seed of those draws (the derivation is deterministic).
 const DERIVATION_SEED: u64 = 0x5eed_0f_57a7e5;
 
@@ -71,15 +74,12 @@ fn for_each_placement(
     scene: &Scene,
     geom: &Geometry,
     set: &ContactSet,
+    steps: (usize, usize),
     mut visit: impl FnMut(&Pose, bool) -> bool,
 ) -> bool {
     let dims = cell_dims(scene, geom, set);
-    let np = if dims.phi {
-        PHI_STEPS
-    } else {
-        FIXED_PHI_CHOICES
-    };
-    let na = if dims.along { ALONG_STEPS } else { 1 };
+    let np = if dims.phi { steps.0 } else { FIXED_PHI_CHOICES };
+    let na = if dims.along { steps.1 } else { 1 };
     for u in fractions(np) {
         for w in fractions(na) {
             if let Some(pose) = place(scene, geom, set, u, w)
@@ -94,7 +94,12 @@ fn for_each_placement(
 
 fn search(scene: &Scene, geom: &Geometry, set: &ContactSet, discover: bool) -> Found {
     let mut found = Found::default();
-    let realized = for_each_placement(scene, geom, set, |pose, fixed_phi| {
+    let steps = if discover {
+        (PHI_STEPS, ALONG_STEPS)
+    } else {
+        DEVIATED_STEPS
+    };
+    let realized = for_each_placement(scene, geom, set, steps, |pose, fixed_phi| {
         if realizes(scene, geom, set, pose) {
             return true;
         }
@@ -120,7 +125,7 @@ fn search(scene: &Scene, geom: &Geometry, set: &ContactSet, discover: bool) -> F
 /// Whether some placement of `set` penetrates by at most `depth` mm (in the
 /// widened region of `scene`).
 fn near(scene: &Scene, geom: &Geometry, set: &ContactSet, depth: f64) -> bool {
-    for_each_placement(scene, geom, set, |pose, _| {
+    for_each_placement(scene, geom, set, DEVIATED_STEPS, |pose, _| {
         scene.region.contains_phi(pose.rotation.angle())
             && scene
                 .region
@@ -144,7 +149,9 @@ fn reach(scene: &Scene, u: &Uncertainty) -> (f64, f64) {
         .iter()
         .map(|v| v.coords.norm())
         .fold(0.0, f64::max);
-    let delta = 2.0 * (2.0 * u.vertex_radius + 2.0 * u.edge_offset + u.edge_turn * (far + size));
+    // a part vertex, an edge line near the contact and an environment
+    // vertex (two offset lines) can each move towards the other features
+    let delta = 2.0 * u.vertex_radius + 2.0 * u.edge_offset + u.edge_turn * (far + size);
     let shortest = scene.env.real_edges().map(|e| scene.env.length(e)).fold(
         scene.part.shortest_edge(),
         f64::min,
