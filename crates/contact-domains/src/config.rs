@@ -24,73 +24,157 @@
 
 use crate::regions::{Arc, SensedVertexRegion};
 use contact_model::geometry::rotate;
-use contact_model::{BasicContact, Task};
+use contact_model::{BasicContact, ContactId, Task, tolerance};
 use nalgebra::{Point2, Vector2};
 
-/// Numerical slack (mm) added to every configuration test, far below any
-/// tolerance of the model, so that rounding never excludes a true state.
-pub const CONFIG_SLACK: f64 = 1e-9;
+/// Numerical slack (mm) added to every configuration test: the contact
+/// tolerance of [`contact_model::tolerance`] plus rounding, so that neither
+/// ever excludes a true state.
+pub const CONFIG_SLACK: f64 = tolerance::CONTACT + 1e-9;
+
+/// The region where part vertex `i` can be seen from the sensed part frame.
+pub fn sensed_region(task: &Task, i: usize) -> SensedVertexRegion {
+    let u = task.uncertainty();
+    SensedVertexRegion::new(
+        task.part().vertices()[i].coords - task.part().grasp().coords,
+        u.vertex_radius,
+        u.slip_turn + u.position_turn,
+        u.slip + u.position,
+        u.position_turn,
+    )
+}
+
+/// How far a real edge's line can move at the point `w` under the bounds:
+/// its offset plus its turn about its pivot, mm.
+fn line_reach(task: &Task, edge: usize, w: &Point2<f64>) -> f64 {
+    let u = task.uncertainty();
+    let e = &task.environment().edges()[edge];
+    u.edge_offset + (w - e.pivot).norm() * 2.0 * (u.edge_turn / 2.0).sin()
+}
+
+/// An upper bound (mm) of how far environment vertex `k` moves under the
+/// bounds: where its two edges' lines meet, each moved at most `r_j` near
+/// it, at an angle whose sine is at least `s`, moves by at most
+/// `(r_1 + r_2) / s`; a chain's end (one real edge) by at most `r_j`.
+pub fn vertex_reach(task: &Task, k: usize) -> f64 {
+    let env = task.environment();
+    let v = &env.vertices()[k];
+    let (a, b) = (&env.edges()[v.prev], &env.edges()[v.next]);
+    let turn = task.uncertainty().edge_turn;
+    match (a.real, b.real) {
+        (true, true) => {
+            let (da, db) = (env.direction(v.prev), env.direction(v.next));
+            let angle = contact_model::geometry::cross(&da, &db)
+                .abs()
+                .atan2(da.dot(&db).abs());
+            let s = (angle - 2.0 * turn).sin().min((angle + 2.0 * turn).sin());
+            let r = line_reach(task, v.prev, &v.point) + line_reach(task, v.next, &v.point);
+            if s > 1e-6 { r / s } else { f64::INFINITY }
+        }
+        (true, false) => line_reach(task, v.prev, &v.point),
+        (false, true) => line_reach(task, v.next, &v.point),
+        (false, false) => 0.0,
+    }
+}
 
 /// The configuration observation domain of one basic contact.
 #[derive(Clone, Debug)]
 pub struct ConfigDomain {
     /// The contact.
-    pub contact: BasicContact,
+    pub contact: ContactId,
+    kind: Kind,
+}
+
+#[derive(Clone, Debug)]
+enum Kind {
+    VertexEdge(VertexEdge),
+    EdgeVertex(EdgeVertex),
+}
+
+/// A part vertex on an environment edge.
+#[derive(Clone, Debug)]
+struct VertexEdge {
     vertex: Vector2<f64>,
     origin: Point2<f64>,
+    /// The pivot's signed distance from the nominal line, mm.
+    pivot_gap: f64,
     normal: Vector2<f64>,
     turn: f64,
     /// The edge normal turned by up to the edge turn (for the extrema).
     turned_normal: Arc,
     offset: f64,
     region: SensedVertexRegion,
+    /// Nominal edge direction and the interval of the actual segment's
+    /// points projected on it, mm.
+    along: Vector2<f64>,
+    along_range: (f64, f64),
+}
+
+/// A part edge on an environment vertex.
+#[derive(Clone, Debug)]
+struct EdgeVertex {
+    ends: [Vector2<f64>; 2],
+    regions: [SensedVertexRegion; 2],
+    /// Outward normal and direction of the part edge, part frame.
+    normal: Vector2<f64>,
+    direction: Vector2<f64>,
+    /// The environment vertex, nominal, and its reach, mm.
+    point: Point2<f64>,
+    reach: f64,
 }
 
 impl ConfigDomain {
-    /// The domain of `contact` in `task`.
-    pub fn new(task: &Task, contact: BasicContact) -> Self {
-        let u = &task.uncertainty;
-        let v = task.block.vertices[contact.vertex].coords;
-        let edge = &task.edges[contact.edge];
-        ConfigDomain {
-            contact,
-            vertex: v,
-            origin: edge.origin,
-            normal: edge.normal.into_inner(),
-            turn: u.edge_turn,
-            turned_normal: Arc::new(edge.normal.into_inner(), u.edge_turn),
-            offset: u.edge_offset,
-            region: SensedVertexRegion::new(
-                v - task.block.grasp.coords,
-                u.vertex_radius,
-                u.slip_turn + u.position_turn,
-                u.slip + u.position,
-                u.position_turn,
-            ),
-        }
+    /// The domain of contact `id` of `task`.
+    pub fn new(task: &Task, id: ContactId) -> Self {
+        let u = task.uncertainty();
+        let env = task.environment();
+        let kind = match task.contacts().get(id) {
+            BasicContact::VertexEdge { vertex, edge } => {
+                let v = task.part().vertices()[vertex].coords;
+                let e = &env.edges()[edge];
+                let (a, b) = env.segment(edge);
+                let t = env.direction(edge);
+                Kind::VertexEdge(VertexEdge {
+                    vertex: v,
+                    origin: e.pivot,
+                    pivot_gap: env.line(edge).signed_distance(&e.pivot),
+                    normal: e.normal.into_inner(),
+                    turn: u.edge_turn,
+                    turned_normal: Arc::new(e.normal.into_inner(), u.edge_turn),
+                    offset: u.edge_offset,
+                    region: sensed_region(task, vertex),
+                    along: t,
+                    along_range: (
+                        t.dot(&a.coords) - vertex_reach(task, e.start),
+                        t.dot(&b.coords) + vertex_reach(task, e.end),
+                    ),
+                })
+            }
+            BasicContact::EdgeVertex { edge, vertex } => {
+                let (ia, ib) = task.part().edge_ends(edge);
+                let va = task.part().vertices()[ia].coords;
+                let vb = task.part().vertices()[ib].coords;
+                Kind::EdgeVertex(EdgeVertex {
+                    ends: [va, vb],
+                    regions: [sensed_region(task, ia), sensed_region(task, ib)],
+                    normal: task.part().normal(edge).into_inner(),
+                    direction: (vb - va).normalize(),
+                    point: env.vertices()[vertex].point,
+                    reach: vertex_reach(task, vertex),
+                })
+            }
+        };
+        ConfigDomain { contact: id, kind }
     }
 
     /// Whether the sensed configuration `(x, y, phi)` lies in the domain,
     /// given `(sin phi, cos phi)`.
     #[inline]
     pub fn contains(&self, x: f64, y: f64, sin_phi: f64, cos_phi: f64) -> bool {
-        let rv = Vector2::new(
-            cos_phi * self.vertex.x - sin_phi * self.vertex.y,
-            sin_phi * self.vertex.x + cos_phi * self.vertex.y,
-        );
-        let yv = Vector2::new(x, y) + rv - self.origin.coords;
-        // extrema over the edge turn of n_psi . y
-        let m_hi = self.turned_normal.max_dot(&yv);
-        let m_lo = -self.turned_normal.max_dot(&-yv);
-        // the edge normal seen from the sensed block frame: R(phi)^T n
-        let u = Vector2::new(
-            cos_phi * self.normal.x + sin_phi * self.normal.y,
-            -sin_phi * self.normal.x + cos_phi * self.normal.y,
-        );
-        let slack = self.region.radius() * self.turn + CONFIG_SLACK;
-        let h_plus = self.region.support(&u) + slack;
-        let h_minus = self.region.support(&-u) + slack;
-        m_lo <= self.offset + h_minus && m_hi >= -self.offset - h_plus
+        match &self.kind {
+            Kind::VertexEdge(d) => d.contains(x, y, sin_phi, cos_phi),
+            Kind::EdgeVertex(d) => d.contains(x, y, sin_phi, cos_phi),
+        }
     }
 
     /// [`Self::contains`] for an angle.
@@ -99,15 +183,76 @@ impl ConfigDomain {
         self.contains(x, y, s, c)
     }
 
-    /// The section `phi = phi_o` as the band between two offsets along the
-    /// edge normal, at turn `psi = 0`, for drawing: the reference points
-    /// `p` with `lo <= n . (p + R(phi) v - o) <= hi`.
-    pub fn band_at(&self, phi: f64) -> (f64, f64) {
-        let u = rotate(&self.normal, -phi);
-        let slack = self.region.radius() * self.turn;
-        (
-            -self.offset - self.region.support(&u) - slack,
-            self.offset + self.region.support(&-u) + slack,
-        )
+    /// For a vertex-on-edge contact, the section `phi = phi_o` as the band
+    /// between two offsets along the edge normal, at turn `psi = 0`, for
+    /// drawing: the reference points `p` with `lo <= n . (p + R(phi) v - o)
+    /// <= hi`. `None` for an edge-on-vertex contact.
+    pub fn band_at(&self, phi: f64) -> Option<(f64, f64)> {
+        let Kind::VertexEdge(d) = &self.kind else {
+            return None;
+        };
+        let u = rotate(&d.normal, -phi);
+        let slack = d.region.radius() * d.turn;
+        Some((
+            -d.offset - d.region.support(&u) - slack,
+            d.offset + d.region.support(&-u) + slack,
+        ))
+    }
+}
+
+impl VertexEdge {
+    #[inline]
+    fn contains(&self, x: f64, y: f64, sin_phi: f64, cos_phi: f64) -> bool {
+        let rv = Vector2::new(
+            cos_phi * self.vertex.x - sin_phi * self.vertex.y,
+            sin_phi * self.vertex.x + cos_phi * self.vertex.y,
+        );
+        let world = Vector2::new(x, y) + rv;
+        let yv = world - self.origin.coords;
+        // extrema over the edge turn of the gap n_psi . y + s_0
+        let m_hi = self.turned_normal.max_dot(&yv) + self.pivot_gap;
+        let m_lo = -self.turned_normal.max_dot(&-yv) + self.pivot_gap;
+        // the edge normal seen from the sensed part frame: R(phi)^T n
+        let rt = |v: &Vector2<f64>| {
+            Vector2::new(
+                cos_phi * v.x + sin_phi * v.y,
+                -sin_phi * v.x + cos_phi * v.y,
+            )
+        };
+        let u = rt(&self.normal);
+        let slack = self.region.radius() * self.turn + CONFIG_SLACK;
+        let h_plus = self.region.support(&u) + slack;
+        let h_minus = self.region.support(&-u) + slack;
+        if !(m_lo <= self.offset + h_minus && m_hi >= -self.offset - h_plus) {
+            return false;
+        }
+        // the contact point projected on the nominal edge direction lies in
+        // the actual segment's projection
+        let ta = rt(&self.along);
+        let t0 = self.along.dot(&world);
+        t0 + self.region.support(&ta) + CONFIG_SLACK >= self.along_range.0
+            && t0 - self.region.support(&-ta) - CONFIG_SLACK <= self.along_range.1
+    }
+}
+
+impl EdgeVertex {
+    #[inline]
+    fn contains(&self, x: f64, y: f64, sin_phi: f64, cos_phi: f64) -> bool {
+        // the environment vertex seen from the sensed part frame
+        let d = self.point.coords - Vector2::new(x, y);
+        let q = Vector2::new(
+            cos_phi * d.x + sin_phi * d.y,
+            -sin_phi * d.x + cos_phi * d.y,
+        );
+        // q lies in segment + conv(W_a, W_b) + disc(reach): test the
+        // bounding directions along and across the edge
+        for u in [self.normal, -self.normal, self.direction, -self.direction] {
+            let seg = u.dot(&self.ends[0]).max(u.dot(&self.ends[1]));
+            let w = self.regions[0].support(&u).max(self.regions[1].support(&u));
+            if u.dot(&q) > seg + w + self.reach + CONFIG_SLACK {
+                return false;
+            }
+        }
+        true
     }
 }

@@ -2,52 +2,105 @@
 //! than one state remains (the order of the paper).
 
 use crate::config::ConfigDomain;
-use crate::force::{ConeAt, ContactForce, MAX_CONTACTS, WrenchBox, compatible_cones};
+use crate::force::{ConeAt, ContactForce, STACK_CONTACTS, WrenchBox, compatible_cones};
+use contact_model::bitset::BitSet;
 use contact_model::geometry::wrap_angle;
 use contact_model::{
-    BasicContact, ContactSet, Estimate, EstimateError, Estimator, SensedSample, StateIndex,
-    StateSet, Task,
+    BasicContact, ContactId, Estimate, EstimateError, Estimator, SensedSample, StateIndex,
+    StateSet, Task, tolerance,
 };
 use nalgebra::Vector2;
 
 /// One realization of a state: its contacts as indices into the
-/// estimator's basic-contact table, and as a bit mask over that table.
+/// estimator's basic-contact table, and as a set over that table.
 #[derive(Clone, Debug)]
 struct Realization {
     contacts: Vec<usize>,
-    mask: u64,
-    /// Orientation windows of its pairs of contacts on one edge.
+    mask: BitSet,
+    /// Orientation windows of its pairs of contacts that fix `phi`.
     pairs: Vec<PairWindow>,
 }
 
-/// Two contacts on one edge hold together only near one orientation: with
-/// `u = v_1 - v_2`, `n . R(phi_s + eps - psi) (u + delta_12) = 0`, where the
-/// turn `eps` (slip minus orientation error), the edge turn `psi` and the
-/// vertex deviations are shared by both contacts. So the sensed `phi_s` is
-/// within `eps_max + psi_max + asin(2 r_v / |u|)` of the nominal pair angle
-/// (modulo pi). A necessary condition, hence sound, and tighter than the
-/// two contacts' domains tested separately.
+/// Two contacts that fix the orientation together hold only near one
+/// orientation; the sensed `phi_s` must be within the window's half-width
+/// of it (modulo pi). A necessary condition, hence sound, and tighter than
+/// the two contacts' domains tested separately.
+///
+/// * Two part vertices on one edge: with `u = v_1 - v_2`,
+///   `n . R(phi_s + eps - psi) (u + delta_12) = 0`, where the turn `eps`
+///   (slip minus orientation error), the edge turn `psi` and the vertex
+///   deviations are shared by both contacts: half-width
+///   `eps_max + psi_max + asin(2 r_v / |u|)`.
+/// * A flush part edge (a vertex of it on an edge, that edge's end on the
+///   part edge): the part edge faces the environment edge,
+///   `R(phi) m = -n`, up to the same turns and the part edge's own turn
+///   `asin(2 r_v / L)`.
+///
+/// Both add the tolerance policy's slack for an angle fixed by two points
+/// ([`tolerance::pair_angle_slack`]).
 #[derive(Clone, Copy, Debug)]
 struct PairWindow {
     phi0: f64,
     half: f64,
 }
 
+fn spread(ratio: f64) -> f64 {
+    if ratio >= 1.0 {
+        std::f64::consts::FRAC_PI_2
+    } else {
+        ratio.asin()
+    }
+}
+
 impl PairWindow {
-    fn new(task: &Task, a: BasicContact, b: BasicContact) -> Self {
-        let u_b = &task.uncertainty;
-        let u = task.block.vertices[a.vertex] - task.block.vertices[b.vertex];
-        let n = task.edges[a.edge].normal.into_inner();
-        let phi0 = (-n.dot(&u)).atan2(n.dot(&contact_model::geometry::perp(&u)));
-        let ratio = 2.0 * u_b.vertex_radius / u.norm();
-        let spread = if ratio >= 1.0 {
-            std::f64::consts::FRAC_PI_2
-        } else {
-            ratio.asin()
-        };
-        PairWindow {
-            phi0,
-            half: u_b.slip_turn + u_b.position_turn + u_b.edge_turn + spread + 1e-12,
+    /// The window of two contacts, if they fix the orientation together.
+    fn new(task: &Task, a: BasicContact, b: BasicContact) -> Option<Self> {
+        let u_b = task.uncertainty();
+        let part = task.part();
+        let env = task.environment();
+        let turns = u_b.slip_turn + u_b.position_turn + u_b.edge_turn;
+        match (a, b) {
+            (
+                BasicContact::VertexEdge { vertex: va, edge: ea },
+                BasicContact::VertexEdge { vertex: vb, edge: eb },
+            ) if ea == eb => {
+                let u = part.vertices()[va] - part.vertices()[vb];
+                let n = env.edges()[ea].normal.into_inner();
+                let phi0 = (-n.dot(&u)).atan2(n.dot(&contact_model::geometry::perp(&u)));
+                let len = u.norm();
+                Some(PairWindow {
+                    phi0,
+                    half: turns
+                        + spread(2.0 * u_b.vertex_radius / len)
+                        + tolerance::pair_angle_slack(len),
+                })
+            }
+            (
+                BasicContact::VertexEdge { vertex, edge },
+                BasicContact::EdgeVertex { edge: pe, vertex: w },
+            )
+            | (
+                BasicContact::EdgeVertex { edge: pe, vertex: w },
+                BasicContact::VertexEdge { vertex, edge },
+            ) => {
+                let (ia, ib) = part.edge_ends(pe);
+                let ed = &env.edges()[edge];
+                if !((vertex == ia || vertex == ib) && (w == ed.start || w == ed.end)) {
+                    return None;
+                }
+                let n = ed.normal.into_inner();
+                let m = part.normal(pe).into_inner();
+                let phi0 = (-n.y).atan2(-n.x) - m.y.atan2(m.x);
+                // the two points that fix it: the vertex and the edge's end
+                let len = part.edge_length(pe).min(env.length(edge));
+                Some(PairWindow {
+                    phi0,
+                    half: turns
+                        + spread(2.0 * u_b.vertex_radius / part.edge_length(pe))
+                        + tolerance::pair_angle_slack(len),
+                })
+            }
+            _ => None,
         }
     }
 
@@ -64,8 +117,8 @@ impl Realization {
     /// Whether the configuration test admits this realization: all its
     /// contacts' domains hold the sample and its pairs' windows its angle.
     #[inline]
-    fn admits(&self, mask: u64, phi: f64) -> bool {
-        self.mask & mask == self.mask && self.pairs.iter().all(|w| w.contains(phi))
+    fn admits(&self, mask: &BitSet, phi: f64) -> bool {
+        self.mask.is_subset(mask) && self.pairs.iter().all(|w| w.contains(phi))
     }
 }
 
@@ -83,36 +136,37 @@ pub struct AnalyticEstimator {
 }
 
 /// The analytical answer for one sample, with the intermediate sets.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq, Eq)]
 pub struct AnalyticEstimate {
-    /// Basic contacts (bits over [`AnalyticEstimator::basic_contacts`])
+    /// Basic contacts (indices into [`AnalyticEstimator::basic_contacts`])
     /// whose configuration domain holds the sample.
-    pub contacts_in_config: u64,
-    /// The estimate.
+    pub contacts_in_config: BitSet,
+    /// States compatible with the configuration alone.
+    pub config_candidates: StateSet,
+    /// The estimate: states compatible with configuration and force.
     pub estimate: Estimate,
 }
 
 impl AnalyticEstimator {
     /// Build the domains of `task` (off-line phase).
     pub fn new(task: &Task) -> Self {
-        let basic: Vec<BasicContact> = task.states().basic_contacts();
-        let index = |c: BasicContact| basic.iter().position(|b| *b == c).unwrap_or(0);
+        let basic: Vec<ContactId> = task.states().basic_contacts();
+        let index = |c: ContactId| basic.iter().position(|b| *b == c).unwrap_or(0);
         let states = task
             .states()
             .iter()
             .map(|(_, s)| {
                 s.realizations
                     .iter()
-                    .map(|r: &ContactSet| {
+                    .map(|r| {
                         let contacts: Vec<usize> = r.iter().map(index).collect();
-                        let mask = contacts.iter().fold(0u64, |m, &i| m | (1 << i));
+                        let mask: BitSet = contacts.iter().copied().collect();
+                        let ids: Vec<ContactId> = r.iter().collect();
                         let mut pairs = Vec::new();
-                        for e in 0..contact_model::contacts::N_EDGES {
-                            let on: Vec<BasicContact> = r.on_edge(e).collect();
-                            for (k, a) in on.iter().enumerate() {
-                                for b in &on[k + 1..] {
-                                    pairs.push(PairWindow::new(task, *a, *b));
-                                }
+                        for (k, a) in ids.iter().enumerate() {
+                            for b in &ids[k + 1..] {
+                                let (ca, cb) = (task.contacts().get(*a), task.contacts().get(*b));
+                                pairs.extend(PairWindow::new(task, ca, cb));
                             }
                         }
                         Realization {
@@ -128,14 +182,14 @@ impl AnalyticEstimator {
             config: basic.iter().map(|&c| ConfigDomain::new(task, c)).collect(),
             force: basic.iter().map(|&c| ContactForce::new(task, c)).collect(),
             states,
-            force_err: task.uncertainty.sensor_force,
-            torque_err: task.uncertainty.sensor_torque,
+            force_err: task.uncertainty().sensor_force,
+            torque_err: task.uncertainty().sensor_torque,
             zero_cone: ConeAt::default(),
         }
     }
 
     /// The basic contacts the estimator tests, in table order.
-    pub fn basic_contacts(&self) -> Vec<BasicContact> {
+    pub fn basic_contacts(&self) -> Vec<ContactId> {
         self.config.iter().map(|d| d.contact).collect()
     }
 
@@ -160,28 +214,29 @@ impl AnalyticEstimator {
     /// States compatible with the configuration alone, and the contact
     /// mask behind them.
     #[inline]
-    fn config_states(&self, s: &SensedSample, phi: f64, sin: f64, cos: f64) -> (StateSet, u64) {
-        let mut mask = 0u64;
+    fn config_states(&self, s: &SensedSample, phi: f64, sin: f64, cos: f64) -> (StateSet, BitSet) {
+        let mut mask = BitSet::new();
         for (i, d) in self.config.iter().enumerate() {
             if d.contains(s.x, s.y, sin, cos) {
-                mask |= 1 << i;
+                mask.insert(i);
             }
         }
         let mut set = StateSet::EMPTY;
         for (k, rs) in self.states.iter().enumerate() {
-            if rs.iter().any(|r| r.admits(mask, phi)) {
+            if rs.iter().any(|r| r.admits(&mask, phi)) {
                 set.insert(StateIndex(k));
             }
         }
         (set, mask)
     }
 
-    /// The cones of the contacts in `mask` at the sensed orientation.
-    fn cones_at(&self, mask: u64, sin: f64, cos: f64) -> Vec<Option<ConeAt>> {
+    /// The cones of the contacts in `mask` (all for `None`) at the sensed
+    /// orientation.
+    fn cones_at(&self, mask: Option<&BitSet>, sin: f64, cos: f64) -> Vec<Option<ConeAt>> {
         self.force
             .iter()
             .enumerate()
-            .map(|(i, f)| (mask & (1 << i) != 0).then(|| f.at(sin, cos)))
+            .map(|(i, f)| mask.is_none_or(|m| m.contains(i)).then(|| f.at(sin, cos)))
             .collect()
     }
 
@@ -195,11 +250,16 @@ impl AnalyticEstimator {
         cones: &[Option<ConeAt>],
     ) -> bool {
         self.states[k].iter().filter(|r| admit(r)).any(|r| {
-            if r.contacts.len() > MAX_CONTACTS {
-                return true; // beyond the exact test: stay sound
-            }
             // every contact of r is in mask, so its cone was evaluated
-            let mut list: [&ConeAt; MAX_CONTACTS] = [&self.zero_cone; MAX_CONTACTS];
+            if r.contacts.len() > STACK_CONTACTS {
+                let mut list: Vec<&ConeAt> = Vec::with_capacity(r.contacts.len());
+                for &i in &r.contacts {
+                    let Some(c) = &cones[i] else { return true };
+                    list.push(c);
+                }
+                return compatible_cones(&list, b);
+            }
+            let mut list: [&ConeAt; STACK_CONTACTS] = [&self.zero_cone; STACK_CONTACTS];
             for (slot, &i) in list.iter_mut().zip(&r.contacts) {
                 let Some(c) = &cones[i] else { return true };
                 *slot = c;
@@ -215,7 +275,7 @@ impl AnalyticEstimator {
         let (sin, cos) = phi.sin_cos();
         let (config_candidates, mask) = self.config_states(s, phi, sin, cos);
         let candidates = if config_candidates.len() <= 1 {
-            config_candidates
+            config_candidates.clone()
         } else {
             let b = WrenchBox {
                 force: Vector2::new(s.fx, s.fy),
@@ -223,21 +283,22 @@ impl AnalyticEstimator {
                 force_err: self.force_err,
                 torque_err: self.torque_err,
             };
-            let cones = self.cones_at(mask, sin, cos);
+            let cones = self.cones_at(Some(&mask), sin, cos);
             let mut out = StateSet::EMPTY;
             for k in config_candidates.iter() {
-                if self.force_state(k.0, |r| r.admits(mask, phi), &b, &cones) {
+                if self.force_state(k.0, |r| r.admits(&mask, phi), &b, &cones) {
                     out.insert(k);
                 }
             }
             out
         };
+        let decision = candidates.single_state();
         Ok(AnalyticEstimate {
             contacts_in_config: mask,
+            config_candidates,
             estimate: Estimate {
                 candidates,
-                config_candidates,
-                decision: candidates.single_state(),
+                decision,
             },
         })
     }
@@ -252,7 +313,7 @@ impl AnalyticEstimator {
             force_err: self.force_err,
             torque_err: self.torque_err,
         };
-        let cones = self.cones_at(u64::MAX, sin, cos);
+        let cones = self.cones_at(None, sin, cos);
         self.force_state(k.0, |_| true, &b, &cones)
     }
 }

@@ -41,37 +41,26 @@ pub fn outline(h: impl Fn(&Vector2<f64>) -> f64, n: usize) -> Vec<Vector2<f64>> 
 /// block at `sensed` (Figure 3a): the nominal vertex at the sensed pose
 /// plus the region `W` turned into the world frame.
 pub fn vertex_region(task: &Task, vertex: usize, sensed: &Pose, n: usize) -> Vec<Point2<f64>> {
-    let u = &task.uncertainty;
-    let v = task.block.vertices[vertex].coords;
-    let region = SensedVertexRegion::new(
-        v - task.block.grasp.coords,
-        u.vertex_radius,
-        u.slip_turn + u.position_turn,
-        u.slip + u.position,
-        u.position_turn,
-    );
+    let v = task.part().vertices()[vertex].coords;
+    let region: SensedVertexRegion = crate::config::sensed_region(task, vertex);
     outline(|d| region.support(d), n)
         .into_iter()
         .map(|w| sensed * Point2::from(v + w))
         .collect()
 }
 
-/// Where edge `edge` can lie (Figure 3a): the quadrilateral swept by its
-/// line turned by up to the edge turn about the corner point and offset by
-/// up to the edge offset, over its length.
+/// Where environment edge `edge` can lie (Figure 3a): the quadrilateral
+/// around its segment whose half-width at each end is how far the line can
+/// move there (its offset plus its turn about its pivot).
 pub fn edge_region(task: &Task, edge: usize) -> Vec<Point2<f64>> {
-    let e = &task.edges[edge];
-    let (t, d) = (task.uncertainty.edge_turn, task.uncertainty.edge_offset);
+    let env = task.environment();
+    let e = &env.edges()[edge];
+    let u = task.uncertainty();
     let n = e.normal.into_inner();
-    let dir = e.direction.into_inner();
-    let w0 = d;
-    let w1 = d + e.length * t.sin();
-    vec![
-        e.origin - n * w0,
-        e.origin + dir * e.length - n * w1,
-        e.origin + dir * e.length + n * w1,
-        e.origin + n * w0,
-    ]
+    let (a, b) = env.segment(edge);
+    let reach = |p: &Point2<f64>| u.edge_offset + (p - e.pivot).norm() * 2.0 * (u.edge_turn / 2.0).sin();
+    let (w0, w1) = (reach(&a), reach(&b));
+    vec![a - n * w0, b - n * w1, b + n * w1, a + n * w0]
 }
 
 /// The wrench of dual point `q` with torque sign `sign` (`+1` or `-1`).

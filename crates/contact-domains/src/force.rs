@@ -10,14 +10,22 @@
 //!
 //! For one basic contact, seen in the actual gripper frame:
 //! * *direction condition*: the force direction lies in the friction cone
-//!   about the edge normal, enlarged by every turn of that normal in the
-//!   gripper frame: half-angle `atan(mu_max) + edge_turn + position_turn`,
-//!   about the nominal normal turned by `-phi_sensed`. A sector spanned by
-//!   two generators.
+//!   about the normal of the contact's flat feature, enlarged by every turn
+//!   of that normal in the gripper frame. For a part vertex on an
+//!   environment edge: half-angle `atan(mu_max) + edge_turn +
+//!   position_turn` about the edge's nominal normal turned by
+//!   `-phi_sensed`. For a part edge on an environment vertex the normal is
+//!   the part edge's, pointing into the part, fixed in the gripper frame up
+//!   to the slip's turn and the edge's own turn by its vertices'
+//!   deviations: half-angle `atan(mu_max) + slip_turn + asin(2 r_v / L)`.
+//!   A sector spanned by two generators.
 //! * *contact-point condition*: the line of force meets the region `U`
-//!   where the contact vertex can be, i.e. `tau = P x f = P . J f` for some
+//!   where the contact point can be, i.e. `tau = P x f = P . J f` for some
 //!   `P` in `U`, with `J f = (fy, -fx)`: `tau` in
-//!   `[-h_U(-J f), h_U(J f)]`.
+//!   `[-h_U(-J f), h_U(J f)]`. `U` is the contact vertex's region, or for
+//!   a part edge the convex hull of its two vertices' regions (the contact
+//!   point is anywhere along the edge), whose support is the larger of the
+//!   two.
 //!
 //! A state's contact forces combine with non-negative weights, so its
 //! wrench set is the sum of its contacts' sets. The test whether the box
@@ -33,43 +41,103 @@
 
 use crate::regions::GripperVertexRegion;
 use contact_model::geometry::rotate;
-use contact_model::{BasicContact, Task};
+use contact_model::{BasicContact, ContactId, Task};
 use nalgebra::Vector2;
 
 /// Relative numerical slack of the force test.
 pub const FORCE_SLACK: f64 = 1e-9;
 
-/// One basic contact's force model: its cone (in the world frame, before
-/// the sensed turn) and its contact-point region in the gripper frame.
+/// Where a contact point can be in the actual gripper frame: one vertex's
+/// region, or the hull of a part edge's two vertex regions.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct PointRegion {
+    a: GripperVertexRegion,
+    b: Option<GripperVertexRegion>,
+}
+
+impl PointRegion {
+    /// `max_{P in U} u . P`, exactly.
+    #[inline]
+    pub fn support(&self, u: &Vector2<f64>) -> f64 {
+        let ha = self.a.support(u);
+        match &self.b {
+            Some(b) => ha.max(b.support(u)),
+            None => ha,
+        }
+    }
+}
+
+/// One basic contact's force model: its cone and its contact-point region
+/// in the gripper frame.
 #[derive(Clone, Debug)]
 pub struct ContactForce {
     /// The contact.
-    pub contact: BasicContact,
-    /// Cone generators in the world frame: the edge normal turned by the
-    /// enlarged friction half-angle, clockwise then counter-clockwise.
+    pub contact: ContactId,
+    /// Cone generators: the flat feature's normal turned by the enlarged
+    /// friction half-angle, clockwise then counter-clockwise; in the world
+    /// frame (turned by `-phi` at a sample) when `world`, else in the
+    /// gripper frame.
     generators: [Vector2<f64>; 2],
+    world: bool,
     /// Where the contact point can be, gripper frame.
-    pub region: GripperVertexRegion,
+    pub region: PointRegion,
     /// The enlarged half-angle of the cone, rad.
     pub half_angle: f64,
 }
 
+fn vertex_region(task: &Task, v: usize) -> GripperVertexRegion {
+    let u = task.uncertainty();
+    GripperVertexRegion::new(
+        task.part().vertices()[v].coords - task.part().grasp().coords,
+        u.vertex_radius,
+        u.slip_turn,
+        u.slip,
+    )
+}
+
 impl ContactForce {
-    /// Force model of `contact` in `task`.
-    pub fn new(task: &Task, contact: BasicContact) -> Self {
-        let u = &task.uncertainty;
-        let half = u.friction.1.atan() + u.edge_turn + u.position_turn;
-        let n = task.edges[contact.edge].normal.into_inner();
-        ContactForce {
-            contact,
-            generators: [rotate(&n, -half), rotate(&n, half)],
-            region: GripperVertexRegion::new(
-                task.block.vertices[contact.vertex].coords - task.block.grasp.coords,
-                u.vertex_radius,
-                u.slip_turn,
-                u.slip,
-            ),
-            half_angle: half,
+    /// Force model of contact `id` in `task`.
+    pub fn new(task: &Task, id: ContactId) -> Self {
+        let u = task.uncertainty();
+        let mu = u.friction.1.atan();
+        match task.contacts().get(id) {
+            BasicContact::VertexEdge { vertex, edge } => {
+                let half = mu + u.edge_turn + u.position_turn;
+                let n = task.environment().edges()[edge].normal.into_inner();
+                ContactForce {
+                    contact: id,
+                    generators: [rotate(&n, -half), rotate(&n, half)],
+                    world: true,
+                    region: PointRegion {
+                        a: vertex_region(task, vertex),
+                        b: None,
+                    },
+                    half_angle: half,
+                }
+            }
+            BasicContact::EdgeVertex { edge, .. } => {
+                let ratio = 2.0 * u.vertex_radius / task.part().edge_length(edge);
+                let edge_turn = if ratio < 1.0 {
+                    ratio.asin()
+                } else {
+                    std::f64::consts::FRAC_PI_2
+                };
+                let half = mu + u.slip_turn + edge_turn;
+                // the force on the part points into it, against the edge's
+                // outward normal; part and gripper axes are parallel
+                let n = -task.part().normal(edge).into_inner();
+                let (a, b) = task.part().edge_ends(edge);
+                ContactForce {
+                    contact: id,
+                    generators: [rotate(&n, -half), rotate(&n, half)],
+                    world: false,
+                    region: PointRegion {
+                        a: vertex_region(task, a),
+                        b: Some(vertex_region(task, b)),
+                    },
+                    half_angle: half,
+                }
+            }
         }
     }
 
@@ -77,6 +145,9 @@ impl ContactForce {
     /// orientation `phi` (given as `sin`, `cos`).
     #[inline]
     pub fn generators_at(&self, sin_phi: f64, cos_phi: f64) -> [Vector2<f64>; 2] {
+        if !self.world {
+            return self.generators;
+        }
         let r = |g: &Vector2<f64>| {
             Vector2::new(
                 cos_phi * g.x + sin_phi * g.y,
@@ -106,8 +177,9 @@ pub struct WrenchBox {
     pub torque_err: f64,
 }
 
-/// Most contacts in one realization.
-pub const MAX_CONTACTS: usize = 3;
+/// Contacts of one realization whose generators live on the stack; larger
+/// realizations take the heap (the test itself has no limit).
+pub const STACK_CONTACTS: usize = 4;
 
 /// A contact's cone at one sensed orientation: its two generators and
 /// their torque supports `h_U(J g)`, `h_U(-J g)`. Computed once per sample
@@ -117,7 +189,7 @@ pub struct ConeAt {
     gens: [Vector2<f64>; 2],
     hi: [f64; 2],
     lo: [f64; 2],
-    region: GripperVertexRegion,
+    region: PointRegion,
 }
 
 impl ContactForce {
@@ -139,28 +211,44 @@ impl ContactForce {
 /// Whether some wrench of the sum of the given contacts' sets lies in the
 /// box, at sensed orientation `(sin_phi, cos_phi)`.
 pub fn compatible(contacts: &[&ContactForce], b: &WrenchBox, sin_phi: f64, cos_phi: f64) -> bool {
-    if contacts.len() > MAX_CONTACTS {
-        return true; // beyond the exact test: stay sound
-    }
-    let mut cones = [ConeAt::default(); MAX_CONTACTS];
-    for (slot, c) in cones.iter_mut().zip(contacts) {
-        *slot = c.at(sin_phi, cos_phi);
-    }
-    let refs = [&cones[0], &cones[1], &cones[2]];
-    compatible_cones(&refs[..contacts.len()], b)
+    let cones: Vec<ConeAt> = contacts.iter().map(|c| c.at(sin_phi, cos_phi)).collect();
+    let refs: Vec<&ConeAt> = cones.iter().collect();
+    compatible_cones(&refs, b)
 }
 
 /// [`compatible`] on cones already evaluated at the sensed orientation.
+/// Any number of contacts: the polytope's vertices have at most two
+/// non-zero weights whatever the number of generators.
 pub fn compatible_cones(cones: &[&ConeAt], b: &WrenchBox) -> bool {
     let k = cones.len();
-    if k == 0 || k > MAX_CONTACTS {
-        // no contact exerts no force; more than the model allows: stay sound
-        return k > MAX_CONTACTS;
+    if k == 0 {
+        // no contact exerts no force
+        return false;
     }
-    let mut gens = [Vector2::zeros(); 2 * MAX_CONTACTS];
-    let mut owner = [0usize; 2 * MAX_CONTACTS];
-    let mut hi = [0.0; 2 * MAX_CONTACTS];
-    let mut lo = [0.0; 2 * MAX_CONTACTS];
+    if k > STACK_CONTACTS {
+        let n = 2 * k;
+        let mut gens = vec![Vector2::zeros(); n];
+        let mut owner = vec![0usize; n];
+        let mut hi = vec![0.0; n];
+        let mut lo = vec![0.0; n];
+        return test(cones, b, &mut gens, &mut owner, &mut hi, &mut lo);
+    }
+    let mut gens = [Vector2::zeros(); 2 * STACK_CONTACTS];
+    let mut owner = [0usize; 2 * STACK_CONTACTS];
+    let mut hi = [0.0; 2 * STACK_CONTACTS];
+    let mut lo = [0.0; 2 * STACK_CONTACTS];
+    test(cones, b, &mut gens[..2 * k], &mut owner[..2 * k], &mut hi[..2 * k], &mut lo[..2 * k])
+}
+
+fn test(
+    cones: &[&ConeAt],
+    b: &WrenchBox,
+    gens: &mut [Vector2<f64>],
+    owner: &mut [usize],
+    hi: &mut [f64],
+    lo: &mut [f64],
+) -> bool {
+    let k = cones.len();
     for (c, cone) in cones.iter().enumerate() {
         for s in 0..2 {
             let m = 2 * c + s;

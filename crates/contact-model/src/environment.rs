@@ -261,14 +261,17 @@ impl Environment {
         Line::through(&self.vertices[self.edges[e].start].point, self.edges[e].normal)
     }
 
-    /// The line of real edge `e` turned by `turn` rad about its pivot and
-    /// moved `offset` mm along its turned normal into free space.
+    /// The line of real edge `e` turned rigidly by `turn` rad about its
+    /// pivot and moved `offset` mm along its turned normal into free space:
+    /// `n_psi . (x - pivot) = -s_0 + offset`, with `s_0` the pivot's signed
+    /// distance from the nominal line (zero when the pivot is on it).
     pub fn deviated_line(&self, e: usize, turn: f64, offset: f64) -> Line {
         let ed = &self.edges[e];
+        let s0 = self.line(e).signed_distance(&ed.pivot);
         let n = Unit::new_unchecked(crate::geometry::rotate(&ed.normal, turn));
         Line {
             normal: n,
-            offset: n.dot(&ed.pivot.coords) + offset,
+            offset: n.dot(&ed.pivot.coords) - s0 + offset,
         }
     }
 

@@ -20,7 +20,6 @@
 
 use crate::sample::Sample;
 use contact_model::Task;
-use contact_model::contacts::N_EDGES;
 use serde::Serialize;
 use serde::de::DeserializeOwned;
 
@@ -286,7 +285,7 @@ struct SamplesPayloadRef<'a> {
 /// A sample file: `samples` of `task`, with its name and fingerprint.
 pub fn encode_samples(task: &Task, samples: &[Sample]) -> Result<Vec<u8>, CodecError> {
     let payload = SamplesPayloadRef {
-        task: &task.name,
+        task: task.name(),
         fingerprint: task.fingerprint(),
         samples,
     };
@@ -302,7 +301,7 @@ pub fn decode_samples(bytes: &[u8], task: &Task) -> Result<Vec<Sample>, CodecErr
         return Err(CodecError::OtherTask {
             file_task: p.task,
             file_fingerprint: p.fingerprint,
-            task: task.name.clone(),
+            task: task.name().to_string(),
             fingerprint: task.fingerprint().to_string(),
         });
     }
@@ -322,15 +321,22 @@ pub fn decode_samples(bytes: &[u8], task: &Task) -> Result<Vec<Sample>, CodecErr
                 s.truth.deviations.vertex.len()
             )));
         }
-        let max_id = n_vertices * N_EDGES;
-        let contacts_fit = s
-            .truth
-            .contacts
-            .iter()
-            .all(|c| c.contact.vertex < n_vertices && c.contact.edge < N_EDGES);
-        if !contacts_fit || (max_id < 64 && s.truth.realization.0 >> max_id != 0) {
+        let n_edges = task.environment().edges().len();
+        if s.truth.deviations.edge_turn.len() != n_edges
+            || s.truth.deviations.edge_offset.len() != n_edges
+        {
+            return Err(bad(format!(
+                "edge deviations for {} and {} edges (the environment has {n_edges})",
+                s.truth.deviations.edge_turn.len(),
+                s.truth.deviations.edge_offset.len()
+            )));
+        }
+        let n_contacts = task.contacts().len();
+        let contacts_fit = s.truth.contacts.iter().all(|c| c.contact.0 < n_contacts)
+            && s.truth.realization.iter().all(|c| c.0 < n_contacts);
+        if !contacts_fit {
             return Err(bad(
-                "a contact names a vertex or edge the task does not have".to_string(),
+                "a contact id the task's contact table does not have".to_string(),
             ));
         }
     }

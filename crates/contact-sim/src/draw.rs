@@ -10,7 +10,7 @@
 
 use crate::sample::{ContactTruth, Sample, Truth};
 use crate::{SimError, Simulator};
-use contact_model::cspace::{CellDims, Geometry, Pose, place, realizes};
+use contact_model::cspace::{Geometry, Pose, place, realizes};
 use contact_model::geometry::rotate;
 use contact_model::kinematics::{gripper_pose, sensed_pose, wrench_in_gripper};
 use contact_model::task::Task;
@@ -25,16 +25,13 @@ const MAX_FIXED: usize = 8;
 const MAX_WEIGHTS: usize = 8;
 
 /// Whether every realization of every state is a cell without a free
-/// coordinate, per state.
+/// coordinate (three or more contacts, which fix the pose under any
+/// deviation), per state.
 pub(crate) fn fixed_cells(task: &Task) -> Vec<bool> {
     task.states()
         .iter()
         .map(|(_, s)| {
-            s.realizations.len() <= MAX_FIXED
-                && s.realizations.iter().all(|r| {
-                    let d = CellDims::of(*r);
-                    !d.phi && !d.along
-                })
+            s.realizations.len() <= MAX_FIXED && s.realizations.iter().all(|r| r.len() >= 3)
         })
         .collect()
 }
@@ -42,18 +39,7 @@ pub(crate) fn fixed_cells(task: &Task) -> Vec<bool> {
 /// Overwrite `geom` with the actual geometry under `dev`; the same as
 /// [`Geometry::actual`] without allocating.
 pub(crate) fn set_actual(geom: &mut Geometry, task: &Task, dev: &Deviations) {
-    geom.vertices.clear();
-    geom.vertices.extend(
-        task.block
-            .vertices
-            .iter()
-            .zip(&dev.vertex)
-            .map(|(v, d)| v.coords + d),
-    );
-    geom.lines = [
-        task.edges[0].deviated_line(dev.edge_turn[0], dev.edge_offset[0]),
-        task.edges[1].deviated_line(dev.edge_turn[1], dev.edge_offset[1]),
-    ];
+    geom.set(task.part(), task.environment(), Some(dev));
 }
 
 impl Simulator<'_> {
@@ -73,9 +59,10 @@ impl Simulator<'_> {
             return self.sample_fixed(state, rng, geom);
         }
         let st = task.states().get(state);
-        let u = &task.uncertainty;
+        let u = task.uncertainty();
+        let scene = task.scene();
         for _ in 0..self.deviation_tries {
-            let dev = Deviations::draw(u, task.n_vertices(), rng);
+            let dev = Deviations::draw(u, task.n_vertices(), task.environment(), rng);
             set_actual(geom, task, &dev);
             for _ in 0..self.config_tries {
                 let k = if st.realizations.len() == 1 {
@@ -83,16 +70,15 @@ impl Simulator<'_> {
                 } else {
                     rng.random_range(0..st.realizations.len())
                 };
-                let set = st.realizations[k];
+                let set = &st.realizations[k];
                 let (u_phi, u_along) = (rng.random::<f64>(), rng.random::<f64>());
-                let Some(pose) = place(geom, &task.edges, &task.sampling, set, u_phi, u_along)
-                else {
+                let Some(pose) = place(&scene, geom, set, u_phi, u_along) else {
                     continue;
                 };
-                if !realizes(geom, &task.edges, &task.sampling, set, &pose) {
+                if !realizes(&scene, geom, set, &pose) {
                     continue;
                 }
-                return Ok(self.finish(state, set, pose, geom, dev, rng));
+                return Ok(self.finish(state, set.clone(), pose, geom, dev, rng));
             }
         }
         Err(self.unreachable(state))
@@ -119,19 +105,20 @@ impl Simulator<'_> {
         if self.config_tries == 0 || m == 0 {
             return Err(self.unreachable(state));
         }
-        let u = &task.uncertainty;
-        let mut valid: [(ContactSet, Pose); MAX_FIXED] =
-            [(ContactSet::EMPTY, Pose::identity()); MAX_FIXED];
+        let u = task.uncertainty();
+        let scene = task.scene();
+        let mut valid: [(usize, Pose); MAX_FIXED] = [(0, Pose::identity()); MAX_FIXED];
         for _ in 0..self.deviation_tries {
-            let dev = Deviations::draw(u, task.n_vertices(), rng);
+            let dev = Deviations::draw(u, task.n_vertices(), task.environment(), rng);
             set_actual(geom, task, &dev);
             let mut v = 0;
-            for &set in &st.realizations {
-                // no free coordinate: the fractions are not used
-                if let Some(pose) = place(geom, &task.edges, &task.sampling, set, 0.5, 0.5)
-                    && realizes(geom, &task.edges, &task.sampling, set, &pose)
+            for (r, set) in st.realizations.iter().enumerate() {
+                // no free place along a line; where the contacts fix the
+                // orientation at several values, the first is taken
+                if let Some(pose) = place(&scene, geom, set, 0.0, 0.5)
+                    && realizes(&scene, geom, set, &pose)
                 {
-                    valid[v] = (set, pose);
+                    valid[v] = (r, pose);
                     v += 1;
                 }
             }
@@ -145,8 +132,8 @@ impl Simulator<'_> {
                 }
             }
             let k = if v == 1 { 0 } else { rng.random_range(0..v) };
-            let (set, pose) = valid[k];
-            return Ok(self.finish(state, set, pose, geom, dev, rng));
+            let (r, pose) = valid[k];
+            return Ok(self.finish(state, st.realizations[r].clone(), pose, geom, dev, rng));
         }
         Err(self.unreachable(state))
     }
@@ -171,12 +158,13 @@ impl Simulator<'_> {
         rng: &mut R,
     ) -> Sample {
         let task = self.task;
-        let u = &task.uncertainty;
+        let u = task.uncertainty();
         let half_cone = dev.friction.atan();
         let mut contacts: Vec<ContactTruth> = Vec::with_capacity(set.len());
         contacts.extend(set.iter().map(|c| {
-            let point = geom.vertex_at(&pose, c.vertex);
-            let n = geom.lines[c.edge].normal.into_inner();
+            // the force pushes along the normal of the flat feature: the
+            // environment edge's, or the part edge's (into the part)
+            let (point, n) = geom.contact_frame(&pose, task.contacts().get(c));
             let beta = half_cone * (2.0 * rng.random::<f64>() - 1.0);
             ContactTruth {
                 contact: c,
@@ -194,9 +182,10 @@ impl Simulator<'_> {
             let mut w = vec![0.0; contacts.len()];
             weigh(&mut contacts, &mut w, u.force_magnitude, rng);
         }
-        let gripper = gripper_pose(&pose, &task.block.grasp, &dev);
+        let grasp = task.part().grasp();
+        let gripper = gripper_pose(&pose, &grasp, &dev);
         let wrench = wrench_in_gripper(&gripper, contacts.iter().map(|c| (&c.point, &c.force)));
-        let sensed_pose = sensed_pose(&gripper, &task.block.grasp, &dev);
+        let sensed_pose = sensed_pose(&gripper, &grasp, &dev);
         let sensed = SensedSample {
             x: sensed_pose.translation.vector.x,
             y: sensed_pose.translation.vector.y,
@@ -267,22 +256,27 @@ mod tests {
     fn set_actual_equals_geometry_actual() {
         let t = task();
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
-        let mut g = Geometry::nominal(&t.block, &t.edges);
+        let mut g = Geometry::nominal(t.part(), t.environment());
         for _ in 0..20 {
-            let d = Deviations::draw(&t.uncertainty, t.n_vertices(), &mut rng);
+            let d = Deviations::draw(t.uncertainty(), t.n_vertices(), t.environment(), &mut rng);
             set_actual(&mut g, &t, &d);
-            assert_eq!(g, Geometry::actual(&t.block, &t.edges, &d));
+            assert_eq!(g, Geometry::actual(t.part(), t.environment(), &d));
         }
     }
 
     #[test]
-    fn only_the_seated_state_is_a_fixed_cell_in_the_default_task() {
+    fn no_state_of_the_default_task_is_all_fixed_cells() {
+        // the seated state is also realized by two pairs (A in the corner
+        // under an obtuse corner, B and D under an acute one)
         let t = task();
-        let f = fixed_cells(&t);
-        let seated = t.states().index_of_number(9).expect("state 9");
-        for (i, _) in t.states().iter() {
-            assert_eq!(f[i.0], i == seated, "state index {}", i.0);
-        }
+        assert!(fixed_cells(&t).iter().all(|f| !f));
+    }
+
+    #[test]
+    fn fixed_cell_states_exist_on_the_peg_in_hole_task() {
+        let text = include_str!("../../../data/tasks/peg-in-hole.toml");
+        let t = Task::from_toml_str(text, "peg-in-hole.toml").expect("peg task");
+        assert!(fixed_cells(&t).iter().any(|f| *f));
     }
 
     /// The fixed-cell shortcut draws the same distribution as the general
@@ -291,8 +285,10 @@ mod tests {
     /// standard errors; the seeds are fixed, so the test is deterministic).
     #[test]
     fn fixed_cell_shortcut_has_the_distribution_of_the_general_loop() {
-        let t = task();
-        let seated = t.states().index_of_number(9).expect("state 9");
+        let text = include_str!("../../../data/tasks/peg-in-hole.toml");
+        let t = Task::from_toml_str(text, "peg-in-hole.toml").expect("peg task");
+        let f = fixed_cells(&t);
+        let seated = StateIndex(f.iter().position(|x| *x).expect("a fixed-cell state"));
         let fast = Simulator::new(&t);
         let mut slow = Simulator::new(&t);
         slow.fixed = vec![false; t.states().len()];
@@ -303,6 +299,7 @@ mod tests {
         for r in &st.realizations {
             let pa = a.iter().filter(|s| s.truth.realization == *r).count() as f64 / n as f64;
             let pb = b.iter().filter(|s| s.truth.realization == *r).count() as f64 / n as f64;
+            let _ = &st;
             let se = ((pa * (1.0 - pa) + pb * (1.0 - pb)) / n as f64)
                 .sqrt()
                 .max(1e-3);
@@ -313,8 +310,8 @@ mod tests {
         }
         type Stat = (&'static str, fn(&Sample) -> f64);
         let stats: [Stat; 5] = [
-            ("floor offset", |s| s.truth.deviations.edge_offset[0]),
-            ("wall turn", |s| s.truth.deviations.edge_turn[1]),
+            ("first edge offset", |s| s.truth.deviations.edge_offset[0]),
+            ("second edge turn", |s| s.truth.deviations.edge_turn[1]),
             ("x", |s| s.sensed.x),
             ("phi", |s| s.sensed.phi),
             ("tau", |s| s.sensed.tau),

@@ -28,7 +28,6 @@
 
 use crate::sample::Sample;
 use contact_model::sample::FIELDS;
-use contact_model::states::contact_name;
 use contact_model::{LabelledSample, SensedSample, StateIndex, Task};
 use std::fmt::Write as _;
 use std::io::{Read, Write};
@@ -213,14 +212,8 @@ impl<'t, W: Write> SampleWriter<'t, W> {
                 self.number(v)?;
             }
             self.number(t.deviations.friction)?;
-            let task = self.task;
-            let names: Vec<String> = t
-                .realization
-                .iter()
-                .map(|c| contact_name(&task.block, &task.edges, c))
-                .collect();
             self.out
-                .write_field(names.join("+"))
+                .write_field(self.task.contacts().set_name(&t.realization))
                 .map_err(|e| csv_to_format(e, 0))?;
         }
         self.out

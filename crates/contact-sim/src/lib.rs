@@ -118,7 +118,7 @@ impl<'a> Simulator<'a> {
         state: StateIndex,
         rng: &mut R,
     ) -> Result<Sample, SimError> {
-        let mut scratch = Geometry::nominal(&self.task.block, &self.task.edges);
+        let mut scratch = Geometry::nominal(self.task.part(), self.task.environment());
         self.sample_with(state, rng, &mut scratch)
     }
 
@@ -171,7 +171,7 @@ impl<'a> Simulator<'a> {
         rng.set_stream(c as u64);
         let start = c * CHUNK;
         let end = (start + CHUNK).min(total);
-        let mut geom = Geometry::nominal(&self.task.block, &self.task.edges);
+        let mut geom = Geometry::nominal(self.task.part(), self.task.environment());
         (start..end)
             .map(|k| self.sample_with(StateIndex(k % n_states), &mut rng, &mut geom))
             .collect()
@@ -185,7 +185,7 @@ impl<'a> Simulator<'a> {
         seed: u64,
     ) -> Result<Vec<Sample>, SimError> {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
-        let mut geom = Geometry::nominal(&self.task.block, &self.task.edges);
+        let mut geom = Geometry::nominal(self.task.part(), self.task.environment());
         (0..count)
             .map(|_| self.sample_with(state, &mut rng, &mut geom))
             .collect()

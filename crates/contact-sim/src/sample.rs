@@ -1,17 +1,15 @@
 //! A simulated sample and its truth.
 
 use contact_model::cspace::Pose;
-use contact_model::{
-    BasicContact, ContactSet, Deviations, LabelledSample, SensedSample, StateIndex,
-};
+use contact_model::{ContactId, ContactSet, Deviations, LabelledSample, SensedSample, StateIndex};
 use nalgebra::{Point2, Vector2};
 use serde::{Deserialize, Serialize};
 
 /// One contact of a sample as it really was.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ContactTruth {
-    /// Which vertex against which edge.
-    pub contact: BasicContact,
+    /// Which contact (an id of the task's contact table).
+    pub contact: ContactId,
     /// Contact point in the world frame, mm.
     pub point: Point2<f64>,
     /// Force on the block at that point, world frame, N.
@@ -25,7 +23,7 @@ pub struct Truth {
     pub pose: Pose,
     /// Actual gripper pose in the world.
     pub gripper: Pose,
-    /// The contact set that holds (for the seated state, one of its triples).
+    /// The contact set that holds (one of the state's realizations).
     pub realization: ContactSet,
     /// Contact points and forces.
     pub contacts: Vec<ContactTruth>,
