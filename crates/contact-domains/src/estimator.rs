@@ -326,4 +326,8 @@ impl Estimator for AnalyticEstimator {
     fn estimate(&self, s: &SensedSample) -> Result<Estimate, EstimateError> {
         Ok(self.estimate_detailed(s)?.estimate)
     }
+
+    fn config_candidates(&self, s: &SensedSample) -> Option<Result<StateSet, EstimateError>> {
+        Some(self.estimate_detailed(s).map(|e| e.config_candidates))
+    }
 }

@@ -50,7 +50,7 @@ impl<A: Estimator, S: Scorer> HybridEstimator<A, S> {
 /// The best-scored state of `set`: the largest score, ties and NaN scores
 /// resolved to the lowest state index (a NaN never beats a number). `None`
 /// only for the empty set.
-pub fn best_in(set: StateSet, scores: &[f64]) -> Option<StateIndex> {
+pub fn best_in(set: &StateSet, scores: &[f64]) -> Option<StateIndex> {
     let mut best: Option<(StateIndex, f64)> = None;
     for s in set.iter() {
         let v = scores.get(s.0).copied().unwrap_or(f64::NAN);
@@ -80,14 +80,17 @@ impl<A: Estimator, S: Scorer> Estimator for HybridEstimator<A, S> {
                 let mut buf = [0.0f64; MAX_STATES];
                 let scores = &mut buf[..self.n_states];
                 self.scorer.scores(sample, scores)?;
-                best_in(a.candidates, scores)
+                best_in(&a.candidates, scores)
             }
         };
         Ok(Estimate {
             candidates: a.candidates,
-            config_candidates: a.config_candidates,
             decision,
         })
+    }
+
+    fn config_candidates(&self, sample: &SensedSample) -> Option<Result<StateSet, EstimateError>> {
+        self.analytic.config_candidates(sample)
     }
 }
 

@@ -55,6 +55,14 @@ pub trait Estimator {
     /// Estimate the state of one sensed sample. Non-finite input is an
     /// error, never a guess.
     fn estimate(&self, sample: &SensedSample) -> Result<Estimate, EstimateError>;
+
+    /// The states compatible with the configuration alone, for an
+    /// estimator with such a stage (the analytical method and what builds
+    /// on it); `None` for the others, which have nothing honest to say.
+    fn config_candidates(&self, sample: &SensedSample) -> Option<Result<StateSet, EstimateError>> {
+        let _ = sample;
+        None
+    }
 }
 
 /// An estimator that also grades every state (higher is more likely), such

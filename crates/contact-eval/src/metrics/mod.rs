@@ -94,7 +94,8 @@ pub struct Evaluation {
     pub decision: ConfusionMatrix,
     /// `Estimate::candidates` against truths.
     pub candidates: SetMetrics,
-    /// `Estimate::config_candidates` against truths.
+    /// [`Estimator::config_candidates`] against truths, for estimators that
+    /// have a configuration stage (empty otherwise).
     pub config_candidates: SetMetrics,
 }
 
@@ -108,11 +109,20 @@ impl Evaluation {
         })
     }
 
-    /// Record one estimate of a sample of true state `truth`.
-    pub fn add(&mut self, truth: StateIndex, e: &Estimate) -> Result<(), EvalError> {
+    /// Record one estimate of a sample of true state `truth`, with the
+    /// configuration-only candidates when the estimator has them.
+    pub fn add(
+        &mut self,
+        truth: StateIndex,
+        e: &Estimate,
+        config: Option<&StateSet>,
+    ) -> Result<(), EvalError> {
         self.decision.add(truth, e.decision)?;
-        self.candidates.add(truth, e.candidates)?;
-        self.config_candidates.add(truth, e.config_candidates)
+        self.candidates.add(truth, &e.candidates)?;
+        match config {
+            Some(c) => self.config_candidates.add(truth, c),
+            None => Ok(()),
+        }
     }
 
     /// Add another evaluation's counts.
@@ -161,7 +171,11 @@ pub fn evaluate<E: Estimator + ?Sized>(
         let e = est
             .estimate(&s.sensed)
             .map_err(|source| EvalError::Estimate { index, source })?;
-        ev.add(s.state, &e)?;
+        let config = est
+            .config_candidates(&s.sensed)
+            .transpose()
+            .map_err(|source| EvalError::Estimate { index, source })?;
+        ev.add(s.state, &e, config.as_ref())?;
     }
     Ok(ev)
 }

@@ -24,7 +24,7 @@ pub struct SetCounts {
 }
 
 impl SetCounts {
-    fn add(&mut self, truth: StateIndex, set: StateSet) {
+    fn add(&mut self, truth: StateIndex, set: &StateSet) {
         self.samples += 1;
         self.size_sum += set.len() as u64;
         if set.is_empty() {
@@ -103,7 +103,7 @@ impl SetMetrics {
 
     /// Record one sample of true state `truth` and its estimated set.
     /// States in the set past the number of states are an error.
-    pub fn add(&mut self, truth: StateIndex, set: StateSet) -> Result<(), EvalError> {
+    pub fn add(&mut self, truth: StateIndex, set: &StateSet) -> Result<(), EvalError> {
         let n = self.per_state.len();
         check_index(truth, n)?;
         if let Some(bad) = set.iter().find(|s| s.0 >= n) {

@@ -19,7 +19,7 @@ fn dual_windows(
     contacts: &[usize],
     phi: f64,
 ) -> Vec<(f64, Window)> {
-    let g = task.block.grasp.coords;
+    let g = task.part().grasp().coords;
     let table = est.basic_contacts();
     let (s, c) = phi.sin_cos();
     // points per sign
@@ -27,7 +27,16 @@ fn dual_windows(
     let mut band: f64 = 0.0;
     for &i in contacts {
         let Some(bc) = table.get(i) else { continue };
-        let p0 = task.block.vertices[bc.vertex].coords - g;
+        // the contact point: the part vertex, or the middle of the part edge
+        let p0 = match task.contacts().get(*bc) {
+            contact_model::BasicContact::VertexEdge { vertex, .. } => {
+                task.part().vertices()[vertex].coords - g
+            }
+            contact_model::BasicContact::EdgeVertex { edge, .. } => {
+                let (a, b) = task.part().edge_ends(edge);
+                (task.part().vertices()[a].coords + task.part().vertices()[b].coords) / 2.0 - g
+            }
+        };
         let [g0, g1] = est.contact_force(i).generators_at(s, c);
         for t in 0..=16 {
             let w = t as f64 / 16.0;
@@ -42,7 +51,7 @@ fn dual_windows(
             }
         }
     }
-    let u = &task.uncertainty;
+    let u = task.uncertainty();
     let region = u.vertex_radius + u.slip.norm() + u.position.norm();
     let min_half = 20.0 * region * band.max(1e-12);
     let cap = 4.0 * band.sqrt().max(1e-9);

@@ -10,26 +10,41 @@ use contact_model::cspace::Pose;
 use nalgebra::{Point2, Vector2};
 use plotters::prelude::*;
 
-/// The sensed pose of 3a/3c: orientation `phi`, translated so that the
-/// block's lowest vertex is `gap` above the floor line and its leftmost
-/// `gap` right of the wall line (for the default corner).
+/// The sensed pose of 3a/3c: orientation `phi`; for an environment of two
+/// real edges (a corner), translated so that the part's lowest vertex is
+/// `gap` from the first edge's line and `gap` from the second's; otherwise
+/// at the middle of the sampling region.
 fn sensed_pose(task: &Task, phi: f64, gap: f64) -> Pose {
+    let env = task.environment();
+    let real: Vec<usize> = env.real_edges().collect();
+    if real.len() != 2 {
+        let c = &task.sampling().corners;
+        let mid = c.iter().fold(Vector2::zeros(), |a, p| a + p.coords) / c.len().max(1) as f64;
+        return Pose::new(mid, phi);
+    }
     let rot = nalgebra::Rotation2::new(phi);
-    let pts: Vec<Vector2<f64>> = task.block.vertices.iter().map(|v| rot * v.coords).collect();
+    let pts: Vec<Vector2<f64>> = task
+        .part()
+        .vertices()
+        .iter()
+        .map(|v| rot * v.coords)
+        .collect();
+    let origin = |e: usize| env.segment(e).0.coords;
     // distance of each vertex from each edge line, along its normal
     let shift = |e: usize| {
-        let edge = &task.edges[e];
-        let n = edge.normal.into_inner();
+        let n = env.edges()[e].normal.into_inner();
         pts.iter()
-            .map(|p| n.dot(&(p - edge.origin.coords)))
+            .map(|p| n.dot(&(p - origin(e))))
             .fold(f64::INFINITY, f64::min)
     };
     // solve n0 . t = gap - s0, n1 . t = gap - s1
     let (n0, n1) = (
-        task.edges[0].normal.into_inner(),
-        task.edges[1].normal.into_inner(),
+        env.edges()[real[0]].normal.into_inner(),
+        env.edges()[real[1]].normal.into_inner(),
     );
+    let shift = |k: usize| shift(real[k]) - n_dot_origin(k, &real, env);
     let (b0, b1) = (gap - shift(0), gap - shift(1));
+    let _ = origin;
     let det = n0.x * n1.y - n0.y * n1.x;
     let t = if det.abs() > 1e-12 {
         Vector2::new((b0 * n1.y - b1 * n0.y) / det, (n0.x * b1 - n1.x * b0) / det)
@@ -39,18 +54,28 @@ fn sensed_pose(task: &Task, phi: f64, gap: f64) -> Pose {
     Pose::new(t, phi)
 }
 
+/// `n_k . o_k` of the `k`-th real edge: its line's offset from the world
+/// origin (zero for the corner's edges through the origin).
+fn n_dot_origin(k: usize, real: &[usize], env: &contact_model::Environment) -> f64 {
+    let e = real[k];
+    -env.edges()[e].normal.dot(&env.segment(e).0.coords)
+}
+
 /// Figure 3a: the block at the sensed pose, and zooms on the contact
 /// vertices with the vertex and edge uncertainty regions.
 pub(super) fn fig3a(task: &Task, cfg: &Figure3Config) -> Result<Figure3File, EvalError> {
     let fig = "figure 3a";
     let pose = sensed_pose(task, cfg.phi_deg.to_radians(), cfg.gap);
-    let block: Vec<Point2<f64>> = task.block.vertices.iter().map(|v| pose * v).collect();
-    // vertices that take part in some contact, in id order
+    let block: Vec<Point2<f64>> = task.part().vertices().iter().map(|v| pose * v).collect();
+    // part vertices that touch an edge in some contact, in id order
     let mut verts: Vec<usize> = task
         .states()
         .basic_contacts()
         .iter()
-        .map(|c| c.vertex)
+        .filter_map(|c| match task.contacts().get(*c) {
+            contact_model::BasicContact::VertexEdge { vertex, .. } => Some(vertex),
+            contact_model::BasicContact::EdgeVertex { .. } => None,
+        })
         .collect();
     verts.dedup();
     verts.sort_unstable();
@@ -68,18 +93,13 @@ pub(super) fn fig3a(task: &Task, cfg: &Figure3Config) -> Result<Figure3File, Eva
         x: (lo.0.min(0.0) - 0.1 * size, lo.0.min(0.0) + size),
         y: (lo.1.min(0.0) - 0.1 * size, lo.1.min(0.0) + size),
     };
-    let edges: Vec<Vec<Point2<f64>>> = (0..2).map(|e| edge_region(task, e)).collect();
-    let edge_lines: Vec<(Point2<f64>, Point2<f64>)> = task
-        .edges
-        .iter()
-        .map(|e| (e.origin, e.origin + e.direction.into_inner() * e.length))
-        .collect();
+    let env = task.environment();
+    let edges: Vec<Vec<Point2<f64>>> = env.real_edges().map(|e| edge_region(task, e)).collect();
+    let edge_lines: Vec<(Point2<f64>, Point2<f64>)> =
+        env.real_edges().map(|e| env.segment(e)).collect();
     let count = 1 + verts.len();
-    let zoom = 4.0
-        * (task.uncertainty.vertex_radius
-            + task.uncertainty.slip.norm()
-            + task.uncertainty.position.norm())
-        .max(0.05);
+    let u = task.uncertainty();
+    let zoom = 4.0 * (u.vertex_radius + u.slip.norm() + u.position.norm()).max(0.05);
     let title = format!(
         "Figure 3a: uncertainty regions, sensed phi = {} deg",
         cfg.phi_deg
@@ -92,7 +112,7 @@ pub(super) fn fig3a(task: &Task, cfg: &Figure3Config) -> Result<Figure3File, Eva
             let v = verts[k - 1];
             (
                 Window::around(block[v], zoom),
-                format!("vertex {} (zoom)", task.block.names[v]),
+                format!("vertex {} (zoom)", task.part().names()[v]),
             )
         };
         let mut chart = square_chart(area, fig, &caption, win, ("x (mm)", "y (mm)"))?;
@@ -156,8 +176,9 @@ pub(super) fn fig3c(
     let pose = sensed_pose(task, phi, cfg.gap);
     let p = Point2::from(pose.translation.vector);
     let rot = nalgebra::Rotation2::new(phi);
-    let half =
-        3.0 * (cfg.gap + task.uncertainty.vertex_radius + task.uncertainty.slip.norm()).max(0.2);
+    let u = task.uncertainty();
+    let half = 3.0 * (cfg.gap + u.vertex_radius + u.slip.norm()).max(0.2);
+    let env = task.environment();
     let win = Window::around(p, half);
     let contacts = est.basic_contacts();
     let mut inside = Vec::new();
@@ -175,17 +196,21 @@ pub(super) fn fig3c(
         {
             for (i, c) in contacts.iter().enumerate() {
                 let d = est.config_domain(i);
-                let (lo, hi) = d.band_at(phi);
-                let edge = &task.edges[c.edge];
-                let (n, dir) = (edge.normal.into_inner(), edge.direction.into_inner());
-                let base = edge.origin.coords - rot * task.block.vertices[c.vertex].coords;
+                let (Some((lo, hi)), contact_model::BasicContact::VertexEdge { vertex, edge }) =
+                    (d.band_at(phi), task.contacts().get(*c))
+                else {
+                    continue;
+                };
+                let ed = &env.edges()[edge];
+                let (n, dir) = (ed.normal.into_inner(), env.direction(edge));
+                let base = ed.pivot.coords - rot * task.part().vertices()[vertex].coords;
                 let l = 10.0 * half + 1000.0;
                 let strip: Vec<Point2<f64>> = [(lo, -l), (lo, l), (hi, l), (hi, -l)]
                     .iter()
                     .map(|&(s, t)| Point2::from(base + n * s + dir * t))
                     .collect();
                 let pts = clip(&strip, &win);
-                let name = format!("{}-{}", task.block.names[c.vertex], edge.name);
+                let name = task.contacts().name(*c).to_string();
                 if d.contains_at(p.x, p.y, phi) {
                     inside.push(name.clone());
                 }
