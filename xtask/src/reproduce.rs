@@ -202,7 +202,7 @@ pub fn reproduce(a: &Args, progress: &Progress) -> Result<(Results, PathBuf), Er
     let specs = paper_sets(a.quick);
     let (written, mut samples) = write_sets(&task, &out, a.seed, &specs)?;
     let manifest = Manifest {
-        task: task.name.clone(),
+        task: task.name().to_string(),
         task_file: task_path.display().to_string(),
         task_fingerprint: task.fingerprint().to_string(),
         base_seed: a.seed,

@@ -5,7 +5,7 @@
 //! which method is decided in one place, [`build_estimator`].
 
 use crate::common::{CliError, EXIT_SOME_FAILED, load_task};
-use contact_model::{Estimate, Estimator, Task};
+use contact_model::{Estimate, Estimator, StateSet, Task};
 use contact_sim::format::SampleReader;
 use std::io::{BufReader, BufWriter, Read, Write};
 use std::path::{Path, PathBuf};
@@ -49,6 +49,7 @@ Output (standard output), CSV with the header row,state,candidates,config_candid
   candidates         the states compatible with configuration and force, joined by '|'
                      (e.g. 1|2), empty when none is
   config_candidates  the states compatible with the configuration alone, joined by '|'
+                     (analytic and hybrid; empty for the net, which has no such stage)
   error              empty on success; otherwise why the line could not be estimated
                      (then state and both candidate fields are empty)
 
@@ -169,10 +170,16 @@ pub fn estimate_stream<R: Read, W: Write>(
     let mut summary = Summary::default();
     for record in records {
         summary.lines += 1;
-        let (row, outcome): (usize, Result<Estimate, String>) = match record {
+        let (row, outcome): (usize, Result<(Estimate, Option<StateSet>), String>) = match record {
             Ok(r) => (
                 r.line,
-                estimator.estimate(&r.sensed).map_err(|e| e.to_string()),
+                estimator
+                    .estimate(&r.sensed)
+                    .and_then(|e| {
+                        let c = estimator.config_candidates(&r.sensed).transpose()?;
+                        Ok((e, c))
+                    })
+                    .map_err(|e| e.to_string()),
             ),
             Err(e) => match e.line() {
                 Some(line) => (line, Err(e.to_string())),
@@ -186,16 +193,18 @@ pub fn estimate_stream<R: Read, W: Write>(
         };
         let row_text = row.to_string();
         match outcome {
-            Ok(est) => {
+            Ok((est, config)) => {
                 let decision = est
                     .decision
                     .map(|s| states.get(s).number.to_string())
                     .unwrap_or_default();
+                // empty for estimators without a configuration stage
+                let config = config.map(|c| states.format_set(&c)).unwrap_or_default();
                 out.write_record([
                     row_text.as_str(),
                     decision.as_str(),
-                    states.format_set(est.candidates).as_str(),
-                    states.format_set(est.config_candidates).as_str(),
+                    states.format_set(&est.candidates).as_str(),
+                    config.as_str(),
                     "",
                 ])
                 .map_err(csv_err)?;

@@ -154,7 +154,7 @@ pub fn run(a: &Args) -> Result<ExitCode, CliError> {
     };
     println!(
         "wrote {total} samples ({per_state} per state, {n_states} states) of task {} with seed {} to {}: {what}",
-        task.name,
+        task.name(),
         a.seed,
         a.out.display()
     );

@@ -282,7 +282,7 @@ pub fn train_net(
                 name: s.name.clone(),
             })
             .collect(),
-        task_name: task.name.clone(),
+        task_name: task.name().to_string(),
         task_fingerprint: task.fingerprint().to_string(),
         preset: preset.to_string(),
     };
@@ -312,7 +312,7 @@ impl NetEstimator {
             return Err(NetError::WrongTask {
                 model_task: model.task_name.clone(),
                 model_fingerprint: model.task_fingerprint.clone(),
-                task: task.name.clone(),
+                task: task.name().to_string(),
                 task_fingerprint: task.fingerprint().to_string(),
             });
         }

@@ -255,7 +255,7 @@ pub fn from_bytes(bytes: &[u8], task: &Task) -> Result<NetModel, ModelFileError>
         return Err(ModelFileError::WrongTask {
             model_task: model.task_name,
             model_fingerprint: model.task_fingerprint,
-            task: task.name.clone(),
+            task: task.name().to_string(),
             task_fingerprint: task.fingerprint().to_string(),
         });
     }

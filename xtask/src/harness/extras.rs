@@ -133,7 +133,7 @@ pub fn task_change(
             .unwrap_or(path)
             .display()
             .to_string(),
-        task_name: task.name.clone(),
+        task_name: task.name().to_string(),
         domains_s,
         simulate_s,
         train_paper_s: paper.secs,

@@ -218,14 +218,14 @@ fn task_info(task: &Task) -> Result<TaskInfo, HarnessError> {
         }
     }
     Ok(TaskInfo {
-        name: task.name.clone(),
+        name: task.name().to_string(),
         fingerprint: task.fingerprint().to_string(),
         states: st
             .iter()
             .map(|(_, s)| StateInfo {
                 number: s.number,
                 contacts: s.name.clone(),
-                cell: s.kind().to_string(),
+                cell: s.kind.to_string(),
             })
             .collect(),
         contiguity,
