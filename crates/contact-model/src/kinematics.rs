@@ -69,7 +69,7 @@ mod tests {
 
     #[test]
     fn without_deviations_the_sensed_pose_is_the_actual_one() {
-        let d = Deviations::zero(4, 0.2);
+        let d = Deviations::zero(4, 2, 0.2);
         let g = Point2::new(40.0, 50.0);
         let b = Isometry2::new(Vector2::new(3.0, 1.0), 0.05);
         let s = sensed_pose(&gripper_pose(&b, &g, &d), &g, &d);
@@ -79,7 +79,7 @@ mod tests {
 
     #[test]
     fn vertex_seen_from_sensed_frame_matches_closed_form() {
-        let mut d = Deviations::zero(4, 0.2);
+        let mut d = Deviations::zero(4, 2, 0.2);
         d.slip = Vector2::new(0.1, -0.15);
         d.slip_turn = 0.003;
         d.position = Vector2::new(-0.05, 0.08);

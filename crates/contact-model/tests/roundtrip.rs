@@ -19,9 +19,10 @@ proptest! {
         angle in 20.0..160.0f64, phi in 0.5..30.0f64,
     ) {
         let mut spec = default_spec();
-        spec.block.vertices = vec![[0.0, 0.0], [w, 0.0], [w, h], [0.0, h]];
-        spec.block.grasp = [w / 2.0, h];
-        spec.corner.angle_deg = angle;
+        spec.part.vertices = vec![[0.0, 0.0], [w, 0.0], [w, h], [0.0, h]];
+        spec.part.grasp = [w / 2.0, h];
+        let a = angle.to_radians();
+        spec.obstacles[0].vertices[2] = [200.0 * a.cos(), 200.0 * a.sin()];
         spec.sampling.phi_deg = [-phi, phi];
         spec = spec.with_uncertainty_scaled(k);
         spec.uncertainty.friction = [mu / 2.0, mu];

@@ -26,11 +26,15 @@ fn default_task_has_the_nine_states_of_the_paper() {
     );
     let names: Vec<_> = s
         .iter()
-        .map(|(_, x)| (x.number, x.name.clone(), x.kind().to_string()))
+        .map(|(_, x)| (x.number, x.name.clone(), x.kind.to_string()))
         .collect();
     assert_eq!(names[0], (1, "A-floor".to_string(), "C-face".to_string()));
     assert_eq!(names[8].2, "C-vertex");
-    assert_eq!(s.get(StateIndex(8)).realizations.len(), 4);
+    // the seated block: its four triples, and A in the corner or B and D on
+    // their sides alone, which hold under deviations of the corner's angle
+    let seated = s.get(StateIndex(8));
+    assert_eq!(seated.realizations.len(), 6, "{:?}", seated.realizations);
+    assert!(s.iter().all(|(_, x)| !x.marginal));
 }
 
 #[test]
@@ -71,12 +75,13 @@ fn contiguity_matrix_equals_figure_6_left() {
 /// (translate it until the first contact): the contact set reached must be
 /// a derived state, and over many drops each single-contact state is hit.
 fn drops_reach_only_derived_states(task: &Task, seed: u64) {
-    let geom = Geometry::nominal(&task.block, &task.edges);
+    let geom = Geometry::nominal(task.part(), task.environment());
+    let scene = task.scene();
+    let region = task.sampling();
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
     let mut seen = std::collections::BTreeSet::new();
     for _ in 0..3000 {
-        let phi =
-            task.sampling.phi.0 + rng.random::<f64>() * (task.sampling.phi.1 - task.sampling.phi.0);
+        let phi = region.phi.0 + rng.random::<f64>() * (region.phi.1 - region.phi.0);
         let start = Vector2::new(20.0, 20.0);
         let a = rng.random::<f64>() * std::f64::consts::FRAC_PI_2 + std::f64::consts::PI;
         let dir = Vector2::new(a.cos(), a.sin());
@@ -84,7 +89,7 @@ fn drops_reach_only_derived_states(task: &Task, seed: u64) {
         let pose0 = Isometry2::new(start, phi);
         let mut step = f64::INFINITY;
         for i in 0..task.n_vertices() {
-            for j in 0..2 {
+            for j in task.environment().real_edges() {
                 let line = &geom.lines[j];
                 let w = geom.vertex_at(&pose0, i);
                 let rate = line.normal.dot(&dir);
@@ -94,22 +99,33 @@ fn drops_reach_only_derived_states(task: &Task, seed: u64) {
             }
         }
         let pose = Isometry2::new(start + dir * step, phi);
-        let p = pose.translation.vector;
-        if task.edges.iter().any(|e| {
-            e.line().signed_distance(&nalgebra::Point2::from(p)).abs() > task.sampling.max_distance
-        }) {
+        let p = nalgebra::Point2::from(pose.translation.vector);
+        if !region.contains_point(&p) {
             continue;
         }
-        let set = contacts_at(&geom, &pose, 1e-9).unwrap();
+        let Some(set) = contacts_at(&scene, &geom, &pose) else {
+            continue;
+        };
         assert!(
-            task.states().iter().any(|(_, s)| s.contacts == set),
-            "a drop reached contact set {set:?}, not a derived state"
+            task.states()
+                .iter()
+                .any(|(_, s)| s.contacts == set || s.realizations.contains(&set)),
+            "a drop reached contact set {}, not a derived state",
+            task.contacts().set_name(&set)
         );
         seen.insert(set);
     }
     for (_, s) in task.states().iter().filter(|(_, s)| s.contacts.len() == 1) {
         assert!(seen.contains(&s.contacts), "no drop reached {}", s.name);
     }
+}
+
+fn corner_at(base: &Task, angle_deg: f64) -> Task {
+    let mut spec = base.spec().clone();
+    spec.labels.clear();
+    let a = angle_deg.to_radians();
+    spec.obstacles[0].vertices[2] = [200.0 * a.cos(), 200.0 * a.sin()];
+    Task::from_spec(spec, "corner").unwrap()
 }
 
 #[test]
@@ -119,16 +135,13 @@ fn other_geometries_derive_states_consistent_with_drops() {
 
     let mut spec = base.spec().clone();
     spec.labels.clear();
-    spec.block.vertices = vec![[0.0, 0.0], [60.0, 0.0], [60.0, 90.0], [0.0, 90.0]];
-    spec.block.grasp = [30.0, 90.0];
+    spec.part.vertices = vec![[0.0, 0.0], [60.0, 0.0], [60.0, 90.0], [0.0, 90.0]];
+    spec.part.grasp = [30.0, 90.0];
     let tall = Task::from_spec(spec.clone(), "tall").unwrap();
     assert_eq!(tall.states().len(), 9);
     drops_reach_only_derived_states(&tall, 2);
 
-    let mut wide = base.spec().clone();
-    wide.labels.clear();
-    wide.corner.angle_deg = 100.0;
-    let t100 = Task::from_spec(wide, "corner100").unwrap();
+    let t100 = corner_at(&base, 100.0);
     let names: Vec<String> = t100.states().iter().map(|(_, s)| s.name.clone()).collect();
     // the left side can no longer lie flat on the wall within 5 degrees of tilt,
     // and A can sit in the corner with the block tilted: different states
@@ -139,4 +152,62 @@ fn other_geometries_derive_states_consistent_with_drops() {
         "{names:?}"
     );
     drops_reach_only_derived_states(&t100, 3);
+}
+
+/// A state that nominally exists only at the edge of the tilt range (the
+/// left side flat on a 95-degree wall needs a tilt of exactly 5 degrees)
+/// does not come and go with a tiny change of the task: under the bounds
+/// the wall turns by up to 0.1 degrees, so the set is possible either way.
+#[test]
+fn derived_states_are_stable_under_a_tiny_change_of_the_corner() {
+    let base = default_task();
+    let names = |t: &Task| -> Vec<String> { t.states().iter().map(|(_, s)| s.name.clone()).collect() };
+    let a = corner_at(&base, 95.0);
+    let b = corner_at(&base, 95.001);
+    assert_eq!(names(&a), names(&b));
+    assert!(names(&b).contains(&"A-wall+D-wall".to_string()), "{:?}", names(&b));
+    let flat = b
+        .states()
+        .iter()
+        .find(|(_, s)| s.name == "A-wall+D-wall")
+        .map(|(_, s)| s.marginal);
+    assert_eq!(flat, Some(true), "only the deviations make it possible at 95.001 degrees");
+}
+
+#[test]
+fn peg_in_hole_states_include_the_classic_contact_formations() {
+    let text = std::fs::read_to_string(repo("data/tasks/peg-in-hole.toml")).unwrap();
+    let t = Task::from_toml_str(&text, "peg-in-hole.toml").unwrap();
+    let names: Vec<String> = t.states().iter().map(|(_, s)| s.name.clone()).collect();
+    for expect in [
+        // the tip on the bottom, flat
+        "BL-bottom+BR-bottom",
+        // the peg flush against a wall: a vertex on the wall, the wall's
+        // convex end (the lip) on the peg's side
+        "BL-wall_l+left-lip_l",
+        // two-point contact of a tilted peg (jamming)
+        "BR-wall_r+left-lip_l",
+        // the tip's edge on a rim
+        "tip-rim_l",
+    ] {
+        assert!(names.contains(&expect.to_string()), "missing {expect}: {names:?}");
+    }
+    // both kinds of contact occur, and a part edge on an environment vertex
+    // contacts only convex vertices
+    let kinds = t.states().basic_contacts();
+    assert!(kinds.iter().any(|c| matches!(t.contacts().get(*c), contact_model::BasicContact::EdgeVertex { .. })));
+    for c in kinds {
+        if let contact_model::BasicContact::EdgeVertex { vertex, .. } = t.contacts().get(c) {
+            assert!(t.environment().vertices()[vertex].convex);
+        }
+    }
+    // contiguity is the proper-subset relation, symmetric, irreflexive
+    let m = t.states().contiguity_matrix();
+    for a in 0..m.len() {
+        assert!(!m[a][a]);
+        for b in 0..m.len() {
+            assert_eq!(m[a][b], m[b][a]);
+        }
+    }
+
 }

@@ -86,7 +86,7 @@ fn nan_is_rejected() {
         &["inf", "allowed: more than 0"],
     );
     let e = error_of(&with_line("grasp", "grasp = [nan, 50.0]"));
-    assert_names(&e, "block.grasp", &["NaN", "finite"]);
+    assert_names(&e, "part.grasp", &["NaN", "finite"]);
 }
 
 #[test]
@@ -115,21 +115,21 @@ fn a_degenerate_polygon_is_rejected() {
     ));
     assert_names(
         &e,
-        "block.vertices",
+        "part.vertices",
         &["degenerate", "vertices 1 and 2 coincide", "strictly convex"],
     );
     let e = error_of(&with_line(
         "vertices",
         "vertices = [[0.0, 0.0], [80.0, 0.0]]",
     ));
-    assert_names(&e, "block.vertices", &["3 to 16 vertices"]);
+    assert_names(&e, "part.vertices", &["3 to 64 vertices"]);
     let e = error_of(&with_line(
         "vertices",
         "vertices = [[0.0, 0.0], [40.0, 0.0], [80.0, 0.0], [0.0, 50.0]]",
     ));
     assert_names(
         &e,
-        "block.vertices",
+        "part.vertices",
         &["degenerate", "collinear", "strictly convex"],
     );
 }
@@ -142,7 +142,7 @@ fn a_non_convex_polygon_is_rejected() {
     ));
     assert_names(
         &e,
-        "block.vertices",
+        "part.vertices",
         &[
             "not convex",
             "vertex 2",
@@ -157,7 +157,7 @@ fn a_non_convex_polygon_is_rejected() {
     ));
     assert_names(
         &e,
-        "block.vertices",
+        "part.vertices",
         &["listed clockwise", "right turn", "counter-clockwise"],
     );
 }
@@ -185,6 +185,24 @@ fn an_empty_range_is_rejected() {
 
 #[test]
 fn a_wrong_type_is_rejected() {
-    let e = error_of(&with_line("angle_deg", "angle_deg = \"ninety\""));
-    assert_names(&e, "angle_deg", &["expected f64"]);
+    let e = error_of(&with_line("phi_deg", "phi_deg = \"ninety\""));
+    assert_names(&e, "phi_deg", &["expected"]);
+}
+
+#[test]
+fn a_chain_without_a_free_side_is_rejected() {
+    let e = error_of(&with_line("free_side", ""));
+    assert_names(&e, "obstacle[0].free_side", &["left", "right"]);
+}
+
+#[test]
+fn a_sampling_edge_that_does_not_exist_is_rejected() {
+    let e = error_of(&with_line("near_edges", "near_edges = [\"floor\", \"ceiling\"]"));
+    assert_names(&e, "sampling.near_edges[1]", &["ceiling"]);
+}
+
+#[test]
+fn a_repeated_feature_name_is_rejected() {
+    let e = error_of(&with_line("edge_names", "edge_names = [\"floor\", \"O\"]"));
+    assert_names(&e, "obstacle[0].edge_names[1]", &["unique"]);
 }
