@@ -297,11 +297,16 @@ mod tests {
                 Ok(Estimate::single(StateIndex(s.x as usize)))
             } else {
                 Ok(Estimate {
-                    candidates: StateSet(0b11),
-                    config_candidates: StateSet(0b111),
+                    candidates: StateSet::from_bits(0b11),
                     decision: None,
                 })
             }
+        }
+
+        fn config_candidates(&self, s: &SensedSample) -> Option<Result<StateSet, EstimateError>> {
+            // a configuration stage only for non-integral x, like the
+            // analytical method's sets beside its decision
+            (s.x.fract() != 0.0).then(|| Ok(StateSet::from_bits(0b111)))
         }
     }
 
@@ -332,7 +337,7 @@ mod tests {
         // state index 2 is state number 3
         assert_eq!(
             out,
-            "row,state,candidates,config_candidates,error\n1,3,3,3,\n2,,1|2,1|2|3,\n"
+            "row,state,candidates,config_candidates,error\n1,3,3,,\n2,,1|2,1|2|3,\n"
         );
     }
 
@@ -354,7 +359,7 @@ mod tests {
             "{}",
             rows[2]
         );
-        assert_eq!(rows[3], "3,2,2,2,");
+        assert_eq!(rows[3], "3,2,2,,");
         let (s, out) = run("x,y,phi,fx,fy,tau\n1,-1,0,0,0,0\n1,0,0,0,0,0\n", true);
         assert_eq!(s.stopped_at, Some(1));
         assert_eq!(out.lines().count(), 2);

@@ -108,10 +108,15 @@ mod tests {
         fn estimate(&self, s: &SensedSample) -> Result<Estimate, EstimateError> {
             s.check_finite()?;
             Ok(Estimate {
-                candidates: self.0,
-                config_candidates: StateSet(self.0.0 | 1),
+                candidates: self.0.clone(),
                 decision: self.0.single_state(),
             })
+        }
+
+        fn config_candidates(&self, _: &SensedSample) -> Option<Result<StateSet, EstimateError>> {
+            let mut c = self.0.clone();
+            c.insert(StateIndex(0));
+            Some(Ok(c))
         }
     }
 
@@ -128,11 +133,14 @@ mod tests {
     fn picks_the_best_scored_compatible_state_not_the_global_best() {
         // the scorer prefers state 0, which the model rules out
         let h =
-            HybridEstimator::new(Fixed(StateSet(0b110)), Grades(vec![9.0, 0.1, 0.5]), 3).unwrap();
+            HybridEstimator::new(Fixed(StateSet::from_bits(0b110)), Grades(vec![9.0, 0.1, 0.5]), 3).unwrap();
         let e = h.estimate(&SensedSample::default()).unwrap();
         assert_eq!(e.decision, Some(StateIndex(2)));
-        assert_eq!(e.candidates, StateSet(0b110));
-        assert_eq!(e.config_candidates, StateSet(0b111));
+        assert_eq!(e.candidates, StateSet::from_bits(0b110));
+        assert_eq!(
+            h.config_candidates(&SensedSample::default()),
+            Some(Ok(StateSet::from_bits(0b111)))
+        );
         assert_eq!(h.name(), "hybrid");
     }
 
@@ -146,7 +154,7 @@ mod tests {
 
     #[test]
     fn non_finite_input_is_the_analytic_error() {
-        let h = HybridEstimator::new(Fixed(StateSet(1)), Grades(vec![1.0]), 1).unwrap();
+        let h = HybridEstimator::new(Fixed(StateSet::from_bits(1)), Grades(vec![1.0]), 1).unwrap();
         let bad = SensedSample {
             tau: f64::NAN,
             ..Default::default()
@@ -157,24 +165,24 @@ mod tests {
     #[test]
     fn ties_and_nan_go_to_the_lowest_index() {
         assert_eq!(
-            best_in(StateSet(0b1010), &[0.0, 1.0, 0.0, 1.0]),
+            best_in(&StateSet::from_bits(0b1010), &[0.0, 1.0, 0.0, 1.0]),
             Some(StateIndex(1))
         );
         assert_eq!(
-            best_in(StateSet(0b0110), &[0.0, f64::NAN, 0.3]),
+            best_in(&StateSet::from_bits(0b0110), &[0.0, f64::NAN, 0.3]),
             Some(StateIndex(2))
         );
         assert_eq!(
-            best_in(StateSet(0b0110), &[0.0, f64::NAN, f64::NAN]),
+            best_in(&StateSet::from_bits(0b0110), &[0.0, f64::NAN, f64::NAN]),
             Some(StateIndex(1))
         );
-        assert_eq!(best_in(StateSet::EMPTY, &[1.0]), None);
+        assert_eq!(best_in(&StateSet::EMPTY, &[1.0]), None);
     }
 
     #[test]
     fn bad_state_count_is_an_error() {
-        assert!(HybridEstimator::new(Fixed(StateSet(1)), Grades(vec![]), 0).is_err());
-        assert!(HybridEstimator::new(Fixed(StateSet(1)), Grades(vec![]), 33).is_err());
+        assert!(HybridEstimator::new(Fixed(StateSet::from_bits(1)), Grades(vec![]), 0).is_err());
+        assert!(HybridEstimator::new(Fixed(StateSet::from_bits(1)), Grades(vec![]), 33).is_err());
     }
 
     proptest! {
@@ -186,10 +194,10 @@ mod tests {
             mask in any::<u32>(),
             scores in proptest::collection::vec(prop_oneof![-10.0f64..10.0, Just(f64::NAN), Just(f64::INFINITY)], 12),
         ) {
-            let set = StateSet(mask & StateSet::all(n).0);
-            let h = HybridEstimator::new(Fixed(set), Grades(scores.clone()), n).unwrap();
+            let set = StateSet::from_bits(u128::from(mask) & ((1u128 << n) - 1));
+            let h = HybridEstimator::new(Fixed(set.clone()), Grades(scores.clone()), n).unwrap();
             let e = h.estimate(&SensedSample::default()).unwrap();
-            prop_assert_eq!(e.candidates, set);
+            prop_assert_eq!(&e.candidates, &set);
             match e.decision {
                 None => prop_assert!(set.is_empty()),
                 Some(d) => {

@@ -49,9 +49,12 @@ impl Estimator for AllStates {
         s.check_finite()?;
         Ok(Estimate {
             candidates: StateSet::all(self.0),
-            config_candidates: StateSet::all(self.0),
             decision: None,
         })
+    }
+
+    fn config_candidates(&self, _: &SensedSample) -> Option<Result<StateSet, EstimateError>> {
+        Some(Ok(StateSet::all(self.0)))
     }
 }
 

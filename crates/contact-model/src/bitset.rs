@@ -14,7 +14,7 @@ const INLINE: usize = 2;
 pub struct BitSet {
     inline: [u64; INLINE],
     /// Words `INLINE..`, present only when a member is at least `64 * INLINE`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    /// (Always serialized: binary formats are not self-describing.)
     spill: Option<Box<[u64]>>,
 }
 

@@ -35,6 +35,15 @@ impl StateSet {
         StateSet(BitSet::single(s.0))
     }
 
+    /// The set of the indices of the one bits of `bits` (bit `i` for
+    /// state index `i`): a compact way to write small sets.
+    pub fn from_bits(bits: u128) -> Self {
+        (0..128)
+            .filter(|i| bits >> i & 1 == 1)
+            .map(StateIndex)
+            .collect()
+    }
+
     /// Add a state.
     #[inline]
     pub fn insert(&mut self, s: StateIndex) {

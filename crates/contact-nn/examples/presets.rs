@@ -24,7 +24,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let test = lab(sim.balanced(30, seed + 2000)?);
     println!(
         "task {} ({} states), {} training, {} validation, {} test samples",
-        task.name,
+        task.name(),
         task.states().len(),
         train.len(),
         val.len(),

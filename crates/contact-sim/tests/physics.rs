@@ -2,7 +2,7 @@
 
 mod common;
 
-use common::{check_sample, default_task};
+use common::{check_sample, default_task, peg_task, reachable_samples};
 use contact_model::Task;
 use contact_sim::Simulator;
 
@@ -25,6 +25,39 @@ fn all_consistent(task: &Task, per_state: usize, seed: u64) {
 #[test]
 fn every_sample_satisfies_its_contacts_cones_and_error_bounds() {
     all_consistent(&default_task(), 3000, 2026);
+}
+
+/// Both contact kinds (a peg vertex on a hole edge, a peg edge on a lip of
+/// the hole), sets of up to three contacts and the seated peg's six
+/// realizations. A marginal state may be beyond the simulator's reach
+/// (a sliver that only extreme deviations open); every other is sampled.
+#[test]
+fn every_peg_in_hole_sample_satisfies_its_contacts_cones_and_error_bounds() {
+    let task = peg_task();
+    let (samples, unreachable) = reachable_samples(&task, 200, 2026);
+    assert!(
+        unreachable.len() < task.states().len() / 4,
+        "unreachable: {unreachable:?}"
+    );
+    for (k, s) in samples.iter().enumerate() {
+        if let Err(why) = check_sample(&task, s) {
+            panic!(
+                "sample {k} (state {} {}): {why}",
+                task.states().get(s.state).number,
+                task.states().get(s.state).name
+            );
+        }
+    }
+    // both kinds of contact occur
+    let table = task.contacts();
+    let kinds = |edge_vertex: bool| {
+        samples.iter().any(|s| {
+            s.truth.realization.iter().any(|c| {
+                matches!(table.get(c), contact_model::BasicContact::EdgeVertex { .. }) == edge_vertex
+            })
+        })
+    };
+    assert!(kinds(true) && kinds(false));
 }
 
 #[test]
@@ -53,12 +86,31 @@ fn the_seated_state_uses_several_realizations() {
     let s = Simulator::new(&task)
         .of_state(seated, 2000, 8)
         .expect("simulates");
+    let table = task.contacts();
+    let realizations = &task.states().get(seated).realizations;
     let mut seen = std::collections::BTreeSet::new();
     for x in &s {
-        assert_eq!(x.truth.realization.len(), 3, "a C-vertex of three contacts");
-        seen.insert(x.truth.realization);
+        let r = &x.truth.realization;
+        assert!(realizations.contains(r), "{}", table.set_name(r));
+        // a triple fixes the pose; a pair only where the actual corner's
+        // angle lets both ends of it touch (A in an obtuse corner, B and D
+        // across an acute one)
+        assert!(
+            (2..=3).contains(&r.len()),
+            "two or three contacts: {}",
+            table.set_name(r)
+        );
+        seen.insert(table.set_name(r));
     }
-    assert_eq!(seen.len(), 4, "all four triples occur: {seen:?}");
+    assert_eq!(
+        seen.len(),
+        realizations.len(),
+        "all {} realizations occur: {seen:?}",
+        realizations.len()
+    );
+    for pair in ["A-floor+A-wall", "B-floor+D-wall"] {
+        assert!(seen.contains(pair), "{pair} occurs: {seen:?}");
+    }
 }
 
 #[test]
@@ -76,7 +128,7 @@ fn the_check_catches_a_broken_sample() {
     bad.sensed.fx += 1e-6;
     assert!(check_sample(&task, &bad).is_err());
     let mut bad = s[3].clone();
-    bad.truth.deviations.sensor[2] = 2.0 * task.uncertainty.sensor_torque;
+    bad.truth.deviations.sensor[2] = 2.0 * task.uncertainty().sensor_torque;
     assert!(check_sample(&task, &bad).is_err());
 }
 
@@ -86,18 +138,13 @@ fn the_check_catches_a_broken_sample() {
 /// obstacle would put out of reach).
 #[test]
 fn seated_samples_with_a_in_the_corner_occur_under_any_edge_offset() {
-    let text = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../data/tasks/block-corner.toml"
-    ))
-    .unwrap();
-    let task = contact_model::Task::from_toml_str(&text, "block-corner.toml").unwrap();
+    let task = default_task();
     let seated = task.states().index_of_number(9).unwrap();
     let samples = contact_sim::Simulator::new(&task)
         .of_state(seated, 8000, 11)
         .unwrap();
-    let a_floor = contact_model::BasicContact { vertex: 0, edge: 0 };
-    let a_wall = contact_model::BasicContact { vertex: 0, edge: 1 };
+    let a_floor = task.contacts().parse("A-floor").expect("A-floor");
+    let a_wall = task.contacts().parse("A-wall").expect("A-wall");
     let in_corner: Vec<_> = samples
         .iter()
         .filter(|s| s.truth.realization.contains(a_floor) && s.truth.realization.contains(a_wall))

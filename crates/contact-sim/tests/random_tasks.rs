@@ -23,15 +23,17 @@ fn task_text(
     format!(
         r#"
 name = "random"
-[block]
+[part]
 vertices = [[0.0, 0.0], [{width}, 0.0], [{width}, {height}], [0.0, {height}]]
 names = ["A", "B", "C", "D"]
 grasp = [{gx}, {height}]
-[corner]
-angle_deg = 90.0
-floor_length = 200.0
-wall_length = 200.0
-names = ["floor", "wall"]
+[[obstacle]]
+name = "corner"
+vertices = [[200.0, 0.0], [0.0, 0.0], [0.0, 200.0]]
+names = ["floor_end", "O", "wall_top"]
+edge_names = ["floor", "wall"]
+free_side = "right"
+turn_about = "O"
 [uncertainty]
 vertex_radius = {tol}
 edge_offset = {tol}
@@ -46,6 +48,7 @@ sensor_force = [{sensor}, {sensor}]
 sensor_torque = {torque}
 [sampling]
 phi_deg = [-5.0, 5.0]
+near_edges = ["floor", "wall"]
 max_distance = 10.0
 "#,
         gx = width / 2.0,
@@ -97,9 +100,18 @@ fn the_generated_text_of_the_default_numbers_is_the_default_task() {
     )
     .expect("valid");
     let d = default_task();
-    assert_eq!(t.uncertainty, d.uncertainty);
-    assert_eq!(t.block, d.block);
+    assert_eq!(t.uncertainty(), d.uncertainty());
+    assert_eq!(t.part(), d.part());
+    assert_eq!(t.environment(), d.environment());
+    assert_eq!(t.sampling(), d.sampling());
     assert_eq!(t.states().len(), d.states().len());
+    // the same states, without the labels' numbering
+    let names = |t: &Task| {
+        let mut v: Vec<String> = t.states().iter().map(|(_, s)| s.name.clone()).collect();
+        v.sort();
+        v
+    };
+    assert_eq!(names(&t), names(&d));
 }
 
 /// A state whose cell is a sliver of the sampling region (A alone against a
@@ -111,9 +123,11 @@ fn a_state_with_a_sliver_of_a_cell_is_still_simulated() {
     let mut spec = default_task().spec().clone();
     spec.labels.clear();
     let (w, h) = (111.07089802507797, 30.0);
-    spec.block.vertices = vec![[0.0, 0.0], [w, 0.0], [w, h], [0.0, h]];
-    spec.block.grasp = [w / 2.0, h];
-    spec.corner.angle_deg = 85.08955070629953;
+    spec.part.vertices = vec![[0.0, 0.0], [w, 0.0], [w, h], [0.0, h]];
+    spec.part.grasp = [w / 2.0, h];
+    let a = 85.08955070629953f64.to_radians();
+    // the wall's far end of the corner chain [floor_end, O, wall_top]
+    spec.obstacles[0].vertices[2] = [200.0 * a.cos(), 200.0 * a.sin()];
     let mut spec = spec.with_uncertainty_scaled(0.2);
     spec.uncertainty.friction = [0.0, 0.0];
     let task = Task::from_spec(spec, "sliver").expect("valid");

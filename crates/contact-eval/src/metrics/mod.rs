@@ -262,7 +262,7 @@ mod tests {
         ));
         assert!(m.add(s(0), Some(s(5))).is_err());
         let mut sm = SetMetrics::new(2).unwrap();
-        assert!(sm.add(s(0), set(&[0, 3])).is_err());
+        assert!(sm.add(s(0), &set(&[0, 3])).is_err());
         assert!(ConfusionMatrix::new(0).is_err());
         assert!(ConfusionMatrix::new(33).is_err());
     }
@@ -271,8 +271,8 @@ mod tests {
     fn merge_adds_counts() {
         let mut a = Evaluation::new(2).unwrap();
         let mut b = Evaluation::new(2).unwrap();
-        a.add(s(0), &Estimate::single(s(0))).unwrap();
-        b.add(s(1), &Estimate::single(s(0))).unwrap();
+        a.add(s(0), &Estimate::single(s(0)), None).unwrap();
+        b.add(s(1), &Estimate::single(s(0)), None).unwrap();
         a.merge(&b).unwrap();
         assert_eq!(a.decision.total(), 2);
         assert_eq!(a.candidates.soundness_violations(), 1);

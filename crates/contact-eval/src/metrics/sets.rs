@@ -194,10 +194,10 @@ mod tests {
     #[test]
     fn set_outcomes_partition_the_samples() {
         let mut m = SetMetrics::new(3).unwrap();
-        m.add(s(0), set(&[0])).unwrap(); // correct, unambiguous
-        m.add(s(0), set(&[0, 1])).unwrap(); // ambiguous with truth
-        m.add(s(0), set(&[1, 2])).unwrap(); // wrong
-        m.add(s(1), set(&[])).unwrap(); // empty
+        m.add(s(0), &set(&[0])).unwrap(); // correct, unambiguous
+        m.add(s(0), &set(&[0, 1])).unwrap(); // ambiguous with truth
+        m.add(s(0), &set(&[1, 2])).unwrap(); // wrong
+        m.add(s(1), &set(&[])).unwrap(); // empty
         let c = m.overall();
         assert_eq!(
             (

@@ -69,11 +69,10 @@ pub fn results() -> Results {
                 set.insert(StateIndex((t + 1) % n));
             }
             let e = Estimate {
-                candidates: set,
-                config_candidates: StateSet::all(n),
                 decision: set.single_state(),
+                candidates: set,
             };
-            ev.add(StateIndex(t), &e).unwrap();
+            ev.add(StateIndex(t), &e, Some(&StateSet::all(n))).unwrap();
         }
     }
     let evs = ev.summary("analytic", st).unwrap();
@@ -100,14 +99,14 @@ pub fn results() -> Results {
             task_file: "data/tasks/block-corner.toml".into(),
         },
         task: TaskInfo {
-            name: task.name.clone(),
+            name: task.name().to_string(),
             fingerprint: task.fingerprint().to_string(),
             states: st
                 .iter()
                 .map(|(_, s)| StateInfo {
                     number: s.number,
                     contacts: s.name.clone(),
-                    cell: s.kind().to_string(),
+                    cell: s.kind.to_string(),
                 })
                 .collect(),
             contiguity,

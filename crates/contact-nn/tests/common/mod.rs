@@ -52,7 +52,7 @@ pub fn model(task: &Task, net: Mlp) -> NetModel {
                 name: s.name.clone(),
             })
             .collect(),
-        task_name: task.name.clone(),
+        task_name: task.name().to_string(),
         task_fingerprint: task.fingerprint().to_string(),
         preset: "paper".into(),
     }

@@ -1,98 +1,256 @@
-//! Shared by the integration tests: the default task and the physical
+//! Shared by the integration tests: the shipped tasks and the physical
 //! consistency check of one sample, computed from its truth independently
-//! of the simulator's own code paths.
+//! of the simulator's own code paths (only the actual geometry of the
+//! deviations, `Geometry::actual`, is taken from the model).
 
 #![allow(dead_code)]
 
-use contact_model::cspace::{CONTACT_TOLERANCE, Geometry, TOUCH_TOLERANCE};
+use contact_model::cspace::Geometry;
 use contact_model::geometry::{cross, rotate};
-use contact_model::{BasicContact, Task};
-use contact_sim::Sample;
+use contact_model::tolerance::{CONTACT, SEPARATION};
+use contact_model::{BasicContact, ContactId, StateIndex, Task};
+use contact_sim::{Sample, SimError, Simulator};
 use nalgebra::{Point2, Vector2};
+
+/// A task file of `data/tasks`.
+pub fn shipped_task(file: &str) -> Task {
+    let path = format!("{}/../../data/tasks/{file}", env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
+    Task::from_toml_str(&text, file).unwrap_or_else(|e| panic!("{file} is invalid: {e}"))
+}
 
 /// The repository's default task.
 pub fn default_task() -> Task {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../data/tasks/block-corner.toml"
-    );
-    let text = std::fs::read_to_string(path).expect("data/tasks/block-corner.toml is readable");
-    Task::from_toml_str(&text, "block-corner.toml").expect("the default task is valid")
+    shipped_task("block-corner.toml")
+}
+
+/// The peg-in-hole task.
+pub fn peg_task() -> Task {
+    shipped_task("peg-in-hole.toml")
+}
+
+/// `per_state` samples of every state the simulator reaches, state by
+/// state (state `k` from seed `seed + k`), and the states it reports
+/// unreachable. Only a marginal state (one found only under deviations,
+/// at the edge of what the bounds allow) may be unreachable: any other
+/// failure panics.
+pub fn reachable_samples(task: &Task, per_state: usize, seed: u64) -> (Vec<Sample>, Vec<StateIndex>) {
+    let sim = Simulator::new(task);
+    let mut samples = Vec::new();
+    let mut unreachable = Vec::new();
+    for (k, st) in task.states().iter() {
+        match sim.of_state(k, per_state, seed.wrapping_add(k.0 as u64)) {
+            Ok(v) => samples.extend(v),
+            Err(SimError::Unreachable { .. }) if st.marginal => unreachable.push(k),
+            Err(e) => panic!("state {} ({}): {e}", st.number, st.name),
+        }
+    }
+    (samples, unreachable)
 }
 
 /// Angles (rad) and lengths (mm) agree to within this after composition.
 const EXACT: f64 = 1e-9;
+
+/// Gap of contact `c` at the sample's pose, and where along the touched
+/// feature the touching one is: `(gap, t, len)` with `t` measured from the
+/// feature's start, mm.
+fn gap(task: &Task, geom: &Geometry, s: &Sample, c: BasicContact) -> (f64, f64, f64) {
+    let pose = &s.truth.pose;
+    match c {
+        BasicContact::VertexEdge { vertex, edge } => {
+            let ed = &task.environment().edges()[edge];
+            let (a, b) = (geom.points[ed.start], geom.points[ed.end]);
+            let w = pose * Point2::from(geom.part[vertex]);
+            let d = b - a;
+            // the actual edge's line passes through its actual ends
+            let n = geom.lines[edge].normal.into_inner();
+            (n.dot(&(w - a)), d.dot(&(w - a)) / d.norm(), d.norm())
+        }
+        BasicContact::EdgeVertex { edge, vertex } => {
+            let (ia, ib) = task.part().edge_ends(edge);
+            let (va, vb) = (geom.part[ia], geom.part[ib]);
+            let q = pose.inverse() * geom.points[vertex];
+            let d = vb - va;
+            let m = Vector2::new(d.y, -d.x) / d.norm();
+            (m.dot(&(q.coords - va)), d.dot(&(q.coords - va)) / d.norm(), d.norm())
+        }
+    }
+}
+
+/// Whether `q` is inside the closed polygon `pts` (crossing number).
+fn inside(pts: &[Point2<f64>], q: &Point2<f64>) -> bool {
+    let n = pts.len();
+    let mut inside = false;
+    for i in 0..n {
+        let (a, b) = (pts[i], pts[(i + n - 1) % n]);
+        if (a.y > q.y) != (b.y > q.y) && q.x < a.x + (q.y - a.y) * (b.x - a.x) / (b.y - a.y) {
+            inside = !inside;
+        }
+    }
+    inside
+}
+
+/// Distance from `q` to the boundary of the closed polygon `pts`.
+fn boundary_distance(pts: &[Point2<f64>], q: &Point2<f64>) -> f64 {
+    let n = pts.len();
+    (0..n)
+        .map(|i| {
+            let (a, b) = (pts[i], pts[(i + 1) % n]);
+            let d = b - a;
+            let t = ((q - a).dot(&d) / d.norm_squared()).clamp(0.0, 1.0);
+            (a + d * t - q).norm()
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// Whether the part and an obstacle overlap deeper than `CONTACT`.
+fn overlap(part: &[Point2<f64>], obstacle: &[Point2<f64>]) -> Option<String> {
+    for (i, p) in part.iter().enumerate() {
+        if inside(obstacle, p) && boundary_distance(obstacle, p) > CONTACT {
+            return Some(format!("part vertex {i} is {} mm inside an obstacle", boundary_distance(obstacle, p)));
+        }
+    }
+    for (k, q) in obstacle.iter().enumerate() {
+        if inside(part, q) && boundary_distance(part, q) > CONTACT {
+            return Some(format!("obstacle vertex {k} is {} mm inside the part", boundary_distance(part, q)));
+        }
+    }
+    // proper crossings of two edges (each end clearly on either side)
+    let side = |a: &Point2<f64>, b: &Point2<f64>, p: &Point2<f64>| cross(&(b - a), &(p - a)) / (b - a).norm();
+    for i in 0..part.len() {
+        let (p, q) = (part[i], part[(i + 1) % part.len()]);
+        for k in 0..obstacle.len() {
+            let (r, s) = (obstacle[k], obstacle[(k + 1) % obstacle.len()]);
+            let (d1, d2) = (side(&r, &s, &p), side(&r, &s, &q));
+            let (d3, d4) = (side(&p, &q, &r), side(&p, &q, &s));
+            let apart = |x: f64, y: f64| (x > CONTACT && y < -CONTACT) || (x < -CONTACT && y > CONTACT);
+            if apart(d1, d2) && apart(d3, d4) {
+                return Some(format!("part edge {i} crosses obstacle edge {k}"));
+            }
+        }
+    }
+    None
+}
 
 /// Check every physical claim a sample makes about itself; `Err` says which
 /// claim fails and by how much.
 pub fn check_sample(task: &Task, s: &Sample) -> Result<(), String> {
     let t = &s.truth;
     let dev = &t.deviations;
-    let u = &task.uncertainty;
+    let u = task.uncertainty();
+    let table = task.contacts();
+    let env = task.environment();
     let st = task.states().get(s.state);
     if !st.realizations.contains(&t.realization) {
         return Err(format!(
-            "realization {:?} is not one of state {}",
-            t.realization, st.number
+            "realization {} is not one of state {}",
+            table.set_name(&t.realization),
+            st.number
         ));
     }
     if !dev.within(u, 1e-12) {
         return Err(format!("deviations out of bounds: {dev:?}"));
     }
+    let virtual_dev = env
+        .edges()
+        .iter()
+        .zip(dev.edge_turn.iter().zip(&dev.edge_offset))
+        .any(|(e, (&turn, &off))| !e.real && (turn != 0.0 || off != 0.0));
+    if dev.edge_turn.len() != env.edges().len()
+        || dev.edge_offset.len() != env.edges().len()
+        || virtual_dev
+    {
+        return Err(format!(
+            "edge deviations {:?} {:?} are not one per edge, zero on virtual edges",
+            dev.edge_turn, dev.edge_offset
+        ));
+    }
     // the configuration is inside the sampling region
+    let region = task.sampling();
     let phi = t.pose.rotation.angle();
-    if phi < task.sampling.phi.0 - 1e-12 || phi > task.sampling.phi.1 + 1e-12 {
+    if phi < region.phi.0 - 1e-12 || phi > region.phi.1 + 1e-12 {
         return Err(format!("phi {phi} rad outside the sampling region"));
     }
     let p = Point2::from(t.pose.translation.vector);
-    for e in &task.edges {
-        let d = e.line().signed_distance(&p);
-        if d.abs() > task.sampling.max_distance + 1e-9 {
-            return Err(format!("reference point {d} mm from the {} line", e.name));
+    for h in &region.half_planes {
+        let excess = h.normal.dot(&p.coords) - h.bound;
+        if excess > 1e-9 * (1.0 + h.normal.norm()) {
+            return Err(format!(
+                "reference point {p:?} outside the sampling region by {excess} (half-plane {h:?})"
+            ));
         }
     }
-    // contacts hold on the actual geometry; nothing else touches
-    let geom = Geometry::actual(&task.block, &task.edges, dev);
-    for i in 0..task.n_vertices() {
-        for j in 0..task.edges.len() {
-            let c = BasicContact { vertex: i, edge: j };
-            let gap = geom.gap(&t.pose, c);
-            if t.realization.contains(c) {
-                if gap.abs() > CONTACT_TOLERANCE {
-                    return Err(format!("contact {c:?} is off by {gap} mm"));
-                }
-            } else if gap <= TOUCH_TOLERANCE {
+    // the realized contacts hold on the actual geometry; no other feature
+    // pair touches, and nothing penetrates
+    let geom = Geometry::actual(task.part(), env, dev);
+    for (id, c) in table.iter() {
+        let (g, along, len) = gap(task, &geom, s, c);
+        let on_feature = along >= -CONTACT && along <= len + CONTACT;
+        if t.realization.contains(id) {
+            if g.abs() > CONTACT || !on_feature {
                 return Err(format!(
-                    "vertex {i} is {gap} mm from edge {j}: penetrates or touches"
+                    "contact {} is off by {g} mm (at {along} of {len} mm along)",
+                    table.name(id)
                 ));
+            }
+        } else if on_feature && g.abs() <= SEPARATION {
+            return Err(format!(
+                "{} is {g} mm apart: touches without being a contact of the sample",
+                table.name(id)
+            ));
+        }
+    }
+    let part: Vec<Point2<f64>> = geom.part.iter().map(|v| t.pose * Point2::from(*v)).collect();
+    for o in env.obstacles() {
+        if let Some(why) = overlap(&part, &geom.points[o.vertices.clone()]) {
+            return Err(format!("penetrates obstacle {}: {why}", o.name));
+        }
+    }
+    for w in env.feature_vertices() {
+        for (i, v) in part.iter().enumerate() {
+            if (v - geom.points[w]).norm() <= SEPARATION {
+                return Err(format!("part vertex {i} is on environment vertex {w}"));
             }
         }
     }
-    // one force per realized contact, at the vertex, inside the actual cone
-    let listed: Vec<BasicContact> = t.contacts.iter().map(|c| c.contact).collect();
+    // one force per realized contact, at its point, inside the actual cone
+    let listed: Vec<ContactId> = t.contacts.iter().map(|c| c.contact).collect();
     if listed != t.realization.iter().collect::<Vec<_>>() {
         return Err(format!(
-            "contact forces {listed:?} do not match {:?}",
-            t.realization
+            "contact forces {listed:?} do not match {}",
+            table.set_name(&t.realization)
         ));
     }
     let half_cone = dev.friction.atan();
     let mut total = Vector2::zeros();
     for c in &t.contacts {
-        let at = geom.vertex_at(&t.pose, c.contact.vertex);
+        // the point and the normal of the flat feature, pointing into free
+        // space for an environment edge and into the part for a part edge
+        let (at, n) = match table.get(c.contact) {
+            BasicContact::VertexEdge { vertex, edge } => (
+                part[vertex],
+                geom.lines[edge].normal.into_inner(),
+            ),
+            BasicContact::EdgeVertex { edge, vertex } => {
+                let (ia, ib) = task.part().edge_ends(edge);
+                let d = part[ib] - part[ia];
+                (geom.points[vertex], Vector2::new(-d.y, d.x) / d.norm())
+            }
+        };
         if (at - c.point).norm() > EXACT {
             return Err(format!(
-                "contact point {:?} is not vertex {:?}",
-                c.point, at
+                "contact point {:?} of {} is not {at:?}",
+                c.point,
+                table.name(c.contact)
             ));
         }
-        let n = geom.lines[c.contact.edge].normal.into_inner();
         let into_free = n.dot(&c.force);
         let angle = cross(&n, &c.force).atan2(into_free);
         if c.force.norm() > 0.0 && (into_free <= 0.0 || angle.abs() > half_cone + 1e-12) {
             return Err(format!(
-                "force {:?} at {:?} is {angle} rad from the normal, cone {half_cone} rad",
-                c.force, c.contact
+                "force {:?} at {} is {angle} rad from the normal, cone {half_cone} rad",
+                c.force,
+                table.name(c.contact)
             ));
         }
         total += c.force;
@@ -104,7 +262,7 @@ pub fn check_sample(task: &Task, s: &Sample) -> Result<(), String> {
     }
     // the gripper and the sensed values, composed by hand:
     // actual gripper  T_WG = T_WB * T_GB^-1 * S^-1
-    let g = task.block.grasp.coords;
+    let g = task.part().grasp().coords;
     let phi_g = phi - dev.slip_turn;
     let p_g = t.pose.translation.vector + rotate(&(g - rotate(&dev.slip, -dev.slip_turn)), phi);
     if (p_g - t.gripper.translation.vector).norm() > EXACT
@@ -115,7 +273,7 @@ pub fn check_sample(task: &Task, s: &Sample) -> Result<(), String> {
             t.gripper
         ));
     }
-    // sensed block pose T_WG * E * T_GB
+    // sensed part pose T_WG * E * T_GB
     let phi_s = phi_g + dev.position_turn;
     let p_s = p_g + rotate(&dev.position, phi_g) - rotate(&g, phi_s);
     let sensed = s.sensed;
