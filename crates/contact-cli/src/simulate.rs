@@ -77,11 +77,12 @@ pub fn run(a: &Args) -> Result<ExitCode, CliError> {
             a.per_state
         ))
     })?;
-    let n_states = task.states().len();
+    let sim = Simulator::new(&task);
+    // states found only at the extremes of the bounds are not drawn
+    let n_states = sim.drawn_states().len();
     let total = per_state
         .checked_mul(n_states)
         .ok_or_else(|| CliError::Method(format!("--per-state {per_state} is too large")))?;
-    let sim = Simulator::new(&task);
     let bar = progress_bar(total);
     let what = match a.format {
         OutFormat::Csv => {

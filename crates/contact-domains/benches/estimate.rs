@@ -7,12 +7,13 @@ use contact_sim::Simulator;
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 
+fn task_named(file: &str) -> Task {
+    let path = format!("{}/../../data/tasks/{file}", env!("CARGO_MANIFEST_DIR"));
+    Task::from_toml_str(&std::fs::read_to_string(path).unwrap(), file).unwrap()
+}
+
 fn task() -> Task {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../data/tasks/block-corner.toml"
-    );
-    Task::from_toml_str(&std::fs::read_to_string(path).unwrap(), "block-corner.toml").unwrap()
+    task_named("block-corner.toml")
 }
 
 fn bench(c: &mut Criterion) {
@@ -35,6 +36,25 @@ fn bench(c: &mut Criterion) {
     });
     c.bench_function("analytic/build_domains", |b| {
         b.iter(|| black_box(AnalyticEstimator::new(black_box(&task))))
+    });
+    // the peg: 29 states, 44 candidate contacts of both kinds; samples of
+    // every state but the marginal ones (which take some 10^5 tries each)
+    let peg = task_named("peg-in-hole.toml");
+    let est = AnalyticEstimator::new(&peg);
+    let sim = Simulator::new(&peg);
+    let sensed: Vec<_> = peg
+        .states()
+        .iter()
+        .filter(|(_, s)| !s.marginal)
+        .flat_map(|(k, _)| sim.of_state(k, 40, 5).unwrap())
+        .map(|s| s.sensed)
+        .collect();
+    c.bench_function("analytic/peg_estimate_one_sample_mixed_states", |b| {
+        let mut k = 0;
+        b.iter(|| {
+            k = (k + 1) % sensed.len();
+            black_box(est.estimate(black_box(&sensed[k])).unwrap())
+        })
     });
 }
 

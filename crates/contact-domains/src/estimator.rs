@@ -61,8 +61,14 @@ impl PairWindow {
         let turns = u_b.slip_turn + u_b.position_turn + u_b.edge_turn;
         match (a, b) {
             (
-                BasicContact::VertexEdge { vertex: va, edge: ea },
-                BasicContact::VertexEdge { vertex: vb, edge: eb },
+                BasicContact::VertexEdge {
+                    vertex: va,
+                    edge: ea,
+                },
+                BasicContact::VertexEdge {
+                    vertex: vb,
+                    edge: eb,
+                },
             ) if ea == eb => {
                 let u = part.vertices()[va] - part.vertices()[vb];
                 let n = env.edges()[ea].normal.into_inner();
@@ -77,10 +83,16 @@ impl PairWindow {
             }
             (
                 BasicContact::VertexEdge { vertex, edge },
-                BasicContact::EdgeVertex { edge: pe, vertex: w },
+                BasicContact::EdgeVertex {
+                    edge: pe,
+                    vertex: w,
+                },
             )
             | (
-                BasicContact::EdgeVertex { edge: pe, vertex: w },
+                BasicContact::EdgeVertex {
+                    edge: pe,
+                    vertex: w,
+                },
                 BasicContact::VertexEdge { vertex, edge },
             ) => {
                 let (ia, ib) = part.edge_ends(pe);

@@ -58,7 +58,8 @@ pub fn edge_region(task: &Task, edge: usize) -> Vec<Point2<f64>> {
     let u = task.uncertainty();
     let n = e.normal.into_inner();
     let (a, b) = env.segment(edge);
-    let reach = |p: &Point2<f64>| u.edge_offset + (p - e.pivot).norm() * 2.0 * (u.edge_turn / 2.0).sin();
+    let reach =
+        |p: &Point2<f64>| u.edge_offset + (p - e.pivot).norm() * 2.0 * (u.edge_turn / 2.0).sin();
     let (w0, w1) = (reach(&a), reach(&b));
     vec![a - n * w0, b - n * w1, b + n * w1, a + n * w0]
 }

@@ -237,7 +237,14 @@ pub fn compatible_cones(cones: &[&ConeAt], b: &WrenchBox) -> bool {
     let mut owner = [0usize; 2 * STACK_CONTACTS];
     let mut hi = [0.0; 2 * STACK_CONTACTS];
     let mut lo = [0.0; 2 * STACK_CONTACTS];
-    test(cones, b, &mut gens[..2 * k], &mut owner[..2 * k], &mut hi[..2 * k], &mut lo[..2 * k])
+    test(
+        cones,
+        b,
+        &mut gens[..2 * k],
+        &mut owner[..2 * k],
+        &mut hi[..2 * k],
+        &mut lo[..2 * k],
+    )
 }
 
 fn test(

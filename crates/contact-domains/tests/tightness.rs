@@ -4,7 +4,7 @@
 use contact_domains::{AnalyticEstimator, figure};
 use contact_model::cspace::{Geometry, place, realizes};
 use contact_model::kinematics::{gripper_pose, sensed_pose};
-use contact_model::{BasicContact, ContactSet, Deviations, Estimator, SensedSample, Task};
+use contact_model::{ContactSet, Deviations, Estimator, SensedSample, Task};
 use nalgebra::Vector2;
 use rand::{RngExt, SeedableRng};
 
@@ -18,15 +18,18 @@ fn task() -> Task {
 
 /// Deviations with every component at one end of its bound.
 fn extreme(task: &Task, rng: &mut impl rand::Rng) -> Deviations {
-    let u = &task.uncertainty;
+    let u = task.uncertainty();
+    let env = task.environment();
     let mut pm = |b: f64| if rng.random::<bool>() { b } else { -b };
-    let mut d = Deviations::zero(task.n_vertices(), u.friction.1);
+    let mut d = Deviations::zero(task.n_vertices(), env.edges().len(), u.friction.1);
     for v in d.vertex.iter_mut() {
         // on the disc's rim, across the floor
         *v = Vector2::new(0.0, pm(u.vertex_radius));
     }
-    d.edge_turn = [0.0, 0.0];
-    d.edge_offset = [pm(u.edge_offset), pm(u.edge_offset)];
+    // no turn; every real edge offset by its full bound (virtual edges 0)
+    for e in env.real_edges() {
+        d.edge_offset[e] = pm(u.edge_offset);
+    }
     d.position = Vector2::new(pm(u.position.x), pm(u.position.y));
     d.position_turn = pm(u.position_turn);
     d.slip = Vector2::new(pm(u.slip.x), pm(u.slip.y));
@@ -38,33 +41,32 @@ fn extreme(task: &Task, rng: &mut impl rand::Rng) -> Deviations {
 fn extreme_deviations_reach_the_configuration_domain_boundary() {
     let task = task();
     let est = AnalyticEstimator::new(&task);
-    let a_floor = BasicContact { vertex: 0, edge: 0 };
+    let a_floor = task.contacts().parse("A-floor").unwrap();
+    let floor = task.environment().edge_named("floor").unwrap();
     let i = est
         .basic_contacts()
         .iter()
         .position(|c| *c == a_floor)
         .unwrap();
     let dc = est.config_domain(i);
+    let scene = task.scene();
+    let region = task.sampling();
+    let grasp = task.part().grasp();
+    let set = ContactSet::from_ids([a_floor]);
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
     let (mut min_lo, mut min_hi) = (f64::INFINITY, f64::INFINITY);
     for _ in 0..4000 {
         let dev = extreme(&task, &mut rng);
-        let geom = Geometry::actual(&task.block, &task.edges, &dev);
-        let set = ContactSet::from_contacts([a_floor]);
+        let geom = Geometry::actual(task.part(), task.environment(), &dev);
         // a tilt of 3 degrees, anywhere along the floor
-        let u_phi = (3.0f64.to_radians() - task.sampling.phi.0)
-            / (task.sampling.phi.1 - task.sampling.phi.0);
-        let Some(pose) = place(&geom, &task.edges, &task.sampling, set, u_phi, rng.random()) else {
+        let u_phi = (3.0f64.to_radians() - region.phi.0) / (region.phi.1 - region.phi.0);
+        let Some(pose) = place(&scene, &geom, &set, u_phi, rng.random()) else {
             continue;
         };
-        if !realizes(&geom, &task.edges, &task.sampling, set, &pose) {
+        if !realizes(&scene, &geom, &set, &pose) {
             continue;
         }
-        let sensed = sensed_pose(
-            &gripper_pose(&pose, &task.block.grasp, &dev),
-            &task.block.grasp,
-            &dev,
-        );
+        let sensed = sensed_pose(&gripper_pose(&pose, &grasp, &dev), &grasp, &dev);
         let (x, y, phi) = (
             sensed.translation.vector.x,
             sensed.translation.vector.y,
@@ -72,10 +74,13 @@ fn extreme_deviations_reach_the_configuration_domain_boundary() {
         );
         assert!(dc.contains_at(x, y, phi));
         // where the sensed nominal vertex A is relative to the floor band
-        let value = task.edges[0]
+        // (the floor's line passes through the world origin, its pivot O)
+        let value = task.environment().edges()[floor]
             .normal
-            .dot(&(sensed * task.block.vertices[0]).coords);
-        let (lo, hi) = dc.band_at(phi);
+            .dot(&(sensed * task.part().vertices()[0]).coords);
+        let (lo, hi) = dc
+            .band_at(phi)
+            .expect("a vertex-on-edge contact has a band");
         min_lo = min_lo.min(value - lo);
         min_hi = min_hi.min(hi - value);
     }
@@ -171,25 +176,21 @@ fn a_tilted_block_is_not_flat_on_the_floor_even_when_both_vertices_could_touch()
     };
     let d = est.estimate_detailed(&s).unwrap();
     let contacts = est.basic_contacts();
-    let bit = |v, e| {
-        1u64 << contacts
-            .iter()
-            .position(|c| *c == BasicContact { vertex: v, edge: e })
-            .unwrap()
+    let entry = |name: &str| {
+        let id = task.contacts().parse(name).unwrap();
+        contacts.iter().position(|c| *c == id).unwrap()
     };
-    assert_ne!(
-        d.contacts_in_config & bit(0, 0),
-        0,
+    assert!(
+        d.contacts_in_config.contains(entry("A-floor")),
         "A-floor's domain holds the sample"
     );
-    assert_ne!(
-        d.contacts_in_config & bit(1, 0),
-        0,
+    assert!(
+        d.contacts_in_config.contains(entry("B-floor")),
         "B-floor's domain holds the sample"
     );
-    assert!(d.estimate.config_candidates.contains(n(1)));
+    assert!(d.config_candidates.contains(n(1)));
     assert!(
-        !d.estimate.config_candidates.contains(n(2)),
+        !d.config_candidates.contains(n(2)),
         "state 2 needs the block flat within the pair's window"
     );
     // at 0.5 degrees the pair is possible
@@ -200,7 +201,6 @@ fn a_tilted_block_is_not_flat_on_the_floor_even_when_both_vertices_could_touch()
     assert!(
         est.estimate_detailed(&flat)
             .unwrap()
-            .estimate
             .config_candidates
             .contains(n(2))
     );

@@ -77,8 +77,14 @@ impl<A: Estimator, S: Scorer> Estimator for HybridEstimator<A, S> {
             0 => None,
             1 => a.candidates.single_state(),
             _ => {
-                let mut buf = [0.0f64; MAX_STATES];
-                let scores = &mut buf[..self.n_states];
+                let mut buf = [0.0f64; 64];
+                let mut heap;
+                let scores: &mut [f64] = if self.n_states <= buf.len() {
+                    &mut buf[..self.n_states]
+                } else {
+                    heap = vec![0.0; self.n_states];
+                    &mut heap
+                };
                 self.scorer.scores(sample, scores)?;
                 best_in(&a.candidates, scores)
             }
@@ -132,8 +138,12 @@ mod tests {
     #[test]
     fn picks_the_best_scored_compatible_state_not_the_global_best() {
         // the scorer prefers state 0, which the model rules out
-        let h =
-            HybridEstimator::new(Fixed(StateSet::from_bits(0b110)), Grades(vec![9.0, 0.1, 0.5]), 3).unwrap();
+        let h = HybridEstimator::new(
+            Fixed(StateSet::from_bits(0b110)),
+            Grades(vec![9.0, 0.1, 0.5]),
+            3,
+        )
+        .unwrap();
         let e = h.estimate(&SensedSample::default()).unwrap();
         assert_eq!(e.decision, Some(StateIndex(2)));
         assert_eq!(e.candidates, StateSet::from_bits(0b110));
@@ -182,7 +192,14 @@ mod tests {
     #[test]
     fn bad_state_count_is_an_error() {
         assert!(HybridEstimator::new(Fixed(StateSet::from_bits(1)), Grades(vec![]), 0).is_err());
-        assert!(HybridEstimator::new(Fixed(StateSet::from_bits(1)), Grades(vec![]), 33).is_err());
+        assert!(
+            HybridEstimator::new(
+                Fixed(StateSet::from_bits(1)),
+                Grades(vec![]),
+                MAX_STATES + 1
+            )
+            .is_err()
+        );
     }
 
     proptest! {

@@ -41,7 +41,11 @@ fn main() {
             s.number,
             s.kind.to_string(),
             s.name,
-            if s.marginal { "  (marginal)" } else { "" },
+            match s.occurrence {
+                contact_model::Occurrence::Nominal => "",
+                contact_model::Occurrence::UnderDeviations => "  (marginal: under deviations)",
+                contact_model::Occurrence::AtExtremes => "  (marginal: at the extremes only)",
+            },
             if r.len() > 1 || r[0] != s.name {
                 format!("  realized by: {}", r.join(" | "))
             } else {

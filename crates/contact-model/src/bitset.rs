@@ -91,7 +91,11 @@ impl BitSet {
     }
 
     fn normalize(&mut self) {
-        if self.spill.as_ref().is_some_and(|s| s.iter().all(|&w| w == 0)) {
+        if self
+            .spill
+            .as_ref()
+            .is_some_and(|s| s.iter().all(|&w| w == 0))
+        {
             self.spill = None;
         }
     }

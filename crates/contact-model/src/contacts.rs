@@ -72,7 +72,11 @@ impl ContactTable {
                     format!("{}-{}", part.names()[vertex], env.edges()[edge].name)
                 }
                 BasicContact::EdgeVertex { edge, vertex } => {
-                    format!("{}-{}", part.edge_names()[edge], env.vertices()[vertex].name)
+                    format!(
+                        "{}-{}",
+                        part.edge_names()[edge],
+                        env.vertices()[vertex].name
+                    )
                 }
             })
             .collect();
@@ -120,10 +124,7 @@ impl ContactTable {
 
     /// Name of a set: its contacts' names joined by `+`, in id order.
     pub fn set_name(&self, s: &ContactSet) -> String {
-        s.iter()
-            .map(|c| self.name(c))
-            .collect::<Vec<_>>()
-            .join("+")
+        s.iter().map(|c| self.name(c)).collect::<Vec<_>>().join("+")
     }
 }
 

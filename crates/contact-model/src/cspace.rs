@@ -148,7 +148,10 @@ impl Geometry {
             BasicContact::EdgeVertex { edge, vertex } => {
                 let m = self.part_normals[edge];
                 let a = rot(&m);
-                (a, a.dot(&self.points[vertex].coords) - m.dot(&self.part[edge]))
+                (
+                    a,
+                    a.dot(&self.points[vertex].coords) - m.dot(&self.part[edge]),
+                )
             }
         }
     }
@@ -231,8 +234,20 @@ pub fn pair_kind(
         (EdgeVertex { edge: p1, .. }, EdgeVertex { edge: p2, .. }) => {
             parallel(&geom.part_normals[p1], &geom.part_normals[p2])
         }
-        (VertexEdge { vertex, edge }, EdgeVertex { edge: pe, vertex: w })
-        | (EdgeVertex { edge: pe, vertex: w }, VertexEdge { vertex, edge }) => {
+        (
+            VertexEdge { vertex, edge },
+            EdgeVertex {
+                edge: pe,
+                vertex: w,
+            },
+        )
+        | (
+            EdgeVertex {
+                edge: pe,
+                vertex: w,
+            },
+            VertexEdge { vertex, edge },
+        ) => {
             let (a, b) = part.edge_ends(pe);
             let ed = &env.edges()[edge];
             if (vertex == a || vertex == b) && (w == ed.start || w == ed.end) {
@@ -291,17 +306,25 @@ fn aligned_phis(
                 let (s, c) = phi.sin_cos();
                 geom.row(c1, c, s).1 - sigma * geom.row(c2, c, s).1
             };
-            let (g0, g1, g2) = (g(0.0), g(std::f64::consts::FRAC_PI_2), g(std::f64::consts::PI));
+            let (g0, g1, g2) = (
+                g(0.0),
+                g(std::f64::consts::FRAC_PI_2),
+                g(std::f64::consts::PI),
+            );
             let cc = 0.5 * (g0 + g2);
             trig_roots(0.5 * (g0 - g2), g1 - cc, cc, range.0, range.1, out)
         }
         PairKind::Flush => {
             // R(phi) m = -n: the part edge faces the environment edge
             let (m, n) = match (c1, c2) {
-                (BasicContact::VertexEdge { edge, .. }, BasicContact::EdgeVertex { edge: pe, .. })
-                | (BasicContact::EdgeVertex { edge: pe, .. }, BasicContact::VertexEdge { edge, .. }) => {
-                    (geom.part_normals[pe], geom.lines[edge].normal.into_inner())
-                }
+                (
+                    BasicContact::VertexEdge { edge, .. },
+                    BasicContact::EdgeVertex { edge: pe, .. },
+                )
+                | (
+                    BasicContact::EdgeVertex { edge: pe, .. },
+                    BasicContact::VertexEdge { edge, .. },
+                ) => (geom.part_normals[pe], geom.lines[edge].normal.into_inner()),
                 _ => return 0,
             };
             let phi0 = crate::geometry::wrap_angle((-n.y).atan2(-n.x) - m.y.atan2(m.x));
@@ -457,10 +480,19 @@ pub fn place(
 }
 
 /// Roots in `range` of the concurrency determinant of three contacts.
-fn triple_roots(geom: &Geometry, c: &[BasicContact; 3], range: (f64, f64), out: &mut [f64; 6]) -> usize {
+fn triple_roots(
+    geom: &Geometry,
+    c: &[BasicContact; 3],
+    range: (f64, f64),
+    out: &mut [f64; 6],
+) -> usize {
     let det = |phi: f64| {
         let (s, co) = phi.sin_cos();
-        let r: [(Vector2<f64>, f64); 3] = [geom.row(c[0], co, s), geom.row(c[1], co, s), geom.row(c[2], co, s)];
+        let r: [(Vector2<f64>, f64); 3] = [
+            geom.row(c[0], co, s),
+            geom.row(c[1], co, s),
+            geom.row(c[2], co, s),
+        ];
         r[0].0.x * (r[1].0.y * r[2].1 - r[1].1 * r[2].0.y)
             - r[0].0.y * (r[1].0.x * r[2].1 - r[1].1 * r[2].0.x)
             + r[0].1 * (r[1].0.x * r[2].0.y - r[1].0.y * r[2].0.x)
@@ -474,7 +506,11 @@ fn triple_roots(geom: &Geometry, c: &[BasicContact; 3], range: (f64, f64), out: 
         k += 1;
     }
     for i in 1..=TRIPLE_SCAN {
-        let x1 = if i == TRIPLE_SCAN { range.1 } else { range.0 + step * i as f64 };
+        let x1 = if i == TRIPLE_SCAN {
+            range.1
+        } else {
+            range.0 + step * i as f64
+        };
         let f1 = det(x1);
         if f1 == 0.0 {
             if k < out.len() {
@@ -532,19 +568,34 @@ pub fn cell_dims(scene: &Scene, geom: &Geometry, set: &ContactSet) -> CellDims {
     let c: Vec<BasicContact> = set.iter().map(|i| scene.contacts.get(i)).collect();
     let kind = |a: usize, b: usize| pair_kind(scene.part, scene.env, geom, c[a], c[b]);
     match c.len() {
-        0 => CellDims { phi: true, along: true },
-        1 => CellDims { phi: true, along: true },
+        0 => CellDims {
+            phi: true,
+            along: true,
+        },
+        1 => CellDims {
+            phi: true,
+            along: true,
+        },
         2 => {
             let generic = kind(0, 1) == PairKind::Generic;
-            CellDims { phi: generic, along: !generic }
+            CellDims {
+                phi: generic,
+                along: !generic,
+            }
         }
         3 => {
             let all_aligned = [(0, 1), (0, 2), (1, 2)]
                 .iter()
                 .all(|&(a, b)| kind(a, b) != PairKind::Generic);
-            CellDims { phi: false, along: all_aligned }
+            CellDims {
+                phi: false,
+                along: all_aligned,
+            }
         }
-        _ => CellDims { phi: false, along: false },
+        _ => CellDims {
+            phi: false,
+            along: false,
+        },
     }
 }
 
@@ -683,7 +734,8 @@ pub fn penetrates(scene: &Scene, geom: &Geometry, pose: &Pose, depth: f64) -> bo
 /// of the environment (vertex on vertex, not a contact state).
 pub fn vertex_on_vertex(scene: &Scene, geom: &Geometry, pose: &Pose) -> bool {
     scene.env.feature_vertices().any(|w| {
-        (0..geom.part.len()).any(|i| (geom.vertex_at(pose, i) - geom.points[w]).norm() <= SEPARATION)
+        (0..geom.part.len())
+            .any(|i| (geom.vertex_at(pose, i) - geom.points[w]).norm() <= SEPARATION)
     })
 }
 

@@ -29,14 +29,19 @@
 //!    instance a pair that nominally fits only at the very edge of the
 //!    orientation range). So the derived set does not hinge on a tolerance:
 //!    a tiny change of the task moves such a state between "nominal" and
-//!    "marginal", not in or out.
+//!    "marginal", not in or out. A marginal state seen only in the draws
+//!    at the extremes is [`Occurrence::AtExtremes`]: the analytical method
+//!    allows it, but the simulator's balanced sets leave it out (its
+//!    probability under the uniform model is too small to draw).
 //!
 //! States are numbered 1, 2, ... by contact count, then by contact ids.
 
 use crate::contacts::{ContactId, ContactSet};
-use crate::cspace::{Geometry, Pose, Scene, cell_dims, contacts_at, place, realizes, vertex_on_vertex};
+use crate::cspace::{
+    Geometry, Pose, Scene, cell_dims, contacts_at, place, realizes, vertex_on_vertex,
+};
 use crate::region::{HalfPlane, SamplingRegion};
-use crate::states::{CellKind, ContactState, States};
+use crate::states::{CellKind, ContactState, Occurrence, States};
 use crate::uncertainty::{Deviations, Uncertainty};
 use nalgebra::Point2;
 use rand::SeedableRng;
@@ -55,7 +60,7 @@ const DEVIATION_DRAWS: usize = 48;
 /// at sets that are nearly realized nominally).
 const DEVIATED_STEPS: (usize, usize) = (61, 31);
 /// Seed of those draws (the derivation is deterministic).
-const DERIVATION_SEED: u64 = 0x5eed_0f_57a7e5;
+const DERIVATION_SEED: u64 = 0x5eed_0f57_a7e5;
 
 /// What a grid search over a set's cell found.
 #[derive(Default)]
@@ -152,10 +157,11 @@ fn reach(scene: &Scene, u: &Uncertainty) -> (f64, f64) {
     // a part vertex, an edge line near the contact and an environment
     // vertex (two offset lines) can each move towards the other features
     let delta = 2.0 * u.vertex_radius + 2.0 * u.edge_offset + u.edge_turn * (far + size);
-    let shortest = scene.env.real_edges().map(|e| scene.env.length(e)).fold(
-        scene.part.shortest_edge(),
-        f64::min,
-    );
+    let shortest = scene
+        .env
+        .real_edges()
+        .map(|e| scene.env.length(e))
+        .fold(scene.part.shortest_edge(), f64::min);
     let dphi = 2.0 * u.edge_turn + 2.0 * delta / shortest;
     (delta, dphi)
 }
@@ -176,19 +182,26 @@ fn widened(region: &SamplingRegion, delta: f64, dphi: f64) -> SamplingRegion {
     }
 }
 
-/// The deviation geometries of the search (half extreme, half uniform).
+/// The deviation geometries of the search: the uniform draws first, then
+/// the extreme ones (half each).
 fn deviation_geometries(scene: &Scene, u: &Uncertainty) -> Vec<Geometry> {
     let mut rng = ChaCha8Rng::seed_from_u64(DERIVATION_SEED);
     let n = scene.part.len();
-    (0..DEVIATION_DRAWS)
+    let draws: Vec<Deviations> = (0..DEVIATION_DRAWS)
         .map(|k| {
-            let d = if k % 2 == 0 {
+            if k % 2 == 0 {
                 Deviations::draw_extreme(u, n, scene.env, &mut rng)
             } else {
                 Deviations::draw(u, n, scene.env, &mut rng)
-            };
-            Geometry::actual(scene.part, scene.env, &d)
+            }
         })
+        .collect();
+    let (extreme, uniform): (Vec<_>, Vec<_>) =
+        draws.into_iter().enumerate().partition(|(k, _)| k % 2 == 0);
+    uniform
+        .into_iter()
+        .chain(extreme)
+        .map(|(_, d)| Geometry::actual(scene.part, scene.env, &d))
         .collect()
 }
 
@@ -203,8 +216,10 @@ struct Deriver<'a> {
     nominal_sets: Vec<ContactSet>,
     /// Over-constrained nominal sets found at fixed placements.
     larger: Vec<ContactSet>,
-    /// Realized only under some deviation.
+    /// Realized only under some deviation, and whether only at the
+    /// extremes.
     deviation_sets: Vec<ContactSet>,
+    extreme_only: Vec<bool>,
 }
 
 impl Deriver<'_> {
@@ -227,14 +242,16 @@ impl Deriver<'_> {
         if !near(&self.wide, &self.nominal, &set, self.delta) {
             return false;
         }
+        // uniform draws come first in `deviated`
         let hit = self
             .deviated
             .iter()
-            .any(|g| search(&self.scene, g, &set, false).realized);
-        if hit {
+            .position(|g| search(&self.scene, g, &set, false).realized);
+        if let Some(k) = hit {
             self.deviation_sets.push(set);
+            self.extreme_only.push(k >= DEVIATION_DRAWS / 2);
         }
-        hit
+        hit.is_some()
     }
 }
 
@@ -256,6 +273,7 @@ impl States {
             nominal_sets: Vec::new(),
             larger: Vec::new(),
             deviation_sets: Vec::new(),
+            extreme_only: Vec::new(),
         };
         let n = scene.contacts.len();
         let single = |i: usize| ContactSet::from_ids([ContactId(i)]);
@@ -274,7 +292,11 @@ impl States {
         for &(a, b) in &twos {
             for &c in ones.iter().filter(|&&c| c > b) {
                 if has_pair(a, c) && has_pair(b, c) {
-                    triples.push(ContactSet::from_ids([ContactId(a), ContactId(b), ContactId(c)]));
+                    triples.push(ContactSet::from_ids([
+                        ContactId(a),
+                        ContactId(b),
+                        ContactId(c),
+                    ]));
                 }
             }
         }
@@ -293,12 +315,9 @@ impl States {
             let ids: Vec<ContactId> = t.iter().collect();
             let m = ids.len();
             for mask in 1u64..(1u64 << m.min(20)) {
-                let sub = ContactSet::from_ids(
-                    (0..m).filter(|k| mask & (1 << k) != 0).map(|k| ids[k]),
-                );
-                if sub.len() > 3
-                    || d.nominal_sets.contains(&sub)
-                    || d.deviation_sets.contains(&sub)
+                let sub =
+                    ContactSet::from_ids((0..m).filter(|k| mask & (1 << k) != 0).map(|k| ids[k]));
+                if sub.len() > 3 || d.nominal_sets.contains(&sub) || d.deviation_sets.contains(&sub)
                 {
                     continue;
                 }
@@ -307,8 +326,8 @@ impl States {
         }
         let mut states: Vec<ContactState> = Vec::new();
         let mut realizations_of: Vec<Vec<ContactSet>> = vec![Vec::new(); larger.len()];
-        let mut own: Vec<ContactSet> = Vec::new();
-        for s in &d.deviation_sets {
+        let mut own: Vec<(ContactSet, bool)> = Vec::new();
+        for (s, &extreme) in d.deviation_sets.iter().zip(&d.extreme_only) {
             let containing: Vec<usize> = (0..larger.len())
                 .filter(|&k| s.is_proper_subset_of(&larger[k]))
                 .collect();
@@ -323,7 +342,7 @@ impl States {
                 .collect();
             match minimal.as_slice() {
                 [k] => realizations_of[*k].push(s.clone()),
-                _ => own.push(s.clone()),
+                _ => own.push((s.clone(), extreme)),
             }
         }
         let kind = |s: &ContactSet| match s.len() {
@@ -340,6 +359,7 @@ impl States {
                 name: table.set_name(s),
                 kind: kind(s),
                 marginal: false,
+                occurrence: Occurrence::Nominal,
             });
         }
         for (t, mut r) in larger.into_iter().zip(realizations_of) {
@@ -354,9 +374,10 @@ impl States {
                 kind: CellKind::Vertex,
                 contacts: t,
                 marginal: false,
+                occurrence: Occurrence::Nominal,
             });
         }
-        for s in own {
+        for (s, extreme) in own {
             states.push(ContactState {
                 number: 0,
                 contacts: s.clone(),
@@ -364,9 +385,15 @@ impl States {
                 name: table.set_name(&s),
                 kind: kind(&s),
                 marginal: true,
+                occurrence: if extreme {
+                    Occurrence::AtExtremes
+                } else {
+                    Occurrence::UnderDeviations
+                },
             });
         }
-        states.sort_by(|a, b| (a.contacts.len(), &a.contacts).cmp(&(b.contacts.len(), &b.contacts)));
+        states
+            .sort_by(|a, b| (a.contacts.len(), &a.contacts).cmp(&(b.contacts.len(), &b.contacts)));
         for (k, s) in states.iter_mut().enumerate() {
             s.number = k as u32 + 1;
         }

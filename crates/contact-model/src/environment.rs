@@ -258,7 +258,10 @@ impl Environment {
 
     /// Nominal line of edge `e`, oriented towards free space.
     pub fn line(&self, e: usize) -> Line {
-        Line::through(&self.vertices[self.edges[e].start].point, self.edges[e].normal)
+        Line::through(
+            &self.vertices[self.edges[e].start].point,
+            self.edges[e].normal,
+        )
     }
 
     /// The line of real edge `e` turned rigidly by `turn` rad about its
@@ -302,9 +305,7 @@ impl Environment {
 
     /// The edge index of a name among real edges.
     pub fn edge_named(&self, name: &str) -> Option<usize> {
-        self.edges
-            .iter()
-            .position(|e| e.real && e.name == name)
+        self.edges.iter().position(|e| e.real && e.name == name)
     }
 }
 
@@ -451,10 +452,7 @@ mod tests {
 
     #[test]
     fn a_chain_with_the_wrong_free_side_is_refused() {
-        let r = Environment::build(vec![chain(
-            &[[200.0, 0.0], [0.0, 0.0], [0.0, 200.0]],
-            true,
-        )]);
+        let r = Environment::build(vec![chain(&[[200.0, 0.0], [0.0, 0.0], [0.0, 200.0]], true)]);
         assert!(r.is_err());
     }
 

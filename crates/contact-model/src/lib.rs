@@ -75,6 +75,6 @@ pub use estimate::{Estimate, EstimateError, Estimator, Scorer};
 pub use part::Part;
 pub use region::SamplingRegion;
 pub use sample::{LabelledSample, SensedSample};
-pub use states::{ContactState, StateIndex, StateSet, States};
+pub use states::{ContactState, Occurrence, StateIndex, StateSet, States};
 pub use task::{Task, TaskError, TaskSpec};
 pub use uncertainty::{Deviations, Uncertainty};

@@ -107,8 +107,24 @@ pub struct ContactState {
     /// Found only under deviations: the nominal geometry has no
     /// configuration of it strictly inside the sampling region (a sliver at
     /// the region's edge, or a set the nominal geometry over-constrains
-    /// that no nominal state contains).
+    /// that no nominal state contains). `occurrence != Nominal`.
     pub marginal: bool,
+    /// Where the derivation found it.
+    pub occurrence: Occurrence,
+}
+
+/// Where the derivation found a state (see [`crate::derive`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Occurrence {
+    /// In the nominal geometry.
+    Nominal,
+    /// Under a deviation drawn from the uncertainty model (uniform): it
+    /// occurs with a probability the simulator can draw.
+    UnderDeviations,
+    /// Only under deviations at the extremes of the bounds: a state the
+    /// analytical method must allow, but too rare for a balanced set of
+    /// simulated samples.
+    AtExtremes,
 }
 
 /// The kind of configuration-space cell a state is.

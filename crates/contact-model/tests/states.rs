@@ -161,17 +161,26 @@ fn other_geometries_derive_states_consistent_with_drops() {
 #[test]
 fn derived_states_are_stable_under_a_tiny_change_of_the_corner() {
     let base = default_task();
-    let names = |t: &Task| -> Vec<String> { t.states().iter().map(|(_, s)| s.name.clone()).collect() };
+    let names =
+        |t: &Task| -> Vec<String> { t.states().iter().map(|(_, s)| s.name.clone()).collect() };
     let a = corner_at(&base, 95.0);
     let b = corner_at(&base, 95.001);
     assert_eq!(names(&a), names(&b));
-    assert!(names(&b).contains(&"A-wall+D-wall".to_string()), "{:?}", names(&b));
+    assert!(
+        names(&b).contains(&"A-wall+D-wall".to_string()),
+        "{:?}",
+        names(&b)
+    );
     let flat = b
         .states()
         .iter()
         .find(|(_, s)| s.name == "A-wall+D-wall")
         .map(|(_, s)| s.marginal);
-    assert_eq!(flat, Some(true), "only the deviations make it possible at 95.001 degrees");
+    assert_eq!(
+        flat,
+        Some(true),
+        "only the deviations make it possible at 95.001 degrees"
+    );
 }
 
 #[test]
@@ -190,12 +199,18 @@ fn peg_in_hole_states_include_the_classic_contact_formations() {
         // the tip's edge on a rim
         "tip-rim_l",
     ] {
-        assert!(names.contains(&expect.to_string()), "missing {expect}: {names:?}");
+        assert!(
+            names.contains(&expect.to_string()),
+            "missing {expect}: {names:?}"
+        );
     }
     // both kinds of contact occur, and a part edge on an environment vertex
     // contacts only convex vertices
     let kinds = t.states().basic_contacts();
-    assert!(kinds.iter().any(|c| matches!(t.contacts().get(*c), contact_model::BasicContact::EdgeVertex { .. })));
+    assert!(kinds.iter().any(|c| matches!(
+        t.contacts().get(*c),
+        contact_model::BasicContact::EdgeVertex { .. }
+    )));
     for c in kinds {
         if let contact_model::BasicContact::EdgeVertex { vertex, .. } = t.contacts().get(c) {
             assert!(t.environment().vertices()[vertex].convex);
@@ -203,11 +218,10 @@ fn peg_in_hole_states_include_the_classic_contact_formations() {
     }
     // contiguity is the proper-subset relation, symmetric, irreflexive
     let m = t.states().contiguity_matrix();
-    for a in 0..m.len() {
-        assert!(!m[a][a]);
-        for b in 0..m.len() {
-            assert_eq!(m[a][b], m[b][a]);
+    for (a, row) in m.iter().enumerate() {
+        assert!(!row[a]);
+        for (b, cell) in row.iter().enumerate() {
+            assert_eq!(*cell, m[b][a]);
         }
     }
-
 }

@@ -197,7 +197,10 @@ fn a_chain_without_a_free_side_is_rejected() {
 
 #[test]
 fn a_sampling_edge_that_does_not_exist_is_rejected() {
-    let e = error_of(&with_line("near_edges", "near_edges = [\"floor\", \"ceiling\"]"));
+    let e = error_of(&with_line(
+        "near_edges",
+        "near_edges = [\"floor\", \"ceiling\"]",
+    ));
     assert_names(&e, "sampling.near_edges[1]", &["ceiling"]);
 }
 

@@ -16,8 +16,9 @@ use serde::{Deserialize, Serialize};
 
 /// Inputs of the net: the six sensed values, in [`contact_model::sample::FIELDS`] order.
 pub const N_INPUTS: usize = 6;
-/// Most states a net can have (a [`contact_model::StateSet`] is 32 bits).
-pub const MAX_STATES: usize = 32;
+/// Most states a net can have (the packed forward pass keeps its outputs on
+/// the stack).
+pub const MAX_STATES: usize = crate::packed::MAX_OUT;
 
 /// A state as the model file records it.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]

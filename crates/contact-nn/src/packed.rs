@@ -20,7 +20,7 @@ pub const LANES_H: usize = 16;
 /// Outputs per chunk.
 pub const LANES_O: usize = 4;
 /// Most outputs a packed net may have.
-pub const MAX_OUT: usize = 32;
+pub const MAX_OUT: usize = 64;
 
 /// A net packed for fast one-sample evaluation (see the module docs).
 #[derive(Clone, Debug, PartialEq)]

@@ -100,9 +100,11 @@ pub struct SweepResult {
     pub runs: Vec<SweepRun>,
 }
 
-/// A balanced subset of `size` samples of `pool` (each state as evenly as
-/// `size` allows, the first states taking the remainder), chosen by `seed`,
-/// interleaved by state as the simulator's balanced sets are.
+/// A balanced subset of `size` samples of `pool` (each state that occurs
+/// in the pool as evenly as `size` allows, the first states taking the
+/// remainder; states without samples, such as those a simulator leaves
+/// out of balanced sets, are skipped), chosen by `seed`, interleaved by
+/// state as the simulator's balanced sets are.
 pub fn balanced_subset(
     pool: &[LabelledSample],
     n_states: usize,
@@ -123,8 +125,14 @@ pub fn balanced_subset(
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     rng.set_stream(2);
     let mut picked: Vec<Vec<usize>> = Vec::with_capacity(n_states);
+    let n_present = by_state.iter().filter(|v| !v.is_empty()).count().max(1);
+    let mut rank = 0;
     for (st, idx) in by_state.iter_mut().enumerate() {
-        let want = size / n_states + usize::from(st < size % n_states);
+        if idx.is_empty() {
+            continue;
+        }
+        let want = size / n_present + usize::from(rank < size % n_present);
+        rank += 1;
         if idx.len() < want {
             return Err(NetError::Shape(format!(
                 "the pool has {} samples of state index {st}; a training set of {size} needs {want}",

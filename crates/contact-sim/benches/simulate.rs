@@ -9,6 +9,7 @@ use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use std::hint::black_box;
 
 const TASK: &str = include_str!("../../../data/tasks/block-corner.toml");
+const PEG: &str = include_str!("../../../data/tasks/peg-in-hole.toml");
 
 fn simulate(c: &mut Criterion) {
     let task = Task::from_toml_str(TASK, "block-corner.toml").expect("the default task is valid");
@@ -37,6 +38,23 @@ fn simulate(c: &mut Criterion) {
             .unwrap_or(StateIndex(0));
         g.throughput(Throughput::Elements(per_state as u64));
         g.bench_function(format!("state_{number}_sequential"), |b| {
+            b.iter(|| {
+                sim.of_state(s, black_box(per_state), black_box(3))
+                    .expect("simulates")
+            })
+        });
+    }
+    // the peg: a C-face (a peg corner on the bottom), a C-edge with a lip
+    // (a peg edge on a convex vertex) and the seated peg (six realizations)
+    let peg = Task::from_toml_str(PEG, "peg-in-hole.toml").expect("the peg task is valid");
+    let sim = Simulator::new(&peg);
+    for number in [4, 20, 28] {
+        let s = peg
+            .states()
+            .index_of_number(number)
+            .unwrap_or(StateIndex(0));
+        g.throughput(Throughput::Elements(per_state as u64));
+        g.bench_function(format!("peg_state_{number}_sequential"), |b| {
             b.iter(|| {
                 sim.of_state(s, black_box(per_state), black_box(3))
                     .expect("simulates")

@@ -336,7 +336,7 @@ pub fn decode_samples(bytes: &[u8], task: &Task) -> Result<Vec<Sample>, CodecErr
             && s.truth.realization.iter().all(|c| c.0 < n_contacts);
         if !contacts_fit {
             return Err(bad(
-                "a contact id the task's contact table does not have".to_string(),
+                "a contact id the task's contact table does not have".to_string()
             ));
         }
     }

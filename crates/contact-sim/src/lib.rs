@@ -94,6 +94,9 @@ pub struct Simulator<'a> {
     pub deviation_tries: usize,
     /// Per state: every realization is a cell without a free coordinate.
     fixed: Vec<bool>,
+    /// The states of balanced sets: all but those found only at the
+    /// extremes of the bounds ([`contact_model::Occurrence::AtExtremes`]).
+    drawn: Vec<StateIndex>,
 }
 
 impl<'a> Simulator<'a> {
@@ -104,7 +107,21 @@ impl<'a> Simulator<'a> {
             config_tries: 200,
             deviation_tries: 5000,
             fixed: draw::fixed_cells(task),
+            drawn: task
+                .states()
+                .iter()
+                .filter(|(_, s)| s.occurrence != contact_model::Occurrence::AtExtremes)
+                .map(|(i, _)| i)
+                .collect(),
         }
+    }
+
+    /// The states that balanced sets draw, in index order: every state but
+    /// those found only at the extremes of the bounds, whose probability
+    /// under the uniform model is too small to draw a balanced share (they
+    /// can still be asked for with [`Self::of_state`]).
+    pub fn drawn_states(&self) -> &[StateIndex] {
+        &self.drawn
     }
 
     /// The task.
@@ -122,12 +139,13 @@ impl<'a> Simulator<'a> {
         self.sample_with(state, rng, &mut scratch)
     }
 
-    /// A balanced set: `per_state` samples of every state, interleaved
-    /// (sample `k` is of state `k mod n_states`). Deterministic in `seed`
+    /// A balanced set: `per_state` samples of every drawn state
+    /// ([`Self::drawn_states`], all states on most tasks), interleaved
+    /// (sample `k` is of drawn state `k mod n_drawn`). Deterministic in `seed`
     /// whatever the number of threads: samples are drawn in chunks of a
     /// fixed size, each from its own ChaCha8 stream.
     pub fn balanced(&self, per_state: usize, seed: u64) -> Result<Vec<Sample>, SimError> {
-        let total = per_state * self.task.states().len();
+        let total = per_state * self.drawn.len();
         let mut out = Vec::with_capacity(total);
         for part in self.balanced_parts(per_state, seed, total) {
             out.extend(part?);
@@ -146,7 +164,7 @@ impl<'a> Simulator<'a> {
         seed: u64,
         part_len: usize,
     ) -> BalancedParts<'_, 'a> {
-        let n_states = self.task.states().len();
+        let n_states = self.drawn.len();
         let total = per_state * n_states;
         BalancedParts {
             sim: self,
@@ -173,7 +191,7 @@ impl<'a> Simulator<'a> {
         let end = (start + CHUNK).min(total);
         let mut geom = Geometry::nominal(self.task.part(), self.task.environment());
         (start..end)
-            .map(|k| self.sample_with(StateIndex(k % n_states), &mut rng, &mut geom))
+            .map(|k| self.sample_with(self.drawn[k % n_states], &mut rng, &mut geom))
             .collect()
     }
 

@@ -53,7 +53,8 @@ fn every_peg_in_hole_sample_satisfies_its_contacts_cones_and_error_bounds() {
     let kinds = |edge_vertex: bool| {
         samples.iter().any(|s| {
             s.truth.realization.iter().any(|c| {
-                matches!(table.get(c), contact_model::BasicContact::EdgeVertex { .. }) == edge_vertex
+                matches!(table.get(c), contact_model::BasicContact::EdgeVertex { .. })
+                    == edge_vertex
             })
         })
     };
@@ -69,11 +70,15 @@ fn every_sample_of_a_large_set_is_consistent() {
 #[test]
 fn balanced_sets_interleave_the_states_equally() {
     let task = default_task();
-    let n = task.states().len();
-    let s = Simulator::new(&task).balanced(37, 5).expect("simulates");
-    let mut counts = vec![0; n];
+    let sim = Simulator::new(&task);
+    // every state of the corner task is drawn
+    let drawn = sim.drawn_states();
+    assert_eq!(drawn.len(), task.states().len());
+    let n = drawn.len();
+    let s = sim.balanced(37, 5).expect("simulates");
+    let mut counts = vec![0; task.states().len()];
     for (k, x) in s.iter().enumerate() {
-        assert_eq!(x.state.0, k % n, "sample {k}");
+        assert_eq!(x.state, drawn[k % n], "sample {k}");
         counts[x.state.0] += 1;
     }
     assert!(counts.iter().all(|&c| c == 37), "{counts:?}");

@@ -149,12 +149,13 @@ pub fn task_change(
 /// Error against uncertainty size: every bound scaled by each factor; at
 /// each, new sets, new domains and a retrained paper-preset net.
 pub fn scaling(task: &Task, plan: &Plan, seed: u64) -> Result<Vec<ScalingPoint>, HarnessError> {
-    let n = task.states().len();
     plan.scale_factors
         .par_iter()
         .enumerate()
         .map(|(k, &factor)| {
             let t = task.with_uncertainty_scaled(factor)?;
+            // larger bounds may derive more states
+            let n = t.states().len();
             let s = |j: u64| set_seed(seed, seeds::SCALING + 4 * k as u64 + j);
             let train = simulate(&t, 112, s(0))?;
             let test = simulate(&t, plan.side_test_per_state, s(1))?;

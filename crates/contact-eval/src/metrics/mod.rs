@@ -22,8 +22,9 @@ use contact_model::{Estimate, Estimator, LabelledSample, StateIndex, StateSet, S
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-/// Largest number of states ([`StateSet`] is a 32-bit mask).
-pub const MAX_STATES: usize = 32;
+/// Largest number of states a metric accepts: a sanity bound on the size
+/// of a confusion matrix, not a limit of any type.
+pub const MAX_STATES: usize = 4096;
 
 fn check_states(n_states: usize) -> Result<(), EvalError> {
     if n_states == 0 || n_states > MAX_STATES {

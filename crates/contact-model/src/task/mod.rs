@@ -5,9 +5,7 @@
 mod spec;
 mod validate;
 
-pub use spec::{
-    LabelSpec, ObstacleSpec, PartSpec, SamplingSpec, Side, TaskSpec, UncertaintySpec,
-};
+pub use spec::{LabelSpec, ObstacleSpec, PartSpec, SamplingSpec, Side, TaskSpec, UncertaintySpec};
 
 use crate::contacts::ContactTable;
 use crate::cspace::Scene;

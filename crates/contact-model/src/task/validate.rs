@@ -167,7 +167,9 @@ fn names(
         if taken.contains(name) {
             return Err(c.err(
                 &k,
-                format!("repeats {name:?}; feature names must be unique (vertices and edges alike)"),
+                format!(
+                    "repeats {name:?}; feature names must be unique (vertices and edges alike)"
+                ),
             ));
         }
         taken.push(name.clone());
@@ -292,18 +294,36 @@ fn environment(c: &Checker, spec: &TaskSpec, part: &Part) -> Result<Environment,
                 &format!("{key}.vertices"),
                 format!(
                     "has {n} vertices; a {} needs at least {min}",
-                    if ob.closed { "closed polygon" } else { "boundary chain" }
+                    if ob.closed {
+                        "closed polygon"
+                    } else {
+                        "boundary chain"
+                    }
                 ),
             ));
         }
         let n_edges = if ob.closed { n } else { n - 1 };
-        names(c, &format!("{key}.names"), &ob.names, n, "vertices", &mut taken)?;
+        names(
+            c,
+            &format!("{key}.names"),
+            &ob.names,
+            n,
+            "vertices",
+            &mut taken,
+        )?;
         let edge_names = ob.edge_names.clone().unwrap_or_else(|| {
             (0..n_edges)
                 .map(|k| format!("{}_{}", ob.names[k], ob.names[(k + 1) % n]))
                 .collect()
         });
-        names(c, &format!("{key}.edge_names"), &edge_names, n_edges, "edges", &mut taken)?;
+        names(
+            c,
+            &format!("{key}.edge_names"),
+            &edge_names,
+            n_edges,
+            "edges",
+            &mut taken,
+        )?;
         let free_left = match (ob.closed, ob.free_side) {
             (true, _) => true,
             (false, Some(side)) => side == Side::Left,
@@ -388,11 +408,20 @@ fn sampling(c: &Checker, spec: &TaskSpec, env: &Environment) -> Result<SamplingR
     let s = &spec.sampling;
     let (lo, hi) = c.range("sampling.phi_deg", s.phi_deg, -80.0, 80.0, true, "degrees")?;
     let mut half_planes = Vec::new();
-    for (key, r, axis) in [("sampling.x", s.x, Vector2::x()), ("sampling.y", s.y, Vector2::y())] {
+    for (key, r, axis) in [
+        ("sampling.x", s.x, Vector2::x()),
+        ("sampling.y", s.y, Vector2::y()),
+    ] {
         if let Some(r) = r {
             let (a, b) = c.range(key, r, -1e5, 1e5, true, "mm")?;
-            half_planes.push(HalfPlane { normal: axis, bound: b });
-            half_planes.push(HalfPlane { normal: -axis, bound: -a });
+            half_planes.push(HalfPlane {
+                normal: axis,
+                bound: b,
+            });
+            half_planes.push(HalfPlane {
+                normal: -axis,
+                bound: -a,
+            });
         }
     }
     match (s.near_edges.is_empty(), s.max_distance) {
@@ -414,8 +443,14 @@ fn sampling(c: &Checker, spec: &TaskSpec, env: &Environment) -> Result<SamplingR
                 })?;
                 let l = env.line(e);
                 let n = l.normal.into_inner();
-                half_planes.push(HalfPlane { normal: n, bound: l.offset + d });
-                half_planes.push(HalfPlane { normal: -n, bound: -l.offset + d });
+                half_planes.push(HalfPlane {
+                    normal: n,
+                    bound: l.offset + d,
+                });
+                half_planes.push(HalfPlane {
+                    normal: -n,
+                    bound: -l.offset + d,
+                });
             }
         }
         (true, Some(_)) => {

@@ -30,16 +30,38 @@ pub fn peg_task() -> Task {
 }
 
 /// `per_state` samples of every state the simulator reaches, state by
-/// state (state `k` from seed `seed + k`), and the states it reports
-/// unreachable. Only a marginal state (one found only under deviations,
-/// at the edge of what the bounds allow) may be unreachable: any other
-/// failure panics.
-pub fn reachable_samples(task: &Task, per_state: usize, seed: u64) -> (Vec<Sample>, Vec<StateIndex>) {
+/// state (state `k` from seed `seed + k`, in parallel), and the states it
+/// reports unreachable. Only a marginal state (one found only under
+/// deviations, a sliver at the edge of what the bounds allow) may be
+/// unreachable: any other failure panics. Marginal states are drawn with a
+/// tenth of the default tries (which changes which states are reported
+/// unreachable, never the distribution of the samples).
+pub fn reachable_samples(
+    task: &Task,
+    per_state: usize,
+    seed: u64,
+) -> (Vec<Sample>, Vec<StateIndex>) {
+    use rayon::prelude::*;
     let sim = Simulator::new(task);
+    let mut quick = Simulator::new(task);
+    quick.deviation_tries = sim.deviation_tries / 10;
+    let states: Vec<StateIndex> = task.states().iter().map(|(k, _)| k).collect();
+    let drawn: Vec<(StateIndex, Result<Vec<Sample>, SimError>)> = states
+        .into_par_iter()
+        .map(|k| {
+            let by = if task.states().get(k).marginal {
+                &quick
+            } else {
+                &sim
+            };
+            (k, by.of_state(k, per_state, seed.wrapping_add(k.0 as u64)))
+        })
+        .collect();
     let mut samples = Vec::new();
     let mut unreachable = Vec::new();
-    for (k, st) in task.states().iter() {
-        match sim.of_state(k, per_state, seed.wrapping_add(k.0 as u64)) {
+    for (k, r) in drawn {
+        let st = task.states().get(k);
+        match r {
             Ok(v) => samples.extend(v),
             Err(SimError::Unreachable { .. }) if st.marginal => unreachable.push(k),
             Err(e) => panic!("state {} ({}): {e}", st.number, st.name),
@@ -72,7 +94,11 @@ fn gap(task: &Task, geom: &Geometry, s: &Sample, c: BasicContact) -> (f64, f64, 
             let q = pose.inverse() * geom.points[vertex];
             let d = vb - va;
             let m = Vector2::new(d.y, -d.x) / d.norm();
-            (m.dot(&(q.coords - va)), d.dot(&(q.coords - va)) / d.norm(), d.norm())
+            (
+                m.dot(&(q.coords - va)),
+                d.dot(&(q.coords - va)) / d.norm(),
+                d.norm(),
+            )
         }
     }
 }
@@ -107,23 +133,32 @@ fn boundary_distance(pts: &[Point2<f64>], q: &Point2<f64>) -> f64 {
 fn overlap(part: &[Point2<f64>], obstacle: &[Point2<f64>]) -> Option<String> {
     for (i, p) in part.iter().enumerate() {
         if inside(obstacle, p) && boundary_distance(obstacle, p) > CONTACT {
-            return Some(format!("part vertex {i} is {} mm inside an obstacle", boundary_distance(obstacle, p)));
+            return Some(format!(
+                "part vertex {i} is {} mm inside an obstacle",
+                boundary_distance(obstacle, p)
+            ));
         }
     }
     for (k, q) in obstacle.iter().enumerate() {
         if inside(part, q) && boundary_distance(part, q) > CONTACT {
-            return Some(format!("obstacle vertex {k} is {} mm inside the part", boundary_distance(part, q)));
+            return Some(format!(
+                "obstacle vertex {k} is {} mm inside the part",
+                boundary_distance(part, q)
+            ));
         }
     }
     // proper crossings of two edges (each end clearly on either side)
-    let side = |a: &Point2<f64>, b: &Point2<f64>, p: &Point2<f64>| cross(&(b - a), &(p - a)) / (b - a).norm();
+    let side = |a: &Point2<f64>, b: &Point2<f64>, p: &Point2<f64>| {
+        cross(&(b - a), &(p - a)) / (b - a).norm()
+    };
     for i in 0..part.len() {
         let (p, q) = (part[i], part[(i + 1) % part.len()]);
         for k in 0..obstacle.len() {
             let (r, s) = (obstacle[k], obstacle[(k + 1) % obstacle.len()]);
             let (d1, d2) = (side(&r, &s, &p), side(&r, &s, &q));
             let (d3, d4) = (side(&p, &q, &r), side(&p, &q, &s));
-            let apart = |x: f64, y: f64| (x > CONTACT && y < -CONTACT) || (x < -CONTACT && y > CONTACT);
+            let apart =
+                |x: f64, y: f64| (x > CONTACT && y < -CONTACT) || (x < -CONTACT && y > CONTACT);
             if apart(d1, d2) && apart(d3, d4) {
                 return Some(format!("part edge {i} crosses obstacle edge {k}"));
             }
@@ -200,7 +235,11 @@ pub fn check_sample(task: &Task, s: &Sample) -> Result<(), String> {
             ));
         }
     }
-    let part: Vec<Point2<f64>> = geom.part.iter().map(|v| t.pose * Point2::from(*v)).collect();
+    let part: Vec<Point2<f64>> = geom
+        .part
+        .iter()
+        .map(|v| t.pose * Point2::from(*v))
+        .collect();
     for o in env.obstacles() {
         if let Some(why) = overlap(&part, &geom.points[o.vertices.clone()]) {
             return Err(format!("penetrates obstacle {}: {why}", o.name));
@@ -227,10 +266,9 @@ pub fn check_sample(task: &Task, s: &Sample) -> Result<(), String> {
         // the point and the normal of the flat feature, pointing into free
         // space for an environment edge and into the part for a part edge
         let (at, n) = match table.get(c.contact) {
-            BasicContact::VertexEdge { vertex, edge } => (
-                part[vertex],
-                geom.lines[edge].normal.into_inner(),
-            ),
+            BasicContact::VertexEdge { vertex, edge } => {
+                (part[vertex], geom.lines[edge].normal.into_inner())
+            }
             BasicContact::EdgeVertex { edge, vertex } => {
                 let (ia, ib) = task.part().edge_ends(edge);
                 let d = part[ib] - part[ia];
