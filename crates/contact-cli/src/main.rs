@@ -5,6 +5,7 @@
 //! files, shows progress, and leaves the science to `contact-sim`,
 //! `contact-domains` and `contact-nn`. One module per subcommand.
 
+mod atlas;
 mod common;
 mod domains;
 mod estimate;
@@ -14,7 +15,7 @@ mod train;
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
-/// Contact-state estimation for the block-in-corner task.
+/// Contact-state estimation for planar assembly tasks.
 #[derive(Parser, Debug)]
 #[command(name = "contact", version, about, long_about = None)]
 struct Cli {
@@ -34,6 +35,9 @@ enum Command {
     Train(train::Args),
     /// Draw the analytical domains of a task (the paper's Figure 3) as SVG.
     Domains(domains::Args),
+    /// List a task's derived states and draw them (the state atlas) and
+    /// their contiguity graph as SVG.
+    Atlas(atlas::Args),
 }
 
 fn main() -> ExitCode {
@@ -43,6 +47,7 @@ fn main() -> ExitCode {
         Command::Estimate(a) => estimate::run(&a),
         Command::Train(a) => train::run(&a),
         Command::Domains(a) => domains::run(&a),
+        Command::Atlas(a) => atlas::run(&a),
     };
     match result {
         Ok(code) => code,

@@ -400,3 +400,44 @@ impl States {
         States::from_list(states)
     }
 }
+
+/// A configuration of `state` to draw it by (the state atlas): the middle
+/// one of the placements of its grid search that realize it in the nominal
+/// geometry (over all its realizations), or, for a state found only under
+/// deviations, one in the first deviation draw that realizes it. `None`
+/// when neither does (a set at the very extremes of the bounds that the
+/// grid misses).
+pub fn representative_pose(scene: &Scene, u: &Uncertainty, state: &ContactState) -> Option<Pose> {
+    let nominal = Geometry::nominal(scene.part, scene.env);
+    let mut found: Vec<Pose> = Vec::new();
+    let sets: Vec<&ContactSet> = std::iter::once(&state.contacts)
+        .chain(state.realizations.iter())
+        .collect();
+    for set in &sets {
+        for_each_placement(scene, &nominal, set, (PHI_STEPS, ALONG_STEPS), |pose, _| {
+            if realizes(scene, &nominal, set, pose) {
+                found.push(*pose);
+            }
+            false
+        });
+        if !found.is_empty() {
+            return Some(found[found.len() / 2]);
+        }
+    }
+    for g in deviation_geometries(scene, u) {
+        for set in &sets {
+            let mut hit = None;
+            for_each_placement(scene, &g, set, DEVIATED_STEPS, |pose, _| {
+                let ok = realizes(scene, &g, set, pose);
+                if ok {
+                    hit = Some(*pose);
+                }
+                ok
+            });
+            if hit.is_some() {
+                return hit;
+            }
+        }
+    }
+    None
+}

@@ -10,11 +10,15 @@
 //! * [`lines`]: line charts: Figure 4 (misclassification per epoch), the
 //!   sweeps (mean with a spread bar), error against uncertainty size.
 //! * [`fig3`]: Figure 3, from the analytical domains.
+//! * [`atlas`]: the state atlas (the part in every derived state) and the
+//!   contiguity graph, for any task.
 
+pub mod atlas;
 pub mod fig3;
 pub mod heatmap;
 pub mod lines;
 
+pub use atlas::{contiguity_graph, state_atlas};
 pub use fig3::{Figure3Config, figure3};
 pub use heatmap::{confusion_pair, contiguity_heatmap, figure6};
 pub use lines::{Legend, LineChart, LineStyle, Series, line_chart};

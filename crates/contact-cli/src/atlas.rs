@@ -1,0 +1,70 @@
+//! `contact atlas`: a task's derived states drawn (the state atlas) and its
+//! contiguity graph, as SVG files in a folder, with the states listed on
+//! standard output. The way to check a task file by eye.
+
+use crate::common::{self, CliError, load_task};
+use contact_eval::figures::{contiguity_graph, state_atlas};
+use contact_model::Occurrence;
+use contact_sim::files;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Arguments of `contact atlas`.
+#[derive(clap::Args, Debug)]
+#[command(after_help = "\
+Writes atlas.svg (the part in every derived state, labelled, with its contact points) and \
+contiguity.svg (states in rows by their number of contacts, joined where one's contacts are \
+a proper subset of the other's), and prints one line per state: number, cell kind, contacts, \
+where the derivation found it, and the contact sets that realize it. Existing files are kept \
+unless --force is given.")]
+pub struct Args {
+    /// Task file (TOML).
+    #[arg(long, value_name = "FILE")]
+    pub task: PathBuf,
+    /// Output folder (created if missing).
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Replace existing files.
+    #[arg(long)]
+    pub force: bool,
+}
+
+/// Run `contact atlas`.
+pub fn run(a: &Args) -> Result<ExitCode, CliError> {
+    let task = load_task(&a.task)?;
+    let method = |e: contact_eval::EvalError| CliError::Method(e.to_string());
+    let outputs = [
+        ("atlas.svg", state_atlas(&task).map_err(method)?),
+        ("contiguity.svg", contiguity_graph(&task).map_err(method)?),
+    ];
+    std::fs::create_dir_all(&a.out).map_err(|source| CliError::Read {
+        path: a.out.clone(),
+        source,
+    })?;
+    for (name, _) in &outputs {
+        common::refuse_existing(&a.out.join(name), a.force)?;
+    }
+    let table = task.contacts();
+    for (_, s) in task.states().iter() {
+        let found = match s.occurrence {
+            Occurrence::Nominal => "nominal",
+            Occurrence::UnderDeviations => "under deviations",
+            Occurrence::AtExtremes => "at the extremes only",
+        };
+        let realized: Vec<String> = s.realizations.iter().map(|r| table.set_name(r)).collect();
+        println!(
+            "{:>3}  {:<8}  {:<40}  {:<20}  {}",
+            s.number,
+            s.kind.to_string(),
+            s.name,
+            found,
+            realized.join(" | ")
+        );
+    }
+    for (name, svg) in &outputs {
+        let path = a.out.join(name);
+        files::write_atomic(&path, a.force, svg.as_bytes())?;
+        eprintln!("wrote {}", path.display());
+    }
+    Ok(ExitCode::SUCCESS)
+}
