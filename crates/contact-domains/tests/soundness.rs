@@ -252,7 +252,12 @@ fn true_state_always_compatible_on_peg_in_hole_samples() {
 #[test]
 #[ignore = "heavy: 1,000,000 samples of each shipped task; run in CI with --release --ignored"]
 fn true_state_always_compatible_on_a_million_samples_of_each_shipped_task() {
-    for (file, seed) in [("block-corner.toml", 7), ("peg-in-hole.toml", 8)] {
+    for (file, seed) in [
+        ("block-corner.toml", 7),
+        ("peg-in-hole.toml", 8),
+        ("block-step.toml", 9),
+        ("big-block.toml", 10),
+    ] {
         let task = shipped(file);
         let start = std::time::Instant::now();
         let n_drawn = Simulator::new(&task).drawn_states().len();
@@ -325,5 +330,125 @@ proptest! {
         spec.uncertainty.friction = [mu_lo, mu_lo + mu_w];
         let task = Task::from_spec(spec, "random").unwrap();
         check(&task, 300, seed);
+    }
+}
+
+/// A random task of the general class: a convex polygon (3 to 6 vertices
+/// on a circle of radius `r`, so strictly convex) against a hole with
+/// parallel walls, a step, or a closed box (convex corners that touch the
+/// part's edges), with the reference point in a box above the features.
+fn random_task(kind: usize, n: usize, jitter: &[f64], r: f64, size: f64, k: f64) -> Option<Task> {
+    use contact_model::task::{ObstacleSpec, SamplingSpec, Side};
+    let mut spec = default_spec();
+    spec.labels.clear();
+    let step = std::f64::consts::TAU / n as f64;
+    let verts: Vec<[f64; 2]> = (0..n)
+        .map(|i| {
+            let a = step * (i as f64 + 0.35 * jitter[i]) - std::f64::consts::FRAC_PI_2;
+            [r * a.cos(), r * a.sin()]
+        })
+        .collect();
+    spec.part.vertices = verts;
+    spec.part.names = (0..n).map(|i| format!("P{i}")).collect();
+    spec.part.edge_names = None;
+    spec.part.grasp = [0.0, 0.5 * r];
+    let chain = |pts: Vec<[f64; 2]>, closed: bool| ObstacleSpec {
+        name: "env".into(),
+        names: (0..pts.len()).map(|i| format!("E{i}")).collect(),
+        vertices: pts,
+        edge_names: None,
+        closed,
+        free_side: (!closed).then_some(Side::Left),
+        turn_about: None,
+    };
+    let l = 4.0 * r;
+    let w = size * 2.0 * r;
+    spec.obstacles = vec![match kind {
+        // a hole with parallel walls, `size` times the part's diameter wide
+        0 => chain(
+            vec![
+                [-l, 0.0],
+                [-w / 2.0, 0.0],
+                [-w / 2.0, -r],
+                [w / 2.0, -r],
+                [w / 2.0, 0.0],
+                [l, 0.0],
+            ],
+            false,
+        ),
+        // a step
+        1 => chain(
+            vec![[-l, 0.0], [0.0, 0.0], [0.0, 0.5 * r], [l, 0.5 * r]],
+            false,
+        ),
+        // a closed box below the part, listed counter-clockwise
+        _ => chain(
+            vec![
+                [-w / 2.0, -r],
+                [w / 2.0, -r],
+                [w / 2.0, 0.0],
+                [-w / 2.0, 0.0],
+            ],
+            true,
+        ),
+    }];
+    spec.sampling = SamplingSpec {
+        phi_deg: [-20.0, 20.0],
+        x: Some(match kind {
+            0 => [-0.6 * r, 0.6 * r],
+            1 => [-1.6 * r, 0.4 * r],
+            _ => [-1.5 * r, 1.5 * r],
+        }),
+        y: Some(if kind == 1 {
+            [0.5 * r, 1.9 * r]
+        } else {
+            [0.2 * r, 1.6 * r]
+        }),
+        near_edges: Vec::new(),
+        max_distance: None,
+    };
+    spec = spec.with_uncertainty_scaled(k);
+    Task::from_spec(spec, "random").ok()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 6, .. ProptestConfig::default() })]
+    /// Soundness on random tasks of the general class: parallel walls,
+    /// convex environment corners, both contact kinds, random polygons.
+    #[test]
+    fn true_state_always_compatible_on_random_tasks_of_the_class(
+        kind in 0usize..3, n in 3usize..=6,
+        jitter in proptest::collection::vec(-1.0..1.0f64, 6),
+        r in 15.0..30.0f64, size in 0.8..1.3f64, k in 0.5..2.0f64, seed in 0u64..1000,
+    ) {
+        let task = random_task(kind, n, &jitter, r, size, k);
+        prop_assume!(task.is_some());
+        let task = task.unwrap();
+        let t = check(&task, 40, seed);
+        prop_assert!(firm_states_seen(&task, &t), "{:?}", t.seen);
+    }
+}
+
+/// The generator of the random tasks makes tasks of every kind, with both
+/// contact kinds among their states (so the property above is not
+/// vacuous).
+#[test]
+fn random_tasks_of_the_class_have_states_of_both_contact_kinds() {
+    use contact_model::BasicContact;
+    for kind in 0..3 {
+        let task = random_task(kind, 4, &[0.3, -0.2, 0.1, 0.0, 0.0, 0.0], 20.0, 1.05, 1.0)
+            .unwrap_or_else(|| panic!("kind {kind}: no task"));
+        let contacts = task.states().basic_contacts();
+        let edge_vertex = contacts
+            .iter()
+            .filter(|c| matches!(task.contacts().get(**c), BasicContact::EdgeVertex { .. }))
+            .count();
+        assert!(
+            task.states().len() >= 3 && edge_vertex > 0 && edge_vertex < contacts.len(),
+            "kind {kind}: {} states, {edge_vertex} of {} contacts part-edge-on-vertex",
+            task.states().len(),
+            contacts.len()
+        );
+        check(&task, 40, kind as u64);
     }
 }
