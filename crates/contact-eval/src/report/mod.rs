@@ -240,25 +240,52 @@ impl Outputs {
         };
         push(files::REPORT, report_md(r, &refs));
         push(files::RESULTS, serde_json::to_string_pretty(r)? + "\n");
-        push(
-            files::FIGURE6,
-            figure6(
-                &lab,
-                &r.task.contiguity,
-                &paper6.confusion,
-                (&ours_title, ours),
-            )?,
-        );
-        push(
-            files::CONFUSION,
-            confusion_pair(
-                "Confusion matrices: the paper's net and ours",
-                &lab,
-                ("Paper, Figure 6", &paper6.confusion),
-                (&ours_title, ours),
-                Some(&r.task.contiguity),
-            )?,
-        );
+        if r.task.contiguity_matches_paper {
+            push(
+                files::FIGURE6,
+                figure6(
+                    &lab,
+                    &r.task.contiguity,
+                    &paper6.confusion,
+                    (&ours_title, ours),
+                )?,
+            );
+            push(
+                files::CONFUSION,
+                confusion_pair(
+                    "Confusion matrices: the paper's net and ours",
+                    &lab,
+                    ("Paper, Figure 6", &paper6.confusion),
+                    (&ours_title, ours),
+                    Some(&r.task.contiguity),
+                )?,
+            );
+        } else {
+            // another task than the paper's: its own contiguity, and our
+            // two presets side by side instead of the paper's matrix
+            push(
+                files::FIGURE6,
+                crate::figures::contiguity_heatmap(
+                    &format!("Contiguity of {}", r.task.name),
+                    &lab,
+                    &r.task.contiguity,
+                )?,
+            );
+            let modern_title = format!(
+                "Ours, modern preset ({} per state)",
+                r.datasets.test_per_state
+            );
+            push(
+                files::CONFUSION,
+                confusion_pair(
+                    "Confusion matrices: our two presets",
+                    &lab,
+                    (&ours_title, ours),
+                    (&modern_title, &r.net_modern.small_test.percent),
+                    Some(&r.task.contiguity),
+                )?,
+            );
+        }
         push(files::FIGURE4, figure4_svg(r)?);
         push(files::SWEEP_HIDDEN, sweep_hidden_svg(r)?);
         push(files::SWEEP_TRAIN_SIZE, sweep_train_size_svg(r)?);

@@ -8,6 +8,21 @@ use std::fmt::Write;
 pub(super) fn write_figure6(o: &mut String, r: &Results) -> std::fmt::Result {
     let p = &r.paper;
     let np = &r.net_paper;
+    if !r.task.contiguity_matches_paper {
+        writeln!(o, "## Contiguity and confusion\n")?;
+        writeln!(
+            o,
+            "The paper's Figure 6 is of its block-in-corner task; this task ({}, {} states) has its own contiguity \
+             matrix, derived from its geometry (two states are contiguous when one's contacts are a proper subset of \
+             the other's), and the confusion matrices of our two presets. The comparison with the paper's numbers \
+             does not apply here.\n",
+            r.task.name,
+            r.task.states.len()
+        )?;
+        writeln!(o, "![Contiguity]({})\n", files::FIGURE6)?;
+        writeln!(o, "![Confusion matrices]({})\n", files::CONFUSION)?;
+        return Ok(());
+    }
     writeln!(o, "## Figure 6: contiguity and confusion\n")?;
     writeln!(o, "![Figure 6]({})\n", files::FIGURE6)?;
     if r.task.contiguity_matches_paper {
