@@ -113,14 +113,15 @@ struct VertexEdge {
 /// A part edge on an environment vertex.
 #[derive(Clone, Debug)]
 struct EdgeVertex {
-    ends: [Vector2<f64>; 2],
-    regions: [SensedVertexRegion; 2],
-    /// Outward normal and direction of the part edge, part frame.
-    normal: Vector2<f64>,
-    direction: Vector2<f64>,
-    /// The environment vertex, nominal, and its reach, mm.
+    /// The test directions in the part frame: outward normal, inward
+    /// normal, along the edge, against it.
+    dirs: [Vector2<f64>; 4],
+    /// Per direction `u`: `max(u . v_a, u . v_b) + max(h_Wa(u), h_Wb(u)) +
+    /// reach + slack`, computed off-line (every term is fixed in the part
+    /// frame).
+    bounds: [f64; 4],
+    /// The environment vertex, nominal, mm.
     point: Point2<f64>,
-    reach: f64,
 }
 
 impl ConfigDomain {
@@ -154,13 +155,20 @@ impl ConfigDomain {
                 let (ia, ib) = task.part().edge_ends(edge);
                 let va = task.part().vertices()[ia].coords;
                 let vb = task.part().vertices()[ib].coords;
+                let regions = [sensed_region(task, ia), sensed_region(task, ib)];
+                let m = task.part().normal(edge).into_inner();
+                let t = (vb - va).normalize();
+                let dirs = [m, -m, t, -t];
+                let reach = vertex_reach(task, vertex);
+                let bounds = dirs.map(|u| {
+                    let seg = u.dot(&va).max(u.dot(&vb));
+                    let w = regions[0].support(&u).max(regions[1].support(&u));
+                    seg + w + reach + CONFIG_SLACK
+                });
                 Kind::EdgeVertex(EdgeVertex {
-                    ends: [va, vb],
-                    regions: [sensed_region(task, ia), sensed_region(task, ib)],
-                    normal: task.part().normal(edge).into_inner(),
-                    direction: (vb - va).normalize(),
+                    dirs,
+                    bounds,
                     point: env.vertices()[vertex].point,
-                    reach: vertex_reach(task, vertex),
                 })
             }
         };
@@ -246,13 +254,9 @@ impl EdgeVertex {
         );
         // q lies in segment + conv(W_a, W_b) + disc(reach): test the
         // bounding directions along and across the edge
-        for u in [self.normal, -self.normal, self.direction, -self.direction] {
-            let seg = u.dot(&self.ends[0]).max(u.dot(&self.ends[1]));
-            let w = self.regions[0].support(&u).max(self.regions[1].support(&u));
-            if u.dot(&q) > seg + w + self.reach + CONFIG_SLACK {
-                return false;
-            }
-        }
-        true
+        self.dirs
+            .iter()
+            .zip(&self.bounds)
+            .all(|(u, b)| u.dot(&q) <= *b)
     }
 }

@@ -295,7 +295,16 @@ impl AnalyticEstimator {
                 force_err: self.force_err,
                 torque_err: self.torque_err,
             };
-            let cones = self.cones_at(Some(&mask), sin, cos);
+            // cones only of the contacts of the admitted realizations
+            let mut needed = BitSet::new();
+            for k in config_candidates.iter() {
+                for r in self.states[k.0].iter().filter(|r| r.admits(&mask, phi)) {
+                    for &i in &r.contacts {
+                        needed.insert(i);
+                    }
+                }
+            }
+            let cones = self.cones_at(Some(&needed), sin, cos);
             let mut out = StateSet::EMPTY;
             for k in config_candidates.iter() {
                 if self.force_state(k.0, |r| r.admits(&mask, phi), &b, &cones) {
