@@ -235,6 +235,7 @@ pub fn reproduce(a: &Args, progress: &Progress) -> Result<(Results, PathBuf), Er
         plan: Plan::new(a.quick),
         task_file: display_relative(&task_path, &root),
         second_task: root.join("data/tasks/big-block.toml"),
+        shipped_tasks: shipped_task_files(&root)?,
     };
     let (results, fig3) = harness::run(&task, &sets, &spec, progress)?;
     progress.step("writing the report and figures");
@@ -246,6 +247,21 @@ pub fn reproduce(a: &Args, progress: &Progress) -> Result<(Results, PathBuf), Er
 }
 
 /// `path` relative to the workspace root when inside it.
+/// The task files of `data/tasks/`, sorted by name.
+pub fn shipped_task_files(root: &Path) -> Result<Vec<PathBuf>, Error> {
+    let dir = root.join("data/tasks");
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .map_err(|source| Error::Read {
+            path: dir.clone(),
+            source,
+        })?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    files.sort();
+    Ok(files)
+}
+
 fn display_relative(path: &Path, root: &Path) -> String {
     let p = std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf());
     p.strip_prefix(root)

@@ -76,9 +76,17 @@ fn report_puts_the_paper_beside_ours_in_every_section() {
         "## Section 4: the comparison as measured facts",
         "## Error against uncertainty size",
         "## Figure 3: the analytical domains",
+        "## Every shipped task",
     ] {
         assert!(md.contains(section), "missing {section}");
     }
+    // one row per shipped task, with its numbers
+    assert!(
+        md.contains(
+            "| peg-in-hole | 29 (27 / 2 / 2) [4] | 0, 7.0% | 41.0% | 17.0% | 15.0% | 16.0% | 5400 |"
+        ),
+        "the peg-in-hole row"
+    );
     // every figure file is referenced
     for f in [
         files::FIGURE6,
@@ -147,4 +155,17 @@ fn write_dir_writes_every_file_through_the_writer() {
     assert!(md.starts_with("# Reproducing"));
     assert!(!dir.join("report.tmp-write").exists());
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// On a task other than the paper's, the report does not compare with the
+/// paper's Figure 6 but shows the task's own contiguity.
+#[test]
+fn report_on_another_task_says_the_paper_comparison_does_not_apply() {
+    let (mut r, _) = outputs();
+    r.task.contiguity_matches_paper = false;
+    let o = contact_eval::report::Outputs::build(&r, &[]).unwrap();
+    let md = String::from_utf8(o.get(files::REPORT).unwrap().bytes.clone()).unwrap();
+    assert!(md.contains("## Contiguity and confusion"));
+    assert!(md.contains("does not apply here"));
+    assert!(!md.contains("## Figure 6: contiguity and confusion"));
 }

@@ -90,7 +90,8 @@ pub fn sweeps(task: &Task, sets: &Sets, plan: &Plan, seed: u64) -> Result<Sweeps
     })
 }
 
-fn load(path: &Path) -> Result<Task, HarnessError> {
+/// Read and validate a task file.
+pub fn load_task(path: &Path) -> Result<Task, HarnessError> {
     let text = std::fs::read_to_string(path).map_err(|source| HarnessError::Read {
         path: path.to_path_buf(),
         source,
@@ -107,7 +108,7 @@ pub fn task_change(
     plan: &Plan,
     seed: u64,
 ) -> Result<TaskChange, HarnessError> {
-    let task = load(path)?;
+    let task = load_task(path)?;
     let n = task.states().len();
     let domains_s = median_secs(21, || AnalyticEstimator::new(&task));
     let analytic = AnalyticEstimator::new(&task);

@@ -11,6 +11,7 @@
 mod extras;
 mod nets;
 mod progress;
+mod tasks;
 
 pub use progress::Progress;
 
@@ -82,6 +83,10 @@ pub struct Plan {
     pub timing_samples: usize,
     /// Grid of the Figure 3 dual-plane rasters.
     pub figure3_grid: usize,
+    /// Test samples per state of each shipped task's row.
+    pub tasks_test_per_state: usize,
+    /// Samples per state of each shipped task's Bayes-limit set.
+    pub tasks_bayes_per_state: usize,
 }
 
 impl Plan {
@@ -99,6 +104,8 @@ impl Plan {
                 side_test_per_state: 100,
                 timing_samples: 5_000,
                 figure3_grid: 160,
+                tasks_test_per_state: 200,
+                tasks_bayes_per_state: 1_000,
             }
         } else {
             Plan {
@@ -112,6 +119,8 @@ impl Plan {
                 side_test_per_state: 300,
                 timing_samples: 20_000,
                 figure3_grid: 320,
+                tasks_test_per_state: 1_000,
+                tasks_bayes_per_state: 4_000,
             }
         }
     }
@@ -134,6 +143,8 @@ pub mod seeds {
     pub const TASK_CHANGE: u64 = 40;
     /// The uncertainty-scaling sets and nets (one block per factor).
     pub const SCALING: u64 = 60;
+    /// The shipped tasks' rows (one block of 8 per task).
+    pub const TASKS: u64 = 100;
 }
 
 /// Timing rounds over all methods.
@@ -165,6 +176,8 @@ pub struct RunSpec {
     pub task_file: String,
     /// The second task file (for the cost of changing the task).
     pub second_task: PathBuf,
+    /// The shipped task files, for one row each (empty: no rows).
+    pub shipped_tasks: Vec<PathBuf>,
 }
 
 /// Labelled samples of a balanced simulated set.
@@ -339,6 +352,20 @@ pub fn run(
     progress.step("uncertainty scaling");
     let uncertainty_scaling = extras::scaling(task, plan, spec.seed)?;
 
+    progress.step("every shipped task in brief");
+    let loaded: Vec<(String, Task)> = spec
+        .shipped_tasks
+        .iter()
+        .map(|p| {
+            let name = p.file_name().map_or_else(
+                || p.display().to_string(),
+                |f| f.to_string_lossy().into_owned(),
+            );
+            extras::load_task(p).map(|t| (name, t))
+        })
+        .collect::<Result<_, _>>()?;
+    let shipped_tasks = tasks::shipped_tasks(&loaded, plan, spec.seed)?;
+
     progress.step("Figure 3");
     let fig3 = figure3(
         task,
@@ -376,6 +403,7 @@ pub fn run(
         task_change,
         sweeps,
         uncertainty_scaling,
+        shipped_tasks,
     };
     Ok((results, fig3))
 }
@@ -439,6 +467,8 @@ mod tests {
             plan: Plan::new(true),
             task_file: "block-corner.toml".into(),
             second_task: root.join("data/tasks/big-block.toml"),
+            // one other task's row: peg-in-hole (two contact kinds, marginal states)
+            shipped_tasks: vec![root.join("data/tasks/peg-in-hole.toml")],
         };
         let run_on = |threads: usize| {
             let pool = rayon::ThreadPoolBuilder::new()

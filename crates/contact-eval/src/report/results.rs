@@ -46,6 +46,42 @@ pub struct Results {
     pub sweeps: Sweeps,
     /// Error against uncertainty size.
     pub uncertainty_scaling: Vec<ScalingPoint>,
+    /// The comparison in brief on every shipped task.
+    #[serde(default)]
+    pub shipped_tasks: Vec<TaskRow>,
+}
+
+/// The comparison in brief on one task (test error rates are fractions).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TaskRow {
+    /// Task file, relative to `data/tasks/`.
+    pub file: String,
+    /// The task's name.
+    pub name: String,
+    /// Derived states.
+    pub states: usize,
+    /// States found in the nominal geometry.
+    pub nominal_states: usize,
+    /// States found only under deviations.
+    pub marginal_states: usize,
+    /// States left out of the simulated sets (found only at the extremes).
+    pub not_drawn: usize,
+    /// Basic contacts of the part-edge-on-vertex kind among the states'.
+    pub edge_vertex_contacts: usize,
+    /// Samples of the test set.
+    pub test_samples: usize,
+    /// Test samples whose true state the analytical method excluded.
+    pub analytic_soundness_violations: u64,
+    /// Share of test samples with exactly the true state as candidate.
+    pub analytic_unambiguous: f64,
+    /// Misclassification of the paper-preset net.
+    pub net_paper_misclassification: f64,
+    /// Misclassification of the modern-preset net.
+    pub net_modern_misclassification: f64,
+    /// Misclassification of the hybrid (analytical set ranked by the modern net).
+    pub hybrid_misclassification: f64,
+    /// The k-NN estimate of the Bayes error.
+    pub bayes_limit: f64,
 }
 
 /// How the run was made.

@@ -206,5 +206,21 @@ pub fn results() -> Results {
                 samples: 900,
             })
             .collect(),
+        shipped_tasks: vec![contact_eval::report::results::TaskRow {
+            file: "peg-in-hole.toml".into(),
+            name: "peg-in-hole".into(),
+            states: 29,
+            nominal_states: 27,
+            marginal_states: 2,
+            not_drawn: 2,
+            edge_vertex_contacts: 4,
+            test_samples: 5400,
+            analytic_soundness_violations: 0,
+            analytic_unambiguous: 0.07,
+            net_paper_misclassification: 0.41,
+            net_modern_misclassification: 0.17,
+            hybrid_misclassification: 0.15,
+            bayes_limit: 0.16,
+        }],
     }
 }

@@ -5,6 +5,8 @@ mod sections;
 
 use super::files;
 use super::results::Results;
+mod tasks;
+
 use sections::{write_analytic, write_comparison, write_figure6, write_scaling, write_sweeps};
 use std::fmt::Write;
 
@@ -312,6 +314,9 @@ fn write_report(o: &mut String, r: &Results, figure3: &[FigureRef]) -> std::fmt:
 
     // ---- uncertainty scaling
     write_scaling(o, r)?;
+
+    // ---- every shipped task
+    tasks::write_tasks(o, r)?;
 
     // ---- Figure 3
     writeln!(o, "## Figure 3: the analytical domains\n")?;
