@@ -34,9 +34,9 @@ pub enum CliError {
         /// The problem.
         source: contact_sim::format::FormatError,
     },
-    /// Binary encoding failed.
+    /// A binary sample file could not be written or read.
     #[error("{0}")]
-    Codec(#[from] contact_sim::codec::CodecError),
+    Codec(#[from] contact_sim::codec::SampleFileError),
     /// The simulator failed.
     #[error("{0}")]
     Sim(#[from] contact_sim::SimError),

@@ -13,7 +13,8 @@
 //! * [`train`]: data sets, losses (sum of squares; cross-entropy with an
 //!   expected-cost term), MATLAB's `traingdx` ([`train::gdx`]), mini-batch
 //!   Adam with early stopping ([`train::adam`]), per-epoch history.
-//! * [`model_file`]: the self-describing model file (the only place that
+//! * [`model_file`]: the self-describing model file, a format of the
+//!   workspace's binary container (`contact-codec`, the one place that
 //!   encodes bytes).
 //! * [`estimator`]: the thin contact layer: samples to inputs, outputs to
 //!   states, the two presets, the contiguity cost matrix, [`NetEstimator`].

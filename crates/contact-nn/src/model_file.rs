@@ -1,6 +1,6 @@
-//! The model file: self-describing, checked, and the only place in the
-//! crate that encodes bytes (bincode 2, so the format can change here
-//! alone).
+//! The model file: self-describing, checked, and the [`MODEL`] format of
+//! the workspace's binary container ([`contact_codec`], the one place that
+//! encodes bincode, so the format can change there alone).
 //!
 //! # Layout (version 1)
 //!
@@ -19,21 +19,22 @@
 //! byte is not ASCII and its tail is `\r\n\x1a` (as PNG's), so a text file
 //! or a line-ending conversion is caught at once.
 //!
-//! Reading checks, in order: magic (a foreign file), version (a newer
-//! one), length (truncated, trailing bytes, over the size cap), checksum
-//! (corruption), the bincode decoding under a size limit (lengths are capped
-//! before anything is allocated), the shapes against the data lengths and
-//! the finiteness of every number, and finally the task fingerprint. Any
-//! failure is a [`ModelFileError`], never a panic and never a model that
-//! answers differently from the one written.
+//! Reading checks, in order: the container (magic, version, length,
+//! checksum, then the bincode decoding under a size limit, every length
+//! capped before anything is allocated; see [`contact_codec`]), the shapes
+//! against the data lengths and the finiteness of every number, and
+//! finally the task fingerprint. Any failure is a [`ModelFileError`],
+//! never a panic and never a model that answers differently from the one
+//! written.
 
 use crate::estimator::{N_INPUTS, NetModel, StateLabel};
 use crate::mlp::{Mlp, OutputKind, Shape};
 use crate::scaling::Scaling;
+pub use contact_codec::CodecError;
+use contact_codec::{Format, Integrity};
 use contact_model::Task;
 use contact_model::sample::FIELDS;
 use serde::{Deserialize, Serialize};
-use sha2::{Digest, Sha256};
 
 /// First bytes of every model file.
 pub const MAGIC: [u8; 8] = [0x89, b'C', b'N', b'E', b'T', 0x0D, 0x0A, 0x1A];
@@ -44,48 +45,23 @@ pub const MAX_PAYLOAD: usize = 16 << 20;
 /// Largest hidden layer accepted in a file.
 pub const MAX_HIDDEN: usize = 100_000;
 
-const HEADER: usize = 20;
-const CHECKSUM: usize = 32;
+/// The model file format: [`MAGIC`], [`VERSION`], at most [`MAX_PAYLOAD`]
+/// bytes of payload, a SHA-256 trailer.
+pub const MODEL: Format = Format {
+    kind: "model file",
+    magic: MAGIC,
+    version: VERSION,
+    max_payload: MAX_PAYLOAD,
+    integrity: Integrity::Sha256,
+};
 
 /// Why a model file could not be read or written.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum ModelFileError {
-    /// The file does not start with the model magic.
-    #[error("not a contact-nn model file (no model magic number at the start)")]
-    Foreign,
-    /// The file ends before its declared end.
-    #[error("the model file is truncated: {got} bytes, expected {expected}")]
-    Truncated {
-        /// Bytes present.
-        got: usize,
-        /// Bytes needed.
-        expected: usize,
-    },
-    /// Bytes after the declared end.
-    #[error("the model file has {0} unexpected bytes after its end")]
-    TrailingBytes(usize),
-    /// A format version this code does not read.
-    #[error(
-        "model file format version {found} is newer than this program reads (up to {supported}); use a newer contact-nn"
-    )]
-    NewerVersion {
-        /// Version in the file.
-        found: u32,
-        /// Newest version supported.
-        supported: u32,
-    },
-    /// An impossible (zero) version.
-    #[error("model file format version {0} does not exist")]
-    BadVersion(u32),
-    /// The declared payload is larger than allowed.
-    #[error("the model file declares a payload of {0} bytes, more than the {MAX_PAYLOAD} allowed")]
-    TooLarge(u64),
-    /// The checksum does not match the content.
-    #[error("the model file is corrupted (checksum mismatch)")]
-    Checksum,
-    /// The payload does not decode.
-    #[error("the model file is corrupted: {0}")]
-    Decode(String),
+    /// The container is foreign, truncated, of another version, too large,
+    /// corrupted (checksum) or does not decode.
+    #[error(transparent)]
+    Container(#[from] CodecError),
     /// The payload decodes but is inconsistent.
     #[error("the model file is invalid: {0}")]
     Invalid(String),
@@ -103,9 +79,6 @@ pub enum ModelFileError {
         /// Its fingerprint.
         task_fingerprint: String,
     },
-    /// The model could not be encoded.
-    #[error("could not encode the model: {0}")]
-    Encode(String),
 }
 
 /// The version-1 payload, exactly as encoded.
@@ -125,41 +98,14 @@ struct PayloadV1 {
     preset: String,
 }
 
-fn config() -> impl bincode::config::Config {
-    bincode::config::standard()
-        .with_little_endian()
-        .with_limit::<MAX_PAYLOAD>()
-}
-
-/// Decode the payload with every length bincode reads capped before it
-/// allocates: by the smallest limit that holds 4 times the payload (a valid
-/// payload never declares more than it holds), at most [`MAX_PAYLOAD`].
-/// Only a crafted file (one with a valid checksum) gets this far.
-fn decode_payload(body: &[u8]) -> Result<(PayloadV1, usize), ModelFileError> {
-    fn at<const LIMIT: usize>(body: &[u8]) -> Result<(PayloadV1, usize), ModelFileError> {
-        let cfg = bincode::config::standard()
-            .with_little_endian()
-            .with_limit::<LIMIT>();
-        bincode::serde::decode_from_slice(body, cfg)
-            .map_err(|e| ModelFileError::Decode(e.to_string()))
-    }
-    let want = body.len().saturating_mul(4);
-    if want <= 1 << 12 {
-        at::<{ 1 << 12 }>(body)
-    } else if want <= 1 << 16 {
-        at::<{ 1 << 16 }>(body)
-    } else if want <= 1 << 20 {
-        at::<{ 1 << 20 }>(body)
-    } else {
-        at::<MAX_PAYLOAD>(body)
-    }
-}
-
 /// Encode a model as the bytes of a model file.
 pub fn to_bytes(model: &NetModel) -> Result<Vec<u8>, ModelFileError> {
     let s = model.net.shape();
     let to_u32 = |v: usize| {
-        u32::try_from(v).map_err(|_| ModelFileError::Encode(format!("layer size {v} too large")))
+        u32::try_from(v).map_err(|_| CodecError::Encode {
+            kind: MODEL.kind,
+            message: format!("layer size {v} too large"),
+        })
     };
     let payload = PayloadV1 {
         n_in: to_u32(s.n_in)?,
@@ -175,76 +121,13 @@ pub fn to_bytes(model: &NetModel) -> Result<Vec<u8>, ModelFileError> {
         task_fingerprint: model.task_fingerprint.clone(),
         preset: model.preset.clone(),
     };
-    let body = bincode::serde::encode_to_vec(&payload, config())
-        .map_err(|e| ModelFileError::Encode(e.to_string()))?;
-    let mut out = Vec::with_capacity(HEADER + body.len() + CHECKSUM);
-    out.extend_from_slice(&MAGIC);
-    out.extend_from_slice(&VERSION.to_le_bytes());
-    out.extend_from_slice(&(body.len() as u64).to_le_bytes());
-    out.extend_from_slice(&body);
-    let digest = Sha256::digest(&out);
-    out.extend_from_slice(&digest);
-    Ok(out)
+    Ok(MODEL.encode(&payload)?)
 }
 
 /// Decode a model file without checking which task it is for (to inspect
 /// it); [`from_bytes`] is what estimation uses.
 pub fn decode(bytes: &[u8]) -> Result<NetModel, ModelFileError> {
-    let n = bytes.len();
-    if n < MAGIC.len() {
-        return Err(if MAGIC.starts_with(bytes) && n > 0 {
-            ModelFileError::Truncated {
-                got: n,
-                expected: HEADER,
-            }
-        } else {
-            ModelFileError::Foreign
-        });
-    }
-    if bytes[..MAGIC.len()] != MAGIC {
-        return Err(ModelFileError::Foreign);
-    }
-    if n < HEADER {
-        return Err(ModelFileError::Truncated {
-            got: n,
-            expected: HEADER,
-        });
-    }
-    let version = u32::from_le_bytes([bytes[8], bytes[9], bytes[10], bytes[11]]);
-    if version > VERSION {
-        return Err(ModelFileError::NewerVersion {
-            found: version,
-            supported: VERSION,
-        });
-    }
-    if version == 0 {
-        return Err(ModelFileError::BadVersion(version));
-    }
-    let mut len8 = [0u8; 8];
-    len8.copy_from_slice(&bytes[12..20]);
-    let declared = u64::from_le_bytes(len8);
-    if declared > MAX_PAYLOAD as u64 {
-        return Err(ModelFileError::TooLarge(declared));
-    }
-    let len = declared as usize;
-    let expected = HEADER + len + CHECKSUM;
-    if n < expected {
-        return Err(ModelFileError::Truncated { got: n, expected });
-    }
-    if n > expected {
-        return Err(ModelFileError::TrailingBytes(n - expected));
-    }
-    let (content, sum) = bytes.split_at(HEADER + len);
-    if Sha256::digest(content).as_slice() != sum {
-        return Err(ModelFileError::Checksum);
-    }
-    let (payload, used) = decode_payload(&content[HEADER..])?;
-    if used != len {
-        return Err(ModelFileError::Decode(format!(
-            "payload has {} unused bytes",
-            len - used
-        )));
-    }
+    let payload: PayloadV1 = MODEL.decode(bytes)?;
     validate(payload)
 }
 
@@ -333,8 +216,21 @@ fn validate(p: PayloadV1) -> Result<NetModel, ModelFileError> {
 mod tests {
     use super::*;
     use crate::init::{InitConfig, init_net};
+    use contact_codec::{CHECKSUM_LEN as CHECKSUM, HEADER_LEN as HEADER};
     use rand::SeedableRng;
     use rand_chacha::ChaCha8Rng;
+    use sha2::{Digest, Sha256};
+
+    /// A model file laid out by hand as version 1 describes it.
+    fn by_hand(p: &PayloadV1) -> Vec<u8> {
+        let body = bincode::serde::encode_to_vec(p, bincode::config::standard()).unwrap();
+        let mut out = MAGIC.to_vec();
+        out.extend_from_slice(&VERSION.to_le_bytes());
+        out.extend_from_slice(&(body.len() as u64).to_le_bytes());
+        out.extend_from_slice(&body);
+        out.extend_from_slice(&Sha256::digest(&out));
+        out
+    }
 
     fn model(hidden: usize) -> NetModel {
         let shape = Shape {
@@ -386,12 +282,35 @@ mod tests {
     }
 
     #[test]
+    fn the_bytes_are_the_version_1_layout() {
+        // what a version-1 writer laid out by hand gives, byte for byte
+        let m = model(3);
+        let s = m.net.shape();
+        let p = PayloadV1 {
+            n_in: s.n_in as u32,
+            n_hidden: s.n_hidden as u32,
+            n_out: s.n_out as u32,
+            output: m.net.output(),
+            params: m.net.params().to_vec(),
+            input_names: FIELDS.iter().map(|f| f.to_string()).collect(),
+            input_min: m.scaling.min().to_vec(),
+            input_max: m.scaling.max().to_vec(),
+            states: m.states.clone(),
+            task_name: m.task_name.clone(),
+            task_fingerprint: m.task_fingerprint.clone(),
+            preset: m.preset.clone(),
+        };
+        assert_eq!(to_bytes(&m).unwrap(), by_hand(&p));
+    }
+
+    #[test]
     fn every_truncation_is_a_typed_error() {
         let b = to_bytes(&model(1)).unwrap();
         for len in 0..b.len() {
             match decode(&b[..len]) {
-                Err(ModelFileError::Truncated { got, .. }) => assert_eq!(got, len),
-                Err(ModelFileError::Foreign) => assert_eq!(len, 0),
+                Err(ModelFileError::Container(CodecError::Truncated { found, .. })) => {
+                    assert_eq!(found, len as u64)
+                }
                 other => panic!("truncated at {len}: {other:?}"),
             }
         }
@@ -440,28 +359,69 @@ mod tests {
     #[test]
     fn foreign_newer_and_trailing_files_are_named() {
         let b = to_bytes(&model(2)).unwrap();
+        let foreign = |r: Result<NetModel, ModelFileError>| {
+            matches!(
+                r,
+                Err(ModelFileError::Container(CodecError::Foreign {
+                    kind: "model file",
+                    ..
+                }))
+            )
+        };
         let mut c = b.clone();
         c[0] = b'{';
-        assert_eq!(decode(&c), Err(ModelFileError::Foreign));
-        assert_eq!(
-            decode(b"state,x,y,phi,fx,fy,tau\n1,0,0,0,0,0,0\n"),
-            Err(ModelFileError::Foreign)
-        );
+        assert!(foreign(decode(&c)));
+        assert!(foreign(decode(b"state,x,y,phi,fx,fy,tau\n1,0,0,0,0,0,0\n")));
         let mut c = b.clone();
         c[8..12].copy_from_slice(&2u32.to_le_bytes());
+        let e = decode(&c).unwrap_err();
         assert_eq!(
-            decode(&c),
-            Err(ModelFileError::NewerVersion {
+            e,
+            ModelFileError::Container(CodecError::Newer {
+                kind: "model file",
                 found: 2,
                 supported: 1
             })
         );
+        assert!(e.to_string().contains("model file format version 2"), "{e}");
+        let mut c = b.clone();
+        c[8..12].copy_from_slice(&0u32.to_le_bytes());
+        assert_eq!(
+            decode(&c),
+            Err(ModelFileError::Container(CodecError::Older {
+                kind: "model file",
+                found: 0,
+                supported: 1
+            }))
+        );
         let mut c = b.clone();
         c.push(0);
-        assert_eq!(decode(&c), Err(ModelFileError::TrailingBytes(1)));
+        assert_eq!(
+            decode(&c),
+            Err(ModelFileError::Container(CodecError::Trailing {
+                kind: "model file",
+                extra: 1
+            }))
+        );
         let mut c = b.clone();
         c[12..20].copy_from_slice(&u64::MAX.to_le_bytes());
-        assert_eq!(decode(&c), Err(ModelFileError::TooLarge(u64::MAX)));
+        assert_eq!(
+            decode(&c),
+            Err(ModelFileError::Container(CodecError::TooLarge {
+                kind: "model file",
+                declared: u64::MAX,
+                limit: MAX_PAYLOAD as u64
+            }))
+        );
+        let mut c = b.clone();
+        let last = c.len() - 1;
+        c[last] ^= 1;
+        assert_eq!(
+            decode(&c),
+            Err(ModelFileError::Container(CodecError::Checksum {
+                kind: "model file"
+            }))
+        );
     }
 
     #[test]
@@ -480,7 +440,10 @@ mod tests {
         c.extend_from_slice(&body);
         c.extend_from_slice(&Sha256::digest(&c));
         assert!(
-            matches!(decode(&c), Err(ModelFileError::Decode(_))),
+            matches!(
+                decode(&c),
+                Err(ModelFileError::Container(CodecError::Corrupt { .. }))
+            ),
             "{:?}",
             decode(&c)
         );
@@ -528,15 +491,7 @@ mod tests {
             task_fingerprint: "ab".repeat(32),
             preset: "paper".into(),
         };
-        let enc = |p: &PayloadV1| {
-            let body = bincode::serde::encode_to_vec(p, config()).unwrap();
-            let mut out = MAGIC.to_vec();
-            out.extend_from_slice(&VERSION.to_le_bytes());
-            out.extend_from_slice(&(body.len() as u64).to_le_bytes());
-            out.extend_from_slice(&body);
-            out.extend_from_slice(&Sha256::digest(&out));
-            out
-        };
+        let enc = by_hand;
         assert!(matches!(
             decode(&enc(&body)),
             Err(ModelFileError::Invalid(_))

@@ -1,36 +1,34 @@
-//! Binary files: the one place in the workspace that encodes binary data
-//! (bincode 2 over serde), so the format can change here alone.
+//! Sample files: the [`SAMPLES`] format of the workspace's binary
+//! container ([`contact_codec`], which owns the header, the byte limits and
+//! the one place that encodes bincode).
 //!
-//! # Layout
+//! # Layout (version 1)
 //!
 //! | bytes | content                                             |
 //! |-------|-----------------------------------------------------|
-//! | 8     | magic number, naming the kind of file               |
+//! | 8     | magic number `CNTCTSMP`                              |
 //! | 4     | format version, `u32` little endian                 |
 //! | 8     | payload length in bytes, `u64` little endian         |
-//! | n     | payload: the value in bincode's standard encoding    |
+//! | n     | payload: task name, task fingerprint, the samples, in bincode's standard encoding |
 //!
-//! Decoding checks the magic number (a foreign file), the version (a file
-//! from a newer program), the declared length against the bytes there (a
-//! truncated file) and against a byte limit; bincode then runs with that
-//! limit, which caps every length it reads before it allocates.
+//! No checksum follows ([`Integrity::None`]): a damaged file is caught by
+//! the container's checks, the decoding and the checks against the task.
+//! Decoding checks the magic number (a foreign file), the version (exactly
+//! version 1), the declared length against the bytes there (a truncated
+//! file) and against [`SAMPLES_LIMIT`]; bincode then runs with a limit that
+//! follows the payload's size, which caps every length it reads before it
+//! allocates.
 //!
 //! Sample files ([`encode_samples`], [`decode_samples`]) also carry the
 //! task's fingerprint, so samples are never read against another task.
 
 use crate::sample::Sample;
+pub use contact_codec::CodecError;
+use contact_codec::{Format, Integrity};
 use contact_model::Task;
 use contact_model::contacts::N_EDGES;
 use serde::Serialize;
-use serde::de::DeserializeOwned;
 
-/// Bytes before the payload: magic, version, payload length.
-pub const HEADER_LEN: usize = 8 + 4 + 8;
-
-/// Magic number of sample files.
-pub const SAMPLES_MAGIC: [u8; 8] = *b"CNTCTSMP";
-/// Version of the sample file format this program writes and reads.
-pub const SAMPLES_VERSION: u32 = 1;
 /// Largest sample payload accepted, bytes (about 30 million samples).
 #[cfg(target_pointer_width = "64")]
 pub const SAMPLES_LIMIT: usize = 16 << 30;
@@ -38,75 +36,21 @@ pub const SAMPLES_LIMIT: usize = 16 << 30;
 #[cfg(not(target_pointer_width = "64"))]
 pub const SAMPLES_LIMIT: usize = 1 << 30;
 
-/// A binary file that cannot be written or read.
+/// The sample file format: magic `CNTCTSMP`, version 1, no checksum.
+pub const SAMPLES: Format = Format {
+    kind: "sample file",
+    magic: *b"CNTCTSMP",
+    version: 1,
+    max_payload: SAMPLES_LIMIT,
+    integrity: Integrity::None,
+};
+
+/// A sample file that cannot be written or read.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum CodecError {
-    /// Fewer bytes than the header or the declared payload need.
-    #[error("the file is truncated: {needed} bytes are needed, {found} are there")]
-    Truncated {
-        /// Bytes needed.
-        needed: u64,
-        /// Bytes present.
-        found: u64,
-    },
-    /// The magic number is not the expected one.
-    #[error(
-        "not a file of this kind: it starts with {:?} where {:?} is expected",
-        String::from_utf8_lossy(found),
-        String::from_utf8_lossy(expected)
-    )]
-    Foreign {
-        /// Magic number expected.
-        expected: [u8; 8],
-        /// First eight bytes found.
-        found: [u8; 8],
-    },
-    /// Written by a newer program.
-    #[error(
-        "format version {found} is newer than this program reads (version {supported}); use a newer program"
-    )]
-    Newer {
-        /// Version in the file.
-        found: u32,
-        /// Version this program reads.
-        supported: u32,
-    },
-    /// An older version that is no longer read.
-    #[error(
-        "format version {found} is older than this program reads (version {supported}); write the file again"
-    )]
-    Older {
-        /// Version in the file.
-        found: u32,
-        /// Version this program reads.
-        supported: u32,
-    },
-    /// The declared payload is larger than the limit.
-    #[error("the payload of {declared} bytes is larger than the limit of {limit} bytes")]
-    TooLarge {
-        /// Declared payload length.
-        declared: u64,
-        /// The limit.
-        limit: u64,
-    },
-    /// Bytes after the payload.
-    #[error("{extra} bytes follow the payload; the file is damaged")]
-    Trailing {
-        /// Extra bytes.
-        extra: u64,
-    },
-    /// The payload does not decode.
-    #[error("the payload is damaged: {message}")]
-    Corrupt {
-        /// The decoder's message.
-        message: String,
-    },
-    /// The value could not be encoded.
-    #[error("could not encode: {message}")]
-    Encode {
-        /// The encoder's message.
-        message: String,
-    },
+pub enum SampleFileError {
+    /// The container is damaged, foreign, of another version or too large.
+    #[error(transparent)]
+    Container(#[from] CodecError),
     /// A sample file of another task.
     #[error(
         "the samples were drawn for task {file_task:?} (fingerprint {file_fingerprint}), not for {task:?} (fingerprint {fingerprint})"
@@ -131,144 +75,6 @@ pub enum CodecError {
     },
 }
 
-/// `magic`, `version`, the payload length and `value` in bincode.
-pub fn encode_with_header<T: Serialize>(
-    magic: [u8; 8],
-    version: u32,
-    value: &T,
-) -> Result<Vec<u8>, CodecError> {
-    let payload =
-        bincode::serde::encode_to_vec(value, bincode::config::standard()).map_err(|e| {
-            CodecError::Encode {
-                message: e.to_string(),
-            }
-        })?;
-    let mut out = Vec::with_capacity(HEADER_LEN + payload.len());
-    out.extend_from_slice(&magic);
-    out.extend_from_slice(&version.to_le_bytes());
-    out.extend_from_slice(&(payload.len() as u64).to_le_bytes());
-    out.extend_from_slice(&payload);
-    Ok(out)
-}
-
-/// Check the header of `bytes` against `magic` and `LIMIT`; return the
-/// file's version and its payload (exactly the declared length).
-pub fn read_header<const LIMIT: usize>(
-    magic: [u8; 8],
-    bytes: &[u8],
-) -> Result<(u32, &[u8]), CodecError> {
-    let found_len = bytes.len() as u64;
-    let mut found = [0u8; 8];
-    let head = bytes.len().min(8);
-    found[..head].copy_from_slice(&bytes[..head]);
-    if found[..head] != magic[..head] {
-        return Err(CodecError::Foreign {
-            expected: magic,
-            found,
-        });
-    }
-    if bytes.len() < HEADER_LEN {
-        return Err(CodecError::Truncated {
-            needed: HEADER_LEN as u64,
-            found: found_len,
-        });
-    }
-    let mut v = [0u8; 4];
-    v.copy_from_slice(&bytes[8..12]);
-    let version = u32::from_le_bytes(v);
-    let mut n = [0u8; 8];
-    n.copy_from_slice(&bytes[12..20]);
-    let declared = u64::from_le_bytes(n);
-    if declared > LIMIT as u64 {
-        return Err(CodecError::TooLarge {
-            declared,
-            limit: LIMIT as u64,
-        });
-    }
-    let rest = &bytes[HEADER_LEN..];
-    let have = rest.len() as u64;
-    if have < declared {
-        return Err(CodecError::Truncated {
-            needed: HEADER_LEN as u64 + declared,
-            found: found_len,
-        });
-    }
-    if have > declared {
-        return Err(CodecError::Trailing {
-            extra: have - declared,
-        });
-    }
-    Ok((version, rest))
-}
-
-/// Decode a payload with bincode, every length capped before allocation:
-/// by `LIMIT` bytes, and by a small multiple of the payload's own size (a
-/// valid payload never declares more than it holds, while a corrupt length
-/// must not make the decoder allocate gigabytes).
-pub fn decode_payload<T: DeserializeOwned, const LIMIT: usize>(
-    payload: &[u8],
-) -> Result<T, CodecError> {
-    // bincode's limit is a type parameter: take the smallest bucket that
-    // holds 4 times the payload, or LIMIT itself if that is smaller
-    let want = payload.len().saturating_mul(4);
-    macro_rules! bucket {
-        ($($b:expr),*) => {{
-            $(
-                if $b < LIMIT && want <= $b {
-                    return decode_at::<T, { $b }>(payload);
-                }
-            )*
-            decode_at::<T, LIMIT>(payload)
-        }};
-    }
-    bucket!(
-        1 << 12,
-        1 << 16,
-        1 << 20,
-        1 << 24,
-        1 << 28,
-        1 << 30,
-        1 << 32
-    )
-}
-
-fn decode_at<T: DeserializeOwned, const BUCKET: usize>(payload: &[u8]) -> Result<T, CodecError> {
-    let config = bincode::config::standard().with_limit::<BUCKET>();
-    let (value, used) =
-        bincode::serde::decode_from_slice(payload, config).map_err(|e| CodecError::Corrupt {
-            message: e.to_string(),
-        })?;
-    if used != payload.len() {
-        return Err(CodecError::Corrupt {
-            message: format!("the value ends after {used} of {} bytes", payload.len()),
-        });
-    }
-    Ok(value)
-}
-
-/// Decode a file written by [`encode_with_header`] with this `magic` and
-/// exactly this `version`, reading at most `LIMIT` payload bytes.
-pub fn decode_with_header<T: DeserializeOwned, const LIMIT: usize>(
-    magic: [u8; 8],
-    version: u32,
-    bytes: &[u8],
-) -> Result<T, CodecError> {
-    let (found, payload) = read_header::<LIMIT>(magic, bytes)?;
-    if found > version {
-        return Err(CodecError::Newer {
-            found,
-            supported: version,
-        });
-    }
-    if found < version {
-        return Err(CodecError::Older {
-            found,
-            supported: version,
-        });
-    }
-    decode_payload::<T, LIMIT>(payload)
-}
-
 #[derive(Serialize, serde::Deserialize)]
 struct SamplesPayload {
     task: String,
@@ -284,22 +90,21 @@ struct SamplesPayloadRef<'a> {
 }
 
 /// A sample file: `samples` of `task`, with its name and fingerprint.
-pub fn encode_samples(task: &Task, samples: &[Sample]) -> Result<Vec<u8>, CodecError> {
+pub fn encode_samples(task: &Task, samples: &[Sample]) -> Result<Vec<u8>, SampleFileError> {
     let payload = SamplesPayloadRef {
         task: &task.name,
         fingerprint: task.fingerprint(),
         samples,
     };
-    encode_with_header(SAMPLES_MAGIC, SAMPLES_VERSION, &payload)
+    Ok(SAMPLES.encode(&payload)?)
 }
 
 /// Read a sample file of `task`: the fingerprint must be `task`'s, and
 /// every sample must fit the task (state, vertex and edge indices).
-pub fn decode_samples(bytes: &[u8], task: &Task) -> Result<Vec<Sample>, CodecError> {
-    let p: SamplesPayload =
-        decode_with_header::<_, SAMPLES_LIMIT>(SAMPLES_MAGIC, SAMPLES_VERSION, bytes)?;
+pub fn decode_samples(bytes: &[u8], task: &Task) -> Result<Vec<Sample>, SampleFileError> {
+    let p: SamplesPayload = SAMPLES.decode(bytes)?;
     if p.fingerprint != task.fingerprint() {
-        return Err(CodecError::OtherTask {
+        return Err(SampleFileError::OtherTask {
             file_task: p.task,
             file_fingerprint: p.fingerprint,
             task: task.name.clone(),
@@ -309,7 +114,7 @@ pub fn decode_samples(bytes: &[u8], task: &Task) -> Result<Vec<Sample>, CodecErr
     let n_states = task.states().len();
     let n_vertices = task.n_vertices();
     for (index, s) in p.samples.iter().enumerate() {
-        let bad = |message: String| CodecError::Invalid { index, message };
+        let bad = |message: String| SampleFileError::Invalid { index, message };
         if s.state.0 >= n_states {
             return Err(bad(format!(
                 "state index {} (the task has {n_states} states)",
@@ -341,6 +146,7 @@ pub fn decode_samples(bytes: &[u8], task: &Task) -> Result<Vec<Sample>, CodecErr
 mod tests {
     use super::*;
     use crate::Simulator;
+    use contact_codec::HEADER_LEN;
 
     fn task() -> Task {
         let text = include_str!("../../../data/tasks/block-corner.toml");
@@ -364,34 +170,57 @@ mod tests {
         // truncated anywhere
         for cut in [0, 5, 12, HEADER_LEN, good.len() - 1] {
             let e = decode_samples(&good[..cut], &t).unwrap_err();
-            assert!(matches!(e, CodecError::Truncated { .. }), "cut {cut}: {e}");
+            assert!(
+                matches!(e, SampleFileError::Container(CodecError::Truncated { .. })),
+                "cut {cut}: {e}"
+            );
         }
         // foreign
         let e = decode_samples(b"PK\x03\x04 this is a zip file", &t).unwrap_err();
-        assert!(matches!(e, CodecError::Foreign { .. }), "{e}");
-        // newer
-        let mut newer = good.clone();
-        newer[8..12].copy_from_slice(&7u32.to_le_bytes());
-        assert_eq!(
-            decode_samples(&newer, &t).unwrap_err(),
-            CodecError::Newer {
-                found: 7,
-                supported: 1
-            }
+        assert!(
+            matches!(e, SampleFileError::Container(CodecError::Foreign { .. })),
+            "{e}"
         );
+        assert!(e.to_string().starts_with("not a sample file"), "{e}");
+        // newer, older
+        for (v, e) in [
+            (
+                7,
+                CodecError::Newer {
+                    kind: "sample file",
+                    found: 7,
+                    supported: 1,
+                },
+            ),
+            (
+                0,
+                CodecError::Older {
+                    kind: "sample file",
+                    found: 0,
+                    supported: 1,
+                },
+            ),
+        ] {
+            let mut other = good.clone();
+            other[8..12].copy_from_slice(&(v as u32).to_le_bytes());
+            assert_eq!(
+                decode_samples(&other, &t).unwrap_err(),
+                SampleFileError::Container(e)
+            );
+        }
         // trailing bytes
         let mut long = good.clone();
         long.push(0);
         assert!(matches!(
             decode_samples(&long, &t).unwrap_err(),
-            CodecError::Trailing { extra: 1 }
+            SampleFileError::Container(CodecError::Trailing { extra: 1, .. })
         ));
         // a declared length beyond the limit is refused before anything is read
         let mut huge = good[..HEADER_LEN].to_vec();
         huge[12..20].copy_from_slice(&u64::MAX.to_le_bytes());
         assert!(matches!(
             decode_samples(&huge, &t).unwrap_err(),
-            CodecError::TooLarge { .. }
+            SampleFileError::Container(CodecError::TooLarge { .. })
         ));
         // another task
         let mut spec = t.spec().clone();
@@ -399,23 +228,27 @@ mod tests {
         let other = Task::from_spec(spec, "other.toml").expect("valid");
         assert!(matches!(
             decode_samples(&good, &other).unwrap_err(),
-            CodecError::OtherTask { .. }
+            SampleFileError::OtherTask { .. }
         ));
     }
 
     #[test]
-    fn a_huge_declared_sequence_length_does_not_allocate() {
-        // payload: a Vec<u64> claiming 2^60 elements, then nothing
-        let mut payload = vec![0xFF];
-        payload.extend_from_slice(&(1u64 << 60).to_le_bytes());
-        let mut bytes = SAMPLES_MAGIC.to_vec();
-        bytes.extend_from_slice(&1u32.to_le_bytes());
-        bytes.extend_from_slice(&(payload.len() as u64).to_le_bytes());
-        bytes.extend_from_slice(&payload);
-        let e = decode_with_header::<Vec<u64>, 1024>(SAMPLES_MAGIC, 1, &bytes).unwrap_err();
-        assert!(matches!(e, CodecError::Corrupt { .. }), "{e}");
-        let e = decode_with_header::<String, 1024>(SAMPLES_MAGIC, 1, &bytes).unwrap_err();
-        assert!(matches!(e, CodecError::Corrupt { .. }), "{e}");
+    fn the_layout_is_the_containers_with_the_sample_magic_and_version_1() {
+        let t = task();
+        let s = Simulator::new(&t).balanced(1, 2).expect("simulates");
+        let bytes = encode_samples(&t, &s).expect("encodes");
+        assert_eq!(&bytes[..8], b"CNTCTSMP");
+        assert_eq!(bytes[8..12], 1u32.to_le_bytes());
+        let declared = u64::from_le_bytes(bytes[12..20].try_into().expect("8 bytes"));
+        assert_eq!(declared as usize, bytes.len() - HEADER_LEN, "no trailer");
+        let payload = SamplesPayloadRef {
+            task: &t.name,
+            fingerprint: t.fingerprint(),
+            samples: &s,
+        };
+        let body =
+            bincode::serde::encode_to_vec(&payload, bincode::config::standard()).expect("encodes");
+        assert_eq!(bytes[HEADER_LEN..], body[..]);
     }
 
     #[test]
@@ -447,7 +280,7 @@ mod tests {
         let task = contact_model::Task::from_toml_str(text, "block-corner.toml").unwrap();
         assert!(matches!(
             decode_samples(&bytes, &task),
-            Err(CodecError::Corrupt { .. })
+            Err(SampleFileError::Container(CodecError::Corrupt { .. }))
         ));
     }
 }
