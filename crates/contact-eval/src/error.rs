@@ -35,6 +35,9 @@ pub enum EvalError {
         /// Second length.
         right: usize,
     },
+    /// A confusion matrix could not be built or combined.
+    #[error(transparent)]
+    Confusion(#[from] contact_nn::ConfusionError),
     /// An input is too small or otherwise unusable.
     #[error("{0}")]
     Input(String),

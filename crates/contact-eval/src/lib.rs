@@ -35,7 +35,7 @@
 //! m.add(StateIndex(0), Some(StateIndex(1))).unwrap();
 //! m.add(StateIndex(1), Some(StateIndex(1))).unwrap();
 //! assert_eq!(m.percent()[1][0], 50.0); // row: decision 2; column: true state 1
-//! assert!((m.misclassification().overall - 1.0 / 3.0).abs() < 1e-12);
+//! assert!((m.misclassification() - 1.0 / 3.0).abs() < 1e-12);
 //!
 //! struct Highest;
 //! impl Scorer for Highest {

@@ -27,15 +27,15 @@ fn non_contiguous_confusions_follow_the_task_contiguity() {
     m.add(one, Some(idx(&task, 5))).unwrap();
     // state 9 called 4: contiguous (the seated block touches everything)
     m.add(idx(&task, 9), Some(idx(&task, 4))).unwrap();
-    let nc = m.non_contiguous(st).unwrap();
+    let nc = m.non_contiguous_rates(st).unwrap();
     assert_eq!(nc.per_state[one.0], Some(0.5));
     assert_eq!(nc.per_state[idx(&task, 9).0], Some(0.0));
     assert!((nc.overall - 2.0 / 5.0).abs() < 1e-12);
-    let mis = m.misclassification();
+    let mis = m.misclassification_rates();
     assert_eq!(mis.per_state[one.0], Some(0.75));
     // the wrong task size is an error
     let other = ConfusionMatrix::new(3).unwrap();
-    assert!(other.non_contiguous(st).is_err());
+    assert!(other.non_contiguous_rates(st).is_err());
 }
 
 /// Answers the set of all states, undecided: a stand-in for a (useless but

@@ -9,7 +9,7 @@
 use contact_model::{LabelledSample, Task};
 use contact_nn::estimator::{SampleSets, cost_matrix};
 use contact_nn::train::Loss;
-use contact_nn::{Confusion, Preset, train_net};
+use contact_nn::{ConfusionMatrix, Preset, train_net};
 use contact_sim::Simulator;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -45,7 +45,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                     test: None,
                 };
                 let t = train_net(&task, sets, &cfg, "modern", seed, &mut |_| {})?;
-                let c = Confusion::of(&t.estimator, &test);
+                let c = ConfusionMatrix::of(&t.estimator, &test);
                 mis += c.misclassification();
                 nc += c.noncontiguous_rate(&task);
             }

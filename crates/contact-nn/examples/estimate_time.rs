@@ -4,7 +4,7 @@
 //! `cargo run --release -p contact-nn --example estimate_time -- TASK MODEL TEST.csv`
 
 use contact_model::{Estimator, Task};
-use contact_nn::{Confusion, NetEstimator, model_file};
+use contact_nn::{ConfusionMatrix, NetEstimator, model_file};
 use std::hint::black_box;
 use std::time::Instant;
 
@@ -18,7 +18,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let est = NetEstimator::new(model, &task)?;
     let file = std::io::BufReader::new(std::fs::File::open(&args[3])?);
     let test = contact_sim::format::read_labelled(file, &task)?;
-    let mis = Confusion::of(&est, &test).misclassification();
+    let mis = ConfusionMatrix::of(&est, &test).misclassification();
     // best of 5 rounds of 1000 passes over the test set
     let mut best = f64::INFINITY;
     for _ in 0..5 {

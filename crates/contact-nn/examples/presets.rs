@@ -5,7 +5,7 @@
 
 use contact_model::Task;
 use contact_nn::estimator::SampleSets;
-use contact_nn::{Confusion, Preset, train_net};
+use contact_nn::{ConfusionMatrix, Preset, train_net};
 use contact_sim::Simulator;
 use std::time::Instant;
 
@@ -55,8 +55,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let t0 = Instant::now();
         let t = train_net(&task, sets, &cfg, preset.name(), seed, &mut |_| {})?;
         let ms = t0.elapsed().as_secs_f64() * 1e3;
-        let c = Confusion::of(&t.estimator, &test);
-        let tr = Confusion::of(&t.estimator, &train);
+        let c = ConfusionMatrix::of(&t.estimator, &test);
+        let tr = ConfusionMatrix::of(&t.estimator, &train);
         println!(
             "{:<8} {:>10.4} {:>10.4} {:>12.4} {:>8} {:>10?} {:>10.1}",
             preset.name(),

@@ -424,65 +424,7 @@ impl Scorer for NetEstimator {
     }
 }
 
-/// A confusion matrix: `counts[t][d]` samples of true state `t` decided as
-/// `d` (the paper's Figure 6 shows its columns as percentages).
-#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub struct Confusion {
-    /// `counts[true][decided]`.
-    pub counts: Vec<Vec<u64>>,
-}
-
-impl Confusion {
-    /// Count the decisions of `est` on `samples` (a non-finite sample
-    /// counts as misclassified, into no column).
-    pub fn of(est: &NetEstimator, samples: &[LabelledSample]) -> Confusion {
-        let n = est.model.states.len();
-        let mut counts = vec![vec![0u64; n]; n];
-        for s in samples {
-            if let (Ok(d), true) = (est.decide(&s.sensed), s.state.0 < n) {
-                counts[s.state.0][d.0] += 1;
-            }
-        }
-        Confusion { counts }
-    }
-
-    /// Fraction of samples decided wrongly.
-    pub fn misclassification(&self) -> f64 {
-        let total: u64 = self.counts.iter().flatten().sum();
-        let right: u64 = (0..self.counts.len()).map(|i| self.counts[i][i]).sum();
-        if total == 0 {
-            0.0
-        } else {
-            (total - right) as f64 / total as f64
-        }
-    }
-
-    /// Fraction of samples decided as a state not contiguous with (and not
-    /// equal to) the true one: the confusions the paper calls serious.
-    pub fn noncontiguous_rate(&self, task: &Task) -> f64 {
-        let st = task.states();
-        let total: u64 = self.counts.iter().flatten().sum();
-        let mut bad = 0;
-        for (t, row) in self.counts.iter().enumerate() {
-            for (d, &c) in row.iter().enumerate() {
-                if t != d
-                    && t < st.len()
-                    && d < st.len()
-                    && !st.contiguous(StateIndex(t), StateIndex(d))
-                {
-                    bad += c;
-                }
-            }
-        }
-        if total == 0 {
-            0.0
-        } else {
-            bad as f64 / total as f64
-        }
-    }
-}
-
 /// Test misclassification of a net's decisions on `samples` (0..1).
 pub fn misclassification(est: &NetEstimator, samples: &[LabelledSample]) -> f64 {
-    Confusion::of(est, samples).misclassification()
+    crate::confusion::ConfusionMatrix::of(est, samples).misclassification()
 }

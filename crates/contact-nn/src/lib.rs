@@ -18,6 +18,9 @@
 //!   encodes bytes).
 //! * [`estimator`]: the thin contact layer: samples to inputs, outputs to
 //!   states, the two presets, the contiguity cost matrix, [`NetEstimator`].
+//! * [`confusion`]: the workspace's confusion matrix (paper orientation,
+//!   undecided row, rates per state), contact-facing like [`estimator`];
+//!   `contact-eval`'s metrics use it.
 //! * [`sweep`]: the paper's model selection (hidden neurons, training-set
 //!   size) as library functions.
 //!
@@ -88,6 +91,7 @@
 //! assert!(e.decision.is_some()); // the net always answers one state
 //! ```
 
+pub mod confusion;
 pub mod estimator;
 pub mod init;
 pub mod mlp;
@@ -98,9 +102,12 @@ pub mod sweep;
 pub mod tanh;
 pub mod train;
 
+/// The former name of [`ConfusionMatrix`], kept while `contact-cli`'s
+/// `train` still uses it.
+pub use confusion::ConfusionMatrix as Confusion;
+pub use confusion::{ClassificationSummary, ConfusionError, ConfusionMatrix, Rates};
 pub use estimator::{
-    Confusion, NetError, NetEstimator, NetModel, Preset, StateLabel, TrainedNet, cost_matrix,
-    train_net,
+    NetError, NetEstimator, NetModel, Preset, StateLabel, TrainedNet, cost_matrix, train_net,
 };
 pub use mlp::{Mlp, OutputKind, Shape};
 pub use model_file::ModelFileError;

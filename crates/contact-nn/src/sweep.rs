@@ -8,7 +8,8 @@
 //! are collected in configuration order, so the results are the same on
 //! any number of threads. No timing goes into the results for that reason.
 
-use crate::estimator::{Confusion, NetError, SampleSets, train_net};
+use crate::confusion::ConfusionMatrix;
+use crate::estimator::{NetError, SampleSets, train_net};
 use crate::train::{StopReason, TrainConfig};
 use contact_model::{LabelledSample, Task};
 use rand::{RngExt, SeedableRng};
@@ -175,8 +176,8 @@ pub fn run(task: &Task, data: SweepData<'_>, spec: &SweepSpec) -> Result<SweepRe
                 test: None,
             };
             let t = train_net(task, sets, &cfg, &spec.preset, seed, &mut |_| {})?;
-            let test = Confusion::of(&t.estimator, data.test);
-            let train_c = Confusion::of(&t.estimator, &train);
+            let test = ConfusionMatrix::of(&t.estimator, data.test);
+            let train_c = ConfusionMatrix::of(&t.estimator, &train);
             Ok(SweepRun {
                 hidden,
                 train_size,

@@ -9,7 +9,7 @@ use contact_model::{Estimator, LabelledSample, Scorer, SensedSample, Task};
 use contact_nn::estimator::{NetEstimator, SampleSets};
 use contact_nn::model_file::{self, ModelFileError};
 use contact_nn::train::Algorithm;
-use contact_nn::{Confusion, Preset, StopReason, train_net};
+use contact_nn::{ConfusionMatrix, Preset, StopReason, train_net};
 
 fn trained(task: &Task, epochs: usize) -> (contact_nn::TrainedNet, Vec<LabelledSample>) {
     let train = samples(task, 112, 11);
@@ -31,7 +31,7 @@ fn trained(task: &Task, epochs: usize) -> (contact_nn::TrainedNet, Vec<LabelledS
 fn paper_net_beats_chance_by_far_on_an_independent_test_set() {
     let task = task();
     let (t, test) = trained(&task, 300);
-    let c = Confusion::of(&t.estimator, &test);
+    let c = ConfusionMatrix::of(&t.estimator, &test);
     let mis = c.misclassification();
     // chance is 8/9; the paper reports 8% after full training
     assert!(mis < 0.4, "test misclassification {mis}");
@@ -137,7 +137,7 @@ fn both_presets_fully_trained_come_near_the_papers_eight_percent() {
             test: Some(&test),
         };
         let t = train_net(&task, sets, &cfg, preset.name(), 1, &mut |_| {}).unwrap();
-        let c = Confusion::of(&t.estimator, &test);
+        let c = ConfusionMatrix::of(&t.estimator, &test);
         eprintln!(
             "{}: test {:.4}, non-contiguous {:.4}",
             preset.name(),

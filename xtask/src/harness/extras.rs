@@ -140,7 +140,7 @@ pub fn task_change(
         train_modern_s: modern.secs,
         analytic_soundness_violations: a.candidates.soundness_violations(),
         analytic_unambiguous_fraction: a.candidates.overall().fractions().correct_unambiguous,
-        net_paper_misclassification: net.decision.misclassification().overall,
+        net_paper_misclassification: net.decision.misclassification(),
         stale_net_misclassification: stale_wrong as f64 / test.len().max(1) as f64,
         test_samples: test.len(),
     })
@@ -170,8 +170,8 @@ pub fn scaling(task: &Task, plan: &Plan, seed: u64) -> Result<Vec<ScalingPoint>,
                 analytic_unambiguous: af.correct_unambiguous,
                 analytic_soundness_violations: a.candidates.soundness_violations(),
                 analytic_mean_set_size: af.mean_set_size,
-                net_misclassification: nv.decision.misclassification().overall,
-                hybrid_misclassification: hv.decision.misclassification().overall,
+                net_misclassification: nv.decision.misclassification(),
+                hybrid_misclassification: hv.decision.misclassification(),
                 samples: test.len(),
             })
         })

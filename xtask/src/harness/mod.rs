@@ -37,6 +37,9 @@ pub enum HarnessError {
     /// Metrics, figures or report.
     #[error("{0}")]
     Eval(#[from] EvalError),
+    /// A confusion matrix does not fit the task.
+    #[error("{0}")]
+    Confusion(#[from] contact_nn::ConfusionError),
     /// Training a net.
     #[error("training: {0}")]
     Net(#[from] NetError),

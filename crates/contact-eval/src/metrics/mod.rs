@@ -44,45 +44,11 @@ fn check_index(s: StateIndex, n_states: usize) -> Result<(), EvalError> {
     }
 }
 
-/// A rate per state and aggregated, as fractions.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Rates {
-    /// One rate per state in [`StateIndex`] order; `None` for a state with
-    /// no samples.
-    pub per_state: Vec<Option<f64>>,
-    /// Mean of the per-state rates over the states that have samples.
-    pub mean_over_states: f64,
-    /// Events over all samples.
-    pub overall: f64,
-}
-
-impl Rates {
-    /// Rates from per-state event and sample counts.
-    pub fn from_counts(events: &[u64], samples: &[u64]) -> Rates {
-        let per_state: Vec<Option<f64>> = events
-            .iter()
-            .zip(samples)
-            .map(|(&e, &n)| (n > 0).then(|| e as f64 / n as f64))
-            .collect();
-        let present: Vec<f64> = per_state.iter().flatten().copied().collect();
-        let mean_over_states = if present.is_empty() {
-            0.0
-        } else {
-            present.iter().sum::<f64>() / present.len() as f64
-        };
-        let (e, n): (u64, u64) = (events.iter().sum(), samples.iter().sum());
-        Rates {
-            per_state,
-            mean_over_states,
-            overall: if n == 0 { 0.0 } else { e as f64 / n as f64 },
-        }
-    }
-}
-
-mod confusion;
 mod sets;
 
-pub use confusion::{ClassificationSummary, ConfusionMatrix};
+/// The confusion matrix and its rates are `contact-nn`'s (the one
+/// confusion type of the workspace, shared with the net's sweeps).
+pub use contact_nn::confusion::{ClassificationSummary, ConfusionMatrix, Rates};
 pub use sets::{SetCounts, SetFractions, SetMetrics, SetSummary};
 
 /// Everything measured of one estimator on one labelled set: its decision
@@ -244,7 +210,7 @@ mod tests {
         let mut m = ConfusionMatrix::new(2).unwrap();
         assert!(matches!(
             m.add(s(2), None),
-            Err(EvalError::StateOutOfRange { index: 2, .. })
+            Err(contact_nn::ConfusionError::StateOutOfRange { index: 2, .. })
         ));
         assert!(m.add(s(0), Some(s(5))).is_err());
         let mut sm = SetMetrics::new(2).unwrap();
