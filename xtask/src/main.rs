@@ -6,6 +6,7 @@
 mod harness;
 mod regression;
 mod reproduce;
+mod seeds;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;

@@ -8,7 +8,7 @@
 //! | `test`       | 30             | the paper's independent test set (Figure 6's percentages are multiples of 1/30) |
 //! | `test-large` | 10,000 (1,000 with `--quick`) | tight confidence intervals for the comparison |
 //!
-//! Each set has its own seed, derived from `--seed` (see [`set_seed`]), and
+//! Each set has its own seed, derived from `--seed` (see [`crate::seeds::derive_seed`], stream = the set's index), and
 //! is written as CSV with the truth columns, plus `manifest.json`
 //! describing all of them. Files in the output folder are replaced: it is
 //! a build output.
@@ -18,6 +18,7 @@
 //! SVG figures beside them (see `docs/results.md`).
 
 use crate::harness::{self, HarnessError, Plan, Progress, RunSpec, Sets};
+use crate::seeds::derive_seed;
 use contact_eval::report::{Outputs, Results};
 use contact_model::Task;
 use contact_sim::format::SampleWriter;
@@ -124,16 +125,6 @@ pub fn paper_sets(quick: bool) -> Vec<SetSpec> {
             index: 3,
         },
     ]
-}
-
-/// Seed of set `index` under base seed `seed`: one SplitMix64 step of
-/// `seed + index * golden`, so sets of neighbouring base seeds do not share
-/// seeds.
-pub fn set_seed(seed: u64, index: u64) -> u64 {
-    let mut z = seed.wrapping_add(index.wrapping_add(1).wrapping_mul(0x9E37_79B9_7F4A_7C15));
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
 }
 
 #[derive(Serialize)]
@@ -320,7 +311,7 @@ fn write_sets(
     let mut written = Vec::new();
     let mut all = Vec::new();
     for set in sets {
-        let s = set_seed(seed, set.index);
+        let s = derive_seed(seed, set.index);
         let samples = sim.balanced(set.per_state, s)?;
         let path = out.join(format!("{}.csv", set.name));
         let mut failure = None;
@@ -352,16 +343,6 @@ fn write_sets(
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn set_seeds_differ_between_sets_and_base_seeds() {
-        let mut seen = std::collections::BTreeSet::new();
-        for base in 0..50 {
-            for i in 0..4 {
-                assert!(seen.insert(set_seed(base, i)), "seed {base}/{i} repeats");
-            }
-        }
-    }
 
     #[test]
     fn the_training_set_is_the_papers_thousand_rounded_up_to_balanced() {

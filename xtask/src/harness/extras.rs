@@ -2,8 +2,8 @@
 //! sweeps, the cost of changing the task, and the uncertainty scaling.
 
 use super::nets::{HIDDEN, train_on};
-use super::{HarnessError, Plan, Sets, median_secs, seeds, simulate};
-use crate::reproduce::set_seed;
+use super::{HarnessError, Plan, Sets, median_secs, simulate};
+use crate::seeds::{self, derive_seed};
 use contact_domains::AnalyticEstimator;
 use contact_eval::HybridEstimator;
 use contact_eval::metrics::evaluate_par;
@@ -20,9 +20,9 @@ use std::time::Instant;
 /// test misclassification on the large test set.
 pub fn sweeps(task: &Task, sets: &Sets, plan: &Plan, seed: u64) -> Result<Sweeps, HarnessError> {
     let n = task.states().len();
-    let pool = simulate(task, plan.pool_per_state, set_seed(seed, seeds::POOL))?;
+    let pool = simulate(task, plan.pool_per_state, derive_seed(seed, seeds::POOL))?;
     let seeds: Vec<u64> = (0..plan.sweep_seeds as u64)
-        .map(|k| set_seed(seed, seeds::SWEEP + k))
+        .map(|k| derive_seed(seed, seeds::SWEEP + k))
         .collect();
     let config = Preset::Paper.config(task, HIDDEN)?;
     let data = SweepData {
@@ -111,7 +111,7 @@ pub fn task_change(
     let n = task.states().len();
     let domains_s = median_secs(21, || AnalyticEstimator::new(&task));
     let analytic = AnalyticEstimator::new(&task);
-    let s = |k: u64| set_seed(seed, seeds::TASK_CHANGE + k);
+    let s = |k: u64| derive_seed(seed, seeds::TASK_CHANGE + k);
     let t0 = Instant::now();
     let train = simulate(&task, 112, s(0))?;
     let validation = simulate(&task, 112, s(1))?;
@@ -155,7 +155,7 @@ pub fn scaling(task: &Task, plan: &Plan, seed: u64) -> Result<Vec<ScalingPoint>,
         .enumerate()
         .map(|(k, &factor)| {
             let t = task.with_uncertainty_scaled(factor)?;
-            let s = |j: u64| set_seed(seed, seeds::SCALING + 4 * k as u64 + j);
+            let s = |j: u64| derive_seed(seed, seeds::SCALING + 4 * k as u64 + j);
             let train = simulate(&t, 112, s(0))?;
             let test = simulate(&t, plan.side_test_per_state, s(1))?;
             let analytic = AnalyticEstimator::new(&t);

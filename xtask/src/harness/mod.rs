@@ -5,7 +5,7 @@
 //! with the Figure 3 panels. No file I/O here (the caller writes).
 //!
 //! Every random process takes a seed derived from the base seed with
-//! [`crate::reproduce::set_seed`], so the same seed gives the same numbers
+//! [`crate::seeds::derive_seed`], so the same seed gives the same numbers
 //! on any thread count (wall-clock timings aside).
 
 mod extras;
@@ -14,7 +14,7 @@ mod progress;
 
 pub use progress::Progress;
 
-use crate::reproduce::set_seed;
+use crate::seeds::{self, derive_seed};
 use contact_domains::AnalyticEstimator;
 use contact_eval::bayes::{KnnConfig, knn_bayes_samples};
 use contact_eval::figures::{Figure3Config, fig3::Figure3File, figure3};
@@ -118,25 +118,6 @@ impl Plan {
             }
         }
     }
-}
-
-/// Seed indices of the harness's random processes (the data sets of
-/// `reproduce` use 0 to 3).
-pub mod seeds {
-    /// The Bayes-limit set.
-    pub const BAYES: u64 = 10;
-    /// The sweeps' training pool.
-    pub const POOL: u64 = 11;
-    /// Training of the paper-preset net.
-    pub const NET_PAPER: u64 = 12;
-    /// Training of the modern-preset net.
-    pub const NET_MODERN: u64 = 13;
-    /// Sweep seeds start here.
-    pub const SWEEP: u64 = 20;
-    /// The second task's sets and nets.
-    pub const TASK_CHANGE: u64 = 40;
-    /// The uncertainty-scaling sets and nets (one block per factor).
-    pub const SCALING: u64 = 60;
 }
 
 /// Timing rounds over all methods.
@@ -273,14 +254,14 @@ pub fn run(
         task,
         nets::Which::Paper,
         sets,
-        set_seed(spec.seed, seeds::NET_PAPER),
+        derive_seed(spec.seed, seeds::NET_PAPER),
     )?;
     progress.step("training the modern-preset net");
     let modern_net = nets::train(
         task,
         nets::Which::Modern,
         sets,
-        set_seed(spec.seed, seeds::NET_MODERN),
+        derive_seed(spec.seed, seeds::NET_MODERN),
     )?;
     let net_paper = nets::result(task, &paper_net, sets, &allowed)?;
     let net_modern = nets::result(task, &modern_net, sets, &allowed)?;
@@ -328,7 +309,7 @@ pub fn run(
     let bayes_set = simulate(
         task,
         plan.bayes_per_state,
-        set_seed(spec.seed, seeds::BAYES),
+        derive_seed(spec.seed, seeds::BAYES),
     )?;
     let bayes_limit = knn_bayes_samples(&bayes_set, n, &KnnConfig::default())?;
 
@@ -428,7 +409,7 @@ mod tests {
         let seed = 5;
         let mut sets: Vec<Vec<LabelledSample>> = specs
             .iter()
-            .map(|s| simulate(&task, s.per_state, set_seed(seed, s.index)).unwrap())
+            .map(|s| simulate(&task, s.per_state, derive_seed(seed, s.index)).unwrap())
             .collect();
         let sets = Sets {
             large: sets.pop().unwrap(),
