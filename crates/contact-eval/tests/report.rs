@@ -97,6 +97,11 @@ fn report_puts_the_paper_beside_ours_in_every_section() {
     assert!(md.contains("equals the paper's Figure 6 (left) cell for cell"));
     // 15 is within one standard error of the best: agreement stated
     assert!(md.contains("Rule: agreement when 15 is among those: **agrees**"));
+    // the fixture's sweep by the rule: 15, 25 and 40 within one standard
+    // error of the least error (25); the rule picks 15
+    assert_eq!(r.sweeps.best_hidden, 25);
+    assert_eq!(r.sweeps.hidden_near_best, vec![15, 25, 40]);
+    assert!(md.contains("within one standard error of it: 15, 25, 40 (the one-standard-error rule picks the smallest, 15)"));
 }
 
 #[test]

@@ -70,24 +70,7 @@ pub fn sweeps(task: &Task, sets: &Sets, plan: &Plan, seed: u64) -> Result<Sweeps
     };
     let hidden = points(&hidden, true);
     let train_size = points(&sizes, false);
-    let best = hidden
-        .iter()
-        .min_by(|a, b| a.mean.total_cmp(&b.mean))
-        .cloned()
-        .unwrap_or_else(|| SweepPoint::from_values(HIDDEN as f64, vec![]));
-    let se = best.sd / (plan.sweep_seeds.max(1) as f64).sqrt();
-    Ok(Sweeps {
-        seeds: plan.sweep_seeds,
-        preset: "paper".into(),
-        best_hidden: best.x as usize,
-        hidden_near_best: hidden
-            .iter()
-            .filter(|p| p.mean <= best.mean + se)
-            .map(|p| p.x as usize)
-            .collect(),
-        hidden,
-        train_size,
-    })
+    Ok(Sweeps::new(plan.sweep_seeds, "paper", hidden, train_size))
 }
 
 fn load(path: &Path) -> Result<Task, HarnessError> {

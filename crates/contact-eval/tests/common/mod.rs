@@ -185,16 +185,15 @@ pub fn results() -> Results {
             stale_net_misclassification: 0.4,
             test_samples: 2700,
         },
-        sweeps: Sweeps {
-            seeds: 3,
-            preset: "paper".into(),
-            hidden: sweep(&[3.0, 6.0, 10.0, 15.0, 25.0, 40.0], &|h| {
+        // best_hidden and hidden_near_best by the library's rule
+        sweeps: Sweeps::new(
+            3,
+            "paper",
+            sweep(&[3.0, 6.0, 10.0, 15.0, 25.0, 40.0], &|h| {
                 0.06 + 0.3 / h + 0.0005 * h
             }),
-            train_size: sweep(&[100.0, 200.0, 300.0, 1000.0, 3000.0], &|n| 0.06 + 20.0 / n),
-            best_hidden: 25,
-            hidden_near_best: vec![15, 25],
-        },
+            sweep(&[100.0, 200.0, 300.0, 1000.0, 3000.0], &|n| 0.06 + 20.0 / n),
+        ),
         uncertainty_scaling: [0.5, 1.0, 2.0, 4.0]
             .iter()
             .map(|&f| ScalingPoint {

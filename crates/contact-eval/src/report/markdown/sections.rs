@@ -150,10 +150,11 @@ pub(super) fn write_sweeps(o: &mut String, r: &Results) -> std::fmt::Result {
         writeln!(
             o,
             "The paper found 15 hidden neurons best. Ours: least mean error at {} hidden ({}); within one standard error of \
-             it: {}. Rule: agreement when 15 is among those: {}.\n",
+             it: {} (the one-standard-error rule picks the smallest, {}). Rule: agreement when 15 is among those: {}.\n",
             s.best_hidden,
             pct(b.mean),
             near.join(", "),
+            s.hidden_by_one_se_rule().unwrap_or(s.best_hidden),
             verdict(ok)
         )?;
     }
