@@ -140,16 +140,26 @@ fn figures_are_valid_svg_with_their_titles() {
 fn write_dir_writes_every_file_through_the_writer() {
     let (_, o) = outputs();
     let dir = std::env::temp_dir().join(format!("contact-eval-report-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
     let mut seen = Vec::new();
     o.write_dir(&dir, |p, b| {
+        assert_eq!(p.parent(), Some(dir.as_path()));
         seen.push(p.file_name().unwrap().to_string_lossy().to_string());
         std::fs::write(p, b)
     })
     .unwrap();
     assert_eq!(seen.len(), o.files.len());
-    o.write_dir_plain(&dir).unwrap();
     let md = std::fs::read_to_string(dir.join(files::REPORT)).unwrap();
     assert!(md.starts_with("# Reproducing"));
-    assert!(!dir.join("report.tmp-write").exists());
+    // the writer's error comes back naming the file
+    let e = o
+        .write_dir(&dir, |_, _| Err(std::io::Error::other("disk full")))
+        .unwrap_err();
+    let msg = e.to_string();
+    assert!(
+        msg.starts_with(&format!("writing {}", dir.display())),
+        "{msg}"
+    );
+    assert!(msg.ends_with("disk full"), "{msg}");
     std::fs::remove_dir_all(&dir).unwrap();
 }

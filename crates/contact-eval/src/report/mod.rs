@@ -1,10 +1,11 @@
 //! The report of `cargo xtask reproduce-paper`: `report.md`, `results.json`
 //! and the SVG figures, built from a [`Results`].
 //!
-//! Building is pure ([`Outputs::build`] returns the files' bytes); the one
-//! function that writes is [`Outputs::write_dir`], which takes the output
-//! directory and a writer for each file (e.g. an atomic write), or
-//! [`Outputs::write_dir_plain`] with a temporary-file-and-rename writer.
+//! Building is pure ([`Outputs::build`] returns the files' bytes); the
+//! files are written by [`Outputs::write_dir`], which takes the output
+//! directory (made by its caller) and the caller's writer for each file
+//! (e.g. `contact_sim::files::write_atomic`): the crate itself opens no
+//! file.
 
 pub mod markdown;
 pub mod paper;
@@ -274,30 +275,17 @@ impl Outputs {
         self.files.iter().find(|f| f.name == name)
     }
 
-    /// Write every file into `dir` (created if missing) with `write`, which
-    /// gets the full path and the bytes (e.g. an atomic write).
+    /// Write every file into `dir` with `write`, which gets the full path
+    /// and the bytes (e.g. an atomic write). The caller makes `dir`: this
+    /// crate opens no file itself.
     pub fn write_dir<W>(&self, dir: &Path, mut write: W) -> Result<(), EvalError>
     where
         W: FnMut(&Path, &[u8]) -> std::io::Result<()>,
     {
-        std::fs::create_dir_all(dir).map_err(|source| EvalError::Io {
-            path: dir.to_path_buf(),
-            source,
-        })?;
         for f in &self.files {
             let path = dir.join(&f.name);
             write(&path, &f.bytes).map_err(|source| EvalError::Io { path, source })?;
         }
         Ok(())
-    }
-
-    /// [`Outputs::write_dir`] with a plain atomic write: a temporary file
-    /// beside the target, then a rename.
-    pub fn write_dir_plain(&self, dir: &Path) -> Result<(), EvalError> {
-        self.write_dir(dir, |path, bytes| {
-            let tmp = path.with_extension("tmp-write");
-            std::fs::write(&tmp, bytes)?;
-            std::fs::rename(&tmp, path)
-        })
     }
 }
