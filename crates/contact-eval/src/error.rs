@@ -14,8 +14,8 @@ pub enum EvalError {
         /// Number of states.
         n_states: usize,
     },
-    /// The number of states is not usable (0, or more than a [`contact_model::StateSet`] holds).
-    #[error("{0} states: between 1 and 32 are supported")]
+    /// The number of states is not usable (0, or more than [`crate::metrics::MAX_STATES`]).
+    #[error("{0} states: between 1 and {max} are supported", max = crate::metrics::MAX_STATES)]
     StateCount(usize),
     /// An estimator refused a sample.
     #[error("sample {index}: {source}")]

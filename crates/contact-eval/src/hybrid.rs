@@ -24,7 +24,7 @@ pub struct HybridEstimator<A: Estimator, S: Scorer> {
 
 impl<A: Estimator, S: Scorer> HybridEstimator<A, S> {
     /// Combine an analytical (set-valued) estimator and a scorer of the
-    /// same task, which has `n_states` states (1 to 32).
+    /// same task, which has `n_states` states (1 to [`MAX_STATES`]).
     pub fn new(analytic: A, scorer: S, n_states: usize) -> Result<Self, EvalError> {
         if n_states == 0 || n_states > MAX_STATES {
             return Err(EvalError::StateCount(n_states));
@@ -50,7 +50,7 @@ impl<A: Estimator, S: Scorer> HybridEstimator<A, S> {
 /// The best-scored state of `set`: the largest score, ties and NaN scores
 /// resolved to the lowest state index (a NaN never beats a number). `None`
 /// only for the empty set.
-pub fn best_in(set: StateSet, scores: &[f64]) -> Option<StateIndex> {
+pub fn best_in(set: &StateSet, scores: &[f64]) -> Option<StateIndex> {
     let mut best: Option<(StateIndex, f64)> = None;
     for s in set.iter() {
         let v = scores.get(s.0).copied().unwrap_or(f64::NAN);
@@ -77,17 +77,26 @@ impl<A: Estimator, S: Scorer> Estimator for HybridEstimator<A, S> {
             0 => None,
             1 => a.candidates.single_state(),
             _ => {
-                let mut buf = [0.0f64; MAX_STATES];
-                let scores = &mut buf[..self.n_states];
+                let mut buf = [0.0f64; 64];
+                let mut heap;
+                let scores: &mut [f64] = if self.n_states <= buf.len() {
+                    &mut buf[..self.n_states]
+                } else {
+                    heap = vec![0.0; self.n_states];
+                    &mut heap
+                };
                 self.scorer.scores(sample, scores)?;
-                best_in(a.candidates, scores)
+                best_in(&a.candidates, scores)
             }
         };
         Ok(Estimate {
             candidates: a.candidates,
-            config_candidates: a.config_candidates,
             decision,
         })
+    }
+
+    fn config_candidates(&self, sample: &SensedSample) -> Option<Result<StateSet, EstimateError>> {
+        self.analytic.config_candidates(sample)
     }
 }
 
@@ -105,10 +114,15 @@ mod tests {
         fn estimate(&self, s: &SensedSample) -> Result<Estimate, EstimateError> {
             s.check_finite()?;
             Ok(Estimate {
-                candidates: self.0,
-                config_candidates: StateSet(self.0.0 | 1),
+                candidates: self.0.clone(),
                 decision: self.0.single_state(),
             })
+        }
+
+        fn config_candidates(&self, _: &SensedSample) -> Option<Result<StateSet, EstimateError>> {
+            let mut c = self.0.clone();
+            c.insert(StateIndex(0));
+            Some(Ok(c))
         }
     }
 
@@ -124,12 +138,19 @@ mod tests {
     #[test]
     fn picks_the_best_scored_compatible_state_not_the_global_best() {
         // the scorer prefers state 0, which the model rules out
-        let h =
-            HybridEstimator::new(Fixed(StateSet(0b110)), Grades(vec![9.0, 0.1, 0.5]), 3).unwrap();
+        let h = HybridEstimator::new(
+            Fixed(StateSet::from_bits(0b110)),
+            Grades(vec![9.0, 0.1, 0.5]),
+            3,
+        )
+        .unwrap();
         let e = h.estimate(&SensedSample::default()).unwrap();
         assert_eq!(e.decision, Some(StateIndex(2)));
-        assert_eq!(e.candidates, StateSet(0b110));
-        assert_eq!(e.config_candidates, StateSet(0b111));
+        assert_eq!(e.candidates, StateSet::from_bits(0b110));
+        assert_eq!(
+            h.config_candidates(&SensedSample::default()),
+            Some(Ok(StateSet::from_bits(0b111)))
+        );
         assert_eq!(h.name(), "hybrid");
     }
 
@@ -143,7 +164,7 @@ mod tests {
 
     #[test]
     fn non_finite_input_is_the_analytic_error() {
-        let h = HybridEstimator::new(Fixed(StateSet(1)), Grades(vec![1.0]), 1).unwrap();
+        let h = HybridEstimator::new(Fixed(StateSet::from_bits(1)), Grades(vec![1.0]), 1).unwrap();
         let bad = SensedSample {
             tau: f64::NAN,
             ..Default::default()
@@ -154,24 +175,31 @@ mod tests {
     #[test]
     fn ties_and_nan_go_to_the_lowest_index() {
         assert_eq!(
-            best_in(StateSet(0b1010), &[0.0, 1.0, 0.0, 1.0]),
+            best_in(&StateSet::from_bits(0b1010), &[0.0, 1.0, 0.0, 1.0]),
             Some(StateIndex(1))
         );
         assert_eq!(
-            best_in(StateSet(0b0110), &[0.0, f64::NAN, 0.3]),
+            best_in(&StateSet::from_bits(0b0110), &[0.0, f64::NAN, 0.3]),
             Some(StateIndex(2))
         );
         assert_eq!(
-            best_in(StateSet(0b0110), &[0.0, f64::NAN, f64::NAN]),
+            best_in(&StateSet::from_bits(0b0110), &[0.0, f64::NAN, f64::NAN]),
             Some(StateIndex(1))
         );
-        assert_eq!(best_in(StateSet::EMPTY, &[1.0]), None);
+        assert_eq!(best_in(&StateSet::EMPTY, &[1.0]), None);
     }
 
     #[test]
     fn bad_state_count_is_an_error() {
-        assert!(HybridEstimator::new(Fixed(StateSet(1)), Grades(vec![]), 0).is_err());
-        assert!(HybridEstimator::new(Fixed(StateSet(1)), Grades(vec![]), 33).is_err());
+        assert!(HybridEstimator::new(Fixed(StateSet::from_bits(1)), Grades(vec![]), 0).is_err());
+        assert!(
+            HybridEstimator::new(
+                Fixed(StateSet::from_bits(1)),
+                Grades(vec![]),
+                MAX_STATES + 1
+            )
+            .is_err()
+        );
     }
 
     proptest! {
@@ -183,10 +211,10 @@ mod tests {
             mask in any::<u32>(),
             scores in proptest::collection::vec(prop_oneof![-10.0f64..10.0, Just(f64::NAN), Just(f64::INFINITY)], 12),
         ) {
-            let set = StateSet(mask & StateSet::all(n).0);
-            let h = HybridEstimator::new(Fixed(set), Grades(scores.clone()), n).unwrap();
+            let set = StateSet::from_bits(u128::from(mask) & ((1u128 << n) - 1));
+            let h = HybridEstimator::new(Fixed(set.clone()), Grades(scores.clone()), n).unwrap();
             let e = h.estimate(&SensedSample::default()).unwrap();
-            prop_assert_eq!(e.candidates, set);
+            prop_assert_eq!(&e.candidates, &set);
             match e.decision {
                 None => prop_assert!(set.is_empty()),
                 Some(d) => {

@@ -3,9 +3,15 @@
 //! `contact-eval`'s metrics all count with it). Contact-facing: it knows
 //! the task's states and their contiguity.
 
-use crate::estimator::{MAX_STATES, NetEstimator};
+use crate::estimator::NetEstimator;
 use contact_model::{LabelledSample, StateIndex, States, Task};
 use serde::{Deserialize, Serialize};
+
+/// Largest number of states a confusion matrix accepts: a sanity bound on
+/// its size (it counts for any estimator, not only a net, so it is not the
+/// net's [`crate::estimator::MAX_STATES`]), not a limit of any type; sets
+/// are sized to the task.
+pub const MAX_STATES: usize = 4096;
 
 /// Why a confusion matrix cannot be built or combined.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
@@ -18,7 +24,7 @@ pub enum ConfusionError {
         /// Number of states.
         n_states: usize,
     },
-    /// The number of states is not usable (0, or more than a [`contact_model::StateSet`] holds).
+    /// The number of states is not usable (0, or more than [`MAX_STATES`]).
     #[error("{0} states: between 1 and {MAX_STATES} are supported")]
     StateCount(usize),
     /// Two matrices, or a matrix and a task, with different state counts.

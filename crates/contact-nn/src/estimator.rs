@@ -16,8 +16,9 @@ use serde::{Deserialize, Serialize};
 
 /// Inputs of the net: the six sensed values, in [`contact_model::sample::FIELDS`] order.
 pub const N_INPUTS: usize = 6;
-/// Most states a net can have (a [`contact_model::StateSet`] is 32 bits).
-pub const MAX_STATES: usize = 32;
+/// Most states a net can have (the packed forward pass keeps its outputs on
+/// the stack).
+pub const MAX_STATES: usize = crate::packed::MAX_OUT;
 
 /// A state as the model file records it.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -282,7 +283,7 @@ pub fn train_net(
                 name: s.name.clone(),
             })
             .collect(),
-        task_name: task.name.clone(),
+        task_name: task.name().to_string(),
         task_fingerprint: task.fingerprint().to_string(),
         preset: preset.to_string(),
     };
@@ -312,7 +313,7 @@ impl NetEstimator {
             return Err(NetError::WrongTask {
                 model_task: model.task_name.clone(),
                 model_fingerprint: model.task_fingerprint.clone(),
-                task: task.name.clone(),
+                task: task.name().to_string(),
                 task_fingerprint: task.fingerprint().to_string(),
             });
         }

@@ -20,7 +20,7 @@ pub const LANES_H: usize = 16;
 /// Outputs per chunk.
 pub const LANES_O: usize = 4;
 /// Most outputs a packed net may have.
-pub const MAX_OUT: usize = 32;
+pub const MAX_OUT: usize = 64;
 
 /// A net packed for fast one-sample evaluation (see the module docs).
 #[derive(Clone, Debug, PartialEq)]
@@ -269,9 +269,9 @@ mod tests {
         let shape = Shape {
             n_in: 1,
             n_hidden: 1,
-            n_out: 33,
+            n_out: MAX_OUT + 1,
         };
         let net = Mlp::zeros(shape, OutputKind::Linear).unwrap();
-        assert_eq!(PackedMlp::new(&net), Err(TooManyOutputs(33)));
+        assert_eq!(PackedMlp::new(&net), Err(TooManyOutputs(MAX_OUT + 1)));
     }
 }

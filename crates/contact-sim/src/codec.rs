@@ -26,7 +26,6 @@ use crate::sample::Sample;
 pub use contact_codec::CodecError;
 use contact_codec::{Format, Integrity};
 use contact_model::Task;
-use contact_model::contacts::N_EDGES;
 use serde::Serialize;
 
 /// Largest sample payload accepted, bytes (about 30 million samples).
@@ -92,7 +91,7 @@ struct SamplesPayloadRef<'a> {
 /// A sample file: `samples` of `task`, with its name and fingerprint.
 pub fn encode_samples(task: &Task, samples: &[Sample]) -> Result<Vec<u8>, SampleFileError> {
     let payload = SamplesPayloadRef {
-        task: &task.name,
+        task: task.name(),
         fingerprint: task.fingerprint(),
         samples,
     };
@@ -107,7 +106,7 @@ pub fn decode_samples(bytes: &[u8], task: &Task) -> Result<Vec<Sample>, SampleFi
         return Err(SampleFileError::OtherTask {
             file_task: p.task,
             file_fingerprint: p.fingerprint,
-            task: task.name.clone(),
+            task: task.name().to_string(),
             fingerprint: task.fingerprint().to_string(),
         });
     }
@@ -127,15 +126,22 @@ pub fn decode_samples(bytes: &[u8], task: &Task) -> Result<Vec<Sample>, SampleFi
                 s.truth.deviations.vertex.len()
             )));
         }
-        let max_id = n_vertices * N_EDGES;
-        let contacts_fit = s
-            .truth
-            .contacts
-            .iter()
-            .all(|c| c.contact.vertex < n_vertices && c.contact.edge < N_EDGES);
-        if !contacts_fit || (max_id < 64 && s.truth.realization.0 >> max_id != 0) {
+        let n_edges = task.environment().edges().len();
+        if s.truth.deviations.edge_turn.len() != n_edges
+            || s.truth.deviations.edge_offset.len() != n_edges
+        {
+            return Err(bad(format!(
+                "edge deviations for {} and {} edges (the environment has {n_edges})",
+                s.truth.deviations.edge_turn.len(),
+                s.truth.deviations.edge_offset.len()
+            )));
+        }
+        let n_contacts = task.contacts().len();
+        let contacts_fit = s.truth.contacts.iter().all(|c| c.contact.0 < n_contacts)
+            && s.truth.realization.iter().all(|c| c.0 < n_contacts);
+        if !contacts_fit {
             return Err(bad(
-                "a contact names a vertex or edge the task does not have".to_string(),
+                "a contact id the task's contact table does not have".to_string()
             ));
         }
     }
@@ -242,7 +248,7 @@ mod tests {
         let declared = u64::from_le_bytes(bytes[12..20].try_into().expect("8 bytes"));
         assert_eq!(declared as usize, bytes.len() - HEADER_LEN, "no trailer");
         let payload = SamplesPayloadRef {
-            task: &t.name,
+            task: t.name(),
             fingerprint: t.fingerprint(),
             samples: &s,
         };

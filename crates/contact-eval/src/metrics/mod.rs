@@ -22,8 +22,10 @@ use contact_model::{Estimate, Estimator, LabelledSample, StateIndex, StateSet, S
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-/// Largest number of states ([`StateSet`] is a 32-bit mask).
-pub const MAX_STATES: usize = 32;
+/// Largest number of states a metric accepts: a sanity bound on the size
+/// of a confusion matrix, not a limit of any type (the bound of
+/// `contact-nn`'s confusion matrix, so both refuse the same counts).
+pub const MAX_STATES: usize = contact_nn::confusion::MAX_STATES;
 
 fn check_states(n_states: usize) -> Result<(), EvalError> {
     if n_states == 0 || n_states > MAX_STATES {
@@ -60,7 +62,8 @@ pub struct Evaluation {
     pub decision: ConfusionMatrix,
     /// `Estimate::candidates` against truths.
     pub candidates: SetMetrics,
-    /// `Estimate::config_candidates` against truths.
+    /// [`Estimator::config_candidates`] against truths, for estimators that
+    /// have a configuration stage (empty otherwise).
     pub config_candidates: SetMetrics,
 }
 
@@ -74,11 +77,20 @@ impl Evaluation {
         })
     }
 
-    /// Record one estimate of a sample of true state `truth`.
-    pub fn add(&mut self, truth: StateIndex, e: &Estimate) -> Result<(), EvalError> {
+    /// Record one estimate of a sample of true state `truth`, with the
+    /// configuration-only candidates when the estimator has them.
+    pub fn add(
+        &mut self,
+        truth: StateIndex,
+        e: &Estimate,
+        config: Option<&StateSet>,
+    ) -> Result<(), EvalError> {
         self.decision.add(truth, e.decision)?;
-        self.candidates.add(truth, e.candidates)?;
-        self.config_candidates.add(truth, e.config_candidates)
+        self.candidates.add(truth, &e.candidates)?;
+        match config {
+            Some(c) => self.config_candidates.add(truth, c),
+            None => Ok(()),
+        }
     }
 
     /// Add another evaluation's counts.
@@ -127,7 +139,11 @@ pub fn evaluate<E: Estimator + ?Sized>(
         let e = est
             .estimate(&s.sensed)
             .map_err(|source| EvalError::Estimate { index, source })?;
-        ev.add(s.state, &e)?;
+        let config = est
+            .config_candidates(&s.sensed)
+            .transpose()
+            .map_err(|source| EvalError::Estimate { index, source })?;
+        ev.add(s.state, &e, config.as_ref())?;
     }
     Ok(ev)
 }
@@ -214,17 +230,21 @@ mod tests {
         ));
         assert!(m.add(s(0), Some(s(5))).is_err());
         let mut sm = SetMetrics::new(2).unwrap();
-        assert!(sm.add(s(0), set(&[0, 3])).is_err());
+        assert!(sm.add(s(0), &set(&[0, 3])).is_err());
         assert!(ConfusionMatrix::new(0).is_err());
-        assert!(ConfusionMatrix::new(33).is_err());
+        assert!(ConfusionMatrix::new(MAX_STATES + 1).is_err());
+        assert!(
+            ConfusionMatrix::new(33).is_ok(),
+            "sized to the task, not to a mask"
+        );
     }
 
     #[test]
     fn merge_adds_counts() {
         let mut a = Evaluation::new(2).unwrap();
         let mut b = Evaluation::new(2).unwrap();
-        a.add(s(0), &Estimate::single(s(0))).unwrap();
-        b.add(s(1), &Estimate::single(s(0))).unwrap();
+        a.add(s(0), &Estimate::single(s(0)), None).unwrap();
+        b.add(s(1), &Estimate::single(s(0)), None).unwrap();
         a.merge(&b).unwrap();
         assert_eq!(a.decision.total(), 2);
         assert_eq!(a.candidates.soundness_violations(), 1);
