@@ -14,8 +14,8 @@ pub enum EvalError {
         /// Number of states.
         n_states: usize,
     },
-    /// The number of states is not usable (0, or more than a [`contact_model::StateSet`] holds).
-    #[error("{0} states: between 1 and 32 are supported")]
+    /// The number of states is not usable (0, or more than [`crate::metrics::MAX_STATES`]).
+    #[error("{0} states: between 1 and {max} are supported", max = crate::metrics::MAX_STATES)]
     StateCount(usize),
     /// An estimator refused a sample.
     #[error("sample {index}: {source}")]
@@ -35,6 +35,9 @@ pub enum EvalError {
         /// Second length.
         right: usize,
     },
+    /// A confusion matrix could not be built or combined.
+    #[error(transparent)]
+    Confusion(#[from] contact_nn::ConfusionError),
     /// An input is too small or otherwise unusable.
     #[error("{0}")]
     Input(String),

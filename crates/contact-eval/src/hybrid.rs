@@ -24,7 +24,7 @@ pub struct HybridEstimator<A: Estimator, S: Scorer> {
 
 impl<A: Estimator, S: Scorer> HybridEstimator<A, S> {
     /// Combine an analytical (set-valued) estimator and a scorer of the
-    /// same task, which has `n_states` states (1 to 32).
+    /// same task, which has `n_states` states (1 to [`MAX_STATES`]).
     pub fn new(analytic: A, scorer: S, n_states: usize) -> Result<Self, EvalError> {
         if n_states == 0 || n_states > MAX_STATES {
             return Err(EvalError::StateCount(n_states));

@@ -105,6 +105,11 @@ fn report_puts_the_paper_beside_ours_in_every_section() {
     assert!(md.contains("equals the paper's Figure 6 (left) cell for cell"));
     // 15 is within one standard error of the best: agreement stated
     assert!(md.contains("Rule: agreement when 15 is among those: **agrees**"));
+    // the fixture's sweep by the rule: 15, 25 and 40 within one standard
+    // error of the least error (25); the rule picks 15
+    assert_eq!(r.sweeps.best_hidden, 25);
+    assert_eq!(r.sweeps.hidden_near_best, vec![15, 25, 40]);
+    assert!(md.contains("within one standard error of it: 15, 25, 40 (the one-standard-error rule picks the smallest, 15)"));
 }
 
 #[test]
@@ -143,17 +148,27 @@ fn figures_are_valid_svg_with_their_titles() {
 fn write_dir_writes_every_file_through_the_writer() {
     let (_, o) = outputs();
     let dir = std::env::temp_dir().join(format!("contact-eval-report-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
     let mut seen = Vec::new();
     o.write_dir(&dir, |p, b| {
+        assert_eq!(p.parent(), Some(dir.as_path()));
         seen.push(p.file_name().unwrap().to_string_lossy().to_string());
         std::fs::write(p, b)
     })
     .unwrap();
     assert_eq!(seen.len(), o.files.len());
-    o.write_dir_plain(&dir).unwrap();
     let md = std::fs::read_to_string(dir.join(files::REPORT)).unwrap();
     assert!(md.starts_with("# Reproducing"));
-    assert!(!dir.join("report.tmp-write").exists());
+    // the writer's error comes back naming the file
+    let e = o
+        .write_dir(&dir, |_, _| Err(std::io::Error::other("disk full")))
+        .unwrap_err();
+    let msg = e.to_string();
+    assert!(
+        msg.starts_with(&format!("writing {}", dir.display())),
+        "{msg}"
+    );
+    assert!(msg.ends_with("disk full"), "{msg}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

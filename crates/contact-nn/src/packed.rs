@@ -269,9 +269,9 @@ mod tests {
         let shape = Shape {
             n_in: 1,
             n_hidden: 1,
-            n_out: 33,
+            n_out: MAX_OUT + 1,
         };
         let net = Mlp::zeros(shape, OutputKind::Linear).unwrap();
-        assert_eq!(PackedMlp::new(&net), Err(TooManyOutputs(33)));
+        assert_eq!(PackedMlp::new(&net), Err(TooManyOutputs(MAX_OUT + 1)));
     }
 }

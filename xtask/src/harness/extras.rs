@@ -2,8 +2,8 @@
 //! sweeps, the cost of changing the task, and the uncertainty scaling.
 
 use super::nets::{HIDDEN, train_on};
-use super::{HarnessError, Plan, Sets, median_secs, seeds, simulate};
-use crate::reproduce::set_seed;
+use super::{HarnessError, Plan, Sets, median_secs, simulate};
+use crate::seeds::{self, derive_seed};
 use contact_domains::AnalyticEstimator;
 use contact_eval::HybridEstimator;
 use contact_eval::metrics::evaluate_par;
@@ -20,9 +20,9 @@ use std::time::Instant;
 /// test misclassification on the large test set.
 pub fn sweeps(task: &Task, sets: &Sets, plan: &Plan, seed: u64) -> Result<Sweeps, HarnessError> {
     let n = task.states().len();
-    let pool = simulate(task, plan.pool_per_state, set_seed(seed, seeds::POOL))?;
+    let pool = simulate(task, plan.pool_per_state, derive_seed(seed, seeds::POOL))?;
     let seeds: Vec<u64> = (0..plan.sweep_seeds as u64)
-        .map(|k| set_seed(seed, seeds::SWEEP + k))
+        .map(|k| derive_seed(seed, seeds::SWEEP + k))
         .collect();
     let config = Preset::Paper.config(task, HIDDEN)?;
     let data = SweepData {
@@ -70,24 +70,7 @@ pub fn sweeps(task: &Task, sets: &Sets, plan: &Plan, seed: u64) -> Result<Sweeps
     };
     let hidden = points(&hidden, true);
     let train_size = points(&sizes, false);
-    let best = hidden
-        .iter()
-        .min_by(|a, b| a.mean.total_cmp(&b.mean))
-        .cloned()
-        .unwrap_or_else(|| SweepPoint::from_values(HIDDEN as f64, vec![]));
-    let se = best.sd / (plan.sweep_seeds.max(1) as f64).sqrt();
-    Ok(Sweeps {
-        seeds: plan.sweep_seeds,
-        preset: "paper".into(),
-        best_hidden: best.x as usize,
-        hidden_near_best: hidden
-            .iter()
-            .filter(|p| p.mean <= best.mean + se)
-            .map(|p| p.x as usize)
-            .collect(),
-        hidden,
-        train_size,
-    })
+    Ok(Sweeps::new(plan.sweep_seeds, "paper", hidden, train_size))
 }
 
 /// Read and validate a task file.
@@ -112,7 +95,7 @@ pub fn task_change(
     let n = task.states().len();
     let domains_s = median_secs(21, || AnalyticEstimator::new(&task));
     let analytic = AnalyticEstimator::new(&task);
-    let s = |k: u64| set_seed(seed, seeds::TASK_CHANGE + k);
+    let s = |k: u64| derive_seed(seed, seeds::TASK_CHANGE + k);
     let t0 = Instant::now();
     let train = simulate(&task, 112, s(0))?;
     let validation = simulate(&task, 112, s(1))?;
@@ -141,7 +124,7 @@ pub fn task_change(
         train_modern_s: modern.secs,
         analytic_soundness_violations: a.candidates.soundness_violations(),
         analytic_unambiguous_fraction: a.candidates.overall().fractions().correct_unambiguous,
-        net_paper_misclassification: net.decision.misclassification().overall,
+        net_paper_misclassification: net.decision.misclassification(),
         stale_net_misclassification: stale_wrong as f64 / test.len().max(1) as f64,
         test_samples: test.len(),
     })
@@ -157,7 +140,7 @@ pub fn scaling(task: &Task, plan: &Plan, seed: u64) -> Result<Vec<ScalingPoint>,
             let t = task.with_uncertainty_scaled(factor)?;
             // larger bounds may derive more states
             let n = t.states().len();
-            let s = |j: u64| set_seed(seed, seeds::SCALING + 4 * k as u64 + j);
+            let s = |j: u64| derive_seed(seed, seeds::SCALING + 4 * k as u64 + j);
             let train = simulate(&t, 112, s(0))?;
             let test = simulate(&t, plan.side_test_per_state, s(1))?;
             let analytic = AnalyticEstimator::new(&t);
@@ -172,8 +155,8 @@ pub fn scaling(task: &Task, plan: &Plan, seed: u64) -> Result<Vec<ScalingPoint>,
                 analytic_unambiguous: af.correct_unambiguous,
                 analytic_soundness_violations: a.candidates.soundness_violations(),
                 analytic_mean_set_size: af.mean_set_size,
-                net_misclassification: nv.decision.misclassification().overall,
-                hybrid_misclassification: hv.decision.misclassification().overall,
+                net_misclassification: nv.decision.misclassification(),
+                hybrid_misclassification: hv.decision.misclassification(),
                 samples: test.len(),
             })
         })

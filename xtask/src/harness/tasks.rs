@@ -3,8 +3,8 @@
 //! two nets, the hybrid and the Bayes limit, one row per task.
 
 use super::nets::train_on;
-use super::{HarnessError, Plan, seeds, simulate};
-use crate::reproduce::set_seed;
+use super::{HarnessError, Plan, simulate};
+use crate::seeds::{self, derive_seed};
 use contact_domains::AnalyticEstimator;
 use contact_eval::HybridEstimator;
 use contact_eval::bayes::{KnnConfig, knn_bayes_samples};
@@ -31,7 +31,7 @@ pub fn shipped_tasks(
 }
 
 fn row(file: &str, t: &Task, plan: &Plan, seed: u64, k: u64) -> Result<TaskRow, HarnessError> {
-    let s = |j: u64| set_seed(seed, seeds::TASKS + 8 * k + j);
+    let s = |j: u64| derive_seed(seed, seeds::TASKS + 8 * k + j);
     let n = t.states().len();
     let train = simulate(t, TRAIN_PER_STATE, s(0))?;
     let validation = simulate(t, TRAIN_PER_STATE, s(1))?;
@@ -66,9 +66,9 @@ fn row(file: &str, t: &Task, plan: &Plan, seed: u64, k: u64) -> Result<TaskRow, 
         test_samples: test.len(),
         analytic_soundness_violations: a.candidates.soundness_violations(),
         analytic_unambiguous: a.candidates.overall().fractions().correct_unambiguous,
-        net_paper_misclassification: np.decision.misclassification().overall,
-        net_modern_misclassification: nm.decision.misclassification().overall,
-        hybrid_misclassification: hv.decision.misclassification().overall,
+        net_paper_misclassification: np.decision.misclassification(),
+        net_modern_misclassification: nm.decision.misclassification(),
+        hybrid_misclassification: hv.decision.misclassification(),
         bayes_limit: bayes.misclassification,
         nominal_states: states
             .iter()
