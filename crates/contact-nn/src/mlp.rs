@@ -228,11 +228,11 @@ impl Mlp {
 
 /// Accumulators of [`dot`] and [`sum`]: four vector registers of four, so
 /// that the additions of consecutive chunks do not wait on each other.
-const ACC: usize = 16;
+pub(crate) const ACC: usize = 16;
 
 /// Add up the accumulators pairwise, in a fixed order.
 #[inline(always)]
-fn reduce(acc: [f64; ACC]) -> f64 {
+pub(crate) fn reduce(acc: [f64; ACC]) -> f64 {
     let mut h = [0.0f64; ACC / 2];
     for l in 0..ACC / 2 {
         h[l] = acc[l] + acc[l + ACC / 2];

@@ -22,8 +22,7 @@
 //! does.
 
 use super::{
-    Dataset, EpochRecord, History, Loss, Sets, StopReason, TrainError, Workspace,
-    accumulate_gradient, evaluate, norm,
+    Blocks, EpochRecord, History, Loss, Sets, StopReason, TrainError, Workspace, evaluate, norm,
 };
 use crate::mlp::Mlp;
 use serde::{Deserialize, Serialize};
@@ -135,15 +134,8 @@ pub fn decide(cfg: &GdxConfig, perf: f64, perf2: f64, lr: f64) -> Step {
 
 /// Error, gradient (as the descent direction `-dE/dX`) and misclassified
 /// count at the net's current weights.
-fn error_and_descent(
-    net: &Mlp,
-    data: &Dataset,
-    loss: &Loss,
-    g: &mut [f64],
-    ws: &mut Workspace,
-) -> (f64, f64) {
-    g.fill(0.0);
-    let t = accumulate_gradient(net, data, 0..data.len(), loss, 1.0, g, ws);
+fn error_and_descent(net: &Mlp, data: &mut Blocks, loss: &Loss, g: &mut [f64]) -> (f64, f64) {
+    let t = data.gradient(net, loss, 1.0, g);
     for v in g.iter_mut() {
         *v = -*v;
     }
@@ -166,7 +158,8 @@ pub fn train(
     let mut ws = Workspace::new(net);
     let mut g = vec![0.0; n];
     let mut g2 = vec![0.0; n];
-    let (mut perf, mut train_mis) = error_and_descent(net, sets.train, loss, &mut g, &mut ws);
+    let mut train = Blocks::new(net, sets.train);
+    let (mut perf, mut train_mis) = error_and_descent(net, &mut train, loss, &mut g);
     let mut lr = cfg.lr;
     let mut dx: Vec<f64> = g.iter().map(|v| lr * v).collect();
     let mut trial = net.clone();
@@ -213,7 +206,7 @@ pub fn train(
         for ((t, x), d) in trial.params_mut().iter_mut().zip(net.params()).zip(&dx) {
             *t = x + d;
         }
-        let (perf2, mis2) = error_and_descent(&trial, sets.train, loss, &mut g2, &mut ws);
+        let (perf2, mis2) = error_and_descent(&trial, &mut train, loss, &mut g2);
         match decide(cfg, perf, perf2, lr) {
             Step::Reject { lr: next } => {
                 lr = next;
@@ -380,6 +373,35 @@ mod tests {
             (net, h)
         };
         assert_eq!(run(), run());
+    }
+
+    /// The blocks of the full-batch pass run in parallel; the result is
+    /// the same bits on one thread and on two (1000 rows: 8 blocks).
+    #[test]
+    fn one_and_two_threads_train_the_same_net() {
+        let data = toy(1000, 5);
+        let run = |threads: usize| {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            pool.install(|| {
+                let mut net = toy_net(OutputKind::Linear, 3);
+                let cfg = GdxConfig {
+                    epochs: 40,
+                    ..GdxConfig::default()
+                };
+                let sets = Sets {
+                    train: &data,
+                    validation: None,
+                    test: None,
+                };
+                let h = train(&mut net, sets, &Loss::SumSquares, &cfg, &mut |_| {}).unwrap();
+                let bits: Vec<u64> = net.params().iter().map(|v| v.to_bits()).collect();
+                (bits, h)
+            })
+        };
+        assert_eq!(run(1), run(2));
     }
 
     #[test]

@@ -1,16 +1,38 @@
 //! The training hot loops: forward and backward passes over blocks of
-//! samples, laid out neuron-major (`h[j][s]`: neuron `j`, sample `s`), so
-//! that every inner loop runs over a contiguous run of samples and
-//! vectorizes. Reductions over samples use four fixed accumulators, so the
-//! summation order, and with it every bit of the result, is the same on
-//! every machine and thread count.
+//! samples, laid out neuron-major (`h[j][s]`: neuron `j`, sample `s`).
+//!
+//! **Summation order (what fixes every bit).** Within a block of at most
+//! [`BLOCK`] samples, every sum over the samples of a block (a gradient
+//! entry, a bias gradient) runs as [`crate::mlp::dot`] / [`crate::mlp::sum`]
+//! do: [`ACC`] lane accumulators over the whole chunks of `ACC` samples
+//! (lane `l` adds samples `l, l + ACC, ...` in order), added up pairwise in
+//! a fixed order, then the left-over samples one by one. A block's sum is
+//! then added to the running total, blocks in order (so the full-batch
+//! gradient is `((0 + block 0) + block 1) + ...`). Every per-sample sum (a
+//! neuron's net input, a hidden delta) runs bias first (or 0), then the
+//! terms in index order. There is no fused multiply-add. The result is the
+//! same on every machine, instruction set and thread count, and it is the
+//! same as the plain kernel this one replaced (kept for the tests in
+//! `kernel_reference.rs`).
+//!
+//! **Speed.** The loops are tiled by chunks of `ACC` samples so that the
+//! accumulators live in vector registers: a chunk of a hidden neuron's net
+//! input collects all `n_in` terms before it is stored, a chunk of an
+//! output all `n_hidden`, and one pass over a hidden neuron's samples
+//! computes the dot products of several outputs (or inputs) at once. The
+//! full-batch trainer ([`super::gdx`]) gathers its training set into
+//! blocks once ([`Blocks`]) and runs the blocks in parallel on rayon's pool;
+//! each block's sums are kept apart and added in block order afterwards, so
+//! the thread count changes nothing.
 
 use super::{Dataset, Loss, Totals};
-use crate::mlp::{Mlp, Shape, dot, sum};
-use crate::tanh::tanh_in_place;
+use crate::mlp::{ACC, Mlp, sum};
+use crate::tanh::tanh;
+use rayon::prelude::*;
 
-/// Samples per block.
+/// Samples per block (a multiple of [`ACC`]).
 pub(crate) const BLOCK: usize = 128;
+const _: () = assert!(BLOCK.is_multiple_of(ACC));
 
 /// Buffers for one block, made once per training run.
 pub(crate) struct Workspace {
@@ -18,6 +40,8 @@ pub(crate) struct Workspace {
     x: Vec<f64>,
     /// Labels of the block.
     labels: [usize; BLOCK],
+    /// Samples in the block.
+    b: usize,
     /// Hidden outputs, `n_hidden x BLOCK`.
     h: Vec<f64>,
     /// Hidden deltas, `n_hidden x BLOCK`.
@@ -32,6 +56,7 @@ impl Workspace {
         Workspace {
             x: vec![0.0; s.n_in * BLOCK],
             labels: [0; BLOCK],
+            b: 0,
             h: vec![0.0; s.n_hidden * BLOCK],
             dh: vec![0.0; s.n_hidden * BLOCK],
             z: vec![0.0; s.n_out * BLOCK],
@@ -39,10 +64,23 @@ impl Workspace {
     }
 }
 
+/// `v[at..at + ACC]` as an array.
+#[inline(always)]
+fn chunk(v: &[f64], at: usize) -> &[f64; ACC] {
+    v[at..at + ACC].try_into().expect("chunk within the buffer")
+}
+
+/// `v[at..at + ACC]` as a mutable array.
+#[inline(always)]
+fn chunk_mut(v: &mut [f64], at: usize) -> &mut [f64; ACC] {
+    (&mut v[at..at + ACC])
+        .try_into()
+        .expect("chunk within the buffer")
+}
+
 /// Fill the block's inputs and labels from `rows`; returns the block size
 /// (0 when `rows` is exhausted).
 fn gather(data: &Dataset, rows: &mut dyn Iterator<Item = usize>, ws: &mut Workspace) -> usize {
-    let n_in = data.n_in();
     let mut b = 0;
     while b < BLOCK {
         let Some(r) = rows.next() else { break };
@@ -52,84 +90,366 @@ fn gather(data: &Dataset, rows: &mut dyn Iterator<Item = usize>, ws: &mut Worksp
         ws.labels[b] = data.label(r);
         b += 1;
     }
-    debug_assert!(ws.x.len() == n_in * BLOCK);
+    ws.b = b;
     b
 }
 
-/// Forward pass of the first `b` samples of the block: `ws.h` and `ws.z`.
+/// Forward pass of the block's samples: `ws.h` and `ws.z`. Whole chunks
+/// are computed, so lanes past `ws.b` hold values of stale inputs (never
+/// read).
 #[inline(always)]
-fn forward(net: &Mlp, b: usize, ws: &mut Workspace) {
+fn forward(net: &Mlp, ws: &mut Workspace) {
     let s = net.shape();
     let p = net.params();
     let (n_in, nh, n_out) = (s.n_in, s.n_hidden, s.n_out);
     let (w1, rest) = p.split_at(s.b1_at());
     let (b1, rest) = rest.split_at(nh);
     let (w2, b2) = rest.split_at(nh * n_out);
-    for j in 0..nh {
-        let hj = &mut ws.h[j * BLOCK..j * BLOCK + b];
-        hj.fill(b1[j]);
-        for i in 0..n_in {
-            let w = w1[j * n_in + i];
-            let xi = &ws.x[i * BLOCK..i * BLOCK + b];
-            for (h, x) in hj.iter_mut().zip(xi) {
-                *h += w * x;
-            }
-        }
-        tanh_in_place(hj);
-    }
-    for k in 0..n_out {
-        let zk = &mut ws.z[k * BLOCK..k * BLOCK + b];
-        zk.fill(b2[k]);
+    for c in 0..ws.b.div_ceil(ACC) {
+        let o = c * ACC;
         for j in 0..nh {
-            let w = w2[k * nh + j];
-            let hj = &ws.h[j * BLOCK..j * BLOCK + b];
-            for (z, h) in zk.iter_mut().zip(hj) {
-                *z += w * h;
+            let mut a = [b1[j]; ACC];
+            for i in 0..n_in {
+                let w = w1[j * n_in + i];
+                let xi = chunk(&ws.x, i * BLOCK + o);
+                for l in 0..ACC {
+                    a[l] += w * xi[l];
+                }
             }
+            for v in a.iter_mut() {
+                *v = tanh(*v);
+            }
+            *chunk_mut(&mut ws.h, j * BLOCK + o) = a;
+        }
+        for k in 0..n_out {
+            let mut a = [b2[k]; ACC];
+            for j in 0..nh {
+                let w = w2[k * nh + j];
+                let hj = chunk(&ws.h, j * BLOCK + o);
+                for l in 0..ACC {
+                    a[l] += w * hj[l];
+                }
+            }
+            *chunk_mut(&mut ws.z, k * BLOCK + o) = a;
         }
     }
 }
 
-/// Loss and misclassification of `net` on every row of `data`, forward
-/// only (the loss summed over rows). AVX2 where the processor has it, the
-/// same bits either way.
-pub(crate) fn evaluate(net: &Mlp, data: &Dataset, loss: &Loss, ws: &mut Workspace) -> Totals {
-    #[cfg(target_arch = "x86_64")]
-    if std::is_x86_feature_detected!("avx2") {
-        // SAFETY: the processor has AVX2, checked just above.
-        return unsafe { evaluate_avx2(net, data, loss, ws) };
+/// How the backward pass computes several dot products that share their
+/// first operand: `dots(y, rows)` is `[dot(y, rows[0]), ...]`, each with
+/// exactly the bits of [`crate::mlp::dot`] (with `y` first), every row at
+/// least `y.len()` long; `TILE` rows at a time.
+trait Dots {
+    /// Rows per call.
+    const TILE: usize;
+    /// The dot products.
+    fn dots<const KN: usize>(y: &[f64], rows: [&[f64]; KN]) -> [f64; KN];
+}
+
+/// One [`crate::mlp::dot`] per row (what the compiler makes of it).
+struct PlainDots;
+
+impl Dots for PlainDots {
+    const TILE: usize = 4;
+    #[inline(always)]
+    fn dots<const KN: usize>(y: &[f64], rows: [&[f64]; KN]) -> [f64; KN] {
+        rows.map(|r| crate::mlp::dot(y, &r[..y.len()]))
     }
-    evaluate_impl(net, data, loss, ws)
+}
+
+/// The AVX2 dot products of [`avx2`]. Only used inside the AVX2 and
+/// AVX-512 kernels, which run only where the processor has AVX2.
+#[cfg(target_arch = "x86_64")]
+struct Avx2Dots;
+
+#[cfg(target_arch = "x86_64")]
+impl Dots for Avx2Dots {
+    const TILE: usize = 3;
+    #[inline(always)]
+    fn dots<const KN: usize>(y: &[f64], rows: [&[f64]; KN]) -> [f64; KN] {
+        // SAFETY: only reached from the AVX2 and AVX-512 kernels, which
+        // run only after `Isa::detect` found AVX2 (AVX-512F implies it).
+        unsafe { avx2::dots(y, rows) }
+    }
+}
+
+/// Hand-written AVX2 for the dot products, where the compiler's
+/// vectorizer goes wrong (it packs across the rows instead of along them
+/// and spills). Plain multiplies and adds in the order of
+/// [`crate::mlp::dot`]: the same bits.
+#[cfg(target_arch = "x86_64")]
+mod avx2 {
+    use super::{ACC, chunk};
+    use crate::mlp::reduce;
+    use std::arch::x86_64::{
+        __m256d, _mm256_add_pd, _mm256_loadu_pd, _mm256_mul_pd, _mm256_setzero_pd, _mm256_storeu_pd,
+    };
+
+    /// `[dot(y, rows[q])]`, the [`ACC`] lane accumulators as four vectors
+    /// of four.
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    #[allow(clippy::needless_range_loop)] // lanes and rows, indexed alike
+    pub(super) fn dots<const KN: usize>(y: &[f64], rows: [&[f64]; KN]) -> [f64; KN] {
+        let n = y.len();
+        let nf = n / ACC * ACC;
+        let rows = rows.map(|r| &r[..n]);
+        let mut acc = [[_mm256_setzero_pd(); 4]; KN];
+        let mut c = 0;
+        while c < nf {
+            let yc = chunk(y, c);
+            for v in 0..4 {
+                // SAFETY: `yc` has ACC = 16 values, so 4 from 4 v on are in it.
+                let yv = unsafe { _mm256_loadu_pd(yc.as_ptr().add(4 * v)) };
+                for q in 0..KN {
+                    let rc = chunk(rows[q], c);
+                    // SAFETY: as above, in `rc`.
+                    let rv = unsafe { _mm256_loadu_pd(rc.as_ptr().add(4 * v)) };
+                    acc[q][v] = _mm256_add_pd(acc[q][v], _mm256_mul_pd(yv, rv));
+                }
+            }
+            c += ACC;
+        }
+        let mut out = [0.0; KN];
+        for q in 0..KN {
+            let mut lanes = [0.0f64; ACC];
+            for (v, a) in acc[q].iter().enumerate() {
+                let at: &mut [f64; 4] = (&mut lanes[4 * v..4 * v + 4]).try_into().expect("4 lanes");
+                store(at, *a);
+            }
+            let mut s = reduce(lanes);
+            for t in nf..n {
+                s += y[t] * rows[q][t];
+            }
+            out[q] = s;
+        }
+        out
+    }
+
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    fn store(at: &mut [f64; 4], v: __m256d) {
+        // SAFETY: `at` holds 4 values.
+        unsafe { _mm256_storeu_pd(at.as_mut_ptr(), v) }
+    }
+}
+
+/// Add `dot(y, rows(q))` into `out(q)` for `q` in `0..n`, `D::TILE` at a
+/// time.
+#[inline(always)]
+fn add_dots<'a, D: Dots>(
+    y: &[f64],
+    n: usize,
+    rows: impl Fn(usize) -> &'a [f64],
+    mut out: impl FnMut(usize, f64),
+) {
+    let mut q0 = 0;
+    while q0 < n {
+        let kn = D::TILE.min(n - q0);
+        let r = |q: usize| rows(q0 + q);
+        let mut put = |v: &[f64]| {
+            for (q, &x) in v.iter().enumerate() {
+                out(q0 + q, x);
+            }
+        };
+        match kn {
+            4 => put(&D::dots(y, [r(0), r(1), r(2), r(3)])),
+            3 => put(&D::dots(y, [r(0), r(1), r(2)])),
+            2 => put(&D::dots(y, [r(0), r(1)])),
+            _ => put(&D::dots(y, [r(0)])),
+        }
+        q0 += kn;
+    }
+}
+
+/// Backward pass of the block (after [`Loss::block`] put the output
+/// deltas in `ws.z`): adds the block's gradient into `grad`.
+#[inline(always)]
+fn backward<D: Dots>(net: &Mlp, ws: &mut Workspace, grad: &mut [f64]) {
+    let s = net.shape();
+    let (n_in, nh, n_out) = (s.n_in, s.n_hidden, s.n_out);
+    let b = ws.b;
+    let nf = b / ACC * ACC;
+    let w2 = &net.params()[s.w2_at()..s.b2_at()];
+    let (gw1, grest) = grad.split_at_mut(s.b1_at());
+    let (gb1, grest) = grest.split_at_mut(nh);
+    let (gw2, gb2) = grest.split_at_mut(nh * n_out);
+    let d = &ws.z;
+    let x = &ws.x;
+    for k in 0..n_out {
+        gb2[k] += sum(&d[k * BLOCK..k * BLOCK + b]);
+    }
+    for j in 0..nh {
+        let hj = &ws.h[j * BLOCK..j * BLOCK + b];
+        add_dots::<D>(
+            hj,
+            n_out,
+            |k| &d[k * BLOCK..k * BLOCK + b],
+            |k, v| gw2[k * nh + j] += v,
+        );
+        // hidden deltas: (sum_k w2[k][j] d_k) (1 - h^2), the sum from 0
+        let dhj = &mut ws.dh[j * BLOCK..j * BLOCK + b];
+        let mut c = 0;
+        while c < nf {
+            let mut e = [0.0f64; ACC];
+            for k in 0..n_out {
+                let w = w2[k * nh + j];
+                let dk = chunk(d, k * BLOCK + c);
+                for l in 0..ACC {
+                    e[l] += w * dk[l];
+                }
+            }
+            let hc = chunk(hj, c);
+            for l in 0..ACC {
+                e[l] *= 1.0 - hc[l] * hc[l];
+            }
+            *chunk_mut(dhj, c) = e;
+            c += ACC;
+        }
+        for t in nf..b {
+            let mut e = 0.0;
+            for k in 0..n_out {
+                e += w2[k * nh + j] * d[k * BLOCK + t];
+            }
+            e *= 1.0 - hj[t] * hj[t];
+            dhj[t] = e;
+        }
+        let dhj = &ws.dh[j * BLOCK..j * BLOCK + b];
+        gb1[j] += sum(dhj);
+        add_dots::<D>(
+            dhj,
+            n_in,
+            |i| &x[i * BLOCK..i * BLOCK + b],
+            |i, v| gw1[j * n_in + i] += v,
+        );
+    }
+}
+
+/// One block: forward, loss (and deltas when `grad` is given), backward.
+#[inline(always)]
+fn block<D: Dots>(
+    net: &Mlp,
+    loss: &Loss,
+    scale: f64,
+    ws: &mut Workspace,
+    grad: Option<&mut [f64]>,
+) -> Totals {
+    forward(net, ws);
+    let b = ws.b;
+    let (l, wrong) = loss.block(&mut ws.z, BLOCK, &ws.labels, b, scale, grad.is_some());
+    if let Some(g) = grad {
+        backward::<D>(net, ws, g);
+    }
+    Totals {
+        loss: l,
+        wrong,
+        rows: b,
+    }
+}
+
+/// The instruction sets the kernels are compiled for; the widest the
+/// processor has is used (the same bits on each).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Isa {
+    /// Whatever the build targets (SSE2 on plain x86-64).
+    Baseline,
+    /// AVX2.
+    #[cfg(target_arch = "x86_64")]
+    Avx2,
+    /// AVX-512F.
+    #[cfg(target_arch = "x86_64")]
+    Avx512,
+}
+
+impl Isa {
+    /// The best the processor has.
+    #[inline]
+    pub(crate) fn detect() -> Isa {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::is_x86_feature_detected!("avx512f") {
+                return Isa::Avx512;
+            }
+            if std::is_x86_feature_detected!("avx2") {
+                return Isa::Avx2;
+            }
+        }
+        Isa::Baseline
+    }
+}
+
+/// [`block`] compiled for `isa`.
+#[inline]
+fn block_on(
+    isa: Isa,
+    net: &Mlp,
+    loss: &Loss,
+    scale: f64,
+    ws: &mut Workspace,
+    grad: Option<&mut [f64]>,
+) -> Totals {
+    match isa {
+        Isa::Baseline => block::<PlainDots>(net, loss, scale, ws, grad),
+        // SAFETY: `Isa::detect` found AVX2 (the only way to get this value
+        // outside the tests, which check it themselves).
+        #[cfg(target_arch = "x86_64")]
+        Isa::Avx2 => unsafe { block_avx2(net, loss, scale, ws, grad) },
+        // SAFETY: as above, for AVX-512F.
+        #[cfg(target_arch = "x86_64")]
+        Isa::Avx512 => unsafe { block_avx512(net, loss, scale, ws, grad) },
+    }
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn evaluate_avx2(net: &Mlp, data: &Dataset, loss: &Loss, ws: &mut Workspace) -> Totals {
-    evaluate_impl(net, data, loss, ws)
+fn block_avx2(
+    net: &Mlp,
+    loss: &Loss,
+    scale: f64,
+    ws: &mut Workspace,
+    grad: Option<&mut [f64]>,
+) -> Totals {
+    block::<Avx2Dots>(net, loss, scale, ws, grad)
 }
 
-#[inline(always)]
-fn evaluate_impl(net: &Mlp, data: &Dataset, loss: &Loss, ws: &mut Workspace) -> Totals {
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+fn block_avx512(
+    net: &Mlp,
+    loss: &Loss,
+    scale: f64,
+    ws: &mut Workspace,
+    grad: Option<&mut [f64]>,
+) -> Totals {
+    block::<Avx2Dots>(net, loss, scale, ws, grad)
+}
+
+/// Add block totals into running ones.
+#[inline]
+fn add(t: &mut Totals, u: Totals) {
+    t.loss += u.loss;
+    t.wrong += u.wrong;
+    t.rows += u.rows;
+}
+
+/// Loss and misclassification of `net` on every row of `data`, forward
+/// only (the loss summed over rows).
+pub(crate) fn evaluate(net: &Mlp, data: &Dataset, loss: &Loss, ws: &mut Workspace) -> Totals {
+    evaluate_on(Isa::detect(), net, data, loss, ws)
+}
+
+fn evaluate_on(isa: Isa, net: &Mlp, data: &Dataset, loss: &Loss, ws: &mut Workspace) -> Totals {
     let mut t = Totals::default();
     let mut rows = 0..data.len();
-    loop {
-        let b = gather(data, &mut rows, ws);
-        if b == 0 {
-            break;
-        }
-        forward(net, b, ws);
-        let (l, wrong) = loss.block(&mut ws.z, BLOCK, &ws.labels, b, 1.0, false);
-        t.loss += l;
-        t.wrong += wrong;
-        t.rows += b;
+    while gather(data, &mut rows, ws) > 0 {
+        add(&mut t, block_on(isa, net, loss, 1.0, ws, None));
     }
     t
 }
 
 /// Add the gradient of the loss summed over `rows` of `data`, times
 /// `scale`, into `grad` (same layout as the parameters), and return the
-/// totals (loss summed over the rows, unscaled). AVX2 where the processor
-/// has it, the same bits either way.
+/// totals (loss summed over the rows, unscaled).
 pub(crate) fn accumulate_gradient(
     net: &Mlp,
     data: &Dataset,
@@ -140,17 +460,12 @@ pub(crate) fn accumulate_gradient(
     ws: &mut Workspace,
 ) -> Totals {
     let mut rows = rows;
-    #[cfg(target_arch = "x86_64")]
-    if std::is_x86_feature_detected!("avx2") {
-        // SAFETY: the processor has AVX2, checked just above.
-        return unsafe { accumulate_avx2(net, data, &mut rows, loss, scale, grad, ws) };
-    }
-    accumulate_impl(net, data, &mut rows, loss, scale, grad, ws)
+    accumulate_on(Isa::detect(), net, data, &mut rows, loss, scale, grad, ws)
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn accumulate_avx2(
+#[allow(clippy::too_many_arguments)]
+fn accumulate_on(
+    isa: Isa,
     net: &Mlp,
     data: &Dataset,
     rows: &mut dyn Iterator<Item = usize>,
@@ -159,119 +474,213 @@ fn accumulate_avx2(
     grad: &mut [f64],
     ws: &mut Workspace,
 ) -> Totals {
-    accumulate_impl(net, data, rows, loss, scale, grad, ws)
-}
-
-#[inline(always)]
-fn accumulate_impl(
-    net: &Mlp,
-    data: &Dataset,
-    rows: &mut dyn Iterator<Item = usize>,
-    loss: &Loss,
-    scale: f64,
-    grad: &mut [f64],
-    ws: &mut Workspace,
-) -> Totals {
-    let s: Shape = net.shape();
-    let (n_in, nh, n_out) = (s.n_in, s.n_hidden, s.n_out);
-    let w2 = &net.params()[s.w2_at()..s.b2_at()];
-    let (gw1, grest) = grad.split_at_mut(s.b1_at());
-    let (gb1, grest) = grest.split_at_mut(nh);
-    let (gw2, gb2) = grest.split_at_mut(nh * n_out);
     let mut t = Totals::default();
-    loop {
-        let b = gather(data, rows, ws);
-        if b == 0 {
-            break;
-        }
-        forward(net, b, ws);
-        // output deltas in place of the logits
-        let (l, wrong) = loss.block(&mut ws.z, BLOCK, &ws.labels, b, scale, true);
-        t.loss += l;
-        t.wrong += wrong;
-        t.rows += b;
-        let d = &ws.z;
-        for k in 0..n_out {
-            gb2[k] += sum(&d[k * BLOCK..k * BLOCK + b]);
-        }
-        for j in 0..nh {
-            let hj = &ws.h[j * BLOCK..j * BLOCK + b];
-            let dhj = &mut ws.dh[j * BLOCK..j * BLOCK + b];
-            dhj.fill(0.0);
-            for k in 0..n_out {
-                let dk = &d[k * BLOCK..k * BLOCK + b];
-                gw2[k * nh + j] += dot(hj, dk);
-                let w = w2[k * nh + j];
-                for (e, dv) in dhj.iter_mut().zip(dk) {
-                    *e += w * dv;
-                }
-            }
-            for (e, h) in dhj.iter_mut().zip(hj) {
-                *e *= 1.0 - h * h;
-            }
-            gb1[j] += sum(dhj);
-            for i in 0..n_in {
-                gw1[j * n_in + i] += dot(dhj, &ws.x[i * BLOCK..i * BLOCK + b]);
-            }
-        }
+    while gather(data, rows, ws) > 0 {
+        add(&mut t, block_on(isa, net, loss, scale, ws, Some(grad)));
     }
     t
+}
+
+/// A data set gathered into blocks once, with a workspace and a gradient
+/// buffer per block: the full-batch trainer's per-epoch pass costs no
+/// gathering, and the blocks run in parallel.
+pub(crate) struct Blocks {
+    isa: Isa,
+    blocks: Vec<(Workspace, Vec<f64>)>,
+}
+
+impl Blocks {
+    /// All rows of `data`, in order, for `net`'s shape.
+    pub(crate) fn new(net: &Mlp, data: &Dataset) -> Blocks {
+        let mut rows = 0..data.len();
+        let mut blocks = Vec::new();
+        loop {
+            let mut ws = Workspace::new(net);
+            if gather(data, &mut rows, &mut ws) == 0 {
+                break;
+            }
+            blocks.push((ws, vec![0.0; net.shape().n_params()]));
+        }
+        Blocks {
+            isa: Isa::detect(),
+            blocks,
+        }
+    }
+
+    /// Write the gradient of the loss summed over all rows, times `scale`,
+    /// into `grad` (overwritten), and return the totals: the same bits as
+    /// zeroing `grad` and calling [`accumulate_gradient`] on all rows,
+    /// whatever the number of threads.
+    pub(crate) fn gradient(
+        &mut self,
+        net: &Mlp,
+        loss: &Loss,
+        scale: f64,
+        grad: &mut [f64],
+    ) -> Totals {
+        let isa = self.isa;
+        let one = |(ws, g): &mut (Workspace, Vec<f64>)| {
+            g.fill(0.0);
+            block_on(isa, net, loss, scale, ws, Some(g))
+        };
+        let totals: Vec<Totals> = if rayon::current_num_threads() > 1 && self.blocks.len() > 1 {
+            self.blocks.par_iter_mut().map(one).collect()
+        } else {
+            self.blocks.iter_mut().map(one).collect()
+        };
+        grad.fill(0.0);
+        let mut t = Totals::default();
+        for ((_, g), u) in self.blocks.iter().zip(totals) {
+            for (a, v) in grad.iter_mut().zip(g) {
+                *a += v;
+            }
+            add(&mut t, u);
+        }
+        t
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::init::{InitConfig, init_net};
+    use crate::mlp::Shape;
     use crate::train::CostMatrix;
+    use crate::train::kernel_reference::{self as reference, RefWorkspace};
     use crate::train::tests::toy;
+    use rand::{RngExt, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
 
-    /// The AVX2 and the baseline code give the same bits (no fused
-    /// multiply-add, the same order), so a model does not depend on the
-    /// processor it was trained on.
-    #[cfg(target_arch = "x86_64")]
-    #[test]
-    fn avx2_and_baseline_kernels_agree_bit_for_bit() {
-        if !std::is_x86_feature_detected!("avx2") {
-            return;
-        }
-        use crate::init::{InitConfig, init_net};
-        use rand::SeedableRng;
-        use rand_chacha::ChaCha8Rng;
-        let data = toy(300, 1);
-        let shape = Shape {
-            n_in: 3,
-            n_hidden: 13,
-            n_out: 3,
-        };
-        let cost = CostMatrix::new(3, vec![0.0, 1.0, 3.0, 1.0, 0.0, 1.0, 3.0, 1.0, 0.0]).unwrap();
-        for loss in [
+    fn losses(n: usize) -> Vec<Loss> {
+        let c: Vec<f64> = (0..n * n)
+            .map(|k| {
+                if k / n == k % n {
+                    0.0
+                } else {
+                    1.0 + (k % 3) as f64
+                }
+            })
+            .collect();
+        vec![
             Loss::SumSquares,
+            Loss::cross_entropy(),
             Loss::CrossEntropy {
-                cost: Some(cost),
+                cost: Some(CostMatrix::new(n, c).unwrap()),
                 cost_weight: 0.5,
             },
-        ] {
-            let net = init_net(
-                shape,
-                loss.output_kind(),
-                &[true; 3],
-                &InitConfig::default(),
-                &mut ChaCha8Rng::seed_from_u64(2),
-            )
-            .unwrap();
-            let mut ws = Workspace::new(&net);
-            let mut g1 = vec![0.0; shape.n_params()];
-            let mut g2 = vec![0.0; shape.n_params()];
-            let t1 = accumulate_impl(&net, &data, &mut (0..300), &loss, 0.01, &mut g1, &mut ws);
-            // SAFETY: AVX2 is present, checked above.
-            let t2 = unsafe {
-                accumulate_avx2(&net, &data, &mut (0..300), &loss, 0.01, &mut g2, &mut ws)
-            };
-            assert_eq!(t1, t2);
-            assert_eq!(g1, g2);
-            let e1 = evaluate_impl(&net, &data, &loss, &mut ws);
-            // SAFETY: as above.
-            let e2 = unsafe { evaluate_avx2(&net, &data, &loss, &mut ws) };
-            assert_eq!(e1, e2);
+        ]
+    }
+
+    /// A data set of `rows` random rows of `n_in` inputs in [-1.2, 1.2]
+    /// and `n_classes` labels.
+    fn random(rows: usize, n_in: usize, n_classes: usize, seed: u64) -> Dataset {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let x = (0..rows * n_in)
+            .map(|_| 2.4 * rng.random::<f64>() - 1.2)
+            .collect();
+        let y = (0..rows).map(|_| rng.random_range(0..n_classes)).collect();
+        Dataset::new(x, y, n_in, n_classes).unwrap()
+    }
+
+    fn isas() -> Vec<Isa> {
+        let mut v = vec![Isa::Baseline];
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::is_x86_feature_detected!("avx2") {
+                v.push(Isa::Avx2);
+            }
+            if std::is_x86_feature_detected!("avx512f") {
+                v.push(Isa::Avx512);
+            }
         }
+        v
+    }
+
+    /// The tiled kernel, on every instruction set the processor has, gives
+    /// the same bits as the plain kernel it replaced: gradients, losses,
+    /// counts, for sizes with and without left-over chunks and samples.
+    #[test]
+    fn tiled_kernel_matches_the_plain_one_bit_for_bit() {
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        for (n_in, nh, n_out, rows) in [
+            (6, 15, 9, 1008),
+            (3, 13, 3, 300),
+            (6, 15, 9, 37),
+            (2, 1, 1, 5),
+            (5, 17, 6, 129),
+        ] {
+            let data = random(rows, n_in, n_out, rows as u64);
+            let shape = Shape {
+                n_in,
+                n_hidden: nh,
+                n_out,
+            };
+            for loss in losses(n_out) {
+                let net = init_net(
+                    shape,
+                    loss.output_kind(),
+                    &vec![true; n_in],
+                    &InitConfig { output_range: 1.0 },
+                    &mut rng,
+                )
+                .unwrap();
+                let mut rws = RefWorkspace::new(&net);
+                let mut want = vec![0.0; shape.n_params()];
+                let tw = reference::accumulate_impl(
+                    &net,
+                    &data,
+                    &mut (0..rows),
+                    &loss,
+                    0.01,
+                    &mut want,
+                    &mut rws,
+                );
+                let ew = reference::evaluate_impl(&net, &data, &loss, &mut rws);
+                let mut ws = Workspace::new(&net);
+                for isa in isas() {
+                    let mut got = vec![0.0; shape.n_params()];
+                    let t = accumulate_on(
+                        isa,
+                        &net,
+                        &data,
+                        &mut (0..rows),
+                        &loss,
+                        0.01,
+                        &mut got,
+                        &mut ws,
+                    );
+                    assert_eq!(t, tw, "{isa:?} {shape:?} {loss:?}");
+                    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                    assert_eq!(bits(&got), bits(&want), "{isa:?} {shape:?}");
+                    assert_eq!(evaluate_on(isa, &net, &data, &loss, &mut ws), ew);
+                    let mut blocks = Blocks::new(&net, &data);
+                    blocks.isa = isa;
+                    let mut full = vec![1.0; shape.n_params()];
+                    assert_eq!(blocks.gradient(&net, &loss, 0.01, &mut full), tw);
+                    assert_eq!(bits(&full), bits(&want), "blocks {isa:?} {shape:?}");
+                }
+            }
+        }
+    }
+
+    /// The blocked full-batch gradient is the same on one thread and on
+    /// four.
+    #[test]
+    fn blocked_gradient_does_not_depend_on_the_thread_count() {
+        let data = toy(1000, 3);
+        let net = crate::train::tests::toy_net(crate::mlp::OutputKind::Linear, 4);
+        let run = |threads: usize| {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            pool.install(|| {
+                let mut blocks = Blocks::new(&net, &data);
+                let mut g = vec![0.0; net.shape().n_params()];
+                let t = blocks.gradient(&net, &Loss::SumSquares, 1.0, &mut g);
+                (t, g.iter().map(|v| v.to_bits()).collect::<Vec<_>>())
+            })
+        };
+        assert_eq!(run(1), run(4));
     }
 }

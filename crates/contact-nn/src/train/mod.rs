@@ -9,13 +9,15 @@
 pub mod adam;
 pub mod gdx;
 mod kernel;
+#[cfg(test)]
+mod kernel_reference;
 mod loss;
 
 pub use adam::AdamConfig;
 pub use gdx::GdxConfig;
 pub use loss::{CostMatrix, Loss};
 
-pub(crate) use kernel::{Workspace, accumulate_gradient, evaluate};
+pub(crate) use kernel::{Blocks, Workspace, accumulate_gradient, evaluate};
 
 use crate::init::{InitConfig, init_net};
 use crate::mlp::{Mlp, MlpError, Shape};
