@@ -158,7 +158,7 @@ pub fn train(
     let mut ws = Workspace::new(net);
     let mut g = vec![0.0; n];
     let mut g2 = vec![0.0; n];
-    let mut train = Blocks::new(net, sets.train);
+    let mut train = Blocks::new(net, sets.train, loss);
     let (mut perf, mut train_mis) = error_and_descent(net, &mut train, loss, &mut g);
     let mut lr = cfg.lr;
     let mut dx: Vec<f64> = g.iter().map(|v| lr * v).collect();

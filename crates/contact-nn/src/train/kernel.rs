@@ -48,6 +48,9 @@ pub(crate) struct Workspace {
     dh: Vec<f64>,
     /// Logits, then output deltas, `n_out x BLOCK`.
     z: Vec<f64>,
+    /// Squared errors, `n_out x BLOCK` (see [`Loss::block`]'s `terms`;
+    /// empty unless the blocks use them).
+    terms: Vec<f64>,
 }
 
 impl Workspace {
@@ -60,6 +63,7 @@ impl Workspace {
             h: vec![0.0; s.n_hidden * BLOCK],
             dh: vec![0.0; s.n_hidden * BLOCK],
             z: vec![0.0; s.n_out * BLOCK],
+            terms: Vec::new(),
         }
     }
 }
@@ -336,7 +340,16 @@ fn block<D: Dots>(
 ) -> Totals {
     forward(net, ws);
     let b = ws.b;
-    let (l, wrong) = loss.block(&mut ws.z, BLOCK, &ws.labels, b, scale, grad.is_some());
+    let terms = (!ws.terms.is_empty()).then_some(&mut ws.terms[..]);
+    let (l, wrong) = loss.block(
+        &mut ws.z,
+        BLOCK,
+        &ws.labels,
+        b,
+        scale,
+        grad.is_some(),
+        terms,
+    );
     if let Some(g) = grad {
         backward::<D>(net, ws, g);
     }
@@ -490,14 +503,18 @@ pub(crate) struct Blocks {
 }
 
 impl Blocks {
-    /// All rows of `data`, in order, for `net`'s shape.
-    pub(crate) fn new(net: &Mlp, data: &Dataset) -> Blocks {
+    /// All rows of `data`, in order, for `net`'s shape and `loss` (the
+    /// one [`Blocks::gradient`] must then be given).
+    pub(crate) fn new(net: &Mlp, data: &Dataset, loss: &Loss) -> Blocks {
         let mut rows = 0..data.len();
         let mut blocks = Vec::new();
         loop {
             let mut ws = Workspace::new(net);
             if gather(data, &mut rows, &mut ws) == 0 {
                 break;
+            }
+            if let Loss::SumSquares = loss {
+                ws.terms = vec![0.0; net.shape().n_out * BLOCK];
             }
             blocks.push((ws, vec![0.0; net.shape().n_params()]));
         }
@@ -528,15 +545,59 @@ impl Blocks {
         } else {
             self.blocks.iter_mut().map(one).collect()
         };
+        let losses = self.losses();
         grad.fill(0.0);
         let mut t = Totals::default();
-        for ((_, g), u) in self.blocks.iter().zip(totals) {
+        for (((_, g), mut u), l) in self.blocks.iter().zip(totals).zip(losses) {
             for (a, v) in grad.iter_mut().zip(g) {
                 *a += v;
+            }
+            if let Some(l) = l {
+                u.loss = l;
             }
             add(&mut t, u);
         }
         t
+    }
+}
+
+impl Blocks {
+    /// Each block's loss from its squared errors, when it kept them: the
+    /// sum `((0 + t[0][0]) + t[0][1]) + ...` over outputs, then samples, as
+    /// [`Loss::block`] adds them, but all blocks' sums side by side so
+    /// that their additions overlap.
+    fn losses(&self) -> Vec<Option<f64>> {
+        /// Blocks added up side by side.
+        const SIDE: usize = 8;
+        let mut out: Vec<Option<f64>> = vec![None; self.blocks.len()];
+        let kept: Vec<usize> = (0..self.blocks.len())
+            .filter(|&i| !self.blocks[i].0.terms.is_empty())
+            .collect();
+        let Some(&first) = kept.first() else {
+            return out;
+        };
+        let len = self.blocks[first].0.terms.len();
+        // a block's terms past its samples are 0 (never written), and
+        // adding +0 to a sum of squares started at +0 changes no bit: all
+        // blocks run over the whole `n_out x BLOCK`
+        let zeros = vec![0.0; len];
+        for group in kept.chunks(SIDE) {
+            let t: [&[f64]; SIDE] = std::array::from_fn(|q| {
+                group
+                    .get(q)
+                    .map_or(&zeros[..], |&i| &self.blocks[i].0.terms[..len])
+            });
+            let mut l = [0.0f64; SIDE];
+            for m in 0..len {
+                for q in 0..SIDE {
+                    l[q] += t[q][m];
+                }
+            }
+            for (q, &i) in group.iter().enumerate() {
+                out[i] = Some(l[q]);
+            }
+        }
+        out
     }
 }
 
@@ -653,7 +714,7 @@ mod tests {
                     let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
                     assert_eq!(bits(&got), bits(&want), "{isa:?} {shape:?}");
                     assert_eq!(evaluate_on(isa, &net, &data, &loss, &mut ws), ew);
-                    let mut blocks = Blocks::new(&net, &data);
+                    let mut blocks = Blocks::new(&net, &data, &loss);
                     blocks.isa = isa;
                     let mut full = vec![1.0; shape.n_params()];
                     assert_eq!(blocks.gradient(&net, &loss, 0.01, &mut full), tw);
@@ -675,7 +736,7 @@ mod tests {
                 .build()
                 .unwrap();
             pool.install(|| {
-                let mut blocks = Blocks::new(&net, &data);
+                let mut blocks = Blocks::new(&net, &data, &Loss::SumSquares);
                 let mut g = vec![0.0; net.shape().n_params()];
                 let t = blocks.gradient(&net, &Loss::SumSquares, 1.0, &mut g);
                 (t, g.iter().map(|v| v.to_bits()).collect::<Vec<_>>())

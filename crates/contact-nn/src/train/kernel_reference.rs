@@ -100,7 +100,7 @@ pub(crate) fn evaluate_impl(
             break;
         }
         forward(net, b, ws);
-        let (l, wrong) = loss.block(&mut ws.z, BLOCK, &ws.labels, b, 1.0, false);
+        let (l, wrong) = loss.block(&mut ws.z, BLOCK, &ws.labels, b, 1.0, false, None);
         t.loss += l;
         t.wrong += wrong;
         t.rows += b;
@@ -132,7 +132,7 @@ pub(crate) fn accumulate_impl(
         }
         forward(net, b, ws);
         // output deltas in place of the logits
-        let (l, wrong) = loss.block(&mut ws.z, BLOCK, &ws.labels, b, scale, true);
+        let (l, wrong) = loss.block(&mut ws.z, BLOCK, &ws.labels, b, scale, true, None);
         t.loss += l;
         t.wrong += wrong;
         t.rows += b;

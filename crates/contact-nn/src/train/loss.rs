@@ -98,7 +98,7 @@ impl Loss {
     /// The loss of one row with logits `z` and label `t`.
     #[cfg(test)]
     pub(crate) fn value(&self, z: &mut [f64], t: usize) -> f64 {
-        self.block(z, 1, &[t], 1, 1.0, false).0
+        self.block(z, 1, &[t], 1, 1.0, false, None).0
     }
 
     /// Losses of the first `b` samples of a block of logits stored
@@ -107,6 +107,12 @@ impl Loss {
     /// argmax of the logits is not the label). With `delta`, overwrites `z`
     /// with `scale` times the gradient of each sample's loss with respect
     /// to its logits. Every loop runs over the samples, so it vectorizes.
+    ///
+    /// With `terms` (sum of squares only), each squared error goes to
+    /// `terms[k * stride + s]` instead of into the returned loss (which is
+    /// then 0): the caller adds them up, in the same order (`k` major, from
+    /// 0), several blocks at once, so that the additions of different
+    /// blocks overlap instead of each block waiting on its own chain.
     #[inline(always)]
     pub(crate) fn block(
         &self,
@@ -116,6 +122,7 @@ impl Loss {
         b: usize,
         scale: f64,
         delta: bool,
+        mut terms: Option<&mut [f64]>,
     ) -> (f64, usize) {
         debug_assert!(b <= MAX_BLOCK && labels.len() >= b);
         let n_out = z.len() / stride;
@@ -138,6 +145,17 @@ impl Loss {
             Loss::SumSquares => {
                 for k in 0..n_out {
                     let zk = &mut z[k * stride..k * stride + b];
+                    if let Some(t) = terms.as_deref_mut() {
+                        let tk = &mut t[k * stride..k * stride + b];
+                        for s in 0..b {
+                            let e = zk[s] - (labels[s] == k) as u8 as f64;
+                            tk[s] = e * e;
+                            if delta {
+                                zk[s] = scale * (2.0 * e);
+                            }
+                        }
+                        continue;
+                    }
                     for s in 0..b {
                         let e = zk[s] - (labels[s] == k) as u8 as f64;
                         loss += e * e;
