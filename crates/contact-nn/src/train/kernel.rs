@@ -566,6 +566,7 @@ impl Blocks {
     /// sum `((0 + t[0][0]) + t[0][1]) + ...` over outputs, then samples, as
     /// [`Loss::block`] adds them, but all blocks' sums side by side so
     /// that their additions overlap.
+    #[allow(clippy::needless_range_loop)] // one index into every block
     fn losses(&self) -> Vec<Option<f64>> {
         /// Blocks added up side by side.
         const SIDE: usize = 8;

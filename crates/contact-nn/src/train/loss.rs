@@ -114,6 +114,7 @@ impl Loss {
     /// 0), several blocks at once, so that the additions of different
     /// blocks overlap instead of each block waiting on its own chain.
     #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
     pub(crate) fn block(
         &self,
         z: &mut [f64],
