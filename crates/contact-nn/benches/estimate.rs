@@ -1,5 +1,6 @@
 //! One estimate (scaling, forward pass, competitive layer) of the paper's
-//! 6-15-9 net, and its parts.
+//! 6-15-9 net, a set of them one at a time and through the batch API, and
+//! the parts.
 //!
 //! `cargo bench -p contact-nn --bench estimate`
 
@@ -60,6 +61,18 @@ fn bench(c: &mut Criterion) {
             for s in &samples {
                 black_box(est.estimate(black_box(s)).ok());
             }
+        })
+    });
+    g.finish();
+    // the same 270 samples through the batch API (SIMD across samples):
+    // the time per estimate is the reported time / 270
+    let mut g = c.benchmark_group("estimate_6_15_9_batch");
+    g.throughput(Throughput::Elements(samples.len() as u64));
+    let mut out = vec![Ok(contact_model::StateIndex(0)); samples.len()];
+    g.bench_function("270", |b| {
+        b.iter(|| {
+            est.decide_batch(black_box(&samples), &mut out);
+            black_box(&out);
         })
     });
     g.finish();

@@ -390,6 +390,71 @@ impl NetEstimator {
         Ok(u)
     }
 
+    /// The decided state of each of many samples, into `out` (one per
+    /// sample): the same answers as [`NetEstimator::decide`] one at a time
+    /// (a non-finite sample gets its error), computed
+    /// [`crate::packed::BATCH_LANES`] samples at a time with SIMD across
+    /// samples ([`PackedMlp::argmax_batch`]). Allocation-free.
+    ///
+    /// # Panics
+    /// If `out` and `samples` differ in length (a programming error).
+    pub fn decide_batch(
+        &self,
+        samples: &[SensedSample],
+        out: &mut [Result<StateIndex, EstimateError>],
+    ) {
+        assert_eq!(samples.len(), out.len(), "one output per sample");
+        /// Samples scaled per pass (stack buffers).
+        const CHUNK: usize = 64;
+        let mut x = [0.0f64; CHUNK * N_INPUTS];
+        let mut idx = [0usize; CHUNK];
+        let mut ok = [false; CHUNK];
+        for (ss, os) in samples.chunks(CHUNK).zip(out.chunks_mut(CHUNK)) {
+            let n = ss.len();
+            for (r, (s, o)) in ss.iter().zip(os.iter_mut()).enumerate() {
+                let (u, good) = match self.inputs(s) {
+                    Ok(u) => (u, true),
+                    Err(e) => {
+                        *o = Err(e);
+                        ([0.0; N_INPUTS], false)
+                    }
+                };
+                ok[r] = good;
+                x[r * N_INPUTS..(r + 1) * N_INPUTS].copy_from_slice(&u);
+            }
+            self.packed.argmax_batch(&x[..n * N_INPUTS], &mut idx[..n]);
+            for ((o, &k), &good) in os.iter_mut().zip(&idx[..n]).zip(&ok[..n]) {
+                if good {
+                    *o = Ok(StateIndex(k));
+                }
+            }
+        }
+    }
+
+    /// [`Estimator::estimate`] of each of many samples, into `out` (one per
+    /// sample), through [`NetEstimator::decide_batch`]: the same answers as
+    /// one at a time.
+    ///
+    /// # Panics
+    /// If `out` and `samples` differ in length (a programming error).
+    pub fn estimate_batch(
+        &self,
+        samples: &[SensedSample],
+        out: &mut [Result<Estimate, EstimateError>],
+    ) {
+        assert_eq!(samples.len(), out.len(), "one output per sample");
+        const CHUNK: usize = 64;
+        let mut d: [Result<StateIndex, EstimateError>; CHUNK] =
+            std::array::from_fn(|_| Ok(StateIndex(0)));
+        for (ss, os) in samples.chunks(CHUNK).zip(out.chunks_mut(CHUNK)) {
+            let d = &mut d[..ss.len()];
+            self.decide_batch(ss, d);
+            for (o, r) in os.iter_mut().zip(d.iter()) {
+                *o = r.clone().map(Estimate::single);
+            }
+        }
+    }
+
     /// Decisions for many samples (`None` for a non-finite one).
     pub fn decide_all(&self, samples: &[LabelledSample]) -> Vec<Option<StateIndex>> {
         samples

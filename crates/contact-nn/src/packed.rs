@@ -39,6 +39,8 @@ pub struct PackedMlp {
     w2: Vec<[f64; LANES_O]>,
     /// `[chunk]`.
     b2: Vec<[f64; LANES_O]>,
+    /// The plain parameter vector (layout of [`Mlp`]), for the batch pass.
+    plain: Vec<f64>,
 }
 
 /// A net too wide in its outputs to pack.
@@ -83,6 +85,7 @@ impl PackedMlp {
             b1,
             w2,
             b2,
+            plain: p.to_vec(),
         })
     }
 
@@ -150,6 +153,198 @@ impl PackedMlp {
         best
     }
 }
+
+/// Samples evaluated together by the batch pass: SIMD lanes across
+/// samples (one AVX-512 register, two AVX2 ones).
+pub const BATCH_LANES: usize = 8;
+
+/// A group's logits, `[output][lane]`.
+type Lanes = [[f64; BATCH_LANES]; MAX_OUT];
+
+impl PackedMlp {
+    /// The logits of many input vectors: `x` holds `rows` vectors of
+    /// `n_in` one after the other, `out` receives `n_out` logits per row
+    /// (the same layout). The same bits as [`PackedMlp::logits`] row by
+    /// row; [`BATCH_LANES`] samples go through the net together, one SIMD
+    /// lane each (AVX2 or AVX-512 where the processor has it).
+    /// Allocation-free.
+    ///
+    /// # Panics
+    /// If `x.len()` is not a multiple of `n_in` or `out.len()` is not
+    /// `n_out` per row (a programming error).
+    pub fn logits_batch(&self, x: &[f64], out: &mut [f64]) {
+        let (n_in, n_out) = (self.shape.n_in, self.shape.n_out);
+        assert!(
+            x.len().is_multiple_of(n_in) && out.len() == x.len() / n_in * n_out,
+            "batch input/output length mismatch"
+        );
+        self.batch(x, &mut |r0, nl, z| {
+            for l in 0..nl {
+                for (k, o) in out[(r0 + l) * n_out..(r0 + l + 1) * n_out]
+                    .iter_mut()
+                    .enumerate()
+                {
+                    *o = z[k][l];
+                }
+            }
+        });
+    }
+
+    /// The competitive layer's decision (index of the first largest
+    /// output; NaN never wins) for many input vectors, `x` as in
+    /// [`PackedMlp::logits_batch`], one index per row into `out`: the same
+    /// as [`PackedMlp::argmax`] row by row. Allocation-free.
+    ///
+    /// # Panics
+    /// If `x.len()` is not `n_in` per entry of `out` (a programming error).
+    pub fn argmax_batch(&self, x: &[f64], out: &mut [usize]) {
+        let n_in = self.shape.n_in;
+        assert!(
+            x.len() == out.len() * n_in,
+            "batch input/output length mismatch"
+        );
+        let n_out = self.shape.n_out;
+        self.batch(x, &mut |r0, nl, z| {
+            // lane by lane, as `argmax` does row by row
+            let mut best = [0usize; BATCH_LANES];
+            let mut best_v = [f64::NEG_INFINITY; BATCH_LANES];
+            for (k, zk) in z[..n_out].iter().enumerate() {
+                for l in 0..BATCH_LANES {
+                    if zk[l] > best_v[l] {
+                        best[l] = k;
+                        best_v[l] = zk[l];
+                    }
+                }
+            }
+            out[r0..r0 + nl].copy_from_slice(&best[..nl]);
+        });
+    }
+
+    /// Run the batch pass over the rows of `x`, handing each group's
+    /// logits to `emit(first row, rows in the group, logits[k][lane])`.
+    #[inline]
+    fn batch<F: FnMut(usize, usize, &Lanes)>(&self, x: &[f64], emit: &mut F) {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::is_x86_feature_detected!("avx512f") {
+                // SAFETY: the processor has AVX-512F, checked just above.
+                unsafe { batch_avx512(self, x, emit) };
+                return;
+            }
+            if std::is_x86_feature_detected!("avx2") {
+                // SAFETY: the processor has AVX2, checked just above.
+                unsafe { batch_avx2(self, x, emit) };
+                return;
+            }
+        }
+        batch_impl(self, x, emit);
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+fn batch_avx512<F: FnMut(usize, usize, &Lanes)>(net: &PackedMlp, x: &[f64], emit: &mut F) {
+    batch_impl(net, x, emit);
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn batch_avx2<F: FnMut(usize, usize, &Lanes)>(net: &PackedMlp, x: &[f64], emit: &mut F) {
+    batch_impl(net, x, emit);
+}
+
+/// Most hidden neurons the batch pass keeps on the stack at once; wider
+/// nets go through it in slices of this many (the output sums continue
+/// in order).
+const BATCH_H: usize = 64;
+
+/// The batch pass: for each group of [`BATCH_LANES`] rows, the inputs
+/// transposed (`xs[i][lane]`), the hidden layer neuron by neuron over all
+/// lanes, then the outputs, all sums in the order of [`logits_impl`] (bias
+/// first, then the terms in index order, then one `+ 0` for the padded
+/// hidden lanes that the one-sample pass adds, which only turns a `-0`
+/// into `+0`).
+#[inline(always)]
+#[allow(clippy::needless_range_loop)] // lanes indexed alike across arrays
+fn batch_impl<F: FnMut(usize, usize, &Lanes)>(net: &PackedMlp, x: &[f64], emit: &mut F) {
+    const L: usize = BATCH_LANES;
+    let s = net.shape;
+    let (n_in, nh, n_out) = (s.n_in, s.n_hidden, s.n_out);
+    let p = &net.plain;
+    let (w1, rest) = p.split_at(s.b1_at());
+    let (b1, rest) = rest.split_at(nh);
+    let (w2, b2) = rest.split_at(nh * n_out);
+    let padded = net.hb * LANES_H > nh;
+    let rows = x.len() / n_in;
+    let mut xs = [[0.0f64; L]; MAX_IN];
+    let mut h = [[0.0f64; L]; BATCH_H];
+    let mut z = [[0.0f64; L]; MAX_OUT];
+    let mut r0 = 0;
+    while r0 < rows {
+        let nl = L.min(rows - r0);
+        if n_in <= MAX_IN {
+            for l in 0..L {
+                let r = r0 + l.min(nl - 1);
+                for (i, v) in x[r * n_in..(r + 1) * n_in].iter().enumerate() {
+                    xs[i][l] = *v;
+                }
+            }
+        }
+        for (k, zk) in z[..n_out].iter_mut().enumerate() {
+            *zk = [b2[k]; L];
+        }
+        let mut j0 = 0;
+        while j0 < nh {
+            let jn = BATCH_H.min(nh - j0);
+            for (jj, hj) in h[..jn].iter_mut().enumerate() {
+                let j = j0 + jj;
+                let mut a = [b1[j]; L];
+                let wj = &w1[j * n_in..(j + 1) * n_in];
+                if n_in <= MAX_IN {
+                    for (w, xi) in wj.iter().zip(&xs[..n_in]) {
+                        for l in 0..L {
+                            a[l] += w * xi[l];
+                        }
+                    }
+                } else {
+                    for (i, w) in wj.iter().enumerate() {
+                        for (l, al) in a.iter_mut().enumerate() {
+                            *al += w * x[(r0 + l.min(nl - 1)) * n_in + i];
+                        }
+                    }
+                }
+                for v in a.iter_mut() {
+                    *v = tanh(*v);
+                }
+                *hj = a;
+            }
+            for (k, zk) in z[..n_out].iter_mut().enumerate() {
+                let wk = &w2[k * nh + j0..k * nh + j0 + jn];
+                let mut a = *zk;
+                for (w, hj) in wk.iter().zip(&h[..jn]) {
+                    for l in 0..L {
+                        a[l] += w * hj[l];
+                    }
+                }
+                *zk = a;
+            }
+            j0 += jn;
+        }
+        if padded {
+            for zk in z[..n_out].iter_mut() {
+                for v in zk.iter_mut() {
+                    *v += 0.0;
+                }
+            }
+        }
+        emit(r0, nl, &z);
+        r0 += nl;
+    }
+}
+
+/// Most inputs whose transpose the batch pass keeps on the stack (wider
+/// inputs are read in place, slower).
+const MAX_IN: usize = 16;
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
@@ -262,6 +457,113 @@ mod tests {
             unsafe { logits_avx2(&packed, &x, &mut b) };
             assert_eq!(a, b);
         }
+    }
+
+    /// The batch pass gives the same bits as the one-sample pass, row by
+    /// row, on every instruction set the processor has, for batches that
+    /// do and do not fill the last group of lanes, hidden layers with and
+    /// without padding and wider than the batch pass's stack slice.
+    #[test]
+    fn batch_logits_and_decisions_are_those_of_one_sample_at_a_time() {
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        for (n_in, n_hidden, n_out) in [
+            (6, 15, 9),
+            (6, 16, 4),
+            (3, 70, 13),
+            (1, 1, 1),
+            (6, 3, 32),
+            (20, 5, 3),
+        ] {
+            let shape = Shape {
+                n_in,
+                n_hidden,
+                n_out,
+            };
+            let net = init_net(
+                shape,
+                OutputKind::Linear,
+                &vec![true; n_in],
+                &InitConfig { output_range: 1.0 },
+                &mut rng,
+            )
+            .unwrap();
+            let packed = PackedMlp::new(&net).unwrap();
+            for rows in [0, 1, 7, 8, 9, 37] {
+                let x: Vec<f64> = (0..rows * n_in)
+                    .map(|_| 3.0 * rng.random::<f64>() - 1.5)
+                    .collect();
+                let mut want = vec![0.0; rows * n_out];
+                let mut want_idx = vec![0; rows];
+                for r in 0..rows {
+                    let xr = &x[r * n_in..(r + 1) * n_in];
+                    packed.logits(xr, &mut want[r * n_out..(r + 1) * n_out]);
+                    want_idx[r] = packed.argmax(xr);
+                }
+                let mut got = vec![0.0; rows * n_out];
+                packed.logits_batch(&x, &mut got);
+                let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(&got), bits(&want), "{n_in}-{n_hidden}-{n_out}, {rows}");
+                let mut idx = vec![usize::MAX; rows];
+                packed.argmax_batch(&x, &mut idx);
+                assert_eq!(idx, want_idx);
+                // every compiled variant, not only the one dispatched to
+                let mut v = vec![f64::NAN; rows * n_out];
+                let mut put = |r0: usize, nl: usize, z: &Lanes| {
+                    for l in 0..nl {
+                        for k in 0..n_out {
+                            v[(r0 + l) * n_out + k] = z[k][l];
+                        }
+                    }
+                };
+                batch_impl(&packed, &x, &mut put);
+                assert_eq!(bits(&v), bits(&want));
+                #[cfg(target_arch = "x86_64")]
+                for isa in ["avx2", "avx512f"] {
+                    let have = match isa {
+                        "avx2" => std::is_x86_feature_detected!("avx2"),
+                        _ => std::is_x86_feature_detected!("avx512f"),
+                    };
+                    if !have {
+                        continue;
+                    }
+                    let mut v = vec![f64::NAN; rows * n_out];
+                    let mut put = |r0: usize, nl: usize, z: &Lanes| {
+                        for l in 0..nl {
+                            for k in 0..n_out {
+                                v[(r0 + l) * n_out + k] = z[k][l];
+                            }
+                        }
+                    };
+                    if isa == "avx2" {
+                        // SAFETY: AVX2 is present, checked above.
+                        unsafe { batch_avx2(&packed, &x, &mut put) };
+                    } else {
+                        // SAFETY: AVX-512F is present, checked above.
+                        unsafe { batch_avx512(&packed, &x, &mut put) };
+                    }
+                    assert_eq!(bits(&v), bits(&want), "{isa}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn batch_decisions_ignore_nan_like_the_one_sample_ones() {
+        let shape = Shape {
+            n_in: 2,
+            n_hidden: 3,
+            n_out: 3,
+        };
+        let net = Mlp::from_params(shape, OutputKind::Linear, vec![0.5; shape.n_params()]).unwrap();
+        let packed = PackedMlp::new(&net).unwrap();
+        let x = [f64::NAN, 0.0, 0.3, -0.2];
+        let mut idx = [9; 2];
+        packed.argmax_batch(&x, &mut idx);
+        assert_eq!(idx, [packed.argmax(&x[..2]), packed.argmax(&x[2..])]);
+        assert_eq!(
+            idx[0], 0,
+            "all-NaN outputs: the first state, as one at a time"
+        );
     }
 
     #[test]

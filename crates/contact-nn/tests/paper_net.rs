@@ -93,29 +93,83 @@ fn non_finite_input_is_an_error_not_a_guess() {
 #[test]
 fn same_seed_same_model_bytes_on_any_thread_count() {
     let task = task();
+    // 180 samples: two blocks of the paper preset's parallel full-batch pass
     let train = samples(&task, 20, 3);
-    let cfg = Preset::Modern.config(&task, 8).unwrap();
-    let run = || {
-        let sets = SampleSets {
-            train: &train,
-            validation: Some(&train[..60]),
-            test: None,
+    for preset in [Preset::Modern, Preset::Paper] {
+        let mut cfg = preset.config(&task, 8).unwrap();
+        if let Algorithm::Gdx(g) = &mut cfg.algorithm {
+            g.epochs = 60;
+        }
+        let run = || {
+            let sets = SampleSets {
+                train: &train,
+                validation: Some(&train[..60]),
+                test: None,
+            };
+            let t = train_net(&task, sets, &cfg, preset.name(), 9, &mut |_| {}).unwrap();
+            model_file::to_bytes(t.estimator.model()).unwrap()
         };
-        let t = train_net(&task, sets, &cfg, "modern", 9, &mut |_| {}).unwrap();
-        model_file::to_bytes(t.estimator.model()).unwrap()
-    };
-    let one = rayon::ThreadPoolBuilder::new()
-        .num_threads(1)
-        .build()
-        .unwrap()
-        .install(run);
-    let two = rayon::ThreadPoolBuilder::new()
-        .num_threads(2)
-        .build()
-        .unwrap()
-        .install(run);
-    assert_eq!(one, two);
-    assert_eq!(one, run());
+        let one = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .unwrap()
+            .install(run);
+        let two = rayon::ThreadPoolBuilder::new()
+            .num_threads(2)
+            .build()
+            .unwrap()
+            .install(run);
+        assert_eq!(one, two, "{}", preset.name());
+        assert_eq!(one, run());
+    }
+}
+
+/// Whether the batch decisions contain the errors of the bad samples (so
+/// the comparison above is not vacuous).
+fn d_has_errors(est: &NetEstimator, s: &[SensedSample]) -> bool {
+    let mut d = vec![Ok(contact_model::StateIndex(0)); s.len()];
+    est.decide_batch(s, &mut d);
+    d[5].is_err() && d[77].is_err() && d.iter().filter(|r| r.is_ok()).count() == s.len() - 2
+}
+
+#[test]
+fn batch_estimates_are_those_of_one_sample_at_a_time() {
+    let task = task();
+    let (t, test) = trained(&task, 50);
+    let est = &t.estimator;
+    let mut sensed: Vec<SensedSample> = test.iter().map(|s| s.sensed).collect();
+    // a non-finite sample among them gets its error, as one at a time
+    sensed[5].fx = f64::NAN;
+    sensed[77].phi = f64::INFINITY;
+    // an orientation past a turn is wrapped, as one at a time
+    sensed[9].phi += 4.0 * std::f64::consts::PI;
+    for n in [0, 1, 63, 64, 65, sensed.len()] {
+        let s = &sensed[..n];
+        let mut d = vec![Ok(contact_model::StateIndex(99)); n];
+        est.decide_batch(s, &mut d);
+        let mut e = vec![
+            Err(contact_model::EstimateError::NotFinite {
+                field: "",
+                value: 0.0,
+            });
+            n
+        ];
+        est.estimate_batch(s, &mut e);
+        // (Debug text: a NaN in an error is not equal to itself)
+        for (i, x) in s.iter().enumerate() {
+            assert_eq!(
+                format!("{:?}", d[i]),
+                format!("{:?}", est.decide(x)),
+                "sample {i}"
+            );
+            assert_eq!(
+                format!("{:?}", e[i]),
+                format!("{:?}", est.estimate(x)),
+                "sample {i}"
+            );
+        }
+    }
+    assert!(d_has_errors(est, &sensed));
 }
 
 /// Full trainings of both presets (about a second in release; run with
