@@ -105,6 +105,17 @@ pub enum Preset {
     Modern,
 }
 
+/// How a preset ends its training ([`Preset::stopping`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum Stopping {
+    /// Train to the epoch limit (or the error goal); a validation set is
+    /// not given to training (it can still be measured afterwards).
+    EpochLimit,
+    /// Stop when the validation error stops improving and keep the best
+    /// validation weights; without a validation set, train to the limit.
+    Validation,
+}
+
 /// Cost of confusing two non-contiguous states in the modern preset (a
 /// contiguous confusion costs 1).
 pub const NONCONTIGUOUS_COST: f64 = 3.0;
@@ -128,6 +139,39 @@ impl Preset {
             "paper" => Some(Preset::Paper),
             "modern" => Some(Preset::Modern),
             _ => None,
+        }
+    }
+
+    /// How this preset stops and what it does with a validation set: the
+    /// paper preset is trained to its epoch limit (the paper's Figure 4
+    /// shows the whole run, and MATLAB's validation stop ends it early and
+    /// poorly on this task: see the crate docs), the modern one stops
+    /// early on the validation set and keeps its best weights.
+    pub fn stopping(&self) -> Stopping {
+        match self {
+            Preset::Paper => Stopping::EpochLimit,
+            Preset::Modern => Stopping::Validation,
+        }
+    }
+
+    /// The sets a training run of this preset sees, given the samples at
+    /// hand: the validation set goes to training only when the preset
+    /// [stops on it](Stopping::Validation). Every caller that trains a
+    /// preset (`contact train`, the reproduction harness) goes through
+    /// this, so they train alike.
+    pub fn sample_sets<'a>(
+        &self,
+        train: &'a [LabelledSample],
+        validation: Option<&'a [LabelledSample]>,
+        test: Option<&'a [LabelledSample]>,
+    ) -> SampleSets<'a> {
+        SampleSets {
+            train,
+            validation: match self.stopping() {
+                Stopping::EpochLimit => None,
+                Stopping::Validation => validation,
+            },
+            test,
         }
     }
 
@@ -236,16 +280,61 @@ pub struct TrainedNet {
     pub estimator: NetEstimator,
     /// Per-epoch record.
     pub history: History,
+    /// Wall-clock seconds spent measuring the test set for the learning
+    /// curve (part of the training call's time, not of the training; it
+    /// varies run to run and goes into no result).
+    pub curve_seconds: f64,
+}
+
+/// What a training run does besides training: nothing here changes the
+/// trained net.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct TrainOptions {
+    /// Measure the test set (the learning curve's test figure) at epoch
+    /// 0, at the epochs that are multiples of this and at the last epoch;
+    /// the other records carry no test figure. 1 (the default) measures
+    /// every epoch; 0 is taken as 1.
+    pub curve_every: usize,
+}
+
+impl Default for TrainOptions {
+    fn default() -> Self {
+        TrainOptions { curve_every: 1 }
+    }
 }
 
 /// Train a net for `task` on `sets` with `cfg` and `seed`; `preset` names
 /// the configuration in the model. Calls `progress` after every epoch.
+/// The test set, if any, is measured every epoch ([`train_net_with`] to
+/// measure it less often).
 pub fn train_net(
     task: &Task,
     sets: SampleSets<'_>,
     cfg: &TrainConfig,
     preset: &str,
     seed: u64,
+    progress: &mut dyn FnMut(&EpochRecord),
+) -> Result<TrainedNet, NetError> {
+    train_net_with(
+        task,
+        sets,
+        cfg,
+        preset,
+        seed,
+        &TrainOptions::default(),
+        progress,
+    )
+}
+
+/// [`train_net`] with `options` (how often the learning curve measures
+/// the test set). The trained net is the same bits whatever the options.
+pub fn train_net_with(
+    task: &Task,
+    sets: SampleSets<'_>,
+    cfg: &TrainConfig,
+    preset: &str,
+    seed: u64,
+    options: &TrainOptions,
     progress: &mut dyn FnMut(&EpochRecord),
 ) -> Result<TrainedNet, NetError> {
     let n_states = task.states().len();
@@ -270,7 +359,8 @@ pub fn train_net(
         validation: validation.as_ref(),
         test: test.as_ref(),
     };
-    let (net, history) = train::fit(data, &scaling.active(), cfg, seed, progress)?;
+    let mut curve = train::Curve::every(options.curve_every);
+    let (net, history) = train::fit_with(data, &scaling.active(), cfg, seed, &mut curve, progress)?;
     let model = NetModel {
         net,
         scaling,
@@ -289,6 +379,7 @@ pub fn train_net(
     Ok(TrainedNet {
         estimator: NetEstimator::new(model, task)?,
         history,
+        curve_seconds: curve.spent.as_secs_f64(),
     })
 }
 

@@ -98,8 +98,8 @@ pub mod tanh;
 pub mod train;
 
 pub use estimator::{
-    Confusion, NetError, NetEstimator, NetModel, Preset, StateLabel, TrainedNet, cost_matrix,
-    train_net,
+    Confusion, NetError, NetEstimator, NetModel, Preset, StateLabel, Stopping, TrainOptions,
+    TrainedNet, cost_matrix, train_net, train_net_with,
 };
 pub use mlp::{Mlp, OutputKind, Shape};
 pub use model_file::ModelFileError;

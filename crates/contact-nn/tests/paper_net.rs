@@ -209,3 +209,48 @@ fn both_presets_fully_trained_come_near_the_papers_eight_percent() {
         rates[0]
     );
 }
+
+#[test]
+fn the_paper_preset_trains_to_its_limit_and_the_modern_one_stops_on_validation() {
+    use contact_nn::Stopping;
+    let task = task();
+    let train = samples(&task, 2, 1);
+    let val = samples(&task, 1, 2);
+    assert_eq!(Preset::Paper.stopping(), Stopping::EpochLimit);
+    assert_eq!(Preset::Modern.stopping(), Stopping::Validation);
+    let p = Preset::Paper.sample_sets(&train, Some(&val), Some(&val));
+    assert!(p.validation.is_none() && p.test.is_some());
+    let m = Preset::Modern.sample_sets(&train, Some(&val), None);
+    assert_eq!(m.validation.map(|v| v.len()), Some(val.len()));
+}
+
+#[test]
+fn a_sparse_learning_curve_trains_the_same_model() {
+    use contact_nn::{TrainOptions, train_net_with};
+    let task = task();
+    let train = samples(&task, 20, 31);
+    let test = samples(&task, 10, 32);
+    let mut cfg = Preset::Paper.config(&task, 6).unwrap();
+    if let Algorithm::Gdx(g) = &mut cfg.algorithm {
+        g.epochs = 40;
+    }
+    let run = |curve_every| {
+        let sets = Preset::Paper.sample_sets(&train, None, Some(&test));
+        let opts = TrainOptions { curve_every };
+        let t = train_net_with(&task, sets, &cfg, "paper", 2, &opts, &mut |_| {}).unwrap();
+        let points = t
+            .history
+            .epochs
+            .iter()
+            .filter(|r| r.test_misclass.is_some())
+            .count();
+        assert!(t.curve_seconds >= 0.0);
+        (model_file::to_bytes(t.estimator.model()).unwrap(), points)
+    };
+    let (dense, n_dense) = run(1);
+    let (sparse, n_sparse) = run(15);
+    assert_eq!(dense, sparse);
+    assert_eq!(n_dense, 41);
+    // epochs 0, 15, 30 and the last (40)
+    assert_eq!(n_sparse, 4);
+}

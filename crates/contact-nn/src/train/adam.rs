@@ -10,7 +10,7 @@
 //! measured on the weights at the end of the epoch.
 
 use super::{
-    EpochRecord, History, Loss, Sets, StopReason, Totals, TrainError, Workspace,
+    Curve, EpochRecord, History, Loss, Sets, StopReason, Totals, TrainError, Workspace,
     accumulate_gradient, evaluate,
 };
 use crate::mlp::Mlp;
@@ -120,6 +120,21 @@ pub fn train<R: Rng + ?Sized>(
     rng: &mut R,
     progress: &mut dyn FnMut(&EpochRecord),
 ) -> Result<History, TrainError> {
+    train_with(net, sets, loss, cfg, rng, &mut Curve::every(1), progress)
+}
+
+/// [`train`], measuring the test set only as `curve` says: at epoch 0,
+/// at the epochs that are multiples of `curve.every` and at the last one
+/// (the other records have no test figure).
+pub(crate) fn train_with<R: Rng + ?Sized>(
+    net: &mut Mlp,
+    sets: Sets<'_>,
+    loss: &Loss,
+    cfg: &AdamConfig,
+    rng: &mut R,
+    curve: &mut Curve,
+    progress: &mut dyn FnMut(&EpochRecord),
+) -> Result<History, TrainError> {
     cfg.check()?;
     sets.check(net)?;
     let shape = net.shape();
@@ -159,7 +174,7 @@ pub fn train<R: Rng + ?Sized>(
         train_error: mean(t0),
         train_misclass: t0.misclass(),
         validation_error: vperf,
-        test_misclass: measure_test(net, &mut ws),
+        test_misclass: curve.measure(|| measure_test(net, &mut ws)),
         learning_rate: cfg.lr,
     };
     progress(&r0);
@@ -207,7 +222,11 @@ pub fn train<R: Rng + ?Sized>(
             train_error: mean(running),
             train_misclass: running.misclass(),
             validation_error: vperf,
-            test_misclass: measure_test(net, &mut ws),
+            test_misclass: if curve.due(epoch) || epoch == cfg.epochs {
+                curve.measure(|| measure_test(net, &mut ws))
+            } else {
+                None
+            },
             learning_rate: cfg.lr,
         };
         progress(&r);
@@ -226,6 +245,10 @@ pub fn train<R: Rng + ?Sized>(
                 }
             }
         }
+    }
+    // the last record always has the test figure (of its weights)
+    if let Some(last) = epochs.last_mut().filter(|r| r.test_misclass.is_none()) {
+        last.test_misclass = curve.measure(|| measure_test(net, &mut ws));
     }
     Ok(History::finish(net, best, epochs, stop))
 }

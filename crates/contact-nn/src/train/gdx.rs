@@ -22,7 +22,8 @@
 //! does.
 
 use super::{
-    Blocks, EpochRecord, History, Loss, Sets, StopReason, TrainError, Workspace, evaluate, norm,
+    Blocks, Curve, EpochRecord, History, Loss, Sets, StopReason, TrainError, Workspace, evaluate,
+    norm,
 };
 use crate::mlp::Mlp;
 use serde::{Deserialize, Serialize};
@@ -152,6 +153,20 @@ pub fn train(
     cfg: &GdxConfig,
     progress: &mut dyn FnMut(&EpochRecord),
 ) -> Result<History, TrainError> {
+    train_with(net, sets, loss, cfg, &mut Curve::every(1), progress)
+}
+
+/// [`train`], measuring the test set only as `curve` says: at epoch 0,
+/// at the epochs that are multiples of `curve.every` and at the last one
+/// (the other records have no test figure).
+pub(crate) fn train_with(
+    net: &mut Mlp,
+    sets: Sets<'_>,
+    loss: &Loss,
+    cfg: &GdxConfig,
+    curve: &mut Curve,
+    progress: &mut dyn FnMut(&EpochRecord),
+) -> Result<History, TrainError> {
     cfg.check()?;
     sets.check(net)?;
     let n = net.shape().n_params();
@@ -170,7 +185,9 @@ pub fn train(
     };
     let measure_val =
         |net: &Mlp, ws: &mut Workspace| sets.validation.map(|v| evaluate(net, v, loss, ws).loss);
-    let mut test_mis = measure_test(net, &mut ws);
+    // `test_mis` is of the current weights while `test_fresh`
+    let mut test_mis = curve.measure(|| measure_test(net, &mut ws));
+    let mut test_fresh = true;
     let mut vperf = measure_val(net, &mut ws);
     let mut best: Option<(f64, Vec<f64>, usize)> = vperf.map(|v| (v, net.params().to_vec(), 0));
     let mut fails = 0usize;
@@ -220,7 +237,7 @@ pub fn train(
                 std::mem::swap(&mut g, &mut g2);
                 perf = perf2;
                 train_mis = mis2;
-                test_mis = measure_test(net, &mut ws);
+                test_fresh = false;
                 vperf = measure_val(net, &mut ws);
             }
         }
@@ -234,9 +251,25 @@ pub fn train(
                 fails += 1;
             }
         }
-        let r = record(epoch, perf, train_mis, vperf, test_mis, lr);
+        let test_now = if curve.due(epoch) || epoch == cfg.epochs {
+            if !test_fresh {
+                test_mis = curve.measure(|| measure_test(net, &mut ws));
+                test_fresh = true;
+            }
+            test_mis
+        } else {
+            None
+        };
+        let r = record(epoch, perf, train_mis, vperf, test_now, lr);
         progress(&r);
         epochs.push(r);
+    }
+    // the last record always has the test figure (of its weights)
+    if let Some(last) = epochs.last_mut().filter(|r| r.test_misclass.is_none()) {
+        if !test_fresh {
+            test_mis = curve.measure(|| measure_test(net, &mut ws));
+        }
+        last.test_misclass = test_mis;
     }
     Ok(History::finish(net, best, epochs, stop))
 }

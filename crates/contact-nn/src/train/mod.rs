@@ -373,6 +373,53 @@ pub fn fit(
     seed: u64,
     progress: &mut dyn FnMut(&EpochRecord),
 ) -> Result<(Mlp, History), TrainError> {
+    fit_with(sets, active, cfg, seed, &mut Curve::every(1), progress)
+}
+
+/// How often a training run measures its test set (the learning curve),
+/// and the wall-clock time it spent doing so. The test set never changes
+/// the trained net, so neither does this.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Curve {
+    /// Measure at the epochs that are multiples of this (and at the last).
+    pub every: usize,
+    /// Time spent measuring.
+    pub spent: std::time::Duration,
+}
+
+impl Curve {
+    /// Every `every` epochs (at least 1).
+    pub(crate) fn every(every: usize) -> Curve {
+        Curve {
+            every: every.max(1),
+            spent: std::time::Duration::ZERO,
+        }
+    }
+
+    /// Whether `epoch` is measured.
+    pub(crate) fn due(&self, epoch: usize) -> bool {
+        epoch.is_multiple_of(self.every)
+    }
+
+    /// Run one measurement, timed.
+    pub(crate) fn measure(&mut self, f: impl FnOnce() -> Option<f64>) -> Option<f64> {
+        let t0 = std::time::Instant::now();
+        let v = f();
+        self.spent += t0.elapsed();
+        v
+    }
+}
+
+/// Initialize and train as [`fit`] does, measuring the test set as `curve`
+/// says (and timing it there).
+pub(crate) fn fit_with(
+    sets: Sets<'_>,
+    active: &[bool],
+    cfg: &TrainConfig,
+    seed: u64,
+    curve: &mut Curve,
+    progress: &mut dyn FnMut(&EpochRecord),
+) -> Result<(Mlp, History), TrainError> {
     let shape = Shape {
         n_in: sets.train.n_in(),
         n_hidden: cfg.hidden,
@@ -401,10 +448,10 @@ pub fn fit(
         }
     }
     let history = match &cfg.algorithm {
-        Algorithm::Gdx(g) => gdx::train(&mut net, sets, &cfg.loss, g, progress)?,
+        Algorithm::Gdx(g) => gdx::train_with(&mut net, sets, &cfg.loss, g, curve, progress)?,
         Algorithm::Adam(a) => {
             rng.set_stream(1);
-            adam::train(&mut net, sets, &cfg.loss, a, &mut rng, progress)?
+            adam::train_with(&mut net, sets, &cfg.loss, a, &mut rng, curve, progress)?
         }
     };
     Ok((net, history))
@@ -514,6 +561,62 @@ mod tests {
                 cost_weight: 0.7,
             },
         );
+    }
+
+    /// Measuring the test set every k epochs changes nothing but which
+    /// records carry the test figure: epoch 0, the multiples of k and the
+    /// last one, with the same values as measuring every epoch.
+    #[test]
+    fn a_sparse_learning_curve_is_the_dense_one_sampled() {
+        let data = toy(150, 8);
+        let test = toy(90, 9);
+        for algorithm in [
+            Algorithm::Gdx(GdxConfig {
+                epochs: 45,
+                ..GdxConfig::default()
+            }),
+            Algorithm::Adam(AdamConfig {
+                epochs: 23,
+                ..AdamConfig::default()
+            }),
+        ] {
+            let loss = match algorithm {
+                Algorithm::Gdx(_) => Loss::SumSquares,
+                Algorithm::Adam(_) => Loss::cross_entropy(),
+            };
+            let cfg = TrainConfig {
+                hidden: 5,
+                loss,
+                algorithm,
+                init: InitConfig::default(),
+            };
+            let sets = Sets {
+                train: &data,
+                validation: None,
+                test: Some(&test),
+            };
+            let run = |every| {
+                let mut curve = Curve::every(every);
+                let r = fit_with(sets, &[true; 3], &cfg, 4, &mut curve, &mut |_| {}).unwrap();
+                (r, curve.spent)
+            };
+            let ((dense_net, dense), _) = run(1);
+            let ((net, sparse), _) = run(10);
+            assert_eq!(net, dense_net);
+            assert_eq!(sparse.epochs.len(), dense.epochs.len());
+            let last = dense.epochs.len() - 1;
+            for (i, (s, d)) in sparse.epochs.iter().zip(&dense.epochs).enumerate() {
+                assert!(d.test_misclass.is_some());
+                if i % 10 == 0 || i == last {
+                    assert_eq!(s.test_misclass, d.test_misclass, "epoch {i}");
+                } else {
+                    assert_eq!(s.test_misclass, None, "epoch {i}");
+                }
+                let mut s = s.clone();
+                s.test_misclass = d.test_misclass;
+                assert_eq!(&s, d);
+            }
+        }
     }
 
     #[test]
