@@ -3,8 +3,7 @@
 
 use crate::common::{self, CliError, load_task};
 use contact_model::{LabelledSample, Task};
-use contact_nn::estimator::SampleSets;
-use contact_nn::{Confusion, Preset, model_file, train_net};
+use contact_nn::{Confusion, Preset, TrainOptions, model_file, train_net_with};
 use contact_sim::files;
 use contact_sim::format::read_labelled;
 use std::io::{BufReader, Write};
@@ -16,10 +15,10 @@ use std::time::Instant;
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
 pub enum PresetArg {
     /// The paper's net: linear outputs, sum of squares, MATLAB's traingdx
-    /// (momentum and variable learning rate), 2000 epochs. With
-    /// --validation it stops as MATLAB does (6 epochs without a new best),
-    /// which on the block-corner task is early and poor: the paper's
-    /// figures come without one.
+    /// (momentum and variable learning rate), trained to its limit of
+    /// 2000 epochs as in the paper's figures: a --validation set is only
+    /// measured, never used to stop (MATLAB's validation stop ends it
+    /// early and poorly on the block-corner task).
     Paper,
     /// Softmax outputs, cross-entropy plus a contiguity cost, Adam, early
     /// stopping on the validation set.
@@ -30,9 +29,11 @@ pub enum PresetArg {
 #[derive(clap::Args, Debug)]
 #[command(after_help = "\
 Inputs: labelled sample CSV files (columns state, x, y (mm), phi (rad), fx, fy (N), tau (N mm), \
-as `contact simulate` writes them). The test set is only measured (every epoch, for the \
-learning curve), never trained on. The validation set, if given, stops training early and \
-picks the weights: the modern preset without one trains for its full epoch budget.
+as `contact simulate` writes them). The test set is only measured (every --curve-every \
+epochs, for the learning curve shown while training), never trained on; the reported training \
+time leaves out the time spent measuring it. The validation set, if given, stops the modern \
+preset early and picks its weights (without one it trains for its full epoch budget); the \
+paper preset is trained to its epoch limit and only measures it.
 
 The same files, preset, hidden size and seed give the same model file on any machine and \
 thread count. An existing output file is never replaced unless --force is given.")]
@@ -55,6 +56,13 @@ pub struct Args {
     /// Training preset.
     #[arg(long, value_enum, default_value_t = PresetArg::Paper)]
     pub preset: PresetArg,
+    /// Measure the test set every K epochs (and at the first and last) for
+    /// the learning curve. Every epoch costs a pass over the whole test
+    /// set (with 9000 test samples that was most of the run), so the
+    /// default, 10, matches the progress display, which updates every 10
+    /// epochs. It never changes the model.
+    #[arg(long, value_name = "K", default_value_t = 10, value_parser = clap::value_parser!(u32).range(1..=1_000_000))]
+    pub curve_every: u32,
     /// Seed of the initial weights and the mini-batch order.
     #[arg(long, value_name = "S", default_value_t = 1)]
     pub seed: u64,
@@ -103,23 +111,32 @@ pub fn run(a: &Args) -> Result<ExitCode, CliError> {
         epochs as u64,
         "{spinner} training [{bar:40}] epoch {pos}/{len} {msg}",
     );
-    let sets = SampleSets {
-        train: &train,
-        validation: validation.as_deref(),
-        test: Some(&test),
+    // the preset decides whether the validation set stops training
+    let sets = preset.sample_sets(&train, validation.as_deref(), Some(&test));
+    let options = TrainOptions {
+        curve_every: a.curve_every as usize,
     };
     let start = Instant::now();
-    let trained = train_net(&task, sets, &cfg, preset.name(), a.seed, &mut |r| {
-        bar.set_position(r.epoch as u64);
-        if r.epoch % 10 == 0 {
-            let test = r
-                .test_misclass
-                .map_or(String::new(), |t| format!(", test {:.1}%", 100.0 * t));
-            bar.set_message(format!("train {:.1}%{test}", 100.0 * r.train_misclass));
-        }
-    })
+    let trained = train_net_with(
+        &task,
+        sets,
+        &cfg,
+        preset.name(),
+        a.seed,
+        &options,
+        &mut |r| {
+            bar.set_position(r.epoch as u64);
+            if r.epoch % 10 == 0 {
+                let test = r
+                    .test_misclass
+                    .map_or(String::new(), |t| format!(", test {:.1}%", 100.0 * t));
+                bar.set_message(format!("train {:.1}%{test}", 100.0 * r.train_misclass));
+            }
+        },
+    )
     .map_err(|e| CliError::Method(e.to_string()))?;
-    let seconds = start.elapsed().as_secs_f64();
+    let total = start.elapsed().as_secs_f64();
+    let seconds = (total - trained.curve_seconds).max(0.0);
     bar.finish_and_clear();
     let bytes = model_file::to_bytes(trained.estimator.model())
         .map_err(|e| CliError::Method(e.to_string()))?;
@@ -139,6 +156,10 @@ pub fn run(a: &Args) -> Result<ExitCode, CliError> {
         last,
         h.stop,
         h.best_epoch
+    ));
+    report.push(format!(
+        "learning curve: test set measured every {} epochs in {:.3} s more (not in the training time)",
+        a.curve_every, trained.curve_seconds
     ));
     report.push(format!(
         "training misclassification: {:.2}%",
