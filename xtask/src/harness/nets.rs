@@ -4,7 +4,6 @@ use super::{HarnessError, Sets};
 use contact_eval::metrics::{evaluate_par, ruled_out_fraction};
 use contact_eval::report::{EpochHistory, HybridResult, NetResult};
 use contact_model::{Estimator, LabelledSample, StateSet, Task};
-use contact_nn::estimator::SampleSets;
 use contact_nn::{Preset, StopReason, TrainedNet, train_net};
 use std::time::Instant;
 
@@ -48,7 +47,9 @@ pub fn train(task: &Task, which: Which, sets: &Sets, seed: u64) -> Result<Traine
     )
 }
 
-/// Train `preset` on `train` (validation used by the modern preset only).
+/// Train `preset` on `train`; whether `validation` stops training is the
+/// preset's policy ([`Preset::sample_sets`]: the modern preset only), as
+/// for `contact train`.
 pub fn train_on(
     task: &Task,
     preset: Preset,
@@ -58,14 +59,7 @@ pub fn train_on(
     seed: u64,
 ) -> Result<Trained, HarnessError> {
     let cfg = preset.config(task, HIDDEN)?;
-    let sets = SampleSets {
-        train,
-        validation: match preset {
-            Preset::Paper => None,
-            Preset::Modern => validation,
-        },
-        test,
-    };
+    let sets = preset.sample_sets(train, validation, test);
     let t0 = Instant::now();
     let net = train_net(task, sets, &cfg, preset.name(), seed, &mut |_| {})?;
     Ok(Trained {

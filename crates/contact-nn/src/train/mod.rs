@@ -2,9 +2,11 @@
 //! algorithms ([`gdx`], the paper's MATLAB `traingdx`; [`adam`], the modern
 //! preset).
 //!
-//! Every hot loop here is scalar, sequential and allocation-free (buffers
-//! are made once per training run), so a seed fixes the result bit for bit
-//! whatever the number of threads.
+//! Every hot loop is allocation-free (buffers are made once per training
+//! run) and sums in a fixed order (see the private `kernel` module); the full-batch
+//! pass of [`gdx`] runs its blocks of samples in parallel on rayon's pool
+//! and adds their sums in block order. So a seed fixes the result bit for
+//! bit whatever the number of threads and the instruction set.
 
 pub mod adam;
 pub mod gdx;
