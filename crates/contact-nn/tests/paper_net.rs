@@ -93,7 +93,8 @@ fn non_finite_input_is_an_error_not_a_guess() {
 #[test]
 fn same_seed_same_model_bytes_on_any_thread_count() {
     let task = task();
-    // 180 samples: two blocks of the paper preset's parallel full-batch pass
+    // both presets end to end (the parallel full-batch pass itself, which
+    // starts at 32 blocks, is checked in `train::gdx`'s tests)
     let train = samples(&task, 20, 3);
     for preset in [Preset::Modern, Preset::Paper] {
         let mut cfg = preset.config(&task, 8).unwrap();

@@ -408,11 +408,16 @@ mod tests {
         assert_eq!(run(), run());
     }
 
-    /// The blocks of the full-batch pass run in parallel; the result is
-    /// the same bits on one thread and on two (1000 rows: 8 blocks).
+    /// The blocks of the full-batch pass run in parallel from
+    /// `PAR_MIN_BLOCKS` on; the result is the same bits on one thread and
+    /// on two (4200 rows: 33 blocks).
     #[test]
     fn one_and_two_threads_train_the_same_net() {
-        let data = toy(1000, 5);
+        let data = toy(4200, 5);
+        assert!(
+            data.len().div_ceil(super::super::kernel::BLOCK)
+                >= super::super::kernel::PAR_MIN_BLOCKS
+        );
         let run = |threads: usize| {
             let pool = rayon::ThreadPoolBuilder::new()
                 .num_threads(threads)

@@ -500,7 +500,19 @@ fn accumulate_on(
 pub(crate) struct Blocks {
     isa: Isa,
     blocks: Vec<(Workspace, Vec<f64>)>,
+    /// Fewest blocks run in parallel (see [`PAR_MIN_BLOCKS`]).
+    par_min: usize,
 }
+
+/// Fewest blocks for which the full-batch pass goes parallel. Each
+/// parallel pass hands work to rayon's threads and back (a few tens of
+/// microseconds of wake-ups per epoch on these machines); on the paper
+/// preset's 1008 samples (8 blocks, about 85 us of arithmetic per epoch)
+/// two threads measured no faster than one, and much slower when the
+/// other core was busy (see the crate docs), so the pass stays on the
+/// calling thread below 32 blocks (4096 samples). The result is the same
+/// bits either way.
+pub(crate) const PAR_MIN_BLOCKS: usize = 32;
 
 impl Blocks {
     /// All rows of `data`, in order, for `net`'s shape and `loss` (the
@@ -521,6 +533,7 @@ impl Blocks {
         Blocks {
             isa: Isa::detect(),
             blocks,
+            par_min: PAR_MIN_BLOCKS,
         }
     }
 
@@ -540,11 +553,12 @@ impl Blocks {
             g.fill(0.0);
             block_on(isa, net, loss, scale, ws, Some(g))
         };
-        let totals: Vec<Totals> = if rayon::current_num_threads() > 1 && self.blocks.len() > 1 {
-            self.blocks.par_iter_mut().map(one).collect()
-        } else {
-            self.blocks.iter_mut().map(one).collect()
-        };
+        let totals: Vec<Totals> =
+            if rayon::current_num_threads() > 1 && self.blocks.len() >= self.par_min.max(2) {
+                self.blocks.par_iter_mut().map(one).collect()
+            } else {
+                self.blocks.iter_mut().map(one).collect()
+            };
         let losses = self.losses();
         grad.fill(0.0);
         let mut t = Totals::default();
@@ -717,6 +731,7 @@ mod tests {
                     assert_eq!(evaluate_on(isa, &net, &data, &loss, &mut ws), ew);
                     let mut blocks = Blocks::new(&net, &data, &loss);
                     blocks.isa = isa;
+                    blocks.par_min = 2;
                     let mut full = vec![1.0; shape.n_params()];
                     assert_eq!(blocks.gradient(&net, &loss, 0.01, &mut full), tw);
                     assert_eq!(bits(&full), bits(&want), "blocks {isa:?} {shape:?}");
@@ -738,6 +753,7 @@ mod tests {
                 .unwrap();
             pool.install(|| {
                 let mut blocks = Blocks::new(&net, &data, &Loss::SumSquares);
+                blocks.par_min = 2;
                 let mut g = vec![0.0; net.shape().n_params()];
                 let t = blocks.gradient(&net, &Loss::SumSquares, 1.0, &mut g);
                 (t, g.iter().map(|v| v.to_bits()).collect::<Vec<_>>())
