@@ -7,7 +7,8 @@
 //! * [`mlp`]: the net: one hidden tanh layer of any width, linear or softmax
 //!   outputs, one flat parameter vector; allocation-free forward pass.
 //! * [`packed`]: a trained net re-laid out for one-sample speed (the
-//!   estimation hot path), same bits as [`mlp`].
+//!   estimation hot path) and a batch pass (SIMD across samples), same
+//!   bits as [`mlp`].
 //! * [`scaling`]: inputs to [-1, 1] from the training set's ranges.
 //! * [`init`]: Nguyen-Widrow initialization as MATLAB's `initnw`.
 //! * [`train`]: data sets, losses (sum of squares; cross-entropy with an
@@ -36,7 +37,10 @@
 //!   error and keeps the best weights; on the block-corner task that stops
 //!   it early (1008 training samples, seed 1: after 107 epochs, at 25% test
 //!   error), so run it without one to reproduce the paper (8.7% +- 1.4%
-//!   test error after 2000 epochs, 5 seeds, example `sweep`).
+//!   test error after 2000 epochs, 5 seeds, example `sweep`). That is the
+//!   preset's policy, [`Preset::stopping`]: [`Preset::sample_sets`] gives
+//!   it no validation set, and `contact train` and the reproduction
+//!   harness both train through it.
 //! * **Modern**: softmax outputs, cross-entropy plus `lambda = 1` times the
 //!   expected contiguity cost `sum_d C[t][d] p_d` (`C` is 0 on the
 //!   diagonal, 1 between contiguous states, 3 between non-contiguous ones;
@@ -57,6 +61,70 @@
 //! 11.2-11.8%) and non-contiguous rates within the seed spread: the states
 //! a net confuses are the neighbouring ones. The term is kept (it costs
 //! nothing) for tasks where that is not so.
+//!
+//! # Speed (measured on the project's 2-core machines, shared with other
+//! builds, so wall times scatter; each figure names its command)
+//!
+//! **Training, paper preset** (6-15-9, full-batch `traingdx`, 2000 epochs,
+//! 1008 samples). The training kernel (`train::kernel`) tiles its loops by
+//! chunks of 16 samples so that sums stay in vector registers, computes
+//! several dot products per pass with hand-written AVX2 (the compiler's
+//! own vectorization of them packed across rows and spilled), runs the
+//! rest as AVX-512 where the processor has it, gathers the training set
+//! into blocks once per run, and adds the blocks' squared errors side by
+//! side. **Every sum keeps the order of the plain kernel it replaced**: a
+//! test compares gradients, losses and counts bit for bit with that
+//! kernel (kept for the tests) on every instruction set the processor
+//! has, and the model bytes of the runs below are the same before and
+//! after (model hash `0e4a53d71ee9efec`); `cargo xtask regression` gives
+//! the recorded 0.1089 / 0.0617 / 0.0857 exactly.
+//!
+//! | measure | before (commit 20a1bd7) | after |
+//! |---|---|---|
+//! | `cargo bench -p contact-nn --bench train`, `train_1008/paper` | 239 ms (quiet), 288-323 ms (loaded) | 214-237 ms (same loaded runs) |
+//! | same, `train_1008/modern` | 30-43 ms | 21-23 ms |
+//! | `RAYON_NUM_THREADS=1 cargo run --release -p contact-nn --example train_cpu_time`, best CPU time | 226-259 ms | 168-187 ms |
+//!
+//! That is about 85 us an epoch, 85 ns (about 240 cycles at 2.9 GHz) a
+//! sample. The brief's aim of 100 ms is not reached on one core: without
+//! fused multiply-add (which would change the bits) the processor does 8
+//! double-precision additions or multiplications a cycle, and an epoch is
+//! about 610 multiply-adds a sample (225 forward, 384 backward) plus 15
+//! `tanh` (about 28 operations and a division each): about 1650
+//! operations, some 200 cycles a sample, 140 ms for the run. Two threads
+//! would halve that on an idle machine, but the per-epoch hand-off to
+//! rayon's threads and back ate the gain (with the 8 blocks run in
+//! parallel, best wall time of the `train_cpu_time` example: 170 ms on two
+//! threads, 174-182 ms with `RAYON_NUM_THREADS=1`), and when the other core
+//! was busy the `train` bench took up to 394 ms on two threads where one
+//! took 234 ms; so the blocks run in
+//! parallel only from 32 blocks (4096 samples) on. The bits do not depend
+//! on it (tests train on one and two threads).
+//!
+//! **faer does not pay at these sizes**, measured with `cargo bench -p
+//! contact-nn --bench faer --features faer-bench`: the five matrix products
+//! of one epoch through faer 0.24 (`Par::Seq`) take 1.06 ms, twelve times
+//! this crate's whole epoch (products, `tanh`, loss and all); glibc's
+//! `tanh` over the hidden layer's 15 x 1008 values takes 0.26 ms alone and
+//! 4.06 ms right after one faer product (the AVX-state hazard of the
+//! dependency notes; this crate's own vector `tanh` showed no slowdown).
+//! Its products also sum in their own, processor-dependent order, which
+//! would tie the model bytes to the machine. faer stays out of the library
+//! (the bench's optional dependency only).
+//!
+//! **Estimation.** [`NetEstimator::decide_batch`] (and `estimate_batch`)
+//! runs eight samples at a time through [`packed::PackedMlp::argmax_batch`],
+//! one SIMD lane per sample, the same bits as one at a time (tested on
+//! every instruction set present). `cargo bench -p contact-nn --bench
+//! estimate`: 270 samples one at a time 28.2-29.5 us (105-109 ns each),
+//! through the batch API 22.4-25.6 us (83-95 ns each); one sample 93-128
+//! ns (the one-sample path is unchanged). The aims of 10 ns a sample and
+//! 40 ns for one are out of reach in double precision without fused
+//! multiply-add: a 6-15-9 forward pass is about 900 operations (450 for
+//! the products, about 30 per `tanh`), at 8 a cycle some 110 cycles or
+//! 38 ns a sample at best, and one sample's latency is bounded by its
+//! chains (inputs, `tanh` with its division, then 16 dependent additions
+//! per output, kept in order for the bits).
 //!
 //! # Units
 //! The net's inputs are the sensed sample `(x, y)` mm, `phi` rad,
