@@ -22,8 +22,8 @@
 //! does.
 
 use super::{
-    Dataset, EpochRecord, History, Loss, Sets, StopReason, TrainError, Workspace,
-    accumulate_gradient, evaluate, norm,
+    Blocks, Curve, EpochRecord, History, Loss, Sets, StopReason, TrainError, Workspace, evaluate,
+    norm,
 };
 use crate::mlp::Mlp;
 use serde::{Deserialize, Serialize};
@@ -135,15 +135,8 @@ pub fn decide(cfg: &GdxConfig, perf: f64, perf2: f64, lr: f64) -> Step {
 
 /// Error, gradient (as the descent direction `-dE/dX`) and misclassified
 /// count at the net's current weights.
-fn error_and_descent(
-    net: &Mlp,
-    data: &Dataset,
-    loss: &Loss,
-    g: &mut [f64],
-    ws: &mut Workspace,
-) -> (f64, f64) {
-    g.fill(0.0);
-    let t = accumulate_gradient(net, data, 0..data.len(), loss, 1.0, g, ws);
+fn error_and_descent(net: &Mlp, data: &mut Blocks, loss: &Loss, g: &mut [f64]) -> (f64, f64) {
+    let t = data.gradient(net, loss, 1.0, g);
     for v in g.iter_mut() {
         *v = -*v;
     }
@@ -160,13 +153,28 @@ pub fn train(
     cfg: &GdxConfig,
     progress: &mut dyn FnMut(&EpochRecord),
 ) -> Result<History, TrainError> {
+    train_with(net, sets, loss, cfg, &mut Curve::every(1), progress)
+}
+
+/// [`train`], measuring the test set only as `curve` says: at epoch 0,
+/// at the epochs that are multiples of `curve.every` and at the last one
+/// (the other records have no test figure).
+pub(crate) fn train_with(
+    net: &mut Mlp,
+    sets: Sets<'_>,
+    loss: &Loss,
+    cfg: &GdxConfig,
+    curve: &mut Curve,
+    progress: &mut dyn FnMut(&EpochRecord),
+) -> Result<History, TrainError> {
     cfg.check()?;
     sets.check(net)?;
     let n = net.shape().n_params();
     let mut ws = Workspace::new(net);
     let mut g = vec![0.0; n];
     let mut g2 = vec![0.0; n];
-    let (mut perf, mut train_mis) = error_and_descent(net, sets.train, loss, &mut g, &mut ws);
+    let mut train = Blocks::new(net, sets.train, loss);
+    let (mut perf, mut train_mis) = error_and_descent(net, &mut train, loss, &mut g);
     let mut lr = cfg.lr;
     let mut dx: Vec<f64> = g.iter().map(|v| lr * v).collect();
     let mut trial = net.clone();
@@ -177,7 +185,9 @@ pub fn train(
     };
     let measure_val =
         |net: &Mlp, ws: &mut Workspace| sets.validation.map(|v| evaluate(net, v, loss, ws).loss);
-    let mut test_mis = measure_test(net, &mut ws);
+    // `test_mis` is of the current weights while `test_fresh`
+    let mut test_mis = curve.measure(|| measure_test(net, &mut ws));
+    let mut test_fresh = true;
     let mut vperf = measure_val(net, &mut ws);
     let mut best: Option<(f64, Vec<f64>, usize)> = vperf.map(|v| (v, net.params().to_vec(), 0));
     let mut fails = 0usize;
@@ -213,7 +223,7 @@ pub fn train(
         for ((t, x), d) in trial.params_mut().iter_mut().zip(net.params()).zip(&dx) {
             *t = x + d;
         }
-        let (perf2, mis2) = error_and_descent(&trial, sets.train, loss, &mut g2, &mut ws);
+        let (perf2, mis2) = error_and_descent(&trial, &mut train, loss, &mut g2);
         match decide(cfg, perf, perf2, lr) {
             Step::Reject { lr: next } => {
                 lr = next;
@@ -227,7 +237,7 @@ pub fn train(
                 std::mem::swap(&mut g, &mut g2);
                 perf = perf2;
                 train_mis = mis2;
-                test_mis = measure_test(net, &mut ws);
+                test_fresh = false;
                 vperf = measure_val(net, &mut ws);
             }
         }
@@ -241,9 +251,25 @@ pub fn train(
                 fails += 1;
             }
         }
-        let r = record(epoch, perf, train_mis, vperf, test_mis, lr);
+        let test_now = if curve.due(epoch) || epoch == cfg.epochs {
+            if !test_fresh {
+                test_mis = curve.measure(|| measure_test(net, &mut ws));
+                test_fresh = true;
+            }
+            test_mis
+        } else {
+            None
+        };
+        let r = record(epoch, perf, train_mis, vperf, test_now, lr);
         progress(&r);
         epochs.push(r);
+    }
+    // the last record always has the test figure (of its weights)
+    if let Some(last) = epochs.last_mut().filter(|r| r.test_misclass.is_none()) {
+        if !test_fresh {
+            test_mis = curve.measure(|| measure_test(net, &mut ws));
+        }
+        last.test_misclass = test_mis;
     }
     Ok(History::finish(net, best, epochs, stop))
 }
@@ -380,6 +406,40 @@ mod tests {
             (net, h)
         };
         assert_eq!(run(), run());
+    }
+
+    /// The blocks of the full-batch pass run in parallel from
+    /// `PAR_MIN_BLOCKS` on; the result is the same bits on one thread and
+    /// on two (4200 rows: 33 blocks).
+    #[test]
+    fn one_and_two_threads_train_the_same_net() {
+        let data = toy(4200, 5);
+        assert!(
+            data.len().div_ceil(super::super::kernel::BLOCK)
+                >= super::super::kernel::PAR_MIN_BLOCKS
+        );
+        let run = |threads: usize| {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            pool.install(|| {
+                let mut net = toy_net(OutputKind::Linear, 3);
+                let cfg = GdxConfig {
+                    epochs: 40,
+                    ..GdxConfig::default()
+                };
+                let sets = Sets {
+                    train: &data,
+                    validation: None,
+                    test: None,
+                };
+                let h = train(&mut net, sets, &Loss::SumSquares, &cfg, &mut |_| {}).unwrap();
+                let bits: Vec<u64> = net.params().iter().map(|v| v.to_bits()).collect();
+                (bits, h)
+            })
+        };
+        assert_eq!(run(1), run(2));
     }
 
     #[test]
