@@ -30,7 +30,7 @@ fn net() -> NetEstimator {
         scaling: Scaling::from_ranges(vec![-1.0, -1.0, -0.1, -30.0, -30.0, -900.0], vec![10.0, 10.0, 0.1, 30.0, 30.0, 900.0])
             .expect("ordered ranges"),
         states: task.states().iter().map(|(_, s)| StateLabel { number: s.number, name: s.name.clone() }).collect(),
-        task_name: task.name.clone(),
+        task_name: task.name().to_string(),
         task_fingerprint: task.fingerprint().to_string(),
         preset: "paper".into(),
     };

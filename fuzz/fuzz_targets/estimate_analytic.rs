@@ -1,7 +1,7 @@
 //! The analytical estimator on arbitrary six-tuples of f64 (NaN, infinities,
 //! subnormals, huge values, any angle): an estimate or a typed error.
 #![no_main]
-use contact_model::{Estimator, SensedSample, Task};
+use contact_model::{SensedSample, Task};
 use libfuzzer_sys::fuzz_target;
 use std::sync::OnceLock;
 
@@ -18,8 +18,11 @@ fuzz_target!(|data: [u8; 48]| {
         v[k] = f64::from_le_bytes(chunk.try_into().expect("8 bytes"));
     }
     let s = SensedSample::from_array(v);
-    match est.estimate(&s) {
-        Ok(e) => assert!(s.check_finite().is_ok() && e.candidates.0 & !e.config_candidates.0 == 0),
+    match est.estimate_detailed(&s) {
+        Ok(d) => assert!(
+            s.check_finite().is_ok()
+                && d.estimate.candidates.iter().all(|k| d.config_candidates.contains(k))
+        ),
         Err(_) => assert!(s.check_finite().is_err()),
     }
 });

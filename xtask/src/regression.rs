@@ -76,8 +76,19 @@ pub struct Check {
 }
 
 /// Look up a dotted key in a JSON value.
+/// The number at a dotted key. In an array, a part names the element
+/// whose `name` is that part (`shipped_tasks.peg-in-hole.bayes_limit`), or
+/// a number indexes it.
 fn lookup(json: &serde_json::Value, key: &str) -> Option<f64> {
-    key.split('.').try_fold(json, |v, k| v.get(k))?.as_f64()
+    key.split('.')
+        .try_fold(json, |v, k| match v.as_array() {
+            Some(a) => a
+                .iter()
+                .find(|e| e.get("name").and_then(|n| n.as_str()) == Some(k))
+                .or_else(|| k.parse::<usize>().ok().and_then(|i| a.get(i))),
+            None => v.get(k),
+        })?
+        .as_f64()
 }
 
 /// Check results (as JSON) against the bounds.
@@ -203,6 +214,17 @@ mod tests {
             "#,
         )
         .unwrap()
+    }
+
+    #[test]
+    fn keys_name_array_elements_by_their_name_or_index() {
+        let j: serde_json::Value = serde_json::from_str(
+            r#"{"shipped_tasks": [{"name": "a", "x": 1.5}, {"name": "peg-in-hole", "x": 2.5}]}"#,
+        )
+        .expect("json");
+        assert_eq!(lookup(&j, "shipped_tasks.peg-in-hole.x"), Some(2.5));
+        assert_eq!(lookup(&j, "shipped_tasks.0.x"), Some(1.5));
+        assert_eq!(lookup(&j, "shipped_tasks.b.x"), None);
     }
 
     #[test]
