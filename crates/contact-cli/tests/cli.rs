@@ -267,3 +267,48 @@ fn methods_with_a_net_need_a_readable_model_file() {
         );
     }
 }
+
+/// `contact atlas` writes both figures and lists every state; the listing
+/// of each shipped task is the one `docs/tasks.md` shows (so the document
+/// stays true to the derivation).
+#[test]
+fn atlas_lists_the_states_that_docs_tasks_shows() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let doc = std::fs::read_to_string(root.join("docs/tasks.md")).expect("docs/tasks.md");
+    for name in ["block-corner", "big-block", "block-step", "peg-in-hole"] {
+        let d = tempfile::tempdir().expect("temp dir");
+        let task = root.join(format!("data/tasks/{name}.toml"));
+        let o = contact(&[
+            "atlas",
+            "--task",
+            task.to_str().expect("utf-8 path"),
+            "--out",
+            d.path().to_str().expect("utf-8 path"),
+        ]);
+        assert!(o.status.success(), "{}", text(&o.stderr));
+        for f in ["atlas.svg", "contiguity.svg"] {
+            assert!(d.path().join(f).exists(), "{name}: {f}");
+        }
+        let listing = text(&o.stdout);
+        let section = format!("## `{name}`\n\n```\n");
+        let start = doc
+            .find(&section)
+            .unwrap_or_else(|| panic!("docs/tasks.md has no section for {name}"))
+            + section.len();
+        let end = start + doc[start..].find("```").expect("closed block");
+        assert_eq!(
+            &doc[start..end],
+            listing,
+            "docs/tasks.md is stale for {name}: regenerate it with contact atlas"
+        );
+        // a second run keeps the files unless --force
+        let again = contact(&[
+            "atlas",
+            "--task",
+            task.to_str().expect("utf-8 path"),
+            "--out",
+            d.path().to_str().expect("utf-8 path"),
+        ]);
+        assert!(!again.status.success());
+    }
+}
