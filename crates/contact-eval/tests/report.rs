@@ -181,6 +181,7 @@ fn report_on_another_task_says_the_paper_comparison_does_not_apply() {
     let o = contact_eval::report::Outputs::build(&r, &[]).unwrap();
     let md = String::from_utf8(o.get(files::REPORT).unwrap().bytes.clone()).unwrap();
     assert!(md.contains("## Contiguity and confusion"));
+    assert!(md.contains("for scale only; they are not a comparison"));
     assert!(md.contains("does not apply here"));
     assert!(!md.contains("## Figure 6: contiguity and confusion"));
 }

@@ -95,6 +95,13 @@ fn write_report(o: &mut String, r: &Results, figure3: &[FigureRef]) -> std::fmt:
 
     // ---- headline
     writeln!(o, "## Headline\n")?;
+    if !r.task.contiguity_matches_paper {
+        writeln!(
+            o,
+            "This task is not the paper's block in a corner: the paper's column below quotes its numbers for its \
+             own task, for scale only; they are not a comparison.\n"
+        )?;
+    }
     writeln!(o, "| | paper | ours |")?;
     writeln!(o, "|---|---|---|")?;
     writeln!(
