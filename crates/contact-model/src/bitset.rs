@@ -125,7 +125,8 @@ impl BitSet {
     pub fn is_subset(&self, other: &BitSet) -> bool {
         if self.spill.is_none() {
             // the common case: both words inline
-            return self.inline[0] & !other.inline[0] == 0 && self.inline[1] & !other.inline[1] == 0;
+            return self.inline[0] & !other.inline[0] == 0
+                && self.inline[1] & !other.inline[1] == 0;
         }
         (0..self.n_words()).all(|w| self.word(w) & !other.word(w) == 0)
     }

@@ -604,18 +604,8 @@ pub fn cell_dims(scene: &Scene, geom: &Geometry, set: &ContactSet) -> CellDims {
 /// configuration is invalid: a gap between [`CONTACT`] and [`SEPARATION`]
 /// (neither touching nor apart), or penetration deeper than [`CONTACT`].
 pub fn contacts_at(scene: &Scene, geom: &Geometry, pose: &Pose) -> Option<ContactSet> {
-    let n = geom.part.len();
-    let mut buf = [Point2::origin(); 16];
-    let mut heap;
-    let world: &mut [Point2<f64>] = if n <= 16 {
-        &mut buf[..n]
-    } else {
-        heap = vec![Point2::origin(); n];
-        &mut heap[..]
-    };
-    for (i, w) in world.iter_mut().enumerate() {
-        *w = geom.vertex_at(pose, i);
-    }
+    let world = WorldVertices::new(geom, pose);
+    let world = world.get();
     let env = scene.env;
     let mut set = ContactSet::new();
     // classify one gap: Some(true) contact, Some(false) apart, None invalid
@@ -660,10 +650,45 @@ pub fn contacts_at(scene: &Scene, geom: &Geometry, pose: &Pose) -> Option<Contac
             }
         }
     }
-    if penetrates(scene, geom, pose, CONTACT) {
+    if penetrates_at(scene, geom, pose, world, CONTACT) {
         return None;
     }
     Some(set)
+}
+
+/// The part's vertices in the world at a pose: on the stack for parts of
+/// up to 16 vertices (the hot loops' case), on the heap beyond.
+struct WorldVertices {
+    buf: [Point2<f64>; 16],
+    heap: Vec<Point2<f64>>,
+    n: usize,
+}
+
+impl WorldVertices {
+    fn new(geom: &Geometry, pose: &Pose) -> Self {
+        let n = geom.part.len();
+        let mut w = WorldVertices {
+            buf: [Point2::origin(); 16],
+            heap: Vec::new(),
+            n,
+        };
+        if n > w.buf.len() {
+            w.heap = (0..n).map(|i| geom.vertex_at(pose, i)).collect();
+        } else {
+            for (i, p) in w.buf[..n].iter_mut().enumerate() {
+                *p = geom.vertex_at(pose, i);
+            }
+        }
+        w
+    }
+
+    fn get(&self) -> &[Point2<f64>] {
+        if self.n > self.buf.len() {
+            &self.heap
+        } else {
+            &self.buf[..self.n]
+        }
+    }
 }
 
 /// Whether the part at `pose` penetrates the environment deeper than
@@ -671,19 +696,20 @@ pub fn contacts_at(scene: &Scene, geom: &Geometry, pose: &Pose) -> Option<Contac
 /// the part, or a part edge crossing an obstacle edge, each by more than
 /// `depth`.
 pub fn penetrates(scene: &Scene, geom: &Geometry, pose: &Pose, depth: f64) -> bool {
+    let world = WorldVertices::new(geom, pose);
+    penetrates_at(scene, geom, pose, world.get(), depth)
+}
+
+/// [`penetrates`] with the part's world vertices already computed.
+fn penetrates_at(
+    scene: &Scene,
+    geom: &Geometry,
+    pose: &Pose,
+    world: &[Point2<f64>],
+    depth: f64,
+) -> bool {
     let env = scene.env;
-    let n = geom.part.len();
-    let mut buf = [Point2::origin(); 16];
-    let mut heap;
-    let world: &mut [Point2<f64>] = if n <= 16 {
-        &mut buf[..n]
-    } else {
-        heap = vec![Point2::origin(); n];
-        &mut heap[..]
-    };
-    for (i, w) in world.iter_mut().enumerate() {
-        *w = geom.vertex_at(pose, i);
-    }
+    let n = world.len();
     let inv = pose.inverse();
     for o in env.obstacles() {
         let pts = &geom.points[o.vertices.clone()];
