@@ -154,7 +154,15 @@ pub fn run(a: &Args) -> Result<ExitCode, CliError> {
         }
     };
     println!(
-        "wrote {total} samples ({per_state} per state, {n_states} states) of task {} with seed {} to {}: {what}",
+        "wrote {total} samples ({per_state} per state, {n_states} states{}) of task {} with seed {} to {}: {what}",
+        if n_states < task.states().len() {
+            format!(
+                "; {} found only at the extremes of the bounds are not drawn",
+                task.states().len() - n_states
+            )
+        } else {
+            String::new()
+        },
         task.name(),
         a.seed,
         a.out.display()
