@@ -276,6 +276,9 @@ fn test(
     let (y0, y1) = (b.force.y - b.force_err.y, b.force.y + b.force_err.y);
     let scale = b.force.norm() + b.force_err.norm() + 1.0;
     let eps = FORCE_SLACK * scale;
+    if force_box_outside_cone(&gens[..n], [x0, x1], [y0, y1], eps) {
+        return false;
+    }
     let mut best_hi = f64::NEG_INFINITY; // max over G of sum h(J f_k)
     let mut best_lo = f64::NEG_INFINITY; // max over G of sum h(-J f_k)
     // the torque interval [-best_lo, best_hi] must meet [tau - e, tau + e];
@@ -351,6 +354,49 @@ fn test(
     false
 }
 
+/// A quick exact rejection: whether the force box lies strictly outside
+/// the (pointed) cone of the generators, beyond one of its two boundary
+/// rays by more than `eps` at every corner (the box is convex and the
+/// test linear, so then no point of it is a non-negative combination).
+/// Answers `false` (no verdict) when the generators are not all within a
+/// right angle of their sum, where ordering them by tangent fails.
+fn force_box_outside_cone(gens: &[Vector2<f64>], xs: [f64; 2], ys: [f64; 2], eps: f64) -> bool {
+    let s: Vector2<f64> = gens.iter().sum();
+    // the clockwise-most and counter-clockwise-most generators, by the
+    // tangent of their angle from the sum
+    let (mut a, mut b) = (gens[0], gens[0]);
+    let (mut ta, mut tb) = (f64::INFINITY, f64::NEG_INFINITY);
+    for g in gens {
+        let d = s.dot(g);
+        if d <= 0.0 {
+            return false;
+        }
+        let t = (s.x * g.y - s.y * g.x) / d;
+        if t < ta {
+            ta = t;
+            a = *g;
+        }
+        if t > tb {
+            tb = t;
+            b = *g;
+        }
+    }
+    let corners = [
+        (xs[0], ys[0]),
+        (xs[1], ys[0]),
+        (xs[0], ys[1]),
+        (xs[1], ys[1]),
+    ];
+    let past = |r: &Vector2<f64>, sign: f64| {
+        let tol = eps * r.norm();
+        corners
+            .iter()
+            .all(|&(x, y)| sign * (r.x * y - r.y * x) < -tol)
+    };
+    // clockwise of ray a, or counter-clockwise of ray b
+    past(&a, 1.0) || past(&b, -1.0)
+}
+
 /// Whether all vectors lie strictly on one side of a line through the
 /// origin (their cone is pointed, so bounded combinations stay bounded).
 fn in_open_half_plane(v: &[Vector2<f64>]) -> bool {
@@ -368,4 +414,51 @@ fn in_open_half_plane(v: &[Vector2<f64>]) -> bool {
         hi = hi.max(a);
     }
     hi - lo < std::f64::consts::PI - 1e-9
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        /// The quick rejection is exact: when it says the force box lies
+        /// outside the generators' cone, no non-negative combination of
+        /// the generators lands in the box.
+        #[test]
+        fn quick_rejection_never_rejects_a_reachable_box(
+            angles in proptest::collection::vec(-1.4..1.4f64, 2..6),
+            base in 0.0..6.3f64,
+            bx in -30.0..30.0f64, by in -30.0..30.0f64, half in 0.0..3.0f64,
+            weights in proptest::collection::vec(0.0..20.0f64, 6),
+        ) {
+            let gens: Vec<Vector2<f64>> = angles
+                .iter()
+                .map(|a| Vector2::new((base + a).cos(), (base + a).sin()))
+                .collect();
+            let (xs, ys) = ([bx - half, bx + half], [by - half, by + half]);
+            if force_box_outside_cone(&gens, xs, ys, 1e-9) {
+                let f: Vector2<f64> = gens.iter().zip(&weights).map(|(g, w)| g * *w).sum();
+                let inside = f.x >= xs[0] && f.x <= xs[1] && f.y >= ys[0] && f.y <= ys[1];
+                prop_assert!(!inside, "rejected a box holding {f:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_box_behind_the_cone_is_rejected_and_one_on_its_axis_is_not() {
+        let gens = [Vector2::new(1.0, 0.2), Vector2::new(1.0, -0.2)];
+        assert!(force_box_outside_cone(
+            &gens,
+            [-5.0, -4.0],
+            [-0.5, 0.5],
+            1e-9
+        ));
+        assert!(!force_box_outside_cone(
+            &gens,
+            [4.0, 5.0],
+            [-0.5, 0.5],
+            1e-9
+        ));
+    }
 }
