@@ -19,6 +19,11 @@ struct Realization {
     mask: BitSet,
     /// Orientation windows of its pairs of contacts that fix `phi`.
     pairs: Vec<PairWindow>,
+    /// The state's other realizations that hold all of its contacts and
+    /// more (indices into the state's list). With non-negative weights a
+    /// superset's wrench set contains this one's, so when a superset is
+    /// admitted too, its force test decides for both.
+    supersets: Vec<usize>,
 }
 
 /// Two contacts that fix the orientation together hold only near one
@@ -185,9 +190,19 @@ impl AnalyticEstimator {
                             contacts,
                             mask,
                             pairs,
+                            supersets: Vec::new(),
                         }
                     })
-                    .collect()
+                    .collect::<Vec<Realization>>()
+            })
+            .map(|mut rs: Vec<Realization>| {
+                for a in 0..rs.len() {
+                    let sup: Vec<usize> = (0..rs.len())
+                        .filter(|&b| b != a && rs[a].mask.is_proper_subset(&rs[b].mask))
+                        .collect();
+                    rs[a].supersets = sup;
+                }
+                rs
             })
             .collect();
         AnalyticEstimator {
@@ -261,23 +276,28 @@ impl AnalyticEstimator {
         b: &WrenchBox,
         cones: &[Option<ConeAt>],
     ) -> bool {
-        self.states[k].iter().filter(|r| admit(r)).any(|r| {
-            // every contact of r is in mask, so its cone was evaluated
-            if r.contacts.len() > STACK_CONTACTS {
-                let mut list: Vec<&ConeAt> = Vec::with_capacity(r.contacts.len());
-                for &i in &r.contacts {
-                    let Some(c) = &cones[i] else { return true };
-                    list.push(c);
+        let rs = &self.states[k];
+        rs.iter()
+            .filter(|r| admit(r))
+            // a realization whose admitted superset is tested anyway
+            .filter(|r| !r.supersets.iter().any(|&s| admit(&rs[s])))
+            .any(|r| {
+                // every contact of r is in mask, so its cone was evaluated
+                if r.contacts.len() > STACK_CONTACTS {
+                    let mut list: Vec<&ConeAt> = Vec::with_capacity(r.contacts.len());
+                    for &i in &r.contacts {
+                        let Some(c) = &cones[i] else { return true };
+                        list.push(c);
+                    }
+                    return compatible_cones(&list, b);
                 }
-                return compatible_cones(&list, b);
-            }
-            let mut list: [&ConeAt; STACK_CONTACTS] = [&self.zero_cone; STACK_CONTACTS];
-            for (slot, &i) in list.iter_mut().zip(&r.contacts) {
-                let Some(c) = &cones[i] else { return true };
-                *slot = c;
-            }
-            compatible_cones(&list[..r.contacts.len()], b)
-        })
+                let mut list: [&ConeAt; STACK_CONTACTS] = [&self.zero_cone; STACK_CONTACTS];
+                for (slot, &i) in list.iter_mut().zip(&r.contacts) {
+                    let Some(c) = &cones[i] else { return true };
+                    *slot = c;
+                }
+                compatible_cones(&list[..r.contacts.len()], b)
+            })
     }
 
     /// The full analytical answer for a sample whose values are finite.
