@@ -67,6 +67,13 @@ impl BitSet {
             self.inline[w] |= 1 << b;
             return;
         }
+        self.insert_spilled(w, b);
+    }
+
+    /// [`Self::insert`] beyond the inline words (kept out of the inlined path).
+    #[cold]
+    #[inline(never)]
+    fn insert_spilled(&mut self, w: usize, b: usize) {
         let need = w - INLINE + 1;
         let spill = self.spill.get_or_insert_with(|| vec![0; need].into());
         if spill.len() < need {
