@@ -16,8 +16,9 @@ use serde::{Deserialize, Serialize};
 
 /// Inputs of the net: the six sensed values, in [`contact_model::sample::FIELDS`] order.
 pub const N_INPUTS: usize = 6;
-/// Most states a net can have (the packed forward pass keeps its outputs on
-/// the stack).
+/// Most states of the packed (stack, SIMD) forward pass; a net for a task
+/// with more states runs the plain forward pass of [`Mlp`] instead, with
+/// the same decisions up to the order of additions. No limit of any type.
 pub const MAX_STATES: usize = crate::packed::MAX_OUT;
 
 /// A state as the model file records it.
@@ -339,11 +340,6 @@ pub fn train_net_with(
     progress: &mut dyn FnMut(&EpochRecord),
 ) -> Result<TrainedNet, NetError> {
     let n_states = task.states().len();
-    if n_states > MAX_STATES {
-        return Err(NetError::Shape(format!(
-            "{n_states} states; at most {MAX_STATES} are supported"
-        )));
-    }
     let (x, y) = raw_inputs(sets.train, n_states)?;
     let scaling = Scaling::fit(&x, N_INPUTS)?;
     let train_set = Dataset::new(scaling.apply_rows(&x), y, N_INPUTS, n_states)?;
@@ -389,7 +385,8 @@ pub fn train_net_with(
 #[derive(Clone, Debug)]
 pub struct NetEstimator {
     model: NetModel,
-    packed: PackedMlp,
+    /// The packed net, for up to [`MAX_STATES`] outputs; `None` beyond.
+    packed: Option<PackedMlp>,
     /// The scaling's coefficients as fixed arrays (see `Scaling::apply`).
     lo: [f64; N_INPUTS],
     gain: [f64; N_INPUTS],
@@ -417,7 +414,7 @@ impl NetEstimator {
                 model.scaling.len()
             )));
         }
-        if s.n_out != n_states || model.states.len() != n_states || n_states > MAX_STATES {
+        if s.n_out != n_states || model.states.len() != n_states {
             return Err(NetError::Shape(format!(
                 "{} outputs and {} state labels for a task of {n_states} states",
                 s.n_out,
@@ -432,7 +429,11 @@ impl NetEstimator {
                 )));
             }
         }
-        let packed = PackedMlp::new(&model.net).map_err(|e| NetError::Shape(e.to_string()))?;
+        let packed = if s.n_out <= MAX_STATES {
+            Some(PackedMlp::new(&model.net).map_err(|e| NetError::Shape(e.to_string()))?)
+        } else {
+            None
+        };
         let (mut lo, mut gain, mut one) = ([0.0; N_INPUTS], [0.0; N_INPUTS], [0.0; N_INPUTS]);
         let (l, g, o) = model.scaling.coefficients();
         lo.copy_from_slice(l);
@@ -461,7 +462,18 @@ impl NetEstimator {
     /// layer. Allocation-free.
     #[inline]
     pub fn decide(&self, sample: &SensedSample) -> Result<StateIndex, EstimateError> {
-        Ok(StateIndex(self.packed.argmax(&self.inputs(sample)?)))
+        let u = self.inputs(sample)?;
+        Ok(StateIndex(match &self.packed {
+            Some(p) => p.argmax(&u),
+            None => self.plain_argmax(&u),
+        }))
+    }
+
+    /// The competitive layer on the plain forward pass (more states than
+    /// the packed one holds).
+    fn plain_argmax(&self, u: &[f64]) -> usize {
+        let mut z = vec![0.0; self.model.net.shape().n_out];
+        self.model.net.argmax(u, &mut z)
     }
 
     /// The scaled inputs of a sample (the same bits as `Scaling::apply`).
@@ -514,7 +526,14 @@ impl NetEstimator {
                 ok[r] = good;
                 x[r * N_INPUTS..(r + 1) * N_INPUTS].copy_from_slice(&u);
             }
-            self.packed.argmax_batch(&x[..n * N_INPUTS], &mut idx[..n]);
+            match &self.packed {
+                Some(p) => p.argmax_batch(&x[..n * N_INPUTS], &mut idx[..n]),
+                None => {
+                    for (r, k) in idx[..n].iter_mut().enumerate() {
+                        *k = self.plain_argmax(&x[r * N_INPUTS..(r + 1) * N_INPUTS]);
+                    }
+                }
+            }
             for ((o, &k), &good) in os.iter_mut().zip(&idx[..n]).zip(&ok[..n]) {
                 if good {
                     *o = Ok(StateIndex(k));
@@ -572,11 +591,20 @@ impl Scorer for NetEstimator {
     /// `min(out.len(), n_states)` of them.
     fn scores(&self, sample: &SensedSample, out: &mut [f64]) -> Result<(), EstimateError> {
         let u = self.inputs(sample)?;
-        let mut z = [0.0; MAX_STATES];
         let n = self.model.net.shape().n_out;
-        self.packed.forward(&u, &mut z[..n]);
         let k = n.min(out.len());
-        out[..k].copy_from_slice(&z[..k]);
+        match &self.packed {
+            Some(p) => {
+                let mut z = [0.0; MAX_STATES];
+                p.forward(&u, &mut z[..n]);
+                out[..k].copy_from_slice(&z[..k]);
+            }
+            None => {
+                let mut z = vec![0.0; n];
+                self.model.net.forward(&u, &mut z);
+                out[..k].copy_from_slice(&z[..k]);
+            }
+        }
         Ok(())
     }
 }
@@ -584,4 +612,59 @@ impl Scorer for NetEstimator {
 /// Test misclassification of a net's decisions on `samples` (0..1).
 pub fn misclassification(est: &NetEstimator, samples: &[LabelledSample]) -> f64 {
     crate::confusion::ConfusionMatrix::of(est, samples).misclassification()
+}
+
+#[cfg(test)]
+mod plain_path_tests {
+    use super::*;
+
+    /// The plain forward pass that nets of more than [`MAX_STATES`]
+    /// outputs take decides as the packed one does, and scores the same
+    /// to rounding.
+    #[test]
+    fn the_plain_path_decides_as_the_packed_one() {
+        let text = include_str!("../../../data/tasks/block-corner.toml");
+        let task = Task::from_toml_str(text, "block-corner.toml").expect("task");
+        let samples: Vec<LabelledSample> = contact_sim_free_samples(&task);
+        let cfg = Preset::Modern.config(&task, 15).expect("config");
+        let sets = SampleSets {
+            train: &samples,
+            validation: None,
+            test: None,
+        };
+        let packed = train_net(&task, sets, &cfg, "modern", 4, &mut |_| {})
+            .expect("trains")
+            .estimator;
+        let mut plain = packed.clone();
+        plain.packed = None;
+        let (mut a, mut b) = (vec![0.0; 9], vec![0.0; 9]);
+        for s in &samples {
+            assert_eq!(packed.decide(&s.sensed), plain.decide(&s.sensed));
+            packed.scores(&s.sensed, &mut a).expect("scores");
+            plain.scores(&s.sensed, &mut b).expect("scores");
+            for (x, y) in a.iter().zip(&b) {
+                assert!((x - y).abs() < 1e-12, "{x} vs {y}");
+            }
+        }
+    }
+
+    /// Labelled samples without the simulator (a dev-dependency only of the
+    /// integration tests): a grid of sensed values, labelled by state index
+    /// in turn.
+    fn contact_sim_free_samples(task: &Task) -> Vec<LabelledSample> {
+        let n = task.states().len();
+        (0..900)
+            .map(|k| LabelledSample {
+                state: StateIndex(k % n),
+                sensed: SensedSample::from_array([
+                    (k % 13) as f64 - 6.0,
+                    (k % 7) as f64 - 3.0,
+                    0.01 * ((k % 11) as f64 - 5.0),
+                    (k % 5) as f64 - 2.0,
+                    (k % 17) as f64,
+                    (k % 19) as f64 * 10.0 - 90.0,
+                ]),
+            })
+            .collect()
+    }
 }

@@ -156,10 +156,10 @@ fn validate(p: PayloadV1) -> Result<NetModel, ModelFileError> {
             "{n_hidden} hidden neurons; 1 to {MAX_HIDDEN} are allowed"
         ));
     }
-    if n_out == 0 || n_out > crate::estimator::MAX_STATES {
+    if n_out == 0 || n_out > crate::confusion::MAX_STATES {
         return bad(format!(
             "{n_out} outputs; 1 to {} are allowed",
-            crate::estimator::MAX_STATES
+            crate::confusion::MAX_STATES
         ));
     }
     let shape = Shape {
