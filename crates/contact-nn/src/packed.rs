@@ -390,6 +390,23 @@ mod tests {
     use rand::{RngExt, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 
+    /// A net of the given shape with Nguyen-Widrow weights from `rng`.
+    fn random_net(n_in: usize, n_hidden: usize, n_out: usize, rng: &mut ChaCha8Rng) -> Mlp {
+        let shape = Shape {
+            n_in,
+            n_hidden,
+            n_out,
+        };
+        init_net(
+            shape,
+            OutputKind::Linear,
+            &vec![true; n_in],
+            &InitConfig { output_range: 1.0 },
+            rng,
+        )
+        .unwrap()
+    }
+
     #[test]
     fn packed_logits_are_the_same_bits_as_the_plain_ones() {
         let mut rng = ChaCha8Rng::seed_from_u64(1);
@@ -401,19 +418,7 @@ mod tests {
             (1, 1, 1),
             (6, 3, 32),
         ] {
-            let shape = Shape {
-                n_in,
-                n_hidden,
-                n_out,
-            };
-            let net = init_net(
-                shape,
-                OutputKind::Linear,
-                &vec![true; n_in],
-                &InitConfig { output_range: 1.0 },
-                &mut rng,
-            )
-            .unwrap();
+            let net = random_net(n_in, n_hidden, n_out, &mut rng);
             let packed = PackedMlp::new(&net).unwrap();
             let mut a = vec![0.0; n_out];
             let mut b = vec![0.0; n_out];
@@ -474,19 +479,7 @@ mod tests {
             (6, 3, 32),
             (20, 5, 3),
         ] {
-            let shape = Shape {
-                n_in,
-                n_hidden,
-                n_out,
-            };
-            let net = init_net(
-                shape,
-                OutputKind::Linear,
-                &vec![true; n_in],
-                &InitConfig { output_range: 1.0 },
-                &mut rng,
-            )
-            .unwrap();
+            let net = random_net(n_in, n_hidden, n_out, &mut rng);
             let packed = PackedMlp::new(&net).unwrap();
             for rows in [0, 1, 7, 8, 9, 37] {
                 let x: Vec<f64> = (0..rows * n_in)
