@@ -9,6 +9,7 @@ mod atlas;
 mod common;
 mod domains;
 mod estimate;
+mod motions;
 mod simulate;
 mod train;
 
@@ -38,6 +39,9 @@ enum Command {
     /// List a task's derived states and draw them (the state atlas) and
     /// their contiguity graph as SVG.
     Atlas(atlas::Args),
+    /// Run insertion motions of a task in the rapier physics engine and
+    /// write them as a trajectory file (one row per millisecond).
+    Motions(motions::Args),
 }
 
 fn main() -> ExitCode {
@@ -48,6 +52,7 @@ fn main() -> ExitCode {
         Command::Train(a) => train::run(&a),
         Command::Domains(a) => domains::run(&a),
         Command::Atlas(a) => atlas::run(&a),
+        Command::Motions(a) => motions::run(&a),
     };
     match result {
         Ok(code) => code,

@@ -231,6 +231,22 @@ impl States {
         Ok(self)
     }
 
+    /// The state a contact set realizes: the state whose nominal set it
+    /// is, or one of whose realizations it is (the seated block's triples).
+    /// `None` for a set that is no derived state's (one that the
+    /// derivation never found under the bounds).
+    pub fn of_set(&self, set: &ContactSet) -> Option<StateIndex> {
+        self.states
+            .iter()
+            .position(|s| s.contacts == *set)
+            .or_else(|| {
+                self.states
+                    .iter()
+                    .position(|s| s.realizations.iter().any(|r| r == set))
+            })
+            .map(StateIndex)
+    }
+
     /// Number of states.
     pub fn len(&self) -> usize {
         self.states.len()

@@ -1,0 +1,92 @@
+//! `contact motions`: insertion motions of a task in the rapier engine,
+//! written as a trajectory file.
+
+use crate::common::{self, CliError, load_task};
+use contact_physics::{MotionStats, Motions, check_task, simulate, trajectory};
+use contact_sim::files;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Arguments of `contact motions`.
+#[derive(clap::Args, Debug)]
+#[command(after_help = "\
+One row per recorded millisecond: episode, t (s), then the sample columns state, x, y, phi, \
+fx, fy, tau (the state empty where the step has no derived state), the commanded motion \
+cmd_vx, cmd_vy (mm/s), cmd_w (rad/s), cmd_fx, cmd_fy (N), cmd_tau (N mm), strategy, mark \
+(contact, dynamic, free, unmapped) and the truth columns (docs/physics.md). Every sample-file \
+reader accepts the file.
+
+Motion k uses strategy k mod (number of strategies); the same task, motions file, count and \
+seed give the same bytes on any number of threads. An existing output file is never replaced \
+unless --force is given.")]
+pub struct Args {
+    /// Task file (TOML), e.g. data/tasks/block-corner.toml.
+    #[arg(long, value_name = "FILE")]
+    pub task: PathBuf,
+    /// Motions file (TOML): engine, robot, labels, strategies, e.g.
+    /// data/motions/block-corner.toml.
+    #[arg(long, value_name = "FILE")]
+    pub motions: PathBuf,
+    /// Number of motions.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=1_000_000))]
+    pub count: u64,
+    /// Seed of every random draw.
+    #[arg(long, value_name = "S")]
+    pub seed: u64,
+    /// Output file (CSV).
+    #[arg(long, value_name = "FILE")]
+    pub out: PathBuf,
+    /// Replace the output file if it exists.
+    #[arg(long)]
+    pub force: bool,
+}
+
+/// Read and validate a motions file.
+pub fn load_motions(path: &std::path::Path) -> Result<Motions, CliError> {
+    let text = std::fs::read_to_string(path).map_err(|source| CliError::Read {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    Motions::from_toml_str(&text, &path.display().to_string())
+        .map_err(|e| CliError::Method(e.to_string()))
+}
+
+/// Run `contact motions`.
+pub fn run(a: &Args) -> Result<ExitCode, CliError> {
+    let task = load_task(&a.task)?;
+    let motions = load_motions(&a.motions)?;
+    check_task(&task, &motions, &a.motions.display().to_string())
+        .map_err(|e| CliError::Method(e.to_string()))?;
+    common::refuse_existing(&a.out, a.force)?;
+    let count = a.count as usize;
+    let episodes =
+        simulate(&task, &motions, count, a.seed).map_err(|e| CliError::Method(e.to_string()))?;
+    let mut bytes = Vec::new();
+    trajectory::write_trajectories(&mut bytes, &task, &motions, &episodes).map_err(|source| {
+        CliError::Format {
+            context: a.out.display().to_string(),
+            source,
+        }
+    })?;
+    files::write_atomic(&a.out, a.force, &bytes)?;
+    let st = MotionStats::of(&task, &episodes);
+    let visited = st.per_state.iter().filter(|&&n| n > 0).count();
+    println!(
+        "wrote {} motions ({} steps: {} in contact, {} dynamic, {} free, {} unmapped; {visited} of {} states visited; {} reached the goal) of task {} with seed {} to {}; deepest penetration {:.4} mm, {} flickers, {} jumps between non-contiguous states",
+        st.episodes,
+        st.steps,
+        st.marks[0],
+        st.marks[1],
+        st.marks[2],
+        st.marks[3],
+        task.states().len(),
+        st.reached_goal,
+        task.name(),
+        a.seed,
+        a.out.display(),
+        st.max_penetration,
+        st.flickers,
+        st.noncontiguous_jumps,
+    );
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,397 @@
+//! One motion: draw the deviations and the strategy's commands, run the
+//! engine under the robot's force control, record every millisecond.
+//!
+//! # The robot
+//! The robot's flange `R` follows the commanded motion exactly (a stiff
+//! position-controlled arm); the gripper frame `G` (with the force/torque
+//! sensor, on the part's side) is coupled to it by a compliant wrist, a
+//! spring-damper of stiffness `k` (N/mm), `k_r` (N mm/rad). The coupling's
+//! wrench on the part at `G`'s origin is
+//! `f = k (p_R - p_G) + d (v_R - v_G)`, `t = k_r (th_R - th_G) + d_r (w_R - w_G)`,
+//! with `d = 2 z sqrt(k m)`, `d_r = 2 z sqrt(k_r I)`.
+//!
+//! The flange moves by a generalized damper (force control by admittance):
+//! along the complying axes its velocity is the commanded one plus the
+//! admittance times the error of the sensed reaction wrench from the
+//! commanded one (world frame), `v = v_cmd + a (F_sensed - F_cmd)`; along
+//! the others it is the commanded velocity. Speeds are clipped to the
+//! robot's limits.
+//!
+//! # What is recorded
+//! Per millisecond: the sensed wrench is the coupling's reaction (the
+//! wrench the contacts balance when the part is at rest) in `G`, plus the
+//! sensor error; the sensed configuration is the robot's flange pose with
+//! its positioning error, corrected by the wrist deflection the robot
+//! computes from the sensed wrench and its known stiffness, composed with
+//! the nominal grasp. Both errors are drawn per step from the task's
+//! bounds; the part's shape, the fixture, the slip and friction once per
+//! motion.
+
+use crate::engine::{EngineContact, World};
+use crate::label::{Label, Mark, label};
+use crate::motions::{Motions, Range, Segment, Strategy};
+use contact_model::cspace::{Geometry, Pose};
+use contact_model::environment::segment_distance;
+use contact_model::kinematics::{grasp_transform, slip};
+use contact_model::{ContactSet, Deviations, SensedSample, StateIndex, Task};
+use nalgebra::{Isometry2, Point2, Rotation2, Vector2};
+use rand::{Rng, RngExt};
+use serde::{Deserialize, Serialize};
+
+/// What the robot asked for in a step: the segment's commanded twist and
+/// reaction wrench, world frame (mm/s, rad/s, N, N mm).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Command {
+    /// Commanded velocity, mm/s.
+    pub vx: f64,
+    /// Commanded velocity, mm/s.
+    pub vy: f64,
+    /// Commanded turn rate, rad/s.
+    pub w: f64,
+    /// Commanded reaction force, N.
+    pub fx: f64,
+    /// Commanded reaction force, N.
+    pub fy: f64,
+    /// Commanded reaction torque about the gripper origin, N mm.
+    pub tau: f64,
+}
+
+/// One recorded step of a motion.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Step {
+    /// Time since the motion's start, s.
+    pub t: f64,
+    /// What the robot sensed.
+    pub sensed: SensedSample,
+    /// What it commanded.
+    pub command: Command,
+    /// The derived state, when the step has one.
+    pub state: Option<StateIndex>,
+    /// What the step is.
+    pub mark: Mark,
+    /// Actual part pose.
+    pub pose: Pose,
+    /// The contact wrench (sum of the engine's contact forces) in the
+    /// actual gripper frame, torque about its origin: the wrench of the
+    /// quasi-static model, `(fx, fy, tau)` in N, N mm.
+    pub wrench: [f64; 3],
+    /// The touching contacts.
+    pub contacts: ContactSet,
+    /// Deepest penetration, mm.
+    pub penetration: f64,
+}
+
+/// One motion's record.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Episode {
+    /// Index of the strategy in the motions file.
+    pub strategy: usize,
+    /// The deviations drawn for the motion (positioning and sensor errors
+    /// are redrawn per step and left zero here).
+    pub deviations: Deviations,
+    /// The steps, one per millisecond.
+    pub steps: Vec<Step>,
+}
+
+/// A motion could not be set up.
+#[derive(Debug, thiserror::Error)]
+pub enum EpisodeError {
+    /// No collision-free start pose was found in the sampling region.
+    #[error(
+        "no start pose in the sampling region at least {clearance} mm from every obstacle after {tries} tries; lower `robot.start_clearance` or widen the task's `[sampling]`"
+    )]
+    NoStart {
+        /// The clearance asked for, mm.
+        clearance: f64,
+        /// Tries made.
+        tries: usize,
+    },
+    /// The engine could not build the part's polygon.
+    #[error("the engine rejected the part polygon")]
+    Shape,
+}
+
+fn draw(rng: &mut (impl Rng + ?Sized), r: Range) -> f64 {
+    if r[0] == r[1] {
+        r[0]
+    } else {
+        r[0] + (r[1] - r[0]) * rng.random::<f64>()
+    }
+}
+
+fn sym(rng: &mut (impl Rng + ?Sized), b: f64) -> f64 {
+    if b == 0.0 {
+        0.0
+    } else {
+        (2.0 * rng.random::<f64>() - 1.0) * b
+    }
+}
+
+/// A segment with its commands drawn.
+#[derive(Clone, Copy, Debug)]
+struct Drawn {
+    steps: usize,
+    cmd: Command,
+    comply: [bool; 3],
+}
+
+fn draw_segment(rng: &mut (impl Rng + ?Sized), s: &Segment) -> Drawn {
+    let duration = draw(rng, s.duration);
+    Drawn {
+        steps: (duration * 1000.0).round().max(1.0) as usize,
+        cmd: Command {
+            vx: draw(rng, s.velocity[0]),
+            vy: draw(rng, s.velocity[1]),
+            w: draw(rng, s.turn),
+            fx: draw(rng, s.force[0]),
+            fy: draw(rng, s.force[1]),
+            tau: draw(rng, s.torque),
+        },
+        comply: s.comply,
+    }
+}
+
+/// Least distance between the part at `pose` and the environment, mm;
+/// negative when they overlap (a part vertex inside an obstacle or an
+/// obstacle vertex inside the part).
+fn clearance(task: &Task, geom: &Geometry, pose: &Pose) -> f64 {
+    let scene = task.scene();
+    if contact_model::cspace::penetrates(&scene, geom, pose, 0.0) {
+        return -1.0;
+    }
+    let env = task.environment();
+    let n = geom.part.len();
+    let world: Vec<Point2<f64>> = (0..n).map(|i| geom.vertex_at(pose, i)).collect();
+    let mut d = f64::INFINITY;
+    for ed in env.edges().iter().filter(|e| e.real) {
+        let (a, b) = (geom.points[ed.start], geom.points[ed.end]);
+        for w in &world {
+            d = d.min(segment_distance(&a, &b, w));
+        }
+        for i in 0..n {
+            let (p, q) = (world[i], world[(i + 1) % n]);
+            d = d.min(segment_distance(&p, &q, &a));
+            d = d.min(segment_distance(&p, &q, &b));
+        }
+    }
+    d
+}
+
+fn start_pose(
+    task: &Task,
+    geom: &Geometry,
+    clearance_mm: f64,
+    rng: &mut (impl Rng + ?Sized),
+) -> Result<Pose, EpisodeError> {
+    let region = task.sampling();
+    let (lo, hi) = region.corners.iter().fold(
+        (
+            Vector2::repeat(f64::INFINITY),
+            Vector2::repeat(f64::NEG_INFINITY),
+        ),
+        |(lo, hi), c| (lo.inf(&c.coords), hi.sup(&c.coords)),
+    );
+    const TRIES: usize = 100_000;
+    for _ in 0..TRIES {
+        let phi = draw(rng, [region.phi.0, region.phi.1]);
+        let p = Point2::new(draw(rng, [lo.x, hi.x]), draw(rng, [lo.y, hi.y]));
+        if !region.contains_point(&p) {
+            continue;
+        }
+        let pose = Isometry2::new(p.coords, phi);
+        if clearance(task, geom, &pose) >= clearance_mm {
+            return Ok(pose);
+        }
+    }
+    Err(EpisodeError::NoStart {
+        clearance: clearance_mm,
+        tries: TRIES,
+    })
+}
+
+/// Wrap an angle to `(-pi, pi]`.
+fn wrap(a: f64) -> f64 {
+    let t = std::f64::consts::TAU;
+    a - t * ((a + std::f64::consts::PI) / t).floor()
+}
+
+/// Run one motion of `strategy` (index `which`) with its own random stream
+/// `rng`: deviations, start and commands are drawn from it in that order,
+/// then per step the positioning and sensor errors.
+pub fn run(
+    task: &Task,
+    motions: &Motions,
+    which: usize,
+    rng: &mut (impl Rng + ?Sized),
+) -> Result<Episode, EpisodeError> {
+    let strategy: &Strategy = &motions.strategies[which];
+    let u = task.uncertainty();
+    let part = task.part();
+    let env = task.environment();
+    let mut dev = Deviations::draw(u, part.len(), env, rng);
+    dev.position = Vector2::zeros();
+    dev.position_turn = 0.0;
+    dev.sensor = [0.0; 3];
+    let geom = Geometry::actual(part, env, &dev);
+    let start = start_pose(task, &geom, motions.robot.start_clearance, rng)?;
+    let drawn: Vec<Drawn> = strategy
+        .segments
+        .iter()
+        .map(|s| draw_segment(rng, s))
+        .collect();
+
+    let robot = &motions.robot;
+    let mut world = World::new(
+        part,
+        env,
+        &geom,
+        &start,
+        dev.friction,
+        robot.mass,
+        &motions.engine,
+    )
+    .ok_or(EpisodeError::Shape)?;
+    let (m, inertia) = world.mass_inertia();
+    let damp = 2.0 * robot.damping_ratio * (robot.stiffness * m).sqrt();
+    let damp_r = 2.0 * robot.damping_ratio * (robot.torsion * inertia).sqrt();
+
+    let grasp = part.grasp();
+    // part frame -> gripper frame on the part: T_WG = T_WB * T_GB^-1 * S^-1
+    let part_to_gripper = grasp_transform(&grasp).inverse() * slip(&dev).inverse();
+    let gripper_of = |pose: &Pose| pose * part_to_gripper;
+    // the flange starts where the gripper is: no deflection
+    let g0 = gripper_of(&start);
+    let mut flange_p = g0.translation.vector;
+    let mut flange_th = g0.rotation.angle();
+    let dt = world.dt();
+    let sub = motions.engine.steps_per_ms;
+
+    let total: usize = drawn.iter().map(|d| d.steps).sum();
+    let mut steps = Vec::with_capacity(total);
+    let mut points: Vec<EngineContact> = Vec::new();
+    // the sensed reaction wrench in the world frame, last step
+    let mut sensed_world = (Vector2::zeros(), 0.0);
+    let mut t_ms = 0usize;
+    for seg in &drawn {
+        for _ in 0..seg.steps {
+            // the controller, once per millisecond, on the last sensed wrench
+            let c = seg.cmd;
+            let (fs, ts) = sensed_world;
+            let mut vx = c.vx;
+            let mut vy = c.vy;
+            let mut w = c.w;
+            if seg.comply[0] {
+                vx += robot.admittance * (fs.x - c.fx);
+            }
+            if seg.comply[1] {
+                vy += robot.admittance * (fs.y - c.fy);
+            }
+            if seg.comply[2] {
+                w += robot.admittance_turn * (ts - c.tau);
+            }
+            let speed = (vx * vx + vy * vy).sqrt();
+            if speed > robot.max_speed {
+                vx *= robot.max_speed / speed;
+                vy *= robot.max_speed / speed;
+            }
+            w = w.clamp(-robot.max_turn, robot.max_turn);
+
+            let mut coupling = (Vector2::zeros(), 0.0);
+            let mut momentum0 = world.velocity();
+            for k in 0..sub {
+                if k + 1 == sub {
+                    momentum0 = world.velocity();
+                }
+                flange_p += Vector2::new(vx, vy) * dt;
+                flange_th += w * dt;
+                let g = gripper_of(&world.pose());
+                let pg = Point2::from(g.translation.vector);
+                let (vg, wg) = world.velocity_at(&pg);
+                let f =
+                    (flange_p - pg.coords) * robot.stiffness + (Vector2::new(vx, vy) - vg) * damp;
+                let tq = wrap(flange_th - g.rotation.angle()) * robot.torsion + (w - wg) * damp_r;
+                world.step(f, &pg, tq);
+                coupling = (f, tq);
+            }
+            t_ms += 1;
+
+            // the truth after the step
+            let pose = world.pose();
+            let g = gripper_of(&pose);
+            let pg = Point2::from(g.translation.vector);
+            world.contacts(&mut points);
+            let lab: Label = label(task, &geom, &pose, &points, &motions.labels);
+            let to_g = Rotation2::new(-g.rotation.angle());
+            let mut fc = Vector2::zeros();
+            let mut tc = 0.0;
+            for p in &points {
+                if p.force.norm_squared() > 0.0 {
+                    fc += p.force;
+                    let r = p.on_part - pg;
+                    tc += r.x * p.force.y - r.y * p.force.x;
+                }
+            }
+            let fcg = to_g * fc;
+            // inertial force of the last substep: m dv/dt = coupling + contacts
+            let (v1, _) = world.velocity();
+            let inertial = (v1 - momentum0.0) * (m / dt);
+            let dynamic = (inertial).norm() > motions.labels.dynamic_force;
+
+            // sensing: reaction = -coupling, in the actual gripper frame
+            let fr = to_g * (-coupling.0);
+            let tr = -coupling.1;
+            let e_f = [
+                sym(rng, u.sensor_force.x),
+                sym(rng, u.sensor_force.y),
+                sym(rng, u.sensor_torque),
+            ];
+            let e_p = Vector2::new(sym(rng, u.position.x), sym(rng, u.position.y));
+            let e_th = sym(rng, u.position_turn);
+            let sensed_f = Vector2::new(fr.x + e_f[0], fr.y + e_f[1]);
+            let sensed_t = tr + e_f[2];
+            // the robot's flange pose with its positioning error
+            let flange = Isometry2::new(flange_p, flange_th) * Isometry2::new(e_p, e_th);
+            // wrist deflection from the sensed wrench: the coupling force is
+            // minus the reaction, rotated to the world by the sensed angle
+            let fw = Rotation2::new(flange.rotation.angle()) * (-sensed_f);
+            let g_est = Isometry2::new(
+                flange.translation.vector - fw / robot.stiffness,
+                flange.rotation.angle() + sensed_t / robot.torsion,
+            );
+            let sensed_pose = g_est * grasp_transform(&grasp);
+            sensed_world = (Rotation2::new(flange.rotation.angle()) * sensed_f, sensed_t);
+            let mark = if lab.contacts.is_empty() && lab.unmapped_points == 0 {
+                Mark::Free
+            } else if lab.state.is_none() {
+                Mark::Unmapped
+            } else if dynamic {
+                Mark::Dynamic
+            } else {
+                Mark::Contact
+            };
+            steps.push(Step {
+                t: t_ms as f64 * 1e-3,
+                sensed: SensedSample {
+                    x: sensed_pose.translation.vector.x,
+                    y: sensed_pose.translation.vector.y,
+                    phi: sensed_pose.rotation.angle(),
+                    fx: sensed_f.x,
+                    fy: sensed_f.y,
+                    tau: sensed_t,
+                },
+                command: c,
+                state: lab.state,
+                mark,
+                pose,
+                wrench: [fcg.x, fcg.y, tc],
+                contacts: lab.contacts,
+                penetration: lab.penetration,
+            });
+        }
+    }
+    Ok(Episode {
+        strategy: which,
+        deviations: dev,
+        steps,
+    })
+}

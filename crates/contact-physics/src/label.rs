@@ -1,0 +1,142 @@
+//! Labels from the engine's contact points: each point that touches is
+//! mapped to one of the task's basic contacts by the nearest feature, the
+//! set to a derived state.
+//!
+//! A point on environment edge `e` touches when its gap is at most
+//! `touch_distance` or it carried force over the step. It is part vertex
+//! `i` on `e` when `i` is the nearest part vertex and lies within
+//! `feature_radius` of the point (nearer than any feature vertex of the
+//! environment); otherwise it is the nearest part edge on environment
+//! vertex `w` when the feature vertex `w` lies within `feature_radius`.
+//! A point near neither is unmapped (a contact the task's feature model
+//! has no name for, such as a part edge on a non-feature vertex).
+
+use crate::engine::EngineContact;
+use crate::motions::LabelRules;
+use contact_model::cspace::{Geometry, Pose};
+use contact_model::{BasicContact, ContactSet, StateIndex, Task};
+use nalgebra::Point2;
+use serde::{Deserialize, Serialize};
+
+/// What a recorded step is, for the estimators' bookkeeping.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum Mark {
+    /// In contact, the set a derived state's, quasi-static (the contact
+    /// wrench balances the coupling within `dynamic_force`).
+    Contact,
+    /// In a derived state, but the part's inertia carries more than
+    /// `dynamic_force` (an impact or a fast change): the quasi-static model
+    /// does not hold.
+    Dynamic,
+    /// No contact.
+    Free,
+    /// In contact, but the set is not a derived state's, or a point maps to
+    /// no feature.
+    Unmapped,
+}
+
+impl Mark {
+    /// The name written in trajectory files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Mark::Contact => "contact",
+            Mark::Dynamic => "dynamic",
+            Mark::Free => "free",
+            Mark::Unmapped => "unmapped",
+        }
+    }
+
+    /// All marks, in file order.
+    pub const ALL: [Mark; 4] = [Mark::Contact, Mark::Dynamic, Mark::Free, Mark::Unmapped];
+}
+
+/// The label of one step.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Label {
+    /// The touching contacts that map to the task's features.
+    pub contacts: ContactSet,
+    /// Touching points that map to no feature.
+    pub unmapped_points: usize,
+    /// The derived state of `contacts`, when it is one and every point
+    /// mapped.
+    pub state: Option<StateIndex>,
+    /// Deepest penetration of a touching point, mm (0 when none).
+    pub penetration: f64,
+}
+
+/// Label the engine contacts `points` of the part at `pose` in the
+/// actual geometry `geom`.
+pub fn label(
+    task: &Task,
+    geom: &Geometry,
+    pose: &Pose,
+    points: &[EngineContact],
+    rules: &LabelRules,
+) -> Label {
+    let env = task.environment();
+    let table = task.contacts();
+    let part = task.part();
+    let n = geom.part.len();
+    let mut contacts = ContactSet::new();
+    let mut unmapped = 0;
+    let mut penetration: f64 = 0.0;
+    for c in points {
+        if c.dist > rules.touch_distance && c.force.norm_squared() == 0.0 {
+            continue;
+        }
+        penetration = penetration.max(-c.dist);
+        let p = Point2::from((c.on_part.coords + c.on_edge.coords) * 0.5);
+        let (vi, dv) = (0..n)
+            .map(|i| (i, (geom.vertex_at(pose, i) - p).norm()))
+            .fold((0, f64::INFINITY), |a, b| if b.1 < a.1 { b } else { a });
+        let ed = &env.edges()[c.edge];
+        let (w, dw) = [ed.start, ed.end]
+            .into_iter()
+            .filter(|&w| env.vertices()[w].feature)
+            .map(|w| (w, (geom.points[w] - p).norm()))
+            .fold(
+                (usize::MAX, f64::INFINITY),
+                |a, b| if b.1 < a.1 { b } else { a },
+            );
+        let basic = if dv <= rules.feature_radius && dv <= dw {
+            Some(BasicContact::VertexEdge {
+                vertex: vi,
+                edge: c.edge,
+            })
+        } else if dw <= rules.feature_radius {
+            // the part edge nearest to the point
+            let inv = pose.inverse();
+            let q = inv * p;
+            let e = (0..n)
+                .map(|i| {
+                    let (a, b) = part.edge_ends(i);
+                    let d = contact_model::environment::segment_distance(
+                        &Point2::from(geom.part[a]),
+                        &Point2::from(geom.part[b]),
+                        &q,
+                    );
+                    (i, d)
+                })
+                .fold((0, f64::INFINITY), |a, b| if b.1 < a.1 { b } else { a })
+                .0;
+            Some(BasicContact::EdgeVertex { edge: e, vertex: w })
+        } else {
+            None
+        };
+        match basic.and_then(|b| table.id_of(b)) {
+            Some(id) => contacts.insert(id),
+            None => unmapped += 1,
+        }
+    }
+    let state = if unmapped == 0 && !contacts.is_empty() {
+        task.states().of_set(&contacts)
+    } else {
+        None
+    };
+    Label {
+        contacts,
+        unmapped_points: unmapped,
+        state,
+        penetration,
+    }
+}

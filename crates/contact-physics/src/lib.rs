@@ -1,0 +1,69 @@
+//! Insertion motions of a task in an independent rigid-body engine
+//! ([rapier](https://rapier.rs), 2D, f64), recorded as trajectories of
+//! labelled samples: the referee our own simulator cannot be, since it
+//! shares the estimators' model.
+//!
+//! * [`motions`]: the motions file (engine settings, robot, labelling
+//!   rules, strategies).
+//! * [`engine`]: the rapier world of one motion.
+//! * [`episode`]: one motion under the robot's force control, recorded per
+//!   millisecond.
+//! * [`label`]: engine contact points to the task's contacts and states.
+//! * [`stats`]: what a set of motions holds, and how physical its labels are.
+//! * [`trajectory`]: trajectory files (CSV, readable as sample files).
+//!
+//! Units: mm, s, N, N mm, rad; the engine's masses are in tonnes so that
+//! its forces are newtons.
+
+pub mod engine;
+pub mod episode;
+pub mod label;
+pub mod motions;
+pub mod stats;
+pub mod trajectory;
+
+pub use episode::{Command, Episode, EpisodeError, Step};
+pub use label::Mark;
+pub use motions::{Motions, MotionsError};
+pub use stats::MotionStats;
+
+use contact_model::Task;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+
+/// The motions file `motions` is not written for `task` (by name).
+pub fn check_task(task: &Task, motions: &Motions, file: &str) -> Result<(), MotionsError> {
+    if motions.task == task.name() {
+        Ok(())
+    } else {
+        Err(MotionsError::Invalid {
+            file: file.to_string(),
+            key: "task".into(),
+            message: format!(
+                "is {:?}, but the task file is {:?}; a motions file is written for one task",
+                motions.task,
+                task.name()
+            ),
+        })
+    }
+}
+
+/// Run `count` motions: motion `k` uses strategy `k mod strategies` and
+/// ChaCha8 stream `k` of `seed`, so the same seed gives the same motions on
+/// any thread count.
+pub fn simulate(
+    task: &Task,
+    motions: &Motions,
+    count: usize,
+    seed: u64,
+) -> Result<Vec<Episode>, EpisodeError> {
+    (0..count)
+        .into_par_iter()
+        .map(|k| {
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            rng.set_stream(k as u64);
+            episode::run(task, motions, k % motions.strategies.len(), &mut rng)
+        })
+        .collect()
+}

@@ -1,0 +1,410 @@
+//! The motions file (`data/motions/*.toml`): the engine's settings, the
+//! robot (part mass, wrist compliance, force-control gains), how engine
+//! contacts become labels, and the insertion strategies, each a list of
+//! segments whose commands are drawn per motion from ranges.
+//!
+//! Units as in task files: mm, N, N mm, s; angles in degrees only in keys
+//! ending in `_deg`. Every range is `[lo, hi]`, drawn uniformly once per
+//! motion.
+
+use serde::Deserialize;
+
+/// A motions file that cannot be used. Messages name the file and the key.
+#[derive(Debug, thiserror::Error)]
+pub enum MotionsError {
+    /// Not valid TOML for a motions file.
+    #[error("{file}: {message}")]
+    Syntax {
+        /// File name.
+        file: String,
+        /// Parser message (line and key).
+        message: String,
+    },
+    /// A value out of its allowed range.
+    #[error("{file}: `{key}` {message}")]
+    Invalid {
+        /// File name.
+        file: String,
+        /// Dotted key.
+        key: String,
+        /// What is wrong and what is allowed.
+        message: String,
+    },
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Spec {
+    task: String,
+    engine: EngineSpec,
+    robot: RobotSpec,
+    labels: LabelSpec,
+    #[serde(rename = "strategy")]
+    strategies: Vec<StrategySpec>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct EngineSpec {
+    steps_per_ms: usize,
+    length_unit: f64,
+    allowed_error: f64,
+    prediction_distance: f64,
+    max_corrective_velocity: f64,
+    solver_iterations: usize,
+    contact_hz: f64,
+    contact_damping: f64,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RobotSpec {
+    mass_kg: f64,
+    wrist_stiffness: f64,
+    wrist_torsion: f64,
+    wrist_damping_ratio: f64,
+    admittance: f64,
+    admittance_turn_deg: f64,
+    max_speed: f64,
+    max_turn_deg: f64,
+    start_clearance: f64,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct LabelSpec {
+    touch_distance: f64,
+    feature_radius: f64,
+    dynamic_force: f64,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct StrategySpec {
+    name: String,
+    #[serde(rename = "segment")]
+    segments: Vec<SegmentSpec>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SegmentSpec {
+    duration: [f64; 2],
+    #[serde(default)]
+    velocity: [[f64; 2]; 2],
+    #[serde(default)]
+    turn_deg: [f64; 2],
+    #[serde(default)]
+    force: [[f64; 2]; 2],
+    #[serde(default)]
+    torque: [f64; 2],
+    comply: [bool; 3],
+}
+
+/// The engine's settings (validated).
+#[derive(Clone, Debug, PartialEq)]
+pub struct EngineSettings {
+    /// Engine steps per recorded millisecond.
+    pub steps_per_ms: usize,
+    /// Millimetres per engine length unit (rapier scales its internal
+    /// thresholds by it).
+    pub length_unit: f64,
+    /// Penetration the solver does not push out, mm.
+    pub allowed_error: f64,
+    /// Distance at which speculative contacts are generated, mm.
+    pub prediction_distance: f64,
+    /// Fastest speed at which the solver pushes penetration out, mm/s. It
+    /// caps the contact's spring: set it high, or a pressed contact sinks
+    /// at a steady speed once its force passes the cap's.
+    pub max_corrective_velocity: f64,
+    /// Solver iterations per step.
+    pub solver_iterations: usize,
+    /// Natural frequency of the contact constraints' softness, Hz.
+    pub contact_hz: f64,
+    /// Damping ratio of the contact constraints' softness.
+    pub contact_damping: f64,
+}
+
+impl EngineSettings {
+    /// One engine step, s.
+    pub fn dt(&self) -> f64 {
+        1e-3 / self.steps_per_ms as f64
+    }
+}
+
+/// The robot (validated, code units).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Robot {
+    /// The part's mass, tonnes (the engine's mass unit).
+    pub mass: f64,
+    /// Translational wrist stiffness, N/mm.
+    pub stiffness: f64,
+    /// Rotational wrist stiffness, N mm/rad.
+    pub torsion: f64,
+    /// Damping ratio of the wrist (against the part's mass and inertia).
+    pub damping_ratio: f64,
+    /// Force-control admittance: mm/s of commanded speed per N of wrench
+    /// error.
+    pub admittance: f64,
+    /// Rotational admittance, rad/s per N mm.
+    pub admittance_turn: f64,
+    /// Speed limit of the commanded flange motion, mm/s.
+    pub max_speed: f64,
+    /// Turn rate limit, rad/s.
+    pub max_turn: f64,
+    /// Least distance of the start pose from every obstacle, mm.
+    pub start_clearance: f64,
+}
+
+/// How engine contacts become labels (validated, mm and N).
+#[derive(Clone, Debug, PartialEq)]
+pub struct LabelRules {
+    /// A contact point counts when its gap is at most this, mm (or when it
+    /// carries force).
+    pub touch_distance: f64,
+    /// A contact point within this of a part vertex is that vertex on the
+    /// edge; within this of an environment vertex, the part edge on that
+    /// vertex, mm.
+    pub feature_radius: f64,
+    /// A step is marked dynamic when the part's inertial force exceeds
+    /// this, N (the quasi-static balance does not hold there).
+    pub dynamic_force: f64,
+}
+
+/// A range `[lo, hi]`, drawn uniformly once per motion.
+pub type Range = [f64; 2];
+
+/// One segment of a strategy: for a drawn duration, the flange moves with
+/// the commanded twist, and along the complying axes also by the
+/// admittance times the error of the sensed wrench from the commanded one
+/// (world frame, torque about the gripper origin).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Segment {
+    /// Duration range, s.
+    pub duration: Range,
+    /// Commanded velocity `[x, y]` ranges, world frame, mm/s.
+    pub velocity: [Range; 2],
+    /// Commanded turn rate range, rad/s.
+    pub turn: Range,
+    /// Commanded reaction force `[x, y]` ranges (the force the obstacles
+    /// are to push the part with), world frame, N.
+    pub force: [Range; 2],
+    /// Commanded reaction torque range about the gripper origin, N mm.
+    pub torque: Range,
+    /// Which of `x, y, phi` comply (force-controlled); the others follow
+    /// the commanded velocity exactly.
+    pub comply: [bool; 3],
+}
+
+/// A named insertion strategy.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Strategy {
+    /// Its name.
+    pub name: String,
+    /// Its segments, in order.
+    pub segments: Vec<Segment>,
+}
+
+/// A validated motions file.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Motions {
+    /// The task name it is written for.
+    pub task: String,
+    /// Engine settings.
+    pub engine: EngineSettings,
+    /// The robot.
+    pub robot: Robot,
+    /// Labelling rules.
+    pub labels: LabelRules,
+    /// The strategies (at least one).
+    pub strategies: Vec<Strategy>,
+}
+
+struct Check<'a> {
+    file: &'a str,
+}
+
+impl Check<'_> {
+    fn err(&self, key: &str, message: impl Into<String>) -> MotionsError {
+        MotionsError::Invalid {
+            file: self.file.to_string(),
+            key: key.to_string(),
+            message: message.into(),
+        }
+    }
+
+    fn positive(&self, key: &str, v: f64, max: f64, unit: &str) -> Result<f64, MotionsError> {
+        if v.is_finite() && v > 0.0 && v <= max {
+            Ok(v)
+        } else {
+            Err(self.err(
+                key,
+                format!("is {v}; a number in (0, {max}] {unit} is required"),
+            ))
+        }
+    }
+
+    fn non_negative(&self, key: &str, v: f64, max: f64, unit: &str) -> Result<f64, MotionsError> {
+        if v.is_finite() && (0.0..=max).contains(&v) {
+            Ok(v)
+        } else {
+            Err(self.err(
+                key,
+                format!("is {v}; a number in [0, {max}] {unit} is required"),
+            ))
+        }
+    }
+
+    fn count(&self, key: &str, v: usize, max: usize) -> Result<usize, MotionsError> {
+        if (1..=max).contains(&v) {
+            Ok(v)
+        } else {
+            Err(self.err(
+                key,
+                format!("is {v}; a whole number in [1, {max}] is required"),
+            ))
+        }
+    }
+
+    fn range(&self, key: &str, r: Range, limit: f64, unit: &str) -> Result<Range, MotionsError> {
+        if r.iter().all(|x| x.is_finite() && x.abs() <= limit) && r[0] <= r[1] {
+            Ok(r)
+        } else {
+            Err(self.err(
+                key,
+                format!(
+                    "is [{}, {}]; a range [lo, hi] with lo <= hi within +-{limit} {unit} is required",
+                    r[0], r[1]
+                ),
+            ))
+        }
+    }
+}
+
+impl Motions {
+    /// Parse and validate a motions file's text; `file` names it in
+    /// messages.
+    pub fn from_toml_str(text: &str, file: &str) -> Result<Motions, MotionsError> {
+        let spec: Spec = toml::from_str(text).map_err(|e| MotionsError::Syntax {
+            file: file.to_string(),
+            message: e.to_string(),
+        })?;
+        let c = Check { file };
+        let e = &spec.engine;
+        let engine = EngineSettings {
+            steps_per_ms: c.count("engine.steps_per_ms", e.steps_per_ms, 100)?,
+            length_unit: c.positive("engine.length_unit", e.length_unit, 1e4, "mm")?,
+            allowed_error: c.non_negative("engine.allowed_error", e.allowed_error, 1.0, "mm")?,
+            prediction_distance: c.positive(
+                "engine.prediction_distance",
+                e.prediction_distance,
+                10.0,
+                "mm",
+            )?,
+            max_corrective_velocity: c.positive(
+                "engine.max_corrective_velocity",
+                e.max_corrective_velocity,
+                1e9,
+                "mm/s",
+            )?,
+            solver_iterations: c.count("engine.solver_iterations", e.solver_iterations, 200)?,
+            contact_hz: c.positive("engine.contact_hz", e.contact_hz, 1e7, "Hz")?,
+            contact_damping: c.positive("engine.contact_damping", e.contact_damping, 1e3, "")?,
+        };
+        let r = &spec.robot;
+        let robot = Robot {
+            mass: c.positive("robot.mass_kg", r.mass_kg, 1e3, "kg")? * 1e-3,
+            stiffness: c.positive("robot.wrist_stiffness", r.wrist_stiffness, 1e7, "N/mm")?,
+            torsion: c.positive("robot.wrist_torsion", r.wrist_torsion, 1e12, "N mm/rad")?,
+            damping_ratio: c.non_negative(
+                "robot.wrist_damping_ratio",
+                r.wrist_damping_ratio,
+                100.0,
+                "",
+            )?,
+            admittance: c.non_negative("robot.admittance", r.admittance, 1e4, "mm/s per N")?,
+            admittance_turn: c
+                .non_negative(
+                    "robot.admittance_turn_deg",
+                    r.admittance_turn_deg,
+                    1e3,
+                    "deg/s per N mm",
+                )?
+                .to_radians(),
+            max_speed: c.positive("robot.max_speed", r.max_speed, 1e4, "mm/s")?,
+            max_turn: c
+                .positive("robot.max_turn_deg", r.max_turn_deg, 1e4, "deg/s")?
+                .to_radians(),
+            start_clearance: c.non_negative(
+                "robot.start_clearance",
+                r.start_clearance,
+                100.0,
+                "mm",
+            )?,
+        };
+        let l = &spec.labels;
+        let labels = LabelRules {
+            touch_distance: c.non_negative("labels.touch_distance", l.touch_distance, 1.0, "mm")?,
+            feature_radius: c.positive("labels.feature_radius", l.feature_radius, 10.0, "mm")?,
+            dynamic_force: c.positive("labels.dynamic_force", l.dynamic_force, 1e4, "N")?,
+        };
+        if spec.strategies.is_empty() {
+            return Err(c.err(
+                "strategy",
+                "is empty; at least one [[strategy]] is required",
+            ));
+        }
+        let mut strategies = Vec::new();
+        for (k, s) in spec.strategies.iter().enumerate() {
+            if s.name.trim().is_empty() || s.name.contains(',') {
+                return Err(c.err(
+                    &format!("strategy[{k}].name"),
+                    "must be non-empty and without commas",
+                ));
+            }
+            if strategies.iter().any(|t: &Strategy| t.name == s.name) {
+                return Err(c.err(&format!("strategy[{k}].name"), "repeats another strategy's"));
+            }
+            if s.segments.is_empty() {
+                return Err(c.err(
+                    &format!("strategy[{k}].segment"),
+                    "is empty; at least one [[strategy.segment]] is required",
+                ));
+            }
+            let mut segments = Vec::new();
+            for (j, g) in s.segments.iter().enumerate() {
+                let key = |f: &str| format!("strategy[{k}].segment[{j}].{f}");
+                let duration = c.range(&key("duration"), g.duration, 60.0, "s")?;
+                if duration[0] <= 0.0 {
+                    return Err(c.err(&key("duration"), "must be positive, in s"));
+                }
+                let turn = c.range(&key("turn_deg"), g.turn_deg, 360.0, "deg/s")?;
+                segments.push(Segment {
+                    duration,
+                    velocity: [
+                        c.range(&key("velocity"), g.velocity[0], 1e4, "mm/s")?,
+                        c.range(&key("velocity"), g.velocity[1], 1e4, "mm/s")?,
+                    ],
+                    turn: [turn[0].to_radians(), turn[1].to_radians()],
+                    force: [
+                        c.range(&key("force"), g.force[0], 1e4, "N")?,
+                        c.range(&key("force"), g.force[1], 1e4, "N")?,
+                    ],
+                    torque: c.range(&key("torque"), g.torque, 1e7, "N mm")?,
+                    comply: g.comply,
+                });
+            }
+            strategies.push(Strategy {
+                name: s.name.clone(),
+                segments,
+            });
+        }
+        Ok(Motions {
+            task: spec.task,
+            engine,
+            robot,
+            labels,
+            strategies,
+        })
+    }
+}

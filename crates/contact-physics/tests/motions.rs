@@ -1,0 +1,140 @@
+//! The engine's motions of the shipped tasks: labels, penetration, the
+//! static wrench against the quasi-static model, determinism, bad files.
+
+use contact_model::Task;
+use contact_physics::{Mark, MotionStats, Motions, MotionsError, simulate};
+
+fn data(path: &str) -> String {
+    let p = format!("{}/../../data/{path}", env!("CARGO_MANIFEST_DIR"));
+    std::fs::read_to_string(&p).unwrap_or_else(|e| panic!("{p}: {e}"))
+}
+
+fn block_corner() -> (Task, Motions) {
+    let task = Task::from_toml_str(&data("tasks/block-corner.toml"), "block-corner.toml").unwrap();
+    let m =
+        Motions::from_toml_str(&data("motions/block-corner.toml"), "block-corner.toml").unwrap();
+    (task, m)
+}
+
+#[test]
+fn block_corner_motions_visit_every_state_with_physical_labels() {
+    let (task, m) = block_corner();
+    let eps = simulate(&task, &m, 24, 11).unwrap();
+    let st = MotionStats::of(&task, &eps);
+    assert!(
+        st.per_state.iter().all(|&n| n > 0),
+        "states not visited: {:?}",
+        st.per_state
+    );
+    assert_eq!(st.marks[3], 0, "unmapped steps");
+    assert_eq!(st.noncontiguous_jumps, 0);
+    assert!(
+        st.max_penetration < 0.01,
+        "penetration {} mm",
+        st.max_penetration
+    );
+    assert!(
+        st.flickers * 100 < st.changes.max(1) * 30,
+        "{} flickers of {} changes",
+        st.flickers,
+        st.changes
+    );
+    assert!(
+        st.reached_goal * 2 > st.episodes,
+        "{} of {} seated",
+        st.reached_goal,
+        st.episodes
+    );
+    // every step is a millisecond
+    for e in &eps {
+        for (k, s) in e.steps.iter().enumerate() {
+            assert!((s.t - (k + 1) as f64 * 1e-3).abs() < 1e-12);
+        }
+    }
+}
+
+#[test]
+fn same_seed_same_motions_on_any_thread_count() {
+    let (task, m) = block_corner();
+    let a = simulate(&task, &m, 3, 5).unwrap();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    let b = pool.install(|| simulate(&task, &m, 3, 5).unwrap());
+    assert_eq!(a, b);
+    let c = simulate(&task, &m, 3, 6).unwrap();
+    assert_ne!(a, c);
+}
+
+/// A block pressed flat onto the floor by a known force: at rest the
+/// engine's contact wrench is the closed-form quasi-static one, `(0, F)`
+/// with no torque about the gripper (the press torque is zero). The
+/// force control drifts sideways on the sensor's noise until friction
+/// holds it: the tangential force left over stays under 0.3 N.
+#[test]
+fn static_press_matches_the_quasi_static_wrench() {
+    let (task, base) = block_corner();
+    let text = data("motions/block-corner.toml");
+    let cut = text.find("[[strategy]]").unwrap();
+    let press = 20.0;
+    let text = format!(
+        "{}[[strategy]]\nname = \"press\"\n[[strategy.segment]]\nduration = [2.0, 2.0]\nforce = [[0.0, 0.0], [{press}, {press}]]\ncomply = [true, true, true]\n",
+        &text[..cut]
+    );
+    let m = Motions::from_toml_str(&text, "press.toml").unwrap();
+    assert_eq!(m.engine, base.engine);
+    let eps = simulate(&task, &m, 6, 3).unwrap();
+    for e in &eps {
+        let last = e.steps.last().unwrap();
+        assert_eq!(last.mark, Mark::Contact);
+        assert_eq!(
+            task.states().get(last.state.unwrap()).number,
+            2,
+            "flat on the floor"
+        );
+        // the mean over the last 100 ms (the sensor noise averages out)
+        let tail = &e.steps[e.steps.len() - 100..];
+        let mean =
+            |f: &dyn Fn(&contact_physics::Step) -> f64| tail.iter().map(f).sum::<f64>() / 100.0;
+        let (fx, fy, tau) = (
+            mean(&|s| s.wrench[0]),
+            mean(&|s| s.wrench[1]),
+            mean(&|s| s.wrench[2]),
+        );
+        assert!(
+            fx.abs() < 0.3 && (fy - press).abs() < 0.05 && tau.abs() < 2.0,
+            "contact wrench {fx} {fy} {tau}"
+        );
+        let sy = mean(&|s| s.sensed.fy);
+        assert!((sy - press).abs() < 0.2, "sensed fy {sy}");
+        assert!(last.penetration < 0.005, "penetration {}", last.penetration);
+    }
+}
+
+#[test]
+fn bad_motions_files_name_the_key() {
+    let text = data("motions/block-corner.toml");
+    let bad = text.replace("wrist_stiffness = 200.0", "wrist_stiffness = -1.0");
+    match Motions::from_toml_str(&bad, "m.toml") {
+        Err(MotionsError::Invalid { key, file, .. }) => {
+            assert_eq!(key, "robot.wrist_stiffness");
+            assert_eq!(file, "m.toml");
+        }
+        other => panic!("{other:?}"),
+    }
+    let bad = text.replace("comply = [true, true, false]", "comply = [true, true]");
+    assert!(matches!(
+        Motions::from_toml_str(&bad, "m.toml"),
+        Err(MotionsError::Syntax { .. })
+    ));
+    let bad = text.replace("[labels]", "[labels]\nsurprise = 1");
+    let e = Motions::from_toml_str(&bad, "m.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("surprise"), "{e}");
+    let (task, m) = block_corner();
+    let other = Task::from_toml_str(&data("tasks/peg-in-hole.toml"), "peg.toml").unwrap();
+    assert!(contact_physics::check_task(&task, &m, "m").is_ok());
+    assert!(contact_physics::check_task(&other, &m, "m").is_err());
+}
