@@ -227,6 +227,11 @@ pub fn reproduce(a: &Args, progress: &Progress) -> Result<(Results, PathBuf), Er
         task_file: display_relative(&task_path, &root),
         second_task: root.join("data/tasks/big-block.toml"),
         shipped_tasks: shipped_task_files(&root)?,
+        motions: Some(
+            root.join("data/motions")
+                .join(format!("{}.toml", task.name())),
+        )
+        .filter(|p| p.is_file()),
     };
     let (results, fig3) = harness::run(&task, &sets, &spec, progress)?;
     progress.step("writing the report and figures");

@@ -23,6 +23,8 @@ pub const TASK_CHANGE: u64 = 40;
 pub const SCALING: u64 = 60;
 /// The shipped tasks' rows (one block of 8 per task).
 pub const TASKS: u64 = 100;
+/// The physics-engine section (motions and the nets trained on them).
+pub const ENGINE: u64 = 200;
 
 /// The seed of random process `stream` under base seed `base`: output
 /// number `stream + 1` of a SplitMix64 generator seeded with `base`, i.e.

@@ -209,8 +209,12 @@ impl AnalyticEstimator {
             config: basic.iter().map(|&c| ConfigDomain::new(task, c)).collect(),
             force: basic.iter().map(|&c| ContactForce::new(task, c)).collect(),
             states,
-            force_err: task.uncertainty().sensor_force,
-            torque_err: task.uncertainty().sensor_torque,
+            // the sensor's error plus the unbalanced wrench's bound
+            force_err: {
+                let e = task.uncertainty().wrench_error();
+                nalgebra::Vector2::new(e[0], e[1])
+            },
+            torque_err: task.uncertainty().wrench_error()[2],
             zero_cone: ConeAt::default(),
         }
     }

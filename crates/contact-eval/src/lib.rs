@@ -66,6 +66,7 @@ pub mod hybrid;
 pub mod metrics;
 pub mod report;
 pub mod timing;
+pub mod transfer;
 
 pub use error::EvalError;
 pub use hybrid::HybridEstimator;

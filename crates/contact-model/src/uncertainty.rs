@@ -32,6 +32,23 @@ pub struct Uncertainty {
     pub sensor_force: Vector2<f64>,
     /// Torque sensor error bound, N mm.
     pub sensor_torque: f64,
+    /// Bound of the force the contacts do not balance `[fx, fy]`
+    /// (inertia, wrist damping), N; 0 in the quasi-static model.
+    pub unbalanced_force: Vector2<f64>,
+    /// Bound of the torque the contacts do not balance, N mm.
+    pub unbalanced_torque: f64,
+}
+
+impl Uncertainty {
+    /// The bound of the sensed wrench's error `[fx, fy, tau]` (N, N mm):
+    /// the sensor's plus the unbalanced wrench's.
+    pub fn wrench_error(&self) -> [f64; 3] {
+        [
+            self.sensor_force.x + self.unbalanced_force.x,
+            self.sensor_force.y + self.unbalanced_force.y,
+            self.sensor_torque + self.unbalanced_torque,
+        ]
+    }
 }
 
 /// Every deviation of one sample, in code units (mm, rad, N, N mm).
@@ -57,7 +74,8 @@ pub struct Deviations {
     pub slip_turn: f64,
     /// Friction coefficient of this sample.
     pub friction: f64,
-    /// Force/torque sensor error `[fx, fy, tau]`, N and N mm.
+    /// Error of the sensed wrench `[fx, fy, tau]`, N and N mm: the
+    /// sensor's, plus the unbalanced wrench where the task bounds one.
     pub sensor: [f64; 3],
 }
 
@@ -127,11 +145,19 @@ impl Deviations {
             slip: Vector2::new(sym(rng, u.slip.x), sym(rng, u.slip.y)),
             slip_turn: sym(rng, u.slip_turn),
             friction: between(rng, u.friction.0, u.friction.1),
-            sensor: [
-                sym(rng, u.sensor_force.x),
-                sym(rng, u.sensor_force.y),
-                sym(rng, u.sensor_torque),
-            ],
+            sensor: {
+                let mut e = [
+                    sym(rng, u.sensor_force.x),
+                    sym(rng, u.sensor_force.y),
+                    sym(rng, u.sensor_torque),
+                ];
+                // the unbalanced wrench, drawn only when the task bounds it
+                // (so tasks without it keep their random streams)
+                e[0] += sym(rng, u.unbalanced_force.x);
+                e[1] += sym(rng, u.unbalanced_force.y);
+                e[2] += sym(rng, u.unbalanced_torque);
+                e
+            },
         }
     }
 
@@ -183,8 +209,8 @@ impl Deviations {
             && ok(self.slip_turn, u.slip_turn)
             && self.friction >= u.friction.0 - 1e-15
             && self.friction <= u.friction.1 + 1e-15
-            && ok(self.sensor[0], u.sensor_force.x)
-            && ok(self.sensor[1], u.sensor_force.y)
-            && ok(self.sensor[2], u.sensor_torque)
+            && ok(self.sensor[0], u.wrench_error()[0])
+            && ok(self.sensor[1], u.wrench_error()[1])
+            && ok(self.sensor[2], u.wrench_error()[2])
     }
 }

@@ -251,8 +251,8 @@ pub fn run(
         &motions.engine,
     )
     .ok_or(EpisodeError::Shape)?;
-    let (m, inertia) = world.mass_inertia();
-    let damp = 2.0 * robot.damping_ratio * (robot.stiffness * m).sqrt();
+    let (mass, inertia) = world.mass_inertia();
+    let damp = 2.0 * robot.damping_ratio * (robot.stiffness * mass).sqrt();
     let damp_r = 2.0 * robot.damping_ratio * (robot.torsion * inertia).sqrt();
 
     let grasp = part.grasp();
@@ -297,11 +297,7 @@ pub fn run(
             w = w.clamp(-robot.max_turn, robot.max_turn);
 
             let mut coupling = (Vector2::zeros(), 0.0);
-            let mut momentum0 = world.velocity();
-            for k in 0..sub {
-                if k + 1 == sub {
-                    momentum0 = world.velocity();
-                }
+            for _ in 0..sub {
                 flange_p += Vector2::new(vx, vy) * dt;
                 flange_th += w * dt;
                 let g = gripper_of(&world.pose());
@@ -332,11 +328,6 @@ pub fn run(
                 }
             }
             let fcg = to_g * fc;
-            // inertial force of the last substep: m dv/dt = coupling + contacts
-            let (v1, _) = world.velocity();
-            let inertial = (v1 - momentum0.0) * (m / dt);
-            let dynamic = (inertial).norm() > motions.labels.dynamic_force;
-
             // sensing: reaction = -coupling, in the actual gripper frame
             let fr = to_g * (-coupling.0);
             let tr = -coupling.1;
@@ -349,6 +340,12 @@ pub fn run(
             let e_th = sym(rng, u.position_turn);
             let sensed_f = Vector2::new(fr.x + e_f[0], fr.y + e_f[1]);
             let sensed_t = tr + e_f[2];
+            // the wrench the contacts do not balance (inertia, wrist damping):
+            // beyond the labels' bounds the step is not quasi-static
+            let rules = &motions.labels;
+            let dynamic = (fr.x - fcg.x).abs() > rules.dynamic_force
+                || (fr.y - fcg.y).abs() > rules.dynamic_force
+                || (tr - tc).abs() > rules.dynamic_torque;
             // the robot's flange pose with its positioning error
             let flange = Isometry2::new(flange_p, flange_th) * Isometry2::new(e_p, e_th);
             // wrist deflection from the sensed wrench: the coupling force is

@@ -49,6 +49,22 @@ pub fn check_task(task: &Task, motions: &Motions, file: &str) -> Result<(), Moti
     }
 }
 
+/// `task` with the unbalanced-wrench bounds of `motions`' labels
+/// (`uncertainty.unbalanced_force = [d, d]`, `unbalanced_torque = t` with
+/// `d`, `t` the labels' `dynamic_force`, `dynamic_torque`): the model under
+/// which the steps the engine marks quasi-static are drawn. The analytical
+/// method built from it allows for what the contacts leave unbalanced.
+pub fn quasi_static_task(task: &Task, motions: &Motions) -> Result<Task, contact_model::TaskError> {
+    let mut spec = task.spec().clone();
+    let l = &motions.labels;
+    spec.uncertainty.unbalanced_force = [l.dynamic_force, l.dynamic_force];
+    spec.uncertainty.unbalanced_torque = l.dynamic_torque;
+    Task::from_spec(
+        spec,
+        &format!("{} with the engine's unbalanced-wrench bounds", task.name()),
+    )
+}
+
 /// Run `count` motions: motion `k` uses strategy `k mod strategies` and
 /// ChaCha8 stream `k` of `seed`, so the same seed gives the same motions on
 /// any thread count.

@@ -76,6 +76,7 @@ struct LabelSpec {
     touch_distance: f64,
     feature_radius: f64,
     dynamic_force: f64,
+    dynamic_torque: f64,
 }
 
 #[derive(Deserialize)]
@@ -166,9 +167,12 @@ pub struct LabelRules {
     /// edge; within this of an environment vertex, the part edge on that
     /// vertex, mm.
     pub feature_radius: f64,
-    /// A step is marked dynamic when the part's inertial force exceeds
-    /// this, N (the quasi-static balance does not hold there).
+    /// A step is marked dynamic when the sensed force (noise aside) differs
+    /// from the contacts' force by more than this in a component, N: the
+    /// quasi-static balance does not hold there (inertia, wrist damping).
     pub dynamic_force: f64,
+    /// The same bound on the torque, N mm.
+    pub dynamic_torque: f64,
 }
 
 /// A range `[lo, hi]`, drawn uniformly once per motion.
@@ -347,6 +351,7 @@ impl Motions {
             touch_distance: c.non_negative("labels.touch_distance", l.touch_distance, 1.0, "mm")?,
             feature_radius: c.positive("labels.feature_radius", l.feature_radius, 10.0, "mm")?,
             dynamic_force: c.positive("labels.dynamic_force", l.dynamic_force, 1e4, "N")?,
+            dynamic_torque: c.positive("labels.dynamic_torque", l.dynamic_torque, 1e7, "N mm")?,
         };
         if spec.strategies.is_empty() {
             return Err(c.err(

@@ -8,6 +8,7 @@
 //! [`crate::seeds::derive_seed`], so the same seed gives the same numbers
 //! on any thread count (wall-clock timings aside).
 
+mod engine;
 mod extras;
 mod nets;
 mod progress;
@@ -53,6 +54,9 @@ pub enum HarnessError {
     /// A task file.
     #[error("{0}")]
     Task(#[from] contact_model::TaskError),
+    /// The physics engine's motions.
+    #[error("engine motions: {0}")]
+    Engine(String),
     /// A file could not be read.
     #[error("cannot read {path}: {source}")]
     Read {
@@ -160,6 +164,9 @@ pub struct RunSpec {
     pub second_task: PathBuf,
     /// The shipped task files, for one row each (empty: no rows).
     pub shipped_tasks: Vec<PathBuf>,
+    /// The task's motions file for the physics-engine section (none: no
+    /// section).
+    pub motions: Option<PathBuf>,
 }
 
 /// Labelled samples of a balanced simulated set.
@@ -348,6 +355,37 @@ pub fn run(
         .collect::<Result<_, _>>()?;
     let shipped_tasks = tasks::shipped_tasks(&loaded, plan, spec.seed)?;
 
+    let engine = match &spec.motions {
+        Some(path) => {
+            progress.step("motions in the physics engine");
+            let text = std::fs::read_to_string(path).map_err(|source| HarnessError::Read {
+                path: path.clone(),
+                source,
+            })?;
+            let name = path.display().to_string();
+            let motions = contact_physics::Motions::from_toml_str(&text, &name)
+                .map_err(|e| HarnessError::Engine(e.to_string()))?;
+            contact_physics::check_task(task, &motions, &name)
+                .map_err(|e| HarnessError::Engine(e.to_string()))?;
+            let file = path
+                .file_name()
+                .map_or(name.clone(), |f| f.to_string_lossy().into_owned());
+            Some(engine::engine(
+                task,
+                &file,
+                &motions,
+                sets,
+                engine::Trained {
+                    paper: &paper_net.net.estimator,
+                    modern: &modern_net.net.estimator,
+                },
+                plan,
+                spec.seed,
+            )?)
+        }
+        None => None,
+    };
+
     progress.step("Figure 3");
     let fig3 = figure3(
         task,
@@ -386,6 +424,7 @@ pub fn run(
         sweeps,
         uncertainty_scaling,
         shipped_tasks,
+        engine,
     };
     Ok((results, fig3))
 }
@@ -451,6 +490,7 @@ mod tests {
             second_task: root.join("data/tasks/big-block.toml"),
             // one other task's row: peg-in-hole (two contact kinds, marginal states)
             shipped_tasks: vec![root.join("data/tasks/peg-in-hole.toml")],
+            motions: Some(root.join("data/motions/block-corner.toml")),
         };
         let run_on = |threads: usize| {
             let pool = rayon::ThreadPoolBuilder::new()

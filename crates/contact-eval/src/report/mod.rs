@@ -25,6 +25,8 @@ pub mod files {
     pub const REPORT: &str = "report.md";
     /// Every number of the report.
     pub const RESULTS: &str = "results.json";
+    /// One motion in the physics engine: path, wrench, true state.
+    pub const ENGINE_EPISODE: &str = "engine-episode.svg";
     /// Figure 6: contiguity, the paper's and our confusion matrices.
     pub const FIGURE6: &str = "figure6.svg";
     /// The paper's and our confusion matrices side by side (README).
@@ -241,6 +243,12 @@ impl Outputs {
         };
         push(files::REPORT, report_md(r, &refs));
         push(files::RESULTS, serde_json::to_string_pretty(r)? + "\n");
+        if let Some(e) = &r.engine {
+            push(
+                files::ENGINE_EPISODE,
+                crate::figures::episode_figure(&e.example)?,
+            );
+        }
         if r.task.contiguity_matches_paper {
             push(
                 files::FIGURE6,

@@ -49,6 +49,85 @@ pub struct Results {
     /// The comparison in brief on every shipped task.
     #[serde(default)]
     pub shipped_tasks: Vec<TaskRow>,
+    /// Motions in the physics engine (when the task has a motions file).
+    #[serde(default)]
+    pub engine: Option<EngineResults>,
+}
+
+/// The estimators on motions in the rapier engine
+/// (`data/motions/<task>.toml`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct EngineResults {
+    /// The motions file, relative to `data/motions/`.
+    pub motions_file: String,
+    /// Its strategies.
+    pub strategies: Vec<String>,
+    /// Motions of the engine training, validation and held-out test sets.
+    pub episodes: [usize; 3],
+    /// What the held-out test motions hold.
+    pub test: contact_physics::MotionStats,
+    /// Simulated (recorded) steps per second of one core, measured on the
+    /// test motions.
+    pub sim_rate_steps_per_s: f64,
+    /// Wall-clock time of the whole engine part, s.
+    pub elapsed_s: f64,
+    /// The analytical method on the labelled test steps.
+    pub analytic: EngineAnalytic,
+    /// The estimators trained on snapshots, on the test steps.
+    pub transfer: Vec<crate::transfer::TransferRow>,
+    /// The modern net trained on other data, on the same test steps.
+    pub training: Vec<TrainingVariant>,
+    /// The first test motion, every 5 ms, for its figure.
+    pub example: crate::figures::EpisodeTrace,
+}
+
+/// The analytical method on engine steps: built from the task as it is
+/// (the quasi-static model), and from the task with the engine's
+/// unbalanced-wrench bounds added to the sensor error.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct EngineAnalytic {
+    /// Labelled steps (marks contact and dynamic).
+    pub steps: u64,
+    /// Of them quasi-static (mark contact).
+    pub quasi_static_steps: u64,
+    /// The unbalanced-force bound per component, N.
+    pub unbalanced_force: f64,
+    /// The unbalanced-torque bound, N mm.
+    pub unbalanced_torque: f64,
+    /// The task as it is: labelled steps whose true state it excluded.
+    pub violations: u64,
+    /// Of them quasi-static.
+    pub quasi_static_violations: u64,
+    /// The task as it is: share of quasi-static steps with exactly the true
+    /// state as candidate.
+    pub unambiguous: f64,
+    /// With the bounds: quasi-static steps whose true state it excluded.
+    pub bounded_violations: u64,
+    /// With the bounds: labelled steps (dynamic ones included) whose true
+    /// state it excluded.
+    pub bounded_violations_all: u64,
+    /// With the bounds: share of quasi-static steps with exactly the true
+    /// state.
+    pub bounded_unambiguous: f64,
+    /// With the bounds: mean candidate-set size on quasi-static steps.
+    pub bounded_mean_set_size: f64,
+    /// Share of single answers on the snapshot test set: the task as it is,
+    /// and with the bounds (the snapshots drawn from each model).
+    pub snapshot_unambiguous: [f64; 2],
+}
+
+/// The modern net trained on one kind of data, measured on snapshots and on
+/// the held-out engine steps.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TrainingVariant {
+    /// What it was trained on.
+    pub data: String,
+    /// Training samples.
+    pub train_samples: usize,
+    /// Misclassification on the snapshot test set.
+    pub snapshot_misclassification: f64,
+    /// Misclassification on the held-out engine steps.
+    pub engine_misclassification: f64,
 }
 
 /// The comparison in brief on one task (test error rates are fractions).

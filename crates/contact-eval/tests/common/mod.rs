@@ -221,5 +221,6 @@ pub fn results() -> Results {
             hybrid_misclassification: 0.15,
             bayes_limit: 0.16,
         }],
+        engine: None,
     }
 }

@@ -109,6 +109,24 @@ pub struct UncertaintySpec {
     pub sensor_force: [f64; 2],
     /// Torque sensor error, up to, N mm.
     pub sensor_torque: f64,
+    /// The part of the sensed force the contacts do not balance (inertia
+    /// and wrist damping while the part moves), `[fx, fy]` up to, N;
+    /// optional, 0 (the quasi-static model) by default. It adds to the
+    /// sensor error: the simulator draws it, the domains allow it.
+    #[serde(default, skip_serializing_if = "zero_pair")]
+    pub unbalanced_force: [f64; 2],
+    /// The torque the contacts do not balance, up to, N mm; optional, 0 by
+    /// default.
+    #[serde(default, skip_serializing_if = "zero")]
+    pub unbalanced_torque: f64,
+}
+
+fn zero_pair(v: &[f64; 2]) -> bool {
+    v[0] == 0.0 && v[1] == 0.0
+}
+
+fn zero(v: &f64) -> bool {
+    *v == 0.0
 }
 
 /// The sampling region near the goal: a range of `phi` and a convex region

@@ -401,6 +401,13 @@ fn uncertainty(c: &Checker, spec: &TaskSpec, scale: f64) -> Result<Uncertainty, 
         force_magnitude,
         sensor_force: pair("uncertainty.sensor_force", u.sensor_force, 1e6, "N")?,
         sensor_torque: c.bound("uncertainty.sensor_torque", u.sensor_torque, 1e9, "N mm")?,
+        unbalanced_force: pair("uncertainty.unbalanced_force", u.unbalanced_force, 1e6, "N")?,
+        unbalanced_torque: c.bound(
+            "uncertainty.unbalanced_torque",
+            u.unbalanced_torque,
+            1e9,
+            "N mm",
+        )?,
     })
 }
 

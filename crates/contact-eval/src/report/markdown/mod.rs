@@ -5,6 +5,7 @@ mod sections;
 
 use super::files;
 use super::results::Results;
+mod engine;
 mod tasks;
 
 use sections::{write_analytic, write_comparison, write_figure6, write_scaling, write_sweeps};
@@ -324,6 +325,7 @@ fn write_report(o: &mut String, r: &Results, figure3: &[FigureRef]) -> std::fmt:
 
     // ---- every shipped task
     tasks::write_tasks(o, r)?;
+    engine::write_engine(o, r)?;
 
     // ---- Figure 3
     writeln!(o, "## Figure 3: the analytical domains\n")?;

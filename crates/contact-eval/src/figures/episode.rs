@@ -1,0 +1,162 @@
+//! One engine motion: the part's path, the sensed wrench over time and the
+//! true state as a band.
+
+use super::{PALETTE, plot_err};
+use crate::error::EvalError;
+use plotters::prelude::*;
+use serde::{Deserialize, Serialize};
+
+/// One motion, sampled for drawing (every few milliseconds).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct EpisodeTrace {
+    /// The strategy.
+    pub strategy: String,
+    /// Time, s.
+    pub t: Vec<f64>,
+    /// True state number (`None`: free or unmapped).
+    pub state: Vec<Option<u32>>,
+    /// The actual reference point, mm.
+    pub x: Vec<f64>,
+    /// The actual reference point, mm.
+    pub y: Vec<f64>,
+    /// Sensed force, N.
+    pub fx: Vec<f64>,
+    /// Sensed force, N.
+    pub fy: Vec<f64>,
+    /// Sensed torque, N mm.
+    pub tau: Vec<f64>,
+}
+
+/// The figure of `trace` as SVG: path (left), wrench over time (right) and
+/// the true state as a band under it.
+pub fn episode_figure(trace: &EpisodeTrace) -> Result<String, EvalError> {
+    let title = format!("One engine motion ({})", trace.strategy);
+    let err = plot_err(&title);
+    if trace.t.is_empty() {
+        return Err(EvalError::Plot {
+            figure: title.clone(),
+            message: "the motion has no steps".into(),
+        });
+    }
+    let span = |v: &[f64]| {
+        let lo = v.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let pad = 0.05 * (hi - lo).max(1e-6);
+        (lo - pad, hi + pad)
+    };
+    let t1 = trace.t.last().copied().unwrap_or(1.0);
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (1100, 480)).into_drawing_area();
+        root.fill(&WHITE).map_err(&err)?;
+        let root = root.titled(&title, ("sans-serif", 20)).map_err(&err)?;
+        let (left, right) = root.split_horizontally(400);
+        // the path of the reference point
+        let (x0, x1) = span(&trace.x);
+        let (y0, y1) = span(&trace.y);
+        let mut c = ChartBuilder::on(&left)
+            .margin(10)
+            .x_label_area_size(36)
+            .y_label_area_size(48)
+            .build_cartesian_2d(x0.min(-1.0)..x1, y0.min(-1.0)..y1)
+            .map_err(&err)?;
+        c.configure_mesh()
+            .x_desc("x (mm)")
+            .y_desc("y (mm)")
+            .max_light_lines(0)
+            .draw()
+            .map_err(&err)?;
+        c.draw_series(LineSeries::new(
+            trace.x.iter().copied().zip(trace.y.iter().copied()),
+            PALETTE[0].stroke_width(2),
+        ))
+        .map_err(&err)?;
+        c.draw_series(std::iter::once(Circle::new(
+            (trace.x[0], trace.y[0]),
+            4,
+            PALETTE[1].filled(),
+        )))
+        .map_err(&err)?;
+        // the wrench over time, and the state band under it
+        let (top, band) = right.split_vertically(380);
+        let mut lo = f64::INFINITY;
+        let mut hi = f64::NEG_INFINITY;
+        for v in trace.fx.iter().chain(&trace.fy) {
+            lo = lo.min(*v);
+            hi = hi.max(*v);
+        }
+        let tau_scale = 0.05;
+        lo = lo.min(trace.tau.iter().map(|t| t * tau_scale).fold(0.0, f64::min));
+        hi = hi.max(trace.tau.iter().map(|t| t * tau_scale).fold(0.0, f64::max));
+        let mut w = ChartBuilder::on(&top)
+            .margin(10)
+            .x_label_area_size(30)
+            .y_label_area_size(48)
+            .build_cartesian_2d(0.0..t1, lo.min(0.0)..hi.max(1.0))
+            .map_err(&err)?;
+        w.configure_mesh()
+            .y_desc("sensed wrench (N; torque in N x 20 mm)")
+            .max_light_lines(0)
+            .draw()
+            .map_err(&err)?;
+        for (k, (name, vals, scale)) in [
+            ("fx (N)", &trace.fx, 1.0),
+            ("fy (N)", &trace.fy, 1.0),
+            ("tau / 20 (N mm)", &trace.tau, tau_scale),
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            let color = PALETTE[(k + 1) % PALETTE.len()];
+            w.draw_series(LineSeries::new(
+                trace.t.iter().copied().zip(vals.iter().map(|v| v * scale)),
+                color.stroke_width(1),
+            ))
+            .map_err(&err)?
+            .label(name)
+            .legend(move |(px, py)| PathElement::new([(px, py), (px + 18, py)], color));
+        }
+        w.configure_series_labels()
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()
+            .map_err(&err)?;
+        let mut b = ChartBuilder::on(&band)
+            .margin_left(58)
+            .margin_right(10)
+            .x_label_area_size(0)
+            .build_cartesian_2d(0.0..t1, 0.0..1.0)
+            .map_err(&err)?;
+        let mut k = 0;
+        while k < trace.t.len() {
+            let s = trace.state[k];
+            let mut j = k;
+            while j + 1 < trace.t.len() && trace.state[j + 1] == s {
+                j += 1;
+            }
+            let ta = if k == 0 { 0.0 } else { trace.t[k - 1] };
+            let tb = trace.t[j];
+            let fill = match s {
+                Some(n) => PALETTE[n as usize % PALETTE.len()].mix(0.6).filled(),
+                None => RGBColor(230, 230, 230).filled(),
+            };
+            b.draw_series(std::iter::once(Rectangle::new(
+                [(ta, 0.0), (tb, 1.0)],
+                fill,
+            )))
+            .map_err(&err)?;
+            if let Some(n) = s
+                && tb - ta > 0.03 * t1
+            {
+                b.draw_series(std::iter::once(Text::new(
+                    n.to_string(),
+                    ((ta + tb) / 2.0, 0.75),
+                    ("sans-serif", 14),
+                )))
+                .map_err(&err)?;
+            }
+            k = j + 1;
+        }
+    }
+    Ok(svg)
+}
