@@ -5,7 +5,7 @@ use crate::common::{self, CliError, load_task};
 use contact_model::{LabelledSample, Task};
 use contact_nn::{Confusion, Preset, TrainOptions, model_file, train_net_with};
 use contact_sim::files;
-use contact_sim::format::read_labelled;
+use contact_sim::format::{read_labelled, read_labelled_skipping};
 use std::io::{BufReader, Write};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -69,32 +69,50 @@ pub struct Args {
     /// Output model file.
     #[arg(long, value_name = "FILE")]
     pub out: PathBuf,
+    /// Skip lines without a state (the steps of a trajectory file from
+    /// `contact motions` in free space or with unmapped contacts) instead
+    /// of refusing them; how many were skipped goes to standard error.
+    #[arg(long)]
+    pub skip_unlabelled: bool,
     /// Replace the output file if it exists.
     #[arg(long)]
     pub force: bool,
 }
 
-fn read(path: &Path, task: &Task) -> Result<Vec<LabelledSample>, CliError> {
+fn read(path: &Path, task: &Task, skip: bool) -> Result<Vec<LabelledSample>, CliError> {
     let file = std::fs::File::open(path).map_err(|source| CliError::Read {
         path: path.to_path_buf(),
         source,
     })?;
-    read_labelled(BufReader::new(file), task).map_err(|source| CliError::Format {
+    let err = |source| CliError::Format {
         context: path.display().to_string(),
         source,
-    })
+    };
+    if skip {
+        let (samples, skipped) = read_labelled_skipping(BufReader::new(file), task).map_err(err)?;
+        if skipped > 0 {
+            eprintln!(
+                "contact train: {}: skipped {skipped} lines without a state",
+                path.display()
+            );
+        }
+        Ok(samples)
+    } else {
+        read_labelled(BufReader::new(file), task).map_err(err)
+    }
 }
 
 /// Run `contact train`.
 pub fn run(a: &Args) -> Result<ExitCode, CliError> {
     let task = load_task(&a.task)?;
     common::refuse_existing(&a.out, a.force)?;
-    let train = read(&a.data, &task)?;
-    let test = read(&a.test, &task)?;
+    let skip = a.skip_unlabelled;
+    let train = read(&a.data, &task, skip)?;
+    let test = read(&a.test, &task, skip)?;
     let validation = a
         .validation
         .as_deref()
-        .map(|p| read(p, &task))
+        .map(|p| read(p, &task, skip))
         .transpose()?;
     let preset = match a.preset {
         PresetArg::Paper => Preset::Paper,

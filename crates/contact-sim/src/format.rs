@@ -462,6 +462,31 @@ pub fn read_labelled<R: Read>(input: R, task: &Task) -> Result<Vec<LabelledSampl
         .collect()
 }
 
+/// Read the labelled lines of a sample file and skip those without a
+/// state (a trajectory file's steps in free space or with unmapped
+/// contacts); returns the samples and how many lines were skipped. Every
+/// other rule of [`read_labelled`] holds.
+pub fn read_labelled_skipping<R: Read>(
+    input: R,
+    task: &Task,
+) -> Result<(Vec<LabelledSample>, usize), FormatError> {
+    let reader = SampleReader::new(input, task)?;
+    if !reader.has_state_column() {
+        return Err(FormatError::Header {
+            message: "the column `state` is missing; labelled samples need it".to_string(),
+        });
+    }
+    let mut out = Vec::new();
+    let mut skipped = 0;
+    for r in reader {
+        match r?.labelled() {
+            Some(s) => out.push(s),
+            None => skipped += 1,
+        }
+    }
+    Ok((out, skipped))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
