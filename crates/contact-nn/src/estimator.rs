@@ -178,9 +178,24 @@ impl Preset {
     }
 
     /// The training configuration of this preset for `task` with `hidden`
-    /// hidden neurons.
+    /// hidden neurons: [`Preset::task_free_config`], and for the modern
+    /// preset the task's contiguity cost ([`cost_matrix`]) in its loss.
     pub fn config(&self, task: &Task, hidden: usize) -> Result<TrainConfig, NetError> {
-        Ok(match self {
+        let mut cfg = self.task_free_config(hidden);
+        if let Loss::CrossEntropy { cost, .. } = &mut cfg.loss {
+            *cost = Some(cost_matrix(task, NONCONTIGUOUS_COST)?);
+        }
+        Ok(cfg)
+    }
+
+    /// The training configuration of this preset with `hidden` hidden
+    /// neurons for any classes, without a task: the same optimizer,
+    /// initialization and epoch limit as [`Preset::config`]; the modern
+    /// preset's loss is plain cross-entropy (the contiguity cost needs a
+    /// task's states). For classifiers of arbitrary data (the Python
+    /// package's scikit-learn estimator).
+    pub fn task_free_config(&self, hidden: usize) -> TrainConfig {
+        match self {
             Preset::Paper => TrainConfig {
                 hidden,
                 loss: Loss::SumSquares,
@@ -193,13 +208,13 @@ impl Preset {
             Preset::Modern => TrainConfig {
                 hidden,
                 loss: Loss::CrossEntropy {
-                    cost: Some(cost_matrix(task, NONCONTIGUOUS_COST)?),
+                    cost: None,
                     cost_weight: COST_WEIGHT,
                 },
                 algorithm: Algorithm::Adam(AdamConfig::default()),
                 init: InitConfig::default(),
             },
-        })
+        }
     }
 }
 
@@ -666,5 +681,33 @@ mod plain_path_tests {
                 ]),
             })
             .collect()
+    }
+}
+
+#[cfg(test)]
+mod preset_tests {
+    use super::*;
+
+    /// A preset's task-free configuration is its task configuration less
+    /// the contiguity cost, so a classifier of arbitrary data trains as
+    /// `contact train` does but for that term.
+    #[test]
+    fn the_task_free_config_is_the_task_config_without_the_contiguity_cost() {
+        let text = include_str!("../../../data/tasks/block-corner.toml");
+        let task = Task::from_toml_str(text, "block-corner.toml").expect("task");
+        assert_eq!(
+            Preset::Paper.task_free_config(15),
+            Preset::Paper.config(&task, 15).expect("config")
+        );
+        let mut with_task = Preset::Modern.config(&task, 7).expect("config");
+        match &mut with_task.loss {
+            Loss::CrossEntropy { cost, cost_weight } => {
+                assert!(cost.is_some());
+                assert_eq!(*cost_weight, COST_WEIGHT);
+                *cost = None;
+            }
+            other => panic!("the modern preset's loss is cross-entropy, got {other:?}"),
+        }
+        assert_eq!(Preset::Modern.task_free_config(7), with_task);
     }
 }
