@@ -1,0 +1,108 @@
+"""Contact-state estimation for robotic assembly, from numpy.
+
+The project's Rust crates as a native package: a planar assembly task and
+its derived contact states, the simulator of labelled samples, the
+analytical, neural and hybrid contact-state estimators, and
+:class:`NetClassifier`, a scikit-learn estimator over the project's net.
+
+Units and columns. A sensed sample is a row of six float64 values in the
+column order of the sample files (``FIELDS``): the configuration ``x, y``
+(mm) and ``phi`` (rad), and the wrench ``fx, fy`` (N) and ``tau`` (N mm)
+in the gripper frame. Estimators take ``X`` of shape ``(n, 6)``.
+
+States. Labels are the task's state numbers (``Task.state_numbers``);
+candidate sets are ``(n, n_states)`` bool arrays whose column ``j`` is the
+state of index ``j``. A ``predict`` that names no single state answers
+``UNDECIDED`` (-1): the analytical estimator with several candidates (or
+none), the hybrid only when no state is compatible.
+
+Conventions. Bad input raises ``ValueError`` with the library's message
+(NaN or infinite values included: never a guess); files that cannot be
+read or written raise ``OSError``. Seeds give the same results as the
+``contact`` command with the same seed: ``simulate(task, n, s)`` is
+``contact simulate --per-state n --seed s``, and ``NetEstimator.train``
+writes the model ``contact train`` writes. Batch work releases the GIL;
+float64 arrays are read in place.
+"""
+
+from __future__ import annotations
+
+import os
+from typing import NamedTuple, Union
+
+import numpy as np
+
+from . import _native
+from ._native import (
+    FIELDS,
+    UNDECIDED,
+    AnalyticEstimator,
+    HybridEstimator,
+    NetCore,
+    NetEstimator,
+    State,
+    Task,
+)
+from ._sklearn import NetClassifier
+
+__version__ = _native.__version__
+
+__all__ = [
+    "FIELDS",
+    "UNDECIDED",
+    "AnalyticEstimator",
+    "HybridEstimator",
+    "NetClassifier",
+    "NetCore",
+    "NetEstimator",
+    "Samples",
+    "State",
+    "Task",
+    "Truth",
+    "load_task",
+    "simulate",
+]
+
+
+class Truth(NamedTuple):
+    """What the sensors of simulated samples did not see, one row each."""
+
+    pose: np.ndarray
+    """``(n, 3)`` float64: the actual block pose ``x, y`` (mm), ``phi`` (rad)."""
+    wrench: np.ndarray
+    """``(n, 3)`` float64: the noise-free wrench ``fx, fy`` (N), ``tau`` (N mm)
+    in the actual gripper frame."""
+    friction: np.ndarray
+    """``(n,)`` float64: the sample's friction coefficient."""
+    contacts: list[str]
+    """The realized contacts of each sample, joined by ``+``."""
+
+
+class Samples(NamedTuple):
+    """A simulated sample set: ``X, y, truth = simulate(...)``."""
+
+    X: np.ndarray
+    """``(n, 6)`` float64: ``x, y`` (mm), ``phi`` (rad), ``fx, fy`` (N),
+    ``tau`` (N mm)."""
+    y: np.ndarray
+    """``(n,)`` int64: the true state numbers."""
+    truth: Truth
+    """The truth behind each sample."""
+
+
+def simulate(task: Task, per_state: int, seed: int) -> Samples:
+    """The balanced sample set of ``contact simulate --per-state N --seed S``.
+
+    ``per_state`` samples of every drawn state (all but those found only at
+    the extremes of the bounds), interleaved: sample ``k`` is of the
+    ``k mod n_drawn``-th drawn state. The same task, count and seed give the
+    same samples, bit for bit, as the command (and on any thread count).
+    The GIL is released while drawing.
+    """
+    x, y, pose, wrench, friction, contacts = _native.simulate(task, per_state, seed)
+    return Samples(x, y, Truth(pose, wrench, friction, contacts))
+
+
+def load_task(path: Union[str, os.PathLike]) -> Task:
+    """``Task.from_file(path)``: read and validate a task file."""
+    return Task.from_file(path)

@@ -1,0 +1,212 @@
+"""Type stubs of the native half of ``contact_estimation`` (crate ``contact-py``).
+
+Units: a sensed sample is ``x, y`` (mm), ``phi`` (rad), ``fx, fy`` (N),
+``tau`` (N mm), in that column order (``FIELDS``).
+"""
+
+import os
+from typing import Any, Optional, Sequence, Union
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+
+UNDECIDED: int
+"""-1: the decision of an estimate that names no single state."""
+
+FIELDS: Sequence[str]
+"""``("x", "y", "phi", "fx", "fy", "tau")``: the columns of ``X``."""
+
+_Path = Union[str, os.PathLike[str]]
+_Rows = npt.ArrayLike
+"""``(n, 6)`` sensed samples (float64 read in place; others converted)."""
+_Sample = Union[Sequence[float], npt.NDArray[np.float64]]
+"""One sensed sample: 6 numbers."""
+
+class State:
+    """One derived contact state of a task."""
+
+    @property
+    def index(self) -> int:
+        """Its index: its column in candidate sets and scores."""
+    @property
+    def number(self) -> int:
+        """Its number (the paper's, when the task file labels the states)."""
+    @property
+    def name(self) -> str:
+        """Its contacts written out, e.g. ``"A-floor+B-floor"``."""
+    @property
+    def contacts(self) -> list[str]:
+        """Its basic contacts in the nominal geometry."""
+    @property
+    def realizations(self) -> list[list[str]]:
+        """The contact sets that realize it."""
+    @property
+    def kind(self) -> str:
+        """``"C-face"``, ``"C-edge"`` or ``"C-vertex"``."""
+    @property
+    def occurrence(self) -> str:
+        """``"nominal"``, ``"under-deviations"`` or ``"at-extremes"``."""
+
+class Task:
+    """A validated task: part, environment, uncertainty bounds, sampling
+    region, and the contact states derived from them."""
+
+    @staticmethod
+    def from_toml(text: str, origin: str = "<string>") -> Task:
+        """Parse and validate TOML text; ``ValueError`` with the library's
+        message (naming ``origin``, the key, what is allowed)."""
+    @staticmethod
+    def from_file(path: _Path) -> Task:
+        """Read (UTF-8) and validate a task file; ``OSError`` if unreadable."""
+    @property
+    def name(self) -> str: ...
+    @property
+    def source(self) -> str:
+        """The ``origin`` it was read from."""
+    @property
+    def fingerprint(self) -> str:
+        """SHA-256 (hex) of the validated task; model files record it."""
+    @property
+    def n_states(self) -> int: ...
+    def __len__(self) -> int: ...
+    @property
+    def state_numbers(self) -> npt.NDArray[np.int64]:
+        """State numbers in index order (the columns of candidate sets)."""
+    @property
+    def state_names(self) -> list[str]: ...
+    @property
+    def states(self) -> list[State]: ...
+    @property
+    def contacts(self) -> list[str]:
+        """The candidate basic contacts by name, e.g. ``"A-floor"``."""
+    @property
+    def contiguity(self) -> npt.NDArray[np.bool_]:
+        """``(n_states, n_states)``: one state's contacts a proper subset of
+        the other's."""
+    def state_index(self, number: int) -> int:
+        """The index of a state number (``ValueError`` if it is none)."""
+
+def simulate(
+    task: Task, per_state: int, seed: int
+) -> tuple[
+    npt.NDArray[np.float64],
+    npt.NDArray[np.int64],
+    npt.NDArray[np.float64],
+    npt.NDArray[np.float64],
+    npt.NDArray[np.float64],
+    list[str],
+]:
+    """``(X, y, true_pose, true_wrench, friction, contacts)`` of ``contact
+    simulate --per-state N --seed S`` (``contact_estimation.simulate`` wraps
+    it in named tuples)."""
+
+class _Estimator:
+    """What the three contact-state estimators share."""
+
+    def predict(self, X: _Rows) -> npt.NDArray[np.int64]:
+        """The decided state number of each row, or ``UNDECIDED`` (-1)."""
+    def predict_one(self, sample: _Sample) -> int:
+        """The decided state number of one sample, or ``UNDECIDED``."""
+    def candidates(self, X: _Rows) -> npt.NDArray[np.bool_]:
+        """``(n, n_states)``: the states each row is compatible with."""
+    def estimate(
+        self, X: _Rows
+    ) -> tuple[
+        npt.NDArray[np.int64],
+        npt.NDArray[np.bool_],
+        Optional[npt.NDArray[np.bool_]],
+    ]:
+        """``(decision, candidates, config_candidates)``: the columns of
+        ``contact estimate``; ``config_candidates`` is ``None`` for the net."""
+    @property
+    def task(self) -> Task: ...
+    @property
+    def state_numbers(self) -> npt.NDArray[np.int64]: ...
+
+class AnalyticEstimator(_Estimator):
+    """The analytical estimator: never excludes the true state of a sample
+    of the task's model; decides only a single remaining candidate."""
+
+    def __init__(self, task: Task) -> None: ...
+    def config_candidates(self, X: _Rows) -> npt.NDArray[np.bool_]:
+        """``(n, n_states)``: compatible with the configuration alone."""
+
+class NetEstimator(_Estimator):
+    """A net trained for a task, as ``contact train`` writes it."""
+
+    @staticmethod
+    def train(
+        task: Task,
+        X: _Rows,
+        y: npt.ArrayLike,
+        *,
+        preset: str = "paper",
+        hidden: int = 15,
+        seed: int = 1,
+        validation: Optional[tuple[_Rows, npt.ArrayLike]] = None,
+    ) -> NetEstimator:
+        """Train as ``contact train --preset P --hidden H --seed S`` on the
+        same samples: the same model, bit for bit. ``y``: state numbers."""
+    @staticmethod
+    def load(task: Task, path: _Path) -> NetEstimator:
+        """Read a model file for ``task``."""
+    @staticmethod
+    def from_bytes(task: Task, data: bytes) -> NetEstimator: ...
+    def to_bytes(self) -> bytes:
+        """The model file's bytes."""
+    def save(self, path: _Path, *, overwrite: bool = False) -> None:
+        """Write the model file atomically; ``FileExistsError`` unless
+        ``overwrite``."""
+    def scores(self, X: _Rows) -> npt.NDArray[np.float64]:
+        """``(n, n_states)``: linear outputs (paper) or softmax
+        probabilities (modern)."""
+    @property
+    def preset(self) -> str: ...
+    @property
+    def hidden(self) -> int: ...
+    @property
+    def history(self) -> Optional[dict[str, Any]]:
+        """The training record of a net trained here, else ``None``."""
+
+class HybridEstimator(_Estimator):
+    """The analytical candidates ranked by the net's scores."""
+
+    def __init__(self, net: NetEstimator) -> None: ...
+    def config_candidates(self, X: _Rows) -> npt.NDArray[np.bool_]: ...
+
+class NetCore:
+    """The task-free net behind ``NetClassifier`` (labels ``0..n_classes``)."""
+
+    @staticmethod
+    def fit(
+        x: npt.ArrayLike,
+        y: npt.ArrayLike,
+        n_classes: int,
+        preset: str,
+        hidden: int,
+        seed: int,
+        max_iter: Optional[int] = None,
+        validation: Optional[tuple[npt.ArrayLike, npt.ArrayLike]] = None,
+    ) -> NetCore: ...
+    def predict_index(self, x: npt.ArrayLike) -> npt.NDArray[np.int64]: ...
+    def outputs_of(self, x: npt.ArrayLike) -> npt.NDArray[np.float64]: ...
+    def proba(self, x: npt.ArrayLike) -> npt.NDArray[np.float64]: ...
+    @property
+    def n_features(self) -> int: ...
+    @property
+    def n_classes(self) -> int: ...
+    @property
+    def hidden(self) -> int: ...
+    @property
+    def preset(self) -> str: ...
+    @property
+    def epochs(self) -> int: ...
+    @property
+    def best_epoch(self) -> int: ...
+    @property
+    def stop(self) -> str: ...
+
+def netcore_from_state(state: tuple[Any, ...]) -> NetCore:
+    """Unpickling of ``NetCore``."""

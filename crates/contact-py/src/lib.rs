@@ -1,0 +1,81 @@
+//! `contact_estimation`: the project's task, simulator and estimators for
+//! Python, from numpy arrays, and a scikit-learn classifier over its net.
+//!
+//! This crate is the native half of the package (`contact_estimation._native`,
+//! built by maturin from `pyproject.toml` beside this file); the Python
+//! half (`python/contact_estimation/`) adds the scikit-learn estimator,
+//! named tuples for the simulator's arrays, and the type stubs.
+//!
+//! # Code map
+//!
+//! * `input`: numpy arrays in (read in place whatever their strides; other
+//!   array-likes through `numpy.asarray`), batch work over rows (the GIL
+//!   released, rayon's threads from [`input::PARALLEL_FROM`] rows on),
+//!   arguments checked into the library's types.
+//! * `errors`: the library's typed errors as Python exceptions with the
+//!   library's messages (`ValueError`; `OSError` for files).
+//! * `task`: `Task` and `State`.
+//! * `simulate`: `simulate`, the sample set of `contact simulate`.
+//! * `estimators`: `AnalyticEstimator`, `NetEstimator` (a trained net for
+//!   a task; model files as `contact train` writes them), `HybridEstimator`.
+//! * `classifier`: `NetCore`, the task-free net behind the scikit-learn
+//!   estimator `contact_estimation.NetClassifier`.
+//!
+//! **Architecture invariant:** a thin layer like `contact-cli`: it converts
+//! arrays and errors and calls the libraries, which do the science. Its
+//! Rust code opens no file: it reads through Python's own `pathlib` (so a
+//! missing file is Python's `FileNotFoundError`) and writes through
+//! `contact_sim::files`, the workspace's atomic writer.
+//!
+//! # Units
+//! Sensed samples are rows `x, y` (mm), `phi` (rad), `fx, fy` (N), `tau`
+//! (N mm), the column order of the sample files
+//! (`contact_model::sample::FIELDS`).
+//!
+//! Everything is behind the `python` feature (on when maturin builds the
+//! package), so that the workspace builds and tests without Python.
+
+#![cfg(feature = "python")]
+
+mod classifier;
+mod errors;
+mod estimators;
+mod input;
+mod simulate;
+mod task;
+
+use pyo3::prelude::*;
+
+/// The native half of `contact_estimation` (see the package's docstring).
+#[pymodule]
+mod _native {
+    use pyo3::prelude::*;
+
+    #[pymodule_export]
+    use crate::task::{PyState, PyTask};
+
+    #[pymodule_export]
+    use crate::simulate::simulate;
+
+    #[pymodule_export]
+    use crate::estimators::{PyAnalytic, PyHybrid, PyNet};
+
+    #[pymodule_export]
+    use crate::classifier::{NetCore, netcore_from_state};
+
+    /// The decision of an estimate that names no single state (state
+    /// numbers are never negative).
+    #[pymodule_export]
+    const UNDECIDED: i64 = crate::estimators::UNDECIDED;
+
+    /// The names of the six sensed columns, in order: x, y (mm), phi
+    /// (rad), fx, fy (N), tau (N mm).
+    #[pymodule_export]
+    const FIELDS: [&str; 6] = contact_model::sample::FIELDS;
+
+    #[pymodule_init]
+    fn init(m: &Bound<'_, PyModule>) -> PyResult<()> {
+        m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+        Ok(())
+    }
+}
