@@ -56,7 +56,8 @@ pub fn int_labels<'py>(y: &Bound<'py, PyAny>, what: &str) -> PyResult<PyReadonly
         )));
     }
     let kind: String = a.getattr("dtype")?.getattr("kind")?.extract()?;
-    if kind != "i" && kind != "u" && !(kind == "O" && a.len()? == 0) {
+    let size: usize = a.getattr("size")?.extract()?;
+    if kind != "i" && kind != "u" && size > 0 {
         let dtype = a.getattr("dtype")?.str()?.to_string();
         return Err(PyValueError::new_err(format!(
             "{what} must hold integers (state numbers or class indices); got dtype {dtype}"

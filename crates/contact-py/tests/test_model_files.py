@@ -96,6 +96,8 @@ def test_training_refuses_bad_input(task):
         ce.NetEstimator.train(task, X, y, preset="fancy")
     with pytest.raises(ValueError, match="hidden = 0"):
         ce.NetEstimator.train(task, X, y, hidden=0)
+    with pytest.raises(ValueError, match="no training rows"):
+        ce.NetEstimator.train(task, np.zeros((0, 6)), [])
     bad = X.copy()
     bad[3, 4] = np.nan
     with pytest.raises(ValueError, match=r"sample 3: sensed value `fy` is not finite"):
