@@ -227,11 +227,7 @@ pub fn reproduce(a: &Args, progress: &Progress) -> Result<(Results, PathBuf), Er
         task_file: display_relative(&task_path, &root),
         second_task: root.join("data/tasks/big-block.toml"),
         shipped_tasks: shipped_task_files(&root)?,
-        motions: Some(
-            root.join("data/motions")
-                .join(format!("{}.toml", task.name())),
-        )
-        .filter(|p| p.is_file()),
+        motions: motions_file(&root, task.name()),
     };
     let (results, fig3) = harness::run(&task, &sets, &spec, progress)?;
     progress.step("writing the report and figures");
@@ -240,6 +236,25 @@ pub fn reproduce(a: &Args, progress: &Progress) -> Result<(Results, PathBuf), Er
         files::write_atomic(path, true, bytes).map_err(std::io::Error::other)
     })?;
     Ok((results, out))
+}
+
+/// The motions file of `data/motions/` that names task `name` (the first
+/// in file-name order), if any.
+pub fn motions_file(root: &Path, name: &str) -> Option<PathBuf> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(root.join("data/motions"))
+        .ok()?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    files.sort();
+    files.into_iter().find(|p| {
+        std::fs::read_to_string(p)
+            .ok()
+            .and_then(|t| {
+                contact_physics::Motions::from_toml_str(&t, &p.display().to_string()).ok()
+            })
+            .is_some_and(|m| m.tasks.iter().any(|t| t == name))
+    })
 }
 
 /// `path` relative to the workspace root when inside it.

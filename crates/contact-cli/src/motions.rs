@@ -69,7 +69,7 @@ pub fn run(a: &Args) -> Result<ExitCode, CliError> {
         }
     })?;
     files::write_atomic(&a.out, a.force, &bytes)?;
-    let st = MotionStats::of(&task, &episodes);
+    let st = MotionStats::of(&task, &motions.goal, &episodes);
     let visited = st.per_state.iter().filter(|&&n| n > 0).count();
     println!(
         "wrote {} motions ({} steps: {} in contact, {} dynamic, {} free, {} unmapped; {visited} of {} states visited; {} reached the goal) of task {} with seed {} to {}; deepest penetration {:.4} mm, {} flickers, {} jumps between non-contiguous states",

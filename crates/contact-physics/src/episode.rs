@@ -133,6 +133,7 @@ struct Drawn {
     steps: usize,
     cmd: Command,
     comply: [bool; 3],
+    target: Option<(Vector2<f64>, f64)>,
 }
 
 fn draw_segment(rng: &mut (impl Rng + ?Sized), s: &Segment) -> Drawn {
@@ -148,6 +149,12 @@ fn draw_segment(rng: &mut (impl Rng + ?Sized), s: &Segment) -> Drawn {
             tau: draw(rng, s.torque),
         },
         comply: s.comply,
+        target: s.target.map(|t| {
+            (
+                Vector2::new(draw(rng, t[0]), draw(rng, t[1])),
+                s.target_gain,
+            )
+        }),
     }
 }
 
@@ -271,6 +278,8 @@ pub fn run(
     let mut points: Vec<EngineContact> = Vec::new();
     // the sensed reaction wrench in the world frame, last step
     let mut sensed_world = (Vector2::zeros(), 0.0);
+    // the sensed reference point, last step (the start: no error yet)
+    let mut sensed_ref = start.translation.vector;
     let mut t_ms = 0usize;
     for seg in &drawn {
         for _ in 0..seg.steps {
@@ -280,6 +289,10 @@ pub fn run(
             let mut vx = c.vx;
             let mut vy = c.vy;
             let mut w = c.w;
+            if let Some((goal, gain)) = seg.target {
+                vx += gain * (goal.x - sensed_ref.x);
+                vy += gain * (goal.y - sensed_ref.y);
+            }
             if seg.comply[0] {
                 vx += robot.admittance * (fs.x - c.fx);
             }
@@ -356,6 +369,7 @@ pub fn run(
                 flange.rotation.angle() + sensed_t / robot.torsion,
             );
             let sensed_pose = g_est * grasp_transform(&grasp);
+            sensed_ref = sensed_pose.translation.vector;
             sensed_world = (Rotation2::new(flange.rotation.angle()) * sensed_f, sensed_t);
             let mark = if lab.contacts.is_empty() && lab.unmapped_points == 0 {
                 Mark::Free

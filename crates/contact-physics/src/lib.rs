@@ -32,21 +32,33 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 
-/// The motions file `motions` is not written for `task` (by name).
+/// Whether the motions file `motions` is written for `task` (by name), and
+/// its goal names states of the task.
 pub fn check_task(task: &Task, motions: &Motions, file: &str) -> Result<(), MotionsError> {
-    if motions.task == task.name() {
-        Ok(())
-    } else {
-        Err(MotionsError::Invalid {
+    if !motions.tasks.iter().any(|t| t == task.name()) {
+        return Err(MotionsError::Invalid {
             file: file.to_string(),
             key: "task".into(),
             message: format!(
-                "is {:?}, but the task file is {:?}; a motions file is written for one task",
-                motions.task,
+                "is {:?}, but the task file is {:?}; a motions file names the tasks it is written for",
+                motions.tasks,
                 task.name()
             ),
-        })
+        });
     }
+    for g in &motions.goal {
+        if task.states().index_of_number(*g).is_none() {
+            return Err(MotionsError::Invalid {
+                file: file.to_string(),
+                key: "goal".into(),
+                message: format!(
+                    "names state {g}, which task {:?} does not have",
+                    task.name()
+                ),
+            });
+        }
+    }
+    Ok(())
 }
 
 /// `task` with the unbalanced-wrench bounds of `motions`' labels

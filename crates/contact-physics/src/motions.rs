@@ -35,12 +35,21 @@ pub enum MotionsError {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct Spec {
-    task: String,
+    task: TaskNames,
+    goal: Vec<u32>,
     engine: EngineSpec,
     robot: RobotSpec,
     labels: LabelSpec,
     #[serde(rename = "strategy")]
     strategies: Vec<StrategySpec>,
+}
+
+/// One task name, or a list of the tasks a motions file serves.
+#[derive(Deserialize)]
+#[serde(untagged)]
+enum TaskNames {
+    One(String),
+    Many(Vec<String>),
 }
 
 #[derive(Deserialize)]
@@ -100,6 +109,10 @@ struct SegmentSpec {
     #[serde(default)]
     torque: [f64; 2],
     comply: [bool; 3],
+    #[serde(default)]
+    target: Option<[[f64; 2]; 2]>,
+    #[serde(default)]
+    target_gain: f64,
 }
 
 /// The engine's settings (validated).
@@ -198,6 +211,12 @@ pub struct Segment {
     /// Which of `x, y, phi` comply (force-controlled); the others follow
     /// the commanded velocity exactly.
     pub comply: [bool; 3],
+    /// An optional target of the sensed reference point, `[x, y]` ranges
+    /// (world frame, mm): the commanded velocity gains `target_gain` times
+    /// the distance to it (a robot moving to where it believes the goal is).
+    pub target: Option<[Range; 2]>,
+    /// Gain of the target, 1/s.
+    pub target_gain: f64,
 }
 
 /// A named insertion strategy.
@@ -212,8 +231,11 @@ pub struct Strategy {
 /// A validated motions file.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Motions {
-    /// The task name it is written for.
-    pub task: String,
+    /// The names of the tasks it is written for (tasks that share the
+    /// environment and the state numbering, e.g. two block sizes).
+    pub tasks: Vec<String>,
+    /// The goal: the state numbers an insertion ends in.
+    pub goal: Vec<u32>,
     /// Engine settings.
     pub engine: EngineSettings,
     /// The robot.
@@ -397,6 +419,14 @@ impl Motions {
                     ],
                     torque: c.range(&key("torque"), g.torque, 1e7, "N mm")?,
                     comply: g.comply,
+                    target: match g.target {
+                        Some(t) => Some([
+                            c.range(&key("target"), t[0], 1e5, "mm")?,
+                            c.range(&key("target"), t[1], 1e5, "mm")?,
+                        ]),
+                        None => None,
+                    },
+                    target_gain: c.non_negative(&key("target_gain"), g.target_gain, 1e4, "1/s")?,
                 });
             }
             strategies.push(Strategy {
@@ -404,8 +434,22 @@ impl Motions {
                 segments,
             });
         }
+        let tasks = match spec.task {
+            TaskNames::One(t) => vec![t],
+            TaskNames::Many(t) => t,
+        };
+        if tasks.is_empty() {
+            return Err(c.err(
+                "task",
+                "is empty; the name of at least one task is required",
+            ));
+        }
+        if spec.goal.is_empty() {
+            return Err(c.err("goal", "is empty; at least one state number is required"));
+        }
         Ok(Motions {
-            task: spec.task,
+            tasks,
+            goal: spec.goal,
             engine,
             robot,
             labels,

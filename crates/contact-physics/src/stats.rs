@@ -34,19 +34,19 @@ pub struct MotionStats {
     /// Consecutive labelled steps in two different states that are not
     /// contiguous.
     pub noncontiguous_jumps: usize,
-    /// Motions whose last step is in the goal state (the state with the
-    /// most contacts).
+    /// Motions whose last step is in a goal state (the motions file's
+    /// `goal`).
     pub reached_goal: usize,
 }
 
 impl MotionStats {
     /// Count `episodes` of `task`.
-    pub fn of(task: &Task, episodes: &[Episode]) -> MotionStats {
+    pub fn of(task: &Task, goal: &[u32], episodes: &[Episode]) -> MotionStats {
         let states = task.states();
-        let goal = states
+        let goal: Vec<StateIndex> = goal
             .iter()
-            .max_by_key(|(_, s)| s.contacts.len())
-            .map(|(i, _)| i);
+            .filter_map(|g| states.index_of_number(*g))
+            .collect();
         let mut st = MotionStats {
             episodes: episodes.len(),
             steps: 0,
@@ -96,7 +96,11 @@ impl MotionStats {
                     st.flickers += 1;
                 }
             }
-            if goal.is_some() && e.steps.last().and_then(|s| s.state) == goal {
+            if e.steps
+                .last()
+                .and_then(|s| s.state)
+                .is_some_and(|s| goal.contains(&s))
+            {
                 st.reached_goal += 1;
             }
         }

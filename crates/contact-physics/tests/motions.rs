@@ -20,7 +20,7 @@ fn block_corner() -> (Task, Motions) {
 fn block_corner_motions_visit_every_state_with_physical_labels() {
     let (task, m) = block_corner();
     let eps = simulate(&task, &m, 24, 11).unwrap();
-    let st = MotionStats::of(&task, &eps);
+    let st = MotionStats::of(&task, &m.goal, &eps);
     assert!(
         st.per_state.iter().all(|&n| n > 0),
         "states not visited: {:?}",
@@ -137,4 +137,25 @@ fn bad_motions_files_name_the_key() {
     let other = Task::from_toml_str(&data("tasks/peg-in-hole.toml"), "peg.toml").unwrap();
     assert!(contact_physics::check_task(&task, &m, "m").is_ok());
     assert!(contact_physics::check_task(&other, &m, "m").is_err());
+}
+
+/// The other shipped tasks' motions files: they load, serve their tasks,
+/// and their motions label every step (a few motions each).
+#[test]
+fn every_shipped_motions_file_serves_its_tasks() {
+    for (motions, tasks) in [
+        ("block-corner", &["block-corner", "big-block"][..]),
+        ("peg-in-hole", &["peg-in-hole"][..]),
+        ("block-step", &["block-step"][..]),
+    ] {
+        let m = Motions::from_toml_str(&data(&format!("motions/{motions}.toml")), motions).unwrap();
+        for t in tasks {
+            let task = Task::from_toml_str(&data(&format!("tasks/{t}.toml")), t).unwrap();
+            contact_physics::check_task(&task, &m, motions).unwrap();
+            let eps = simulate(&task, &m, m.strategies.len(), 4).unwrap();
+            let st = MotionStats::of(&task, &m.goal, &eps);
+            assert!(st.marks[0] > st.steps / 2, "{t}: {:?}", st.marks);
+            assert!(st.max_penetration < 0.1, "{t}: {} mm", st.max_penetration);
+        }
+    }
 }

@@ -74,7 +74,7 @@ pub fn engine(
     let t_sim = Instant::now();
     let test_eps = pool.install(|| run_motions(task, motions, counts[2], s(2)))?;
     let sim_secs = t_sim.elapsed().as_secs_f64();
-    let stats = MotionStats::of(task, &test_eps);
+    let stats = MotionStats::of(task, &motions.goal, &test_eps);
 
     let test = EngineSet::of(task, &test_eps, 1);
     let quasi = test.quasi_static();
