@@ -74,7 +74,7 @@ pub use environment::Environment;
 pub use estimate::{Estimate, EstimateError, Estimator, Scorer};
 pub use part::Part;
 pub use region::SamplingRegion;
-pub use sample::{LabelledSample, SensedSample};
+pub use sample::{Command, LabelledSample, SensedSample};
 pub use states::{ContactState, Occurrence, StateIndex, StateSet, States};
 pub use task::{Task, TaskError, TaskSpec};
 pub use uncertainty::{Deviations, Uncertainty};

@@ -65,3 +65,23 @@ pub struct LabelledSample {
     /// What the sensors reported.
     pub sensed: SensedSample,
 }
+
+/// What the robot asked for at a step of a motion: the commanded twist
+/// and the commanded reaction wrench (the force the environment is to push
+/// the part with), world frame, torque about the gripper origin (mm/s,
+/// rad/s, N, N mm). Trackers may condition their transitions on it.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Command {
+    /// Commanded velocity, mm/s.
+    pub vx: f64,
+    /// Commanded velocity, mm/s.
+    pub vy: f64,
+    /// Commanded turn rate, rad/s.
+    pub w: f64,
+    /// Commanded reaction force, N.
+    pub fx: f64,
+    /// Commanded reaction force, N.
+    pub fy: f64,
+    /// Commanded reaction torque about the gripper origin, N mm.
+    pub tau: f64,
+}

@@ -33,28 +33,9 @@ use crate::motions::{Motions, Range, Segment, Strategy};
 use contact_model::cspace::{Geometry, Pose};
 use contact_model::environment::segment_distance;
 use contact_model::kinematics::{grasp_transform, slip};
-use contact_model::{ContactSet, Deviations, SensedSample, StateIndex, Task};
+use contact_model::{Command, ContactSet, Deviations, SensedSample, StateIndex, Task};
 use nalgebra::{Isometry2, Point2, Rotation2, Vector2};
 use rand::{Rng, RngExt};
-use serde::{Deserialize, Serialize};
-
-/// What the robot asked for in a step: the segment's commanded twist and
-/// reaction wrench, world frame (mm/s, rad/s, N, N mm).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
-pub struct Command {
-    /// Commanded velocity, mm/s.
-    pub vx: f64,
-    /// Commanded velocity, mm/s.
-    pub vy: f64,
-    /// Commanded turn rate, rad/s.
-    pub w: f64,
-    /// Commanded reaction force, N.
-    pub fx: f64,
-    /// Commanded reaction force, N.
-    pub fy: f64,
-    /// Commanded reaction torque about the gripper origin, N mm.
-    pub tau: f64,
-}
 
 /// One recorded step of a motion.
 #[derive(Clone, Debug, PartialEq)]

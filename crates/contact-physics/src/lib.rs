@@ -22,7 +22,8 @@ pub mod motions;
 pub mod stats;
 pub mod trajectory;
 
-pub use episode::{Command, Episode, EpisodeError, Step};
+pub use contact_model::Command;
+pub use episode::{Episode, EpisodeError, Step};
 pub use label::Mark;
 pub use motions::{Motions, MotionsError};
 pub use stats::MotionStats;
