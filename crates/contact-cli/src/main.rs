@@ -11,6 +11,7 @@ mod domains;
 mod estimate;
 mod motions;
 mod simulate;
+mod track;
 mod train;
 
 use clap::{Parser, Subcommand};
@@ -42,6 +43,9 @@ enum Command {
     /// Run insertion motions of a task in the rapier physics engine and
     /// write them as a trajectory file (one row per millisecond).
     Motions(motions::Args),
+    /// Track the contact state along a stream of samples (a trajectory
+    /// file) with the hidden-Markov filter: decision and posterior per line.
+    Track(track::Args),
 }
 
 fn main() -> ExitCode {
@@ -53,6 +57,7 @@ fn main() -> ExitCode {
         Command::Domains(a) => domains::run(&a),
         Command::Atlas(a) => atlas::run(&a),
         Command::Motions(a) => motions::run(&a),
+        Command::Track(a) => track::run(&a),
     };
     match result {
         Ok(code) => code,

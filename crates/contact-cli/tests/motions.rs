@@ -124,3 +124,105 @@ fn a_motions_file_for_another_task_is_refused() {
     let e = text(&r.stderr);
     assert!(e.contains("`task`") && e.contains("block-corner"), "{e}");
 }
+
+#[test]
+fn track_streams_a_trajectory_with_decisions_and_posteriors() {
+    let d = tempfile::tempdir().unwrap();
+    let traj = d.path().join("t.csv");
+    assert!(motions(&traj, "3", "5", "block-corner").status.success());
+    let t = data("tasks/block-corner.toml");
+    let model = d.path().join("m.model");
+    let (ts, tr, ms) = (
+        t.to_str().unwrap(),
+        traj.to_str().unwrap(),
+        model.to_str().unwrap(),
+    );
+    let ok = contact(&[
+        "train",
+        "--task",
+        ts,
+        "--data",
+        tr,
+        "--test",
+        tr,
+        "--preset",
+        "modern",
+        "--skip-unlabelled",
+        "--out",
+        ms,
+    ]);
+    assert!(ok.status.success(), "{}", text(&ok.stderr));
+    let r = contact(&[
+        "track", "--task", ts, "--model", ms, "--input", tr, "--learn", tr,
+    ]);
+    assert!(r.status.success(), "{}", text(&r.stderr));
+    let out = text(&r.stdout);
+    let mut lines = out.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "row,episode,state,p_1,p_2,p_3,p_4,p_5,p_6,p_7,p_8,p_9,error"
+    );
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    let input_rows = std::fs::read_to_string(&traj).unwrap().lines().count() - 1;
+    assert_eq!(rows.len(), input_rows);
+    for r in &rows {
+        let p: f64 = r[3..12].iter().map(|v| v.parse::<f64>().unwrap()).sum();
+        assert!((p - 1.0).abs() < 1e-9, "{r:?}");
+        assert!(!r[2].is_empty() && r[12].is_empty());
+    }
+    // a bad line: an error row, the stream goes on, exit status 1
+    let bad = "episode,x,y,phi,fx,fy,tau\n0,1,1,0,0,10,0\n0,1,nan,0,0,10,0\n0,1,1,0,0,10,0\n";
+    let p = d.path().join("bad.csv");
+    std::fs::write(&p, bad).unwrap();
+    let r = contact(&[
+        "track",
+        "--task",
+        ts,
+        "--model",
+        ms,
+        "--input",
+        p.to_str().unwrap(),
+    ]);
+    assert_eq!(r.status.code(), Some(1));
+    let out = text(&r.stdout);
+    let rows: Vec<&str> = out.lines().collect();
+    assert_eq!(rows.len(), 4);
+    assert!(
+        rows[2].starts_with("2,,") && rows[2].contains("`y`"),
+        "{}",
+        rows[2]
+    );
+    // a paper-preset model is refused: the filter needs probabilities
+    let paper = d.path().join("p.model");
+    assert!(
+        contact(&[
+            "train",
+            "--task",
+            ts,
+            "--data",
+            tr,
+            "--test",
+            tr,
+            "--skip-unlabelled",
+            "--out",
+            paper.to_str().unwrap()
+        ])
+        .status
+        .success()
+    );
+    let r = contact(&[
+        "track",
+        "--task",
+        ts,
+        "--model",
+        paper.to_str().unwrap(),
+        "--input",
+        tr,
+    ]);
+    assert_eq!(r.status.code(), Some(2));
+    assert!(
+        text(&r.stderr).contains("modern preset"),
+        "{}",
+        text(&r.stderr)
+    );
+}

@@ -28,7 +28,7 @@
 
 use crate::sample::Sample;
 use contact_model::sample::FIELDS;
-use contact_model::{LabelledSample, SensedSample, StateIndex, Task};
+use contact_model::{Command, LabelledSample, SensedSample, StateIndex, Task};
 use std::fmt::Write as _;
 use std::io::{Read, Write};
 
@@ -252,7 +252,16 @@ pub struct Record {
     pub state: Option<StateIndex>,
     /// The sensed values.
     pub sensed: SensedSample,
+    /// The motion the line belongs to, when the file has an `episode`
+    /// column (a trajectory file).
+    pub episode: Option<u64>,
+    /// The robot's command, when the file has all of [`COMMAND_COLUMNS`].
+    pub command: Option<Command>,
 }
+
+/// The command columns of a trajectory file (world frame: mm/s, rad/s, N,
+/// N, N mm), read when all are present.
+pub const COMMAND_COLUMNS: [&str; 6] = ["cmd_vx", "cmd_vy", "cmd_w", "cmd_fx", "cmd_fy", "cmd_tau"];
 
 impl Record {
     /// The labelled sample, when the record has a state.
@@ -273,6 +282,8 @@ pub struct SampleReader<'t, R: Read> {
     /// Column index of each sensed field, in the order of `FIELDS`.
     columns: [usize; 6],
     state_column: Option<usize>,
+    episode_column: Option<usize>,
+    command_columns: Option<[usize; 6]>,
     width: usize,
     line: usize,
     record: csv::ByteRecord,
@@ -328,11 +339,22 @@ impl<'t, R: Read> SampleReader<'t, R> {
             })?;
         }
         let state_column = find("state")?;
+        let episode_column = find("episode")?;
+        let mut command_columns = [0; 6];
+        let mut all_commands = true;
+        for (k, c) in COMMAND_COLUMNS.iter().enumerate() {
+            match find(c)? {
+                Some(i) => command_columns[k] = i,
+                None => all_commands = false,
+            }
+        }
         Ok(SampleReader {
             input,
             task,
             columns,
             state_column,
+            episode_column,
+            command_columns: all_commands.then_some(command_columns),
             width: header.len(),
             line: 0,
             record: csv::ByteRecord::new(),
@@ -343,6 +365,39 @@ impl<'t, R: Read> SampleReader<'t, R> {
     /// Whether the file has a `state` column.
     pub fn has_state_column(&self) -> bool {
         self.state_column.is_some()
+    }
+
+    /// Whether the file has the command columns of a trajectory file.
+    pub fn has_commands(&self) -> bool {
+        self.command_columns.is_some()
+    }
+
+    fn number(
+        &self,
+        col: usize,
+        column: &'static str,
+        unit: &'static str,
+    ) -> Result<f64, FormatError> {
+        let line = self.line;
+        let text = std::str::from_utf8(&self.record[col]).map_err(|_| FormatError::Csv {
+            line,
+            message: format!("column `{column}` is not UTF-8 text"),
+        })?;
+        let v: f64 = text.parse().map_err(|_| FormatError::NotANumber {
+            line,
+            column,
+            value: text.to_string(),
+            unit,
+        })?;
+        if !v.is_finite() {
+            return Err(FormatError::NotFinite {
+                line,
+                column,
+                value: v,
+                unit,
+            });
+        }
+        Ok(v)
     }
 
     fn parse(&self) -> Result<Record, FormatError> {
@@ -400,10 +455,45 @@ impl<'t, R: Read> SampleReader<'t, R> {
                 }
             }
         };
+        let episode = match self.episode_column {
+            None => None,
+            Some(col) => {
+                let v = self.number(col, "episode", "(a motion's number)")?;
+                if v < 0.0 || v.fract() != 0.0 || v > 9.0e15 {
+                    return Err(FormatError::NotANumber {
+                        line,
+                        column: "episode",
+                        value: v.to_string(),
+                        unit: "(a whole number, 0 or more)",
+                    });
+                }
+                Some(v as u64)
+            }
+        };
+        let command = match self.command_columns {
+            None => None,
+            Some(cols) => {
+                const UNITS: [&str; 6] = ["mm/s", "mm/s", "rad/s", "N", "N", "N mm"];
+                let mut c = [0.0; 6];
+                for k in 0..6 {
+                    c[k] = self.number(cols[k], COMMAND_COLUMNS[k], UNITS[k])?;
+                }
+                Some(Command {
+                    vx: c[0],
+                    vy: c[1],
+                    w: c[2],
+                    fx: c[3],
+                    fy: c[4],
+                    tau: c[5],
+                })
+            }
+        };
         Ok(Record {
             line,
             state,
             sensed: SensedSample::from_array(values),
+            episode,
+            command,
         })
     }
 }

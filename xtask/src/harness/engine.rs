@@ -50,6 +50,20 @@ fn run_motions(
     simulate(task, motions, count, seed).map_err(|e| HarnessError::Engine(e.to_string()))
 }
 
+/// What the tracking section reuses of the engine section.
+pub struct Artifacts {
+    /// Engine training motions.
+    pub train: Vec<Episode>,
+    /// Engine validation motions.
+    pub validation: Vec<Episode>,
+    /// Held-out test motions.
+    pub test: Vec<Episode>,
+    /// The modern net trained on snapshots and engine motions.
+    pub mixed_net: NetEstimator,
+    /// The analytical estimator with the unbalanced-wrench bounds.
+    pub bounded: AnalyticEstimator,
+}
+
 /// The engine section for `task` with its motions file `file`.
 pub fn engine(
     task: &Task,
@@ -59,7 +73,7 @@ pub fn engine(
     nets: Trained,
     plan: &Plan,
     seed: u64,
-) -> Result<EngineResults, HarnessError> {
+) -> Result<(EngineResults, Artifacts), HarnessError> {
     let t0 = Instant::now();
     let n = task.states().len();
     let s = |j: u64| derive_seed(seed, seeds::ENGINE + j);
@@ -149,6 +163,7 @@ pub fn engine(
             mix(&sets.validation, &engine_val),
         ),
     ];
+    let mut mixed_net = None;
     for (k, (data, train, val)) in variants.into_iter().enumerate() {
         let net = train_on(
             task,
@@ -166,6 +181,7 @@ pub fn engine(
             snapshot_misclassification: row.snapshot_misclassification,
             engine_misclassification: row.engine_misclassification,
         });
+        mixed_net = Some(net.net.estimator);
     }
 
     let example = test_eps
@@ -187,7 +203,7 @@ pub fn engine(
             tr
         })
         .unwrap_or_default();
-    Ok(EngineResults {
+    let results = EngineResults {
         example,
         motions_file: file.to_string(),
         strategies: motions.strategies.iter().map(|s| s.name.clone()).collect(),
@@ -198,5 +214,16 @@ pub fn engine(
         analytic: analytic_row,
         transfer: rows,
         training,
-    })
+    };
+    let mixed_net = mixed_net.ok_or_else(|| HarnessError::Engine("no mixed net".into()))?;
+    Ok((
+        results,
+        Artifacts {
+            train: train_eps,
+            validation: val_eps,
+            test: test_eps,
+            mixed_net,
+            bounded,
+        },
+    ))
 }

@@ -13,6 +13,7 @@ mod extras;
 mod nets;
 mod progress;
 mod tasks;
+mod tracking;
 
 pub use progress::Progress;
 
@@ -355,7 +356,7 @@ pub fn run(
         .collect::<Result<_, _>>()?;
     let shipped_tasks = tasks::shipped_tasks(&loaded, plan, spec.seed)?;
 
-    let engine = match &spec.motions {
+    let (engine, tracking) = match &spec.motions {
         Some(path) => {
             progress.step("motions in the physics engine");
             let text = std::fs::read_to_string(path).map_err(|source| HarnessError::Read {
@@ -370,7 +371,7 @@ pub fn run(
             let file = path
                 .file_name()
                 .map_or(name.clone(), |f| f.to_string_lossy().into_owned());
-            Some(engine::engine(
+            let (results, artifacts) = engine::engine(
                 task,
                 &file,
                 &motions,
@@ -381,9 +382,12 @@ pub fn run(
                 },
                 plan,
                 spec.seed,
-            )?)
+            )?;
+            progress.step("estimation along the engine's motions");
+            let tracked = tracking::tracking(task, &artifacts, &paper_net.net.estimator)?;
+            (Some(results), Some(tracked))
         }
-        None => None,
+        None => (None, None),
     };
 
     progress.step("Figure 3");
@@ -425,6 +429,7 @@ pub fn run(
         uncertainty_scaling,
         shipped_tasks,
         engine,
+        tracking,
     };
     Ok((results, fig3))
 }

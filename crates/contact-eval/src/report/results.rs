@@ -52,6 +52,46 @@ pub struct Results {
     /// Motions in the physics engine (when the task has a motions file).
     #[serde(default)]
     pub engine: Option<EngineResults>,
+    /// Estimation along the engine's motions (with the engine section).
+    #[serde(default)]
+    pub tracking: Option<TrackingResults>,
+}
+
+/// Trackers on the held-out engine motions (`contact-track`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TrackingResults {
+    /// The net's temperature fitted on the validation motions.
+    pub temperature: f64,
+    /// The fixed-lag smoother's lag, steps (ms).
+    pub lag: usize,
+    /// Learned transitions: pseudo-counts of staying and of the
+    /// command-free row.
+    pub dwell_prior: f64,
+    /// Back-off pseudo-counts of each command class's row.
+    pub backoff: f64,
+    /// One row per method, same streams.
+    pub methods: Vec<TrackRow>,
+    /// Median wall-clock time of one filter step with its observation
+    /// (the net and the analytical test), s.
+    pub filter_step_s: f64,
+}
+
+/// One method along the motions.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TrackRow {
+    /// The method.
+    pub method: String,
+    /// Per-step misclassification (labelled steps).
+    pub misclassification: f64,
+    /// Mean detection delay of a true change, ms (steps).
+    pub mean_delay_ms: f64,
+    /// Share of true changes never detected before the next.
+    pub missed_changes: f64,
+    /// Decision changes without a true change in the 50 ms before, per
+    /// motion.
+    pub spurious_per_motion: f64,
+    /// Decisions neither the true state nor contiguous with it, per step.
+    pub noncontiguous_rate: f64,
 }
 
 /// The estimators on motions in the rapier engine

@@ -222,5 +222,6 @@ pub fn results() -> Results {
             bayes_limit: 0.16,
         }],
         engine: None,
+        tracking: None,
     }
 }

@@ -1,0 +1,310 @@
+//! `contact track`: the hidden-Markov filter along a stream of samples (a
+//! trajectory file from `contact motions`, or any sample file), one output
+//! row per input line with the decision and the posterior.
+
+use crate::common::{CliError, EXIT_SOME_FAILED, load_task};
+use contact_domains::AnalyticEstimator;
+use contact_model::{StateIndex, Task};
+use contact_nn::NetEstimator;
+use contact_sim::format::SampleReader;
+use contact_track::{HmmFilter, LabelledRun, Observer, Tracker, Transitions, calibrate};
+use std::io::{BufReader, BufWriter, Read, Write};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+/// Arguments of `contact track`.
+#[derive(clap::Args, Debug)]
+#[command(after_help = "\
+Input: a trajectory file (`contact motions`) or any sample CSV: the columns x, y (mm), phi \
+(rad), fx, fy (N), tau (N mm); optional episode (the filter starts afresh where it changes), \
+cmd_vx, cmd_vy, cmd_w, cmd_fx, cmd_fy, cmd_tau (the robot's command: transitions are \
+conditioned on it; without them the command-free transitions are used); other columns are \
+ignored. From --input or standard input, line by line.
+
+Output (standard output): row,episode,state,p_<number>...,error: the 1-based data line, the \
+episode, the decision (a state number) and the posterior of every state; an error row leaves \
+the filter as it was. Same rules as `contact estimate`: a malformed line gives an error row \
+(--strict stops); exit status 0 all lines, 1 some failed, 2 the command could not run.
+
+The filter: transitions learned from --learn (labelled trajectory files, e.g. from \
+`contact motions`), or else from a mean dwell time (--dwell-ms); the observation is the \
+model's posterior (a modern-preset net: softmax outputs) with temperature --temperature or \
+fitted on --calibrate (a labelled file), times the analytical candidate set (--no-mask: \
+without), built from the task with --motions' unbalanced-wrench bounds when given.")]
+pub struct Args {
+    /// Task file (TOML).
+    #[arg(long, value_name = "FILE")]
+    pub task: PathBuf,
+    /// Model file of a modern-preset net trained for the task.
+    #[arg(long, value_name = "FILE")]
+    pub model: PathBuf,
+    /// Samples to track; standard input when absent or `-`.
+    #[arg(long, value_name = "FILE")]
+    pub input: Option<PathBuf>,
+    /// Labelled trajectory files to learn the transitions from.
+    #[arg(long, value_name = "TRAJ.csv")]
+    pub learn: Vec<PathBuf>,
+    /// Mean dwell time of a state, ms (transitions without --learn).
+    #[arg(long, value_name = "MS", default_value_t = 200.0)]
+    pub dwell_ms: f64,
+    /// Temperature of the net's posterior.
+    #[arg(long, value_name = "T", default_value_t = 1.0)]
+    pub temperature: f64,
+    /// Fit the temperature on this labelled file instead.
+    #[arg(long, value_name = "FILE")]
+    pub calibrate: Option<PathBuf>,
+    /// Motions file whose unbalanced-wrench bounds the analytical mask
+    /// allows (`docs/physics.md`).
+    #[arg(long, value_name = "FILE")]
+    pub motions: Option<PathBuf>,
+    /// Leave out the analytical mask.
+    #[arg(long)]
+    pub no_mask: bool,
+    /// Stop at the first malformed line.
+    #[arg(long)]
+    pub strict: bool,
+}
+
+fn open(path: &Path) -> Result<BufReader<std::fs::File>, CliError> {
+    std::fs::File::open(path)
+        .map(BufReader::new)
+        .map_err(|source| CliError::Read {
+            path: path.to_path_buf(),
+            source,
+        })
+}
+
+fn format_err(path: &Path) -> impl Fn(contact_sim::format::FormatError) -> CliError + '_ {
+    move |source| CliError::Format {
+        context: path.display().to_string(),
+        source,
+    }
+}
+
+/// Transitions learned from labelled trajectory files.
+fn learn(task: &Task, files: &[PathBuf]) -> Result<Transitions, CliError> {
+    let mut runs: Vec<(Vec<Option<StateIndex>>, Vec<contact_model::Command>)> = Vec::new();
+    for f in files {
+        let mut episode = None;
+        for r in SampleReader::new(open(f)?, task).map_err(format_err(f))? {
+            let r = r.map_err(format_err(f))?;
+            if runs.is_empty() || r.episode != episode {
+                runs.push((Vec::new(), Vec::new()));
+                episode = r.episode;
+            }
+            let run = runs
+                .last_mut()
+                .ok_or_else(|| CliError::Method("no run".into()))?;
+            run.0.push(r.state);
+            run.1.push(r.command.unwrap_or_default());
+        }
+    }
+    let labelled: Vec<LabelledRun> = runs
+        .iter()
+        .map(|(s, c)| LabelledRun {
+            states: s,
+            commands: Some(c),
+        })
+        .collect();
+    Ok(Transitions::learn(task.states(), &labelled, 200.0, 20.0))
+}
+
+/// Run `contact track`.
+pub fn run(a: &Args) -> Result<ExitCode, CliError> {
+    let task = load_task(&a.task)?;
+    let n = task.states().len();
+    let bytes = std::fs::read(&a.model).map_err(|source| CliError::Read {
+        path: a.model.clone(),
+        source,
+    })?;
+    let model = contact_nn::model_file::from_bytes(&bytes, &task)
+        .map_err(|e| CliError::Method(format!("{}: {e}", a.model.display())))?;
+    if model.preset != "modern" {
+        return Err(CliError::Method(format!(
+            "{}: a {} net; the filter needs posterior probabilities, a net of the modern preset (`contact train --preset modern`)",
+            a.model.display(),
+            model.preset
+        )));
+    }
+    let net = NetEstimator::new(model, &task)
+        .map_err(|e| CliError::Method(format!("{}: {e}", a.model.display())))?;
+    if !(a.dwell_ms.is_finite() && a.dwell_ms >= 1.0) {
+        return Err(CliError::Method(format!(
+            "--dwell-ms {} : a mean dwell of at least 1 ms is required",
+            a.dwell_ms
+        )));
+    }
+    let temperature = match &a.calibrate {
+        Some(p) => {
+            let samples = contact_sim::format::read_labelled_skipping(open(p)?, &task)
+                .map_err(format_err(p))?
+                .0;
+            calibrate::fit_temperature(&net, &samples, n)
+                .map_err(|e| CliError::Method(format!("{}: {e}", p.display())))?
+        }
+        None if a.temperature.is_finite() && a.temperature > 0.0 => a.temperature,
+        None => {
+            return Err(CliError::Method(format!(
+                "--temperature {}: a positive number is required",
+                a.temperature
+            )));
+        }
+    };
+    let trans = if a.learn.is_empty() {
+        Transitions::from_dwell(task.states(), a.dwell_ms)
+    } else {
+        learn(&task, &a.learn)?
+    };
+    let mask_task = match &a.motions {
+        Some(p) => {
+            let m = crate::motions::load_motions(p)?;
+            contact_physics::quasi_static_task(&task, &m)?
+        }
+        None => task.clone(),
+    };
+    let mask = (!a.no_mask).then(|| AnalyticEstimator::new(&mask_task));
+    let obs = Observer::new(net, mask, temperature, vec![1.0 / n as f64; n]);
+    let mut filter = HmmFilter::new(trans, obs, true, "filter");
+    let out = BufWriter::new(std::io::stdout().lock());
+    let (summary, name) = match a.input.as_deref() {
+        Some(p) if p != Path::new("-") => (
+            track_stream(
+                open(p)?,
+                out,
+                &task,
+                &mut filter,
+                a.strict,
+                &p.display().to_string(),
+            )?,
+            p.display().to_string(),
+        ),
+        _ => (
+            track_stream(
+                std::io::stdin().lock(),
+                out,
+                &task,
+                &mut filter,
+                a.strict,
+                "standard input",
+            )?,
+            "standard input".to_string(),
+        ),
+    };
+    if summary.failed == 0 {
+        return Ok(ExitCode::SUCCESS);
+    }
+    eprintln!(
+        "contact track: {name}: {} of {} lines could not be tracked (see the error column){}",
+        summary.failed,
+        summary.lines,
+        if summary.stopped {
+            "; stopped (--strict)"
+        } else {
+            ""
+        }
+    );
+    Ok(ExitCode::from(EXIT_SOME_FAILED))
+}
+
+/// What [`track_stream`] did.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Summary {
+    /// Data lines read.
+    pub lines: usize,
+    /// Lines that gave an error row.
+    pub failed: usize,
+    /// Stopped early (`strict`).
+    pub stopped: bool,
+}
+
+/// Track every record of `input` with `tracker`, one row per data line to
+/// `output`.
+pub fn track_stream<R: Read, W: Write>(
+    input: R,
+    output: W,
+    task: &Task,
+    tracker: &mut dyn Tracker,
+    strict: bool,
+    input_name: &str,
+) -> Result<Summary, CliError> {
+    let records = SampleReader::new(input, task).map_err(|source| CliError::Format {
+        context: input_name.to_string(),
+        source,
+    })?;
+    let states = task.states();
+    let n = states.len();
+    let mut out = output;
+    let mut line = String::with_capacity(64 + 24 * n);
+    line.push_str("row,episode,state");
+    for (_, s) in states.iter() {
+        line.push_str(&format!(",p_{}", s.number));
+    }
+    line.push_str(",error\n");
+    let io = CliError::Output;
+    out.write_all(line.as_bytes()).map_err(io)?;
+    let mut post = vec![0.0; n];
+    let mut summary = Summary::default();
+    let mut episode: Option<Option<u64>> = None;
+    use std::fmt::Write as _;
+    for record in records {
+        summary.lines += 1;
+        line.clear();
+        match record {
+            Ok(r) => {
+                if episode.is_some_and(|e| e != r.episode) {
+                    tracker.reset();
+                }
+                episode = Some(r.episode);
+                let ep = r.episode.map(|e| e.to_string()).unwrap_or_default();
+                match tracker.step(&r.sensed, r.command.as_ref(), &mut post) {
+                    Ok(d) => {
+                        let d = d
+                            .map(|s| states.get(s).number.to_string())
+                            .unwrap_or_default();
+                        let _ = write!(line, "{},{ep},{d}", r.line);
+                        for p in &post {
+                            let _ = write!(line, ",{p}");
+                        }
+                        line.push_str(",\n");
+                    }
+                    Err(e) => {
+                        summary.failed += 1;
+                        let _ = write!(line, "{},{ep},", r.line);
+                        line.push_str(&",".repeat(n));
+                        let _ = writeln!(line, ",{}", csv_field(&e.to_string()));
+                    }
+                }
+            }
+            Err(e) => match e.line() {
+                Some(l) => {
+                    summary.failed += 1;
+                    let _ = write!(line, "{l},,");
+                    line.push_str(&",".repeat(n));
+                    let _ = writeln!(line, ",{}", csv_field(&e.to_string()));
+                }
+                None => {
+                    return Err(CliError::Format {
+                        context: input_name.to_string(),
+                        source: e,
+                    });
+                }
+            },
+        }
+        out.write_all(line.as_bytes()).map_err(io)?;
+        if strict && summary.failed > 0 {
+            summary.stopped = true;
+            break;
+        }
+    }
+    out.flush().map_err(CliError::Output)?;
+    Ok(summary)
+}
+
+/// A CSV field, quoted when it holds a comma, a quote or a newline.
+fn csv_field(s: &str) -> String {
+    if s.contains([',', '"', '\n']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}

@@ -1,0 +1,217 @@
+//! Estimation along the engine's motions: every snapshot estimator as a
+//! tracker, the hidden-Markov filter (with and without the commands), the
+//! fixed-lag smoother and Viterbi, on the same held-out motions.
+//!
+//! The filter's pieces: the modern net trained on snapshots and engine
+//! motions (the engine section's best), its temperature fitted on the
+//! validation motions, transitions learned from the training motions, the
+//! analytical set of the task with the unbalanced-wrench bounds as mask.
+
+use super::HarnessError;
+use super::engine::Artifacts;
+use contact_eval::HybridEstimator;
+use contact_eval::report::results::{TrackRow, TrackingResults};
+use contact_model::{Command, Estimator, LabelledSample, StateIndex, Task};
+use contact_nn::NetEstimator;
+use contact_physics::Episode;
+use contact_track::metrics::TrackMetrics;
+use contact_track::smooth::{fixed_lag, viterbi};
+use contact_track::{
+    HmmFilter, LabelledRun, Observer, SnapshotTracker, Tracker, Transitions, calibrate,
+    command_class, filter::argmax,
+};
+use rayon::prelude::*;
+use std::time::Instant;
+
+/// Pseudo-counts of staying in the learned transitions' prior.
+const DWELL_PRIOR: f64 = 200.0;
+/// Pseudo-counts of the command-free row in each command class's row.
+const BACKOFF: f64 = 20.0;
+/// One motion's likelihoods (`steps * n`) and command classes.
+type Likelihoods = (Vec<f64>, Vec<usize>);
+
+/// The fixed-lag smoother's lag, steps (ms).
+const LAG: usize = 25;
+
+fn row(method: &str, m: &TrackMetrics) -> TrackRow {
+    TrackRow {
+        method: method.to_string(),
+        misclassification: m.misclassification(),
+        mean_delay_ms: m.mean_delay(),
+        missed_changes: m.missed(),
+        spurious_per_motion: m.spurious_per_motion(),
+        noncontiguous_rate: m.noncontiguous_rate(),
+    }
+}
+
+fn truth(e: &Episode) -> Vec<Option<StateIndex>> {
+    e.steps.iter().map(|s| s.state).collect()
+}
+
+/// Run a tracker made by `make` over every motion (in parallel, one
+/// tracker per motion) and measure it.
+fn measure<T: Tracker>(
+    task: &Task,
+    eps: &[Episode],
+    make: impl Fn() -> T + Sync,
+    commands: bool,
+) -> Result<TrackMetrics, HarnessError> {
+    let n = task.states().len();
+    let decisions: Result<Vec<Vec<Option<StateIndex>>>, HarnessError> = eps
+        .par_iter()
+        .map(|e| {
+            let mut tr = make();
+            let mut post = vec![0.0; n];
+            e.steps
+                .iter()
+                .map(|s| {
+                    let c: Option<&Command> = commands.then_some(&s.command);
+                    Ok(tr.step(&s.sensed, c, &mut post)?)
+                })
+                .collect()
+        })
+        .collect();
+    let mut m = TrackMetrics::default();
+    for (e, d) in eps.iter().zip(decisions?) {
+        m.add(task.states(), &truth(e), &d);
+    }
+    Ok(m)
+}
+
+/// A snapshot estimator as a tracker on the motions.
+fn snap<E: Estimator + Clone + Sync>(
+    task: &Task,
+    eps: &[Episode],
+    name: &str,
+    est: &E,
+) -> Result<TrackRow, HarnessError> {
+    let n = task.states().len();
+    let m = measure(task, eps, || SnapshotTracker::new(est.clone(), n), false)?;
+    Ok(row(name, &m))
+}
+
+/// The tracking section.
+pub fn tracking(
+    task: &Task,
+    art: &Artifacts,
+    paper: &NetEstimator,
+) -> Result<TrackingResults, HarnessError> {
+    let n = task.states().len();
+    let net = &art.mixed_net;
+    let analytic = &art.bounded;
+    let validation: Vec<LabelledSample> = art
+        .validation
+        .iter()
+        .flat_map(|e| e.steps.iter())
+        .filter_map(|s| {
+            s.state.map(|state| LabelledSample {
+                state,
+                sensed: s.sensed,
+            })
+        })
+        .collect();
+    let temperature = calibrate::fit_temperature(net, &validation, n)?;
+    let runs: Vec<(Vec<Option<StateIndex>>, Vec<Command>)> = art
+        .train
+        .iter()
+        .map(|e| (truth(e), e.steps.iter().map(|s| s.command).collect()))
+        .collect();
+    let labelled: Vec<LabelledRun> = runs
+        .iter()
+        .map(|(s, c)| LabelledRun {
+            states: s,
+            commands: Some(c),
+        })
+        .collect();
+    let trans = Transitions::learn(task.states(), &labelled, DWELL_PRIOR, BACKOFF);
+    let prior = vec![1.0 / n as f64; n];
+    let observer = || {
+        Observer::new(
+            net.clone(),
+            Some(analytic.clone()),
+            temperature,
+            prior.clone(),
+        )
+    };
+    let test = &art.test;
+
+    let mut methods = Vec::new();
+    let hybrid = HybridEstimator::new(analytic.clone(), net.clone(), n)?;
+    methods.push(snap(task, test, "analytical (single answers)", analytic)?);
+    methods.push(snap(task, test, "net (paper, snapshots)", paper)?);
+    methods.push(snap(
+        task,
+        test,
+        "net (modern, snapshots and motions)",
+        net,
+    )?);
+    methods.push(snap(task, test, "hybrid (the same modern net)", &hybrid)?);
+    for (name, commands) in [("filter", true), ("filter without commands", false)] {
+        let m = measure(
+            task,
+            test,
+            || HmmFilter::new(trans.clone(), observer(), commands, name),
+            true,
+        )?;
+        methods.push(row(name, &m));
+    }
+    // the offline passes on the same likelihoods
+    let obs = observer();
+    let liks: Result<Vec<Likelihoods>, HarnessError> = test
+        .par_iter()
+        .map(|e| {
+            let mut l = vec![0.0; e.steps.len() * n];
+            for (k, s) in e.steps.iter().enumerate() {
+                obs.likelihood(&s.sensed, &mut l[k * n..(k + 1) * n])?;
+            }
+            let c = e
+                .steps
+                .iter()
+                .map(|s| command_class(Some(&s.command)))
+                .collect();
+            Ok((l, c))
+        })
+        .collect();
+    let liks = liks?;
+    let mut smoothed = TrackMetrics::default();
+    let mut best_path = TrackMetrics::default();
+    for (e, (l, c)) in test.iter().zip(&liks) {
+        let p = fixed_lag(&trans, l, c, LAG);
+        let d: Vec<Option<StateIndex>> = (0..e.steps.len())
+            .map(|k| Some(StateIndex(argmax(&p[k * n..(k + 1) * n]))))
+            .collect();
+        smoothed.add(task.states(), &truth(e), &d);
+        let v: Vec<Option<StateIndex>> = viterbi(&trans, l, c)
+            .into_iter()
+            .map(|s| Some(StateIndex(s)))
+            .collect();
+        best_path.add(task.states(), &truth(e), &v);
+    }
+    methods.push(row(&format!("fixed-lag smoother ({LAG} ms)"), &smoothed));
+    methods.push(row("Viterbi (whole motions)", &best_path));
+
+    // one filter step with its observation, median over the first motion's steps
+    let filter_step_s = test.first().map_or(0.0, |e| {
+        let mut f = HmmFilter::new(trans.clone(), observer(), true, "filter");
+        let mut post = vec![0.0; n];
+        let mut t: Vec<f64> = e
+            .steps
+            .iter()
+            .map(|s| {
+                let t0 = Instant::now();
+                let _ = std::hint::black_box(f.step(&s.sensed, Some(&s.command), &mut post));
+                t0.elapsed().as_secs_f64()
+            })
+            .collect();
+        t.sort_by(f64::total_cmp);
+        t[t.len() / 2]
+    });
+    Ok(TrackingResults {
+        temperature,
+        lag: LAG,
+        dwell_prior: DWELL_PRIOR,
+        backoff: BACKOFF,
+        methods,
+        filter_step_s,
+    })
+}
