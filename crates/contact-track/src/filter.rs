@@ -54,8 +54,14 @@ impl<S: Scorer, E: Estimator> Observer<S, E> {
     /// states).
     pub fn likelihood(&self, sample: &SensedSample, out: &mut [f64]) -> Result<(), EstimateError> {
         self.scorer.scores(sample, out)?;
-        for (o, q) in out.iter_mut().zip(&self.prior) {
-            *o = o.max(P_FLOOR).powf(self.inv_temperature) / q.max(P_FLOOR);
+        if self.inv_temperature == 1.0 {
+            for (o, q) in out.iter_mut().zip(&self.prior) {
+                *o = o.max(P_FLOOR) / q.max(P_FLOOR);
+            }
+        } else {
+            for (o, q) in out.iter_mut().zip(&self.prior) {
+                *o = o.max(P_FLOOR).powf(self.inv_temperature) / q.max(P_FLOOR);
+            }
         }
         if let Some(m) = &self.mask {
             let c = m.estimate(sample)?.candidates;

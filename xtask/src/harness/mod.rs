@@ -384,7 +384,12 @@ pub fn run(
                 spec.seed,
             )?;
             progress.step("estimation along the engine's motions");
-            let tracked = tracking::tracking(task, &artifacts, &paper_net.net.estimator)?;
+            let tracked = tracking::tracking(
+                task,
+                &artifacts,
+                &paper_net.net.estimator,
+                derive_seed(spec.seed, seeds::ENGINE + 20),
+            )?;
             (Some(results), Some(tracked))
         }
         None => (None, None),

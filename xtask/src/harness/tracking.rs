@@ -2,10 +2,14 @@
 //! tracker, the hidden-Markov filter (with and without the commands), the
 //! fixed-lag smoother and Viterbi, on the same held-out motions.
 //!
-//! The filter's pieces: the modern net trained on snapshots and engine
-//! motions (the engine section's best), its temperature fitted on the
-//! validation motions, transitions learned from the training motions, the
-//! analytical set of the task with the unbalanced-wrench bounds as mask.
+//! The filter's pieces: a modern net trained on every labelled step of the
+//! engine training motions (validated on the validation motions' steps):
+//! measured, that is far better on the streams than the engine section's
+//! nets, which see every 10th step (on 24 motions 0.5% against 5%), and
+//! better than adding the snapshots (1.5%),
+//! its temperature fitted on the validation motions, transitions learned
+//! from the training motions, the analytical set of the task with the
+//! unbalanced-wrench bounds as mask.
 
 use super::HarnessError;
 use super::engine::Artifacts;
@@ -29,6 +33,9 @@ const DWELL_PRIOR: f64 = 200.0;
 const BACKOFF: f64 = 20.0;
 /// One motion's likelihoods (`steps * n`) and command classes.
 type Likelihoods = (Vec<f64>, Vec<usize>);
+
+/// Seeds of the filter's net; the best on the validation motions is kept.
+const NET_SEEDS: u64 = 3;
 
 /// The fixed-lag smoother's lag, steps (ms).
 const LAG: usize = 25;
@@ -95,9 +102,36 @@ pub fn tracking(
     task: &Task,
     art: &Artifacts,
     paper: &NetEstimator,
+    seed: u64,
 ) -> Result<TrackingResults, HarnessError> {
     let n = task.states().len();
-    let net = &art.mixed_net;
+    let steps = |eps: &[Episode]| -> Vec<LabelledSample> {
+        contact_eval::transfer::EngineSet::of(task, eps, 1).samples
+    };
+    let train = steps(&art.train);
+    let val = steps(&art.validation);
+    // training on these correlated steps varies much from seed to seed
+    // (0.5% to 8% per step, measured): keep the best of a few seeds on the
+    // validation motions
+    let mut best: Option<(f64, NetEstimator)> = None;
+    for k in 0..NET_SEEDS {
+        let t = super::nets::train_on(
+            task,
+            contact_nn::Preset::Modern,
+            &train,
+            Some(&val),
+            None,
+            seed.wrapping_add(k),
+        )?;
+        let e = contact_eval::metrics::evaluate_par(&t.net.estimator, &val, n)?
+            .decision
+            .misclassification();
+        if best.as_ref().is_none_or(|(b, _)| e < *b) {
+            best = Some((e, t.net.estimator));
+        }
+    }
+    let (_, trained) = best.ok_or_else(|| HarnessError::Engine("no net trained".into()))?;
+    let net = &trained;
     let analytic = &art.bounded;
     let validation: Vec<LabelledSample> = art
         .validation
@@ -142,7 +176,13 @@ pub fn tracking(
     methods.push(snap(
         task,
         test,
-        "net (modern, snapshots and motions)",
+        "net (modern, snapshots and motions every 10 ms)",
+        &art.mixed_net,
+    )?);
+    methods.push(snap(
+        task,
+        test,
+        "net (modern, every step of the motions)",
         net,
     )?);
     methods.push(snap(task, test, "hybrid (the same modern net)", &hybrid)?);
@@ -207,6 +247,7 @@ pub fn tracking(
         t[t.len() / 2]
     });
     Ok(TrackingResults {
+        net_train_samples: train.len(),
         temperature,
         lag: LAG,
         dwell_prior: DWELL_PRIOR,

@@ -60,6 +60,9 @@ pub struct Results {
 /// Trackers on the held-out engine motions (`contact-track`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct TrackingResults {
+    /// Training samples of the filter's net (every labelled step of the
+    /// engine training motions).
+    pub net_train_samples: usize,
     /// The net's temperature fitted on the validation motions.
     pub temperature: f64,
     /// The fixed-lag smoother's lag, steps (ms).
