@@ -147,6 +147,23 @@ impl Simulator<'_> {
         }
     }
 
+    /// A sample of `state` at a configuration given from outside (such as
+    /// a physics engine's pose and contact set): forces drawn from the
+    /// model's law at the contacts of `set` in the geometry of `dev`, and
+    /// sensed with `dev`'s positioning and sensor errors. Nothing about
+    /// `pose` is checked: the caller vouches that it realizes `set`.
+    pub fn sample_at<R: Rng + ?Sized>(
+        &self,
+        state: StateIndex,
+        set: &ContactSet,
+        pose: &Pose,
+        dev: &Deviations,
+        rng: &mut R,
+    ) -> Sample {
+        let geom = Geometry::actual(self.task.part(), self.task.environment(), dev);
+        self.finish(state, set.clone(), *pose, &geom, dev.clone(), rng)
+    }
+
     /// Forces and sensed values of a placed configuration.
     fn finish<R: Rng + ?Sized>(
         &self,

@@ -20,6 +20,9 @@ use contact_nn::{NetEstimator, Preset};
 use contact_physics::{Episode, MotionStats, Motions, simulate};
 use std::time::Instant;
 
+/// The training data of the net the tracking section compares with.
+const MIXED: &str = "snapshots and engine motions";
+
 /// Every this many labelled steps of an engine training motion is a
 /// training sample.
 pub const TRAIN_EVERY: usize = 10;
@@ -155,12 +158,45 @@ pub fn engine(
         snapshot_misclassification: rows[1].snapshot_misclassification,
         engine_misclassification: rows[1].engine_misclassification,
     }];
-    let variants: [(&str, Vec<LabelledSample>, Vec<LabelledSample>); 2] = [
+    // snapshots at the engine's poses: the model's forces and sensing at
+    // the poses and contact sets the engine visits
+    let at_poses = |eps: &[Episode], seed: u64| -> Vec<LabelledSample> {
+        let sim = contact_sim::Simulator::new(task);
+        let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(seed);
+        let u = task.uncertainty();
+        let mut out = Vec::new();
+        for e in eps {
+            for st in e.steps.iter().step_by(TRAIN_EVERY) {
+                let Some(state) = st.state else { continue };
+                let fresh = contact_model::Deviations::draw(
+                    u,
+                    task.part().len(),
+                    task.environment(),
+                    &mut rng,
+                );
+                let mut dev = e.deviations.clone();
+                dev.position = fresh.position;
+                dev.position_turn = fresh.position_turn;
+                dev.sensor = fresh.sensor;
+                out.push(
+                    sim.sample_at(state, &st.contacts, &st.pose, &dev, &mut rng)
+                        .labelled(),
+                );
+            }
+        }
+        out
+    };
+    let variants: [(&str, Vec<LabelledSample>, Vec<LabelledSample>); 3] = [
         ("engine motions", engine_train.clone(), engine_val.clone()),
         (
-            "snapshots and engine motions",
+            MIXED,
             mix(&sets.train, &engine_train),
             mix(&sets.validation, &engine_val),
+        ),
+        (
+            "snapshots at the engine's poses",
+            at_poses(&train_eps, s(20)),
+            at_poses(&val_eps, s(21)),
         ),
     ];
     let mut mixed_net = None;
@@ -181,7 +217,9 @@ pub fn engine(
             snapshot_misclassification: row.snapshot_misclassification,
             engine_misclassification: row.engine_misclassification,
         });
-        mixed_net = Some(net.net.estimator);
+        if data == MIXED {
+            mixed_net = Some(net.net.estimator);
+        }
     }
 
     let example = test_eps
