@@ -19,7 +19,8 @@
 
 use crate::harness::{self, HarnessError, Plan, Progress, RunSpec, Sets};
 use crate::seeds::derive_seed;
-use contact_eval::report::{Outputs, Results};
+use contact_eval::report::Outputs;
+use contact_eval::results::Results;
 use contact_model::Task;
 use contact_sim::format::SampleWriter;
 use contact_sim::{Simulator, files};

@@ -11,8 +11,10 @@
 //!   large simulated sample.
 //! * [`timing`]: median on-line time of one estimate.
 //! * [`figures`]: the figures as SVG strings (plotters).
+//! * [`results`]: the schema of `results.json` ([`results::Results`]).
+//! * [`paper`]: the paper's numbers, each with where it comes from.
 //! * [`report`]: `report.md`, `results.json` and the figures from a
-//!   [`report::Results`]; the paper's numbers in [`report::paper`].
+//!   [`results::Results`].
 //!
 //! Architecture invariant: estimators and metrics never read or write
 //! files; the only file I/O is the documented `write_*` helper of
@@ -64,7 +66,9 @@ pub mod error;
 pub mod figures;
 pub mod hybrid;
 pub mod metrics;
+pub mod paper;
 pub mod report;
+pub mod results;
 pub mod timing;
 pub mod transfer;
 

@@ -2,7 +2,8 @@
 
 mod common;
 
-use contact_eval::report::{Outputs, Results, files};
+use contact_eval::report::{Outputs, files};
+use contact_eval::results::Results;
 
 fn texts(svg: &str) -> Vec<String> {
     let doc = roxmltree::Document::parse(svg).unwrap_or_else(|e| panic!("invalid SVG: {e}"));

@@ -13,7 +13,7 @@ use crate::seeds::{self, derive_seed};
 use contact_domains::AnalyticEstimator;
 use contact_eval::HybridEstimator;
 use contact_eval::metrics::evaluate_par;
-use contact_eval::report::results::{EngineAnalytic, EngineResults, TrainingVariant};
+use contact_eval::results::{EngineAnalytic, EngineResults, EpisodeTrace, TrainingVariant};
 use contact_eval::transfer::{EngineSet, transfer};
 use contact_model::{Estimator, LabelledSample, Task};
 use contact_nn::{NetEstimator, Preset};
@@ -171,7 +171,7 @@ pub fn engine(
     let example = test_eps
         .first()
         .map(|e| {
-            let mut tr = contact_eval::figures::EpisodeTrace {
+            let mut tr = EpisodeTrace {
                 strategy: motions.strategies[e.strategy].name.clone(),
                 ..Default::default()
             };

@@ -7,7 +7,7 @@ use crate::seeds::{self, derive_seed};
 use contact_domains::AnalyticEstimator;
 use contact_eval::HybridEstimator;
 use contact_eval::metrics::evaluate_par;
-use contact_eval::report::{ScalingPoint, SweepPoint, Sweeps, TaskChange};
+use contact_eval::results::{ScalingPoint, SweepPoint, Sweeps, TaskChange};
 use contact_model::Task;
 use contact_nn::sweep::{SweepData, SweepSpec, run as run_sweep};
 use contact_nn::{NetEstimator, Preset};

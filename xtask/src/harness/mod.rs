@@ -1,7 +1,7 @@
 //! The comparison harness behind `cargo xtask reproduce-paper`: trains the
 //! nets, runs the analytical, neural and hybrid estimators, the sweeps, the
 //! Bayes limit, the timings, the cost of changing the task and the
-//! uncertainty scaling, and returns a [`contact_eval::report::Results`]
+//! uncertainty scaling, and returns a [`contact_eval::results::Results`]
 //! with the Figure 3 panels. No file I/O here (the caller writes).
 //!
 //! Every random process takes a seed derived from the base seed with
@@ -21,8 +21,8 @@ use contact_domains::AnalyticEstimator;
 use contact_eval::bayes::{KnnConfig, knn_bayes_samples};
 use contact_eval::figures::{Figure3Config, fig3::Figure3File, figure3};
 use contact_eval::metrics::evaluate_par;
-use contact_eval::report::paper;
-use contact_eval::report::*;
+use contact_eval::paper;
+use contact_eval::results::*;
 use contact_eval::timing::time_estimator;
 use contact_eval::{EvalError, HybridEstimator};
 use contact_model::{Estimate, Estimator, LabelledSample, StateSet, Task};

@@ -2,7 +2,7 @@
 
 use super::{HarnessError, Sets};
 use contact_eval::metrics::{evaluate_par, ruled_out_fraction};
-use contact_eval::report::{EpochHistory, HybridResult, NetResult};
+use contact_eval::results::{EpochHistory, HybridResult, NetResult};
 use contact_model::{Estimator, LabelledSample, StateSet, Task};
 use contact_nn::{Preset, StopReason, TrainedNet, train_net};
 use std::time::Instant;

@@ -9,7 +9,7 @@ use contact_domains::AnalyticEstimator;
 use contact_eval::HybridEstimator;
 use contact_eval::bayes::{KnnConfig, knn_bayes_samples};
 use contact_eval::metrics::evaluate_par;
-use contact_eval::report::results::TaskRow;
+use contact_eval::results::TaskRow;
 use contact_model::{Occurrence, Task};
 use contact_nn::Preset;
 use contact_sim::Simulator;

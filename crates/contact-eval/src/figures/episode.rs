@@ -3,29 +3,8 @@
 
 use super::{PALETTE, plot_err};
 use crate::error::EvalError;
+use crate::results::EpisodeTrace;
 use plotters::prelude::*;
-use serde::{Deserialize, Serialize};
-
-/// One motion, sampled for drawing (every few milliseconds).
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-pub struct EpisodeTrace {
-    /// The strategy.
-    pub strategy: String,
-    /// Time, s.
-    pub t: Vec<f64>,
-    /// True state number (`None`: free or unmapped).
-    pub state: Vec<Option<u32>>,
-    /// The actual reference point, mm.
-    pub x: Vec<f64>,
-    /// The actual reference point, mm.
-    pub y: Vec<f64>,
-    /// Sensed force, N.
-    pub fx: Vec<f64>,
-    /// Sensed force, N.
-    pub fy: Vec<f64>,
-    /// Sensed torque, N mm.
-    pub tau: Vec<f64>,
-}
 
 /// The figure of `trace` as SVG: path (left), wrench over time (right) and
 /// the true state as a band under it.

@@ -20,7 +20,7 @@ pub mod heatmap;
 pub mod lines;
 
 pub use atlas::{contiguity_graph, state_atlas};
-pub use episode::{EpisodeTrace, episode_figure};
+pub use episode::episode_figure;
 pub use fig3::{Figure3Config, figure3};
 pub use heatmap::{confusion_pair, contiguity_heatmap, figure6};
 pub use lines::{Legend, LineChart, LineStyle, Series, line_chart};

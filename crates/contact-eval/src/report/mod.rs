@@ -8,15 +8,13 @@
 //! file.
 
 pub mod markdown;
-pub mod paper;
-pub mod results;
 
 pub use markdown::{FigureRef, report_md};
-pub use paper::{PaperFigure6, PaperNumbers};
-pub use results::*;
 
 use crate::error::EvalError;
 use crate::figures::{Legend, LineChart, LineStyle, Series, confusion_pair, figure6, line_chart};
+use crate::paper;
+use crate::results::{Results, ScalingPoint, SweepPoint};
 use std::path::Path;
 
 /// File names in the output directory.

@@ -5,7 +5,7 @@
 
 use contact_eval::bayes::BayesEstimate;
 use contact_eval::metrics::{ConfusionMatrix, Evaluation};
-use contact_eval::report::*;
+use contact_eval::results::*;
 use contact_eval::timing::Timing;
 use contact_model::{Estimate, StateIndex, StateSet, Task};
 use std::collections::BTreeMap;
@@ -60,7 +60,7 @@ pub fn results() -> Results {
     let task = task();
     let st = task.states();
     let n = st.len();
-    let paper = contact_eval::report::paper::figure6().unwrap();
+    let paper = contact_eval::paper::figure6().unwrap();
     let mut ev = Evaluation::new(n).unwrap();
     for t in 0..n {
         for k in 0..300 {
@@ -205,7 +205,7 @@ pub fn results() -> Results {
                 samples: 900,
             })
             .collect(),
-        shipped_tasks: vec![contact_eval::report::results::TaskRow {
+        shipped_tasks: vec![TaskRow {
             file: "peg-in-hole.toml".into(),
             name: "peg-in-hole".into(),
             states: 29,

@@ -4,7 +4,7 @@
 mod sections;
 
 use super::files;
-use super::results::Results;
+use crate::results::Results;
 mod engine;
 mod tasks;
 

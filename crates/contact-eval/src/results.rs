@@ -3,9 +3,9 @@
 //! in `[0, 1]`, times in the unit their key names (`_s` seconds, `_ns`
 //! nanoseconds).
 
-use super::paper::PaperNumbers;
 use crate::bayes::BayesEstimate;
 use crate::metrics::{ClassificationSummary, EvaluationSummary, SetFractions};
+use crate::paper::PaperNumbers;
 use crate::timing::Timing;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -78,7 +78,28 @@ pub struct EngineResults {
     /// The modern net trained on other data, on the same test steps.
     pub training: Vec<TrainingVariant>,
     /// The first test motion, every 5 ms, for its figure.
-    pub example: crate::figures::EpisodeTrace,
+    pub example: EpisodeTrace,
+}
+
+/// One motion, sampled for drawing (every few milliseconds).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct EpisodeTrace {
+    /// The strategy.
+    pub strategy: String,
+    /// Time, s.
+    pub t: Vec<f64>,
+    /// True state number (`None`: free or unmapped).
+    pub state: Vec<Option<u32>>,
+    /// The actual reference point, mm.
+    pub x: Vec<f64>,
+    /// The actual reference point, mm.
+    pub y: Vec<f64>,
+    /// Sensed force, N.
+    pub fx: Vec<f64>,
+    /// Sensed force, N.
+    pub fy: Vec<f64>,
+    /// Sensed torque, N mm.
+    pub tau: Vec<f64>,
 }
 
 /// The analytical method on engine steps: built from the task as it is

@@ -26,12 +26,10 @@ pub const ANALYTIC_SOUNDNESS_VIOLATIONS: u64 = 0;
 
 /// `data/paper/figure6-confusion.csv`: Figure 6 (right), columns the true
 /// state, rows the decision, percent of each column.
-pub const FIGURE6_CONFUSION_CSV: &str =
-    include_str!("../../../../data/paper/figure6-confusion.csv");
+pub const FIGURE6_CONFUSION_CSV: &str = include_str!("../../../data/paper/figure6-confusion.csv");
 /// `data/paper/figure6-contiguity.csv`: Figure 6 (left), `c` contiguous,
 /// `n` not, `.` the diagonal.
-pub const FIGURE6_CONTIGUITY_CSV: &str =
-    include_str!("../../../../data/paper/figure6-contiguity.csv");
+pub const FIGURE6_CONTIGUITY_CSV: &str = include_str!("../../../data/paper/figure6-contiguity.csv");
 
 /// Figure 6 of the paper, parsed.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
