@@ -19,9 +19,9 @@
 
 use crate::harness::{self, HarnessError, Plan, Progress, RunSpec, Sets};
 use crate::seeds::derive_seed;
-use contact_eval::report::Outputs;
 use contact_eval::results::Results;
 use contact_model::Task;
+use contact_report::Outputs;
 use contact_sim::format::SampleWriter;
 use contact_sim::{Simulator, files};
 use serde::Serialize;
@@ -88,7 +88,7 @@ pub enum Error {
     Harness(#[from] HarnessError),
     /// The report could not be built.
     #[error("{0}")]
-    Eval(#[from] contact_eval::EvalError),
+    Report(#[from] contact_report::ReportError),
 }
 
 /// One data set to simulate.

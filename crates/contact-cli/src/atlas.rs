@@ -3,8 +3,8 @@
 //! standard output. The way to check a task file by eye.
 
 use crate::common::{self, CliError, load_task};
-use contact_eval::figures::{contiguity_graph, state_atlas};
 use contact_model::Occurrence;
+use contact_report::figures::{contiguity_graph, state_atlas};
 use contact_sim::files;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -32,7 +32,7 @@ pub struct Args {
 /// Run `contact atlas`.
 pub fn run(a: &Args) -> Result<ExitCode, CliError> {
     let task = load_task(&a.task)?;
-    let method = |e: contact_eval::EvalError| CliError::Method(e.to_string());
+    let method = |e: contact_report::ReportError| CliError::Method(e.to_string());
     let outputs = [
         ("atlas.svg", state_atlas(&task).map_err(method)?),
         ("contiguity.svg", contiguity_graph(&task).map_err(method)?),

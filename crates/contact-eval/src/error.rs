@@ -1,9 +1,8 @@
 //! The crate's one error type.
 
 use contact_model::EstimateError;
-use std::path::PathBuf;
 
-/// Why an evaluation, a figure or a report could not be made.
+/// Why an evaluation could not be made, or the paper's data not read.
 #[derive(Debug, thiserror::Error)]
 pub enum EvalError {
     /// A state index at or past the number of states.
@@ -49,23 +48,4 @@ pub enum EvalError {
         /// What is wrong, with the line.
         message: String,
     },
-    /// Drawing a figure failed.
-    #[error("figure `{figure}`: {message}")]
-    Plot {
-        /// The figure's name.
-        figure: String,
-        /// The backend's message.
-        message: String,
-    },
-    /// Writing an output file failed.
-    #[error("writing {path}: {source}")]
-    Io {
-        /// The file.
-        path: PathBuf,
-        /// The cause.
-        source: std::io::Error,
-    },
-    /// Encoding results as JSON failed.
-    #[error("encoding results.json: {0}")]
-    Json(#[from] serde_json::Error),
 }

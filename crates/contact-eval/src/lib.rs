@@ -1,6 +1,8 @@
-//! The comparison harness: metrics of contact-state estimators, the hybrid
-//! estimator, an estimate of the Bayes error, the figures and the report of
-//! `cargo xtask reproduce-paper`.
+//! The science of the comparison: metrics of contact-state estimators,
+//! the hybrid estimator, an estimate of the Bayes error, timing, the
+//! transfer to engine motions, and the results of `cargo xtask
+//! reproduce-paper` as data (`contact-report` draws them and writes the
+//! report).
 //!
 //! * [`metrics`]: confusion matrices in the paper's orientation,
 //!   misclassification and non-contiguous confusion rates, set-valued
@@ -10,15 +12,12 @@
 //! * [`bayes`]: the best error any classifier could reach, by k-NN on a
 //!   large simulated sample.
 //! * [`timing`]: median on-line time of one estimate.
-//! * [`figures`]: the figures as SVG strings (plotters).
+//! * [`transfer`]: the estimators on engine motions.
 //! * [`results`]: the schema of `results.json` ([`results::Results`]).
 //! * [`paper`]: the paper's numbers, each with where it comes from.
-//! * [`report`]: `report.md`, `results.json` and the figures from a
-//!   [`results::Results`].
 //!
 //! Architecture invariant: estimators and metrics never read or write
-//! files; the only file I/O is the documented `write_*` helper of
-//! [`report`], which takes a directory from its caller.
+//! files, and nothing here draws.
 //!
 //! # Example
 //!
@@ -63,11 +62,9 @@
 
 pub mod bayes;
 pub mod error;
-pub mod figures;
 pub mod hybrid;
 pub mod metrics;
 pub mod paper;
-pub mod report;
 pub mod results;
 pub mod timing;
 pub mod transfer;

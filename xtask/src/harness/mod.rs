@@ -19,7 +19,6 @@ pub use progress::Progress;
 use crate::seeds::{self, derive_seed};
 use contact_domains::AnalyticEstimator;
 use contact_eval::bayes::{KnnConfig, knn_bayes_samples};
-use contact_eval::figures::{Figure3Config, fig3::Figure3File, figure3};
 use contact_eval::metrics::evaluate_par;
 use contact_eval::paper;
 use contact_eval::results::*;
@@ -27,6 +26,7 @@ use contact_eval::timing::time_estimator;
 use contact_eval::{EvalError, HybridEstimator};
 use contact_model::{Estimate, Estimator, LabelledSample, StateSet, Task};
 use contact_nn::NetError;
+use contact_report::figures::{Figure3Config, fig3::Figure3File, figure3};
 use contact_sim::{SimError, Simulator};
 use rayon::prelude::*;
 use std::collections::BTreeMap;
@@ -36,9 +36,12 @@ use std::time::Instant;
 /// Why the harness failed.
 #[derive(Debug, thiserror::Error)]
 pub enum HarnessError {
-    /// Metrics, figures or report.
+    /// Metrics or the paper's data.
     #[error("{0}")]
     Eval(#[from] EvalError),
+    /// Figure 3.
+    #[error("{0}")]
+    Report(#[from] contact_report::ReportError),
     /// A confusion matrix does not fit the task.
     #[error("{0}")]
     Confusion(#[from] contact_nn::ConfusionError),

@@ -2,17 +2,17 @@
 //! true state as a band.
 
 use super::{PALETTE, plot_err};
-use crate::error::EvalError;
-use crate::results::EpisodeTrace;
+use crate::error::ReportError;
+use contact_eval::results::EpisodeTrace;
 use plotters::prelude::*;
 
 /// The figure of `trace` as SVG: path (left), wrench over time (right) and
 /// the true state as a band under it.
-pub fn episode_figure(trace: &EpisodeTrace) -> Result<String, EvalError> {
+pub fn episode_figure(trace: &EpisodeTrace) -> Result<String, ReportError> {
     let title = format!("One engine motion ({})", trace.strategy);
     let err = plot_err(&title);
     if trace.t.is_empty() {
-        return Err(EvalError::Plot {
+        return Err(ReportError::Plot {
             figure: title.clone(),
             message: "the motion has no steps".into(),
         });

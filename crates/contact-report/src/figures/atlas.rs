@@ -8,7 +8,7 @@
 //! with its contact points marked. The window is the same in every panel.
 
 use super::{PALETTE, plot_err};
-use crate::error::EvalError;
+use crate::error::ReportError;
 use contact_model::cspace::Geometry;
 use contact_model::derive::representative_pose;
 use contact_model::{Occurrence, StateIndex, Task};
@@ -31,7 +31,7 @@ fn bounds(pts: impl Iterator<Item = Point2<f64>>) -> ((f64, f64), (f64, f64)) {
 }
 
 /// The state atlas of `task` as an SVG: one panel per state.
-pub fn state_atlas(task: &Task) -> Result<String, EvalError> {
+pub fn state_atlas(task: &Task) -> Result<String, ReportError> {
     let fig = "state atlas";
     let err = plot_err(fig);
     let scene = task.scene();
@@ -160,7 +160,7 @@ pub fn state_atlas(task: &Task) -> Result<String, EvalError> {
 /// contacts, joined where one's contacts are a proper subset of the
 /// other's and no state lies between them (the cover relation; the full
 /// relation is its transitive closure).
-pub fn contiguity_graph(task: &Task) -> Result<String, EvalError> {
+pub fn contiguity_graph(task: &Task) -> Result<String, ReportError> {
     let fig = "contiguity graph";
     let err = plot_err(fig);
     let states = task.states();

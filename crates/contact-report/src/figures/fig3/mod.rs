@@ -20,7 +20,7 @@ mod dual;
 mod physical;
 
 use super::plot_err;
-use crate::error::EvalError;
+use crate::error::ReportError;
 use contact_domains::AnalyticEstimator;
 use contact_model::{StateIndex, Task};
 use nalgebra::Point2;
@@ -66,8 +66,8 @@ impl Default for Figure3Config {
 /// One drawn panel of Figure 3: file name, caption, SVG.
 pub type Figure3File = (String, String, String);
 
-fn fig_err(figure: &str, message: String) -> EvalError {
-    EvalError::Plot {
+fn fig_err(figure: &str, message: String) -> ReportError {
+    ReportError::Plot {
         figure: figure.to_string(),
         message,
     }
@@ -137,7 +137,7 @@ fn square_chart<'a, 'b>(
     caption: &str,
     win: Window,
     axes: (&str, &str),
-) -> Result<ChartContext<'a, SVGBackend<'b>, Coords>, EvalError> {
+) -> Result<ChartContext<'a, SVGBackend<'b>, Coords>, ReportError> {
     let err = plot_err(figure);
     let mut chart = ChartBuilder::on(area)
         .caption(caption, ("sans-serif", 15))
@@ -163,8 +163,8 @@ fn svg_panels(
     figure: &str,
     title: &str,
     count: usize,
-    mut draw: impl FnMut(usize, &DrawingArea<SVGBackend<'_>, Shift>) -> Result<(), EvalError>,
-) -> Result<String, EvalError> {
+    mut draw: impl FnMut(usize, &DrawingArea<SVGBackend<'_>, Shift>) -> Result<(), ReportError>,
+) -> Result<String, ReportError> {
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (400 * count as u32, 440)).into_drawing_area();
@@ -179,7 +179,7 @@ fn svg_panels(
     Ok(svg)
 }
 
-fn state(task: &Task, figure: &str, number: u32) -> Result<StateIndex, EvalError> {
+fn state(task: &Task, figure: &str, number: u32) -> Result<StateIndex, ReportError> {
     task.states()
         .index_of_number(number)
         .ok_or_else(|| fig_err(figure, format!("the task has no state {number}")))
@@ -190,7 +190,7 @@ pub fn figure3(
     task: &Task,
     est: &AnalyticEstimator,
     cfg: &Figure3Config,
-) -> Result<Vec<Figure3File>, EvalError> {
+) -> Result<Vec<Figure3File>, ReportError> {
     let [e, f] = dual::fig3ef(task, est, cfg)?;
     Ok(vec![
         physical::fig3a(task, cfg)?,

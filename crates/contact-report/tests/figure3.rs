@@ -3,7 +3,7 @@
 mod common;
 
 use contact_domains::AnalyticEstimator;
-use contact_eval::figures::{Figure3Config, figure3};
+use contact_report::figures::{Figure3Config, figure3};
 
 #[test]
 fn figure3_panels_are_valid_svg_with_their_titles() {

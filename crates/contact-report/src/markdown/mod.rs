@@ -3,8 +3,8 @@
 
 mod sections;
 
-use super::files;
-use crate::results::Results;
+use crate::files;
+use contact_eval::results::Results;
 mod engine;
 mod tasks;
 

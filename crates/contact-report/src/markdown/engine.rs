@@ -1,7 +1,7 @@
 //! The report's section on motions in the physics engine.
 
 use super::pct;
-use crate::results::Results;
+use contact_eval::results::Results;
 use std::fmt::Write;
 
 pub(super) fn write_engine(o: &mut String, r: &Results) -> std::fmt::Result {

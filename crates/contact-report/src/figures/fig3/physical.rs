@@ -1,7 +1,7 @@
 //! Figures 3a and 3c: the physical plane and the configuration domains.
 
 use super::{Figure3Config, Figure3File, Window, clip, square_chart, svg_panels};
-use crate::error::EvalError;
+use crate::error::ReportError;
 use crate::figures::{PALETTE, plot_err};
 use contact_domains::AnalyticEstimator;
 use contact_domains::figure::{edge_region, vertex_region};
@@ -63,7 +63,7 @@ fn n_dot_origin(k: usize, real: &[usize], env: &contact_model::Environment) -> f
 
 /// Figure 3a: the block at the sensed pose, and zooms on the contact
 /// vertices with the vertex and edge uncertainty regions.
-pub(super) fn fig3a(task: &Task, cfg: &Figure3Config) -> Result<Figure3File, EvalError> {
+pub(super) fn fig3a(task: &Task, cfg: &Figure3Config) -> Result<Figure3File, ReportError> {
     let fig = "figure 3a";
     let pose = sensed_pose(task, cfg.phi_deg.to_radians(), cfg.gap);
     let block: Vec<Point2<f64>> = task.part().vertices().iter().map(|v| pose * v).collect();
@@ -170,7 +170,7 @@ pub(super) fn fig3c(
     task: &Task,
     est: &AnalyticEstimator,
     cfg: &Figure3Config,
-) -> Result<Figure3File, EvalError> {
+) -> Result<Figure3File, ReportError> {
     let fig = "figure 3c";
     let phi = cfg.phi_deg.to_radians();
     let pose = sensed_pose(task, phi, cfg.gap);

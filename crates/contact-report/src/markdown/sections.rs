@@ -1,8 +1,8 @@
 //! The report's longer sections.
 
 use super::{ns, pct, pct2, secs, verdict};
-use crate::report::files;
-use crate::results::{Results, SweepPoint};
+use crate::files;
+use contact_eval::results::{Results, SweepPoint};
 use std::fmt::Write;
 
 pub(super) fn write_figure6(o: &mut String, r: &Results) -> std::fmt::Result {
@@ -367,8 +367,9 @@ pub(super) fn write_scaling(o: &mut String, r: &Results) -> std::fmt::Result {
         .filter(|s| s.hybrid_misclassification <= s.net_misclassification)
         .count();
     let scales = &r.uncertainty_scaling;
-    let net_better =
-        |s: &&crate::results::ScalingPoint| 1.0 - s.analytic_unambiguous > s.net_misclassification;
+    let net_better = |s: &&contact_eval::results::ScalingPoint| {
+        1.0 - s.analytic_unambiguous > s.net_misclassification
+    };
     let crossover = match scales.iter().position(|s| net_better(&s)) {
         None => "the analytical method fails less often at every factor".to_string(),
         Some(0) if scales.iter().all(|s| net_better(&s)) => {

@@ -2,7 +2,7 @@
 //! column), state numbers along both sides, the value written in the cell.
 
 use super::plot_err;
-use crate::error::EvalError;
+use crate::error::ReportError;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -36,7 +36,7 @@ fn panel(
     labels: &[String],
     cells: &[Vec<Cell>],
     axis_note: &str,
-) -> Result<(), EvalError> {
+) -> Result<(), ReportError> {
     let n = labels.len() as f64;
     let err = plot_err(figure);
     let mut chart = ChartBuilder::on(area)
@@ -151,9 +151,9 @@ fn contiguity_cells(m: &[Vec<bool>]) -> Vec<Vec<Cell>> {
         .collect()
 }
 
-fn check_square<T>(figure: &str, labels: &[String], m: &[Vec<T>]) -> Result<(), EvalError> {
+fn check_square<T>(figure: &str, labels: &[String], m: &[Vec<T>]) -> Result<(), ReportError> {
     if labels.is_empty() || m.len() != labels.len() || m.iter().any(|r| r.len() != labels.len()) {
-        return Err(EvalError::Plot {
+        return Err(ReportError::Plot {
             figure: figure.to_string(),
             message: format!("a {0} x {0} matrix is needed for {0} labels", labels.len()),
         });
@@ -169,8 +169,8 @@ fn panels(
     figure: &str,
     title: &str,
     count: usize,
-    draw: impl Fn(usize, &DrawingArea<SVGBackend<'_>, Shift>) -> Result<(), EvalError>,
-) -> Result<String, EvalError> {
+    draw: impl Fn(usize, &DrawingArea<SVGBackend<'_>, Shift>) -> Result<(), ReportError>,
+) -> Result<String, ReportError> {
     let mut svg = String::new();
     {
         let size = (PANEL.0 * count as u32, PANEL.1 + 40);
@@ -191,7 +191,7 @@ pub fn contiguity_heatmap(
     title: &str,
     labels: &[String],
     contiguity: &[Vec<bool>],
-) -> Result<String, EvalError> {
+) -> Result<String, ReportError> {
     let fig = "contiguity";
     check_square(fig, labels, contiguity)?;
     let cells = contiguity_cells(contiguity);
@@ -216,7 +216,7 @@ pub fn confusion_pair(
     left: (&str, &[Vec<f64>]),
     right: (&str, &[Vec<f64>]),
     contiguity: Option<&[Vec<bool>]>,
-) -> Result<String, EvalError> {
+) -> Result<String, ReportError> {
     let fig = "confusion pair";
     check_square(fig, labels, left.1)?;
     check_square(fig, labels, right.1)?;
@@ -246,7 +246,7 @@ pub fn figure6(
     contiguity: &[Vec<bool>],
     paper: &[Vec<f64>],
     ours: (&str, &[Vec<f64>]),
-) -> Result<String, EvalError> {
+) -> Result<String, ReportError> {
     let fig = "figure 6";
     check_square(fig, labels, contiguity)?;
     check_square(fig, labels, paper)?;

@@ -1,7 +1,7 @@
 //! Figures 3d, 3e and 3f: force domains in the dual plane.
 
 use super::{Figure3Config, Figure3File, Window, fig_err, square_chart, state, svg_panels};
-use crate::error::EvalError;
+use crate::error::ReportError;
 use crate::figures::{PALETTE, plot_err};
 use contact_domains::AnalyticEstimator;
 use contact_domains::figure::{dual_to_wrench, in_state_domain, single_contact_conditions};
@@ -96,7 +96,7 @@ fn dual_panels<F>(
     classes: &[(&str, RGBAColor)],
     legend: SeriesLabelPosition,
     classify: F,
-) -> Result<String, EvalError>
+) -> Result<String, ReportError>
 where
     F: Fn(&Vector2<f64>, f64) -> usize,
 {
@@ -176,7 +176,7 @@ pub(super) fn fig3d(
     task: &Task,
     est: &AnalyticEstimator,
     cfg: &Figure3Config,
-) -> Result<Figure3File, EvalError> {
+) -> Result<Figure3File, ReportError> {
     let fig = "figure 3d";
     let k = state(task, fig, cfg.single_state)?;
     let reals = est.realizations(k);
@@ -232,7 +232,7 @@ pub(super) fn fig3ef(
     task: &Task,
     est: &AnalyticEstimator,
     cfg: &Figure3Config,
-) -> Result<[Figure3File; 2], EvalError> {
+) -> Result<[Figure3File; 2], ReportError> {
     let phi = cfg.phi_pair_deg.to_radians();
     let a = state(task, "figure 3e", cfg.pair_states.0)?;
     let b = state(task, "figure 3e", cfg.pair_states.1)?;

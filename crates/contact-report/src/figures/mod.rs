@@ -1,7 +1,7 @@
 //! The report's figures, drawn with plotters' SVG backend into strings.
 //!
 //! Every function returns the SVG text; nothing here touches files (the
-//! caller, or [`crate::report::Outputs::write_dir`], writes them). Titles
+//! caller, or [`crate::Outputs::write_dir`], writes them). Titles
 //! are SVG `<text>` elements, so a figure's title can be checked by
 //! searching its text.
 //!
@@ -25,7 +25,7 @@ pub use fig3::{Figure3Config, figure3};
 pub use heatmap::{confusion_pair, contiguity_heatmap, figure6};
 pub use lines::{Legend, LineChart, LineStyle, Series, line_chart};
 
-use crate::error::EvalError;
+use crate::error::ReportError;
 use plotters::style::RGBColor;
 
 /// A colour-blind-safe palette (Okabe and Ito), in series order.
@@ -41,8 +41,8 @@ pub const PALETTE: [RGBColor; 8] = [
 ];
 
 /// Map a plotters error to ours, naming the figure.
-pub(crate) fn plot_err<E: std::fmt::Display>(figure: &str) -> impl Fn(E) -> EvalError + '_ {
-    move |e| EvalError::Plot {
+pub(crate) fn plot_err<E: std::fmt::Display>(figure: &str) -> impl Fn(E) -> ReportError + '_ {
+    move |e| ReportError::Plot {
         figure: figure.to_string(),
         message: e.to_string(),
     }

@@ -3,7 +3,7 @@
 //! linear or logarithmic x axis.
 
 use super::{PALETTE, plot_err};
-use crate::error::EvalError;
+use crate::error::ReportError;
 use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
@@ -115,14 +115,14 @@ fn tick(v: f64) -> String {
 /// An axis range `(low, high)`.
 type Span = (f64, f64);
 
-fn bounds(chart: &LineChart) -> Result<(Span, Span), EvalError> {
+fn bounds(chart: &LineChart) -> Result<(Span, Span), ReportError> {
     let mut xs = Vec::new();
     let mut ys = Vec::new();
     for s in &chart.series {
         if let Some(sp) = &s.spread
             && sp.len() != s.points.len()
         {
-            return Err(EvalError::Plot {
+            return Err(ReportError::Plot {
                 figure: chart.title.clone(),
                 message: format!(
                     "series `{}` has {} points and {} spreads",
@@ -143,13 +143,13 @@ fn bounds(chart: &LineChart) -> Result<(Span, Span), EvalError> {
     }
     ys.extend(chart.hlines.iter().map(|h| h.0));
     if xs.is_empty() || xs.iter().chain(&ys).any(|v| !v.is_finite()) {
-        return Err(EvalError::Plot {
+        return Err(ReportError::Plot {
             figure: chart.title.clone(),
             message: "needs at least one point, all finite".into(),
         });
     }
     if chart.log_x && xs.iter().any(|&x| x <= 0.0) {
-        return Err(EvalError::Plot {
+        return Err(ReportError::Plot {
             figure: chart.title.clone(),
             message: "a logarithmic x axis needs positive x".into(),
         });
@@ -187,7 +187,7 @@ fn bounds(chart: &LineChart) -> Result<(Span, Span), EvalError> {
 }
 
 /// Draw a line chart as SVG.
-pub fn line_chart(chart: &LineChart) -> Result<String, EvalError> {
+pub fn line_chart(chart: &LineChart) -> Result<String, ReportError> {
     let ((x0, x1), (y0, y1)) = bounds(chart)?;
     let ticks: Option<Vec<f64>> = chart.x_ticks.as_ref().map(|t| {
         t.iter()
@@ -202,7 +202,7 @@ pub fn line_chart(chart: &LineChart) -> Result<String, EvalError> {
     }
 }
 
-fn draw<X>(chart: &LineChart, x: X, y: std::ops::Range<f64>) -> Result<String, EvalError>
+fn draw<X>(chart: &LineChart, x: X, y: std::ops::Range<f64>) -> Result<String, ReportError>
 where
     X: AsRangedCoord<Value = f64>,
     X::CoordDescType: ValueFormatter<f64>,

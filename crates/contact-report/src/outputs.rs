@@ -1,20 +1,11 @@
-//! The report of `cargo xtask reproduce-paper`: `report.md`, `results.json`
-//! and the SVG figures, built from a [`Results`].
-//!
-//! Building is pure ([`Outputs::build`] returns the files' bytes); the
-//! files are written by [`Outputs::write_dir`], which takes the output
-//! directory (made by its caller) and the caller's writer for each file
-//! (e.g. `contact_sim::files::write_atomic`): the crate itself opens no
-//! file.
+//! The output files of a run: `report.md`, `results.json` and the SVG
+//! figures, built from a [`Results`].
 
-pub mod markdown;
-
-pub use markdown::{FigureRef, report_md};
-
-use crate::error::EvalError;
+use crate::error::ReportError;
 use crate::figures::{Legend, LineChart, LineStyle, Series, confusion_pair, figure6, line_chart};
-use crate::paper;
-use crate::results::{Results, ScalingPoint, SweepPoint};
+use crate::markdown::{FigureRef, report_md};
+use contact_eval::paper;
+use contact_eval::results::{Results, ScalingPoint, SweepPoint};
 use std::path::Path;
 
 /// File names in the output directory.
@@ -68,7 +59,7 @@ fn pct_points(xs: &[usize], ys: &[f64]) -> Vec<(f64, f64)> {
 
 /// Figure 4: training and test misclassification per epoch, both presets
 /// (the paper's: training full, test dotted).
-pub fn figure4_svg(r: &Results) -> Result<String, EvalError> {
+pub fn figure4_svg(r: &Results) -> Result<String, ReportError> {
     let mut c = LineChart::new(
         "Figure 4: misclassification during training",
         "epoch",
@@ -118,7 +109,7 @@ fn sweep_series(label: &str, pts: &[SweepPoint], color: usize) -> Series {
 }
 
 /// The hidden-neuron sweep.
-pub fn sweep_hidden_svg(r: &Results) -> Result<String, EvalError> {
+pub fn sweep_hidden_svg(r: &Results) -> Result<String, ReportError> {
     sweep_svg(
         r,
         "Test misclassification against hidden neurons",
@@ -130,7 +121,7 @@ pub fn sweep_hidden_svg(r: &Results) -> Result<String, EvalError> {
 }
 
 /// The training-set-size sweep.
-pub fn sweep_train_size_svg(r: &Results) -> Result<String, EvalError> {
+pub fn sweep_train_size_svg(r: &Results) -> Result<String, ReportError> {
     sweep_svg(
         r,
         "Test misclassification against training-set size",
@@ -150,7 +141,7 @@ fn sweep_svg(
     points: &[SweepPoint],
     paper_label: &str,
     log_x: bool,
-) -> Result<String, EvalError> {
+) -> Result<String, ReportError> {
     let mut c = LineChart::new(title, x_label, "test misclassification (%)");
     if log_x {
         c.log_x = true;
@@ -174,7 +165,7 @@ fn sweep_svg(
 }
 
 /// Error against uncertainty size, every method.
-pub fn uncertainty_svg(r: &Results) -> Result<String, EvalError> {
+pub fn uncertainty_svg(r: &Results) -> Result<String, ReportError> {
     let mut c = LineChart::new(
         "Error against uncertainty size",
         "all uncertainty bounds times (log scale)",
@@ -217,7 +208,10 @@ pub fn uncertainty_svg(r: &Results) -> Result<String, EvalError> {
 impl Outputs {
     /// Build every file from the results. `figure3` are SVGs the caller
     /// drew from the analytical domains, as `(file name, caption, svg)`.
-    pub fn build(r: &Results, figure3: &[(String, String, String)]) -> Result<Outputs, EvalError> {
+    pub fn build(
+        r: &Results,
+        figure3: &[(String, String, String)],
+    ) -> Result<Outputs, ReportError> {
         let paper6 = paper::figure6()?;
         let lab = labels(r);
         let ours = &r.net_paper.small_test.percent;
@@ -311,13 +305,13 @@ impl Outputs {
     /// Write every file into `dir` with `write`, which gets the full path
     /// and the bytes (e.g. an atomic write). The caller makes `dir`: this
     /// crate opens no file itself.
-    pub fn write_dir<W>(&self, dir: &Path, mut write: W) -> Result<(), EvalError>
+    pub fn write_dir<W>(&self, dir: &Path, mut write: W) -> Result<(), ReportError>
     where
         W: FnMut(&Path, &[u8]) -> std::io::Result<()>,
     {
         for f in &self.files {
             let path = dir.join(&f.name);
-            write(&path, &f.bytes).map_err(|source| EvalError::Io { path, source })?;
+            write(&path, &f.bytes).map_err(|source| ReportError::Io { path, source })?;
         }
         Ok(())
     }

@@ -2,8 +2,8 @@
 
 mod common;
 
-use contact_eval::report::{Outputs, files};
 use contact_eval::results::Results;
+use contact_report::{Outputs, files};
 
 fn texts(svg: &str) -> Vec<String> {
     let doc = roxmltree::Document::parse(svg).unwrap_or_else(|e| panic!("invalid SVG: {e}"));
@@ -179,7 +179,7 @@ fn write_dir_writes_every_file_through_the_writer() {
 fn report_on_another_task_says_the_paper_comparison_does_not_apply() {
     let (mut r, _) = outputs();
     r.task.contiguity_matches_paper = false;
-    let o = contact_eval::report::Outputs::build(&r, &[]).unwrap();
+    let o = Outputs::build(&r, &[]).unwrap();
     let md = String::from_utf8(o.get(files::REPORT).unwrap().bytes.clone()).unwrap();
     assert!(md.contains("## Contiguity and confusion"));
     assert!(md.contains("for scale only; they are not a comparison"));

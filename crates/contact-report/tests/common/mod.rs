@@ -1,0 +1,226 @@
+//! A synthetic but self-consistent `Results`, built through the library's
+//! own metrics from hand-made confusion matrices, for report tests.
+
+#![allow(dead_code)]
+
+use contact_eval::bayes::BayesEstimate;
+use contact_eval::metrics::{ConfusionMatrix, Evaluation};
+use contact_eval::results::*;
+use contact_eval::timing::Timing;
+use contact_model::{Estimate, StateIndex, StateSet, Task};
+use std::collections::BTreeMap;
+
+pub fn task() -> Task {
+    let text = include_str!("../../../../data/tasks/block-corner.toml");
+    Task::from_toml_str(text, "block-corner.toml").unwrap()
+}
+
+/// Per state `per` samples; `wrong_every` of them decided as the next state.
+fn confusion(n: usize, per: usize, wrong_every: usize) -> ConfusionMatrix {
+    let mut m = ConfusionMatrix::new(n).unwrap();
+    for t in 0..n {
+        for k in 0..per {
+            let d = if k % wrong_every == 0 { (t + 1) % n } else { t };
+            m.add(StateIndex(t), Some(StateIndex(d))).unwrap();
+        }
+    }
+    m
+}
+
+fn net(task: &Task, preset: &str, wrong_every: usize) -> NetResult {
+    let n = task.states().len();
+    let large = confusion(n, 300, wrong_every)
+        .summary(task.states())
+        .unwrap();
+    let small = confusion(n, 30, wrong_every)
+        .summary(task.states())
+        .unwrap();
+    let epochs: Vec<usize> = (1..=50).collect();
+    NetResult {
+        preset: preset.into(),
+        hidden: 15,
+        epochs: 50,
+        stop_reason: "epoch limit".into(),
+        training_time_s: 0.2,
+        misclassification: large.misclassification.overall,
+        non_contiguous: large.non_contiguous.overall,
+        small_test_misclassification: small.misclassification.overall,
+        ruled_out: 0.01,
+        large_test: large,
+        small_test: small,
+        history: EpochHistory {
+            train: epochs.iter().map(|&e| 0.05 + 0.8 / e as f64).collect(),
+            test: epochs.iter().map(|&e| 0.07 + 0.8 / e as f64).collect(),
+            epoch: epochs,
+        },
+    }
+}
+
+pub fn results() -> Results {
+    let task = task();
+    let st = task.states();
+    let n = st.len();
+    let paper = contact_eval::paper::figure6().unwrap();
+    let mut ev = Evaluation::new(n).unwrap();
+    for t in 0..n {
+        for k in 0..300 {
+            let mut set = StateSet::single(StateIndex(t));
+            if k % 4 == 0 {
+                set.insert(StateIndex((t + 1) % n));
+            }
+            let e = Estimate {
+                decision: set.single_state(),
+                candidates: set,
+            };
+            ev.add(StateIndex(t), &e, Some(&StateSet::all(n))).unwrap();
+        }
+    }
+    let evs = ev.summary("analytic", st).unwrap();
+    let hybrid = confusion(n, 300, 25).summary(st).unwrap();
+    let sweep = |xs: &[f64], f: &dyn Fn(f64) -> f64| -> Vec<SweepPoint> {
+        xs.iter()
+            .map(|&x| SweepPoint::from_values(x, vec![f(x), f(x) + 0.01, f(x) - 0.005]))
+            .collect()
+    };
+    let timing = Timing {
+        median_ns: 300.0,
+        min_ns: 290.0,
+        max_ns: 400.0,
+        estimates: 10_000,
+        batches: 10,
+    };
+    let contiguity = st.contiguity_matrix();
+    let matches = contiguity == paper.contiguity_bool();
+    Results {
+        schema_version: SCHEMA_VERSION,
+        run: RunInfo {
+            seed: 7,
+            quick: true,
+            task_file: "data/tasks/block-corner.toml".into(),
+        },
+        task: TaskInfo {
+            name: task.name().to_string(),
+            fingerprint: task.fingerprint().to_string(),
+            states: st
+                .iter()
+                .map(|(_, s)| StateInfo {
+                    number: s.number,
+                    contacts: s.name.clone(),
+                    cell: s.kind.to_string(),
+                })
+                .collect(),
+            contiguity,
+            contiguity_matches_paper: matches,
+            contiguity_differences: vec![],
+        },
+        datasets: Datasets {
+            train: 1000,
+            validation: 270,
+            test: 270,
+            test_per_state: 30,
+            large_test: 2700,
+            bayes: 9000,
+        },
+        paper: paper.numbers(),
+        net_paper: net(&task, "paper", 12),
+        net_modern: net(&task, "modern", 20),
+        analytic: AnalyticResult {
+            samples: evs.samples,
+            soundness_violations: evs.candidates.soundness_violations,
+            unambiguous_fraction: evs.candidates.overall.correct_unambiguous,
+            ambiguous_fraction: evs.candidates.overall.ambiguous_with_truth,
+            empty_fraction: evs.candidates.overall.empty,
+            mean_set_size: evs.candidates.overall.mean_set_size,
+            config_only: evs.config_candidates.overall,
+            per_state: evs.candidates.per_state.clone(),
+            config_per_state: evs.config_candidates.per_state.clone(),
+            domains_time_s: 0.001,
+            evaluation: evs,
+        },
+        hybrid: HybridResult {
+            misclassification: hybrid.misclassification.overall,
+            non_contiguous: hybrid.non_contiguous.overall,
+            undecided: hybrid.undecided_rate.overall,
+            summary: hybrid.clone(),
+            small_test_misclassification: 0.04,
+        },
+        hybrid_modern: HybridResult {
+            misclassification: hybrid.misclassification.overall,
+            non_contiguous: hybrid.non_contiguous.overall,
+            undecided: hybrid.undecided_rate.overall,
+            summary: hybrid,
+            small_test_misclassification: 0.04,
+        },
+        bayes_limit: BayesEstimate {
+            method: "k-NN".into(),
+            reference: 6000,
+            queries: 3000,
+            classes: n,
+            per_k: vec![],
+            best_k: 15,
+            misclassification: 0.035,
+            misclassification_se: 0.003,
+            per_state: vec![Some(0.035); n],
+            cover_hart_lower_bound: Some(0.02),
+            posterior_plugin: 0.04,
+        },
+        timing_ns: TimingNs {
+            analytic: 250.0,
+            net: 300.0,
+            net_modern: 310.0,
+            hybrid: 400.0,
+            details: BTreeMap::from([("net".to_string(), timing)]),
+        },
+        task_change: TaskChange {
+            task_file: "data/tasks/big-block.toml".into(),
+            task_name: "big-block".into(),
+            domains_s: 0.001,
+            simulate_s: 0.05,
+            train_paper_s: 0.3,
+            train_modern_s: 0.2,
+            analytic_soundness_violations: 0,
+            analytic_unambiguous_fraction: 0.7,
+            net_paper_misclassification: 0.09,
+            stale_net_misclassification: 0.4,
+            test_samples: 2700,
+        },
+        // best_hidden and hidden_near_best by the library's rule
+        sweeps: Sweeps::new(
+            3,
+            "paper",
+            sweep(&[3.0, 6.0, 10.0, 15.0, 25.0, 40.0], &|h| {
+                0.06 + 0.3 / h + 0.0005 * h
+            }),
+            sweep(&[100.0, 200.0, 300.0, 1000.0, 3000.0], &|n| 0.06 + 20.0 / n),
+        ),
+        uncertainty_scaling: [0.5, 1.0, 2.0, 4.0]
+            .iter()
+            .map(|&f| ScalingPoint {
+                factor: f,
+                analytic_unambiguous: 0.9 / f.max(1.0),
+                analytic_soundness_violations: 0,
+                analytic_mean_set_size: 1.0 + 0.2 * f,
+                net_misclassification: 0.04 * f,
+                hybrid_misclassification: 0.03 * f,
+                samples: 900,
+            })
+            .collect(),
+        shipped_tasks: vec![TaskRow {
+            file: "peg-in-hole.toml".into(),
+            name: "peg-in-hole".into(),
+            states: 29,
+            nominal_states: 27,
+            marginal_states: 2,
+            not_drawn: 2,
+            edge_vertex_contacts: 4,
+            test_samples: 5400,
+            analytic_soundness_violations: 0,
+            analytic_unambiguous: 0.07,
+            net_paper_misclassification: 0.41,
+            net_modern_misclassification: 0.17,
+            hybrid_misclassification: 0.15,
+            bayes_limit: 0.16,
+        }],
+        engine: None,
+    }
+}
