@@ -14,7 +14,7 @@
 use super::HarnessError;
 use super::engine::Artifacts;
 use contact_eval::HybridEstimator;
-use contact_eval::report::results::{TrackRow, TrackingResults};
+use contact_eval::results::{TrackRow, TrackingResults};
 use contact_model::{Command, Estimator, LabelledSample, StateIndex, Task};
 use contact_nn::NetEstimator;
 use contact_physics::Episode;

@@ -3,10 +3,11 @@
 
 mod sections;
 
-use super::files;
-use super::results::Results;
+use crate::files;
+use contact_eval::results::Results;
 mod engine;
 mod tasks;
+mod tracking;
 
 use sections::{write_analytic, write_comparison, write_figure6, write_scaling, write_sweeps};
 use std::fmt::Write;
@@ -326,6 +327,7 @@ fn write_report(o: &mut String, r: &Results, figure3: &[FigureRef]) -> std::fmt:
     // ---- every shipped task
     tasks::write_tasks(o, r)?;
     engine::write_engine(o, r)?;
+    tracking::write_tracking(o, r)?;
 
     // ---- Figure 3
     writeln!(o, "## Figure 3: the analytical domains\n")?;

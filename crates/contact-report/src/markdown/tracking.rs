@@ -1,0 +1,50 @@
+//! The report's section on estimation along the engine's motions.
+
+use super::pct;
+use contact_eval::results::Results;
+use std::fmt::Write;
+
+pub(super) fn write_tracking(o: &mut String, r: &Results) -> std::fmt::Result {
+    let Some(t) = &r.tracking else {
+        return Ok(());
+    };
+    writeln!(o, "## Estimation along a motion\n")?;
+    writeln!(
+        o,
+        "Every estimator on the same held-out engine motions, step by step (1 ms), each snapshot estimator as a \
+         tracker (`contact-track`). The filter is a hidden-Markov model over the derived states: transitions \
+         only to itself or a contiguous state (plus 10^-6 to any other, so it recovers from the vertex-on-vertex \
+         crossings the engine makes in one step), learned from the engine training motions per class of the \
+         robot's command (the direction it drives the part: 8 sectors and none; {} pseudo-counts of staying, \
+         {} of the command-free row); its observation is the posterior of a modern net trained on every \
+         labelled step of the training motions ({} samples; temperature {:.2} fitted on the validation \
+         motions) times the analytical candidate set with the unbalanced-wrench bounds. Delay: from a true \
+         change to the first step the decision names the new state; spurious: decision changes with no true \
+         change in the 50 ms before.\n",
+        t.dwell_prior, t.backoff, t.net_train_samples, t.temperature,
+    )?;
+    writeln!(
+        o,
+        "| method | per-step error | mean delay | changes missed | spurious switches per motion | non-contiguous confusions |"
+    )?;
+    writeln!(o, "|---|---|---|---|---|---|")?;
+    for m in &t.methods {
+        writeln!(
+            o,
+            "| {} | {} | {:.1} ms | {} | {:.1} | {:.3}% |",
+            m.method,
+            pct(m.misclassification),
+            m.mean_delay_ms,
+            pct(m.missed_changes),
+            m.spurious_per_motion,
+            100.0 * m.noncontiguous_rate,
+        )?;
+    }
+    writeln!(
+        o,
+        "\nOne filter step with its observation (the net and the analytical test) took {:.2} us (median over \
+         one motion's steps; `cargo bench -p contact-track --bench filter` for the filter alone).\n",
+        t.filter_step_s * 1e6
+    )?;
+    Ok(())
+}
