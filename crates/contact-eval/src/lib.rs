@@ -61,6 +61,7 @@
 //! ```
 
 pub mod bayes;
+pub mod closed_loop;
 pub mod error;
 pub mod hybrid;
 pub mod metrics;

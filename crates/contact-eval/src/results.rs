@@ -77,6 +77,10 @@ pub struct TrackingResults {
     /// Median wall-clock time of one filter step with its observation
     /// (the net and the analytical test), s.
     pub filter_step_s: f64,
+    /// The closed loop: insertions steered by each decider through the
+    /// motions file's plan, from the same starts.
+    #[serde(default)]
+    pub closed_loop: Vec<crate::closed_loop::LoopSummary>,
 }
 
 /// One method along the motions.

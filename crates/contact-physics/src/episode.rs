@@ -90,6 +90,9 @@ pub enum EpisodeError {
     /// The engine could not build the part's polygon.
     #[error("the engine rejected the part polygon")]
     Shape,
+    /// A closed loop was asked of a motions file without a `[plan]`.
+    #[error("the motions file has no [plan]: the closed loop needs one")]
+    NoPlan,
 }
 
 fn draw(rng: &mut (impl Rng + ?Sized), r: Range) -> f64 {
@@ -108,18 +111,24 @@ fn sym(rng: &mut (impl Rng + ?Sized), b: f64) -> f64 {
     }
 }
 
-/// A segment with its commands drawn.
-#[derive(Clone, Copy, Debug)]
-struct Drawn {
-    steps: usize,
-    cmd: Command,
-    comply: [bool; 3],
-    target: Option<(Vector2<f64>, f64)>,
+/// What the robot does for a while: a command, the complying axes and an
+/// optional target of the sensed reference point with its gain (1/s).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Control {
+    /// Steps (ms) it lasts, when from a strategy's segment.
+    pub steps: usize,
+    /// The command.
+    pub cmd: Command,
+    /// Complying axes `x, y, phi`.
+    pub comply: [bool; 3],
+    /// Target point (world, mm) and gain (1/s).
+    pub target: Option<(Vector2<f64>, f64)>,
 }
 
-fn draw_segment(rng: &mut (impl Rng + ?Sized), s: &Segment) -> Drawn {
+/// Draw a segment's commands (once per motion) from its ranges.
+pub fn draw_segment(rng: &mut (impl Rng + ?Sized), s: &Segment) -> Control {
     let duration = draw(rng, s.duration);
-    Drawn {
+    Control {
         steps: (duration * 1000.0).round().max(1.0) as usize,
         cmd: Command {
             vx: draw(rng, s.velocity[0]),
@@ -203,6 +212,25 @@ fn wrap(a: f64) -> f64 {
     a - t * ((a + std::f64::consts::PI) / t).floor()
 }
 
+/// The deviations of one motion (positioning and sensor errors are drawn
+/// per step, so zero here), its actual geometry and its start pose.
+pub fn setup(
+    task: &Task,
+    motions: &Motions,
+    rng: &mut (impl Rng + ?Sized),
+) -> Result<(Deviations, Geometry, Pose), EpisodeError> {
+    let u = task.uncertainty();
+    let part = task.part();
+    let env = task.environment();
+    let mut dev = Deviations::draw(u, part.len(), env, rng);
+    dev.position = Vector2::zeros();
+    dev.position_turn = 0.0;
+    dev.sensor = [0.0; 3];
+    let geom = Geometry::actual(part, env, &dev);
+    let start = start_pose(task, &geom, motions.robot.start_clearance, rng)?;
+    Ok((dev, geom, start))
+}
+
 /// Run one motion of `strategy` (index `which`) with its own random stream
 /// `rng`: deviations, start and commands are drawn from it in that order,
 /// then per step the positioning and sensor errors.
@@ -213,26 +241,54 @@ pub fn run(
     rng: &mut (impl Rng + ?Sized),
 ) -> Result<Episode, EpisodeError> {
     let strategy: &Strategy = &motions.strategies[which];
-    let u = task.uncertainty();
-    let part = task.part();
-    let env = task.environment();
-    let mut dev = Deviations::draw(u, part.len(), env, rng);
-    dev.position = Vector2::zeros();
-    dev.position_turn = 0.0;
-    dev.sensor = [0.0; 3];
-    let geom = Geometry::actual(part, env, &dev);
-    let start = start_pose(task, &geom, motions.robot.start_clearance, rng)?;
-    let drawn: Vec<Drawn> = strategy
+    let (dev, geom, start) = setup(task, motions, rng)?;
+    let drawn: Vec<Control> = strategy
         .segments
         .iter()
         .map(|s| draw_segment(rng, s))
         .collect();
+    let total: usize = drawn.iter().map(|d| d.steps).sum();
+    // the segments one after the other, a step at a time
+    let mut seg = 0;
+    let mut left = drawn.first().map_or(0, |d| d.steps);
+    let steps = drive(task, motions, &dev, &geom, &start, total, rng, |_, _| {
+        while left == 0 {
+            seg += 1;
+            left = drawn.get(seg)?.steps;
+        }
+        left -= 1;
+        drawn.get(seg).copied()
+    })?;
+    Ok(Episode {
+        strategy: which,
+        deviations: dev,
+        steps,
+    })
+}
 
+/// Drive the part in the engine: before each recorded step `control` gets
+/// the step's index and the last recorded step, and says what the robot
+/// does (`None`: the motion ends). At most `max_steps` steps.
+#[allow(clippy::too_many_arguments)]
+pub fn drive(
+    task: &Task,
+    motions: &Motions,
+    dev: &Deviations,
+    geom: &Geometry,
+    start: &Pose,
+    max_steps: usize,
+    rng: &mut (impl Rng + ?Sized),
+    mut control: impl FnMut(usize, Option<&Step>) -> Option<Control>,
+) -> Result<Vec<Step>, EpisodeError> {
+    let u = task.uncertainty();
+    let part = task.part();
+    let env = task.environment();
+    let start = *start;
     let robot = &motions.robot;
     let mut world = World::new(
         part,
         env,
-        &geom,
+        geom,
         &start,
         dev.friction,
         robot.mass,
@@ -245,7 +301,7 @@ pub fn run(
 
     let grasp = part.grasp();
     // part frame -> gripper frame on the part: T_WG = T_WB * T_GB^-1 * S^-1
-    let part_to_gripper = grasp_transform(&grasp).inverse() * slip(&dev).inverse();
+    let part_to_gripper = grasp_transform(&grasp).inverse() * slip(dev).inverse();
     let gripper_of = |pose: &Pose| pose * part_to_gripper;
     // the flange starts where the gripper is: no deflection
     let g0 = gripper_of(&start);
@@ -254,16 +310,18 @@ pub fn run(
     let dt = world.dt();
     let sub = motions.engine.steps_per_ms;
 
-    let total: usize = drawn.iter().map(|d| d.steps).sum();
-    let mut steps = Vec::with_capacity(total);
+    let mut steps: Vec<Step> = Vec::with_capacity(max_steps.min(1 << 16));
     let mut points: Vec<EngineContact> = Vec::new();
     // the sensed reaction wrench in the world frame, last step
     let mut sensed_world = (Vector2::zeros(), 0.0);
     // the sensed reference point, last step (the start: no error yet)
     let mut sensed_ref = start.translation.vector;
     let mut t_ms = 0usize;
-    for seg in &drawn {
-        for _ in 0..seg.steps {
+    while t_ms < max_steps {
+        let Some(seg) = control(t_ms, steps.last()) else {
+            break;
+        };
+        {
             // the controller, once per millisecond, on the last sensed wrench
             let c = seg.cmd;
             let (fs, ts) = sensed_world;
@@ -310,7 +368,7 @@ pub fn run(
             let g = gripper_of(&pose);
             let pg = Point2::from(g.translation.vector);
             world.contacts(&mut points);
-            let lab: Label = label(task, &geom, &pose, &points, &motions.labels);
+            let lab: Label = label(task, geom, &pose, &points, &motions.labels);
             let to_g = Rotation2::new(-g.rotation.angle());
             let mut fc = Vector2::zeros();
             let mut tc = 0.0;
@@ -381,9 +439,5 @@ pub fn run(
             });
         }
     }
-    Ok(Episode {
-        strategy: which,
-        deviations: dev,
-        steps,
-    })
+    Ok(steps)
 }

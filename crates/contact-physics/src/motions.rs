@@ -42,6 +42,27 @@ struct Spec {
     labels: LabelSpec,
     #[serde(rename = "strategy")]
     strategies: Vec<StrategySpec>,
+    #[serde(default)]
+    plan: Option<PlanSpec>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PlanSpec {
+    time_limit: f64,
+    hold: f64,
+    force_limit: f64,
+    start: SegmentSpec,
+    #[serde(rename = "state")]
+    states: Vec<PlanStateSpec>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PlanStateSpec {
+    number: u32,
+    #[serde(flatten)]
+    command: SegmentSpec,
 }
 
 /// One task name, or a list of the tasks a motions file serves.
@@ -99,6 +120,7 @@ struct StrategySpec {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct SegmentSpec {
+    #[serde(default = "one_second")]
     duration: [f64; 2],
     #[serde(default)]
     velocity: [[f64; 2]; 2],
@@ -113,6 +135,27 @@ struct SegmentSpec {
     target: Option<[[f64; 2]; 2]>,
     #[serde(default)]
     target_gain: f64,
+}
+
+fn one_second() -> [f64; 2] {
+    [1.0, 1.0]
+}
+
+/// A fine-motion plan: for each state the robot believes the part is in,
+/// the command that makes progress to the goal (a segment without its
+/// duration), used by the closed loop.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Plan {
+    /// Time limit of an insertion, s.
+    pub time_limit: f64,
+    /// How long the goal must hold for success, s.
+    pub hold: f64,
+    /// A sensed force above this aborts the insertion, N.
+    pub force_limit: f64,
+    /// The command before the first decision (and while there is none).
+    pub start: Segment,
+    /// The command of each state number.
+    pub states: Vec<(u32, Segment)>,
 }
 
 /// The engine's settings (validated).
@@ -244,6 +287,8 @@ pub struct Motions {
     pub labels: LabelRules,
     /// The strategies (at least one).
     pub strategies: Vec<Strategy>,
+    /// The fine-motion plan of the closed loop, if the file has one.
+    pub plan: Option<Plan>,
 }
 
 struct Check<'a> {
@@ -400,34 +445,7 @@ impl Motions {
             }
             let mut segments = Vec::new();
             for (j, g) in s.segments.iter().enumerate() {
-                let key = |f: &str| format!("strategy[{k}].segment[{j}].{f}");
-                let duration = c.range(&key("duration"), g.duration, 60.0, "s")?;
-                if duration[0] <= 0.0 {
-                    return Err(c.err(&key("duration"), "must be positive, in s"));
-                }
-                let turn = c.range(&key("turn_deg"), g.turn_deg, 360.0, "deg/s")?;
-                segments.push(Segment {
-                    duration,
-                    velocity: [
-                        c.range(&key("velocity"), g.velocity[0], 1e4, "mm/s")?,
-                        c.range(&key("velocity"), g.velocity[1], 1e4, "mm/s")?,
-                    ],
-                    turn: [turn[0].to_radians(), turn[1].to_radians()],
-                    force: [
-                        c.range(&key("force"), g.force[0], 1e4, "N")?,
-                        c.range(&key("force"), g.force[1], 1e4, "N")?,
-                    ],
-                    torque: c.range(&key("torque"), g.torque, 1e7, "N mm")?,
-                    comply: g.comply,
-                    target: match g.target {
-                        Some(t) => Some([
-                            c.range(&key("target"), t[0], 1e5, "mm")?,
-                            c.range(&key("target"), t[1], 1e5, "mm")?,
-                        ]),
-                        None => None,
-                    },
-                    target_gain: c.non_negative(&key("target_gain"), g.target_gain, 1e4, "1/s")?,
-                });
+                segments.push(segment(&c, &format!("strategy[{k}].segment[{j}]"), g)?);
             }
             strategies.push(Strategy {
                 name: s.name.clone(),
@@ -447,7 +465,28 @@ impl Motions {
         if spec.goal.is_empty() {
             return Err(c.err("goal", "is empty; at least one state number is required"));
         }
+        let plan = match &spec.plan {
+            None => None,
+            Some(p) => Some(Plan {
+                time_limit: c.positive("plan.time_limit", p.time_limit, 600.0, "s")?,
+                hold: c.positive("plan.hold", p.hold, 60.0, "s")?,
+                force_limit: c.positive("plan.force_limit", p.force_limit, 1e5, "N")?,
+                start: segment(&c, "plan.start", &p.start)?,
+                states: p
+                    .states
+                    .iter()
+                    .enumerate()
+                    .map(|(k, st)| {
+                        Ok((
+                            st.number,
+                            segment(&c, &format!("plan.state[{k}]"), &st.command)?,
+                        ))
+                    })
+                    .collect::<Result<_, MotionsError>>()?,
+            }),
+        };
         Ok(Motions {
+            plan,
             tasks,
             goal: spec.goal,
             engine,
@@ -456,4 +495,36 @@ impl Motions {
             strategies,
         })
     }
+}
+
+/// Validate one segment (`key` names it in messages).
+fn segment(c: &Check, key: &str, g: &SegmentSpec) -> Result<Segment, MotionsError> {
+    let key = |f: &str| format!("{key}.{f}");
+    let duration = c.range(&key("duration"), g.duration, 60.0, "s")?;
+    if duration[0] <= 0.0 {
+        return Err(c.err(&key("duration"), "must be positive, in s"));
+    }
+    let turn = c.range(&key("turn_deg"), g.turn_deg, 360.0, "deg/s")?;
+    Ok(Segment {
+        duration,
+        velocity: [
+            c.range(&key("velocity"), g.velocity[0], 1e4, "mm/s")?,
+            c.range(&key("velocity"), g.velocity[1], 1e4, "mm/s")?,
+        ],
+        turn: [turn[0].to_radians(), turn[1].to_radians()],
+        force: [
+            c.range(&key("force"), g.force[0], 1e4, "N")?,
+            c.range(&key("force"), g.force[1], 1e4, "N")?,
+        ],
+        torque: c.range(&key("torque"), g.torque, 1e7, "N mm")?,
+        comply: g.comply,
+        target: match g.target {
+            Some(t) => Some([
+                c.range(&key("target"), t[0], 1e5, "mm")?,
+                c.range(&key("target"), t[1], 1e5, "mm")?,
+            ]),
+            None => None,
+        },
+        target_gain: c.non_negative(&key("target_gain"), g.target_gain, 1e4, "1/s")?,
+    })
 }

@@ -65,6 +65,8 @@ pub struct Artifacts {
     pub mixed_net: NetEstimator,
     /// The analytical estimator with the unbalanced-wrench bounds.
     pub bounded: AnalyticEstimator,
+    /// The motions file.
+    pub motions: Motions,
 }
 
 /// The engine section for `task` with its motions file `file`.
@@ -262,6 +264,7 @@ pub fn engine(
             test: test_eps,
             mixed_net,
             bounded,
+            motions: motions.clone(),
         },
     ))
 }

@@ -392,6 +392,7 @@ pub fn run(
                 &artifacts,
                 &paper_net.net.estimator,
                 derive_seed(spec.seed, seeds::ENGINE + 20),
+                plan.quick,
             )?;
             (Some(results), Some(tracked))
         }

@@ -14,6 +14,7 @@
 use super::HarnessError;
 use super::engine::Artifacts;
 use contact_eval::HybridEstimator;
+use contact_eval::closed_loop::{Decider, Insertion, LoopSummary, insert};
 use contact_eval::results::{TrackRow, TrackingResults};
 use contact_model::{Command, Estimator, LabelledSample, StateIndex, Task};
 use contact_nn::NetEstimator;
@@ -24,6 +25,8 @@ use contact_track::{
     HmmFilter, LabelledRun, Observer, SnapshotTracker, Tracker, Transitions, calibrate,
     command_class, filter::argmax,
 };
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use std::time::Instant;
 
@@ -103,6 +106,7 @@ pub fn tracking(
     art: &Artifacts,
     paper: &NetEstimator,
     seed: u64,
+    quick: bool,
 ) -> Result<TrackingResults, HarnessError> {
     let n = task.states().len();
     let steps = |eps: &[Episode]| -> Vec<LabelledSample> {
@@ -246,7 +250,57 @@ pub fn tracking(
         t.sort_by(f64::total_cmp);
         t[t.len() / 2]
     });
+    // the closed loop: the same insertions (stream k of the seed) for each
+    // decider
+    let count = if quick { 100 } else { 300 };
+    let motions = &art.motions;
+    let loop_seed = seed.wrapping_add(1000);
+    let run_loop = |make: &(dyn Fn() -> Option<Box<dyn Tracker>> + Sync)| -> Result<Vec<Insertion>, HarnessError> {
+        (0..count)
+            .into_par_iter()
+            .map(|k| {
+                let mut rng = ChaCha8Rng::seed_from_u64(loop_seed);
+                rng.set_stream(k as u64);
+                let mut tracker = make();
+                let decider = match tracker.as_deref_mut() {
+                    Some(t) => Decider::Tracker(t),
+                    None => Decider::Oracle,
+                };
+                insert(task, motions, decider, &mut rng).map_err(|e| HarnessError::Engine(e.to_string()))
+            })
+            .collect()
+    };
+    let mut closed_loop = Vec::new();
+    if motions.plan.is_some() {
+        let deciders: [(&str, &(dyn Fn() -> Option<Box<dyn Tracker>> + Sync)); 6] = [
+            ("oracle (the true state)", &|| None),
+            ("filter", &|| {
+                Some(Box::new(HmmFilter::new(
+                    trans.clone(),
+                    observer(),
+                    true,
+                    "filter",
+                )))
+            }),
+            ("net (modern, every step of the motions)", &|| {
+                Some(Box::new(SnapshotTracker::new(net.clone(), n)))
+            }),
+            ("hybrid (the same modern net)", &|| {
+                Some(Box::new(SnapshotTracker::new(hybrid.clone(), n)))
+            }),
+            ("net (paper, snapshots)", &|| {
+                Some(Box::new(SnapshotTracker::new(paper.clone(), n)))
+            }),
+            ("analytical (single answers)", &|| {
+                Some(Box::new(SnapshotTracker::new(analytic.clone(), n)))
+            }),
+        ];
+        for (name, make) in deciders {
+            closed_loop.push(LoopSummary::of(name, &run_loop(make)?));
+        }
+    }
     Ok(TrackingResults {
+        closed_loop,
         net_train_samples: train.len(),
         temperature,
         lag: LAG,

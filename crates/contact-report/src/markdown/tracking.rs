@@ -46,5 +46,36 @@ pub(super) fn write_tracking(o: &mut String, r: &Results) -> std::fmt::Result {
          one motion's steps; `cargo bench -p contact-track --bench filter` for the filter alone).\n",
         t.filter_step_s * 1e6
     )?;
+    if t.closed_loop.is_empty() {
+        return Ok(());
+    }
+    writeln!(o, "### Closing the loop\n")?;
+    writeln!(
+        o,
+        "The motions file's fine-motion plan (`[plan]`: for each state the command that makes progress to the \
+         goal) run in the engine with each estimator in the loop, and an oracle that knows the true state; \
+         the same insertions (starts, deviations, commands) for every decider. Success: the goal state held \
+         for the plan's hold time within its time limit.\n"
+    )?;
+    writeln!(
+        o,
+        "| decider | insertions | success | mean time to goal | mean peak force | force limit | contact lost | jammed |"
+    )?;
+    writeln!(o, "|---|---|---|---|---|---|---|---|")?;
+    for l in &t.closed_loop {
+        writeln!(
+            o,
+            "| {} | {} | {} | {:.2} s | {:.1} N | {} | {} | {} |",
+            l.method,
+            l.insertions,
+            pct(l.success_rate),
+            l.mean_time_to_goal,
+            l.mean_peak_force,
+            l.force_limit,
+            l.contact_lost,
+            l.jammed
+        )?;
+    }
+    writeln!(o)?;
     Ok(())
 }

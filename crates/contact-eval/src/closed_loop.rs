@@ -1,0 +1,184 @@
+//! The assembly steered by an estimate: the motions file's fine-motion plan
+//! gives, for the state the estimator in the loop believes, the command
+//! that makes progress to the goal; the engine runs it; every millisecond
+//! the tracker sees the last step's sensed sample and command and picks the
+//! next command.
+//!
+//! Success: the true state is a goal state for the plan's `hold` within its
+//! `time_limit`. Failures: a sensed force above `force_limit` (aborted at
+//! once), or at the time limit the part in free space (contact lost) or in
+//! another state (jammed).
+
+use contact_model::{StateIndex, Task};
+use contact_physics::episode::{Control, draw_segment, drive, setup};
+use contact_physics::{EpisodeError, Motions};
+use contact_track::Tracker;
+use rand::Rng;
+use serde::{Deserialize, Serialize};
+
+/// How an insertion ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Ending {
+    /// The goal held.
+    Success,
+    /// A sensed force passed the limit.
+    ForceLimit,
+    /// Time ran out with the part in free space.
+    ContactLost,
+    /// Time ran out with the part in a state other than the goal.
+    Jammed,
+}
+
+/// One insertion.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Insertion {
+    /// How it ended.
+    pub ending: Ending,
+    /// Time to success (the start of the hold), s.
+    pub time_to_goal: Option<f64>,
+    /// Largest sensed force magnitude, N.
+    pub peak_force: f64,
+}
+
+/// Who decides the state in the loop.
+pub enum Decider<'a> {
+    /// The true state (the engine's label): the best any estimator can do.
+    Oracle,
+    /// A tracker (any estimator through [`contact_track::SnapshotTracker`]).
+    Tracker(&'a mut dyn Tracker),
+}
+
+/// Run one insertion of `task` with the plan of `motions`; `rng` draws the
+/// deviations, the start and the plan's commands (in that order), so the
+/// same stream gives every decider the same task.
+pub fn insert(
+    task: &Task,
+    motions: &Motions,
+    mut decider: Decider,
+    rng: &mut (impl Rng + ?Sized),
+) -> Result<Insertion, EpisodeError> {
+    let plan = motions.plan.as_ref().ok_or(EpisodeError::NoPlan)?;
+    let (dev, geom, start) = setup(task, motions, rng)?;
+    let states = task.states();
+    let start_control = draw_segment(rng, &plan.start);
+    let mut by_state: Vec<Option<Control>> = vec![None; states.len()];
+    for (number, seg) in &plan.states {
+        if let Some(i) = states.index_of_number(*number) {
+            by_state[i.0] = Some(draw_segment(rng, seg));
+        }
+    }
+    let goal: Vec<StateIndex> = motions
+        .goal
+        .iter()
+        .filter_map(|g| states.index_of_number(*g))
+        .collect();
+    let hold = (plan.hold * 1000.0).round().max(1.0) as usize;
+    let max_steps = (plan.time_limit * 1000.0).round() as usize;
+    let n = states.len();
+    let mut post = vec![0.0; n];
+    let mut current = start_control;
+    let mut held = 0usize;
+    let mut success_at: Option<usize> = None;
+    let mut peak: f64 = 0.0;
+    let mut aborted = false;
+    if let Decider::Tracker(t) = &mut decider {
+        t.reset();
+    }
+    let steps = drive(
+        task,
+        motions,
+        &dev,
+        &geom,
+        &start,
+        max_steps,
+        rng,
+        |t, last| {
+            if let Some(s) = last {
+                peak = peak.max((s.sensed.fx * s.sensed.fx + s.sensed.fy * s.sensed.fy).sqrt());
+                if peak > plan.force_limit {
+                    aborted = true;
+                    return None;
+                }
+                if s.state.is_some_and(|st| goal.contains(&st)) {
+                    held += 1;
+                    if held >= hold {
+                        success_at = Some(t - held);
+                        return None;
+                    }
+                } else {
+                    held = 0;
+                }
+                let decision = match &mut decider {
+                    Decider::Oracle => s.state,
+                    Decider::Tracker(tr) => tr
+                        .step(&s.sensed, Some(&s.command), &mut post)
+                        .ok()
+                        .flatten(),
+                };
+                if let Some(c) = decision.and_then(|d| by_state[d.0]) {
+                    current = c;
+                }
+            }
+            Some(current)
+        },
+    )?;
+    let ending = if success_at.is_some() {
+        Ending::Success
+    } else if aborted {
+        Ending::ForceLimit
+    } else if steps.last().is_some_and(|s| s.contacts.is_empty()) {
+        Ending::ContactLost
+    } else {
+        Ending::Jammed
+    };
+    Ok(Insertion {
+        ending,
+        time_to_goal: success_at.map(|k| k as f64 * 1e-3),
+        peak_force: peak,
+    })
+}
+
+/// Insertions of one decider, summed.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct LoopSummary {
+    /// The decider.
+    pub method: String,
+    /// Insertions.
+    pub insertions: usize,
+    /// Share that succeeded.
+    pub success_rate: f64,
+    /// Mean time to the goal of the successes, s.
+    pub mean_time_to_goal: f64,
+    /// Mean of the peak sensed force, N.
+    pub mean_peak_force: f64,
+    /// Endings: force limit, contact lost, jammed.
+    pub force_limit: usize,
+    /// Time ran out in free space.
+    pub contact_lost: usize,
+    /// Time ran out in another state.
+    pub jammed: usize,
+}
+
+impl LoopSummary {
+    /// Sum `runs` of `method`.
+    pub fn of(method: &str, runs: &[Insertion]) -> LoopSummary {
+        let n = runs.len().max(1) as f64;
+        let ok: Vec<f64> = runs.iter().filter_map(|r| r.time_to_goal).collect();
+        LoopSummary {
+            method: method.to_string(),
+            insertions: runs.len(),
+            success_rate: ok.len() as f64 / n,
+            mean_time_to_goal: ok.iter().sum::<f64>() / ok.len().max(1) as f64,
+            mean_peak_force: runs.iter().map(|r| r.peak_force).sum::<f64>() / n,
+            force_limit: runs
+                .iter()
+                .filter(|r| r.ending == Ending::ForceLimit)
+                .count(),
+            contact_lost: runs
+                .iter()
+                .filter(|r| r.ending == Ending::ContactLost)
+                .count(),
+            jammed: runs.iter().filter(|r| r.ending == Ending::Jammed).count(),
+        }
+    }
+}
