@@ -34,6 +34,9 @@ use std::time::Instant;
 const DWELL_PRIOR: f64 = 200.0;
 /// Pseudo-counts of the command-free row in each command class's row.
 const BACKOFF: f64 = 20.0;
+/// Makes a fresh tracker for one insertion (`None`: the oracle).
+type MakeDecider = dyn Fn() -> Option<Box<dyn Tracker>> + Sync;
+
 /// One motion's likelihoods (`steps * n`) and command classes.
 type Likelihoods = (Vec<f64>, Vec<usize>);
 
@@ -255,7 +258,7 @@ pub fn tracking(
     let count = if quick { 100 } else { 300 };
     let motions = &art.motions;
     let loop_seed = seed.wrapping_add(1000);
-    let run_loop = |make: &(dyn Fn() -> Option<Box<dyn Tracker>> + Sync)| -> Result<Vec<Insertion>, HarnessError> {
+    let run_loop = |make: &MakeDecider| -> Result<Vec<Insertion>, HarnessError> {
         (0..count)
             .into_par_iter()
             .map(|k| {
@@ -266,13 +269,14 @@ pub fn tracking(
                     Some(t) => Decider::Tracker(t),
                     None => Decider::Oracle,
                 };
-                insert(task, motions, decider, &mut rng).map_err(|e| HarnessError::Engine(e.to_string()))
+                insert(task, motions, decider, &mut rng)
+                    .map_err(|e| HarnessError::Engine(e.to_string()))
             })
             .collect()
     };
     let mut closed_loop = Vec::new();
     if motions.plan.is_some() {
-        let deciders: [(&str, &(dyn Fn() -> Option<Box<dyn Tracker>> + Sync)); 6] = [
+        let deciders: [(&str, &MakeDecider); 6] = [
             ("oracle (the true state)", &|| None),
             ("filter", &|| {
                 Some(Box::new(HmmFilter::new(
