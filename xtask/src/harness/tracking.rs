@@ -35,7 +35,7 @@ const DWELL_PRIOR: f64 = 200.0;
 /// Pseudo-counts of the command-free row in each command class's row.
 const BACKOFF: f64 = 20.0;
 /// Makes a fresh tracker for one insertion (`None`: the oracle).
-type MakeDecider = dyn Fn() -> Option<Box<dyn Tracker>> + Sync;
+type MakeDecider<'a> = dyn Fn() -> Option<Box<dyn Tracker + 'a>> + Sync + 'a;
 
 /// One motion's likelihoods (`steps * n`) and command classes.
 type Likelihoods = (Vec<f64>, Vec<usize>);
@@ -258,7 +258,7 @@ pub fn tracking(
     let count = if quick { 100 } else { 300 };
     let motions = &art.motions;
     let loop_seed = seed.wrapping_add(1000);
-    let run_loop = |make: &MakeDecider| -> Result<Vec<Insertion>, HarnessError> {
+    let run_loop = |make: &MakeDecider<'_>| -> Result<Vec<Insertion>, HarnessError> {
         (0..count)
             .into_par_iter()
             .map(|k| {
@@ -276,7 +276,7 @@ pub fn tracking(
     };
     let mut closed_loop = Vec::new();
     if motions.plan.is_some() {
-        let deciders: [(&str, &MakeDecider); 6] = [
+        let deciders: [(&str, &MakeDecider<'_>); 6] = [
             ("oracle (the true state)", &|| None),
             ("filter", &|| {
                 Some(Box::new(HmmFilter::new(
