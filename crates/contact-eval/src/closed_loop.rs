@@ -38,6 +38,8 @@ pub struct Insertion {
     pub time_to_goal: Option<f64>,
     /// Largest sensed force magnitude, N.
     pub peak_force: f64,
+    /// The true state of the last step (its number), if it had one.
+    pub last_state: Option<u32>,
 }
 
 /// Who decides the state in the loop.
@@ -135,6 +137,10 @@ pub fn insert(
         ending,
         time_to_goal: success_at.map(|k| k as f64 * 1e-3),
         peak_force: peak,
+        last_state: steps
+            .last()
+            .and_then(|s| s.state)
+            .map(|i| states.get(i).number),
     })
 }
 
@@ -157,6 +163,8 @@ pub struct LoopSummary {
     pub contact_lost: usize,
     /// Time ran out in another state.
     pub jammed: usize,
+    /// The jams by the state they ended in: `(state number, count)`.
+    pub jammed_in: Vec<(u32, usize)>,
 }
 
 impl LoopSummary {
@@ -179,6 +187,15 @@ impl LoopSummary {
                 .filter(|r| r.ending == Ending::ContactLost)
                 .count(),
             jammed: runs.iter().filter(|r| r.ending == Ending::Jammed).count(),
+            jammed_in: {
+                let mut m = std::collections::BTreeMap::new();
+                for r in runs.iter().filter(|r| r.ending == Ending::Jammed) {
+                    if let Some(s) = r.last_state {
+                        *m.entry(s).or_insert(0) += 1;
+                    }
+                }
+                m.into_iter().collect()
+            },
         }
     }
 }
