@@ -185,6 +185,13 @@ fn widened(region: &SamplingRegion, delta: f64, dphi: f64) -> SamplingRegion {
 /// The deviation geometries of the search: the uniform draws first, then
 /// the extreme ones (half each).
 fn deviation_geometries(scene: &Scene, u: &Uncertainty) -> Vec<Geometry> {
+    // the wrench the contacts leave unbalanced is no geometry: leave it out
+    // of the draws, so that it changes neither the search nor the states
+    let u = &Uncertainty {
+        unbalanced_force: nalgebra::Vector2::zeros(),
+        unbalanced_torque: 0.0,
+        ..u.clone()
+    };
     let mut rng = ChaCha8Rng::seed_from_u64(DERIVATION_SEED);
     let n = scene.part.len();
     let draws: Vec<Deviations> = (0..DEVIATION_DRAWS)

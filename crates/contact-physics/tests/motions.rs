@@ -159,3 +159,19 @@ fn every_shipped_motions_file_serves_its_tasks() {
         }
     }
 }
+
+/// The unbalanced-wrench bounds change no task's states (the derivation's
+/// search draws no wrench).
+#[test]
+fn the_quasi_static_task_keeps_every_shipped_tasks_states() {
+    for (motions, t) in [
+        ("block-corner", "block-corner"),
+        ("peg-in-hole", "peg-in-hole"),
+        ("block-step", "block-step"),
+    ] {
+        let m = Motions::from_toml_str(&data(&format!("motions/{motions}.toml")), motions).unwrap();
+        let task = Task::from_toml_str(&data(&format!("tasks/{t}.toml")), t).unwrap();
+        let q = contact_physics::quasi_static_task(&task, &m).unwrap();
+        assert_eq!(q.states(), task.states(), "{t}");
+    }
+}
