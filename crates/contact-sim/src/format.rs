@@ -412,26 +412,7 @@ impl<'t, R: Read> SampleReader<'t, R> {
         }
         let mut values = [0.0; 6];
         for (k, &col) in self.columns.iter().enumerate() {
-            let (column, unit) = (FIELDS[k], UNITS[k]);
-            let text = std::str::from_utf8(&r[col]).map_err(|_| FormatError::Csv {
-                line,
-                message: format!("column `{column}` is not UTF-8 text"),
-            })?;
-            let v: f64 = text.parse().map_err(|_| FormatError::NotANumber {
-                line,
-                column,
-                value: text.to_string(),
-                unit,
-            })?;
-            if !v.is_finite() {
-                return Err(FormatError::NotFinite {
-                    line,
-                    column,
-                    value: v,
-                    unit,
-                });
-            }
-            values[k] = v;
+            values[k] = self.number(col, FIELDS[k], UNITS[k])?;
         }
         let state = match self.state_column {
             None => None,
