@@ -553,17 +553,7 @@ estimator_methods!(PyNet, core, false, {
     /// ``ValueError`` with the command line's message.
     #[staticmethod]
     fn load(py: Python<'_>, task: Bound<'_, PyTask>, path: &Bound<'_, PyAny>) -> PyResult<PyNet> {
-        let name: String = py
-            .import("os")?
-            .call_method1("fspath", (path,))?
-            .str()?
-            .extract()?;
-        let bytes: Vec<u8> = py
-            .import("pathlib")?
-            .getattr("Path")?
-            .call1((path,))?
-            .call_method0("read_bytes")?
-            .extract()?;
+        let (name, bytes) = crate::input::read_path(py, path)?;
         let t = task.get();
         let net = net_for(&t.task, &bytes, &format!("{name}: "))?;
         Ok(PyNet {

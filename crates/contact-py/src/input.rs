@@ -223,3 +223,21 @@ pub fn count(v: i128, what: &str, min: usize, max: usize) -> PyResult<usize> {
             ))
         })
 }
+
+/// A file's name as given (`os.fspath`) and its bytes, read through
+/// Python's own I/O (`pathlib.Path.read_bytes`: a file that cannot be read
+/// raises Python's `OSError`), so the crate itself opens no file.
+pub(crate) fn read_path(py: Python<'_>, path: &Bound<'_, PyAny>) -> PyResult<(String, Vec<u8>)> {
+    let name: String = py
+        .import("os")?
+        .call_method1("fspath", (path,))?
+        .str()?
+        .extract()?;
+    let bytes: Vec<u8> = py
+        .import("pathlib")?
+        .getattr("Path")?
+        .call1((path,))?
+        .call_method0("read_bytes")?
+        .extract()?;
+    Ok((name, bytes))
+}

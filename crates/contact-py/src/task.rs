@@ -80,17 +80,7 @@ impl PyTask {
     /// file that cannot be read raises Python's own ``OSError``.
     #[staticmethod]
     fn from_file(py: Python<'_>, path: &Bound<'_, PyAny>) -> PyResult<PyTask> {
-        let name: String = py
-            .import("os")?
-            .call_method1("fspath", (path,))?
-            .str()?
-            .extract()?;
-        let bytes: Vec<u8> = py
-            .import("pathlib")?
-            .getattr("Path")?
-            .call1((path,))?
-            .call_method0("read_bytes")?
-            .extract()?;
+        let (name, bytes) = crate::input::read_path(py, path)?;
         let text = String::from_utf8(bytes).map_err(|e| {
             PyValueError::new_err(format!("{name}: the file is not UTF-8 text: {e}"))
         })?;
