@@ -56,6 +56,24 @@ pub trait Estimator {
     /// error, never a guess.
     fn estimate(&self, sample: &SensedSample) -> Result<Estimate, EstimateError>;
 
+    /// [`Estimator::estimate`] of each of many samples, into `out` (one per
+    /// sample, in order): the same answers as one at a time, bit for bit.
+    /// Estimators override it where a batch is faster (SIMD across
+    /// samples, shared set-up); the default is the loop.
+    ///
+    /// # Panics
+    /// If `out` and `samples` differ in length (a programming error).
+    fn estimate_batch(
+        &self,
+        samples: &[SensedSample],
+        out: &mut [Result<Estimate, EstimateError>],
+    ) {
+        assert_eq!(samples.len(), out.len(), "one output per sample");
+        for (s, o) in samples.iter().zip(out.iter_mut()) {
+            *o = self.estimate(s);
+        }
+    }
+
     /// The states compatible with the configuration alone, for an
     /// estimator with such a stage (the analytical method and what builds
     /// on it); `None` for the others, which have nothing honest to say.

@@ -557,30 +557,6 @@ impl NetEstimator {
         }
     }
 
-    /// [`Estimator::estimate`] of each of many samples, into `out` (one per
-    /// sample), through [`NetEstimator::decide_batch`]: the same answers as
-    /// one at a time.
-    ///
-    /// # Panics
-    /// If `out` and `samples` differ in length (a programming error).
-    pub fn estimate_batch(
-        &self,
-        samples: &[SensedSample],
-        out: &mut [Result<Estimate, EstimateError>],
-    ) {
-        assert_eq!(samples.len(), out.len(), "one output per sample");
-        const CHUNK: usize = 64;
-        let mut d: [Result<StateIndex, EstimateError>; CHUNK] =
-            std::array::from_fn(|_| Ok(StateIndex(0)));
-        for (ss, os) in samples.chunks(CHUNK).zip(out.chunks_mut(CHUNK)) {
-            let d = &mut d[..ss.len()];
-            self.decide_batch(ss, d);
-            for (o, r) in os.iter_mut().zip(d.iter()) {
-                *o = r.clone().map(Estimate::single);
-            }
-        }
-    }
-
     /// Decisions for many samples (`None` for a non-finite one).
     pub fn decide_all(&self, samples: &[LabelledSample]) -> Vec<Option<StateIndex>> {
         samples
@@ -597,6 +573,30 @@ impl Estimator for NetEstimator {
 
     fn estimate(&self, sample: &SensedSample) -> Result<Estimate, EstimateError> {
         self.decide(sample).map(Estimate::single)
+    }
+
+    /// [`Estimator::estimate`] of each of many samples, into `out` (one per
+    /// sample), through [`NetEstimator::decide_batch`]: the same answers as
+    /// one at a time.
+    ///
+    /// # Panics
+    /// If `out` and `samples` differ in length (a programming error).
+    fn estimate_batch(
+        &self,
+        samples: &[SensedSample],
+        out: &mut [Result<Estimate, EstimateError>],
+    ) {
+        assert_eq!(samples.len(), out.len(), "one output per sample");
+        const CHUNK: usize = 64;
+        let mut d: [Result<StateIndex, EstimateError>; CHUNK] =
+            std::array::from_fn(|_| Ok(StateIndex(0)));
+        for (ss, os) in samples.chunks(CHUNK).zip(out.chunks_mut(CHUNK)) {
+            let d = &mut d[..ss.len()];
+            self.decide_batch(ss, d);
+            for (o, r) in os.iter_mut().zip(d.iter()) {
+                *o = r.clone().map(Estimate::single);
+            }
+        }
     }
 }
 
