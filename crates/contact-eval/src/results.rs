@@ -81,6 +81,27 @@ pub struct TrackingResults {
     /// motions file's plan, from the same starts.
     #[serde(default)]
     pub closed_loop: Vec<crate::closed_loop::LoopSummary>,
+    /// One held-out motion as the trackers saw it (the report's figure).
+    #[serde(default)]
+    pub example: Option<TrackTrace>,
+}
+
+/// One held-out motion as the trackers saw it: the true state, each
+/// method's decision and the filter's posterior, every `stride` steps.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct TrackTrace {
+    /// The strategy that drove the motion.
+    pub strategy: String,
+    /// Time of each kept step, s.
+    pub t: Vec<f64>,
+    /// The true state's number per kept step (`None`: not a state).
+    pub truth: Vec<Option<u32>>,
+    /// Each method's decided state number per kept step.
+    pub decisions: Vec<(String, Vec<Option<u32>>)>,
+    /// The state numbers, in the order of the posterior's rows.
+    pub states: Vec<u32>,
+    /// The filter's posterior: one row per state, one value per kept step.
+    pub posterior: Vec<Vec<f64>>,
 }
 
 /// One method along the motions.

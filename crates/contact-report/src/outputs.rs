@@ -16,6 +16,10 @@ pub mod files {
     pub const RESULTS: &str = "results.json";
     /// One motion in the physics engine: path, wrench, true state.
     pub const ENGINE_EPISODE: &str = "engine-episode.svg";
+    /// One held-out motion as the trackers saw it.
+    pub const TRACKING_EPISODE: &str = "tracking-episode.svg";
+    /// The closed loop's outcomes per decider.
+    pub const CLOSED_LOOP: &str = "closed-loop.svg";
     /// Figure 6: contiguity, the paper's and our confusion matrices.
     pub const FIGURE6: &str = "figure6.svg";
     /// The paper's and our confusion matrices side by side (README).
@@ -240,6 +244,17 @@ impl Outputs {
                 files::ENGINE_EPISODE,
                 crate::figures::episode_figure(&e.example)?,
             );
+        }
+        if let Some(t) = &r.tracking {
+            if let Some(e) = &t.example {
+                push(files::TRACKING_EPISODE, crate::figures::tracking_figure(e)?);
+            }
+            if !t.closed_loop.is_empty() {
+                push(
+                    files::CLOSED_LOOP,
+                    crate::figures::closed_loop_chart(&t.closed_loop)?,
+                );
+            }
         }
         if r.task.contiguity_matches_paper {
             push(

@@ -8,6 +8,13 @@
 //! `alpha_t(b) ∝ L_t(b) * sum_a alpha_t-1(a) P_c(a, b)`, with the
 //! likelihood `L_t(s) = mask_t(s) * (p_t(s)^(1/T) / prior(s))`.
 //!
+//! Optionally ([`HmmFilter::with_wrench_window`]) the scorer sees the
+//! sensed wrench averaged over the last `k` steps (the configuration of
+//! the latest): independent sensor noise shrinks by `sqrt(k)`, at the cost
+//! of `(k - 1) / 2` steps of lag when a contact forms. The mask always
+//! tests the latest sample as sensed, so its soundness is the snapshot
+//! method's.
+//!
 //! Fallbacks (never a crash or a NaN): a state the analytical method rules
 //! out gets zero, but when it rules out every state (the data contradicts
 //! the model entirely) the mask is dropped for that step; when the
@@ -53,7 +60,18 @@ impl<S: Scorer, E: Estimator> Observer<S, E> {
     /// normalized to a distribution over samples; summing to 1 over
     /// states).
     pub fn likelihood(&self, sample: &SensedSample, out: &mut [f64]) -> Result<(), EstimateError> {
-        self.scorer.scores(sample, out)?;
+        self.likelihood_of(sample, sample, out)
+    }
+
+    /// [`Observer::likelihood`] with the scorer shown `scored` and the
+    /// mask testing `sensed` (the filter's wrench window).
+    pub fn likelihood_of(
+        &self,
+        scored: &SensedSample,
+        sensed: &SensedSample,
+        out: &mut [f64],
+    ) -> Result<(), EstimateError> {
+        self.scorer.scores(scored, out)?;
         if self.inv_temperature == 1.0 {
             for (o, q) in out.iter_mut().zip(&self.prior) {
                 *o = o.max(P_FLOOR) / q.max(P_FLOOR);
@@ -64,7 +82,7 @@ impl<S: Scorer, E: Estimator> Observer<S, E> {
             }
         }
         if let Some(m) = &self.mask {
-            let c = m.estimate(sample)?.candidates;
+            let c = m.estimate(sensed)?.candidates;
             if !c.is_empty() {
                 for (s, o) in out.iter_mut().enumerate() {
                     if !c.contains(StateIndex(s)) {
@@ -111,6 +129,50 @@ pub struct HmmFilter<S, E> {
     started: bool,
     use_commands: bool,
     name: String,
+    window: WrenchWindow,
+}
+
+/// The last `k` sensed wrenches (a ring), for the scorer's averaged
+/// wrench.
+#[derive(Clone, Debug, Default)]
+struct WrenchWindow {
+    k: usize,
+    ring: Vec<[f64; 3]>,
+    next: usize,
+}
+
+impl WrenchWindow {
+    /// Push the sample's wrench; the sample with the window's mean wrench.
+    fn push(&mut self, s: &SensedSample) -> SensedSample {
+        if self.k <= 1 {
+            return *s;
+        }
+        let w = [s.fx, s.fy, s.tau];
+        if self.ring.len() < self.k {
+            self.ring.push(w);
+        } else {
+            self.ring[self.next] = w;
+            self.next = (self.next + 1) % self.k;
+        }
+        let m = self.ring.len() as f64;
+        let mut sum = [0.0; 3];
+        for r in &self.ring {
+            for (a, b) in sum.iter_mut().zip(r) {
+                *a += b;
+            }
+        }
+        SensedSample {
+            fx: sum[0] / m,
+            fy: sum[1] / m,
+            tau: sum[2] / m,
+            ..*s
+        }
+    }
+
+    fn clear(&mut self) {
+        self.ring.clear();
+        self.next = 0;
+    }
 }
 
 impl<S: Scorer, E: Estimator> HmmFilter<S, E> {
@@ -127,7 +189,18 @@ impl<S: Scorer, E: Estimator> HmmFilter<S, E> {
             started: false,
             use_commands,
             name: name.to_string(),
+            window: WrenchWindow::default(),
         }
+    }
+
+    /// Show the scorer the wrench averaged over the last `k` steps (`k`
+    /// of 0 or 1: the latest only); see the module docs.
+    pub fn with_wrench_window(mut self, k: usize) -> Self {
+        self.window = WrenchWindow {
+            k,
+            ..Default::default()
+        };
+        self
     }
 
     /// The last step's likelihood (for smoothing offline).
@@ -163,6 +236,7 @@ impl<S: Scorer, E: Estimator> Tracker for HmmFilter<S, E> {
         let n = self.alpha.len();
         self.alpha.iter_mut().for_each(|a| *a = 1.0 / n as f64);
         self.started = false;
+        self.window.clear();
     }
 
     fn step(
@@ -172,7 +246,17 @@ impl<S: Scorer, E: Estimator> Tracker for HmmFilter<S, E> {
         posterior: &mut [f64],
     ) -> Result<Option<StateIndex>, EstimateError> {
         let n = self.alpha.len();
-        self.obs.likelihood(sample, &mut self.lik)?;
+        if let Some((field, value)) = sample
+            .to_array()
+            .into_iter()
+            .zip(contact_model::sample::FIELDS)
+            .find_map(|(v, f)| (!v.is_finite()).then_some((f, v)))
+        {
+            // a non-finite value must not enter the window
+            return Err(EstimateError::NotFinite { field, value });
+        }
+        let scored = self.window.push(sample);
+        self.obs.likelihood_of(&scored, sample, &mut self.lik)?;
         if self.started {
             let p = self.trans.matrix(self.class_of(command));
             posterior.iter_mut().for_each(|v| *v = 0.0);
@@ -198,5 +282,79 @@ impl<S: Scorer, E: Estimator> Tracker for HmmFilter<S, E> {
         }
         self.alpha.copy_from_slice(posterior);
         Ok(Some(StateIndex(argmax(posterior))))
+    }
+}
+
+#[cfg(test)]
+mod window_tests {
+    use super::*;
+    use contact_model::{Estimate, StateSet};
+    use std::cell::RefCell;
+
+    /// Records the wrench it is shown; uniform scores.
+    #[derive(Default)]
+    struct Seen(RefCell<Vec<f64>>);
+    impl Scorer for &Seen {
+        fn scores(&self, s: &SensedSample, out: &mut [f64]) -> Result<(), EstimateError> {
+            self.0.borrow_mut().push(s.fx);
+            out.iter_mut().for_each(|o| *o = 0.5);
+            Ok(())
+        }
+    }
+    /// Records the wrench it tests; keeps both states.
+    #[derive(Default)]
+    struct Tested(RefCell<Vec<f64>>);
+    impl Estimator for &Tested {
+        fn name(&self) -> &str {
+            "tested"
+        }
+        fn estimate(&self, s: &SensedSample) -> Result<Estimate, EstimateError> {
+            self.0.borrow_mut().push(s.fx);
+            Ok(Estimate {
+                candidates: StateSet::from_bits(0b11),
+                decision: None,
+            })
+        }
+    }
+
+    #[test]
+    fn the_scorer_sees_the_window_mean_and_the_mask_the_latest_sample() {
+        let (seen, tested) = (Seen::default(), Tested::default());
+        let path = format!(
+            "{}/../../data/tasks/block-corner.toml",
+            env!("CARGO_MANIFEST_DIR")
+        );
+        let text = std::fs::read_to_string(&path).unwrap();
+        let task = contact_model::Task::from_toml_str(&text, &path).unwrap();
+        let n = task.states().len();
+        let trans = Transitions::from_dwell(task.states(), 100.0);
+        let obs = Observer::new(&seen, Some(&tested), 1.0, vec![1.0 / n as f64; n]);
+        let mut f = HmmFilter::new(trans, obs, false, "f").with_wrench_window(3);
+        let mut post = vec![0.0; n];
+        for fx in [3.0, 6.0, 9.0, 12.0] {
+            let s = SensedSample {
+                fx,
+                ..Default::default()
+            };
+            f.step(&s, None, &mut post).unwrap();
+        }
+        assert_eq!(*seen.0.borrow(), vec![3.0, 4.5, 6.0, 9.0]);
+        assert_eq!(*tested.0.borrow(), vec![3.0, 6.0, 9.0, 12.0]);
+        // a reset empties the window; a non-finite wrench never enters it
+        f.reset();
+        let bad = SensedSample {
+            tau: f64::NAN,
+            ..Default::default()
+        };
+        assert!(matches!(
+            f.step(&bad, None, &mut post),
+            Err(EstimateError::NotFinite { field: "tau", .. })
+        ));
+        let s = SensedSample {
+            fx: 1.0,
+            ..Default::default()
+        };
+        f.step(&s, None, &mut post).unwrap();
+        assert_eq!(seen.0.borrow().last(), Some(&1.0));
     }
 }

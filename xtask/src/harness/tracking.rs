@@ -15,7 +15,7 @@ use super::HarnessError;
 use super::engine::Artifacts;
 use contact_eval::HybridEstimator;
 use contact_eval::closed_loop::{Decider, Insertion, LoopSummary, insert};
-use contact_eval::results::{TrackRow, TrackingResults};
+use contact_eval::results::{TrackRow, TrackTrace, TrackingResults};
 use contact_model::{Command, Estimator, LabelledSample, StateIndex, Task};
 use contact_nn::NetEstimator;
 use contact_physics::Episode;
@@ -45,6 +45,12 @@ const NET_SEEDS: u64 = 3;
 
 /// The fixed-lag smoother's lag, steps (ms).
 const LAG: usize = 25;
+
+/// Windows of the wrench the filter's net is shown, steps (ms).
+const WRENCH_WINDOWS: [usize; 2] = [5, 15];
+
+/// The example motion's trace keeps every this many steps.
+const TRACE_STRIDE: usize = 2;
 
 fn row(method: &str, m: &TrackMetrics) -> TrackRow {
     TrackRow {
@@ -236,6 +242,35 @@ pub fn tracking(
     }
     methods.push(row(&format!("fixed-lag smoother ({LAG} ms)"), &smoothed));
     methods.push(row("Viterbi (whole motions)", &best_path));
+    // the observation from a short window of the wrench (the net sees the
+    // mean of the last k sensed wrenches; the mask the latest sample)
+    for k in WRENCH_WINDOWS {
+        let name = format!("filter, net shown the wrench averaged over {k} ms");
+        let m = measure(
+            task,
+            test,
+            || HmmFilter::new(trans.clone(), observer(), true, &name).with_wrench_window(k),
+            true,
+        )?;
+        methods.push(row(&name, &m));
+    }
+    let example = example_trace(
+        task,
+        &art.motions,
+        test,
+        &[
+            ("analytical", &|| {
+                Box::new(SnapshotTracker::new(analytic.clone(), n)) as Box<dyn Tracker + '_>
+            }),
+            ("net", &|| Box::new(SnapshotTracker::new(net.clone(), n))),
+            ("hybrid", &|| {
+                Box::new(SnapshotTracker::new(hybrid.clone(), n))
+            }),
+            ("filter", &|| {
+                Box::new(HmmFilter::new(trans.clone(), observer(), true, "filter"))
+            }),
+        ],
+    )?;
 
     // one filter step with its observation, median over the first motion's steps
     let filter_step_s = test.first().map_or(0.0, |e| {
@@ -255,7 +290,7 @@ pub fn tracking(
     });
     // the closed loop: the same insertions (stream k of the seed) for each
     // decider
-    let count = if quick { 100 } else { 300 };
+    let count = if quick { 100 } else { 1000 };
     let motions = &art.motions;
     let loop_seed = seed.wrapping_add(1000);
     let run_loop = |make: &MakeDecider<'_>| -> Result<Vec<Insertion>, HarnessError> {
@@ -312,5 +347,75 @@ pub fn tracking(
         backoff: BACKOFF,
         methods,
         filter_step_s,
+        example,
     })
+}
+
+/// Makes a fresh tracker for the example motion.
+type MakeTracker<'a> = dyn Fn() -> Box<dyn Tracker + 'a> + 'a;
+
+/// The held-out motion with the most true state changes (the first of
+/// equal ones) as each tracker saw it; the last tracker's posterior is
+/// kept (the filter's), every [`TRACE_STRIDE`] steps.
+fn example_trace(
+    task: &Task,
+    motions: &contact_physics::Motions,
+    test: &[Episode],
+    trackers: &[(&str, &MakeTracker<'_>)],
+) -> Result<Option<TrackTrace>, HarnessError> {
+    let changes = |e: &Episode| {
+        e.steps
+            .windows(2)
+            .filter(|w| w[0].state != w[1].state)
+            .count()
+    };
+    let Some(e) = test
+        .iter()
+        .enumerate()
+        .max_by_key(|(i, e)| (changes(e), std::cmp::Reverse(*i)))
+        .map(|(_, e)| e)
+    else {
+        return Ok(None);
+    };
+    let states = task.states();
+    let n = states.len();
+    let number = |s: Option<StateIndex>| s.map(|s| states.get(s).number);
+    let keep = |k: usize| k.is_multiple_of(TRACE_STRIDE);
+    let mut trace = TrackTrace {
+        strategy: motions
+            .strategies
+            .get(e.strategy)
+            .map_or_else(|| e.strategy.to_string(), |s| s.name.clone()),
+        t: e.steps.iter().step_by(TRACE_STRIDE).map(|s| s.t).collect(),
+        truth: e
+            .steps
+            .iter()
+            .step_by(TRACE_STRIDE)
+            .map(|s| number(s.state))
+            .collect(),
+        states: states.iter().map(|(_, s)| s.number).collect(),
+        posterior: vec![Vec::new(); n],
+        decisions: Vec::new(),
+    };
+    for (name, make) in trackers {
+        let mut tr = make();
+        let mut post = vec![0.0; n];
+        let mut d = Vec::new();
+        for (k, s) in e.steps.iter().enumerate() {
+            let decided = tr.step(&s.sensed, Some(&s.command), &mut post)?;
+            if keep(k) {
+                d.push(number(decided));
+                for (row, p) in trace.posterior.iter_mut().zip(&post) {
+                    row.push(*p);
+                }
+            }
+        }
+        trace.decisions.push((name.to_string(), d));
+        // the next tracker's posterior replaces this one's: the filter's,
+        // last, is what stays
+        if trackers.last().is_some_and(|(l, _)| l != name) {
+            trace.posterior.iter_mut().for_each(Vec::clear);
+        }
+    }
+    Ok(Some(trace))
 }

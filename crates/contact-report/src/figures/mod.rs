@@ -10,6 +10,8 @@
 //! * [`lines`]: line charts: Figure 4 (misclassification per epoch), the
 //!   sweeps (mean with a spread bar), error against uncertainty size.
 //! * [`fig3`]: Figure 3, from the analytical domains.
+//! * [`tracking`]: one held-out motion as the trackers saw it, and the
+//!   closed loop's outcomes per decider.
 //! * [`atlas`]: the state atlas (the part in every derived state) and the
 //!   contiguity graph, for any task.
 
@@ -18,12 +20,14 @@ pub mod episode;
 pub mod fig3;
 pub mod heatmap;
 pub mod lines;
+pub mod tracking;
 
 pub use atlas::{contiguity_graph, state_atlas};
 pub use episode::episode_figure;
 pub use fig3::{Figure3Config, figure3};
 pub use heatmap::{confusion_pair, contiguity_heatmap, figure6};
 pub use lines::{Legend, LineChart, LineStyle, Series, line_chart};
+pub use tracking::{closed_loop_chart, tracking_figure};
 
 use crate::error::ReportError;
 use plotters::style::RGBColor;

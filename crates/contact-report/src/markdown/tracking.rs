@@ -40,6 +40,14 @@ pub(super) fn write_tracking(o: &mut String, r: &Results) -> std::fmt::Result {
             100.0 * m.noncontiguous_rate,
         )?;
     }
+    if let Some(e) = &t.example {
+        writeln!(
+            o,
+            "\n![The held-out motion with the most state changes ({}): the filter's posterior stacked over \
+             the states, each method's decision and the true state as bands (grey: no single answer, or no state)](tracking-episode.svg)",
+            e.strategy
+        )?;
+    }
     writeln!(
         o,
         "\nOne filter step with its observation (the net and the analytical test) took {:.2} us (median over \
@@ -76,6 +84,10 @@ pub(super) fn write_tracking(o: &mut String, r: &Results) -> std::fmt::Result {
             l.jammed
         )?;
     }
+    writeln!(
+        o,
+        "\n![How each decider's insertions ended: success, jammed, contact lost, force limit](closed-loop.svg)"
+    )?;
     writeln!(o)?;
     Ok(())
 }
