@@ -166,7 +166,7 @@ pub fn run(a: &Args) -> Result<(), String> {
         quick: true,
         task: None,
     };
-    let progress = Progress::new(13);
+    let progress = Progress::new(14);
     let (results, out) = reproduce::reproduce(&args, &progress).map_err(|e| e.to_string())?;
     progress.finish();
     let json = serde_json::to_value(&results).map_err(|e| e.to_string())?;

@@ -166,7 +166,7 @@ pub fn run(a: &Args) -> Result<(), Error> {
 
 /// Steps shown by the progress bar: the data sets, the harness's steps,
 /// the report.
-const STEPS: u64 = 13;
+const STEPS: u64 = 14;
 
 /// Simulate and write the data sets, run the harness, write the report,
 /// `results.json` and the figures into the output folder; returns the

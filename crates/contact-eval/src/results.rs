@@ -347,6 +347,23 @@ pub struct NetResult {
     pub small_test: ClassificationSummary,
     /// Per epoch (Figure 4).
     pub history: EpochHistory,
+    /// The same preset trained with other seeds on the same sets.
+    #[serde(default)]
+    pub seeds: Option<SeedSpread>,
+}
+
+/// A preset's spread over training seeds (the same data): the headline
+/// net's seed first.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SeedSpread {
+    /// The training seeds.
+    pub seeds: Vec<u64>,
+    /// Misclassification on the large test set (`x`: the number of seeds).
+    pub large_test: SweepPoint,
+    /// Misclassification on the paper-sized test set.
+    pub small_test: SweepPoint,
+    /// Training time of each seed, s.
+    pub training_time_s: Vec<f64>,
 }
 
 /// The analytical estimator on the large test set.

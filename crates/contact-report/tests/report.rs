@@ -81,6 +81,12 @@ fn report_puts_the_paper_beside_ours_in_every_section() {
     ] {
         assert!(md.contains(section), "missing {section}");
     }
+    // the headline gives each preset's mean and spread over the seeds
+    assert!(
+        md.contains("paper-sized test set: mean ± sd over 3 training seeds"),
+        "the seeds' headline"
+    );
+    assert!(md.contains("| - | 6.2% ± 1.0 (5.3% to 7.2%;"), "{md}");
     // one row per shipped task, with its numbers
     assert!(
         md.contains(

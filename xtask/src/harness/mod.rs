@@ -285,8 +285,23 @@ pub fn run(
         sets,
         derive_seed(spec.seed, seeds::NET_MODERN),
     )?;
-    let net_paper = nets::result(task, &paper_net, sets, &allowed)?;
-    let net_modern = nets::result(task, &modern_net, sets, &allowed)?;
+    let mut net_paper = nets::result(task, &paper_net, sets, &allowed)?;
+    let mut net_modern = nets::result(task, &modern_net, sets, &allowed)?;
+    progress.step("both presets over more training seeds");
+    net_paper.seeds = Some(nets::spread(
+        task,
+        nets::Which::Paper,
+        sets,
+        derive_seed(spec.seed, seeds::NET_PAPER),
+        &paper_net,
+    )?);
+    net_modern.seeds = Some(nets::spread(
+        task,
+        nets::Which::Modern,
+        sets,
+        derive_seed(spec.seed, seeds::NET_MODERN),
+        &modern_net,
+    )?);
 
     progress.step("hybrid estimators");
     let hybrid_est = HybridEstimator::new(analytic.clone(), paper_net.net.estimator.clone(), n)?;

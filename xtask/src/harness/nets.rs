@@ -2,7 +2,7 @@
 
 use super::{HarnessError, Sets};
 use contact_eval::metrics::{evaluate_par, ruled_out_fraction};
-use contact_eval::results::{EpochHistory, HybridResult, NetResult};
+use contact_eval::results::{EpochHistory, HybridResult, NetResult, SeedSpread, SweepPoint};
 use contact_model::{Estimator, LabelledSample, StateSet, Task};
 use contact_nn::{Preset, StopReason, TrainedNet, train_net};
 use std::time::Instant;
@@ -110,6 +110,7 @@ pub fn result(
         ruled_out: ruled_out_fraction(&decisions, allowed)?,
         large_test: large,
         small_test: small,
+        seeds: None,
         history: EpochHistory {
             epoch: recs.iter().map(|r| r.epoch).collect(),
             train: recs.iter().map(|r| r.train_misclass).collect(),
@@ -119,6 +120,54 @@ pub fn result(
                 .map(|r| r.test_misclass.unwrap_or(0.0))
                 .collect(),
         },
+    })
+}
+
+/// Seeds of the headline's spread, the headline net's included.
+pub const SPREAD_SEEDS: u64 = 5;
+
+/// The spread of `which` over [`SPREAD_SEEDS`] training seeds on the same
+/// sets: `first` is the headline net (seed `seed`), the others are trained
+/// with seeds `seed + 1, ...` (without the per-epoch test measurement).
+pub fn spread(
+    task: &Task,
+    which: Which,
+    sets: &Sets,
+    seed: u64,
+    first: &Trained,
+) -> Result<SeedSpread, HarnessError> {
+    let n = task.states().len();
+    let preset = match which {
+        Which::Paper => Preset::Paper,
+        Which::Modern => Preset::Modern,
+    };
+    let mut seeds = vec![seed];
+    let mut large = Vec::new();
+    let mut small = Vec::new();
+    let mut times = vec![first.secs];
+    let mut measure = |e: &contact_nn::NetEstimator| -> Result<(), HarnessError> {
+        large.push(
+            evaluate_par(e, &sets.large, n)?
+                .decision
+                .misclassification(),
+        );
+        small.push(evaluate_par(e, &sets.test, n)?.decision.misclassification());
+        Ok(())
+    };
+    measure(&first.net.estimator)?;
+    for k in 1..SPREAD_SEEDS {
+        let s = seed.wrapping_add(k);
+        let t = train_on(task, preset, &sets.train, Some(&sets.validation), None, s)?;
+        seeds.push(s);
+        times.push(t.secs);
+        measure(&t.net.estimator)?;
+    }
+    let k = seeds.len() as f64;
+    Ok(SeedSpread {
+        seeds,
+        large_test: SweepPoint::from_values(k, large),
+        small_test: SweepPoint::from_values(k, small),
+        training_time_s: times,
     })
 }
 

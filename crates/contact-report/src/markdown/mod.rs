@@ -59,6 +59,11 @@ pub struct FigureRef {
     pub caption: String,
 }
 
+/// `mean ± sd` of a spread, in percent.
+fn spread(p: &contact_eval::results::SweepPoint) -> String {
+    format!("{:.1}% ± {:.1}", 100.0 * p.mean, 100.0 * p.sd)
+}
+
 /// Build `report.md`. `figure3` lists the Figure 3 files the caller made
 /// (drawn from the analytical domains), in order.
 pub fn report_md(r: &Results, figure3: &[FigureRef]) -> String {
@@ -106,18 +111,50 @@ fn write_report(o: &mut String, r: &Results, figure3: &[FigureRef]) -> std::fmt:
     }
     writeln!(o, "| | paper | ours |")?;
     writeln!(o, "|---|---|---|")?;
-    writeln!(
-        o,
-        "| Net test misclassification (15 tanh hidden, paper-sized test set) | {} | {} (large test set: {}) |",
-        pct(p.test_misclassification),
-        pct(np.small_test_misclassification),
-        pct(np.misclassification)
-    )?;
-    writeln!(
-        o,
-        "| Modern-preset net misclassification | - | {} |",
-        pct(nm.misclassification)
-    )?;
+    match (&np.seeds, &nm.seeds) {
+        (Some(ps), Some(ms)) => {
+            writeln!(
+                o,
+                "| Net test misclassification (15 tanh hidden), paper-sized test set: mean ± sd over {} training seeds | {} | {} (this seed: {}) |",
+                ps.seeds.len(),
+                pct(p.test_misclassification),
+                spread(&ps.small_test),
+                pct(np.small_test_misclassification),
+            )?;
+            writeln!(
+                o,
+                "| The same, large test set (range over the seeds) | - | {} ({} to {}; this seed: {}) |",
+                spread(&ps.large_test),
+                pct(ps.large_test.min),
+                pct(ps.large_test.max),
+                pct(np.misclassification)
+            )?;
+            writeln!(
+                o,
+                "| Modern-preset net, large test set, over {} seeds | - | {} ({} to {}; this seed: {}; paper-sized: {}) |",
+                ms.seeds.len(),
+                spread(&ms.large_test),
+                pct(ms.large_test.min),
+                pct(ms.large_test.max),
+                pct(nm.misclassification),
+                spread(&ms.small_test),
+            )?;
+        }
+        _ => {
+            writeln!(
+                o,
+                "| Net test misclassification (15 tanh hidden, paper-sized test set) | {} | {} (large test set: {}) |",
+                pct(p.test_misclassification),
+                pct(np.small_test_misclassification),
+                pct(np.misclassification)
+            )?;
+            writeln!(
+                o,
+                "| Modern-preset net misclassification | - | {} |",
+                pct(nm.misclassification)
+            )?;
+        }
+    }
     writeln!(
         o,
         "| Hybrid (analytical set ranked by the net): paper / modern preset | - | {} / {} |",

@@ -46,6 +46,18 @@ fn net(task: &Task, preset: &str, wrong_every: usize) -> NetResult {
         non_contiguous: large.non_contiguous.overall,
         small_test_misclassification: small.misclassification.overall,
         ruled_out: 0.01,
+        seeds: Some(contact_eval::results::SeedSpread {
+            seeds: vec![1, 2, 3],
+            large_test: contact_eval::results::SweepPoint::from_values(
+                3.0,
+                vec![0.061, 0.072, 0.053],
+            ),
+            small_test: contact_eval::results::SweepPoint::from_values(
+                3.0,
+                vec![0.07, 0.08, 0.06],
+            ),
+            training_time_s: vec![0.1; 3],
+        }),
         large_test: large,
         small_test: small,
         history: EpochHistory {
