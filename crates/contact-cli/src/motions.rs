@@ -13,7 +13,7 @@ use std::process::ExitCode;
 One row per recorded millisecond: episode, t (s), then the sample columns state, x, y, phi, \
 fx, fy, tau (the state empty where the step has no derived state), the commanded motion \
 cmd_vx, cmd_vy (mm/s), cmd_w (rad/s), cmd_fx, cmd_fy (N), cmd_tau (N mm), strategy, mark \
-(contact, dynamic, free, unmapped) and the truth columns (docs/physics.md). Every sample-file \
+(contact, dynamic, free, unmapped, outside) and the truth columns (docs/physics.md). Every sample-file \
 reader accepts the file.
 
 Motion k uses strategy k mod (number of strategies); the same task, motions file, count and \
@@ -72,13 +72,14 @@ pub fn run(a: &Args) -> Result<ExitCode, CliError> {
     let st = MotionStats::of(&task, &motions.goal, &episodes);
     let visited = st.per_state.iter().filter(|&&n| n > 0).count();
     println!(
-        "wrote {} motions ({} steps: {} in contact, {} dynamic, {} free, {} unmapped; {visited} of {} states visited; {} reached the goal) of task {} with seed {} to {}; deepest penetration {:.4} mm, {} flickers, {} jumps between non-contiguous states",
+        "wrote {} motions ({} steps: {} in contact, {} dynamic, {} free, {} unmapped, {} outside the sampling region; {visited} of {} states visited; {} reached the goal) of task {} with seed {} to {}; deepest penetration {:.4} mm, {} flickers, {} jumps between non-contiguous states",
         st.episodes,
         st.steps,
         st.marks[0],
         st.marks[1],
         st.marks[2],
         st.marks[3],
+        st.marks[4],
         task.states().len(),
         st.reached_goal,
         task.name(),

@@ -284,6 +284,7 @@ pub fn drive(
     let part = task.part();
     let env = task.environment();
     let start = *start;
+    let region = task.sampling();
     let robot = &motions.robot;
     let mut world = World::new(
         part,
@@ -414,6 +415,10 @@ pub fn drive(
                 Mark::Free
             } else if lab.state.is_none() {
                 Mark::Unmapped
+            } else if !region.contains_phi(pose.rotation.angle())
+                || !region.contains_point(&Point2::from(pose.translation.vector))
+            {
+                Mark::Outside
             } else if dynamic {
                 Mark::Dynamic
             } else {

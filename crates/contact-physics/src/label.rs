@@ -33,6 +33,9 @@ pub enum Mark {
     /// In contact, but the set is not a derived state's, or a point maps to
     /// no feature.
     Unmapped,
+    /// In a derived state, but outside the task's sampling region (where
+    /// the states and the domains are defined).
+    Outside,
 }
 
 impl Mark {
@@ -43,11 +46,18 @@ impl Mark {
             Mark::Dynamic => "dynamic",
             Mark::Free => "free",
             Mark::Unmapped => "unmapped",
+            Mark::Outside => "outside",
         }
     }
 
     /// All marks, in file order.
-    pub const ALL: [Mark; 4] = [Mark::Contact, Mark::Dynamic, Mark::Free, Mark::Unmapped];
+    pub const ALL: [Mark; 5] = [
+        Mark::Contact,
+        Mark::Dynamic,
+        Mark::Free,
+        Mark::Unmapped,
+        Mark::Outside,
+    ];
 }
 
 /// The label of one step.

@@ -19,7 +19,7 @@ pub struct MotionStats {
     /// Recorded steps.
     pub steps: usize,
     /// Steps per mark, in [`Mark::ALL`] order.
-    pub marks: [usize; 4],
+    pub marks: [usize; 5],
     /// Steps with a state, per state index.
     pub per_state: Vec<usize>,
     /// Deepest penetration of any step, mm.
@@ -50,7 +50,7 @@ impl MotionStats {
         let mut st = MotionStats {
             episodes: episodes.len(),
             steps: 0,
-            marks: [0; 4],
+            marks: [0; 5],
             per_state: vec![0; states.len()],
             max_penetration: 0.0,
             mean_penetration: 0.0,

@@ -42,7 +42,8 @@ pub(super) fn write_engine(o: &mut String, r: &Results) -> std::fmt::Result {
     writeln!(
         o,
         "The test motions: {} steps in contact and quasi-static, {} dynamic (the sensed wrench, noise aside, \
-         departs from the contacts' by more than {} N or {} N mm), {} in free space, {} unmapped; every state \
+         departs from the contacts' by more than {} N or {} N mm), {} in free space, {} unmapped, {} in a state \
+         but outside the task's sampling region (where the states and domains are defined); every state \
          visited ({}); deepest penetration {:.4} mm (mean {:.4} mm in contact); {} changes of the contact set, \
          {} of them flickers (undone within 10 ms), {} jumps between non-contiguous states; {} of {} motions \
          end in the goal state.\n",
@@ -52,6 +53,7 @@ pub(super) fn write_engine(o: &mut String, r: &Results) -> std::fmt::Result {
         a.unbalanced_torque,
         t.marks[2],
         t.marks[3],
+        t.marks[4],
         names
             .iter()
             .zip(&t.per_state)

@@ -52,10 +52,7 @@ fn net(task: &Task, preset: &str, wrong_every: usize) -> NetResult {
                 3.0,
                 vec![0.061, 0.072, 0.053],
             ),
-            small_test: contact_eval::results::SweepPoint::from_values(
-                3.0,
-                vec![0.07, 0.08, 0.06],
-            ),
+            small_test: contact_eval::results::SweepPoint::from_values(3.0, vec![0.07, 0.08, 0.06]),
             training_time_s: vec![0.1; 3],
         }),
         large_test: large,
