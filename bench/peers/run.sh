@@ -6,9 +6,12 @@
 #
 # Creates a virtual environment under target/peer-venv (pip installs from
 # bench/peers/requirements.txt), simulates 112 training, 28 validation and
-# 30 test samples per state of data/tasks/block-corner.toml into
-# target/peer/, and prints each side's test misclassification, training
-# time and one-sample predict time. A benchmark, not part of the tests.
+# 1000 test samples per state of data/tasks/block-corner.toml into
+# target/peer/ (the paper-sized test set of 30 per state is too small to
+# rank errors: one sample is 0.4 points), and prints each side's test
+# misclassification, training time and one-sample predict time, then the
+# verdict: each preset against scikit-learn's fastest solver at equal or
+# lower test error. A benchmark, not part of the tests.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 SEED="${1:-1}"
@@ -27,12 +30,13 @@ cargo build --release --quiet -p contact-nn --example estimate_time
 BIN=target/release/contact
 $BIN simulate --task $TASK --per-state 112 --seed "$SEED" --out $OUT/train.csv --force > /dev/null
 $BIN simulate --task $TASK --per-state 28 --seed $((SEED + 1000)) --out $OUT/val.csv --force > /dev/null
-$BIN simulate --task $TASK --per-state 30 --seed $((SEED + 2000)) --out $OUT/test.csv --force > /dev/null
-echo "data: $OUT/{train,val,test}.csv (1008 / 252 / 270 samples), seed $SEED"
+$BIN simulate --task $TASK --per-state 1000 --seed $((SEED + 2000)) --out $OUT/test.csv --force > /dev/null
+echo "data: $OUT/{train,val,test}.csv (1008 / 252 / 9000 samples), seed $SEED"
 echo "machine load: $(cut -d' ' -f1-3 /proc/loadavg)"
 echo
 
-echo "== contact-nn (best training time of 3 runs)"
+echo "== contact-nn (best training time of 3 runs; the learning curve is not in it)"
+OURS=()
 for run in "paper --validation $OUT/val.csv:paper-val" "paper:paper" "modern --validation $OUT/val.csv:modern"; do
     args="${run%%:*}"
     name="${run##*:}"
@@ -47,9 +51,11 @@ for run in "paper --validation $OUT/val.csv:paper-val" "paper:paper" "modern --v
         epochs=$(echo "$line" | sed -E 's/.* s: ([0-9]+) epochs.*/\1/')
     done
     est=$(target/release/examples/estimate_time $TASK "$OUT/$name.model" $OUT/test.csv)
-    printf "%-14s %s  fit_s %s  epochs %5s\n" "$name" "$(echo "$est" | sed -E 's/.*(test_misclass [0-9.]+).*/\1/')" "$best" "$epochs"
+    mis=$(echo "$est" | sed -E 's/.*test_misclass ([0-9.]+).*/\1/')
+    printf "%-14s test_misclass %s  fit_s %s  epochs %5s\n" "$name" "$mis" "$best" "$epochs"
+    OURS+=(--ours "$name=$mis,$best")
     printf "%-14s %s\n" "" "$(echo "$est" | sed -E 's/.*(estimate_one_ns .*)/\1/')"
 done
 echo
 echo "== scikit-learn MLPClassifier, 15 tanh hidden (best fit time of 3)"
-"$VENV/bin/python" bench/peers/sklearn_mlp.py $OUT/train.csv $OUT/test.csv --seed "$SEED"
+"$VENV/bin/python" bench/peers/sklearn_mlp.py $OUT/train.csv $OUT/test.csv --seed "$SEED" "${OURS[@]}"

@@ -19,16 +19,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let file = std::io::BufReader::new(std::fs::File::open(&args[3])?);
     let test = contact_sim::format::read_labelled(file, &task)?;
     let mis = ConfusionMatrix::of(&est, &test).misclassification();
-    // best of 5 rounds of 1000 passes over the test set
+    // best of 5 rounds of about 270,000 estimates each
+    let passes = (270_000 / test.len().max(1)).max(1);
     let mut best = f64::INFINITY;
     for _ in 0..5 {
         let t0 = Instant::now();
-        for _ in 0..1000 {
+        for _ in 0..passes {
             for s in &test {
                 black_box(est.estimate(black_box(&s.sensed))?);
             }
         }
-        best = best.min(t0.elapsed().as_secs_f64() * 1e9 / (1000 * test.len()) as f64);
+        best = best.min(t0.elapsed().as_secs_f64() * 1e9 / (passes * test.len()) as f64);
     }
     println!(
         "{} preset: test_misclass {mis:.4}  estimate_one_ns {best:.1}",
