@@ -37,6 +37,9 @@ pub struct Uncertainty {
     pub unbalanced_force: Vector2<f64>,
     /// Bound of the torque the contacts do not balance, N mm.
     pub unbalanced_torque: f64,
+    /// How deep a contact may overlap (contact compliance), mm; 0 for
+    /// rigid contacts. Allowed by the domains, never drawn.
+    pub penetration: f64,
 }
 
 impl Uncertainty {

@@ -64,14 +64,18 @@ pub fn check_task(task: &Task, motions: &Motions, file: &str) -> Result<(), Moti
 
 /// `task` with the unbalanced-wrench bounds of `motions`' labels
 /// (`uncertainty.unbalanced_force = [d, d]`, `unbalanced_torque = t` with
-/// `d`, `t` the labels' `dynamic_force`, `dynamic_torque`): the model under
-/// which the steps the engine marks quasi-static are drawn. The analytical
-/// method built from it allows for what the contacts leave unbalanced.
+/// `d`, `t` the labels' `dynamic_force`, `dynamic_torque`) and their
+/// contact compliance (`uncertainty.penetration`, the larger of the task's
+/// and the labels' `penetration`): the model under which the steps the
+/// engine marks quasi-static are drawn. The analytical method built from
+/// it allows for what the contacts leave unbalanced and for contacts that
+/// overlap.
 pub fn quasi_static_task(task: &Task, motions: &Motions) -> Result<Task, contact_model::TaskError> {
     let mut spec = task.spec().clone();
     let l = &motions.labels;
     spec.uncertainty.unbalanced_force = [l.dynamic_force, l.dynamic_force];
     spec.uncertainty.unbalanced_torque = l.dynamic_torque;
+    spec.uncertainty.penetration = spec.uncertainty.penetration.max(l.penetration);
     Task::from_spec(
         spec,
         &format!("{} with the engine's unbalanced-wrench bounds", task.name()),

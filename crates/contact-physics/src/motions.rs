@@ -107,6 +107,8 @@ struct LabelSpec {
     feature_radius: f64,
     dynamic_force: f64,
     dynamic_torque: f64,
+    #[serde(default)]
+    penetration: f64,
 }
 
 #[derive(Deserialize)]
@@ -229,6 +231,10 @@ pub struct LabelRules {
     pub dynamic_force: f64,
     /// The same bound on the torque, N mm.
     pub dynamic_torque: f64,
+    /// How deep the engine's contacts may overlap, mm (contact
+    /// compliance; optional, 0 by default): the analytical method's task
+    /// allows it ([`crate::quasi_static_task`], `uncertainty.penetration`).
+    pub penetration: f64,
 }
 
 /// A range `[lo, hi]`, drawn uniformly once per motion.
@@ -419,6 +425,7 @@ impl Motions {
             feature_radius: c.positive("labels.feature_radius", l.feature_radius, 10.0, "mm")?,
             dynamic_force: c.positive("labels.dynamic_force", l.dynamic_force, 1e4, "N")?,
             dynamic_torque: c.positive("labels.dynamic_torque", l.dynamic_torque, 1e7, "N mm")?,
+            penetration: c.non_negative("labels.penetration", l.penetration, 10.0, "mm")?,
         };
         if spec.strategies.is_empty() {
             return Err(c.err(

@@ -119,6 +119,13 @@ pub struct UncertaintySpec {
     /// default.
     #[serde(default, skip_serializing_if = "zero")]
     pub unbalanced_torque: f64,
+    /// Contact compliance: how deep a contact may overlap (a part vertex
+    /// inside an environment edge, or an environment vertex inside a part
+    /// edge), up to, mm; optional, 0 (rigid contacts) by default. The
+    /// domains allow it; the states are derived rigid and the snapshot
+    /// simulator draws rigid contacts (depth 0, within the bound).
+    #[serde(default, skip_serializing_if = "zero")]
+    pub penetration: f64,
 }
 
 fn zero_pair(v: &[f64; 2]) -> bool {
@@ -179,6 +186,7 @@ impl TaskSpec {
         u.slip_turn_deg *= factor;
         u.sensor_force = [u.sensor_force[0] * factor, u.sensor_force[1] * factor];
         u.sensor_torque *= factor;
+        u.penetration *= factor;
         s
     }
 }

@@ -408,6 +408,7 @@ fn uncertainty(c: &Checker, spec: &TaskSpec, scale: f64) -> Result<Uncertainty, 
             1e9,
             "N mm",
         )?,
+        penetration: c.bound("uncertainty.penetration", u.penetration, lmax, mm)?,
     })
 }
 
