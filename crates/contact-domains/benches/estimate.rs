@@ -1,10 +1,11 @@
 //! On-line estimate of one sample (all states, configuration and force),
-//! and the off-line construction of the domains.
+//! of a batch of 10^4 samples (`estimate_batch`, time per sample through
+//! criterion's throughput), and the off-line construction of the domains.
 
 use contact_domains::AnalyticEstimator;
-use contact_model::{Estimator, Task};
+use contact_model::{Estimate, EstimateError, Estimator, SensedSample, StateIndex, Task};
 use contact_sim::Simulator;
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use std::hint::black_box;
 
 fn task_named(file: &str) -> Task {
@@ -14,6 +15,26 @@ fn task_named(file: &str) -> Task {
 
 fn task() -> Task {
     task_named("block-corner.toml")
+}
+
+/// Samples per batch of the batch benchmarks.
+const BATCH: usize = 10_000;
+
+/// `estimate_batch` over `BATCH` samples cycled from `sensed` (a mix of
+/// states), reported per sample.
+fn bench_batch(c: &mut Criterion, name: &str, est: &AnalyticEstimator, sensed: &[SensedSample]) {
+    let batch: Vec<SensedSample> = sensed.iter().cycle().take(BATCH).copied().collect();
+    let mut out: Vec<Result<Estimate, EstimateError>> =
+        vec![Ok(Estimate::single(StateIndex(0))); BATCH];
+    let mut g = c.benchmark_group("analytic");
+    g.throughput(Throughput::Elements(BATCH as u64));
+    g.bench_function(name, |b| {
+        b.iter(|| {
+            est.estimate_batch(black_box(&batch), &mut out);
+            black_box(&out);
+        })
+    });
+    g.finish();
 }
 
 fn bench(c: &mut Criterion) {
@@ -31,6 +52,7 @@ fn bench(c: &mut Criterion) {
             black_box(est.estimate(black_box(&sensed[k])).unwrap())
         })
     });
+    bench_batch(c, "estimate_batch_mixed_states", &est, &sensed);
     c.bench_function("analytic/estimate_state1_sample", |b| {
         b.iter(|| black_box(est.estimate(black_box(&samples[0].sensed)).unwrap()))
     });
@@ -56,6 +78,7 @@ fn bench(c: &mut Criterion) {
             black_box(est.estimate(black_box(&sensed[k])).unwrap())
         })
     });
+    bench_batch(c, "peg_estimate_batch_mixed_states", &est, &sensed);
 }
 
 criterion_group!(benches, bench);
