@@ -22,6 +22,7 @@
 //! The boundary of the section `phi = phi_o` is two curves parametrized in
 //! `phi_o`: testing a sensed `(x, y)` takes a few operations in the plane.
 
+use crate::config_flat::{EdgeVertexFlat, FlatDomains, VertexEdgeFlat, VertexEdgeParts};
 use crate::regions::{Arc, SensedVertexRegion};
 use contact_model::geometry::rotate;
 use contact_model::{BasicContact, ContactId, Task, tolerance};
@@ -87,41 +88,24 @@ pub struct ConfigDomain {
 
 #[derive(Clone, Debug)]
 enum Kind {
-    VertexEdge(VertexEdge),
-    EdgeVertex(EdgeVertex),
+    VertexEdge(Box<VertexEdge>),
+    /// A part edge on an environment vertex: the environment vertex seen
+    /// from the sensed part frame lies in `segment + conv(W_a, W_b) +
+    /// disc(reach)`, tested along and across the edge; per direction `u`
+    /// the bound `max(u . v_a, u . v_b) + max(h_Wa(u), h_Wb(u)) + reach +
+    /// slack` is fixed in the part frame, computed off-line.
+    EdgeVertex(EdgeVertexFlat),
 }
 
-/// A part vertex on an environment edge.
+/// A part vertex on an environment edge: what drawing its band needs, and
+/// its test.
 #[derive(Clone, Debug)]
 struct VertexEdge {
-    vertex: Vector2<f64>,
-    origin: Point2<f64>,
-    /// The pivot's signed distance from the nominal line, mm.
-    pivot_gap: f64,
     normal: Vector2<f64>,
     turn: f64,
-    /// The edge normal turned by up to the edge turn (for the extrema).
-    turned_normal: Arc,
     offset: f64,
     region: SensedVertexRegion,
-    /// Nominal edge direction and the interval of the actual segment's
-    /// points projected on it, mm.
-    along: Vector2<f64>,
-    along_range: (f64, f64),
-}
-
-/// A part edge on an environment vertex.
-#[derive(Clone, Debug)]
-struct EdgeVertex {
-    /// The test directions in the part frame: outward normal, inward
-    /// normal, along the edge, against it.
-    dirs: [Vector2<f64>; 4],
-    /// Per direction `u`: `max(u . v_a, u . v_b) + max(h_Wa(u), h_Wb(u)) +
-    /// reach + slack`, computed off-line (every term is fixed in the part
-    /// frame).
-    bounds: [f64; 4],
-    /// The environment vertex, nominal, mm.
-    point: Point2<f64>,
+    flat: VertexEdgeFlat,
 }
 
 impl ConfigDomain {
@@ -135,21 +119,32 @@ impl ConfigDomain {
                 let e = &env.edges()[edge];
                 let (a, b) = env.segment(edge);
                 let t = env.direction(edge);
-                Kind::VertexEdge(VertexEdge {
+                let region = sensed_region(task, vertex);
+                let normal = e.normal.into_inner();
+                let flat = VertexEdgeFlat::new(VertexEdgeParts {
                     vertex: v,
-                    origin: e.pivot,
+                    origin: e.pivot.coords,
                     pivot_gap: env.line(edge).signed_distance(&e.pivot),
-                    normal: e.normal.into_inner(),
+                    normal,
                     turn: u.edge_turn,
-                    turned_normal: Arc::new(e.normal.into_inner(), u.edge_turn),
+                    turned_normal: &Arc::new(normal, u.edge_turn),
                     offset: u.edge_offset,
-                    region: sensed_region(task, vertex),
+                    region: &region,
                     along: t,
+                    // the interval of the actual segment's points projected
+                    // on the nominal edge direction, mm
                     along_range: (
                         t.dot(&a.coords) - vertex_reach(task, e.start),
                         t.dot(&b.coords) + vertex_reach(task, e.end),
                     ),
-                })
+                });
+                Kind::VertexEdge(Box::new(VertexEdge {
+                    normal,
+                    turn: u.edge_turn,
+                    offset: u.edge_offset,
+                    region,
+                    flat,
+                }))
             }
             BasicContact::EdgeVertex { edge, vertex } => {
                 let (ia, ib) = task.part().edge_ends(edge);
@@ -165,10 +160,12 @@ impl ConfigDomain {
                     let w = regions[0].support(&u).max(regions[1].support(&u));
                     seg + w + reach + CONFIG_SLACK
                 });
-                Kind::EdgeVertex(EdgeVertex {
-                    dirs,
+                let point = env.vertices()[vertex].point;
+                Kind::EdgeVertex(EdgeVertexFlat {
+                    px: point.x,
+                    py: point.y,
+                    dirs: dirs.map(|u| [u.x, u.y]),
                     bounds,
-                    point: env.vertices()[vertex].point,
                 })
             }
         };
@@ -180,8 +177,16 @@ impl ConfigDomain {
     #[inline]
     pub fn contains(&self, x: f64, y: f64, sin_phi: f64, cos_phi: f64) -> bool {
         match &self.kind {
-            Kind::VertexEdge(d) => d.contains(x, y, sin_phi, cos_phi),
+            Kind::VertexEdge(d) => d.flat.contains(x, y, sin_phi, cos_phi),
             Kind::EdgeVertex(d) => d.contains(x, y, sin_phi, cos_phi),
+        }
+    }
+
+    /// Add this domain's flat test to `flat` under contact bit `bit`.
+    pub(crate) fn push_flat(&self, bit: u32, flat: &mut FlatDomains) {
+        match &self.kind {
+            Kind::VertexEdge(d) => flat.vertex_edge.push((bit, d.flat)),
+            Kind::EdgeVertex(d) => flat.edge_vertex.push((bit, *d)),
         }
     }
 
@@ -205,58 +210,5 @@ impl ConfigDomain {
             -d.offset - d.region.support(&u) - slack,
             d.offset + d.region.support(&-u) + slack,
         ))
-    }
-}
-
-impl VertexEdge {
-    #[inline]
-    fn contains(&self, x: f64, y: f64, sin_phi: f64, cos_phi: f64) -> bool {
-        let rv = Vector2::new(
-            cos_phi * self.vertex.x - sin_phi * self.vertex.y,
-            sin_phi * self.vertex.x + cos_phi * self.vertex.y,
-        );
-        let world = Vector2::new(x, y) + rv;
-        let yv = world - self.origin.coords;
-        // extrema over the edge turn of the gap n_psi . y + s_0
-        let m_hi = self.turned_normal.max_dot(&yv) + self.pivot_gap;
-        let m_lo = -self.turned_normal.max_dot(&-yv) + self.pivot_gap;
-        // the edge normal seen from the sensed part frame: R(phi)^T n
-        let rt = |v: &Vector2<f64>| {
-            Vector2::new(
-                cos_phi * v.x + sin_phi * v.y,
-                -sin_phi * v.x + cos_phi * v.y,
-            )
-        };
-        let u = rt(&self.normal);
-        let slack = self.region.radius() * self.turn + CONFIG_SLACK;
-        let h_plus = self.region.support(&u) + slack;
-        let h_minus = self.region.support(&-u) + slack;
-        if !(m_lo <= self.offset + h_minus && m_hi >= -self.offset - h_plus) {
-            return false;
-        }
-        // the contact point projected on the nominal edge direction lies in
-        // the actual segment's projection
-        let ta = rt(&self.along);
-        let t0 = self.along.dot(&world);
-        t0 + self.region.support(&ta) + CONFIG_SLACK >= self.along_range.0
-            && t0 - self.region.support(&-ta) - CONFIG_SLACK <= self.along_range.1
-    }
-}
-
-impl EdgeVertex {
-    #[inline]
-    fn contains(&self, x: f64, y: f64, sin_phi: f64, cos_phi: f64) -> bool {
-        // the environment vertex seen from the sensed part frame
-        let d = self.point.coords - Vector2::new(x, y);
-        let q = Vector2::new(
-            cos_phi * d.x + sin_phi * d.y,
-            -sin_phi * d.x + cos_phi * d.y,
-        );
-        // q lies in segment + conv(W_a, W_b) + disc(reach): test the
-        // bounding directions along and across the edge
-        self.dirs
-            .iter()
-            .zip(&self.bounds)
-            .all(|(u, b)| u.dot(&q) <= *b)
     }
 }

@@ -1,143 +1,18 @@
 //! The on-line analytical estimate: configuration first, force when more
 //! than one state remains (the order of the paper).
 
+use crate::compact::{Answer, Compact, bitset_of};
 use crate::config::ConfigDomain;
-use crate::force::{ConeAt, ContactForce, STACK_CONTACTS, WrenchBox, compatible_cones};
+use crate::config_flat::{LANES, Lanes};
+use crate::force::{BoxBounds, ContactForce, WrenchBox};
+use crate::general::{self, Realization};
+use crate::windows::wrap_angle_fast;
 use contact_model::bitset::BitSet;
 use contact_model::geometry::wrap_angle;
 use contact_model::{
-    BasicContact, ContactId, Estimate, EstimateError, Estimator, SensedSample, StateIndex,
-    StateSet, Task, tolerance,
+    ContactId, Estimate, EstimateError, Estimator, SensedSample, StateIndex, StateSet, Task,
 };
 use nalgebra::Vector2;
-
-/// One realization of a state: its contacts as indices into the
-/// estimator's basic-contact table, and as a set over that table.
-#[derive(Clone, Debug)]
-struct Realization {
-    contacts: Vec<usize>,
-    mask: BitSet,
-    /// Orientation windows of its pairs of contacts that fix `phi`.
-    pairs: Vec<PairWindow>,
-    /// The state's other realizations that hold all of its contacts and
-    /// more (indices into the state's list). With non-negative weights a
-    /// superset's wrench set contains this one's, so when a superset is
-    /// admitted too, its force test decides for both.
-    supersets: Vec<usize>,
-}
-
-/// Two contacts that fix the orientation together hold only near one
-/// orientation; the sensed `phi_s` must be within the window's half-width
-/// of it (modulo pi). A necessary condition, hence sound, and tighter than
-/// the two contacts' domains tested separately.
-///
-/// * Two part vertices on one edge: with `u = v_1 - v_2`,
-///   `n . R(phi_s + eps - psi) (u + delta_12) = 0`, where the turn `eps`
-///   (slip minus orientation error), the edge turn `psi` and the vertex
-///   deviations are shared by both contacts: half-width
-///   `eps_max + psi_max + asin(2 r_v / |u|)`.
-/// * A flush part edge (a vertex of it on an edge, that edge's end on the
-///   part edge): the part edge faces the environment edge,
-///   `R(phi) m = -n`, up to the same turns and the part edge's own turn
-///   `asin(2 r_v / L)`.
-///
-/// Both add the tolerance policy's slack for an angle fixed by two points
-/// ([`tolerance::pair_angle_slack`]).
-#[derive(Clone, Copy, Debug)]
-struct PairWindow {
-    phi0: f64,
-    half: f64,
-}
-
-fn spread(ratio: f64) -> f64 {
-    if ratio >= 1.0 {
-        std::f64::consts::FRAC_PI_2
-    } else {
-        ratio.asin()
-    }
-}
-
-impl PairWindow {
-    /// The window of two contacts, if they fix the orientation together.
-    fn new(task: &Task, a: BasicContact, b: BasicContact) -> Option<Self> {
-        let u_b = task.uncertainty();
-        let part = task.part();
-        let env = task.environment();
-        let turns = u_b.slip_turn + u_b.position_turn + u_b.edge_turn;
-        match (a, b) {
-            (
-                BasicContact::VertexEdge {
-                    vertex: va,
-                    edge: ea,
-                },
-                BasicContact::VertexEdge {
-                    vertex: vb,
-                    edge: eb,
-                },
-            ) if ea == eb => {
-                let u = part.vertices()[va] - part.vertices()[vb];
-                let n = env.edges()[ea].normal.into_inner();
-                let phi0 = (-n.dot(&u)).atan2(n.dot(&contact_model::geometry::perp(&u)));
-                let len = u.norm();
-                Some(PairWindow {
-                    phi0,
-                    half: turns
-                        + spread(2.0 * u_b.vertex_radius / len)
-                        + tolerance::pair_angle_slack(len),
-                })
-            }
-            (
-                BasicContact::VertexEdge { vertex, edge },
-                BasicContact::EdgeVertex {
-                    edge: pe,
-                    vertex: w,
-                },
-            )
-            | (
-                BasicContact::EdgeVertex {
-                    edge: pe,
-                    vertex: w,
-                },
-                BasicContact::VertexEdge { vertex, edge },
-            ) => {
-                let (ia, ib) = part.edge_ends(pe);
-                let ed = &env.edges()[edge];
-                if !((vertex == ia || vertex == ib) && (w == ed.start || w == ed.end)) {
-                    return None;
-                }
-                let n = ed.normal.into_inner();
-                let m = part.normal(pe).into_inner();
-                let phi0 = (-n.y).atan2(-n.x) - m.y.atan2(m.x);
-                // the two points that fix it: the vertex and the edge's end
-                let len = part.edge_length(pe).min(env.length(edge));
-                Some(PairWindow {
-                    phi0,
-                    half: turns
-                        + spread(2.0 * u_b.vertex_radius / part.edge_length(pe))
-                        + tolerance::pair_angle_slack(len),
-                })
-            }
-            _ => None,
-        }
-    }
-
-    #[inline]
-    fn contains(&self, phi: f64) -> bool {
-        let pi = std::f64::consts::PI;
-        // distance from phi0 modulo pi, in [-pi/2, pi/2)
-        let d = (phi - self.phi0 + pi / 2.0).rem_euclid(pi) - pi / 2.0;
-        d.abs() <= self.half
-    }
-}
-
-impl Realization {
-    /// Whether the configuration test admits this realization: all its
-    /// contacts' domains hold the sample and its pairs' windows its angle.
-    #[inline]
-    fn admits(&self, mask: &BitSet, phi: f64) -> bool {
-        self.mask.is_subset(mask) && self.pairs.iter().all(|w| w.contains(phi))
-    }
-}
 
 /// The analytical estimator: the domains of every basic contact of a task,
 /// computed off-line in closed form from the task's bounds.
@@ -146,10 +21,11 @@ pub struct AnalyticEstimator {
     config: Vec<ConfigDomain>,
     force: Vec<ContactForce>,
     states: Vec<Vec<Realization>>,
+    /// The same test compiled into tables of bits, when the task is small
+    /// enough (every shipped task).
+    compact: Option<Compact>,
     force_err: Vector2<f64>,
     torque_err: f64,
-    /// Placeholder for unused slots of a realization's cone list.
-    zero_cone: ConeAt,
 }
 
 /// The analytical answer for one sample, with the intermediate sets.
@@ -167,56 +43,33 @@ pub struct AnalyticEstimate {
 impl AnalyticEstimator {
     /// Build the domains of `task` (off-line phase).
     pub fn new(task: &Task) -> Self {
+        let mut est = Self::general(task);
+        est.compact = Compact::new(&est.config, &est.force, &est.states);
+        est
+    }
+
+    /// [`Self::new`] without the compiled tables: every sample through the
+    /// set-based test of [`crate::general`], the reference of the compiled
+    /// one (the same answers, slower). For tests and comparisons.
+    pub fn general(task: &Task) -> Self {
         let basic: Vec<ContactId> = task.states().basic_contacts();
-        let index = |c: ContactId| basic.iter().position(|b| *b == c).unwrap_or(0);
-        let states = task
-            .states()
-            .iter()
-            .map(|(_, s)| {
-                s.realizations
-                    .iter()
-                    .map(|r| {
-                        let contacts: Vec<usize> = r.iter().map(index).collect();
-                        let mask: BitSet = contacts.iter().copied().collect();
-                        let ids: Vec<ContactId> = r.iter().collect();
-                        let mut pairs = Vec::new();
-                        for (k, a) in ids.iter().enumerate() {
-                            for b in &ids[k + 1..] {
-                                let (ca, cb) = (task.contacts().get(*a), task.contacts().get(*b));
-                                pairs.extend(PairWindow::new(task, ca, cb));
-                            }
-                        }
-                        Realization {
-                            contacts,
-                            mask,
-                            pairs,
-                            supersets: Vec::new(),
-                        }
-                    })
-                    .collect::<Vec<Realization>>()
-            })
-            .map(|mut rs: Vec<Realization>| {
-                for a in 0..rs.len() {
-                    let sup: Vec<usize> = (0..rs.len())
-                        .filter(|&b| b != a && rs[a].mask.is_proper_subset(&rs[b].mask))
-                        .collect();
-                    rs[a].supersets = sup;
-                }
-                rs
-            })
-            .collect();
         AnalyticEstimator {
             config: basic.iter().map(|&c| ConfigDomain::new(task, c)).collect(),
             force: basic.iter().map(|&c| ContactForce::new(task, c)).collect(),
-            states,
+            states: general::realizations(task, &basic),
+            compact: None,
             // the sensor's error plus the unbalanced wrench's bound
             force_err: {
                 let e = task.uncertainty().wrench_error();
                 nalgebra::Vector2::new(e[0], e[1])
             },
             torque_err: task.uncertainty().wrench_error()[2],
-            zero_cone: ConeAt::default(),
         }
+    }
+
+    /// Whether samples go through the compiled tables (see [`Self::general`]).
+    pub fn is_compiled(&self) -> bool {
+        self.compact.is_some()
     }
 
     /// The basic contacts the estimator tests, in table order.
@@ -242,124 +95,176 @@ impl AnalyticEstimator {
         &self.force[i]
     }
 
-    /// States compatible with the configuration alone, and the contact
-    /// mask behind them.
+    /// The sensor's box around the sensed wrench.
     #[inline]
-    fn config_states(&self, s: &SensedSample, phi: f64, sin: f64, cos: f64) -> (StateSet, BitSet) {
-        let mut mask = BitSet::new();
-        for (i, d) in self.config.iter().enumerate() {
-            if d.contains(s.x, s.y, sin, cos) {
-                mask.insert(i);
-            }
-        }
-        let mut set = StateSet::EMPTY;
-        for (k, rs) in self.states.iter().enumerate() {
-            if rs.iter().any(|r| r.admits(&mask, phi)) {
-                set.insert(StateIndex(k));
-            }
-        }
-        (set, mask)
+    fn bounds(&self, s: &SensedSample) -> BoxBounds {
+        BoxBounds::new(&WrenchBox {
+            force: Vector2::new(s.fx, s.fy),
+            torque: s.tau,
+            force_err: self.force_err,
+            torque_err: self.torque_err,
+        })
     }
 
-    /// The cones of the contacts in `mask` (all for `None`) at the sensed
-    /// orientation.
-    fn cones_at(&self, mask: Option<&BitSet>, sin: f64, cos: f64) -> Vec<Option<ConeAt>> {
-        self.force
-            .iter()
-            .enumerate()
-            .map(|(i, f)| mask.is_none_or(|m| m.contains(i)).then(|| f.at(sin, cos)))
-            .collect()
+    /// The answer of a finite sample through the compiled tables.
+    #[inline]
+    fn compact_answer(&self, c: &Compact, s: &SensedSample, with_force: bool) -> Answer {
+        let phi = wrap_angle_fast(s.phi);
+        let (sin, cos) = phi.sin_cos();
+        let mask = c.mask(s.x, s.y, sin, cos);
+        c.answer(&self.force, mask, phi, sin, cos, with_force, || {
+            self.bounds(s)
+        })
     }
 
-    /// Whether the wrench box is compatible with state `k` through one of
-    /// its realizations that `admit` lets through.
-    fn force_state(
-        &self,
-        k: usize,
-        admit: impl Fn(&Realization) -> bool,
-        b: &WrenchBox,
-        cones: &[Option<ConeAt>],
-    ) -> bool {
-        let rs = &self.states[k];
-        rs.iter()
-            .filter(|r| admit(r))
-            // a realization whose admitted superset is tested anyway
-            .filter(|r| !r.supersets.iter().any(|&s| admit(&rs[s])))
-            .any(|r| {
-                // every contact of r is in mask, so its cone was evaluated
-                if r.contacts.len() > STACK_CONTACTS {
-                    let mut list: Vec<&ConeAt> = Vec::with_capacity(r.contacts.len());
-                    for &i in &r.contacts {
-                        let Some(c) = &cones[i] else { return true };
-                        list.push(c);
-                    }
-                    return compatible_cones(&list, b);
-                }
-                let mut list: [&ConeAt; STACK_CONTACTS] = [&self.zero_cone; STACK_CONTACTS];
-                for (slot, &i) in list.iter_mut().zip(&r.contacts) {
-                    let Some(c) = &cones[i] else { return true };
-                    *slot = c;
-                }
-                compatible_cones(&list[..r.contacts.len()], b)
-            })
+    /// The full analytical answer of a finite sample through the sets of
+    /// [`crate::general`].
+    fn general_detailed(&self, s: &SensedSample, with_force: bool) -> AnalyticEstimate {
+        let phi = wrap_angle(s.phi);
+        let (sin, cos) = phi.sin_cos();
+        let (config_candidates, mask) =
+            general::config_states(&self.config, &self.states, s.x, s.y, phi, sin, cos);
+        let candidates = if config_candidates.len() <= 1 || !with_force {
+            config_candidates.clone()
+        } else {
+            let b = self.bounds(s);
+            general::force_states(
+                &self.force,
+                &self.states,
+                &config_candidates,
+                &mask,
+                phi,
+                sin,
+                cos,
+                &b,
+            )
+        };
+        AnalyticEstimate::new(mask, config_candidates, candidates)
     }
 
     /// The full analytical answer for a sample whose values are finite.
     pub fn estimate_detailed(&self, s: &SensedSample) -> Result<AnalyticEstimate, EstimateError> {
         s.check_finite()?;
-        let phi = wrap_angle(s.phi);
-        let (sin, cos) = phi.sin_cos();
-        let (config_candidates, mask) = self.config_states(s, phi, sin, cos);
-        let candidates = if config_candidates.len() <= 1 {
-            config_candidates.clone()
-        } else {
-            let b = WrenchBox {
-                force: Vector2::new(s.fx, s.fy),
-                torque: s.tau,
-                force_err: self.force_err,
-                torque_err: self.torque_err,
-            };
-            // cones only of the contacts of the admitted realizations
-            let mut needed = BitSet::new();
-            for k in config_candidates.iter() {
-                for r in self.states[k.0].iter().filter(|r| r.admits(&mask, phi)) {
-                    for &i in &r.contacts {
-                        needed.insert(i);
-                    }
-                }
-            }
-            let cones = self.cones_at(Some(&needed), sin, cos);
-            let mut out = StateSet::EMPTY;
-            for k in config_candidates.iter() {
-                if self.force_state(k.0, |r| r.admits(&mask, phi), &b, &cones) {
-                    out.insert(k);
-                }
-            }
-            out
-        };
-        let decision = candidates.single_state();
-        Ok(AnalyticEstimate {
-            contacts_in_config: mask,
-            config_candidates,
-            estimate: Estimate {
-                candidates,
-                decision,
-            },
+        Ok(match &self.compact {
+            Some(c) => AnalyticEstimate::of(self.compact_answer(c, s, true)),
+            None => self.general_detailed(s, true),
         })
+    }
+
+    /// [`Self::estimate_detailed`] of each of many samples, into `out` (one
+    /// per sample, in order): the same answers, with the configuration
+    /// test of a block of samples in SIMD registers.
+    ///
+    /// # Panics
+    /// If `out` and `samples` differ in length (a programming error).
+    pub fn estimate_detailed_batch(
+        &self,
+        samples: &[SensedSample],
+        out: &mut [Result<AnalyticEstimate, EstimateError>],
+    ) {
+        assert_eq!(samples.len(), out.len(), "one output per sample");
+        self.each_answer(samples, true, |i, r| out[i] = r);
+    }
+
+    /// The answers of `samples`, one at a time to `emit` with the sample's
+    /// position: blocks of [`LANES`] samples through the compiled tables,
+    /// or each through the sets.
+    fn each_answer(
+        &self,
+        samples: &[SensedSample],
+        with_force: bool,
+        mut emit: impl FnMut(usize, Result<AnalyticEstimate, EstimateError>),
+    ) {
+        let Some(c) = &self.compact else {
+            for (i, s) in samples.iter().enumerate() {
+                emit(
+                    i,
+                    s.check_finite()
+                        .map(|()| self.general_detailed(s, with_force)),
+                );
+            }
+            return;
+        };
+        for (b, block) in samples.chunks(LANES).enumerate() {
+            // lanes of non-finite samples (answered by their error) and
+            // past a short block's end hold zeros
+            let mut lanes = Lanes::default();
+            let mut phi = [0.0; LANES];
+            for (k, s) in block.iter().enumerate() {
+                if s.check_finite().is_ok() {
+                    phi[k] = wrap_angle_fast(s.phi);
+                    (lanes.sin[k], lanes.cos[k]) = phi[k].sin_cos();
+                    lanes.x[k] = s.x;
+                    lanes.y[k] = s.y;
+                }
+            }
+            let mut masks = [0u64; LANES];
+            c.masks(&lanes, &mut masks);
+            for (k, s) in block.iter().enumerate() {
+                let r = s.check_finite().map(|()| {
+                    AnalyticEstimate::of(c.answer(
+                        &self.force,
+                        masks[k],
+                        phi[k],
+                        lanes.sin[k],
+                        lanes.cos[k],
+                        with_force,
+                        || self.bounds(s),
+                    ))
+                });
+                emit(b * LANES + k, r);
+            }
+        }
+    }
+
+    /// The states compatible with the configuration alone, of each of many
+    /// samples, into `out` (one per sample, in order): the
+    /// `config_candidates` of [`Self::estimate_detailed`], without the
+    /// force stage.
+    ///
+    /// # Panics
+    /// If `out` and `samples` differ in length (a programming error).
+    pub fn config_candidates_batch(
+        &self,
+        samples: &[SensedSample],
+        out: &mut [Result<StateSet, EstimateError>],
+    ) {
+        assert_eq!(samples.len(), out.len(), "one output per sample");
+        self.each_answer(samples, false, |i, r| {
+            out[i] = r.map(|e| e.config_candidates)
+        });
     }
 
     /// Whether the wrench of `s` is compatible with state `k` (through any
     /// realization), ignoring the configuration: the force test alone.
     pub fn force_compatible(&self, k: StateIndex, s: &SensedSample) -> bool {
         let (sin, cos) = s.phi.sin_cos();
-        let b = WrenchBox {
-            force: Vector2::new(s.fx, s.fy),
-            torque: s.tau,
-            force_err: self.force_err,
-            torque_err: self.torque_err,
-        };
-        let cones = self.cones_at(None, sin, cos);
-        self.force_state(k.0, |_| true, &b, &cones)
+        let cones = general::cones_at(&self.force, None, sin, cos);
+        general::force_state(
+            &self.force,
+            &self.states[k.0],
+            |_| true,
+            &self.bounds(s),
+            &cones,
+        )
+    }
+}
+
+impl AnalyticEstimate {
+    fn new(contacts_in_config: BitSet, config_candidates: StateSet, candidates: StateSet) -> Self {
+        let decision = candidates.single_state();
+        AnalyticEstimate {
+            contacts_in_config,
+            config_candidates,
+            estimate: Estimate {
+                candidates,
+                decision,
+            },
+        }
+    }
+
+    fn of(a: Answer) -> Self {
+        Self::new(bitset_of(a.contacts), a.config, a.candidates)
     }
 }
 
@@ -372,7 +277,23 @@ impl Estimator for AnalyticEstimator {
         Ok(self.estimate_detailed(s)?.estimate)
     }
 
+    /// [`Estimator::estimate`] of each sample through
+    /// [`AnalyticEstimator::estimate_detailed_batch`]'s blocks: the same
+    /// answers as one at a time.
+    fn estimate_batch(
+        &self,
+        samples: &[SensedSample],
+        out: &mut [Result<Estimate, EstimateError>],
+    ) {
+        assert_eq!(samples.len(), out.len(), "one output per sample");
+        self.each_answer(samples, true, |i, r| out[i] = r.map(|e| e.estimate));
+    }
+
+    /// The configuration stage alone (no force test).
     fn config_candidates(&self, s: &SensedSample) -> Option<Result<StateSet, EstimateError>> {
-        Some(self.estimate_detailed(s).map(|e| e.config_candidates))
+        Some(s.check_finite().map(|()| match &self.compact {
+            Some(c) => self.compact_answer(c, s, false).config,
+            None => self.general_detailed(s, false).config_candidates,
+        }))
     }
 }

@@ -177,8 +177,8 @@ pub struct WrenchBox {
     pub torque_err: f64,
 }
 
-/// Contacts of one realization whose generators live on the stack; larger
-/// realizations take the heap (the test itself has no limit).
+/// Contacts of one realization whose generators live on the stack;
+/// larger realizations take the heap (the test itself has no limit).
 pub const STACK_CONTACTS: usize = 4;
 
 /// A contact's cone at one sensed orientation: its two generators and
@@ -189,7 +189,6 @@ pub struct ConeAt {
     gens: [Vector2<f64>; 2],
     hi: [f64; 2],
     lo: [f64; 2],
-    region: PointRegion,
 }
 
 impl ContactForce {
@@ -203,7 +202,47 @@ impl ContactForce {
             gens,
             hi: [self.region.support(&j0), self.region.support(&j1)],
             lo: [self.region.support(&-j0), self.region.support(&-j1)],
-            region: self.region,
+        }
+    }
+
+    /// The cone when it does not depend on the sensed orientation (a part
+    /// edge's normal, fixed in the gripper frame), else `None`.
+    pub fn fixed_cone(&self) -> Option<ConeAt> {
+        (!self.world).then(|| self.at(0.0, 1.0))
+    }
+}
+
+/// The wrench box's bounds and slacks, computed once per sample and shared
+/// by every realization's test.
+#[derive(Clone, Copy, Debug)]
+pub struct BoxBounds {
+    x0: f64,
+    x1: f64,
+    y0: f64,
+    y1: f64,
+    /// Force slack, N.
+    eps: f64,
+    t_lo: f64,
+    t_hi: f64,
+    t_eps: f64,
+}
+
+impl BoxBounds {
+    /// The bounds of `b`.
+    #[inline]
+    pub fn new(b: &WrenchBox) -> Self {
+        let (x0, x1) = (b.force.x - b.force_err.x, b.force.x + b.force_err.x);
+        let (y0, y1) = (b.force.y - b.force_err.y, b.force.y + b.force_err.y);
+        let scale = b.force.norm() + b.force_err.norm() + 1.0;
+        BoxBounds {
+            x0,
+            x1,
+            y0,
+            y1,
+            eps: FORCE_SLACK * scale,
+            t_lo: b.torque - b.torque_err,
+            t_hi: b.torque + b.torque_err,
+            t_eps: FORCE_SLACK * (b.torque.abs() + b.torque_err + 1.0),
         }
     }
 }
@@ -213,13 +252,15 @@ impl ContactForce {
 pub fn compatible(contacts: &[&ContactForce], b: &WrenchBox, sin_phi: f64, cos_phi: f64) -> bool {
     let cones: Vec<ConeAt> = contacts.iter().map(|c| c.at(sin_phi, cos_phi)).collect();
     let refs: Vec<&ConeAt> = cones.iter().collect();
-    compatible_cones(&refs, b)
+    let regions: Vec<&PointRegion> = contacts.iter().map(|c| &c.region).collect();
+    compatible_cones(&refs, &regions, &BoxBounds::new(b))
 }
 
-/// [`compatible`] on cones already evaluated at the sensed orientation.
+/// [`compatible`] on cones already evaluated at the sensed orientation,
+/// with their contacts' point regions, against the bounds of the box.
 /// Any number of contacts: the polytope's vertices have at most two
 /// non-zero weights whatever the number of generators.
-pub fn compatible_cones(cones: &[&ConeAt], b: &WrenchBox) -> bool {
+pub fn compatible_cones(cones: &[&ConeAt], regions: &[&PointRegion], b: &BoxBounds) -> bool {
     let k = cones.len();
     if k == 0 {
         // no contact exerts no force
@@ -231,7 +272,7 @@ pub fn compatible_cones(cones: &[&ConeAt], b: &WrenchBox) -> bool {
         let mut owner = vec![0usize; n];
         let mut hi = vec![0.0; n];
         let mut lo = vec![0.0; n];
-        return test(cones, b, &mut gens, &mut owner, &mut hi, &mut lo);
+        return test(cones, regions, b, &mut gens, &mut owner, &mut hi, &mut lo);
     }
     let mut gens = [Vector2::zeros(); 2 * STACK_CONTACTS];
     let mut owner = [0usize; 2 * STACK_CONTACTS];
@@ -239,6 +280,7 @@ pub fn compatible_cones(cones: &[&ConeAt], b: &WrenchBox) -> bool {
     let mut lo = [0.0; 2 * STACK_CONTACTS];
     test(
         cones,
+        regions,
         b,
         &mut gens[..2 * k],
         &mut owner[..2 * k],
@@ -249,7 +291,8 @@ pub fn compatible_cones(cones: &[&ConeAt], b: &WrenchBox) -> bool {
 
 fn test(
     cones: &[&ConeAt],
-    b: &WrenchBox,
+    regions: &[&PointRegion],
+    b: &BoxBounds,
     gens: &mut [Vector2<f64>],
     owner: &mut [usize],
     hi: &mut [f64],
@@ -272,10 +315,16 @@ fn test(
     if !in_open_half_plane(&gens[..n]) {
         return true;
     }
-    let (x0, x1) = (b.force.x - b.force_err.x, b.force.x + b.force_err.x);
-    let (y0, y1) = (b.force.y - b.force_err.y, b.force.y + b.force_err.y);
-    let scale = b.force.norm() + b.force_err.norm() + 1.0;
-    let eps = FORCE_SLACK * scale;
+    let BoxBounds {
+        x0,
+        x1,
+        y0,
+        y1,
+        eps,
+        t_lo,
+        t_hi,
+        t_eps,
+    } = *b;
     if force_box_outside_cone(&gens[..n], [x0, x1], [y0, y1], eps) {
         return false;
     }
@@ -283,9 +332,6 @@ fn test(
     let mut best_lo = f64::NEG_INFINITY; // max over G of sum h(-J f_k)
     // the torque interval [-best_lo, best_hi] must meet [tau - e, tau + e];
     // both ends only grow, so stop as soon as it does
-    let t_lo = b.torque - b.torque_err;
-    let t_hi = b.torque + b.torque_err;
-    let t_eps = FORCE_SLACK * (b.torque.abs() + b.torque_err + 1.0);
     let mut consider = |v_hi: f64, v_lo: f64| -> bool {
         best_hi = best_hi.max(v_hi);
         best_lo = best_lo.max(v_lo);
@@ -340,7 +386,7 @@ fn test(
                 let (l1, l2) = (l1.max(0.0), l2.max(0.0));
                 if owner[m] == owner[q] {
                     let f = g * l1 + h * l2;
-                    let region = &cones[owner[m]].region;
+                    let region = regions[owner[m]];
                     let j = jf(&f);
                     if consider(region.support(&j), region.support(&-j)) {
                         return true;

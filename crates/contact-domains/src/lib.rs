@@ -28,10 +28,14 @@
 //! assert_eq!(numbers, vec![2]);
 //! ```
 
+pub mod compact;
 pub mod config;
+pub mod config_flat;
 pub mod estimator;
 pub mod figure;
 pub mod force;
+pub mod general;
 pub mod regions;
+pub mod windows;
 
 pub use estimator::{AnalyticEstimate, AnalyticEstimator};

@@ -336,3 +336,42 @@ fn the_batch_answers_are_the_one_at_a_time_answers_on_every_shipped_task() {
         }
     }
 }
+
+/// The compiled tables answer as the set-based reference, detailed answers
+/// included, one at a time and in batches, on every shipped task.
+#[test]
+fn the_compiled_test_answers_as_the_general_one_on_every_shipped_task() {
+    for (t, file) in TASKS.iter().enumerate() {
+        let task = shipped(file);
+        let fast = AnalyticEstimator::new(&task);
+        let reference = AnalyticEstimator::general(&task);
+        assert!(fast.is_compiled() && !reference.is_compiled(), "{file}");
+        let ss = samples(&task, 0xc0de_0000 + t as u64, 60);
+        let mut detailed = vec![
+            Err(EstimateError::NotFinite {
+                field: "x",
+                value: 0.0
+            });
+            ss.len()
+        ];
+        fast.estimate_detailed_batch(&ss, &mut detailed);
+        let mut config = vec![Ok(contact_model::StateSet::EMPTY); ss.len()];
+        fast.config_candidates_batch(&ss, &mut config);
+        for (j, s) in ss.iter().enumerate() {
+            let want = reference.estimate_detailed(s);
+            assert_eq!(key(&fast.estimate_detailed(s)), key(&want), "{file}: {s:?}");
+            assert_eq!(key(&detailed[j]), key(&want), "{file}: batch, {s:?}");
+            let want_config = want.map(|d| d.config_candidates);
+            assert_eq!(
+                key(&config[j]),
+                key(&want_config),
+                "{file}: config batch, {s:?}"
+            );
+            assert_eq!(
+                key(&fast.config_candidates(s).expect("a configuration stage")),
+                key(&want_config),
+                "{file}: config, {s:?}"
+            );
+        }
+    }
+}

@@ -1,0 +1,289 @@
+//! The on-line test compiled into flat tables of bits, for a task of at
+//! most 64 basic contacts, 64 realizations and 64 distinct pair windows
+//! (every shipped task; larger ones take [`crate::general`]).
+//!
+//! Per sample, with one bit per basic contact, realization and window:
+//!
+//! 1. `C`, the contacts whose configuration domain holds the sample
+//!    ([`crate::config_flat`]: straight-line arithmetic, SIMD across the
+//!    samples of a batch);
+//! 2. `P`, the windows that hold the sensed orientation, each distinct
+//!    window tested once (realizations share them);
+//! 3. `A`, the admitted realizations: `contacts(r) & !C == 0` and
+//!    `windows(r) & !P == 0`; a state is configuration-compatible when
+//!    `realizations(k) & A != 0`;
+//! 4. when more than one state remains, the cones of the contacts of
+//!    `A` once, then each remaining state's admitted realizations that
+//!    have no admitted superset (`supersets(r) & A == 0`) through the exact
+//!    wrench test of [`crate::force`], until one holds the box.
+//!
+//! The same sets, realizations, windows and force tests as
+//! [`crate::general`], on the same floating-point values: the same answers
+//! bit for bit (`tests/golden.rs`, and the comparison of both paths below).
+
+use crate::config::ConfigDomain;
+use crate::config_flat::{FlatDomains, LANES, Lanes};
+use crate::force::{
+    BoxBounds, ConeAt, ContactForce, PointRegion, STACK_CONTACTS, compatible_cones,
+};
+use crate::general::Realization;
+use crate::windows::PairWindow;
+use contact_model::bitset::BitSet;
+use contact_model::{StateIndex, StateSet};
+
+/// A realization as bits: its contacts, its windows, its admitted
+/// supersets' realizations, and its contacts in their order (a range of
+/// [`Compact::order`]).
+#[derive(Clone, Copy, Debug)]
+struct Real {
+    contacts: u64,
+    windows: u64,
+    supersets: u64,
+    start: u32,
+    len: u32,
+}
+
+/// A contact's cone: fixed in the gripper frame (computed off-line), or
+/// turned by the sensed orientation (computed per sample).
+#[derive(Clone, Copy, Debug)]
+enum Cone {
+    Fixed(ConeAt),
+    Turned,
+}
+
+/// The compiled test; see the module docs.
+#[derive(Clone, Debug)]
+pub struct Compact {
+    flat: FlatDomains,
+    windows: Vec<PairWindow>,
+    reals: Vec<Real>,
+    /// Per state, its realizations' bits.
+    states: Vec<u64>,
+    order: Vec<u8>,
+    cones: Vec<Cone>,
+}
+
+/// One sample's answer, as bits and sets.
+#[derive(Clone, Debug)]
+pub struct Answer {
+    /// The contacts whose configuration domain holds the sample.
+    pub contacts: u64,
+    /// The states compatible with the configuration.
+    pub config: StateSet,
+    /// The states compatible with configuration and force (the
+    /// configuration's when not asked for).
+    pub candidates: StateSet,
+}
+
+/// The members of `bits`, ascending.
+#[inline]
+fn members(mut bits: u64) -> impl Iterator<Item = usize> {
+    std::iter::from_fn(move || {
+        (bits != 0).then(|| {
+            let i = bits.trailing_zeros() as usize;
+            bits &= bits - 1;
+            i
+        })
+    })
+}
+
+/// A set over the table from its bits.
+pub fn bitset_of(bits: u64) -> BitSet {
+    let mut s = BitSet::new();
+    for i in members(bits) {
+        s.insert(i);
+    }
+    s
+}
+
+impl Compact {
+    /// The compiled form of the domains and realizations, or `None` when
+    /// the task has more than 64 basic contacts, realizations or windows.
+    pub fn new(
+        config: &[ConfigDomain],
+        force: &[ContactForce],
+        states: &[Vec<Realization>],
+    ) -> Option<Self> {
+        if config.len() > 64 || states.iter().map(Vec::len).sum::<usize>() > 64 {
+            return None;
+        }
+        let mut flat = FlatDomains::default();
+        for (i, d) in config.iter().enumerate() {
+            d.push_flat(i as u32, &mut flat);
+        }
+        let mut windows: Vec<PairWindow> = Vec::new();
+        let mut reals = Vec::new();
+        let mut order = Vec::new();
+        let mut state_bits = Vec::with_capacity(states.len());
+        for rs in states {
+            let first = reals.len();
+            let mut bits = 0u64;
+            for r in rs {
+                let mut w = 0u64;
+                for p in &r.pairs {
+                    let at = match windows.iter().position(|q| {
+                        q.phi0.to_bits() == p.phi0.to_bits() && q.half.to_bits() == p.half.to_bits()
+                    }) {
+                        Some(at) => at,
+                        None => {
+                            windows.push(*p);
+                            windows.len() - 1
+                        }
+                    };
+                    if at >= 64 {
+                        return None;
+                    }
+                    w |= 1 << at;
+                }
+                bits |= 1 << reals.len();
+                reals.push(Real {
+                    contacts: r.contacts.iter().fold(0, |m, &i| m | 1 << i),
+                    windows: w,
+                    supersets: r.supersets.iter().fold(0, |m, &s| m | 1 << (first + s)),
+                    start: order.len() as u32,
+                    len: r.contacts.len() as u32,
+                });
+                order.extend(r.contacts.iter().map(|&i| i as u8));
+            }
+            state_bits.push(bits);
+        }
+        Some(Compact {
+            flat,
+            windows,
+            reals,
+            states: state_bits,
+            order,
+            cones: force
+                .iter()
+                .map(|f| f.fixed_cone().map_or(Cone::Turned, Cone::Fixed))
+                .collect(),
+        })
+    }
+
+    /// The contacts (bits) whose domain holds one sample.
+    #[inline]
+    pub fn mask(&self, x: f64, y: f64, sin: f64, cos: f64) -> u64 {
+        self.flat.mask(x, y, sin, cos)
+    }
+
+    /// [`Self::mask`] of each lane of a block.
+    #[inline]
+    pub fn masks(&self, lanes: &Lanes, out: &mut [u64; LANES]) {
+        self.flat.masks(lanes, out)
+    }
+
+    /// The admitted realizations (bits) of a sample of contact mask
+    /// `contacts` at (wrapped) orientation `phi`.
+    #[inline]
+    fn admitted(&self, contacts: u64, phi: f64) -> u64 {
+        let mut ok = 0u64;
+        for (i, w) in self.windows.iter().enumerate() {
+            ok |= u64::from(w.contains_fast(phi)) << i;
+        }
+        let mut a = 0u64;
+        for (i, r) in self.reals.iter().enumerate() {
+            let fits = (r.contacts & !contacts == 0) & (r.windows & !ok == 0);
+            a |= u64::from(fits) << i;
+        }
+        a
+    }
+
+    /// The answer of a sample of contact mask `contacts` at (wrapped)
+    /// orientation `phi`; the force stage (on the box `bounds` gives) only
+    /// when `with_force` and more than one state remains.
+    #[inline]
+    #[allow(clippy::too_many_arguments)]
+    pub fn answer(
+        &self,
+        force: &[ContactForce],
+        contacts: u64,
+        phi: f64,
+        sin: f64,
+        cos: f64,
+        with_force: bool,
+        bounds: impl FnOnce() -> BoxBounds,
+    ) -> Answer {
+        let admitted = self.admitted(contacts, phi);
+        let mut config = StateSet::EMPTY;
+        let mut n = 0;
+        for (k, &rs) in self.states.iter().enumerate() {
+            if rs & admitted != 0 {
+                config.insert(StateIndex(k));
+                n += 1;
+            }
+        }
+        let candidates = if n <= 1 || !with_force {
+            config.clone()
+        } else {
+            let b = bounds();
+            match self.cones.len() {
+                0..=8 => self.force_stage::<8>(force, admitted, &config, sin, cos, &b),
+                9..=16 => self.force_stage::<16>(force, admitted, &config, sin, cos, &b),
+                _ => self.force_stage::<64>(force, admitted, &config, sin, cos, &b),
+            }
+        };
+        Answer {
+            contacts,
+            config,
+            candidates,
+        }
+    }
+
+    /// The states of `config` compatible with the box, through their
+    /// admitted realizations; `N` is at least the number of contacts.
+    fn force_stage<const N: usize>(
+        &self,
+        force: &[ContactForce],
+        admitted: u64,
+        config: &StateSet,
+        sin: f64,
+        cos: f64,
+        b: &BoxBounds,
+    ) -> StateSet {
+        // the cones of the contacts of the admitted realizations, once
+        let mut cones = [ConeAt::default(); N];
+        let needed = members(admitted).fold(0, |m, i| m | self.reals[i].contacts);
+        for c in members(needed) {
+            cones[c] = match self.cones[c] {
+                Cone::Fixed(k) => k,
+                Cone::Turned => force[c].at(sin, cos),
+            };
+        }
+        let mut out = StateSet::EMPTY;
+        for k in config.iter() {
+            let ok = members(self.states[k.0] & admitted).any(|i| {
+                let r = &self.reals[i];
+                // a realization whose admitted superset is tested anyway
+                r.supersets & admitted == 0 && self.realization_holds(r, &cones, force, b)
+            });
+            if ok {
+                out.insert(k);
+            }
+        }
+        out
+    }
+
+    /// The wrench test of one realization on the cones of the sample.
+    fn realization_holds(
+        &self,
+        r: &Real,
+        cones: &[ConeAt],
+        force: &[ContactForce],
+        b: &BoxBounds,
+    ) -> bool {
+        let list = &self.order[r.start as usize..(r.start + r.len) as usize];
+        if list.len() > STACK_CONTACTS {
+            let l: Vec<&ConeAt> = list.iter().map(|&i| &cones[i as usize]).collect();
+            let g: Vec<&PointRegion> = list.iter().map(|&i| &force[i as usize].region).collect();
+            return compatible_cones(&l, &g, b);
+        }
+        let none = PointRegion::default();
+        let mut l: [&ConeAt; STACK_CONTACTS] = [&cones[0]; STACK_CONTACTS];
+        let mut g: [&PointRegion; STACK_CONTACTS] = [&none; STACK_CONTACTS];
+        for ((l, g), &i) in l.iter_mut().zip(g.iter_mut()).zip(list) {
+            *l = &cones[i as usize];
+            *g = &force[i as usize].region;
+        }
+        compatible_cones(&l[..list.len()], &g[..list.len()], b)
+    }
+}
