@@ -261,44 +261,47 @@ pub fn compatible(contacts: &[&ContactForce], b: &WrenchBox, sin_phi: f64, cos_p
 /// Any number of contacts: the polytope's vertices have at most two
 /// non-zero weights whatever the number of generators.
 pub fn compatible_cones(cones: &[&ConeAt], regions: &[&PointRegion], b: &BoxBounds) -> bool {
-    let k = cones.len();
-    if k == 0 {
+    // the common sizes on arrays of a constant length, so that the test's
+    // loops unroll and lose their bounds checks (the same operations)
+    match cones.len() {
         // no contact exerts no force
-        return false;
+        0 => false,
+        1 => on_stack::<2>(cones, regions, b),
+        2 => on_stack::<4>(cones, regions, b),
+        3 => on_stack::<6>(cones, regions, b),
+        4 => on_stack::<8>(cones, regions, b),
+        k => {
+            let n = 2 * k;
+            let mut gens = vec![Vector2::zeros(); n];
+            let mut owner = vec![0usize; n];
+            let mut hi = vec![0.0; n];
+            let mut lo = vec![0.0; n];
+            gather(cones, &mut gens, &mut owner, &mut hi, &mut lo);
+            test(&gens, &owner, &hi, &lo, regions, b)
+        }
     }
-    if k > STACK_CONTACTS {
-        let n = 2 * k;
-        let mut gens = vec![Vector2::zeros(); n];
-        let mut owner = vec![0usize; n];
-        let mut hi = vec![0.0; n];
-        let mut lo = vec![0.0; n];
-        return test(cones, regions, b, &mut gens, &mut owner, &mut hi, &mut lo);
-    }
-    let mut gens = [Vector2::zeros(); 2 * STACK_CONTACTS];
-    let mut owner = [0usize; 2 * STACK_CONTACTS];
-    let mut hi = [0.0; 2 * STACK_CONTACTS];
-    let mut lo = [0.0; 2 * STACK_CONTACTS];
-    test(
-        cones,
-        regions,
-        b,
-        &mut gens[..2 * k],
-        &mut owner[..2 * k],
-        &mut hi[..2 * k],
-        &mut lo[..2 * k],
-    )
 }
 
-fn test(
+/// [`test`] of `N / 2` cones on arrays of `N` generators.
+fn on_stack<const N: usize>(cones: &[&ConeAt], regions: &[&PointRegion], b: &BoxBounds) -> bool {
+    let mut gens = [Vector2::zeros(); N];
+    let mut owner = [0usize; N];
+    let mut hi = [0.0; N];
+    let mut lo = [0.0; N];
+    gather(cones, &mut gens, &mut owner, &mut hi, &mut lo);
+    test(&gens, &owner, &hi, &lo, regions, b)
+}
+
+/// The cones' generators in order (two per cone), their cones and their
+/// torque supports.
+#[inline(always)]
+fn gather(
     cones: &[&ConeAt],
-    regions: &[&PointRegion],
-    b: &BoxBounds,
     gens: &mut [Vector2<f64>],
     owner: &mut [usize],
     hi: &mut [f64],
     lo: &mut [f64],
-) -> bool {
-    let k = cones.len();
+) {
     for (c, cone) in cones.iter().enumerate() {
         for s in 0..2 {
             let m = 2 * c + s;
@@ -308,7 +311,18 @@ fn test(
             lo[m] = cone.lo[s];
         }
     }
-    let n = 2 * k;
+}
+
+#[inline(always)]
+fn test(
+    gens: &[Vector2<f64>],
+    owner: &[usize],
+    hi: &[f64],
+    lo: &[f64],
+    regions: &[&PointRegion],
+    b: &BoxBounds,
+) -> bool {
+    let n = gens.len();
     // An unbounded G (generators positively spanning a line) lets opposite
     // forces make any torque: then only the force box matters, and the
     // cone is the whole plane or a half-plane: answer soundly, true.
@@ -406,6 +420,7 @@ fn test(
 /// test linear, so then no point of it is a non-negative combination).
 /// Answers `false` (no verdict) when the generators are not all within a
 /// right angle of their sum, where ordering them by tangent fails.
+#[inline(always)]
 fn force_box_outside_cone(gens: &[Vector2<f64>], xs: [f64; 2], ys: [f64; 2], eps: f64) -> bool {
     let s: Vector2<f64> = gens.iter().sum();
     // the clockwise-most and counter-clockwise-most generators, by the
@@ -445,6 +460,7 @@ fn force_box_outside_cone(gens: &[Vector2<f64>], xs: [f64; 2], ys: [f64; 2], eps
 
 /// Whether all vectors lie strictly on one side of a line through the
 /// origin (their cone is pointed, so bounded combinations stay bounded).
+#[inline(always)]
 fn in_open_half_plane(v: &[Vector2<f64>]) -> bool {
     // sufficient and cheap: all on the positive side of their sum
     let sum: Vector2<f64> = v.iter().sum();
