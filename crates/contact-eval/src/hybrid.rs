@@ -45,6 +45,30 @@ impl<A: Estimator, S: Scorer> HybridEstimator<A, S> {
     pub fn scorer(&self) -> &S {
         &self.scorer
     }
+
+    /// The hybrid's answer from the analytical one `a` of `sample`.
+    fn rank(&self, sample: &SensedSample, a: Estimate) -> Result<Estimate, EstimateError> {
+        let decision = match a.candidates.len() {
+            0 => None,
+            1 => a.candidates.single_state(),
+            _ => {
+                let mut buf = [0.0f64; 64];
+                let mut heap;
+                let scores: &mut [f64] = if self.n_states <= buf.len() {
+                    &mut buf[..self.n_states]
+                } else {
+                    heap = vec![0.0; self.n_states];
+                    &mut heap
+                };
+                self.scorer.scores(sample, scores)?;
+                best_in(&a.candidates, scores)
+            }
+        };
+        Ok(Estimate {
+            candidates: a.candidates,
+            decision,
+        })
+    }
 }
 
 /// The best-scored state of `set`: the largest score, ties and NaN scores
@@ -73,26 +97,23 @@ impl<A: Estimator, S: Scorer> Estimator for HybridEstimator<A, S> {
     /// or none when the set is empty. The scorer runs only when needed.
     fn estimate(&self, sample: &SensedSample) -> Result<Estimate, EstimateError> {
         let a = self.analytic.estimate(sample)?;
-        let decision = match a.candidates.len() {
-            0 => None,
-            1 => a.candidates.single_state(),
-            _ => {
-                let mut buf = [0.0f64; 64];
-                let mut heap;
-                let scores: &mut [f64] = if self.n_states <= buf.len() {
-                    &mut buf[..self.n_states]
-                } else {
-                    heap = vec![0.0; self.n_states];
-                    &mut heap
-                };
-                self.scorer.scores(sample, scores)?;
-                best_in(&a.candidates, scores)
+        self.rank(sample, a)
+    }
+
+    /// The analytical stage through its batch form, then the scorer where
+    /// several candidates remain: the same answers as one at a time.
+    fn estimate_batch(
+        &self,
+        samples: &[SensedSample],
+        out: &mut [Result<Estimate, EstimateError>],
+    ) {
+        self.analytic.estimate_batch(samples, out);
+        for (s, o) in samples.iter().zip(out.iter_mut()) {
+            if let Ok(a) = o {
+                let a = std::mem::replace(a, Estimate::single(StateIndex(0)));
+                *o = self.rank(s, a);
             }
-        };
-        Ok(Estimate {
-            candidates: a.candidates,
-            decision,
-        })
+        }
     }
 
     fn config_candidates(&self, sample: &SensedSample) -> Option<Result<StateSet, EstimateError>> {
@@ -187,6 +208,31 @@ mod tests {
             Some(StateIndex(1))
         );
         assert_eq!(best_in(&StateSet::EMPTY, &[1.0]), None);
+    }
+
+    #[test]
+    fn the_batch_answers_as_one_at_a_time() {
+        for set in [0b110, 0b1, 0] {
+            let h = HybridEstimator::new(
+                Fixed(StateSet::from_bits(set)),
+                Grades(vec![9.0, 0.1, 0.5]),
+                3,
+            )
+            .unwrap();
+            let ss = [
+                SensedSample::default(),
+                SensedSample {
+                    tau: f64::NAN,
+                    ..Default::default()
+                },
+                SensedSample::default(),
+            ];
+            let mut out = vec![Ok(Estimate::single(StateIndex(0))); 3];
+            h.estimate_batch(&ss, &mut out);
+            for (s, o) in ss.iter().zip(&out) {
+                assert_eq!(format!("{o:?}"), format!("{:?}", h.estimate(s)));
+            }
+        }
     }
 
     #[test]

@@ -6,7 +6,10 @@
 use crate::error::EvalError;
 use crate::metrics::{Evaluation, evaluate_par};
 use contact_model::cspace::{Geometry, Pose};
-use contact_model::{BasicContact, ContactSet, Estimator, LabelledSample, Task};
+use contact_model::{
+    BasicContact, ContactSet, Estimate, EstimateError, Estimator, LabelledSample, SensedSample,
+    StateIndex, Task,
+};
 use contact_physics::{Episode, Mark};
 use serde::{Deserialize, Serialize};
 
@@ -167,10 +170,18 @@ pub fn transfer<E: Estimator + Sync + ?Sized>(
     let mut count = vec![0usize; names.len()];
     let decisions: Result<Vec<_>, _> = {
         use rayon::prelude::*;
-        set.samples
-            .par_iter()
-            .map(|s| est.estimate(&s.sensed).map(|e| e.decision))
-            .collect()
+        // the estimator's batch form over chunks, in order
+        let parts: Vec<Vec<Result<Option<StateIndex>, EstimateError>>> = set
+            .samples
+            .par_chunks(1024)
+            .map(|chunk| {
+                let sensed: Vec<SensedSample> = chunk.iter().map(|s| s.sensed).collect();
+                let mut out = vec![Ok(Estimate::single(StateIndex(0))); sensed.len()];
+                est.estimate_batch(&sensed, &mut out);
+                out.into_iter().map(|e| e.map(|e| e.decision)).collect()
+            })
+            .collect();
+        parts.into_iter().flatten().collect()
     };
     let decisions = decisions.map_err(|source| EvalError::Estimate { index: 0, source })?;
     for ((s, d), g) in set.samples.iter().zip(&decisions).zip(&set.gaps) {

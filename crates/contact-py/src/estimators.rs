@@ -46,8 +46,20 @@ trait Core: Sync {
             *o = self.one(s, false).map(|(e, _)| e.decision.map(|d| d.0));
         }
     }
+
+    /// [`Core::one`] of many samples into `out`.
+    fn many(&self, ss: &[SensedSample], config: bool, out: &mut [One]) {
+        for (s, o) in ss.iter().zip(out.iter_mut()) {
+            *o = self.one(s, config);
+        }
+    }
 }
 
+/// What [`Core::one`] answers.
+type One = Result<(Estimate, Option<StateSet>), EstimateError>;
+
+/// The analytical estimator answers many samples through its batch forms
+/// (the same answers as one at a time).
 impl Core for AnalyticEstimator {
     fn one(
         &self,
@@ -56,6 +68,36 @@ impl Core for AnalyticEstimator {
     ) -> Result<(Estimate, Option<StateSet>), EstimateError> {
         let d = self.estimate_detailed(s)?;
         Ok((d.estimate, Some(d.config_candidates)))
+    }
+
+    fn decide(&self, ss: &[SensedSample], out: &mut [Result<Option<usize>, EstimateError>]) {
+        let mut e: [Result<Estimate, EstimateError>; PASS] =
+            std::array::from_fn(|_| Ok(Estimate::single(contact_model::StateIndex(0))));
+        for (ss, os) in ss.chunks(PASS).zip(out.chunks_mut(PASS)) {
+            let e = &mut e[..ss.len()];
+            self.estimate_batch(ss, e);
+            for (o, r) in os.iter_mut().zip(e.iter()) {
+                *o = r
+                    .as_ref()
+                    .map(|e| e.decision.map(|d| d.0))
+                    .map_err(Clone::clone);
+            }
+        }
+    }
+
+    fn many(&self, ss: &[SensedSample], _config: bool, out: &mut [One]) {
+        let mut d: Vec<Result<contact_domains::AnalyticEstimate, EstimateError>> =
+            vec![
+                Err(EstimateError::NotFinite {
+                    field: "x",
+                    value: 0.0
+                });
+                ss.len()
+            ];
+        self.estimate_detailed_batch(ss, &mut d);
+        for (o, r) in out.iter_mut().zip(d) {
+            *o = r.map(|d| (d.estimate, Some(d.config_candidates)));
+        }
     }
 }
 
@@ -244,17 +286,26 @@ fn estimate_rows<'py, C: Core>(
     let mut sets = vec![false; n * w];
     let errors = FirstError::new();
     input::for_rows2(py, n, (&mut dec, 1), (&mut sets, w), |start, d, s| {
-        for (j, (d, s)) in d.iter_mut().zip(s.chunks_mut(w)).enumerate() {
-            match core.one(&rows.sample(start + j), config) {
-                Ok((e, c)) => {
-                    *d = e.decision.map_or(UNDECIDED, |i| numbers[i.0]);
-                    let (cand, conf) = s.split_at_mut(k);
-                    mark(&e.candidates, cand);
-                    if let Some(c) = c {
-                        mark(&c, conf);
+        let mut ss = [SensedSample::default(); PASS];
+        let mut answers: Vec<One> =
+            vec![Ok((Estimate::single(contact_model::StateIndex(0)), None)); PASS];
+        for (c, (d, s)) in d.chunks_mut(PASS).zip(s.chunks_mut(PASS * w)).enumerate() {
+            let first = start + c * PASS;
+            let m = d.len();
+            rows.samples_into(first, &mut ss[..m]);
+            core.many(&ss[..m], config, &mut answers[..m]);
+            for (j, ((d, s), a)) in d.iter_mut().zip(s.chunks_mut(w)).zip(&answers).enumerate() {
+                match a {
+                    Ok((e, c)) => {
+                        *d = e.decision.map_or(UNDECIDED, |i| numbers[i.0]);
+                        let (cand, conf) = s.split_at_mut(k);
+                        mark(&e.candidates, cand);
+                        if let Some(c) = c {
+                            mark(c, conf);
+                        }
                     }
+                    Err(e) => errors.note(first + j, e.clone()),
                 }
-                Err(e) => errors.note(start + j, e),
             }
         }
     });

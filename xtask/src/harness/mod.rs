@@ -25,7 +25,9 @@ use contact_eval::paper;
 use contact_eval::results::*;
 use contact_eval::timing::time_estimator;
 use contact_eval::{EvalError, HybridEstimator};
-use contact_model::{Estimate, Estimator, LabelledSample, StateSet, Task};
+use contact_model::{
+    Estimate, EstimateError, Estimator, LabelledSample, SensedSample, StateIndex, StateSet, Task,
+};
 use contact_nn::NetError;
 use contact_report::figures::{Figure3Config, fig3::Figure3File, figure3};
 use contact_sim::{SimError, Simulator};
@@ -200,10 +202,17 @@ fn analytic_sets(
     est: &AnalyticEstimator,
     samples: &[LabelledSample],
 ) -> Result<Vec<StateSet>, HarnessError> {
-    let r: Result<Vec<Estimate>, _> = samples
-        .par_iter()
-        .map(|s| est.estimate(&s.sensed))
+    // the batch form over chunks, in order
+    let parts: Vec<Vec<Result<Estimate, EstimateError>>> = samples
+        .par_chunks(1024)
+        .map(|chunk| {
+            let sensed: Vec<SensedSample> = chunk.iter().map(|s| s.sensed).collect();
+            let mut out = vec![Ok(Estimate::single(StateIndex(0))); sensed.len()];
+            est.estimate_batch(&sensed, &mut out);
+            out
+        })
         .collect();
+    let r: Result<Vec<Estimate>, _> = parts.into_iter().flatten().collect();
     Ok(r?.into_iter().map(|e| e.candidates).collect())
 }
 

@@ -18,7 +18,9 @@
 //! all samples (equal for a balanced set).
 
 use crate::error::EvalError;
-use contact_model::{Estimate, Estimator, LabelledSample, StateIndex, StateSet, States};
+use contact_model::{
+    Estimate, EstimateError, Estimator, LabelledSample, StateIndex, StateSet, States,
+};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -135,15 +137,28 @@ pub fn evaluate<E: Estimator + ?Sized>(
     n_states: usize,
 ) -> Result<Evaluation, EvalError> {
     let mut ev = Evaluation::new(n_states)?;
-    for (index, s) in samples.iter().enumerate() {
-        let e = est
-            .estimate(&s.sensed)
-            .map_err(|source| EvalError::Estimate { index, source })?;
-        let config = est
-            .config_candidates(&s.sensed)
-            .transpose()
-            .map_err(|source| EvalError::Estimate { index, source })?;
-        ev.add(s.state, &e, config.as_ref())?;
+    // the estimates through the estimator's batch form, a block at a time
+    const BLOCK: usize = 256;
+    let mut sensed = Vec::with_capacity(BLOCK.min(samples.len()));
+    let mut out: Vec<Result<Estimate, EstimateError>> = Vec::with_capacity(sensed.capacity());
+    for (b, block) in samples.chunks(BLOCK).enumerate() {
+        sensed.clear();
+        sensed.extend(block.iter().map(|s| s.sensed));
+        out.clear();
+        out.resize(block.len(), Ok(Estimate::single(StateIndex(0))));
+        est.estimate_batch(&sensed, &mut out);
+        for (j, (s, e)) in block.iter().zip(&out).enumerate() {
+            let index = b * BLOCK + j;
+            let e = e.as_ref().map_err(|source| EvalError::Estimate {
+                index,
+                source: source.clone(),
+            })?;
+            let config = est
+                .config_candidates(&s.sensed)
+                .transpose()
+                .map_err(|source| EvalError::Estimate { index, source })?;
+            ev.add(s.state, e, config.as_ref())?;
+        }
     }
     Ok(ev)
 }
