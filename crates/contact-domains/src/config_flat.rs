@@ -294,3 +294,59 @@ impl FlatDomains {
         self.masks_lanes(l, out)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::ConfigDomain;
+    use contact_model::Task;
+    use proptest::prelude::*;
+
+    /// The flat domains of block-corner and peg-in-hole (both contact
+    /// kinds), built once.
+    fn flats() -> &'static [FlatDomains] {
+        static FLATS: std::sync::OnceLock<Vec<FlatDomains>> = std::sync::OnceLock::new();
+        FLATS.get_or_init(|| {
+            ["block-corner.toml", "peg-in-hole.toml"]
+                .map(flat_of)
+                .to_vec()
+        })
+    }
+
+    fn flat_of(file: &str) -> FlatDomains {
+        let path = format!("{}/../../data/tasks/{file}", env!("CARGO_MANIFEST_DIR"));
+        let task = Task::from_toml_str(&std::fs::read_to_string(path).unwrap(), file).unwrap();
+        let mut flat = FlatDomains::default();
+        for (i, c) in task.states().basic_contacts().into_iter().enumerate() {
+            ConfigDomain::new(&task, c).push_flat(i as u32, &mut flat);
+        }
+        flat
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 64, .. ProptestConfig::default() })]
+        /// The lanes, compiled without AVX2 and with it where the CPU has
+        /// it, give each sample's mask; both contact kinds (the peg's).
+        #[test]
+        fn every_lane_path_gives_the_one_sample_mask(
+            pts in proptest::collection::vec((-80.0..80.0f64, -20.0..120.0f64, -0.3..0.3f64), LANES),
+        ) {
+            for flat in flats() {
+                let mut l = Lanes::default();
+                for (k, &(x, y, phi)) in pts.iter().enumerate() {
+                    l.x[k] = x;
+                    l.y[k] = y;
+                    (l.sin[k], l.cos[k]) = phi.sin_cos();
+                }
+                let (mut scalar, mut any) = ([0; LANES], [0; LANES]);
+                flat.masks_lanes(&l, &mut scalar);
+                flat.masks(&l, &mut any);
+                for k in 0..LANES {
+                    let one = flat.mask(l.x[k], l.y[k], l.sin[k], l.cos[k]);
+                    prop_assert_eq!(scalar[k], one);
+                    prop_assert_eq!(any[k], one);
+                }
+            }
+        }
+    }
+}

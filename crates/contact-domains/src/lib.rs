@@ -12,6 +12,15 @@
 //! state's `DGr`. The answer is the set of compatible states; an empty set
 //! means the data contradicts the model.
 //!
+//! **On-line cost.** The test runs on tables compiled off-line
+//! ([`compact`]: bit masks of contacts, windows and realizations; the
+//! configuration domains as straight-line arithmetic, [`config_flat`]);
+//! many samples at once go through `Estimator::estimate_batch`,
+//! [`AnalyticEstimator::estimate_detailed_batch`] and
+//! [`AnalyticEstimator::config_candidates_batch`] (SIMD across samples in
+//! the configuration stage). The answers are the same bits as the
+//! set-based reference ([`general`], [`AnalyticEstimator::general`]).
+//!
 //! **Soundness.** Every approximation is an outer one (documented in each
 //! module), so on data drawn from the same uncertainty model the true state
 //! is never excluded. `tests/soundness.rs` checks it on simulated samples.
