@@ -12,7 +12,9 @@
 //! ```
 //!
 //! Instructions per sample are the collected total over the sample count
-//! it prints.
+//! it prints. A fourth argument `R` repeats the workload `R` times and
+//! prints the median wall-clock time per sample (for A/B comparisons of two
+//! builds run alternately under the same load; not a benchmark).
 
 use contact_domains::AnalyticEstimator;
 use contact_model::{Estimate, EstimateError, Estimator, SensedSample, StateIndex, Task};
@@ -57,9 +59,24 @@ fn main() {
         .flat_map(|&k| sim.of_state(k, per_state, 5 + k.0 as u64).unwrap())
         .map(|s| s.sensed)
         .collect();
-    let n = match mode {
+    let run = || match mode {
         "batch" => batch(&est, &ss),
         _ => one_at_a_time(&est, &ss),
     };
+    let n = run();
+    if let Some(reps) = args.get(4).and_then(|a| a.parse::<usize>().ok()) {
+        let mut t: Vec<f64> = (0..reps.max(1))
+            .map(|_| {
+                let t0 = std::time::Instant::now();
+                black_box(run());
+                t0.elapsed().as_secs_f64() * 1e9 / ss.len() as f64
+            })
+            .collect();
+        t.sort_by(f64::total_cmp);
+        println!(
+            "median {:.0} ns per sample over {reps} runs",
+            t[t.len() / 2]
+        );
+    }
     println!("{} samples, {} candidates in all ({mode})", ss.len(), n);
 }
