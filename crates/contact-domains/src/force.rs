@@ -177,8 +177,8 @@ pub struct WrenchBox {
     pub torque_err: f64,
 }
 
-/// Contacts of one realization whose generators live on the stack; larger
-/// realizations take the heap (the test itself has no limit).
+/// Contacts of one realization whose generators live on the stack;
+/// larger realizations take the heap (the test itself has no limit).
 pub const STACK_CONTACTS: usize = 4;
 
 /// A contact's cone at one sensed orientation: its two generators and
@@ -189,7 +189,6 @@ pub struct ConeAt {
     gens: [Vector2<f64>; 2],
     hi: [f64; 2],
     lo: [f64; 2],
-    region: PointRegion,
 }
 
 impl ContactForce {
@@ -203,7 +202,47 @@ impl ContactForce {
             gens,
             hi: [self.region.support(&j0), self.region.support(&j1)],
             lo: [self.region.support(&-j0), self.region.support(&-j1)],
-            region: self.region,
+        }
+    }
+
+    /// The cone when it does not depend on the sensed orientation (a part
+    /// edge's normal, fixed in the gripper frame), else `None`.
+    pub fn fixed_cone(&self) -> Option<ConeAt> {
+        (!self.world).then(|| self.at(0.0, 1.0))
+    }
+}
+
+/// The wrench box's bounds and slacks, computed once per sample and shared
+/// by every realization's test.
+#[derive(Clone, Copy, Debug)]
+pub struct BoxBounds {
+    x0: f64,
+    x1: f64,
+    y0: f64,
+    y1: f64,
+    /// Force slack, N.
+    eps: f64,
+    t_lo: f64,
+    t_hi: f64,
+    t_eps: f64,
+}
+
+impl BoxBounds {
+    /// The bounds of `b`.
+    #[inline]
+    pub fn new(b: &WrenchBox) -> Self {
+        let (x0, x1) = (b.force.x - b.force_err.x, b.force.x + b.force_err.x);
+        let (y0, y1) = (b.force.y - b.force_err.y, b.force.y + b.force_err.y);
+        let scale = b.force.norm() + b.force_err.norm() + 1.0;
+        BoxBounds {
+            x0,
+            x1,
+            y0,
+            y1,
+            eps: FORCE_SLACK * scale,
+            t_lo: b.torque - b.torque_err,
+            t_hi: b.torque + b.torque_err,
+            t_eps: FORCE_SLACK * (b.torque.abs() + b.torque_err + 1.0),
         }
     }
 }
@@ -213,49 +252,56 @@ impl ContactForce {
 pub fn compatible(contacts: &[&ContactForce], b: &WrenchBox, sin_phi: f64, cos_phi: f64) -> bool {
     let cones: Vec<ConeAt> = contacts.iter().map(|c| c.at(sin_phi, cos_phi)).collect();
     let refs: Vec<&ConeAt> = cones.iter().collect();
-    compatible_cones(&refs, b)
+    let regions: Vec<&PointRegion> = contacts.iter().map(|c| &c.region).collect();
+    compatible_cones(&refs, &regions, &BoxBounds::new(b))
 }
 
-/// [`compatible`] on cones already evaluated at the sensed orientation.
+/// [`compatible`] on cones already evaluated at the sensed orientation,
+/// with their contacts' point regions, against the bounds of the box.
 /// Any number of contacts: the polytope's vertices have at most two
 /// non-zero weights whatever the number of generators.
-pub fn compatible_cones(cones: &[&ConeAt], b: &WrenchBox) -> bool {
-    let k = cones.len();
-    if k == 0 {
+pub fn compatible_cones(cones: &[&ConeAt], regions: &[&PointRegion], b: &BoxBounds) -> bool {
+    // the common sizes on arrays of a constant length, so that the test's
+    // loops unroll and lose their bounds checks (the same operations)
+    match cones.len() {
         // no contact exerts no force
-        return false;
+        0 => false,
+        1 => on_stack::<2>(cones, regions, b),
+        2 => on_stack::<4>(cones, regions, b),
+        3 => on_stack::<6>(cones, regions, b),
+        4 => on_stack::<8>(cones, regions, b),
+        k => {
+            let n = 2 * k;
+            let mut gens = vec![Vector2::zeros(); n];
+            let mut owner = vec![0usize; n];
+            let mut hi = vec![0.0; n];
+            let mut lo = vec![0.0; n];
+            gather(cones, &mut gens, &mut owner, &mut hi, &mut lo);
+            test(&gens, &owner, &hi, &lo, regions, b)
+        }
     }
-    if k > STACK_CONTACTS {
-        let n = 2 * k;
-        let mut gens = vec![Vector2::zeros(); n];
-        let mut owner = vec![0usize; n];
-        let mut hi = vec![0.0; n];
-        let mut lo = vec![0.0; n];
-        return test(cones, b, &mut gens, &mut owner, &mut hi, &mut lo);
-    }
-    let mut gens = [Vector2::zeros(); 2 * STACK_CONTACTS];
-    let mut owner = [0usize; 2 * STACK_CONTACTS];
-    let mut hi = [0.0; 2 * STACK_CONTACTS];
-    let mut lo = [0.0; 2 * STACK_CONTACTS];
-    test(
-        cones,
-        b,
-        &mut gens[..2 * k],
-        &mut owner[..2 * k],
-        &mut hi[..2 * k],
-        &mut lo[..2 * k],
-    )
 }
 
-fn test(
+/// [`test`] of `N / 2` cones on arrays of `N` generators.
+fn on_stack<const N: usize>(cones: &[&ConeAt], regions: &[&PointRegion], b: &BoxBounds) -> bool {
+    let mut gens = [Vector2::zeros(); N];
+    let mut owner = [0usize; N];
+    let mut hi = [0.0; N];
+    let mut lo = [0.0; N];
+    gather(cones, &mut gens, &mut owner, &mut hi, &mut lo);
+    test(&gens, &owner, &hi, &lo, regions, b)
+}
+
+/// The cones' generators in order (two per cone), their cones and their
+/// torque supports.
+#[inline(always)]
+fn gather(
     cones: &[&ConeAt],
-    b: &WrenchBox,
     gens: &mut [Vector2<f64>],
     owner: &mut [usize],
     hi: &mut [f64],
     lo: &mut [f64],
-) -> bool {
-    let k = cones.len();
+) {
     for (c, cone) in cones.iter().enumerate() {
         for s in 0..2 {
             let m = 2 * c + s;
@@ -265,17 +311,34 @@ fn test(
             lo[m] = cone.lo[s];
         }
     }
-    let n = 2 * k;
+}
+
+#[inline(always)]
+fn test(
+    gens: &[Vector2<f64>],
+    owner: &[usize],
+    hi: &[f64],
+    lo: &[f64],
+    regions: &[&PointRegion],
+    b: &BoxBounds,
+) -> bool {
+    let n = gens.len();
     // An unbounded G (generators positively spanning a line) lets opposite
     // forces make any torque: then only the force box matters, and the
     // cone is the whole plane or a half-plane: answer soundly, true.
     if !in_open_half_plane(&gens[..n]) {
         return true;
     }
-    let (x0, x1) = (b.force.x - b.force_err.x, b.force.x + b.force_err.x);
-    let (y0, y1) = (b.force.y - b.force_err.y, b.force.y + b.force_err.y);
-    let scale = b.force.norm() + b.force_err.norm() + 1.0;
-    let eps = FORCE_SLACK * scale;
+    let BoxBounds {
+        x0,
+        x1,
+        y0,
+        y1,
+        eps,
+        t_lo,
+        t_hi,
+        t_eps,
+    } = *b;
     if force_box_outside_cone(&gens[..n], [x0, x1], [y0, y1], eps) {
         return false;
     }
@@ -283,9 +346,6 @@ fn test(
     let mut best_lo = f64::NEG_INFINITY; // max over G of sum h(-J f_k)
     // the torque interval [-best_lo, best_hi] must meet [tau - e, tau + e];
     // both ends only grow, so stop as soon as it does
-    let t_lo = b.torque - b.torque_err;
-    let t_hi = b.torque + b.torque_err;
-    let t_eps = FORCE_SLACK * (b.torque.abs() + b.torque_err + 1.0);
     let mut consider = |v_hi: f64, v_lo: f64| -> bool {
         best_hi = best_hi.max(v_hi);
         best_lo = best_lo.max(v_lo);
@@ -340,7 +400,7 @@ fn test(
                 let (l1, l2) = (l1.max(0.0), l2.max(0.0));
                 if owner[m] == owner[q] {
                     let f = g * l1 + h * l2;
-                    let region = &cones[owner[m]].region;
+                    let region = regions[owner[m]];
                     let j = jf(&f);
                     if consider(region.support(&j), region.support(&-j)) {
                         return true;
@@ -360,6 +420,7 @@ fn test(
 /// test linear, so then no point of it is a non-negative combination).
 /// Answers `false` (no verdict) when the generators are not all within a
 /// right angle of their sum, where ordering them by tangent fails.
+#[inline(always)]
 fn force_box_outside_cone(gens: &[Vector2<f64>], xs: [f64; 2], ys: [f64; 2], eps: f64) -> bool {
     let s: Vector2<f64> = gens.iter().sum();
     // the clockwise-most and counter-clockwise-most generators, by the
@@ -399,6 +460,7 @@ fn force_box_outside_cone(gens: &[Vector2<f64>], xs: [f64; 2], ys: [f64; 2], eps
 
 /// Whether all vectors lie strictly on one side of a line through the
 /// origin (their cone is pointed, so bounded combinations stay bounded).
+#[inline(always)]
 fn in_open_half_plane(v: &[Vector2<f64>]) -> bool {
     // sufficient and cheap: all on the positive side of their sum
     let sum: Vector2<f64> = v.iter().sum();
