@@ -128,7 +128,7 @@ impl ConfigDomain {
                     normal,
                     turn: u.edge_turn,
                     turned_normal: &Arc::new(normal, u.edge_turn),
-                    offset: u.edge_offset,
+                    offset: u.edge_offset + u.penetration,
                     region: &region,
                     along: t,
                     // the interval of the actual segment's points projected
@@ -141,7 +141,7 @@ impl ConfigDomain {
                 Kind::VertexEdge(Box::new(VertexEdge {
                     normal,
                     turn: u.edge_turn,
-                    offset: u.edge_offset,
+                    offset: u.edge_offset + u.penetration,
                     region,
                     flat,
                 }))
@@ -154,7 +154,9 @@ impl ConfigDomain {
                 let m = task.part().normal(edge).into_inner();
                 let t = (vb - va).normalize();
                 let dirs = [m, -m, t, -t];
-                let reach = vertex_reach(task, vertex);
+                // an overlapping contact puts the vertex up to the
+                // penetration inside the part edge
+                let reach = vertex_reach(task, vertex) + u.penetration;
                 let bounds = dirs.map(|u| {
                     let seg = u.dot(&va).max(u.dot(&vb));
                     let w = regions[0].support(&u).max(regions[1].support(&u));

@@ -25,7 +25,9 @@
 //!   `[-h_U(-J f), h_U(J f)]`. `U` is the contact vertex's region, or for
 //!   a part edge the convex hull of its two vertices' regions (the contact
 //!   point is anywhere along the edge), whose support is the larger of the
-//!   two.
+//!   two; with contact compliance (`uncertainty.penetration`) the latter
+//!   discs grow by the penetration (the environment vertex inside the
+//!   part edge).
 //!
 //! A state's contact forces combine with non-negative weights, so its
 //! wrench set is the sum of its contacts' sets. The test whether the box
@@ -85,11 +87,13 @@ pub struct ContactForce {
     pub half_angle: f64,
 }
 
-fn vertex_region(task: &Task, v: usize) -> GripperVertexRegion {
+/// Part vertex `v`'s region in the gripper frame, its disc grown by
+/// `extra` mm.
+fn vertex_region(task: &Task, v: usize, extra: f64) -> GripperVertexRegion {
     let u = task.uncertainty();
     GripperVertexRegion::new(
         task.part().vertices()[v].coords - task.part().grasp().coords,
-        u.vertex_radius,
+        u.vertex_radius + extra,
         u.slip_turn,
         u.slip,
     )
@@ -109,7 +113,7 @@ impl ContactForce {
                     generators: [rotate(&n, -half), rotate(&n, half)],
                     world: true,
                     region: PointRegion {
-                        a: vertex_region(task, vertex),
+                        a: vertex_region(task, vertex, 0.0),
                         b: None,
                     },
                     half_angle: half,
@@ -132,8 +136,10 @@ impl ContactForce {
                     generators: [rotate(&n, -half), rotate(&n, half)],
                     world: false,
                     region: PointRegion {
-                        a: vertex_region(task, a),
-                        b: Some(vertex_region(task, b)),
+                        // an overlapping contact puts the environment
+                        // vertex up to the penetration inside the edge
+                        a: vertex_region(task, a, u.penetration),
+                        b: Some(vertex_region(task, b, u.penetration)),
                     },
                     half_angle: half,
                 }

@@ -19,7 +19,12 @@
 //!   `asin(2 r_v / L)`.
 //!
 //! Both add the tolerance policy's slack for an angle fixed by two points
-//! ([`tolerance::pair_angle_slack`]).
+//! ([`tolerance::pair_angle_slack`]). With contact compliance
+//! (`uncertainty.penetration`, depth `p`), two vertices on one edge may sit
+//! `p` apart across it: `asin((2 r_v + p) / |u|)`; a flush part edge has no
+//! window, since its two points (the vertex and the edge's end) can be
+//! arbitrarily close and overlaps a distance `b` apart tilt the edges by up
+//! to `asin(2 p / b)`.
 //!
 //! **Exact reductions.** `x mod y` (`f64::rem_euclid`, `%`) is exact in
 //! IEEE arithmetic but costs a software loop in the library; for
@@ -104,8 +109,10 @@ impl PairWindow {
                 let len = u.norm();
                 Some(PairWindow {
                     phi0,
+                    // overlapping contacts (penetration) move the two
+                    // vertices apart across the edge by up to it
                     half: turns
-                        + spread(2.0 * u_b.vertex_radius / len)
+                        + spread((2.0 * u_b.vertex_radius + u_b.penetration) / len)
                         + tolerance::pair_angle_slack(len),
                 })
             }
@@ -126,6 +133,13 @@ impl PairWindow {
                 let (ia, ib) = part.edge_ends(pe);
                 let ed = &env.edges()[edge];
                 if !((vertex == ia || vertex == ib) && (w == ed.start || w == ed.end)) {
+                    return None;
+                }
+                if u_b.penetration > 0.0 {
+                    // the two points that fix it can be arbitrarily close
+                    // (the vertex at the edge's end): overlapping contacts
+                    // a distance b apart tilt the edges by up to
+                    // asin(2 penetration / b), which no bound limits
                     return None;
                 }
                 let n = ed.normal.into_inner();

@@ -175,7 +175,7 @@ pub struct EpisodeTrace {
 /// unbalanced-wrench bounds added to the sensor error.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct EngineAnalytic {
-    /// Labelled steps (marks contact and dynamic).
+    /// Labelled steps (a derived state: marks contact, dynamic, outside).
     pub steps: u64,
     /// Of them quasi-static (mark contact).
     pub quasi_static_steps: u64,
@@ -183,6 +183,10 @@ pub struct EngineAnalytic {
     pub unbalanced_force: f64,
     /// The unbalanced-torque bound, N mm.
     pub unbalanced_torque: f64,
+    /// The contact-compliance bound (`uncertainty.penetration` of the
+    /// bounded task), mm.
+    #[serde(default)]
+    pub penetration: f64,
     /// The task as it is: labelled steps whose true state it excluded.
     pub violations: u64,
     /// Of them quasi-static.

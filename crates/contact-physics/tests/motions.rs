@@ -155,7 +155,11 @@ fn every_shipped_motions_file_serves_its_tasks() {
             let eps = simulate(&task, &m, m.strategies.len(), 4).unwrap();
             let st = MotionStats::of(&task, &m.goal, &eps);
             // in a state, quasi-static, inside the sampling region or not
-            assert!(st.marks[0] + st.marks[4] > st.steps / 2, "{t}: {:?}", st.marks);
+            assert!(
+                st.marks[0] + st.marks[4] > st.steps / 2,
+                "{t}: {:?}",
+                st.marks
+            );
             assert!(st.max_penetration < 0.1, "{t}: {} mm", st.max_penetration);
         }
     }

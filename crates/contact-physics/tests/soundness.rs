@@ -11,11 +11,17 @@ fn data(path: &str) -> String {
     std::fs::read_to_string(&p).unwrap_or_else(|e| panic!("{p}: {e}"))
 }
 
-/// Quasi-static steps checked and violations, over `count` motions.
+/// Quasi-static steps checked and violations, over `count` motions of
+/// block-corner.
 fn check(count: usize, seed: u64) -> (usize, usize) {
-    let task = Task::from_toml_str(&data("tasks/block-corner.toml"), "block-corner.toml").unwrap();
-    let m =
-        Motions::from_toml_str(&data("motions/block-corner.toml"), "block-corner.toml").unwrap();
+    check_task("block-corner", count, seed)
+}
+
+/// Quasi-static steps checked and violations, over `count` motions of the
+/// shipped task `name` with its motions file.
+fn check_task(name: &str, count: usize, seed: u64) -> (usize, usize) {
+    let task = Task::from_toml_str(&data(&format!("tasks/{name}.toml")), name).unwrap();
+    let m = Motions::from_toml_str(&data(&format!("motions/{name}.toml")), name).unwrap();
     let bounded = quasi_static_task(&task, &m).unwrap();
     assert_eq!(
         bounded.states(),
@@ -56,5 +62,16 @@ fn no_quasi_static_engine_step_loses_its_state() {
 fn no_quasi_static_engine_step_loses_its_state_heavy() {
     let (n, bad) = check(64, 2026);
     assert!(n >= 100_000, "{n} steps");
+    assert_eq!(bad, 0, "of {n} steps");
+}
+
+/// The peg: its motions file bounds the engine's contact compliance
+/// (`labels.penetration`), and inside the sampling region no quasi-static
+/// step loses its state. `cargo test --release -p contact-physics -- --ignored`.
+#[test]
+#[ignore]
+fn no_quasi_static_peg_step_loses_its_state() {
+    let (n, bad) = check_task("peg-in-hole", 16, 5);
+    assert!(n >= 10_000, "{n} steps");
     assert_eq!(bad, 0, "of {n} steps");
 }

@@ -120,6 +120,7 @@ pub fn engine(
         quasi_static_steps: quasi.len() as u64,
         unbalanced_force: motions.labels.dynamic_force,
         unbalanced_torque: motions.labels.dynamic_torque,
+        penetration: bounded_task.uncertainty().penetration,
         violations: a_all.candidates.soundness_violations(),
         quasi_static_violations: a_qs.candidates.soundness_violations(),
         unambiguous: a_qs.candidates.overall().fractions().correct_unambiguous,

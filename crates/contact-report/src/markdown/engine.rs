@@ -14,7 +14,7 @@ pub(super) fn write_engine(o: &mut String, r: &Results) -> std::fmt::Result {
     writeln!(
         o,
         "An independent referee: insertion motions of `data/motions/{}` in the rapier engine (strategies {}; \
-         a stiff compliant wrist under force control; per motion one draw of the block's shape, the fixture, \
+         a stiff compliant wrist under force control; per motion one draw of the part's shape, the fixture, \
          the slip and friction, per millisecond the positioning and sensor errors; labels from the engine's \
          contact points, docs/physics.md). Motions: {} for training, {} for validation, {} held out for the \
          test ({} steps at 1 kHz, {} with a derived state). Simulation: {:.0} steps per second on one core; \
@@ -72,9 +72,9 @@ pub(super) fn write_engine(o: &mut String, r: &Results) -> std::fmt::Result {
         o,
         "**The analytical method on engine steps.** Built from the task as it is (the quasi-static model), it \
          excluded the true state on {} of {} labelled steps, {} of them quasi-static. The engine's wrench is \
-         not the model's while the block moves: the contacts leave inertia and the wrist's damping \
+         not the model's while the part moves: the contacts leave inertia and the wrist's damping \
          unbalanced. With that bounded (`uncertainty.unbalanced_force = [{f}, {f}]` N, `unbalanced_torque = \
-         {tq}` N mm, added to the sensor error, the motions file's threshold of a quasi-static step) it \
+         {tq}` N mm, added to the sensor error, the motions file's threshold of a quasi-static step){pen} it \
          excluded the true state on **{} of {}** quasi-static steps ({} of all {} labelled steps, the dynamic \
          ones included). The cost in single answers: {} of the quasi-static steps without the bounds, {} with \
          them (mean set size {:.2}); on snapshots drawn from each model {} and {}.\n",
@@ -92,6 +92,15 @@ pub(super) fn write_engine(o: &mut String, r: &Results) -> std::fmt::Result {
         pct(a.snapshot_unambiguous[1]),
         f = a.unbalanced_force,
         tq = a.unbalanced_torque,
+        pen = if a.penetration > 0.0 {
+            format!(
+                " and the engine's contact compliance (`uncertainty.penetration = {}` mm, the motions file's \
+                 bound on how deep its contacts overlap)",
+                a.penetration
+            )
+        } else {
+            String::new()
+        },
     )?;
     writeln!(
         o,
