@@ -190,6 +190,54 @@ mod tests {
         a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan())
     }
 
+    fn peg(penetration: f64) -> Task {
+        let path = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../data/tasks/peg-in-hole.toml"
+        );
+        let mut spec: contact_model::TaskSpec =
+            toml::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+        spec.uncertainty.penetration = penetration;
+        Task::from_spec(spec, "peg").unwrap()
+    }
+
+    /// Contact compliance widens the window of two vertices on one edge
+    /// and removes a flush edge's (see the module docs).
+    #[test]
+    fn penetration_widens_pair_windows_and_drops_flush_ones() {
+        let (rigid, soft) = (peg(0.0), peg(0.1));
+        let c = rigid.contacts();
+        let (mut pairs, mut flush) = (0, 0);
+        for a in 0..c.len() {
+            for b in a + 1..c.len() {
+                let (ca, cb) = (
+                    c.get(contact_model::ContactId(a)),
+                    c.get(contact_model::ContactId(b)),
+                );
+                let (r, s) = (
+                    PairWindow::new(&rigid, ca, cb),
+                    PairWindow::new(&soft, ca, cb),
+                );
+                match (ca, cb, r, s) {
+                    (
+                        BasicContact::VertexEdge { .. },
+                        BasicContact::VertexEdge { .. },
+                        Some(r),
+                        Some(s),
+                    ) => {
+                        pairs += 1;
+                        assert_eq!(r.phi0, s.phi0);
+                        assert!(s.half > r.half, "{ca:?} {cb:?}");
+                    }
+                    (_, _, Some(_), None) => flush += 1,
+                    (_, _, None, None) => {}
+                    other => panic!("{other:?}"),
+                }
+            }
+        }
+        assert!(pairs > 0 && flush > 0, "{pairs} pairs, {flush} flush");
+    }
+
     proptest! {
         #[test]
         fn fmod_small_is_the_library_fmod_bit_for_bit(x in -30.0..30.0f64, k in 0u32..8) {
