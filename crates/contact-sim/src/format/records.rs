@@ -1,0 +1,284 @@
+//! The CSV layer of the sample reader: the input split into records and
+//! fields, each field trimmed of ASCII whitespace.
+//!
+//! The rules are exactly those of the `csv` crate's reader with flexible
+//! records and `Trim::All` (what the reader used before): `,` separates
+//! fields; `\n`, `\r` and `\r\n` each end a record; empty records (blank
+//! lines) are skipped; a field may be quoted with `"` (a doubled `""`
+//! inside is one quote, and a quoted field may hold separators and line
+//! ends); bytes are bytes (no UTF-8 check at this level). A record without
+//! a quote, which is every record that `contact` writes, is split in place
+//! in the read buffer; a record with one is handed to `csv-core`, the
+//! `csv` crate's own parser, so quoting follows its rules to the byte. The
+//! tests compare both against the `csv` crate on random inputs.
+
+use std::io::{self, Read};
+
+/// Bytes asked of the input at a time (the buffer grows for longer
+/// records).
+const CHUNK: usize = 64 * 1024;
+
+/// Records of a CSV input, one at a time; the fields of the current one
+/// are [`Records::field`].
+pub(crate) struct Records<R> {
+    input: R,
+    /// Input bytes; `buf[start..end]` is read and not yet consumed.
+    buf: Vec<u8>,
+    start: usize,
+    end: usize,
+    eof: bool,
+    /// The parser of records with quotes.
+    core: csv_core::Reader,
+    /// The current record's fields (trimmed) as ranges of `buf`, or of
+    /// `unquoted` when `quoted`.
+    bounds: Vec<(usize, usize)>,
+    quoted: bool,
+    /// The fields of a quoted record, unquoted, one after the other.
+    unquoted: Vec<u8>,
+    /// Ends of the fields in `unquoted`.
+    ends: Vec<usize>,
+}
+
+fn trim(buf: &[u8], mut s: usize, mut e: usize) -> (usize, usize) {
+    while s < e && buf[s].is_ascii_whitespace() {
+        s += 1;
+    }
+    while e > s && buf[e - 1].is_ascii_whitespace() {
+        e -= 1;
+    }
+    (s, e)
+}
+
+impl<R: Read> Records<R> {
+    pub(crate) fn new(input: R) -> Self {
+        Records {
+            input,
+            buf: vec![0; CHUNK],
+            start: 0,
+            end: 0,
+            eof: false,
+            core: csv_core::Reader::new(),
+            bounds: Vec::with_capacity(32),
+            quoted: false,
+            unquoted: vec![0; 256],
+            ends: vec![0; 32],
+        }
+    }
+
+    /// Number of fields of the current record.
+    pub(crate) fn len(&self) -> usize {
+        self.bounds.len()
+    }
+
+    /// Field `i` of the current record, trimmed.
+    ///
+    /// # Panics
+    /// If `i` is not below [`Records::len`].
+    pub(crate) fn field(&self, i: usize) -> &[u8] {
+        let (s, e) = self.bounds[i];
+        if self.quoted {
+            &self.unquoted[s..e]
+        } else {
+            &self.buf[s..e]
+        }
+    }
+
+    /// Read more input behind the unconsumed bytes (moved to the front;
+    /// the buffer doubles when they fill it). Sets `eof` at the end.
+    fn fill(&mut self) -> io::Result<()> {
+        if self.start > 0 {
+            self.buf.copy_within(self.start..self.end, 0);
+            self.end -= self.start;
+            self.start = 0;
+        }
+        if self.end == self.buf.len() {
+            let len = self.buf.len();
+            self.buf.resize(2 * len, 0);
+        }
+        loop {
+            match self.input.read(&mut self.buf[self.end..]) {
+                Ok(0) => {
+                    self.eof = true;
+                    return Ok(());
+                }
+                Ok(n) => {
+                    self.end += n;
+                    return Ok(());
+                }
+                Err(e) if e.kind() == io::ErrorKind::Interrupted => {}
+                Err(e) => return Err(e),
+            }
+        }
+    }
+
+    /// Move to the next record; `false` at the end of the input.
+    pub(crate) fn next_record(&mut self) -> io::Result<bool> {
+        // bytes from `start` on already known to hold no line end or quote
+        let mut scanned = 0;
+        loop {
+            let rest = &self.buf[self.start + scanned..self.end];
+            match memchr::memchr3(b'\n', b'\r', b'"', rest) {
+                Some(i) => {
+                    let at = self.start + scanned + i;
+                    if self.buf[at] == b'"' {
+                        return self.quoted_record();
+                    }
+                    if at == self.start {
+                        // a blank line, or the `\n` of a `\r\n`
+                        self.start += 1;
+                        scanned = 0;
+                        continue;
+                    }
+                    self.split(self.start, at);
+                    self.start = at + 1;
+                    return Ok(true);
+                }
+                None if self.eof => {
+                    if self.start == self.end {
+                        return Ok(false);
+                    }
+                    self.split(self.start, self.end);
+                    self.start = self.end;
+                    return Ok(true);
+                }
+                None => {
+                    scanned = self.end - self.start;
+                    self.fill()?;
+                }
+            }
+        }
+    }
+
+    /// The record `buf[s..e]` (no line end, no quote) split at commas.
+    fn split(&mut self, s: usize, e: usize) {
+        self.quoted = false;
+        self.bounds.clear();
+        let mut from = s;
+        for c in memchr::memchr_iter(b',', &self.buf[s..e]) {
+            self.bounds.push(trim(&self.buf, from, s + c));
+            from = s + c + 1;
+        }
+        self.bounds.push(trim(&self.buf, from, e));
+    }
+
+    /// The record from `start` on, which holds a quote: parsed by
+    /// `csv-core` from a fresh state, reading more input as it needs.
+    fn quoted_record(&mut self) -> io::Result<bool> {
+        use csv_core::ReadRecordResult as Res;
+        self.core.reset();
+        let (mut out, mut nends) = (0, 0);
+        loop {
+            let input = &self.buf[self.start..self.end];
+            let (res, nin, nout, nend) =
+                self.core
+                    .read_record(input, &mut self.unquoted[out..], &mut self.ends[nends..]);
+            self.start += nin;
+            out += nout;
+            nends += nend;
+            match res {
+                Res::InputEmpty => self.fill()?,
+                Res::OutputFull => {
+                    let len = self.unquoted.len();
+                    self.unquoted.resize(2 * len, 0);
+                }
+                Res::OutputEndsFull => {
+                    let len = self.ends.len();
+                    self.ends.resize(2 * len, 0);
+                }
+                Res::Record => {
+                    self.quoted = true;
+                    self.bounds.clear();
+                    let mut from = 0;
+                    for &e in &self.ends[..nends] {
+                        self.bounds.push(trim(&self.unquoted, from, e));
+                        from = e;
+                    }
+                    return Ok(true);
+                }
+                Res::End => return Ok(false),
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// Every record of `bytes` as the `csv` crate reads it (flexible,
+    /// trimmed, no header).
+    fn by_csv(bytes: &[u8]) -> Vec<Vec<Vec<u8>>> {
+        let mut r = csv::ReaderBuilder::new()
+            .has_headers(false)
+            .flexible(true)
+            .trim(csv::Trim::All)
+            .from_reader(bytes);
+        let mut out = Vec::new();
+        let mut rec = csv::ByteRecord::new();
+        while r.read_byte_record(&mut rec).expect("in memory") {
+            out.push(rec.iter().map(<[u8]>::to_vec).collect());
+        }
+        out
+    }
+
+    /// The same through [`Records`], reading `step` bytes at a time.
+    fn by_records(bytes: &[u8], step: usize) -> Vec<Vec<Vec<u8>>> {
+        struct Slow<'a>(&'a [u8], usize);
+        impl Read for Slow<'_> {
+            fn read(&mut self, buf: &mut [u8]) -> io::Result<usize> {
+                let n = self.1.min(buf.len()).min(self.0.len());
+                buf[..n].copy_from_slice(&self.0[..n]);
+                self.0 = &self.0[n..];
+                Ok(n)
+            }
+        }
+        let mut r = Records::new(Slow(bytes, step));
+        let mut out = Vec::new();
+        while r.next_record().expect("in memory") {
+            out.push((0..r.len()).map(|i| r.field(i).to_vec()).collect());
+        }
+        out
+    }
+
+    #[test]
+    fn lines_fields_quotes_and_blank_lines() {
+        let text = b"a, b ,c\r\n\n\r1,\"2,x\"\"y\",3\n\"multi\nline\",4\r\"x\"y,\"\n \t\n5";
+        let want = by_csv(text);
+        assert_eq!(want.len(), 4, "{want:?}");
+        for step in [1, 2, 3, 7, 100] {
+            assert_eq!(by_records(text, step), want, "step {step}");
+        }
+        assert_eq!(by_records(b"", 1), by_csv(b""));
+        assert!(by_records(b"\n\r\n", 1).is_empty());
+    }
+
+    #[test]
+    fn a_record_longer_than_the_buffer() {
+        let mut text = vec![b'1'; 3 * CHUNK + 5];
+        text[CHUNK] = b',';
+        text.extend_from_slice(b"\n\"");
+        text.extend(vec![b'q'; 2 * CHUNK]);
+        text.extend_from_slice(b"\",2\n");
+        assert_eq!(by_records(&text, CHUNK / 3), by_csv(&text));
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(2000))]
+        /// On any bytes drawn from CSV's special characters and a few
+        /// others, the records are the `csv` crate's.
+        #[test]
+        fn the_same_records_as_the_csv_crate(
+            bytes in proptest::collection::vec(
+                prop_oneof![
+                    Just(b','), Just(b'"'), Just(b'\n'), Just(b'\r'), Just(b' '),
+                    Just(b'\t'), Just(b'1'), Just(b'x'), Just(0xC3u8), Just(0x0B),
+                ],
+                0..80,
+            ),
+            step in 1usize..9,
+        ) {
+            prop_assert_eq!(by_records(&bytes, step), by_csv(&bytes));
+        }
+    }
+}
