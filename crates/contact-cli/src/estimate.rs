@@ -5,8 +5,8 @@
 //! which method is decided in one place, [`build_estimator`].
 
 use crate::common::{CliError, EXIT_SOME_FAILED, load_task};
-use contact_model::{Estimate, Estimator, StateSet, Task};
-use contact_sim::format::SampleReader;
+use contact_model::{Estimate, EstimateError, Estimator, SensedSample, StateSet, Task};
+use contact_sim::format::{FormatError, Record, SampleReader, numbers};
 use std::io::{BufReader, BufWriter, Read, Write};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -147,10 +147,18 @@ pub struct Summary {
     pub stopped_at: Option<usize>,
 }
 
+/// Records read, estimated and written at a time.
+const CHUNK: usize = 512;
+
 /// Run `estimator` on every record of `input`, writing one row per data
 /// line to `output` (see the command's help for the format). Line errors
 /// become error rows; with `strict` the first one ends the run. An error
-/// that is not about one line (unreadable input) is returned.
+/// that is not about one line (unreadable input) is returned, after the
+/// rows of the lines before it.
+///
+/// Records go through [`Estimator::estimate_batch`] a chunk at a time (the
+/// same answers as one at a time); rows are written as bytes, the same
+/// bytes as the `csv` crate's writer wrote before.
 pub fn estimate_stream<R: Read, W: Write>(
     input: R,
     output: W,
@@ -159,69 +167,137 @@ pub fn estimate_stream<R: Read, W: Write>(
     strict: bool,
     input_name: &str,
 ) -> Result<Summary, CliError> {
-    let records = SampleReader::new(input, task).map_err(|source| CliError::Format {
+    let mut records = SampleReader::new(input, task).map_err(|source| CliError::Format {
         context: input_name.to_string(),
         source,
     })?;
-    let mut out = csv::Writer::from_writer(output);
-    let csv_err = |e: csv::Error| CliError::Output(std::io::Error::other(e.to_string()));
-    out.write_record(HEADER).map_err(csv_err)?;
+    let mut out = output;
     let states = task.states();
+    let numbers: Vec<String> = states.iter().map(|(_, s)| s.number.to_string()).collect();
+    let mut text: Vec<u8> = Vec::with_capacity(32 * CHUNK);
+    text.extend_from_slice(HEADER.join(",").as_bytes());
+    text.push(b'\n');
+    let mut chunk: Vec<Result<Record, FormatError>> = Vec::with_capacity(CHUNK);
+    let mut samples: Vec<SensedSample> = Vec::with_capacity(CHUNK);
+    let mut estimates: Vec<Result<Estimate, EstimateError>> = Vec::with_capacity(CHUNK);
     let mut summary = Summary::default();
-    for record in records {
-        summary.lines += 1;
-        let (row, outcome): (usize, Result<(Estimate, Option<StateSet>), String>) = match record {
-            Ok(r) => (
-                r.line,
-                estimator
-                    .estimate(&r.sensed)
-                    .and_then(|e| {
-                        let c = estimator.config_candidates(&r.sensed).transpose()?;
-                        Ok((e, c))
-                    })
-                    .map_err(|e| e.to_string()),
-            ),
-            Err(e) => match e.line() {
-                Some(line) => (line, Err(e.to_string())),
+    let mut ended = false;
+    while !ended {
+        // a chunk of records, up to the end or an error about the input
+        chunk.clear();
+        let mut fatal = None;
+        while chunk.len() < CHUNK {
+            match records.next() {
                 None => {
-                    return Err(CliError::Format {
-                        context: input_name.to_string(),
-                        source: e,
-                    });
-                }
-            },
-        };
-        let row_text = row.to_string();
-        match outcome {
-            Ok((est, config)) => {
-                let decision = est
-                    .decision
-                    .map(|s| states.get(s).number.to_string())
-                    .unwrap_or_default();
-                // empty for estimators without a configuration stage
-                let config = config.map(|c| states.format_set(&c)).unwrap_or_default();
-                out.write_record([
-                    row_text.as_str(),
-                    decision.as_str(),
-                    states.format_set(&est.candidates).as_str(),
-                    config.as_str(),
-                    "",
-                ])
-                .map_err(csv_err)?;
-            }
-            Err(message) => {
-                summary.failed += 1;
-                out.write_record([row_text.as_str(), "", "", "", message.as_str()])
-                    .map_err(csv_err)?;
-                if strict {
-                    summary.stopped_at = Some(row);
+                    ended = true;
                     break;
                 }
+                Some(Err(e)) if !e.is_line_error() => {
+                    fatal = Some(e);
+                    ended = true;
+                    break;
+                }
+                Some(r) => chunk.push(r),
             }
+        }
+        samples.clear();
+        samples.extend(
+            chunk
+                .iter()
+                .filter_map(|r| r.as_ref().ok().map(|r| r.sensed)),
+        );
+        estimates.clear();
+        estimates.resize(
+            samples.len(),
+            Ok(Estimate {
+                candidates: StateSet::EMPTY,
+                decision: None,
+            }),
+        );
+        estimator.estimate_batch(&samples, &mut estimates);
+        let mut estimated = estimates.iter().zip(&samples);
+        for record in &chunk {
+            summary.lines += 1;
+            let (row, outcome) = match record {
+                Ok(r) => {
+                    let (est, sensed) = estimated.next().ok_or_else(|| {
+                        CliError::Method("the estimator gave fewer estimates than samples".into())
+                    })?;
+                    let outcome = est
+                        .as_ref()
+                        .map_err(EstimateError::to_string)
+                        .and_then(|e| match estimator.config_candidates(sensed) {
+                            None => Ok((e, None)),
+                            Some(Ok(c)) => Ok((e, Some(c))),
+                            Some(Err(err)) => Err(err.to_string()),
+                        });
+                    (r.line, outcome)
+                }
+                Err(e) => (e.line().unwrap_or_default(), Err(e.to_string())),
+            };
+            numbers::push_u64(&mut text, row as u64);
+            match outcome {
+                Ok((est, config)) => {
+                    text.push(b',');
+                    if let Some(s) = est.decision {
+                        text.extend_from_slice(numbers[s.0].as_bytes());
+                    }
+                    text.push(b',');
+                    push_set(&mut text, &numbers, &est.candidates);
+                    text.push(b',');
+                    // empty for estimators without a configuration stage
+                    if let Some(c) = config {
+                        push_set(&mut text, &numbers, &c);
+                    }
+                    text.extend_from_slice(b",\n");
+                }
+                Err(message) => {
+                    summary.failed += 1;
+                    text.extend_from_slice(b",,,,");
+                    push_csv_field(&mut text, &message);
+                    text.push(b'\n');
+                    if strict {
+                        summary.stopped_at = Some(row);
+                        out.write_all(&text).map_err(CliError::Output)?;
+                        out.flush().map_err(CliError::Output)?;
+                        return Ok(summary);
+                    }
+                }
+            }
+        }
+        out.write_all(&text).map_err(CliError::Output)?;
+        text.clear();
+        if let Some(source) = fatal {
+            return Err(CliError::Format {
+                context: input_name.to_string(),
+                source,
+            });
         }
     }
     out.flush().map_err(CliError::Output)?;
     Ok(summary)
+}
+
+/// The state numbers of `set` joined by `|` (as `States::format_set`).
+fn push_set(text: &mut Vec<u8>, numbers: &[String], set: &StateSet) {
+    for (k, s) in set.iter().enumerate() {
+        if k > 0 {
+            text.push(b'|');
+        }
+        text.extend_from_slice(numbers[s.0].as_bytes());
+    }
+}
+
+/// A CSV field as the `csv` crate writes it: quoted, with quotes doubled,
+/// when it holds a comma, a quote or a line end.
+fn push_csv_field(text: &mut Vec<u8>, field: &str) {
+    if field.contains([',', '"', '\r', '\n']) {
+        text.push(b'"');
+        text.extend_from_slice(field.replace('"', "\"\"").as_bytes());
+        text.push(b'"');
+    } else {
+        text.extend_from_slice(field.as_bytes());
+    }
 }
 
 /// Run `contact estimate`.
@@ -276,7 +352,7 @@ pub fn run(a: &Args) -> Result<ExitCode, CliError> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use contact_model::{EstimateError, SensedSample, StateIndex, StateSet};
+    use contact_model::StateIndex;
 
     /// Decides state index `x` when `x` is a whole number, else gives the
     /// candidates {0, 1} without a decision; fails on negative `y`.

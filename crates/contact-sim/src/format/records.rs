@@ -4,7 +4,8 @@
 //! The rules are exactly those of the `csv` crate's reader with flexible
 //! records and `Trim::All` (what the reader used before): `,` separates
 //! fields; `\n`, `\r` and `\r\n` each end a record; empty records (blank
-//! lines) are skipped; a field may be quoted with `"` (a doubled `""`
+//! lines) are skipped; a UTF-8 byte order mark at the start of the input
+//! is dropped; a field may be quoted with `"` (a doubled `""`
 //! inside is one quote, and a quoted field may hold separators and line
 //! ends); bytes are bytes (no UTF-8 check at this level). A record without
 //! a quote, which is every record that `contact` writes, is split in place
@@ -27,7 +28,11 @@ pub(crate) struct Records<R> {
     start: usize,
     end: usize,
     eof: bool,
-    /// The parser of records with quotes.
+    /// Nothing read yet (a byte order mark may come).
+    at_start: bool,
+    /// The parser of records with quotes, fed from the start of each such
+    /// record, in the state its previous record left it in (as the `csv`
+    /// crate feeds it every record).
     core: csv_core::Reader,
     /// The current record's fields (trimmed) as ranges of `buf`, or of
     /// `unquoted` when `quoted`.
@@ -51,13 +56,20 @@ fn trim(buf: &[u8], mut s: usize, mut e: usize) -> (usize, usize) {
 
 impl<R: Read> Records<R> {
     pub(crate) fn new(input: R) -> Self {
+        let mut core = csv_core::Reader::new();
+        // csv-core drops a byte order mark on its first read, but this
+        // reader drops the one at the start of the input itself, and a
+        // quoted record later on keeps its bytes: a blank line marks the
+        // parser as having read (and leaves it at the start of a record)
+        let _ = core.read_record(b"\n", &mut [], &mut []);
         Records {
             input,
             buf: vec![0; CHUNK],
             start: 0,
             end: 0,
             eof: false,
-            core: csv_core::Reader::new(),
+            at_start: true,
+            core,
             bounds: Vec::with_capacity(32),
             quoted: false,
             unquoted: vec![0; 256],
@@ -113,6 +125,15 @@ impl<R: Read> Records<R> {
 
     /// Move to the next record; `false` at the end of the input.
     pub(crate) fn next_record(&mut self) -> io::Result<bool> {
+        if self.at_start {
+            self.at_start = false;
+            while self.end - self.start < 3 && !self.eof {
+                self.fill()?;
+            }
+            if self.buf[self.start..self.end].starts_with(b"\xef\xbb\xbf") {
+                self.start += 3;
+            }
+        }
         // bytes from `start` on already known to hold no line end or quote
         let mut scanned = 0;
         loop {
@@ -162,10 +183,9 @@ impl<R: Read> Records<R> {
     }
 
     /// The record from `start` on, which holds a quote: parsed by
-    /// `csv-core` from a fresh state, reading more input as it needs.
+    /// `csv-core`, reading more input as it needs.
     fn quoted_record(&mut self) -> io::Result<bool> {
         use csv_core::ReadRecordResult as Res;
-        self.core.reset();
         let (mut out, mut nends) = (0, 0);
         loop {
             let input = &self.buf[self.start..self.end];
@@ -251,6 +271,22 @@ mod tests {
         }
         assert_eq!(by_records(b"", 1), by_csv(b""));
         assert!(by_records(b"\n\r\n", 1).is_empty());
+    }
+
+    #[test]
+    fn a_byte_order_mark_only_at_the_start() {
+        for text in [
+            &b"\xef\xbb\xbfa,b\n\xef\xbb\xbfc\n\xef\xbb\xbf\"d\",e\n"[..],
+            b"\xef\xbb\xbf\"a\",b\n\xef\xbb\xbf\"c\"\r\n\"x\"\r\xef\xbb\xbf\"d\"\n",
+            b"\xef\xbb",
+            b"\xef\xbb\xbf",
+        ] {
+            let want = by_csv(text);
+            for step in [1, 2, 3, 100] {
+                assert_eq!(by_records(text, step), want, "step {step}: {text:?}");
+            }
+        }
+        assert_eq!(by_records(b"\xef\xbb\xbfa", 100), vec![vec![b"a".to_vec()]]);
     }
 
     #[test]
