@@ -6,7 +6,7 @@ use crate::common::{CliError, EXIT_SOME_FAILED, load_task};
 use contact_domains::AnalyticEstimator;
 use contact_model::{StateIndex, Task};
 use contact_nn::NetEstimator;
-use contact_sim::format::SampleReader;
+use contact_sim::format::{SampleReader, numbers};
 use contact_track::{HmmFilter, LabelledRun, Observer, Tracker, Transitions, calibrate};
 use std::io::{BufReader, BufWriter, Read, Write};
 use std::path::{Path, PathBuf};
@@ -218,7 +218,11 @@ pub struct Summary {
 }
 
 /// Track every record of `input` with `tracker`, one row per data line to
-/// `output`.
+/// `output`. An error that is not about one line (unreadable input) is
+/// returned, after the rows of the lines before it.
+///
+/// Rows are built as bytes (numbers through `contact_sim::format::numbers`:
+/// the same text as `{}`) and written 64 KiB at a time.
 pub fn track_stream<R: Read, W: Write>(
     input: R,
     output: W,
@@ -233,56 +237,59 @@ pub fn track_stream<R: Read, W: Write>(
     })?;
     let states = task.states();
     let n = states.len();
+    let numbers: Vec<String> = states.iter().map(|(_, s)| s.number.to_string()).collect();
     let mut out = output;
-    let mut line = String::with_capacity(64 + 24 * n);
-    line.push_str("row,episode,state");
-    for (_, s) in states.iter() {
-        line.push_str(&format!(",p_{}", s.number));
-    }
-    line.push_str(",error\n");
     let io = CliError::Output;
-    out.write_all(line.as_bytes()).map_err(io)?;
+    let mut text: Vec<u8> = Vec::with_capacity(FLUSH_AT + 1024);
+    text.extend_from_slice(b"row,episode,state");
+    for number in &numbers {
+        text.extend_from_slice(b",p_");
+        text.extend_from_slice(number.as_bytes());
+    }
+    text.extend_from_slice(b",error\n");
     let mut post = vec![0.0; n];
     let mut summary = Summary::default();
     let mut episode: Option<Option<u64>> = None;
-    use std::fmt::Write as _;
     for record in records {
         summary.lines += 1;
-        line.clear();
         match record {
             Ok(r) => {
                 if episode.is_some_and(|e| e != r.episode) {
                     tracker.reset();
                 }
                 episode = Some(r.episode);
-                let ep = r.episode.map(|e| e.to_string()).unwrap_or_default();
+                numbers::push_u64(&mut text, r.line as u64);
+                text.push(b',');
+                if let Some(e) = r.episode {
+                    numbers::push_u64(&mut text, e);
+                }
+                text.push(b',');
                 match tracker.step(&r.sensed, r.command.as_ref(), &mut post) {
                     Ok(d) => {
-                        let d = d
-                            .map(|s| states.get(s).number.to_string())
-                            .unwrap_or_default();
-                        let _ = write!(line, "{},{ep},{d}", r.line);
-                        for p in &post {
-                            let _ = write!(line, ",{p}");
+                        if let Some(s) = d {
+                            text.extend_from_slice(numbers[s.0].as_bytes());
                         }
-                        line.push_str(",\n");
+                        for &p in &post {
+                            text.push(b',');
+                            numbers::push_f64(&mut text, p);
+                        }
+                        text.extend_from_slice(b",\n");
                     }
                     Err(e) => {
                         summary.failed += 1;
-                        let _ = write!(line, "{},{ep},", r.line);
-                        line.push_str(&",".repeat(n));
-                        let _ = writeln!(line, ",{}", csv_field(&e.to_string()));
+                        push_error(&mut text, n, &e.to_string());
                     }
                 }
             }
             Err(e) => match e.line() {
                 Some(l) => {
                     summary.failed += 1;
-                    let _ = write!(line, "{l},,");
-                    line.push_str(&",".repeat(n));
-                    let _ = writeln!(line, ",{}", csv_field(&e.to_string()));
+                    numbers::push_u64(&mut text, l as u64);
+                    text.extend_from_slice(b",,");
+                    push_error(&mut text, n, &e.to_string());
                 }
                 None => {
+                    out.write_all(&text).map_err(io)?;
                     return Err(CliError::Format {
                         context: input_name.to_string(),
                         source: e,
@@ -290,14 +297,29 @@ pub fn track_stream<R: Read, W: Write>(
                 }
             },
         }
-        out.write_all(line.as_bytes()).map_err(io)?;
         if strict && summary.failed > 0 {
             summary.stopped = true;
             break;
         }
+        if text.len() >= FLUSH_AT {
+            out.write_all(&text).map_err(io)?;
+            text.clear();
+        }
     }
+    out.write_all(&text).map_err(io)?;
     out.flush().map_err(CliError::Output)?;
     Ok(summary)
+}
+
+/// Output bytes gathered before a write.
+const FLUSH_AT: usize = 64 * 1024;
+
+/// The rest of an error row after its `row,episode,`: empty state and
+/// posteriors, then the message.
+fn push_error(text: &mut Vec<u8>, n: usize, message: &str) {
+    text.extend(std::iter::repeat_n(b',', n + 1));
+    text.extend_from_slice(csv_field(message).as_bytes());
+    text.push(b'\n');
 }
 
 /// A CSV field, quoted when it holds a comma, a quote or a newline.

@@ -62,68 +62,33 @@ pub fn push_f64(out: &mut Vec<u8>, v: f64) {
     }
     let mut b = ryu::Buffer::new();
     let text = b.format_finite(v).as_bytes();
-    // ryu writes `[-]digits[.digits][e[-]exp]`: gather the significant
-    // digits and the power of ten of the first one
-    let (neg, text) = match text.split_first() {
-        Some((b'-', rest)) => (true, rest),
-        _ => (false, text),
+    let Some(e) = text.iter().rposition(|&c| c == b'e') else {
+        // plain decimal notation already, as `{}` writes it but for the
+        // `.0` of a whole number (whole numbers took the path above)
+        out.extend_from_slice(text.strip_suffix(b".0").unwrap_or(text));
+        return;
     };
-    let (mantissa, exp) = match text.iter().position(|&c| c == b'e') {
-        Some(i) => (&text[..i], parse_exp(&text[i + 1..])),
-        None => (text, 0),
-    };
-    let mut digits = [0u8; 40];
-    let mut n = 0;
-    // digits before the point
-    let mut int_len: i32 = 0;
-    let mut seen_point = false;
-    for &c in mantissa {
-        if c == b'.' {
-            seen_point = true;
-        } else {
-            if n == 0 && c == b'0' {
-                // a leading zero (`0.000123`): not significant
-                if seen_point {
-                    int_len -= 1;
-                }
-                continue;
-            }
-            if n < digits.len() {
-                digits[n] = c;
-                n += 1;
-            }
-            if !seen_point {
-                int_len += 1;
-            }
-        }
-    }
-    while n > 0 && digits[n - 1] == b'0' {
-        n -= 1;
-    }
-    if neg {
-        out.push(b'-');
-    }
-    if n == 0 {
-        out.push(b'0');
+    // `[-]d[.ddd]e-x`: the shortest digits, the first before the point (a
+    // positive exponent is a whole number, which took the path above)
+    let exp = parse_exp(&text[e + 1..]);
+    if exp >= 0 {
+        use std::io::Write as _;
+        let _ = write!(out, "{v}");
         return;
     }
-    // the value is 0.d1d2...dn * 10^point
-    let point = int_len + exp;
-    let digits = &digits[..n];
-    if point <= 0 {
-        out.extend_from_slice(b"0.");
-        out.extend(std::iter::repeat_n(b'0', (-point) as usize));
-        out.extend_from_slice(digits);
-    } else {
-        let p = point as usize;
-        if p >= n {
-            out.extend_from_slice(digits);
-            out.extend(std::iter::repeat_n(b'0', p - n));
-        } else {
-            out.extend_from_slice(&digits[..p]);
-            out.push(b'.');
-            out.extend_from_slice(&digits[p..]);
+    let mantissa = match text[..e].split_first() {
+        Some((b'-', rest)) => {
+            out.push(b'-');
+            rest
         }
+        _ => &text[..e],
+    };
+    out.extend_from_slice(b"0.");
+    out.extend(std::iter::repeat_n(b'0', (-exp - 1) as usize));
+    if let Some((first, rest)) = mantissa.split_first() {
+        out.push(*first);
+        // `.ddd` or nothing
+        out.extend_from_slice(rest.get(1..).unwrap_or_default());
     }
 }
 

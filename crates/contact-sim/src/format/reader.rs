@@ -104,13 +104,24 @@ impl<'t, R: Read> SampleReader<'t, R> {
                 None => all_commands = false,
             }
         }
+        let command_columns = all_commands.then_some(command_columns);
+        // the fields after the last column read are only counted
+        let last = columns
+            .iter()
+            .chain(&state_column)
+            .chain(&episode_column)
+            .chain(command_columns.iter().flatten())
+            .max()
+            .copied()
+            .unwrap_or_default();
+        input.keep_fields(last + 1);
         Ok(SampleReader {
             input,
             task,
             columns,
             state_column,
             episode_column,
-            command_columns: all_commands.then_some(command_columns),
+            command_columns,
             width: names.len(),
             line: 0,
             done: false,

@@ -34,14 +34,33 @@ pub(crate) struct Records<R> {
     /// record, in the state its previous record left it in (as the `csv`
     /// crate feeds it every record).
     core: csv_core::Reader,
-    /// The current record's fields (trimmed) as ranges of `buf`, or of
-    /// `unquoted` when `quoted`.
+    /// The current record's first `keep` fields (trimmed) as ranges of
+    /// `buf`, or of `unquoted` when `quoted`.
     bounds: Vec<(usize, usize)>,
+    /// Fields of the current record.
+    count: usize,
+    /// Fields whose bounds are kept (the others are only counted).
+    keep: usize,
     quoted: bool,
     /// The fields of a quoted record, unquoted, one after the other.
     unquoted: Vec<u8>,
     /// Ends of the fields in `unquoted`.
     ends: Vec<usize>,
+}
+
+/// The high bit of every byte of `w` (little-endian) that is a comma, and
+/// no other bit: exact, no carry crosses a byte.
+fn commas(w: u64) -> u64 {
+    const LOW7: u64 = 0x7f7f_7f7f_7f7f_7f7f;
+    let x = w ^ 0x2c2c_2c2c_2c2c_2c2c; // a comma becomes 0
+    // the high bit of each byte of `y` is set where that byte of `x` is not 0
+    let y = ((x & LOW7) + LOW7) | x;
+    !y & !LOW7
+}
+
+/// Commas in `bytes` (memchr counts with vector compares).
+fn count_commas(bytes: &[u8]) -> usize {
+    memchr::memchr_iter(b',', bytes).count()
 }
 
 fn trim(buf: &[u8], mut s: usize, mut e: usize) -> (usize, usize) {
@@ -71,6 +90,8 @@ impl<R: Read> Records<R> {
             at_start: true,
             core,
             bounds: Vec::with_capacity(32),
+            count: 0,
+            keep: usize::MAX,
             quoted: false,
             unquoted: vec![0; 256],
             ends: vec![0; 32],
@@ -79,13 +100,21 @@ impl<R: Read> Records<R> {
 
     /// Number of fields of the current record.
     pub(crate) fn len(&self) -> usize {
-        self.bounds.len()
+        self.count
+    }
+
+    /// From the next record on, give only the first `keep` fields (at
+    /// least 1); the others are counted, not split (a trajectory file's
+    /// truth columns, which no reader needs).
+    pub(crate) fn keep_fields(&mut self, keep: usize) {
+        self.keep = keep.max(1);
     }
 
     /// Field `i` of the current record, trimmed.
     ///
     /// # Panics
-    /// If `i` is not below [`Records::len`].
+    /// If `i` is not below [`Records::len`] and below the number of fields
+    /// kept.
     pub(crate) fn field(&self, i: usize) -> &[u8] {
         let (s, e) = self.bounds[i];
         if self.quoted {
@@ -170,16 +199,46 @@ impl<R: Read> Records<R> {
         }
     }
 
-    /// The record `buf[s..e]` (no line end, no quote) split at commas.
+    /// The record `buf[s..e]` (no line end, no quote) split at commas:
+    /// the bounds of the first `keep` fields, the count of all.
     fn split(&mut self, s: usize, e: usize) {
         self.quoted = false;
         self.bounds.clear();
-        let mut from = s;
-        for c in memchr::memchr_iter(b',', &self.buf[s..e]) {
-            self.bounds.push(trim(&self.buf, from, s + c));
-            from = s + c + 1;
+        let keep = self.keep;
+        let line = &self.buf[s..e];
+        let mut from = 0;
+        // eight bytes at a time: a bit per comma (fields are short, so a
+        // search call per comma would cost more than the scan)
+        let mut base = 0;
+        while let Some(w) = line.get(base..base + 8) {
+            let mut m = commas(u64::from_le_bytes([
+                w[0], w[1], w[2], w[3], w[4], w[5], w[6], w[7],
+            ]));
+            while m != 0 {
+                let c = base + (m.trailing_zeros() / 8) as usize;
+                self.bounds.push(trim(&self.buf, s + from, s + c));
+                from = c + 1;
+                m &= m - 1;
+                if self.bounds.len() == keep {
+                    let rest = m.count_ones() as usize + count_commas(&line[base + 8..]);
+                    self.count = keep + rest + 1;
+                    return;
+                }
+            }
+            base += 8;
         }
-        self.bounds.push(trim(&self.buf, from, e));
+        for c in base..line.len() {
+            if line[c] == b',' {
+                self.bounds.push(trim(&self.buf, s + from, s + c));
+                from = c + 1;
+                if self.bounds.len() == keep {
+                    self.count = keep + count_commas(&line[c + 1..]) + 1;
+                    return;
+                }
+            }
+        }
+        self.bounds.push(trim(&self.buf, s + from, e));
+        self.count = self.bounds.len();
     }
 
     /// The record from `start` on, which holds a quote: parsed by
@@ -213,6 +272,7 @@ impl<R: Read> Records<R> {
                         self.bounds.push(trim(&self.unquoted, from, e));
                         from = e;
                     }
+                    self.count = self.bounds.len();
                     return Ok(true);
                 }
                 Res::End => return Ok(false),
@@ -244,6 +304,15 @@ mod tests {
 
     /// The same through [`Records`], reading `step` bytes at a time.
     fn by_records(bytes: &[u8], step: usize) -> Vec<Vec<Vec<u8>>> {
+        by_records_keeping(bytes, step, usize::MAX)
+            .into_iter()
+            .map(|(_, fields)| fields)
+            .collect()
+    }
+
+    /// Each record's field count and first `keep` fields, through
+    /// [`Records`] keeping `keep`, or through the `csv` crate.
+    fn by_records_keeping(bytes: &[u8], step: usize, keep: usize) -> Vec<(usize, Vec<Vec<u8>>)> {
         struct Slow<'a>(&'a [u8], usize);
         impl Read for Slow<'_> {
             fn read(&mut self, buf: &mut [u8]) -> io::Result<usize> {
@@ -254,11 +323,24 @@ mod tests {
             }
         }
         let mut r = Records::new(Slow(bytes, step));
+        r.keep_fields(keep);
         let mut out = Vec::new();
         while r.next_record().expect("in memory") {
-            out.push((0..r.len()).map(|i| r.field(i).to_vec()).collect());
+            let n = r.len();
+            out.push((n, (0..n.min(keep)).map(|i| r.field(i).to_vec()).collect()));
         }
         out
+    }
+
+    fn by_csv_keeping(bytes: &[u8], keep: usize) -> Vec<(usize, Vec<Vec<u8>>)> {
+        by_csv(bytes)
+            .into_iter()
+            .map(|mut r| {
+                let n = r.len();
+                r.truncate(keep);
+                (n, r)
+            })
+            .collect()
     }
 
     #[test]
@@ -271,6 +353,24 @@ mod tests {
         }
         assert_eq!(by_records(b"", 1), by_csv(b""));
         assert!(by_records(b"\n\r\n", 1).is_empty());
+    }
+
+    #[test]
+    fn the_comma_mask_is_exact() {
+        for b in 0..=255u8 {
+            for at in 0..8 {
+                for fill in [0u8, b',', 0xac, 0x2d, 0x2b, 0xff, b'1'] {
+                    let mut w = [fill; 8];
+                    w[at] = b;
+                    let want = w
+                        .iter()
+                        .enumerate()
+                        .filter(|(_, c)| **c == b',')
+                        .fold(0u64, |m, (i, _)| m | 0x80 << (8 * i));
+                    assert_eq!(commas(u64::from_le_bytes(w)), want, "{w:?}");
+                }
+            }
+        }
     }
 
     #[test]
@@ -309,12 +409,40 @@ mod tests {
                 prop_oneof![
                     Just(b','), Just(b'"'), Just(b'\n'), Just(b'\r'), Just(b' '),
                     Just(b'\t'), Just(b'1'), Just(b'x'), Just(0xC3u8), Just(0x0B),
+                    Just(0xACu8), Just(b'-'), Just(0u8),
                 ],
                 0..80,
             ),
             step in 1usize..9,
+            keep in 1usize..6,
         ) {
             prop_assert_eq!(by_records(&bytes, step), by_csv(&bytes));
+            prop_assert_eq!(by_records_keeping(&bytes, step, keep), by_csv_keeping(&bytes, keep));
+        }
+
+        /// Long lines (the eight-byte scan): the same fields.
+        #[test]
+        fn long_lines_split_as_by_the_csv_crate(
+            bytes in proptest::collection::vec(
+                prop_oneof![
+                    4 => Just(b'1'), 2 => Just(b','), 1 => Just(b' '), 1 => Just(0xACu8),
+                    1 => Just(b'.'), 1 => Just(b'-'),
+                ],
+                0..300,
+            ),
+            newline_every in 40usize..400,
+            step in 1usize..64,
+            keep in 1usize..40,
+        ) {
+            let mut text = Vec::new();
+            for (k, b) in bytes.iter().enumerate() {
+                if k > 0 && k % newline_every == 0 {
+                    text.push(b'\n');
+                }
+                text.push(*b);
+            }
+            prop_assert_eq!(by_records(&text, step), by_csv(&text));
+            prop_assert_eq!(by_records_keeping(&text, step, keep), by_csv_keeping(&text, keep));
         }
     }
 }
