@@ -138,37 +138,47 @@ impl<'t, R: Read> SampleReader<'t, R> {
         self.command_columns.is_some()
     }
 
+    /// The value of field `col`, a finite number, or why not.
+    #[inline]
     fn number(
         &self,
         col: usize,
         column: &'static str,
         unit: &'static str,
     ) -> Result<f64, FormatError> {
+        match parse_f64(self.input.field(col)) {
+            Some(v) if v.is_finite() => Ok(v),
+            _ => Err(self.number_error(col, column, unit)),
+        }
+    }
+
+    /// Why field `col` is not a finite number.
+    #[cold]
+    fn number_error(&self, col: usize, column: &'static str, unit: &'static str) -> FormatError {
         let line = self.line;
         let bytes = self.input.field(col);
-        let Some(v) = parse_f64(bytes) else {
+        match parse_f64(bytes) {
+            Some(value) => FormatError::NotFinite {
+                line,
+                column,
+                value,
+                unit,
+            },
             // what `str::parse` refuses: text that is not UTF-8 (the
             // parser takes only ASCII) or not a number
-            let text = std::str::from_utf8(bytes).map_err(|_| FormatError::Csv {
-                line,
-                message: format!("column `{column}` is not UTF-8 text"),
-            })?;
-            return Err(FormatError::NotANumber {
-                line,
-                column,
-                value: text.to_string(),
-                unit,
-            });
-        };
-        if !v.is_finite() {
-            return Err(FormatError::NotFinite {
-                line,
-                column,
-                value: v,
-                unit,
-            });
+            None => match std::str::from_utf8(bytes) {
+                Err(_) => FormatError::Csv {
+                    line,
+                    message: format!("column `{column}` is not UTF-8 text"),
+                },
+                Ok(text) => FormatError::NotANumber {
+                    line,
+                    column,
+                    value: text.to_string(),
+                    unit,
+                },
+            },
         }
-        Ok(v)
     }
 
     fn parse(&self) -> Result<Record, FormatError> {
