@@ -15,7 +15,9 @@
 //! process: Linux's `/proc/self/stat`, in 10 ms ticks, summed over a
 //! sample's runs), so criterion's elements (input rows) per second are per
 //! core and little moved by other work on the machine; with
-//! `STREAM_BENCH_WALL=1` it is wall-clock time instead. A loaded machine
+//! `STREAM_BENCH_WALL=1` it is wall-clock time instead, and with
+//! `STREAM_BENCH_BIN=PATH` another build of `contact` runs (an older one,
+//! to compare: the files it generates are the same). A loaded machine
 //! still slows both (shared caches, hyperthreads): say the load with the
 //! figure.
 
@@ -24,7 +26,10 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-const BIN: &str = env!("CARGO_BIN_EXE_contact");
+/// The binary measured: this build's, or `STREAM_BENCH_BIN`.
+fn bin() -> String {
+    std::env::var("STREAM_BENCH_BIN").unwrap_or_else(|_| env!("CARGO_BIN_EXE_contact").to_string())
+}
 
 fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
@@ -32,7 +37,7 @@ fn root() -> PathBuf {
 
 /// Run `contact args...`, output to the null device; panics on failure.
 fn run(args: &[&str]) {
-    let out = Command::new(BIN)
+    let out = Command::new(bin())
         .args(args)
         .stdout(Stdio::null())
         .stderr(Stdio::piped())

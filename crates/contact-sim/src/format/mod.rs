@@ -262,6 +262,37 @@ mod tests {
         );
     }
 
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(500))]
+        /// Any bytes after a good header: one result per data line, each
+        /// record or error naming its line, never a panic.
+        #[test]
+        fn any_body_gives_records_or_line_errors(
+            body in proptest::collection::vec(
+                proptest::prelude::prop_oneof![
+                    proptest::prelude::Just(b','), proptest::prelude::Just(b'\n'),
+                    proptest::prelude::Just(b'"'), proptest::prelude::Just(b'1'),
+                    proptest::prelude::Just(b'.'), proptest::prelude::Just(b'e'),
+                    proptest::prelude::Just(b'-'), proptest::prelude::Just(b' '),
+                    proptest::prelude::Just(0xffu8), proptest::prelude::Just(b'\r'),
+                ],
+                0..400,
+            ),
+        ) {
+            let t = task();
+            let mut text = b"state,x,y,phi,fx,fy,tau,episode\n".to_vec();
+            text.extend_from_slice(&body);
+            let reader = SampleReader::new(&text[..], &t).expect("a good header");
+            for (k, r) in reader.enumerate() {
+                let line = match r {
+                    Ok(r) => r.line,
+                    Err(e) => e.line().expect("a line error"),
+                };
+                proptest::prop_assert_eq!(line, k + 1);
+            }
+        }
+    }
+
     #[test]
     fn labelled_reading_requires_states() {
         let t = task();
