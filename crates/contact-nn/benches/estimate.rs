@@ -1,6 +1,6 @@
 //! One estimate (scaling, forward pass, competitive layer) of the paper's
-//! 6-15-9 net, a set of them one at a time and through the batch API, and
-//! the parts.
+//! 6-15-9 net, a set of them one at a time and through the batch API (on
+//! the calling thread, and in parallel on rayon's threads), and the parts.
 //!
 //! `cargo bench -p contact-nn --bench estimate`
 
@@ -12,7 +12,7 @@ use contact_sim::Simulator;
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use std::hint::black_box;
 
-fn setup() -> (NetEstimator, Vec<SensedSample>) {
+fn setup() -> (NetEstimator, Vec<SensedSample>, Vec<SensedSample>) {
     let path = concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../../data/tasks/block-corner.toml"
@@ -42,11 +42,17 @@ fn setup() -> (NetEstimator, Vec<SensedSample>) {
         .iter()
         .map(|s| s.sensed)
         .collect();
-    (t.estimator, samples)
+    let big = sim
+        .balanced(1112, 3)
+        .expect("samples")
+        .iter()
+        .map(|s| s.sensed)
+        .collect();
+    (t.estimator, samples, big)
 }
 
 fn bench(c: &mut Criterion) {
-    let (est, samples) = setup();
+    let (est, samples, big) = setup();
     // one estimate of one fixed sample, repeated
     let s0 = samples[0];
     c.bench_function("estimate_6_15_9_one", |b| {
@@ -72,6 +78,49 @@ fn bench(c: &mut Criterion) {
     g.bench_function("270", |b| {
         b.iter(|| {
             est.decide_batch(black_box(&samples), &mut out);
+            black_box(&out);
+        })
+    });
+    // 10,008 samples (1112 per state): the time per estimate is the
+    // reported time / 10,008; `decide_batch` and the trait's
+    // `estimate_batch` (which builds an `Estimate` per sample)
+    g.throughput(Throughput::Elements(big.len() as u64));
+    let mut out = vec![Ok(contact_model::StateIndex(0)); big.len()];
+    g.bench_function("10008", |b| {
+        b.iter(|| {
+            est.decide_batch(black_box(&big), &mut out);
+            black_box(&out);
+        })
+    });
+    let mut out = vec![
+        Ok(contact_model::Estimate::single(contact_model::StateIndex(
+            0
+        )));
+        big.len()
+    ];
+    g.bench_function("estimate_batch/10008", |b| {
+        b.iter(|| {
+            est.estimate_batch(black_box(&big), &mut out);
+            black_box(&out);
+        })
+    });
+    // the same on all of rayon's threads (the parallel entry points)
+    let mut out = vec![Ok(contact_model::StateIndex(0)); big.len()];
+    g.bench_function("par/10008", |b| {
+        b.iter(|| {
+            est.decide_batch_par(black_box(&big), &mut out);
+            black_box(&out);
+        })
+    });
+    let mut out = vec![
+        Ok(contact_model::Estimate::single(contact_model::StateIndex(
+            0
+        )));
+        big.len()
+    ];
+    g.bench_function("estimate_batch_par/10008", |b| {
+        b.iter(|| {
+            est.estimate_batch_par(black_box(&big), &mut out);
             black_box(&out);
         })
     });

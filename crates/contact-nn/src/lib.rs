@@ -166,6 +166,7 @@ pub mod mlp;
 pub mod model_file;
 pub mod packed;
 pub mod scaling;
+pub(crate) mod simd;
 pub mod sweep;
 pub mod tanh;
 pub mod train;

@@ -23,6 +23,8 @@
 //!
 //! NaN passes through all of them unchanged (it fails every comparison).
 
+use crate::simd::Vector;
+
 // Rational tanh on |x| <= RC (tools/fit_tanh.py 13).
 const RC: f64 = 13.0;
 const P0: f64 = 0.99999999989918;
@@ -107,6 +109,30 @@ pub fn tanh(x: f64) -> f64 {
     let t = a * p / q;
     let t = if a0 > RC { 1.0 } else { t };
     t.copysign(x)
+}
+
+/// [`tanh`] of every lane of `x`: the same bits lane by lane. The clamp
+/// of `|x|` to 13 is left out: it only changes lanes with `|x| > 13`,
+/// which the select sets to 1 afterwards, and NaN lanes stay NaN either
+/// way; the `t` before the sign is `+0` or positive (or a NaN with a clear
+/// sign bit, from `|x|`), so [`Vector::or_sign`] is `copysign`.
+#[inline(always)]
+pub(crate) fn tanh_v<V: Vector>(x: V) -> V {
+    let s = V::splat;
+    let a = x.abs();
+    let u = a.mul(a);
+    let u2 = u.mul(u);
+    let u4 = u2.mul(u2);
+    let p = s(P0)
+        .add(s(P1).mul(u))
+        .add(s(P2).add(s(P3).mul(u)).mul(u2))
+        .add(s(P4).add(s(P5).mul(u)).add(s(P6).mul(u2)).mul(u4));
+    let q = s(1.0)
+        .add(s(Q1).mul(u))
+        .add(s(Q2).add(s(Q3).mul(u)).mul(u2))
+        .add(s(Q4).add(s(Q5).mul(u)).add(s(Q6).mul(u2)).mul(u4));
+    let t = a.mul(p).div(q);
+    V::select(a.gt(s(RC)), s(1.0), t).or_sign(x)
 }
 
 /// The hyperbolic tangent of `x`, to within `4e-16` absolute (`1e-15`
@@ -330,6 +356,78 @@ mod tests {
         unsafe { tanh_in_place_avx2(&mut b) };
         for (x, y) in a.iter().zip(&b) {
             assert_eq!(x.to_bits(), y.to_bits());
+        }
+    }
+
+    /// `tanh_v` over `v` in vectors of `V`.
+    #[inline(always)]
+    fn tanh_v_all<V: Vector>(v: &mut [f64]) {
+        for c in v.chunks_exact_mut(V::LANES) {
+            tanh_v(V::load(c)).store(c);
+        }
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn tanh_v_avx2(v: &mut [f64]) {
+        tanh_v_all::<crate::simd::Avx2>(v);
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f")]
+    fn tanh_v_avx512(v: &mut [f64]) {
+        tanh_v_all::<crate::simd::Avx512>(v);
+    }
+
+    /// The vector `tanh` of the batch pass gives the scalar one's bits on
+    /// every instruction set the processor has, over a dense grid, random
+    /// magnitudes from 1e-300 to 1e300 and the special values (NaN stays
+    /// NaN).
+    #[test]
+    fn vector_tanh_is_the_scalar_one_bit_for_bit() {
+        use crate::simd::Isa;
+        let mut rng = ChaCha8Rng::seed_from_u64(4);
+        let mut xs: Vec<f64> = (-200_000..200_000).map(|i| i as f64 * 1e-4).collect();
+        for _ in 0..100_000 {
+            let m = 10f64.powf(-300.0 + 600.0 * rng.random::<f64>());
+            xs.push(if rng.random::<bool>() { m } else { -m });
+        }
+        xs.extend([
+            0.0,
+            -0.0,
+            5e-324,
+            -5e-324,
+            f64::MIN_POSITIVE,
+            12.999_999_999,
+            13.0,
+            -13.0,
+            13.000_000_001,
+            f64::MAX,
+            f64::MIN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+            -f64::NAN,
+        ]);
+        xs.resize(xs.len().next_multiple_of(8), 0.5);
+        let want: Vec<f64> = xs.iter().map(|&x| tanh(x)).collect();
+        for isa in Isa::available() {
+            let mut v = xs.clone();
+            match isa {
+                Isa::Baseline => tanh_v_all::<crate::simd::Portable>(&mut v),
+                // SAFETY: `Isa::available` found AVX2 on this processor.
+                #[cfg(target_arch = "x86_64")]
+                Isa::Avx2 => unsafe { tanh_v_avx2(&mut v) },
+                // SAFETY: `Isa::available` found AVX-512F on this processor.
+                #[cfg(target_arch = "x86_64")]
+                Isa::Avx512 => unsafe { tanh_v_avx512(&mut v) },
+            }
+            for ((x, g), w) in xs.iter().zip(&v).zip(&want) {
+                assert!(
+                    g.to_bits() == w.to_bits() || (g.is_nan() && w.is_nan()),
+                    "{isa:?}: tanh({x:e}) = {g:e}, scalar {w:e}"
+                );
+            }
         }
     }
 

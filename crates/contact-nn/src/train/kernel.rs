@@ -27,6 +27,7 @@
 
 use super::{Dataset, Loss, Totals};
 use crate::mlp::{ACC, Mlp, sum};
+pub(crate) use crate::simd::Isa;
 use crate::tanh::tanh;
 use rayon::prelude::*;
 
@@ -360,37 +361,6 @@ fn block<D: Dots>(
     }
 }
 
-/// The instruction sets the kernels are compiled for; the widest the
-/// processor has is used (the same bits on each).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) enum Isa {
-    /// Whatever the build targets (SSE2 on plain x86-64).
-    Baseline,
-    /// AVX2.
-    #[cfg(target_arch = "x86_64")]
-    Avx2,
-    /// AVX-512F.
-    #[cfg(target_arch = "x86_64")]
-    Avx512,
-}
-
-impl Isa {
-    /// The best the processor has.
-    #[inline]
-    pub(crate) fn detect() -> Isa {
-        #[cfg(target_arch = "x86_64")]
-        {
-            if std::is_x86_feature_detected!("avx512f") {
-                return Isa::Avx512;
-            }
-            if std::is_x86_feature_detected!("avx2") {
-                return Isa::Avx2;
-            }
-        }
-        Isa::Baseline
-    }
-}
-
 /// [`block`] compiled for `isa`.
 #[inline]
 fn block_on(
@@ -659,17 +629,7 @@ mod tests {
     }
 
     fn isas() -> Vec<Isa> {
-        let mut v = vec![Isa::Baseline];
-        #[cfg(target_arch = "x86_64")]
-        {
-            if std::is_x86_feature_detected!("avx2") {
-                v.push(Isa::Avx2);
-            }
-            if std::is_x86_feature_detected!("avx512f") {
-                v.push(Isa::Avx512);
-            }
-        }
-        v
+        Isa::available()
     }
 
     /// The tiled kernel, on every instruction set the processor has, gives
