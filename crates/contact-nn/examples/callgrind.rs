@@ -69,11 +69,25 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             Preset::Modern
         };
         let cfg = preset.config(&task, 15)?;
+        let mut wall = f64::INFINITY;
         let t = best(n, || {
             let sets = preset.sample_sets(&train, Some(&val), None);
+            let w0 = std::time::Instant::now();
             black_box(train_net(&task, sets, &cfg, preset.name(), 1, &mut |_| {}).ok());
+            wall = wall.min(w0.elapsed().as_secs_f64() * 1e3);
         });
-        println!("{part}: {:.2} ms CPU a training", t * 1e-6);
+        let sets = preset.sample_sets(&train, Some(&val), None);
+        let h = train_net(&task, sets, &cfg, preset.name(), 1, &mut |_| {})?.history;
+        let falls = h
+            .epochs
+            .windows(2)
+            .filter(|w| w[1].learning_rate < w[0].learning_rate)
+            .count();
+        println!(
+            "{part}: {:.2} ms CPU of the calling thread a training, best wall time {wall:.2} ms ({} epochs, {falls} with a falling learning rate)",
+            t * 1e-6,
+            h.epochs.len() - 1
+        );
         return Ok(());
     }
     if let contact_nn::train::Algorithm::Gdx(g) = &mut cfg.algorithm {

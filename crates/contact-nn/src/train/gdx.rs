@@ -135,7 +135,7 @@ pub fn decide(cfg: &GdxConfig, perf: f64, perf2: f64, lr: f64) -> Step {
 
 /// Error, gradient (as the descent direction `-dE/dX`) and misclassified
 /// count at the net's current weights.
-fn error_and_descent(net: &Mlp, data: &mut Blocks, loss: &Loss, g: &mut [f64]) -> (f64, f64) {
+fn error_and_descent(net: &Mlp, data: &Blocks, loss: &Loss, g: &mut [f64]) -> (f64, f64) {
     let t = data.gradient(net, loss, 1.0, g);
     for v in g.iter_mut() {
         *v = -*v;
@@ -171,10 +171,28 @@ pub(crate) fn train_with(
     sets.check(net)?;
     let n = net.shape().n_params();
     let mut ws = Workspace::new(net);
+    let train = Blocks::new(net, sets.train, loss);
+    Ok(train.with_helper(loss, || {
+        epochs_loop(net, sets, loss, cfg, curve, progress, &train, &mut ws, n)
+    }))
+}
+
+/// The epochs of [`train_with`], on the gathered training set `train`.
+#[allow(clippy::too_many_arguments)]
+fn epochs_loop(
+    net: &mut Mlp,
+    sets: Sets<'_>,
+    loss: &Loss,
+    cfg: &GdxConfig,
+    curve: &mut Curve,
+    progress: &mut dyn FnMut(&EpochRecord),
+    train: &Blocks,
+    ws: &mut Workspace,
+    n: usize,
+) -> History {
     let mut g = vec![0.0; n];
     let mut g2 = vec![0.0; n];
-    let mut train = Blocks::new(net, sets.train, loss);
-    let (mut perf, mut train_mis) = error_and_descent(net, &mut train, loss, &mut g);
+    let (mut perf, mut train_mis) = error_and_descent(net, train, loss, &mut g);
     let mut lr = cfg.lr;
     let mut dx: Vec<f64> = g.iter().map(|v| lr * v).collect();
     let mut trial = net.clone();
@@ -186,9 +204,9 @@ pub(crate) fn train_with(
     let measure_val =
         |net: &Mlp, ws: &mut Workspace| sets.validation.map(|v| evaluate(net, v, loss, ws).loss);
     // `test_mis` is of the current weights while `test_fresh`
-    let mut test_mis = curve.measure(|| measure_test(net, &mut ws));
+    let mut test_mis = curve.measure(|| measure_test(net, ws));
     let mut test_fresh = true;
-    let mut vperf = measure_val(net, &mut ws);
+    let mut vperf = measure_val(net, ws);
     let mut best: Option<(f64, Vec<f64>, usize)> = vperf.map(|v| (v, net.params().to_vec(), 0));
     let mut fails = 0usize;
     let mut epochs = Vec::with_capacity(cfg.epochs.min(100_000) + 1);
@@ -223,7 +241,7 @@ pub(crate) fn train_with(
         for ((t, x), d) in trial.params_mut().iter_mut().zip(net.params()).zip(&dx) {
             *t = x + d;
         }
-        let (perf2, mis2) = error_and_descent(&trial, &mut train, loss, &mut g2);
+        let (perf2, mis2) = error_and_descent(&trial, train, loss, &mut g2);
         match decide(cfg, perf, perf2, lr) {
             Step::Reject { lr: next } => {
                 lr = next;
@@ -238,7 +256,7 @@ pub(crate) fn train_with(
                 perf = perf2;
                 train_mis = mis2;
                 test_fresh = false;
-                vperf = measure_val(net, &mut ws);
+                vperf = measure_val(net, ws);
             }
         }
         if let (Some(v), Some((bv, bx, be))) = (vperf, best.as_mut()) {
@@ -253,7 +271,7 @@ pub(crate) fn train_with(
         }
         let test_now = if curve.due(epoch) || epoch == cfg.epochs {
             if !test_fresh {
-                test_mis = curve.measure(|| measure_test(net, &mut ws));
+                test_mis = curve.measure(|| measure_test(net, ws));
                 test_fresh = true;
             }
             test_mis
@@ -267,11 +285,11 @@ pub(crate) fn train_with(
     // the last record always has the test figure (of its weights)
     if let Some(last) = epochs.last_mut().filter(|r| r.test_misclass.is_none()) {
         if !test_fresh {
-            test_mis = curve.measure(|| measure_test(net, &mut ws));
+            test_mis = curve.measure(|| measure_test(net, ws));
         }
         last.test_misclass = test_mis;
     }
-    Ok(History::finish(net, best, epochs, stop))
+    History::finish(net, best, epochs, stop)
 }
 
 #[cfg(test)]
@@ -416,7 +434,7 @@ mod tests {
         let data = toy(4200, 5);
         assert!(
             data.len().div_ceil(super::super::kernel::BLOCK)
-                >= super::super::kernel::PAR_MIN_BLOCKS
+                >= super::super::blocks::PAR_MIN_BLOCKS
         );
         let run = |threads: usize| {
             let pool = rayon::ThreadPoolBuilder::new()
@@ -440,6 +458,50 @@ mod tests {
             })
         };
         assert_eq!(run(1), run(2));
+    }
+
+    /// Below `PAR_MIN_BLOCKS` a run with two rayon threads brings its own
+    /// helper thread that shares the blocks of each pass (see
+    /// `train::blocks`): the same bits as one thread, for one block (no
+    /// helper), a few, and the paper preset's eight, also when the steps
+    /// are rejected now and then.
+    #[test]
+    fn the_helper_thread_changes_no_bit() {
+        for rows in [100, 300, 1008, 1100] {
+            let data = toy(rows, 6);
+            let run = |threads: usize| {
+                let pool = rayon::ThreadPoolBuilder::new()
+                    .num_threads(threads)
+                    .build()
+                    .unwrap();
+                pool.install(|| {
+                    let mut net = toy_net(OutputKind::Linear, 4);
+                    let cfg = GdxConfig {
+                        epochs: 150,
+                        lr: 0.05,
+                        ..GdxConfig::default()
+                    };
+                    let sets = Sets {
+                        train: &data,
+                        validation: None,
+                        test: None,
+                    };
+                    let h = train(&mut net, sets, &Loss::SumSquares, &cfg, &mut |_| {}).unwrap();
+                    let bits: Vec<u64> = net.params().iter().map(|v| v.to_bits()).collect();
+                    (bits, h)
+                })
+            };
+            let one = run(1);
+            assert!(
+                one.1
+                    .epochs
+                    .windows(2)
+                    .any(|w| w[1].learning_rate < w[0].learning_rate),
+                "{rows} rows: some step is rejected"
+            );
+            assert_eq!(one, run(2), "{rows} rows");
+            assert_eq!(one, run(2), "{rows} rows, again");
+        }
     }
 
     #[test]

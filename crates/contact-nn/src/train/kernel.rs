@@ -21,15 +21,17 @@
 //! output all `n_hidden`, and one pass over a hidden neuron's samples
 //! computes the dot products of several outputs (or inputs) at once. The
 //! full-batch trainer ([`super::gdx`]) gathers its training set into
-//! blocks once ([`Blocks`]) and runs the blocks in parallel on rayon's pool;
-//! each block's sums are kept apart and added in block order afterwards, so
-//! the thread count changes nothing.
+//! blocks once ([`super::blocks::Blocks`]) and runs them on two threads
+//! or on rayon's pool; each block's sums are kept apart and added in
+//! block order afterwards, so the thread count changes nothing.
 
+#[cfg(target_arch = "x86_64")]
+use super::dots::{Avx2Dots, Avx512Dots};
+use super::dots::{Dots, PlainDots, add_dots};
 use super::{Dataset, Loss, Totals};
 use crate::mlp::{ACC, Mlp, sum};
 pub(crate) use crate::simd::Isa;
 use crate::tanh::tanh;
-use rayon::prelude::*;
 
 /// Samples per block (a multiple of [`ACC`]).
 pub(crate) const BLOCK: usize = 128;
@@ -51,10 +53,15 @@ pub(crate) struct Workspace {
     z: Vec<f64>,
     /// Squared errors, `n_out x BLOCK` (see [`Loss::block`]'s `terms`;
     /// empty unless the blocks use them).
-    terms: Vec<f64>,
+    pub(super) terms: Vec<f64>,
 }
 
 impl Workspace {
+    /// Samples gathered in it.
+    pub(super) fn rows(&self) -> usize {
+        self.b
+    }
+
     pub(crate) fn new(net: &Mlp) -> Workspace {
         let s = net.shape();
         Workspace {
@@ -71,7 +78,7 @@ impl Workspace {
 
 /// `v[at..at + ACC]` as an array.
 #[inline(always)]
-fn chunk(v: &[f64], at: usize) -> &[f64; ACC] {
+pub(super) fn chunk(v: &[f64], at: usize) -> &[f64; ACC] {
     v[at..at + ACC].try_into().expect("chunk within the buffer")
 }
 
@@ -85,7 +92,11 @@ fn chunk_mut(v: &mut [f64], at: usize) -> &mut [f64; ACC] {
 
 /// Fill the block's inputs and labels from `rows`; returns the block size
 /// (0 when `rows` is exhausted).
-fn gather(data: &Dataset, rows: &mut dyn Iterator<Item = usize>, ws: &mut Workspace) -> usize {
+pub(super) fn gather(
+    data: &Dataset,
+    rows: &mut dyn Iterator<Item = usize>,
+    ws: &mut Workspace,
+) -> usize {
     let mut b = 0;
     while b < BLOCK {
         let Some(r) = rows.next() else { break };
@@ -137,133 +148,6 @@ fn forward(net: &Mlp, ws: &mut Workspace) {
             }
             *chunk_mut(&mut ws.z, k * BLOCK + o) = a;
         }
-    }
-}
-
-/// How the backward pass computes several dot products that share their
-/// first operand: `dots(y, rows)` is `[dot(y, rows[0]), ...]`, each with
-/// exactly the bits of [`crate::mlp::dot`] (with `y` first), every row at
-/// least `y.len()` long; `TILE` rows at a time.
-trait Dots {
-    /// Rows per call.
-    const TILE: usize;
-    /// The dot products.
-    fn dots<const KN: usize>(y: &[f64], rows: [&[f64]; KN]) -> [f64; KN];
-}
-
-/// One [`crate::mlp::dot`] per row (what the compiler makes of it).
-struct PlainDots;
-
-impl Dots for PlainDots {
-    const TILE: usize = 4;
-    #[inline(always)]
-    fn dots<const KN: usize>(y: &[f64], rows: [&[f64]; KN]) -> [f64; KN] {
-        rows.map(|r| crate::mlp::dot(y, &r[..y.len()]))
-    }
-}
-
-/// The AVX2 dot products of [`avx2`]. Only used inside the AVX2 and
-/// AVX-512 kernels, which run only where the processor has AVX2.
-#[cfg(target_arch = "x86_64")]
-struct Avx2Dots;
-
-#[cfg(target_arch = "x86_64")]
-impl Dots for Avx2Dots {
-    const TILE: usize = 3;
-    #[inline(always)]
-    fn dots<const KN: usize>(y: &[f64], rows: [&[f64]; KN]) -> [f64; KN] {
-        // SAFETY: only reached from the AVX2 and AVX-512 kernels, which
-        // run only after `Isa::detect` found AVX2 (AVX-512F implies it).
-        unsafe { avx2::dots(y, rows) }
-    }
-}
-
-/// Hand-written AVX2 for the dot products, where the compiler's
-/// vectorizer goes wrong (it packs across the rows instead of along them
-/// and spills). Plain multiplies and adds in the order of
-/// [`crate::mlp::dot`]: the same bits.
-#[cfg(target_arch = "x86_64")]
-mod avx2 {
-    use super::{ACC, chunk};
-    use crate::mlp::reduce;
-    use std::arch::x86_64::{
-        __m256d, _mm256_add_pd, _mm256_loadu_pd, _mm256_mul_pd, _mm256_setzero_pd, _mm256_storeu_pd,
-    };
-
-    /// `[dot(y, rows[q])]`, the [`ACC`] lane accumulators as four vectors
-    /// of four.
-    #[target_feature(enable = "avx2")]
-    #[inline]
-    #[allow(clippy::needless_range_loop)] // lanes and rows, indexed alike
-    pub(super) fn dots<const KN: usize>(y: &[f64], rows: [&[f64]; KN]) -> [f64; KN] {
-        let n = y.len();
-        let nf = n / ACC * ACC;
-        let rows = rows.map(|r| &r[..n]);
-        let mut acc = [[_mm256_setzero_pd(); 4]; KN];
-        let mut c = 0;
-        while c < nf {
-            let yc = chunk(y, c);
-            for v in 0..4 {
-                // SAFETY: `yc` has ACC = 16 values, so 4 from 4 v on are in it.
-                let yv = unsafe { _mm256_loadu_pd(yc.as_ptr().add(4 * v)) };
-                for q in 0..KN {
-                    let rc = chunk(rows[q], c);
-                    // SAFETY: as above, in `rc`.
-                    let rv = unsafe { _mm256_loadu_pd(rc.as_ptr().add(4 * v)) };
-                    acc[q][v] = _mm256_add_pd(acc[q][v], _mm256_mul_pd(yv, rv));
-                }
-            }
-            c += ACC;
-        }
-        let mut out = [0.0; KN];
-        for q in 0..KN {
-            let mut lanes = [0.0f64; ACC];
-            for (v, a) in acc[q].iter().enumerate() {
-                let at: &mut [f64; 4] = (&mut lanes[4 * v..4 * v + 4]).try_into().expect("4 lanes");
-                store(at, *a);
-            }
-            let mut s = reduce(lanes);
-            for t in nf..n {
-                s += y[t] * rows[q][t];
-            }
-            out[q] = s;
-        }
-        out
-    }
-
-    #[target_feature(enable = "avx2")]
-    #[inline]
-    fn store(at: &mut [f64; 4], v: __m256d) {
-        // SAFETY: `at` holds 4 values.
-        unsafe { _mm256_storeu_pd(at.as_mut_ptr(), v) }
-    }
-}
-
-/// Add `dot(y, rows(q))` into `out(q)` for `q` in `0..n`, `D::TILE` at a
-/// time.
-#[inline(always)]
-fn add_dots<'a, D: Dots>(
-    y: &[f64],
-    n: usize,
-    rows: impl Fn(usize) -> &'a [f64],
-    mut out: impl FnMut(usize, f64),
-) {
-    let mut q0 = 0;
-    while q0 < n {
-        let kn = D::TILE.min(n - q0);
-        let r = |q: usize| rows(q0 + q);
-        let mut put = |v: &[f64]| {
-            for (q, &x) in v.iter().enumerate() {
-                out(q0 + q, x);
-            }
-        };
-        match kn {
-            4 => put(&D::dots(y, [r(0), r(1), r(2), r(3)])),
-            3 => put(&D::dots(y, [r(0), r(1), r(2)])),
-            2 => put(&D::dots(y, [r(0), r(1)])),
-            _ => put(&D::dots(y, [r(0)])),
-        }
-        q0 += kn;
     }
 }
 
@@ -363,7 +247,7 @@ fn block<D: Dots>(
 
 /// [`block`] compiled for `isa`.
 #[inline]
-fn block_on(
+pub(super) fn block_on(
     isa: Isa,
     net: &Mlp,
     loss: &Loss,
@@ -404,12 +288,12 @@ fn block_avx512(
     ws: &mut Workspace,
     grad: Option<&mut [f64]>,
 ) -> Totals {
-    block::<Avx2Dots>(net, loss, scale, ws, grad)
+    block::<Avx512Dots>(net, loss, scale, ws, grad)
 }
 
 /// Add block totals into running ones.
 #[inline]
-fn add(t: &mut Totals, u: Totals) {
+pub(super) fn add(t: &mut Totals, u: Totals) {
     t.loss += u.loss;
     t.wrong += u.wrong;
     t.rows += u.rows;
@@ -464,134 +348,13 @@ fn accumulate_on(
     t
 }
 
-/// A data set gathered into blocks once, with a workspace and a gradient
-/// buffer per block: the full-batch trainer's per-epoch pass costs no
-/// gathering, and the blocks run in parallel.
-pub(crate) struct Blocks {
-    isa: Isa,
-    blocks: Vec<(Workspace, Vec<f64>)>,
-    /// Fewest blocks run in parallel (see [`PAR_MIN_BLOCKS`]).
-    par_min: usize,
-}
-
-/// Fewest blocks for which the full-batch pass goes parallel. Each
-/// parallel pass hands work to rayon's threads and back (a few tens of
-/// microseconds of wake-ups per epoch on these machines); on the paper
-/// preset's 1008 samples (8 blocks, about 85 us of arithmetic per epoch)
-/// two threads measured no faster than one, and much slower when the
-/// other core was busy (see the crate docs), so the pass stays on the
-/// calling thread below 32 blocks (4096 samples). The result is the same
-/// bits either way.
-pub(crate) const PAR_MIN_BLOCKS: usize = 32;
-
-impl Blocks {
-    /// All rows of `data`, in order, for `net`'s shape and `loss` (the
-    /// one [`Blocks::gradient`] must then be given).
-    pub(crate) fn new(net: &Mlp, data: &Dataset, loss: &Loss) -> Blocks {
-        let mut rows = 0..data.len();
-        let mut blocks = Vec::new();
-        loop {
-            let mut ws = Workspace::new(net);
-            if gather(data, &mut rows, &mut ws) == 0 {
-                break;
-            }
-            if let Loss::SumSquares = loss {
-                ws.terms = vec![0.0; net.shape().n_out * BLOCK];
-            }
-            blocks.push((ws, vec![0.0; net.shape().n_params()]));
-        }
-        Blocks {
-            isa: Isa::detect(),
-            blocks,
-            par_min: PAR_MIN_BLOCKS,
-        }
-    }
-
-    /// Write the gradient of the loss summed over all rows, times `scale`,
-    /// into `grad` (overwritten), and return the totals: the same bits as
-    /// zeroing `grad` and calling [`accumulate_gradient`] on all rows,
-    /// whatever the number of threads.
-    pub(crate) fn gradient(
-        &mut self,
-        net: &Mlp,
-        loss: &Loss,
-        scale: f64,
-        grad: &mut [f64],
-    ) -> Totals {
-        let isa = self.isa;
-        let one = |(ws, g): &mut (Workspace, Vec<f64>)| {
-            g.fill(0.0);
-            block_on(isa, net, loss, scale, ws, Some(g))
-        };
-        let totals: Vec<Totals> =
-            if rayon::current_num_threads() > 1 && self.blocks.len() >= self.par_min.max(2) {
-                self.blocks.par_iter_mut().map(one).collect()
-            } else {
-                self.blocks.iter_mut().map(one).collect()
-            };
-        let losses = self.losses();
-        grad.fill(0.0);
-        let mut t = Totals::default();
-        for (((_, g), mut u), l) in self.blocks.iter().zip(totals).zip(losses) {
-            for (a, v) in grad.iter_mut().zip(g) {
-                *a += v;
-            }
-            if let Some(l) = l {
-                u.loss = l;
-            }
-            add(&mut t, u);
-        }
-        t
-    }
-}
-
-impl Blocks {
-    /// Each block's loss from its squared errors, when it kept them: the
-    /// sum `((0 + t[0][0]) + t[0][1]) + ...` over outputs, then samples, as
-    /// [`Loss::block`] adds them, but all blocks' sums side by side so
-    /// that their additions overlap.
-    #[allow(clippy::needless_range_loop)] // one index into every block
-    fn losses(&self) -> Vec<Option<f64>> {
-        /// Blocks added up side by side.
-        const SIDE: usize = 8;
-        let mut out: Vec<Option<f64>> = vec![None; self.blocks.len()];
-        let kept: Vec<usize> = (0..self.blocks.len())
-            .filter(|&i| !self.blocks[i].0.terms.is_empty())
-            .collect();
-        let Some(&first) = kept.first() else {
-            return out;
-        };
-        let len = self.blocks[first].0.terms.len();
-        // a block's terms past its samples are 0 (never written), and
-        // adding +0 to a sum of squares started at +0 changes no bit: all
-        // blocks run over the whole `n_out x BLOCK`
-        let zeros = vec![0.0; len];
-        for group in kept.chunks(SIDE) {
-            let t: [&[f64]; SIDE] = std::array::from_fn(|q| {
-                group
-                    .get(q)
-                    .map_or(&zeros[..], |&i| &self.blocks[i].0.terms[..len])
-            });
-            let mut l = [0.0f64; SIDE];
-            for m in 0..len {
-                for q in 0..SIDE {
-                    l[q] += t[q][m];
-                }
-            }
-            for (q, &i) in group.iter().enumerate() {
-                out[i] = Some(l[q]);
-            }
-        }
-        out
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::init::{InitConfig, init_net};
     use crate::mlp::Shape;
     use crate::train::CostMatrix;
+    use crate::train::blocks::Blocks;
     use crate::train::kernel_reference::{self as reference, RefWorkspace};
     use crate::train::tests::toy;
     use rand::{RngExt, SeedableRng};

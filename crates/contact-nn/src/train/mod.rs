@@ -9,6 +9,8 @@
 //! bit whatever the number of threads and the instruction set.
 
 pub mod adam;
+mod blocks;
+mod dots;
 pub mod gdx;
 mod kernel;
 #[cfg(test)]
@@ -19,7 +21,8 @@ pub use adam::AdamConfig;
 pub use gdx::GdxConfig;
 pub use loss::{CostMatrix, Loss};
 
-pub(crate) use kernel::{Blocks, Workspace, accumulate_gradient, evaluate};
+pub(crate) use blocks::Blocks;
+pub(crate) use kernel::{Workspace, accumulate_gradient, evaluate};
 
 use crate::init::{InitConfig, init_net};
 use crate::mlp::{Mlp, MlpError, Shape};
