@@ -12,7 +12,8 @@
 //! training run with fewer than [`PAR_MIN_BLOCKS`] blocks and more than
 //! one rayon thread (`rayon::current_num_threads`) brings one helper
 //! thread of its own ([`Blocks::with_helper`]), which waits for each pass
-//! spinning (then yielding), and both threads take the next unclaimed
+//! spinning for a few microseconds, then asleep until the trainer wakes
+//! it, and both threads take the next unclaimed
 //! block from an atomic counter until none is left: a helper that is
 //! descheduled leaves its share to the trainer, and the trainer only ever
 //! waits for a block the helper is computing, for at most one and a half
@@ -68,6 +69,10 @@ struct Shared {
     helping: AtomicBool,
     /// Asks the helper to end.
     stop: AtomicBool,
+    /// Whether the helper is (about to be) asleep, waiting for a pass.
+    sleeping: AtomicBool,
+    /// The helper thread, to wake it.
+    thread: Mutex<Option<std::thread::Thread>>,
     /// Passes in a row in which the helper was late with a block.
     strikes: AtomicU32,
     /// The claim counter: the pass (plus one) in the high 32 bits, the
@@ -88,8 +93,11 @@ pub(crate) const PAR_MIN_BLOCKS: usize = 32;
 /// the helper ends for the rest of the run.
 const STRIKES: u32 = 3;
 
-/// Spins of the helper before it yields the processor between checks.
-const SPINS: u32 = 4000;
+/// Spins of the helper waiting for a pass before it sleeps (a few
+/// microseconds: the trainer's work between two passes of the paper
+/// preset is about one; a helper that spun longer would only take the
+/// processor from other work, and, on a busy machine, from the trainer).
+const SPINS: u32 = 200;
 
 fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
     // a poisoned lock means a panic elsewhere, which propagates there;
@@ -142,6 +150,8 @@ impl Blocks {
                 helping: AtomicBool::new(false),
                 stop: AtomicBool::new(false),
                 strikes: AtomicU32::new(0),
+                sleeping: AtomicBool::new(false),
+                thread: Mutex::new(None),
                 ticket: AtomicU64::new(0),
                 job: Mutex::new(None),
             },
@@ -162,14 +172,18 @@ impl Blocks {
         impl Drop for Stop<'_> {
             fn drop(&mut self) {
                 self.0.helping.store(false, Ordering::Release);
-                self.0.stop.store(true, Ordering::Release);
+                self.0.stop.store(true, Ordering::SeqCst);
+                if let Some(h) = lock(&self.0.thread).take() {
+                    h.unpark();
+                }
             }
         }
         let sh = &self.shared;
         sh.stop.store(false, Ordering::Release);
         sh.strikes.store(0, Ordering::Relaxed);
         std::thread::scope(|s| {
-            s.spawn(|| self.helper(loss));
+            let h = s.spawn(|| self.helper(loss));
+            *lock(&sh.thread) = Some(h.thread().clone());
             let _stop = Stop(sh);
             sh.helping.store(true, Ordering::Release);
             f()
@@ -193,7 +207,15 @@ impl Blocks {
                     spins += 1;
                     std::hint::spin_loop();
                 } else {
-                    std::thread::yield_now();
+                    // no pass for a while: sleep until the trainer
+                    // publishes one (or a millisecond passes)
+                    sh.sleeping.store(true, Ordering::SeqCst);
+                    let t2 = sh.ticket.load(Ordering::SeqCst);
+                    if t2 == t && !sh.stop.load(Ordering::SeqCst) {
+                        std::thread::park_timeout(std::time::Duration::from_millis(1));
+                    }
+                    sh.sleeping.store(false, Ordering::SeqCst);
+                    spins = 0;
                 }
                 continue;
             }
@@ -250,7 +272,12 @@ impl Blocks {
                 }
                 pass
             };
-            sh.ticket.store(pass << 32, Ordering::Release);
+            sh.ticket.store(pass << 32, Ordering::SeqCst);
+            if sh.sleeping.load(Ordering::SeqCst)
+                && let Some(h) = lock(&sh.thread).as_ref()
+            {
+                h.unpark();
+            }
             let mut mine = vec![false; n];
             let mut late = false;
             let mut slowest = std::time::Duration::ZERO;
