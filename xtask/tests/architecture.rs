@@ -34,6 +34,7 @@ const FILE_IO_PATTERNS: &[&str] = &[
 /// contacts (import `contact_model`). Every other module is its core.
 const NN_CONTACT_FACING: &[&str] = &[
     "crates/contact-nn/src/estimator.rs",
+    "crates/contact-nn/src/estimator/batch.rs",
     "crates/contact-nn/src/confusion.rs",
     "crates/contact-nn/src/model_file.rs",
     "crates/contact-nn/src/sweep.rs",
