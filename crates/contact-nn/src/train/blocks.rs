@@ -21,8 +21,9 @@
 //! block itself (each thread computes into its own copy of the block's
 //! buffers, so a late helper disturbs nothing; the trainer takes the
 //! helper's result only when it was finished in time). A helper late in
-//! [`STRIKES`] passes in a row (it shares a processor with the trainer
-//! or with other work) ends for the rest of the run. Larger sets run
+//! more than [`STRIKES`] passes and one in [`LATE_SHARE`] (it shares a
+//! processor with the trainer or with other work) ends for the rest of
+//! the run. Larger sets run
 //! their blocks on rayon's pool instead.
 
 use super::kernel::{BLOCK, Isa, Workspace, add, block_on, gather};
@@ -73,7 +74,7 @@ struct Shared {
     sleeping: AtomicBool,
     /// The helper thread, to wake it.
     thread: Mutex<Option<std::thread::Thread>>,
-    /// Passes in a row in which the helper was late with a block.
+    /// Passes in which the helper was late with a block.
     strikes: AtomicU32,
     /// The claim counter: the pass (plus one) in the high 32 bits, the
     /// next block in the low ones.
@@ -88,10 +89,13 @@ struct Shared {
 /// module docs). The result is the same bits either way.
 pub(crate) const PAR_MIN_BLOCKS: usize = 32;
 
-/// Passes in a row with the helper late (a block it claimed not done
-/// after one and a half times the trainer's slowest block) after which
-/// the helper ends for the rest of the run.
-const STRIKES: u32 = 3;
+/// Passes with the helper late (a block it claimed not done after one
+/// and a half times the trainer's slowest block) that a run tolerates,
+/// at least; beyond that and one pass in [`LATE_SHARE`], the helper ends
+/// for the rest of the run.
+const STRIKES: u32 = 4;
+/// See [`STRIKES`].
+const LATE_SHARE: u32 = 50;
 
 /// Spins of the helper waiting for a pass before it sleeps (a few
 /// microseconds: the trainer's work between two passes of the paper
@@ -316,16 +320,12 @@ impl Blocks {
                     compute(isa, &mut lock(&b.mine), net, loss, scale);
                 }
             }
-            // a helper late in several passes in a row shares a processor
-            // (the machine is busy): it costs more than it brings, so it
-            // ends and the passes run on this thread alone
-            let strikes = if late {
-                sh.strikes.fetch_add(1, Ordering::Relaxed) + 1
-            } else {
-                sh.strikes.store(0, Ordering::Relaxed);
-                0
-            };
-            if strikes >= STRIKES {
+            // a helper late in more than one pass in LATE_SHARE shares a
+            // processor (the machine is busy): it costs more than it
+            // brings, so it ends and the passes run on this thread alone
+            let strikes = sh.strikes.load(Ordering::Relaxed) + u32::from(late);
+            sh.strikes.store(strikes, Ordering::Relaxed);
+            if strikes > STRIKES.max(pass as u32 / LATE_SHARE) {
                 sh.helping.store(false, Ordering::Release);
                 sh.stop.store(true, Ordering::Release);
             }
