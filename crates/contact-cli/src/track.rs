@@ -222,7 +222,9 @@ pub struct Summary {
 /// returned, after the rows of the lines before it.
 ///
 /// Rows are built as bytes (numbers through `contact_sim::format::numbers`:
-/// the same text as `{}`) and written 64 KiB at a time.
+/// the same text as `{}`) and written 8 KiB at a time (as often as
+/// the standard output's buffer wrote them before, for a reader that
+/// follows the stream).
 pub fn track_stream<R: Read, W: Write>(
     input: R,
     output: W,
@@ -312,7 +314,7 @@ pub fn track_stream<R: Read, W: Write>(
 }
 
 /// Output bytes gathered before a write.
-const FLUSH_AT: usize = 64 * 1024;
+const FLUSH_AT: usize = 8 * 1024;
 
 /// The rest of an error row after its `row,episode,`: empty state and
 /// posteriors, then the message.
