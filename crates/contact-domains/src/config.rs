@@ -133,9 +133,11 @@ impl ConfigDomain {
                     along: t,
                     // the interval of the actual segment's points projected
                     // on the nominal edge direction, mm
+                    // (and beyond a concave end by the penetration: a
+                    // vertex pressed into the neighbouring edge there)
                     along_range: (
-                        t.dot(&a.coords) - vertex_reach(task, e.start),
-                        t.dot(&b.coords) + vertex_reach(task, e.end),
+                        t.dot(&a.coords) - vertex_reach(task, e.start) - u.penetration,
+                        t.dot(&b.coords) + vertex_reach(task, e.end) + u.penetration,
                     ),
                 });
                 Kind::VertexEdge(Box::new(VertexEdge {

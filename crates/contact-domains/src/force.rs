@@ -25,9 +25,10 @@
 //!   `[-h_U(-J f), h_U(J f)]`. `U` is the contact vertex's region, or for
 //!   a part edge the convex hull of its two vertices' regions (the contact
 //!   point is anywhere along the edge), whose support is the larger of the
-//!   two; with contact compliance (`uncertainty.penetration`) the latter
-//!   discs grow by the penetration (the environment vertex inside the
-//!   part edge).
+//!   two; with contact compliance (`uncertainty.penetration`) every
+//!   disc grows by the penetration (an overlapping contact's force acts in
+//!   the overlap: within it of the part vertex, or with the environment
+//!   vertex inside the part edge).
 //!
 //! A state's contact forces combine with non-negative weights, so its
 //! wrench set is the sum of its contacts' sets. The test whether the box
@@ -113,7 +114,9 @@ impl ContactForce {
                     generators: [rotate(&n, -half), rotate(&n, half)],
                     world: true,
                     region: PointRegion {
-                        a: vertex_region(task, vertex, 0.0),
+                        // an overlapping contact's force acts in the overlap,
+                        // within the penetration of the vertex
+                        a: vertex_region(task, vertex, u.penetration),
                         b: None,
                     },
                     half_angle: half,

@@ -144,7 +144,8 @@ pub fn force_state(
             }
             let zero = ConeAt::default();
             let mut list: [&ConeAt; STACK_CONTACTS] = [&zero; STACK_CONTACTS];
-            let mut regions: [&PointRegion; STACK_CONTACTS] = [&force[0].region; STACK_CONTACTS];
+            let none = PointRegion::default();
+            let mut regions: [&PointRegion; STACK_CONTACTS] = [&none; STACK_CONTACTS];
             for ((slot, reg), &i) in list.iter_mut().zip(regions.iter_mut()).zip(&r.contacts) {
                 let Some(c) = &cones[i] else { return true };
                 *slot = c;
