@@ -246,15 +246,8 @@ impl<S: Scorer, E: Estimator> Tracker for HmmFilter<S, E> {
         posterior: &mut [f64],
     ) -> Result<Option<StateIndex>, EstimateError> {
         let n = self.alpha.len();
-        if let Some((field, value)) = sample
-            .to_array()
-            .into_iter()
-            .zip(contact_model::sample::FIELDS)
-            .find_map(|(v, f)| (!v.is_finite()).then_some((f, v)))
-        {
-            // a non-finite value must not enter the window
-            return Err(EstimateError::NotFinite { field, value });
-        }
+        // a non-finite value must not enter the window
+        sample.check_finite()?;
         let scored = self.window.push(sample);
         self.obs.likelihood_of(&scored, sample, &mut self.lik)?;
         if self.started {

@@ -106,36 +106,7 @@ pub fn episode_figure(trace: &EpisodeTrace) -> Result<String, ReportError> {
             .x_label_area_size(0)
             .build_cartesian_2d(0.0..t1, 0.0..1.0)
             .map_err(&err)?;
-        let mut k = 0;
-        while k < trace.t.len() {
-            let s = trace.state[k];
-            let mut j = k;
-            while j + 1 < trace.t.len() && trace.state[j + 1] == s {
-                j += 1;
-            }
-            let ta = if k == 0 { 0.0 } else { trace.t[k - 1] };
-            let tb = trace.t[j];
-            let fill = match s {
-                Some(n) => PALETTE[n as usize % PALETTE.len()].mix(0.6).filled(),
-                None => RGBColor(230, 230, 230).filled(),
-            };
-            b.draw_series(std::iter::once(Rectangle::new(
-                [(ta, 0.0), (tb, 1.0)],
-                fill,
-            )))
-            .map_err(&err)?;
-            if let Some(n) = s
-                && tb - ta > 0.03 * t1
-            {
-                b.draw_series(std::iter::once(Text::new(
-                    n.to_string(),
-                    ((ta + tb) / 2.0, 0.75),
-                    ("sans-serif", 14),
-                )))
-                .map_err(&err)?;
-            }
-            k = j + 1;
-        }
+        super::state_band(&mut b, &trace.t, &trace.state, t1).map_err(&err)?;
     }
     Ok(svg)
 }

@@ -30,7 +30,7 @@ pub use lines::{Legend, LineChart, LineStyle, Series, line_chart};
 pub use tracking::{closed_loop_chart, tracking_figure};
 
 use crate::error::ReportError;
-use plotters::style::RGBColor;
+use plotters::prelude::*;
 
 /// A colour-blind-safe palette (Okabe and Ito), in series order.
 pub const PALETTE: [RGBColor; 8] = [
@@ -58,6 +58,54 @@ pub fn xml_escape(s: &str) -> String {
         .replace('<', "&lt;")
         .replace('>', "&gt;")
         .replace('"', "&quot;")
+}
+
+/// The colour of state `number` in every figure.
+pub(crate) fn state_color(number: u32) -> RGBColor {
+    PALETTE[number as usize % PALETTE.len()]
+}
+
+/// The state band of a motion: a rectangle per run of equal states (from
+/// time 0; grey: none), numbered when wide.
+pub(crate) fn state_band<DB: DrawingBackend>(
+    b: &mut ChartContext<
+        '_,
+        DB,
+        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+    >,
+    t: &[f64],
+    states: &[Option<u32>],
+    t1: f64,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let mut k = 0;
+    while k < t.len() {
+        let s = states[k];
+        let mut j = k;
+        while j + 1 < t.len() && states[j + 1] == s {
+            j += 1;
+        }
+        let ta = if k == 0 { 0.0 } else { t[k - 1] };
+        let tb = t[j];
+        let fill = match s {
+            Some(n) => state_color(n).mix(0.7).filled(),
+            None => RGBColor(230, 230, 230).filled(),
+        };
+        b.draw_series(std::iter::once(Rectangle::new(
+            [(ta, 0.0), (tb, 1.0)],
+            fill,
+        )))?;
+        if let Some(n) = s
+            && tb - ta > 0.03 * t1
+        {
+            b.draw_series(std::iter::once(Text::new(
+                n.to_string(),
+                ((ta + tb) / 2.0, 0.7),
+                ("sans-serif", 12),
+            )))?;
+        }
+        k = j + 1;
+    }
+    Ok(())
 }
 
 #[cfg(test)]

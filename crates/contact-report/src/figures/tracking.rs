@@ -2,16 +2,11 @@
 //! (the filter's posterior as a stacked band, each method's decision and
 //! the true state as bands), and the closed loop's outcomes per decider.
 
-use super::{PALETTE, plot_err};
+use super::{PALETTE, plot_err, state_band, state_color};
 use crate::error::ReportError;
 use contact_eval::closed_loop::LoopSummary;
 use contact_eval::results::TrackTrace;
 use plotters::prelude::*;
-
-/// The colour of state `number` (as in the engine episode's band).
-fn state_color(number: u32) -> RGBColor {
-    PALETTE[number as usize % PALETTE.len()]
-}
 
 /// The figure of `trace` as SVG: the filter's posterior stacked over the
 /// states (top), then one band per method's decision and the true state.
@@ -131,48 +126,6 @@ pub fn tracking_figure(trace: &TrackTrace) -> Result<String, ReportError> {
 fn text_anchor_right() -> plotters::style::text_anchor::Pos {
     use plotters::style::text_anchor::{HPos, Pos, VPos};
     Pos::new(HPos::Right, VPos::Center)
-}
-
-/// One band: a rectangle per run of equal states, numbered when wide.
-fn state_band<DB: DrawingBackend>(
-    b: &mut ChartContext<
-        '_,
-        DB,
-        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
-    >,
-    t: &[f64],
-    states: &[Option<u32>],
-    t1: f64,
-) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
-    let mut k = 0;
-    while k < t.len() {
-        let s = states[k];
-        let mut j = k;
-        while j + 1 < t.len() && states[j + 1] == s {
-            j += 1;
-        }
-        let ta = if k == 0 { t[0] } else { t[k - 1] };
-        let tb = t[j];
-        let fill = match s {
-            Some(n) => state_color(n).mix(0.7).filled(),
-            None => RGBColor(230, 230, 230).filled(),
-        };
-        b.draw_series(std::iter::once(Rectangle::new(
-            [(ta, 0.0), (tb, 1.0)],
-            fill,
-        )))?;
-        if let Some(n) = s
-            && tb - ta > 0.025 * t1
-        {
-            b.draw_series(std::iter::once(Text::new(
-                n.to_string(),
-                ((ta + tb) / 2.0, 0.7),
-                ("sans-serif", 12),
-            )))?;
-        }
-        k = j + 1;
-    }
-    Ok(())
 }
 
 /// The closed loop's outcomes as SVG: one horizontal bar per decider,
