@@ -179,7 +179,9 @@ fn predict_rows<'py, C: Core>(
 ) -> PyResult<Bound<'py, PyArray1<i64>>> {
     let arr = input::float_rows(x, "X")?;
     let rows = Rows::sensed(arr.as_array(), "X")?;
-    rows.check_sensed_finite("X")?;
+    // no serial pass for non-finite values first: every estimator's batch
+    // answers a non-finite row with its error, and the first by row is
+    // raised below (the same message)
     let n = rows.len();
     let mut out = vec![UNDECIDED; n];
     let errors = FirstError::new();
