@@ -17,7 +17,7 @@
 /// The instruction sets the kernels are compiled for; the widest the
 /// processor has is used (the same bits on each).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) enum Isa {
+pub(crate) enum IsaKind {
     /// Whatever the build targets (SSE2 on plain x86-64).
     Baseline,
     /// AVX2.
@@ -28,6 +28,14 @@ pub(crate) enum Isa {
     Avx512,
 }
 
+/// An instruction set this processor has: made only by [`Isa::detect`]
+/// and [`Isa::available`], which ask the processor (the field is
+/// private), so a kernel's dispatch on [`Isa::kind`] may call the
+/// instruction set's `#[target_feature]` code: holding an `Isa` is the
+/// proof that the processor runs it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct Isa(IsaKind);
+
 impl Isa {
     /// The best the processor has.
     #[inline]
@@ -35,29 +43,35 @@ impl Isa {
         #[cfg(target_arch = "x86_64")]
         {
             if std::is_x86_feature_detected!("avx512f") {
-                return Isa::Avx512;
+                return Isa(IsaKind::Avx512);
             }
             if std::is_x86_feature_detected!("avx2") {
-                return Isa::Avx2;
+                return Isa(IsaKind::Avx2);
             }
         }
-        Isa::Baseline
+        Isa(IsaKind::Baseline)
     }
 
     /// Every one the processor has (for the tests, which compare them).
     #[cfg(test)]
     pub(crate) fn available() -> Vec<Isa> {
-        let mut v = vec![Isa::Baseline];
+        let mut v = vec![Isa(IsaKind::Baseline)];
         #[cfg(target_arch = "x86_64")]
         {
             if std::is_x86_feature_detected!("avx2") {
-                v.push(Isa::Avx2);
+                v.push(Isa(IsaKind::Avx2));
             }
             if std::is_x86_feature_detected!("avx512f") {
-                v.push(Isa::Avx512);
+                v.push(Isa(IsaKind::Avx512));
             }
         }
         v
+    }
+
+    /// Which instruction set it is.
+    #[inline]
+    pub(crate) fn kind(self) -> IsaKind {
+        self.0
     }
 }
 

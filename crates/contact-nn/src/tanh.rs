@@ -385,7 +385,7 @@ mod tests {
     /// NaN).
     #[test]
     fn vector_tanh_is_the_scalar_one_bit_for_bit() {
-        use crate::simd::Isa;
+        use crate::simd::{Isa, IsaKind};
         let mut rng = ChaCha8Rng::seed_from_u64(4);
         let mut xs: Vec<f64> = (-200_000..200_000).map(|i| i as f64 * 1e-4).collect();
         for _ in 0..100_000 {
@@ -413,14 +413,14 @@ mod tests {
         let want: Vec<f64> = xs.iter().map(|&x| tanh(x)).collect();
         for isa in Isa::available() {
             let mut v = xs.clone();
-            match isa {
-                Isa::Baseline => tanh_v_all::<crate::simd::Portable>(&mut v),
+            match isa.kind() {
+                IsaKind::Baseline => tanh_v_all::<crate::simd::Portable>(&mut v),
                 // SAFETY: `Isa::available` found AVX2 on this processor.
                 #[cfg(target_arch = "x86_64")]
-                Isa::Avx2 => unsafe { tanh_v_avx2(&mut v) },
+                IsaKind::Avx2 => unsafe { tanh_v_avx2(&mut v) },
                 // SAFETY: `Isa::available` found AVX-512F on this processor.
                 #[cfg(target_arch = "x86_64")]
-                Isa::Avx512 => unsafe { tanh_v_avx512(&mut v) },
+                IsaKind::Avx512 => unsafe { tanh_v_avx512(&mut v) },
             }
             for ((x, g), w) in xs.iter().zip(&v).zip(&want) {
                 assert!(

@@ -31,7 +31,7 @@
 use super::{LANES_H, MAX_OUT, PackedMlp};
 #[cfg(target_arch = "x86_64")]
 use crate::simd::{Avx2, Avx512};
-use crate::simd::{Isa, Portable, Vector};
+use crate::simd::{Isa, IsaKind, Portable, Vector};
 use crate::tanh::tanh_v;
 
 /// Most inputs of the batch pass (wider nets go sample by sample).
@@ -139,15 +139,15 @@ pub(crate) fn run<S: Sink>(
         "column block too short"
     );
     assert!(map.lo.len() >= n_in && map.gain.len() >= n_in && map.one.len() >= n_in);
-    match isa {
-        Isa::Baseline => pass::<Portable, S>(net, cols, ld, rows, map, sink),
-        // SAFETY: `Isa::Avx2` comes from `Isa::detect` (or a test that
-        // checked the processor), so the processor has AVX2.
+    match isa.kind() {
+        IsaKind::Baseline => pass::<Portable, S>(net, cols, ld, rows, map, sink),
+        // SAFETY: an `Isa` of kind AVX2 is only made where the processor
+        // has AVX2 (`Isa::detect`, `Isa::available`).
         #[cfg(target_arch = "x86_64")]
-        Isa::Avx2 => unsafe { pass_avx2(net, cols, ld, rows, map, sink) },
+        IsaKind::Avx2 => unsafe { pass_avx2(net, cols, ld, rows, map, sink) },
         // SAFETY: as above, for AVX-512F.
         #[cfg(target_arch = "x86_64")]
-        Isa::Avx512 => unsafe { pass_avx512(net, cols, ld, rows, map, sink) },
+        IsaKind::Avx512 => unsafe { pass_avx512(net, cols, ld, rows, map, sink) },
     }
 }
 

@@ -31,6 +31,7 @@ use super::dots::{Dots, PlainDots, add_dots};
 use super::{Dataset, Loss, Totals};
 use crate::mlp::{ACC, Mlp, sum};
 pub(crate) use crate::simd::Isa;
+use crate::simd::IsaKind;
 use crate::tanh::tanh;
 
 /// Samples per block (a multiple of [`ACC`]).
@@ -255,15 +256,15 @@ pub(super) fn block_on(
     ws: &mut Workspace,
     grad: Option<&mut [f64]>,
 ) -> Totals {
-    match isa {
-        Isa::Baseline => block::<PlainDots>(net, loss, scale, ws, grad),
-        // SAFETY: `Isa::detect` found AVX2 (the only way to get this value
-        // outside the tests, which check it themselves).
+    match isa.kind() {
+        IsaKind::Baseline => block::<PlainDots>(net, loss, scale, ws, grad),
+        // SAFETY: an `Isa` of kind AVX2 is only made where the processor
+        // has AVX2 (`Isa::detect`, `Isa::available`).
         #[cfg(target_arch = "x86_64")]
-        Isa::Avx2 => unsafe { block_avx2(net, loss, scale, ws, grad) },
+        IsaKind::Avx2 => unsafe { block_avx2(net, loss, scale, ws, grad) },
         // SAFETY: as above, for AVX-512F.
         #[cfg(target_arch = "x86_64")]
-        Isa::Avx512 => unsafe { block_avx512(net, loss, scale, ws, grad) },
+        IsaKind::Avx512 => unsafe { block_avx512(net, loss, scale, ws, grad) },
     }
 }
 
