@@ -291,8 +291,35 @@ pub fn compatible_cones(cones: &[&ConeAt], regions: &[&PointRegion], b: &BoxBoun
     }
 }
 
-/// [`test`] of `N / 2` cones on arrays of `N` generators.
+/// [`test`] of `N / 2` cones on arrays of `N` generators, in AVX2 where
+/// the processor has it (the same operations on the same values: the
+/// same bits).
+#[inline]
 fn on_stack<const N: usize>(cones: &[&ConeAt], regions: &[&PointRegion], b: &BoxBounds) -> bool {
+    #[cfg(target_arch = "x86_64")]
+    if std::is_x86_feature_detected!("avx2") {
+        // SAFETY: the processor has AVX2, checked just above.
+        return unsafe { on_stack_avx2::<N>(cones, regions, b) };
+    }
+    on_stack_impl::<N>(cones, regions, b)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn on_stack_avx2<const N: usize>(
+    cones: &[&ConeAt],
+    regions: &[&PointRegion],
+    b: &BoxBounds,
+) -> bool {
+    on_stack_impl::<N>(cones, regions, b)
+}
+
+#[inline(always)]
+fn on_stack_impl<const N: usize>(
+    cones: &[&ConeAt],
+    regions: &[&PointRegion],
+    b: &BoxBounds,
+) -> bool {
     let mut gens = [Vector2::zeros(); N];
     let mut owner = [0usize; N];
     let mut hi = [0.0; N];
@@ -365,34 +392,39 @@ fn test(
     if x0 <= eps && x1 >= -eps && y0 <= eps && y1 >= -eps && consider(0.0, 0.0) {
         return true;
     }
-    // (b) a generator ray crossing a side of the box
+    // (b) a generator ray crossing a side of the box; the four sides of a
+    // generator side by side (lanes, which vectorize), then the crossings
+    // that hold in side order
+    let sides = [x0, x1, y0, y1];
+    let others = [(y0, y1), (y0, y1), (x0, x1), (x0, x1)];
     for m in 0..n {
         let g = gens[m];
-        for (val, axis) in [(x0, 0usize), (x1, 0), (y0, 1), (y1, 1)] {
-            let comp = g[axis];
-            if comp.abs() < 1e-15 {
-                continue;
-            }
-            let lam = val / comp;
-            if lam < -eps {
-                continue;
-            }
-            let lam = lam.max(0.0);
-            let p = g * lam;
-            let other = p[1 - axis];
-            let (o0, o1) = if axis == 0 { (y0, y1) } else { (x0, x1) };
-            if other >= o0 - eps && other <= o1 + eps && consider(lam * hi[m], lam * lo[m]) {
+        let comp = [g.x, g.x, g.y, g.y];
+        let across = [g.y, g.y, g.x, g.x];
+        let mut lam = [0.0; 4];
+        let mut hit = [false; 4];
+        for s in 0..4 {
+            let l = sides[s] / comp[s];
+            // (a NaN is not below: kept, as the scalar test kept it)
+            let behind = l < -eps;
+            let lc = l.max(0.0);
+            let other = across[s] * lc;
+            lam[s] = lc;
+            hit[s] = comp[s].abs() >= 1e-15
+                && !behind
+                && other >= others[s].0 - eps
+                && other <= others[s].1 + eps;
+        }
+        for s in 0..4 {
+            if hit[s] && consider(lam[s] * hi[m], lam[s] * lo[m]) {
                 return true;
             }
         }
     }
-    // (c) a box corner spanned by two generators
-    let corners = [
-        Vector2::new(x0, y0),
-        Vector2::new(x1, y0),
-        Vector2::new(x0, y1),
-        Vector2::new(x1, y1),
-    ];
+    // (c) a box corner spanned by two generators; the four corners side by
+    // side, then those in the pair's cone in corner order
+    let cx = [x0, x1, x0, x1];
+    let cy = [y0, y0, y1, y1];
     for m in 0..n {
         for q in m + 1..n {
             let (g, h) = (gens[m], gens[q]);
@@ -400,13 +432,24 @@ fn test(
             if det.abs() < 1e-12 {
                 continue;
             }
-            for c in &corners {
-                let l1 = (c.x * h.y - c.y * h.x) / det;
-                let l2 = (g.x * c.y - g.y * c.x) / det;
-                if l1 < -eps || l2 < -eps {
+            let mut l1 = [0.0; 4];
+            let mut l2 = [0.0; 4];
+            let mut inside = [false; 4];
+            for c in 0..4 {
+                let a = (cx[c] * h.y - cy[c] * h.x) / det;
+                let b = (g.x * cy[c] - g.y * cx[c]) / det;
+                inside[c] = !(a < -eps || b < -eps);
+                l1[c] = a.max(0.0);
+                l2[c] = b.max(0.0);
+            }
+            if inside == [false; 4] {
+                continue;
+            }
+            for c in 0..4 {
+                if !inside[c] {
                     continue;
                 }
-                let (l1, l2) = (l1.max(0.0), l2.max(0.0));
+                let (l1, l2) = (l1[c], l2[c]);
                 if owner[m] == owner[q] {
                     let f = g * l1 + h * l2;
                     let region = regions[owner[m]];
