@@ -13,13 +13,17 @@
 //!    `windows(r) & !P == 0`; a state is configuration-compatible when
 //!    `realizations(k) & A != 0`;
 //! 4. when more than one state remains, the cones of the contacts of
-//!    `A` once, then each remaining state's admitted realizations that
-//!    have no admitted superset (`supersets(r) & A == 0`) through the exact
-//!    wrench test of [`crate::force`], until one holds the box.
+//!    `A` once, then the remaining states' admitted realizations that
+//!    have no admitted superset in their state (`supersets(r) & A == 0`),
+//!    fewest contacts first, through the exact wrench test of
+//!    [`crate::force`], until one of each state holds the box; a
+//!    realization whose contacts include one that held it holds it too
+//!    (the extra contacts may push with zero force), untested.
 //!
-//! The same sets, realizations, windows and force tests as
-//! [`crate::general`], on the same floating-point values: the same answers
-//! bit for bit (`tests/golden.rs`, and the comparison of both paths below).
+//! The same sets, realizations, windows and force tests, in the same
+//! order, as [`crate::general`], on the same floating-point values: the
+//! same answers bit for bit (`tests/golden.rs`, and the comparison of both
+//! paths below).
 
 use crate::config::ConfigDomain;
 use crate::config_flat::{FlatDomains, LANES, Lanes};
@@ -36,9 +40,14 @@ use contact_model::{StateIndex, StateSet};
 /// [`Compact::order`]).
 #[derive(Clone, Copy, Debug)]
 struct Real {
+    /// The state it realizes.
+    state: u32,
     contacts: u64,
     windows: u64,
     supersets: u64,
+    /// The realizations (of any state) whose contacts are all among this
+    /// one's, itself included.
+    within: u64,
     start: u32,
     len: u32,
 }
@@ -59,6 +68,10 @@ pub struct Compact {
     reals: Vec<Real>,
     /// Per state, its realizations' bits.
     states: Vec<u64>,
+    /// Every realization, fewest contacts first (then in table order):
+    /// the order of the force stage, so that a small realization that
+    /// holds the box settles its supersets untested.
+    by_size: Vec<u8>,
     order: Vec<u8>,
     cones: Vec<Cone>,
 }
@@ -137,9 +150,11 @@ impl Compact {
                 }
                 bits |= 1 << reals.len();
                 reals.push(Real {
+                    state: state_bits.len() as u32,
                     contacts: r.contacts.iter().fold(0, |m, &i| m | 1 << i),
                     windows: w,
                     supersets: r.supersets.iter().fold(0, |m, &s| m | 1 << (first + s)),
+                    within: 0,
                     start: order.len() as u32,
                     len: r.contacts.len() as u32,
                 });
@@ -147,9 +162,18 @@ impl Compact {
             }
             state_bits.push(bits);
         }
+        for i in 0..reals.len() {
+            let c = reals[i].contacts;
+            reals[i].within = (0..reals.len())
+                .filter(|&j| reals[j].contacts & !c == 0)
+                .fold(0, |m, j| m | 1 << j);
+        }
+        let mut by_size: Vec<u8> = (0..reals.len() as u8).collect();
+        by_size.sort_by_key(|&i| reals[i as usize].len);
         Some(Compact {
             flat,
             windows,
+            by_size,
             reals,
             states: state_bits,
             order,
@@ -240,26 +264,40 @@ impl Compact {
         cos: f64,
         b: &BoxBounds,
     ) -> StateSet {
-        // the cones of the contacts of the admitted realizations, once
+        // each contact's cone once, when a test first needs it
         let mut cones = [ConeAt::default(); N];
-        let needed = members(admitted).fold(0, |m, i| m | self.reals[i].contacts);
-        for c in members(needed) {
-            cones[c] = match self.cones[c] {
-                Cone::Fixed(k) => k,
-                Cone::Turned => force[c].at(sin, cos),
-            };
-        }
+        let mut have = 0u64;
+        // realizations in order of size; one whose contacts include a
+        // realization that held the box holds it too (its wrench set
+        // contains the smaller one's: the extra contacts may push with
+        // zero force), so it needs no test
         let mut out = StateSet::EMPTY;
-        for k in config.iter() {
-            let ok = members(self.states[k.0] & admitted).any(|i| {
-                let r = &self.reals[i];
-                // a realization whose admitted superset is tested anyway
-                r.supersets & admitted == 0 && self.realization_holds(r, &cones, force, b)
-            });
-            if ok {
+        let mut held = 0u64;
+        for &i in &self.by_size {
+            let r = &self.reals[i as usize];
+            let k = StateIndex(r.state as usize);
+            // not admitted, settled by an admitted superset of its state's
+            // (tested anyway), or its state already holds
+            if admitted >> i & 1 == 0 || r.supersets & admitted != 0 || out.contains(k) {
+                continue;
+            }
+            if r.within & held != 0 {
                 out.insert(k);
+                continue;
+            }
+            for c in members(r.contacts & !have) {
+                cones[c] = match self.cones[c] {
+                    Cone::Fixed(k) => k,
+                    Cone::Turned => force[c].at(sin, cos),
+                };
+            }
+            have |= r.contacts;
+            if self.realization_holds(r, &cones, force, b) {
+                out.insert(k);
+                held |= 1 << i;
             }
         }
+        debug_assert!(out.iter().all(|k| config.contains(k)));
         out
     }
 

@@ -38,7 +38,11 @@
 //! ray crossing a box side); the set of `(lambda, tau)` is connected, so its
 //! torques form the interval `[min_G sum lo, max_G sum hi]`; both ends are
 //! maxima of convex functions (sums of support functions), reached at
-//! vertices of `G`. The only outer approximations: contact points and
+//! vertices of `G`. Before the vertices, two quick rejections that give
+//! the same answer sooner: the force box beyond the cone's boundary rays,
+//! and for one contact its torques bounded through a disc that holds its
+//! contact points (`c . J f +- rho |f|`, extreme at the box's corners).
+//! The only outer approximations: contact points and
 //! cone turns of different contacts are taken as independent, and the
 //! configuration and the force as independent.
 
@@ -56,9 +60,45 @@ pub const FORCE_SLACK: f64 = 1e-9;
 pub struct PointRegion {
     a: GripperVertexRegion,
     b: Option<GripperVertexRegion>,
+    /// A disc `(center, radius)` that holds the region (see
+    /// [`Self::bounding_disc`]).
+    disc: (Vector2<f64>, f64),
 }
 
 impl PointRegion {
+    /// The region of one vertex, or the hull of two.
+    fn new(a: GripperVertexRegion, b: Option<GripperVertexRegion>) -> Self {
+        let disc = match &b {
+            None => a.bounding_disc(),
+            Some(b) => {
+                let ((ca, ra), (cb, rb)) = (a.bounding_disc(), b.bounding_disc());
+                let c = (ca + cb) * 0.5;
+                (c, (ca - c).norm().max((cb - c).norm()) + ra.max(rb))
+            }
+        };
+        PointRegion { a, b, disc }
+    }
+
+    /// `(support(u), support(-u))`: the same bits as two calls.
+    #[inline]
+    pub fn support_both(&self, u: &Vector2<f64>) -> (f64, f64) {
+        let (ha, la) = self.a.support_both(u);
+        match &self.b {
+            Some(b) => {
+                let (hb, lb) = b.support_both(u);
+                (ha.max(hb), la.max(lb))
+            }
+            None => (ha, la),
+        }
+    }
+
+    /// A disc `(c, rho)` that holds the region: every torque the region
+    /// allows a force `f` lies within `rho |f|` of `c . J f`.
+    #[inline]
+    pub fn bounding_disc(&self) -> (Vector2<f64>, f64) {
+        self.disc
+    }
+
     /// `max_{P in U} u . P`, exactly.
     #[inline]
     pub fn support(&self, u: &Vector2<f64>) -> f64 {
@@ -113,12 +153,9 @@ impl ContactForce {
                     contact: id,
                     generators: [rotate(&n, -half), rotate(&n, half)],
                     world: true,
-                    region: PointRegion {
-                        // an overlapping contact's force acts in the overlap,
-                        // within the penetration of the vertex
-                        a: vertex_region(task, vertex, u.penetration),
-                        b: None,
-                    },
+                    // an overlapping contact's force acts in the overlap,
+                    // within the penetration of the vertex
+                    region: PointRegion::new(vertex_region(task, vertex, u.penetration), None),
                     half_angle: half,
                 }
             }
@@ -138,12 +175,12 @@ impl ContactForce {
                     contact: id,
                     generators: [rotate(&n, -half), rotate(&n, half)],
                     world: false,
-                    region: PointRegion {
-                        // an overlapping contact puts the environment
-                        // vertex up to the penetration inside the edge
-                        a: vertex_region(task, a, u.penetration),
-                        b: Some(vertex_region(task, b, u.penetration)),
-                    },
+                    // an overlapping contact puts the environment vertex up
+                    // to the penetration inside the edge
+                    region: PointRegion::new(
+                        vertex_region(task, a, u.penetration),
+                        Some(vertex_region(task, b, u.penetration)),
+                    ),
                     half_angle: half,
                 }
             }
@@ -207,10 +244,12 @@ impl ContactForce {
         let gens = self.generators_at(sin_phi, cos_phi);
         let j0 = jf(&gens[0]);
         let j1 = jf(&gens[1]);
+        let (h0, l0) = self.region.support_both(&j0);
+        let (h1, l1) = self.region.support_both(&j1);
         ConeAt {
             gens,
-            hi: [self.region.support(&j0), self.region.support(&j1)],
-            lo: [self.region.support(&-j0), self.region.support(&-j1)],
+            hi: [h0, h1],
+            lo: [l0, l1],
         }
     }
 
@@ -371,13 +410,39 @@ fn test(
         y0,
         y1,
         eps,
-        t_lo,
-        t_hi,
-        t_eps,
+        ..
     } = *b;
     if force_box_outside_cone(&gens[..n], [x0, x1], [y0, y1], eps) {
         return false;
     }
+    if n == 2 && torque_outside_disc_bound(regions[0], b) {
+        return false;
+    }
+    vertices_hold(gens, owner, hi, lo, regions, b)
+}
+
+/// The exact test on the vertices of `G` (see the module docs), after the
+/// quick rejections.
+#[inline(always)]
+fn vertices_hold(
+    gens: &[Vector2<f64>],
+    owner: &[usize],
+    hi: &[f64],
+    lo: &[f64],
+    regions: &[&PointRegion],
+    b: &BoxBounds,
+) -> bool {
+    let n = gens.len();
+    let BoxBounds {
+        x0,
+        x1,
+        y0,
+        y1,
+        eps,
+        t_lo,
+        t_hi,
+        t_eps,
+    } = *b;
     let mut best_hi = f64::NEG_INFINITY; // max over G of sum h(J f_k)
     let mut best_lo = f64::NEG_INFINITY; // max over G of sum h(-J f_k)
     // the torque interval [-best_lo, best_hi] must meet [tau - e, tau + e];
@@ -454,7 +519,8 @@ fn test(
                     let f = g * l1 + h * l2;
                     let region = regions[owner[m]];
                     let j = jf(&f);
-                    if consider(region.support(&j), region.support(&-j)) {
+                    let (h, l) = region.support_both(&j);
+                    if consider(h, l) {
                         return true;
                     }
                 } else if consider(l1 * hi[m] + l2 * hi[q], l1 * lo[m] + l2 * lo[q]) {
@@ -464,6 +530,29 @@ fn test(
         }
     }
     false
+}
+
+/// A quick rejection for one contact: whether the torque box lies beyond
+/// every torque that a force of the box, acting through the contact's
+/// bounding disc `(c, rho)`, can make (`c . J f +- rho |f|`; `c . J f` is
+/// linear and `|f|` convex, so both are extreme at the box's corners),
+/// by a margin a million times the test's own slack and rounding. The
+/// exact test would find every torque of the contact within that bound,
+/// so it would reject too: the answer is the same, only sooner.
+#[inline(always)]
+fn torque_outside_disc_bound(region: &PointRegion, b: &BoxBounds) -> bool {
+    let (c, rho) = region.bounding_disc();
+    let (xs, ys) = ([b.x0 - b.eps, b.x1 + b.eps], [b.y0 - b.eps, b.y1 + b.eps]);
+    // c . J f = c.x fy - c.y fx over the corners
+    let (ax, ay) = (-c.y * xs[0], -c.y * xs[1]);
+    let (bx, by) = (c.x * ys[0], c.x * ys[1]);
+    let lin_hi = ax.max(ay) + bx.max(by);
+    let lin_lo = ax.min(ay) + bx.min(by);
+    let (fx, fy) = (xs[0].abs().max(xs[1].abs()), ys[0].abs().max(ys[1].abs()));
+    let fmax = (fx * fx + fy * fy).sqrt();
+    let reach = rho * fmax;
+    let margin = 1e-6 * (b.t_lo.abs() + b.t_hi.abs() + (c.norm() + rho + 1.0) * (fmax + 1.0));
+    lin_lo - reach - margin > b.t_hi || lin_hi + reach + margin < b.t_lo
 }
 
 /// A quick exact rejection: whether the force box lies strictly outside
@@ -557,6 +646,70 @@ mod tests {
                 prop_assert!(!inside, "rejected a box holding {f:?}");
             }
         }
+    }
+
+    proptest! {
+        /// The disc bound rejects only what the exact test on the vertices
+        /// rejects: one contact anywhere (a vertex or an edge's hull), its
+        /// cone about any normal, any box, near and far from its torques.
+        #[test]
+        fn the_disc_bound_rejects_only_what_the_vertices_reject(
+            cx in -80.0..80.0f64, cy in -80.0..80.0f64, dx in -60.0..60.0f64, dy in -60.0..60.0f64,
+            edge in proptest::bool::ANY, turn in 0.0..0.3f64,
+            normal in 0.0..6.3f64, half_angle in 0.05..0.6f64,
+            weight in 0.0..30.0f64, lever in -1.5..1.5f64,
+            dfx in -3.0..3.0f64, dfy in -3.0..3.0f64, dtau in -400.0..400.0f64,
+            ef in 0.01..1.0f64, etau in 0.1..30.0f64,
+        ) {
+            let vertex = |c: Vector2<f64>| GripperVertexRegion::new(c, 0.1, turn, Vector2::new(0.2, 0.2));
+            let c = Vector2::new(cx, cy);
+            let region = PointRegion::new(vertex(c), edge.then(|| vertex(c + Vector2::new(dx, dy))));
+            let n = Vector2::new(normal.cos(), normal.sin());
+            let gens = [rotate(&n, -half_angle), rotate(&n, half_angle)];
+            let hl: Vec<(f64, f64)> = gens.iter().map(|g| region.support_both(&jf(g))).collect();
+            // a wrench of the contact, moved: boxes on both sides of the bound
+            let f = n * weight;
+            let (h, l) = region.support_both(&jf(&f));
+            let tau = 0.5 * (h - l) + lever * 0.5 * (h + l) + dtau;
+            let b = BoxBounds::new(&WrenchBox {
+                force: Vector2::new(f.x + dfx, f.y + dfy),
+                torque: tau,
+                force_err: Vector2::new(ef, ef),
+                torque_err: etau,
+            });
+            if torque_outside_disc_bound(&region, &b) {
+                let exact = vertices_hold(
+                    &gens, &[0, 0], &[hl[0].0, hl[1].0], &[hl[0].1, hl[1].1], &[&region], &b,
+                );
+                prop_assert!(!exact, "the bound rejected a box that the vertices hold");
+            }
+        }
+    }
+
+    #[test]
+    fn the_disc_bound_rejects_a_far_torque_and_keeps_a_near_one() {
+        let region = PointRegion::new(
+            GripperVertexRegion::new(
+                Vector2::new(-40.0, -50.0),
+                0.1,
+                0.0035,
+                Vector2::new(0.2, 0.2),
+            ),
+            None,
+        );
+        let f = Vector2::new(0.0, 10.0);
+        let tau = Vector2::new(-40.0, -50.0).dot(&jf(&f));
+        let at = |t: f64| {
+            BoxBounds::new(&WrenchBox {
+                force: f,
+                torque: t,
+                force_err: Vector2::new(0.5, 0.5),
+                torque_err: 15.0,
+            })
+        };
+        assert!(!torque_outside_disc_bound(&region, &at(tau)));
+        assert!(torque_outside_disc_bound(&region, &at(tau + 500.0)));
+        assert!(torque_outside_disc_bound(&region, &at(tau - 500.0)));
     }
 
     #[test]

@@ -130,30 +130,38 @@ pub fn force_state(
         .filter(|r| admit(r))
         // a realization whose admitted superset is tested anyway
         .filter(|r| !r.supersets.iter().any(|&s| admit(&rs[s])))
-        .any(|r| {
-            // every contact of r is in mask, so its cone was evaluated
-            if r.contacts.len() > STACK_CONTACTS {
-                let mut list: Vec<&ConeAt> = Vec::with_capacity(r.contacts.len());
-                let mut regions: Vec<&PointRegion> = Vec::with_capacity(r.contacts.len());
-                for &i in &r.contacts {
-                    let Some(c) = &cones[i] else { return true };
-                    list.push(c);
-                    regions.push(&force[i].region);
-                }
-                return compatible_cones(&list, &regions, b);
-            }
-            let zero = ConeAt::default();
-            let mut list: [&ConeAt; STACK_CONTACTS] = [&zero; STACK_CONTACTS];
-            let none = PointRegion::default();
-            let mut regions: [&PointRegion; STACK_CONTACTS] = [&none; STACK_CONTACTS];
-            for ((slot, reg), &i) in list.iter_mut().zip(regions.iter_mut()).zip(&r.contacts) {
-                let Some(c) = &cones[i] else { return true };
-                *slot = c;
-                *reg = &force[i].region;
-            }
-            let k = r.contacts.len();
-            compatible_cones(&list[..k], &regions[..k], b)
-        })
+        .any(|r| realization_holds(force, r, b, cones))
+}
+
+/// The exact wrench test of one realization, on the cones of the sample
+/// (a contact whose cone was not evaluated answers soundly, true).
+fn realization_holds(
+    force: &[ContactForce],
+    r: &Realization,
+    b: &BoxBounds,
+    cones: &[Option<ConeAt>],
+) -> bool {
+    if r.contacts.len() > STACK_CONTACTS {
+        let mut list: Vec<&ConeAt> = Vec::with_capacity(r.contacts.len());
+        let mut regions: Vec<&PointRegion> = Vec::with_capacity(r.contacts.len());
+        for &i in &r.contacts {
+            let Some(c) = &cones[i] else { return true };
+            list.push(c);
+            regions.push(&force[i].region);
+        }
+        return compatible_cones(&list, &regions, b);
+    }
+    let zero = ConeAt::default();
+    let mut list: [&ConeAt; STACK_CONTACTS] = [&zero; STACK_CONTACTS];
+    let none = PointRegion::default();
+    let mut regions: [&PointRegion; STACK_CONTACTS] = [&none; STACK_CONTACTS];
+    for ((slot, reg), &i) in list.iter_mut().zip(regions.iter_mut()).zip(&r.contacts) {
+        let Some(c) = &cones[i] else { return true };
+        *slot = c;
+        *reg = &force[i].region;
+    }
+    let k = r.contacts.len();
+    compatible_cones(&list[..k], &regions[..k], b)
 }
 
 /// The candidates of a sample whose configuration candidates are
@@ -179,10 +187,34 @@ pub fn force_states(
         }
     }
     let cones = cones_at(force, Some(&needed), sin, cos);
-    let mut out = StateSet::EMPTY;
+    // the admitted realizations without an admitted superset in their
+    // state, fewest contacts first (then by state and place); one whose
+    // contacts include a realization that held the box holds it too (its
+    // wrench set contains the smaller one's: the extra contacts may push
+    // with zero force), so it needs no test
+    let admit = |r: &Realization| r.admits(mask, phi);
+    let mut order: Vec<(usize, usize, usize)> = Vec::new();
     for k in config.iter() {
-        if force_state(force, &states[k.0], |r| r.admits(mask, phi), b, &cones) {
-            out.insert(k);
+        let rs = &states[k.0];
+        for (j, r) in rs.iter().enumerate() {
+            if admit(r) && !r.supersets.iter().any(|&s| admit(&rs[s])) {
+                order.push((r.contacts.len(), k.0, j));
+            }
+        }
+    }
+    order.sort_unstable();
+    let mut out = StateSet::EMPTY;
+    let mut held: Vec<&BitSet> = Vec::new();
+    for (_, k, j) in order {
+        if out.contains(StateIndex(k)) {
+            continue;
+        }
+        let r = &states[k][j];
+        if held.iter().any(|h| h.is_subset(&r.mask)) {
+            out.insert(StateIndex(k));
+        } else if realization_holds(force, r, b, &cones) {
+            out.insert(StateIndex(k));
+            held.push(&r.mask);
         }
     }
     out

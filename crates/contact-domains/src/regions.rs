@@ -54,6 +54,31 @@ impl Arc {
     }
 }
 
+impl Arc {
+    /// `(max_dot(u), max_dot(-u))`, sharing their work: the same bits as
+    /// two calls (negation commutes with rounding).
+    #[inline]
+    pub fn max_dot_both(&self, u: &Vector2<f64>) -> (f64, f64) {
+        let a = u.dot(&self.c);
+        let b = u.dot(&perp(&self.c));
+        let d_lo = a * self.sin_b + b * self.cos_b;
+        let d_hi = -a * self.sin_b + b * self.cos_b;
+        let side = b.abs() * self.sin_b;
+        // at -u the derivatives change sign
+        let plus = if d_lo > 0.0 && d_hi < 0.0 {
+            (a * a + b * b).sqrt()
+        } else {
+            a * self.cos_b + side
+        };
+        let minus = if d_lo < 0.0 && d_hi > 0.0 {
+            (a * a + b * b).sqrt()
+        } else {
+            -a * self.cos_b + side
+        };
+        (plus, minus)
+    }
+}
+
 /// Support function of an axis-aligned box of half-sizes `half`.
 #[inline]
 fn box_support(half: &Vector2<f64>, u: &Vector2<f64>) -> f64 {
@@ -131,6 +156,25 @@ impl GripperVertexRegion {
     pub fn support(&self, u: &Vector2<f64>) -> f64 {
         self.arc.max_dot(u) + self.disc * u.norm() + box_support(&self.half, u)
     }
+
+    /// `(support(u), support(-u))`, sharing their work: the same bits as
+    /// two calls.
+    #[inline]
+    pub fn support_both(&self, u: &Vector2<f64>) -> (f64, f64) {
+        let (plus, minus) = self.arc.max_dot_both(u);
+        let disc = self.disc * u.norm();
+        let bx = box_support(&self.half, u);
+        (plus + disc + bx, minus + disc + bx)
+    }
+
+    /// A disc `(c, rho)` that holds the region: about the nominal point,
+    /// the arc's chord `|R(b) c - c|` plus the vertex disc plus the box's
+    /// corner.
+    pub fn bounding_disc(&self) -> (Vector2<f64>, f64) {
+        let c = self.arc.c;
+        let chord = c.norm() * (1.0 - self.arc.cos_b).hypot(self.arc.sin_b);
+        (c, chord + self.disc + self.half.norm())
+    }
 }
 
 #[cfg(test)]
@@ -153,6 +197,17 @@ mod tests {
             }
             prop_assert!(m >= best - 1e-9);
             prop_assert!(m <= best + 1e-3 * (1.0 + c.norm()));
+        }
+
+        #[test]
+        fn both_supports_are_the_bits_of_two_calls(
+            cx in -80.0..80.0f64, cy in -80.0..80.0f64, ua in 0.0..6.3f64, m in 0.0..40.0f64, b in 0.0..0.3f64,
+        ) {
+            let r = GripperVertexRegion::new(Vector2::new(cx, cy), 0.1, b, Vector2::new(0.2, 0.3));
+            let u = Vector2::new(m * ua.cos(), m * ua.sin());
+            let (plus, minus) = r.support_both(&u);
+            prop_assert_eq!(plus.to_bits(), r.support(&u).to_bits());
+            prop_assert_eq!(minus, r.support(&-u));
         }
 
         #[test]
