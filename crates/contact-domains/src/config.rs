@@ -189,8 +189,8 @@ impl ConfigDomain {
     /// Add this domain's flat test to `flat` under contact bit `bit`.
     pub(crate) fn push_flat(&self, bit: u32, flat: &mut FlatDomains) {
         match &self.kind {
-            Kind::VertexEdge(d) => flat.vertex_edge.push((bit, d.flat)),
-            Kind::EdgeVertex(d) => flat.edge_vertex.push((bit, *d)),
+            Kind::VertexEdge(d) => flat.push_vertex_edge(bit, d.flat),
+            Kind::EdgeVertex(d) => flat.push_edge_vertex(bit, *d),
         }
     }
 
