@@ -348,13 +348,12 @@ pub struct Lanes {
     pub cos: [f64; LANES],
 }
 
-/// Four vertex-on-edge domains side by side, for one sample: their
-/// contacts' bits and how many lanes hold a domain (the rest repeat the
-/// last one, and are ignored).
+/// Four vertex-on-edge domains side by side, for one sample, and their
+/// contacts' bits (as masks: lanes past the last domain repeat it, with
+/// mask 0).
 #[derive(Clone, Debug)]
 pub struct VertexEdgeGroup {
-    bits: [u32; 4],
-    used: usize,
+    bits: [u64; 4],
     domains: VertexEdgeFlat<[f64; 4]>,
 }
 
@@ -378,8 +377,7 @@ impl FlatDomains {
             .map(|c| {
                 let at = |k: usize| &c[k.min(c.len() - 1)];
                 VertexEdgeGroup {
-                    bits: std::array::from_fn(|k| at(k).0),
-                    used: c.len(),
+                    bits: std::array::from_fn(|k| u64::from(k < c.len()) << at(k).0),
                     domains: VertexEdgeFlat::lanes(std::array::from_fn(|k| &at(k).1)),
                 }
             })
@@ -425,8 +423,8 @@ impl FlatDomains {
             for (k, h) in hit.iter_mut().enumerate() {
                 *h = g.domains.lane(k).contains(x, y, sin_phi, cos_phi);
             }
-            for (&h, &bit) in hit.iter().zip(&g.bits).take(g.used) {
-                m |= u64::from(h) << bit;
+            for (&h, &bit) in hit.iter().zip(&g.bits) {
+                m |= u64::from(h) * bit;
             }
         }
         for (bit, d) in &self.edge_vertex {
