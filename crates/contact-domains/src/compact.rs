@@ -27,9 +27,7 @@
 
 use crate::config::ConfigDomain;
 use crate::config_flat::{FlatDomains, LANES, Lanes};
-use crate::force::{
-    BoxBounds, ConeAt, ContactForce, PointRegion, STACK_CONTACTS, compatible_cones,
-};
+use crate::force::{BoxBounds, ConeAt, ContactForce, compatible_listed};
 use crate::general::Realization;
 use crate::windows::PairWindow;
 use contact_model::bitset::BitSet;
@@ -302,6 +300,7 @@ impl Compact {
     }
 
     /// The wrench test of one realization on the cones of the sample.
+    #[inline]
     fn realization_holds(
         &self,
         r: &Real,
@@ -310,18 +309,6 @@ impl Compact {
         b: &BoxBounds,
     ) -> bool {
         let list = &self.order[r.start as usize..(r.start + r.len) as usize];
-        if list.len() > STACK_CONTACTS {
-            let l: Vec<&ConeAt> = list.iter().map(|&i| &cones[i as usize]).collect();
-            let g: Vec<&PointRegion> = list.iter().map(|&i| &force[i as usize].region).collect();
-            return compatible_cones(&l, &g, b);
-        }
-        let none = PointRegion::default();
-        let mut l: [&ConeAt; STACK_CONTACTS] = [&cones[0]; STACK_CONTACTS];
-        let mut g: [&PointRegion; STACK_CONTACTS] = [&none; STACK_CONTACTS];
-        for ((l, g), &i) in l.iter_mut().zip(g.iter_mut()).zip(list) {
-            *l = &cones[i as usize];
-            *g = &force[i as usize].region;
-        }
-        compatible_cones(&l[..list.len()], &g[..list.len()], b)
+        compatible_listed(cones, force, list, b)
     }
 }

@@ -330,6 +330,84 @@ pub fn compatible_cones(cones: &[&ConeAt], regions: &[&PointRegion], b: &BoxBoun
     }
 }
 
+/// [`compatible_cones`] of the contacts `list` (indices into `cones` and
+/// `force`), gathered straight into the test's arrays: the same test on
+/// the same values.
+pub fn compatible_listed(
+    cones: &[ConeAt],
+    force: &[ContactForce],
+    list: &[u8],
+    b: &BoxBounds,
+) -> bool {
+    match list.len() {
+        0 => false,
+        1 => listed::<2>(cones, force, list, b),
+        2 => listed::<4>(cones, force, list, b),
+        3 => listed::<6>(cones, force, list, b),
+        4 => listed::<8>(cones, force, list, b),
+        _ => {
+            let l: Vec<&ConeAt> = list.iter().map(|&i| &cones[i as usize]).collect();
+            let g: Vec<&PointRegion> = list.iter().map(|&i| &force[i as usize].region).collect();
+            compatible_cones(&l, &g, b)
+        }
+    }
+}
+
+/// [`compatible_listed`] of `N / 2` (at most [`STACK_CONTACTS`]) contacts,
+/// in AVX2 where the processor has it.
+#[inline]
+fn listed<const N: usize>(
+    cones: &[ConeAt],
+    force: &[ContactForce],
+    list: &[u8],
+    b: &BoxBounds,
+) -> bool {
+    #[cfg(target_arch = "x86_64")]
+    if std::is_x86_feature_detected!("avx2") {
+        // SAFETY: the processor has AVX2, checked just above.
+        return unsafe { listed_avx2::<N>(cones, force, list, b) };
+    }
+    listed_impl::<N>(cones, force, list, b)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn listed_avx2<const N: usize>(
+    cones: &[ConeAt],
+    force: &[ContactForce],
+    list: &[u8],
+    b: &BoxBounds,
+) -> bool {
+    listed_impl::<N>(cones, force, list, b)
+}
+
+#[inline(always)]
+fn listed_impl<const N: usize>(
+    cones: &[ConeAt],
+    force: &[ContactForce],
+    list: &[u8],
+    b: &BoxBounds,
+) -> bool {
+    let mut gens = [Vector2::zeros(); N];
+    let mut owner = [0usize; N];
+    let mut hi = [0.0; N];
+    let mut lo = [0.0; N];
+    let first = &force[list[0] as usize].region;
+    let mut regions: [&PointRegion; STACK_CONTACTS] = [first; STACK_CONTACTS];
+    for (c, &i) in list.iter().enumerate() {
+        let cone = &cones[i as usize];
+        regions[c] = &force[i as usize].region;
+        for s in 0..2 {
+            let m = 2 * c + s;
+            gens[m] = cone.gens[s];
+            owner[m] = c;
+            hi[m] = cone.hi[s];
+            lo[m] = cone.lo[s];
+        }
+    }
+    test(&gens, &owner, &hi, &lo, &regions[..list.len()], b)
+}
+
 /// [`test`] of `N / 2` cones on arrays of `N` generators, in AVX2 where
 /// the processor has it (the same operations on the same values: the
 /// same bits).
