@@ -12,12 +12,12 @@
 //! 3. `A`, the admitted realizations: `contacts(r) & !C == 0` and
 //!    `windows(r) & !P == 0`; a state is configuration-compatible when
 //!    `realizations(k) & A != 0`;
-//! 4. when more than one state remains, the cones of the contacts of
-//!    `A` once, then the remaining states' admitted realizations that
-//!    have no admitted superset in their state (`supersets(r) & A == 0`),
-//!    fewest contacts first, through the exact wrench test of
-//!    [`crate::force`], until one of each state holds the box; a
-//!    realization whose contacts include one that held it holds it too
+//! 4. when more than one state remains, the remaining states' admitted
+//!    realizations that have no admitted superset in their state
+//!    (`supersets(r) & A == 0`), fewest contacts first, through the exact
+//!    wrench test of [`crate::force`] (each contact's cone computed once,
+//!    when a test first needs it), until one of each state holds the box;
+//!    a realization whose contacts include one that held it holds it too
 //!    (the extra contacts may push with zero force), untested.
 //!
 //! The same sets, realizations, windows and force tests, in the same
