@@ -11,6 +11,7 @@
 //!     target/release/examples/profile data/tasks/block-corner.toml 1000 batch
 //! ```
 //!
+//! The mode `decide` runs `decision_batch` (toggle `profile::decide`).
 //! Instructions per sample are the collected total over the sample count
 //! it prints. A fourth argument `R` repeats the workload `R` times and
 //! prints the median wall-clock time per sample (for A/B comparisons of two
@@ -41,6 +42,16 @@ fn batch(est: &AnalyticEstimator, ss: &[SensedSample]) -> usize {
         .sum()
 }
 
+#[inline(never)]
+fn decide(est: &AnalyticEstimator, ss: &[SensedSample]) -> usize {
+    let mut out: Vec<Result<Option<StateIndex>, EstimateError>> = vec![Ok(None); ss.len()];
+    est.decision_batch(black_box(ss), &mut out);
+    black_box(&out)
+        .iter()
+        .map(|d| matches!(d, Ok(Some(_))) as usize)
+        .sum()
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let path = args
@@ -61,6 +72,7 @@ fn main() {
         .collect();
     let run = || match mode {
         "batch" => batch(&est, &ss),
+        "decide" => decide(&est, &ss),
         _ => one_at_a_time(&est, &ss),
     };
     let n = run();
@@ -78,5 +90,6 @@ fn main() {
             t[t.len() / 2]
         );
     }
-    println!("{} samples, {} candidates in all ({mode})", ss.len(), n);
+    let what = if mode == "decide" { "decided" } else { "candidates in all" };
+    println!("{} samples, {n} {what} ({mode})", ss.len());
 }

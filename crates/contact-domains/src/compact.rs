@@ -74,6 +74,19 @@ pub struct Compact {
     cones: Vec<Cone>,
 }
 
+/// How far a sample's answer goes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Want {
+    /// The configuration stage alone.
+    Config,
+    /// Every state compatible with configuration and force.
+    Candidates,
+    /// Enough to name the single compatible state, or to know there is
+    /// none: the force stage stops at the second state that holds the box
+    /// (the other states' tests could not make the answer single again).
+    Decision,
+}
+
 /// One sample's answer, as bits and sets.
 #[derive(Clone, Debug)]
 pub struct Answer {
@@ -82,7 +95,8 @@ pub struct Answer {
     /// The states compatible with the configuration.
     pub config: StateSet,
     /// The states compatible with configuration and force (the
-    /// configuration's when not asked for).
+    /// configuration's when not asked for; for [`Want::Decision`], the
+    /// candidates when there are at most one, else two of them).
     pub candidates: StateSet,
 }
 
@@ -211,8 +225,8 @@ impl Compact {
     }
 
     /// The answer of a sample of contact mask `contacts` at (wrapped)
-    /// orientation `phi`; the force stage (on the box `bounds` gives) only
-    /// when `with_force` and more than one state remains.
+    /// orientation `phi`, as far as `want` asks; the force stage (on the
+    /// box `bounds` gives) only when more than one state remains.
     #[inline]
     #[allow(clippy::too_many_arguments)]
     pub fn answer(
@@ -222,7 +236,7 @@ impl Compact {
         phi: f64,
         sin: f64,
         cos: f64,
-        with_force: bool,
+        want: Want,
         bounds: impl FnOnce() -> BoxBounds,
     ) -> Answer {
         let admitted = self.admitted(contacts, phi);
@@ -234,14 +248,20 @@ impl Compact {
                 n += 1;
             }
         }
-        let candidates = if n <= 1 || !with_force {
+        let candidates = if n <= 1 || want == Want::Config {
             config.clone()
         } else {
             let b = bounds();
+            // at most two states held, or no limit
+            let most = if want == Want::Decision {
+                2
+            } else {
+                usize::MAX
+            };
             match self.cones.len() {
-                0..=8 => self.force_stage::<8>(force, admitted, &config, sin, cos, &b),
-                9..=16 => self.force_stage::<16>(force, admitted, &config, sin, cos, &b),
-                _ => self.force_stage::<64>(force, admitted, &config, sin, cos, &b),
+                0..=8 => self.force_stage::<8>(force, admitted, &config, sin, cos, &b, most),
+                9..=16 => self.force_stage::<16>(force, admitted, &config, sin, cos, &b, most),
+                _ => self.force_stage::<64>(force, admitted, &config, sin, cos, &b, most),
             }
         };
         Answer {
@@ -252,7 +272,9 @@ impl Compact {
     }
 
     /// The states of `config` compatible with the box, through their
-    /// admitted realizations; `N` is at least the number of contacts.
+    /// admitted realizations, until `most` of them hold; `N` is at least
+    /// the number of contacts.
+    #[allow(clippy::too_many_arguments)]
     fn force_stage<const N: usize>(
         &self,
         force: &[ContactForce],
@@ -261,6 +283,7 @@ impl Compact {
         sin: f64,
         cos: f64,
         b: &BoxBounds,
+        most: usize,
     ) -> StateSet {
         // each contact's cone once, when a test first needs it
         let mut cones = [ConeAt::default(); N];
@@ -271,6 +294,7 @@ impl Compact {
         // zero force), so it needs no test
         let mut out = StateSet::EMPTY;
         let mut held = 0u64;
+        let mut found = 0;
         for &i in &self.by_size {
             let r = &self.reals[i as usize];
             let k = StateIndex(r.state as usize);
@@ -281,6 +305,10 @@ impl Compact {
             }
             if r.within & held != 0 {
                 out.insert(k);
+                found += 1;
+                if found == most {
+                    break;
+                }
                 continue;
             }
             for c in members(r.contacts & !have) {
@@ -293,6 +321,10 @@ impl Compact {
             if self.realization_holds(r, &cones, force, b) {
                 out.insert(k);
                 held |= 1 << i;
+                found += 1;
+                if found == most {
+                    break;
+                }
             }
         }
         debug_assert!(out.iter().all(|k| config.contains(k)));

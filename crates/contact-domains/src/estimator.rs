@@ -1,7 +1,7 @@
 //! The on-line analytical estimate: configuration first, force when more
 //! than one state remains (the order of the paper).
 
-use crate::compact::{Answer, Compact, bitset_of};
+use crate::compact::{Answer, Compact, Want, bitset_of};
 use crate::config::ConfigDomain;
 use crate::config_flat::{LANES, Lanes};
 use crate::force::{BoxBounds, ContactForce, WrenchBox};
@@ -108,23 +108,21 @@ impl AnalyticEstimator {
 
     /// The answer of a finite sample through the compiled tables.
     #[inline]
-    fn compact_answer(&self, c: &Compact, s: &SensedSample, with_force: bool) -> Answer {
+    fn compact_answer(&self, c: &Compact, s: &SensedSample, want: Want) -> Answer {
         let phi = wrap_angle_fast(s.phi);
         let (sin, cos) = phi.sin_cos();
         let mask = c.mask(s.x, s.y, sin, cos);
-        c.answer(&self.force, mask, phi, sin, cos, with_force, || {
-            self.bounds(s)
-        })
+        c.answer(&self.force, mask, phi, sin, cos, want, || self.bounds(s))
     }
 
     /// The full analytical answer of a finite sample through the sets of
     /// [`crate::general`].
-    fn general_detailed(&self, s: &SensedSample, with_force: bool) -> AnalyticEstimate {
+    fn general_detailed(&self, s: &SensedSample, want: Want) -> AnalyticEstimate {
         let phi = wrap_angle(s.phi);
         let (sin, cos) = phi.sin_cos();
         let (config_candidates, mask) =
             general::config_states(&self.config, &self.states, s.x, s.y, phi, sin, cos);
-        let candidates = if config_candidates.len() <= 1 || !with_force {
+        let candidates = if config_candidates.len() <= 1 || want == Want::Config {
             config_candidates.clone()
         } else {
             let b = self.bounds(s);
@@ -146,8 +144,8 @@ impl AnalyticEstimator {
     pub fn estimate_detailed(&self, s: &SensedSample) -> Result<AnalyticEstimate, EstimateError> {
         s.check_finite()?;
         Ok(match &self.compact {
-            Some(c) => AnalyticEstimate::of(self.compact_answer(c, s, true)),
-            None => self.general_detailed(s, true),
+            Some(c) => AnalyticEstimate::of(self.compact_answer(c, s, Want::Candidates)),
+            None => self.general_detailed(s, Want::Candidates),
         })
     }
 
@@ -163,7 +161,7 @@ impl AnalyticEstimator {
         out: &mut [Result<AnalyticEstimate, EstimateError>],
     ) {
         assert_eq!(samples.len(), out.len(), "one output per sample");
-        self.each_answer(samples, true, |i, r| out[i] = r);
+        self.each_answer(samples, Want::Candidates, |i, r| out[i] = r);
     }
 
     /// The answers of `samples`, one at a time to `emit` with the sample's
@@ -172,19 +170,30 @@ impl AnalyticEstimator {
     fn each_answer(
         &self,
         samples: &[SensedSample],
-        with_force: bool,
+        want: Want,
         mut emit: impl FnMut(usize, Result<AnalyticEstimate, EstimateError>),
     ) {
-        let Some(c) = &self.compact else {
-            for (i, s) in samples.iter().enumerate() {
-                emit(
-                    i,
-                    s.check_finite()
-                        .map(|()| self.general_detailed(s, with_force)),
-                );
+        match &self.compact {
+            Some(c) => self.compact_blocks(c, samples, want, |i, r| {
+                emit(i, r.map(AnalyticEstimate::of))
+            }),
+            None => {
+                for (i, s) in samples.iter().enumerate() {
+                    emit(i, s.check_finite().map(|()| self.general_detailed(s, want)));
+                }
             }
-            return;
-        };
+        }
+    }
+
+    /// The compiled tables' answers of `samples`, in blocks of [`LANES`],
+    /// one at a time to `emit` with the sample's position.
+    fn compact_blocks(
+        &self,
+        c: &Compact,
+        samples: &[SensedSample],
+        want: Want,
+        mut emit: impl FnMut(usize, Result<Answer, EstimateError>),
+    ) {
         for (b, block) in samples.chunks(LANES).enumerate() {
             // lanes of non-finite samples (answered by their error) and
             // past a short block's end hold zeros
@@ -202,15 +211,15 @@ impl AnalyticEstimator {
             c.masks(&lanes, &mut masks);
             for (k, s) in block.iter().enumerate() {
                 let r = s.check_finite().map(|()| {
-                    AnalyticEstimate::of(c.answer(
+                    c.answer(
                         &self.force,
                         masks[k],
                         phi[k],
                         lanes.sin[k],
                         lanes.cos[k],
-                        with_force,
+                        want,
                         || self.bounds(s),
-                    ))
+                    )
                 });
                 emit(b * LANES + k, r);
             }
@@ -230,7 +239,7 @@ impl AnalyticEstimator {
         out: &mut [Result<StateSet, EstimateError>],
     ) {
         assert_eq!(samples.len(), out.len(), "one output per sample");
-        self.each_answer(samples, false, |i, r| {
+        self.each_answer(samples, Want::Config, |i, r| {
             out[i] = r.map(|e| e.config_candidates)
         });
     }
@@ -286,14 +295,35 @@ impl Estimator for AnalyticEstimator {
         out: &mut [Result<Estimate, EstimateError>],
     ) {
         assert_eq!(samples.len(), out.len(), "one output per sample");
-        self.each_answer(samples, true, |i, r| out[i] = r.map(|e| e.estimate));
+        self.each_answer(samples, Want::Candidates, |i, r| {
+            out[i] = r.map(|e| e.estimate)
+        });
+    }
+
+    /// The decisions alone: the force stage of a sample stops at the
+    /// second state that holds the box (the sample is then undecided
+    /// whatever the other states' tests say).
+    fn decision_batch(
+        &self,
+        samples: &[SensedSample],
+        out: &mut [Result<Option<StateIndex>, EstimateError>],
+    ) {
+        assert_eq!(samples.len(), out.len(), "one output per sample");
+        match &self.compact {
+            Some(c) => self.compact_blocks(c, samples, Want::Decision, |i, r| {
+                out[i] = r.map(|a| a.candidates.single_state())
+            }),
+            None => self.each_answer(samples, Want::Decision, |i, r| {
+                out[i] = r.map(|e| e.estimate.decision)
+            }),
+        }
     }
 
     /// The configuration stage alone (no force test).
     fn config_candidates(&self, s: &SensedSample) -> Option<Result<StateSet, EstimateError>> {
         Some(s.check_finite().map(|()| match &self.compact {
-            Some(c) => self.compact_answer(c, s, false).config,
-            None => self.general_detailed(s, false).config_candidates,
+            Some(c) => self.compact_answer(c, s, Want::Config).config,
+            None => self.general_detailed(s, Want::Config).config_candidates,
         }))
     }
 }

@@ -12,9 +12,10 @@
 //! fails, the simulator changed (not the estimator), and both pins need
 //! recomputing from the estimator's code before the change under test.
 //!
-//! Also: `estimate_batch` equals `estimate` one at a time, and the batch
-//! form of the detailed answer equals `estimate_detailed`, on every
-//! shipped task.
+//! Also: `estimate_batch` equals `estimate` one at a time, the batch
+//! form of the detailed answer equals `estimate_detailed`, and
+//! `decision_batch` equals the estimates' decisions, on every shipped
+//! task.
 
 use contact_domains::{AnalyticEstimate, AnalyticEstimator};
 use contact_model::{Estimate, EstimateError, Estimator, SensedSample, Task};
@@ -210,6 +211,17 @@ fn check_pinned(per_state: usize, pinned: &Pins) {
             assert_eq!(
                 key(&est.config_candidates(s).expect("a configuration stage")),
                 key(&d.map(|d| d.config_candidates)),
+                "{file}: {s:?}"
+            );
+        }
+        // the decisions alone (a force stage that stops at the second
+        // holding state) are the full answers' decisions
+        let mut decided = vec![Ok(None); ss.len()];
+        est.decision_batch(&ss, &mut decided);
+        for (s, d) in ss.iter().zip(&decided) {
+            assert_eq!(
+                key(d),
+                key(&est.estimate(s).map(|e| e.decision)),
                 "{file}: {s:?}"
             );
         }

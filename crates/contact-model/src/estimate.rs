@@ -74,6 +74,32 @@ pub trait Estimator {
         }
     }
 
+    /// The `decision` of [`Estimator::estimate_batch`] for each of many
+    /// samples, into `out` (one per sample, in order), bit for bit.
+    /// Estimators override it where the decision alone costs less than the
+    /// whole estimate (the analytical method stops its force stage at the
+    /// second compatible state); the default takes it from the estimates.
+    ///
+    /// # Panics
+    /// If `out` and `samples` differ in length (a programming error).
+    fn decision_batch(
+        &self,
+        samples: &[SensedSample],
+        out: &mut [Result<Option<StateIndex>, EstimateError>],
+    ) {
+        assert_eq!(samples.len(), out.len(), "one output per sample");
+        // through the batch form, a block at a time
+        const BLOCK: usize = 64;
+        let mut e = vec![Ok(Estimate::single(StateIndex(0))); samples.len().min(BLOCK)];
+        for (ss, os) in samples.chunks(BLOCK).zip(out.chunks_mut(BLOCK)) {
+            let e = &mut e[..ss.len()];
+            self.estimate_batch(ss, e);
+            for (o, r) in os.iter_mut().zip(e.iter()) {
+                *o = r.as_ref().map(|e| e.decision).map_err(Clone::clone);
+            }
+        }
+    }
+
     /// The states compatible with the configuration alone, for an
     /// estimator with such a stage (the analytical method and what builds
     /// on it); `None` for the others, which have nothing honest to say.

@@ -550,6 +550,16 @@ impl Estimator for NetEstimator {
         // a clone of a prepared estimate inlines (no call per sample)
         self.batch_into(samples, out, |k| self.singles[k].clone());
     }
+
+    /// [`NetEstimator::decide_batch`]: the net names a state for every
+    /// finite sample.
+    fn decision_batch(
+        &self,
+        samples: &[SensedSample],
+        out: &mut [Result<Option<StateIndex>, EstimateError>],
+    ) {
+        self.batch_into(samples, out, |k| Some(StateIndex(k)));
+    }
 }
 
 impl Scorer for NetEstimator {

@@ -115,6 +115,17 @@ fn batch_answers_are_those_of_one_sample_at_a_time_bit_for_bit() {
             let mut e = vec![Ok(Estimate::single(StateIndex(99))); n];
             est.estimate_batch(&s, &mut e);
             check_e(&e, "estimate_batch");
+            // the protocol's decisions: the estimates' (every finite
+            // sample decided)
+            let mut o = vec![Ok(None); n];
+            est.decision_batch(&s, &mut o);
+            for (i, (a, b)) in o.iter().zip(&want_e).enumerate() {
+                let b = b.as_ref().map(|e| e.decision).map_err(Clone::clone);
+                assert!(
+                    same(a, &b),
+                    "{what}, decision_batch: sample {i}: {a:?} vs {b:?}"
+                );
+            }
             for threads in [1, 2] {
                 let mut d = vec![Ok(StateIndex(99)); n];
                 pool(threads).install(|| est.decide_batch_par(&s, &mut d));

@@ -12,7 +12,8 @@ use crate::task::PyTask;
 use contact_domains::AnalyticEstimator;
 use contact_eval::HybridEstimator;
 use contact_model::{
-    Estimate, EstimateError, Estimator, LabelledSample, Scorer, SensedSample, StateSet, Task,
+    Estimate, EstimateError, Estimator, LabelledSample, Scorer, SensedSample, StateIndex, StateSet,
+    Task,
 };
 use contact_nn::{History, NetEstimator, Preset, model_file, train_net};
 use numpy::ndarray::Array2;
@@ -71,16 +72,15 @@ impl Core for AnalyticEstimator {
     }
 
     fn decide(&self, ss: &[SensedSample], out: &mut [Result<Option<usize>, EstimateError>]) {
-        let mut e: [Result<Estimate, EstimateError>; PASS] =
-            std::array::from_fn(|_| Ok(Estimate::single(contact_model::StateIndex(0))));
+        // the decisions alone: a force stage that stops at the second
+        // holding state
+        let mut d: [Result<Option<StateIndex>, EstimateError>; PASS] =
+            std::array::from_fn(|_| Ok(None));
         for (ss, os) in ss.chunks(PASS).zip(out.chunks_mut(PASS)) {
-            let e = &mut e[..ss.len()];
-            self.estimate_batch(ss, e);
-            for (o, r) in os.iter_mut().zip(e.iter()) {
-                *o = r
-                    .as_ref()
-                    .map(|e| e.decision.map(|d| d.0))
-                    .map_err(Clone::clone);
+            let d = &mut d[..ss.len()];
+            self.decision_batch(ss, d);
+            for (o, r) in os.iter_mut().zip(d.iter()) {
+                *o = r.as_ref().map(|d| d.map(|k| k.0)).map_err(Clone::clone);
             }
         }
     }
