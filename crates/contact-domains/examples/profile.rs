@@ -90,6 +90,10 @@ fn main() {
             t[t.len() / 2]
         );
     }
-    let what = if mode == "decide" { "decided" } else { "candidates in all" };
+    let what = if mode == "decide" {
+        "decided"
+    } else {
+        "candidates in all"
+    };
     println!("{} samples, {n} {what} ({mode})", ss.len());
 }
