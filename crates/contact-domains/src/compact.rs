@@ -16,7 +16,9 @@
 //!    realizations that have no admitted superset in their state
 //!    (`supersets(r) & A == 0`), fewest contacts first, through the exact
 //!    wrench test of [`crate::force`] (each contact's cone computed once,
-//!    when a test first needs it), until one of each state holds the box;
+//!    when a test first needs it), until one of each state holds the box
+//!    (for [`Want::Decision`], until two states hold: the sample is then
+//!    undecided);
 //!    a realization whose contacts include one that held it holds it too
 //!    (the extra contacts may push with zero force), untested.
 //!

@@ -300,9 +300,10 @@ impl Estimator for AnalyticEstimator {
         });
     }
 
-    /// The decisions alone: the force stage of a sample stops at the
-    /// second state that holds the box (the sample is then undecided
-    /// whatever the other states' tests say).
+    /// The decisions alone: through the compiled tables, the force stage
+    /// of a sample stops at the second state that holds the box (the
+    /// sample is then undecided whatever the other states' tests say); the
+    /// set-based path answers in full.
     fn decision_batch(
         &self,
         samples: &[SensedSample],
