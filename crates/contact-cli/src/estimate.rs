@@ -82,7 +82,7 @@ pub struct Args {
 // ---------------------------------------------------------------------------
 
 /// The net of the model file at `model`, checked against `task`.
-fn load_net(
+pub(crate) fn load_net(
     method: Method,
     task: &Task,
     model: Option<&Path>,

@@ -6,6 +6,7 @@
 //! `contact-domains` and `contact-nn`. One module per subcommand.
 
 mod atlas;
+mod closed_loop;
 mod common;
 mod domains;
 mod estimate;
@@ -46,6 +47,10 @@ enum Command {
     /// Track the contact state along a stream of samples (a trajectory
     /// file) with the hidden-Markov filter: decision and posterior per line.
     Track(track::Args),
+    /// Run closed-loop insertions in the rapier engine: the motions file's
+    /// plan steered by a decider's state; writes each outcome and
+    /// trajectory.
+    Loop(closed_loop::Args),
 }
 
 fn main() -> ExitCode {
@@ -58,6 +63,7 @@ fn main() -> ExitCode {
         Command::Atlas(a) => atlas::run(&a),
         Command::Motions(a) => motions::run(&a),
         Command::Track(a) => track::run(&a),
+        Command::Loop(a) => closed_loop::run(&a),
     };
     match result {
         Ok(code) => code,

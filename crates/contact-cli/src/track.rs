@@ -109,15 +109,34 @@ fn learn(task: &Task, files: &[PathBuf]) -> Result<Transitions, CliError> {
     Ok(Transitions::learn(task.states(), &labelled, 200.0, 20.0))
 }
 
-/// Run `contact track`.
-pub fn run(a: &Args) -> Result<ExitCode, CliError> {
-    let task = load_task(&a.task)?;
+/// How the filter is built: the parts of `contact track`'s arguments that
+/// `contact loop` shares.
+pub struct FilterArgs<'a> {
+    /// Model file of a modern-preset net.
+    pub model: &'a Path,
+    /// Labelled trajectory files to learn the transitions from.
+    pub learn: &'a [PathBuf],
+    /// Mean dwell time, ms, without `learn`.
+    pub dwell_ms: f64,
+    /// Temperature, without `calibrate`.
+    pub temperature: f64,
+    /// Labelled file to fit the temperature on.
+    pub calibrate: Option<&'a Path>,
+    /// The task the analytical mask is built from (`None`: no mask).
+    pub mask_task: Option<&'a Task>,
+}
+
+/// The hidden-Markov filter of `task` that `contact track` runs.
+pub type Filter = HmmFilter<NetEstimator, AnalyticEstimator>;
+
+/// Build the filter from its files (`contact track`, `contact loop`).
+pub fn build_filter(task: &Task, a: &FilterArgs) -> Result<Filter, CliError> {
     let n = task.states().len();
-    let bytes = std::fs::read(&a.model).map_err(|source| CliError::Read {
-        path: a.model.clone(),
+    let bytes = std::fs::read(a.model).map_err(|source| CliError::Read {
+        path: a.model.to_path_buf(),
         source,
     })?;
-    let model = contact_nn::model_file::from_bytes(&bytes, &task)
+    let model = contact_nn::model_file::from_bytes(&bytes, task)
         .map_err(|e| CliError::Method(format!("{}: {e}", a.model.display())))?;
     if model.preset != "modern" {
         return Err(CliError::Method(format!(
@@ -126,7 +145,7 @@ pub fn run(a: &Args) -> Result<ExitCode, CliError> {
             model.preset
         )));
     }
-    let net = NetEstimator::new(model, &task)
+    let net = NetEstimator::new(model, task)
         .map_err(|e| CliError::Method(format!("{}: {e}", a.model.display())))?;
     if !(a.dwell_ms.is_finite() && a.dwell_ms >= 1.0) {
         return Err(CliError::Method(format!(
@@ -134,9 +153,9 @@ pub fn run(a: &Args) -> Result<ExitCode, CliError> {
             a.dwell_ms
         )));
     }
-    let temperature = match &a.calibrate {
+    let temperature = match a.calibrate {
         Some(p) => {
-            let samples = contact_sim::format::read_labelled_skipping(open(p)?, &task)
+            let samples = contact_sim::format::read_labelled_skipping(open(p)?, task)
                 .map_err(format_err(p))?
                 .0;
             calibrate::fit_temperature(&net, &samples, n)
@@ -153,8 +172,16 @@ pub fn run(a: &Args) -> Result<ExitCode, CliError> {
     let trans = if a.learn.is_empty() {
         Transitions::from_dwell(task.states(), a.dwell_ms)
     } else {
-        learn(&task, &a.learn)?
+        learn(task, a.learn)?
     };
+    let mask = a.mask_task.map(AnalyticEstimator::new);
+    let obs = Observer::new(net, mask, temperature, vec![1.0 / n as f64; n]);
+    Ok(HmmFilter::new(trans, obs, true, "filter"))
+}
+
+/// Run `contact track`.
+pub fn run(a: &Args) -> Result<ExitCode, CliError> {
+    let task = load_task(&a.task)?;
     let mask_task = match &a.motions {
         Some(p) => {
             let m = crate::motions::load_motions(p)?;
@@ -162,9 +189,17 @@ pub fn run(a: &Args) -> Result<ExitCode, CliError> {
         }
         None => task.clone(),
     };
-    let mask = (!a.no_mask).then(|| AnalyticEstimator::new(&mask_task));
-    let obs = Observer::new(net, mask, temperature, vec![1.0 / n as f64; n]);
-    let mut filter = HmmFilter::new(trans, obs, true, "filter");
+    let mut filter = build_filter(
+        &task,
+        &FilterArgs {
+            model: &a.model,
+            learn: &a.learn,
+            dwell_ms: a.dwell_ms,
+            temperature: a.temperature,
+            calibrate: a.calibrate.as_deref(),
+            mask_task: (!a.no_mask).then_some(&mask_task),
+        },
+    )?;
     let out = BufWriter::new(std::io::stdout().lock());
     let (summary, name) = match a.input.as_deref() {
         Some(p) if p != Path::new("-") => (

@@ -11,7 +11,7 @@
 
 use contact_model::{StateIndex, Task};
 use contact_physics::episode::{Control, draw_segment, drive, setup};
-use contact_physics::{EpisodeError, Motions};
+use contact_physics::{Episode, EpisodeError, Motions};
 use contact_track::Tracker;
 use rand::Rng;
 use serde::{Deserialize, Serialize};
@@ -56,11 +56,22 @@ pub enum Decider<'a> {
 pub fn insert(
     task: &Task,
     motions: &Motions,
-    mut decider: Decider,
+    decider: Decider,
     rng: &mut (impl Rng + ?Sized),
 ) -> Result<Insertion, EpisodeError> {
+    insert_recorded(task, motions, decider, rng).map(|(i, _)| i)
+}
+
+/// [`insert`], with the insertion's record: its deviations and every step
+/// (as a motion of the engine, `strategy` 0).
+pub fn insert_recorded(
+    task: &Task,
+    motions: &Motions,
+    mut decider: Decider,
+    rng: &mut (impl Rng + ?Sized),
+) -> Result<(Insertion, Episode), EpisodeError> {
     let plan = motions.plan.as_ref().ok_or(EpisodeError::NoPlan)?;
-    let (dev, geom, start) = setup(task, motions, rng)?;
+    let (dev, geom, start) = setup(task, motions, plan.region.as_ref(), rng)?;
     let states = task.states();
     let start_control = draw_segment(rng, &plan.start);
     let mut by_state: Vec<Option<Control>> = vec![None; states.len()];
@@ -133,7 +144,7 @@ pub fn insert(
     } else {
         Ending::Jammed
     };
-    Ok(Insertion {
+    let insertion = Insertion {
         ending,
         time_to_goal: success_at.map(|k| k as f64 * 1e-3),
         peak_force: peak,
@@ -141,7 +152,15 @@ pub fn insert(
             .last()
             .and_then(|s| s.state)
             .map(|i| states.get(i).number),
-    })
+    };
+    Ok((
+        insertion,
+        Episode {
+            strategy: 0,
+            deviations: dev,
+            steps,
+        },
+    ))
 }
 
 /// Insertions of one decider, summed.

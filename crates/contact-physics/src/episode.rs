@@ -29,7 +29,7 @@
 
 use crate::engine::{EngineContact, World};
 use crate::label::{Label, Mark, label};
-use crate::motions::{Motions, Range, Segment, Strategy};
+use crate::motions::{Motions, Range, Segment, StartRegion, Strategy};
 use contact_model::cspace::{Geometry, Pose};
 use contact_model::environment::segment_distance;
 use contact_model::kinematics::{grasp_transform, slip};
@@ -121,8 +121,10 @@ pub struct Control {
     pub cmd: Command,
     /// Complying axes `x, y, phi`.
     pub comply: [bool; 3],
-    /// Target point (world, mm) and gain (1/s).
-    pub target: Option<(Vector2<f64>, f64)>,
+    /// Target point (world, mm) and gain per axis (1/s).
+    pub target: Option<(Vector2<f64>, [f64; 2])>,
+    /// Target orientation (rad) and gain (1/s).
+    pub target_phi: Option<(f64, f64)>,
 }
 
 /// Draw a segment's commands (once per motion) from its ranges.
@@ -145,6 +147,7 @@ pub fn draw_segment(rng: &mut (impl Rng + ?Sized), s: &Segment) -> Control {
                 s.target_gain,
             )
         }),
+        target_phi: s.target_phi.map(|t| (draw(rng, t), s.target_phi_gain)),
     }
 }
 
@@ -178,6 +181,7 @@ fn start_pose(
     task: &Task,
     geom: &Geometry,
     clearance_mm: f64,
+    from: Option<&StartRegion>,
     rng: &mut (impl Rng + ?Sized),
 ) -> Result<Pose, EpisodeError> {
     let region = task.sampling();
@@ -188,11 +192,15 @@ fn start_pose(
         ),
         |(lo, hi), c| (lo.inf(&c.coords), hi.sup(&c.coords)),
     );
+    let (xr, yr, phir) = match from {
+        Some(r) => (r.x, r.y, r.phi),
+        None => ([lo.x, hi.x], [lo.y, hi.y], [region.phi.0, region.phi.1]),
+    };
     const TRIES: usize = 100_000;
     for _ in 0..TRIES {
-        let phi = draw(rng, [region.phi.0, region.phi.1]);
-        let p = Point2::new(draw(rng, [lo.x, hi.x]), draw(rng, [lo.y, hi.y]));
-        if !region.contains_point(&p) {
+        let phi = draw(rng, phir);
+        let p = Point2::new(draw(rng, xr), draw(rng, yr));
+        if from.is_none() && !region.contains_point(&p) {
             continue;
         }
         let pose = Isometry2::new(p.coords, phi);
@@ -213,10 +221,13 @@ fn wrap(a: f64) -> f64 {
 }
 
 /// The deviations of one motion (positioning and sensor errors are drawn
-/// per step, so zero here), its actual geometry and its start pose.
+/// per step, so zero here), its actual geometry and its start pose: in
+/// `from` when given (the closed loop's start region), else anywhere in the
+/// task's sampling region.
 pub fn setup(
     task: &Task,
     motions: &Motions,
+    from: Option<&StartRegion>,
     rng: &mut (impl Rng + ?Sized),
 ) -> Result<(Deviations, Geometry, Pose), EpisodeError> {
     let u = task.uncertainty();
@@ -227,7 +238,7 @@ pub fn setup(
     dev.position_turn = 0.0;
     dev.sensor = [0.0; 3];
     let geom = Geometry::actual(part, env, &dev);
-    let start = start_pose(task, &geom, motions.robot.start_clearance, rng)?;
+    let start = start_pose(task, &geom, motions.robot.start_clearance, from, rng)?;
     Ok((dev, geom, start))
 }
 
@@ -241,7 +252,7 @@ pub fn run(
     rng: &mut (impl Rng + ?Sized),
 ) -> Result<Episode, EpisodeError> {
     let strategy: &Strategy = &motions.strategies[which];
-    let (dev, geom, start) = setup(task, motions, rng)?;
+    let (dev, geom, start) = setup(task, motions, None, rng)?;
     let drawn: Vec<Control> = strategy
         .segments
         .iter()
@@ -315,8 +326,10 @@ pub fn drive(
     let mut points: Vec<EngineContact> = Vec::new();
     // the sensed reaction wrench in the world frame, last step
     let mut sensed_world = (Vector2::zeros(), 0.0);
-    // the sensed reference point, last step (the start: no error yet)
+    // the sensed reference point and orientation, last step (the start: no
+    // error yet)
     let mut sensed_ref = start.translation.vector;
+    let mut sensed_phi = start.rotation.angle();
     let mut t_ms = 0usize;
     while t_ms < max_steps {
         let Some(seg) = control(t_ms, steps.last()) else {
@@ -330,8 +343,11 @@ pub fn drive(
             let mut vy = c.vy;
             let mut w = c.w;
             if let Some((goal, gain)) = seg.target {
-                vx += gain * (goal.x - sensed_ref.x);
-                vy += gain * (goal.y - sensed_ref.y);
+                vx += gain[0] * (goal.x - sensed_ref.x);
+                vy += gain[1] * (goal.y - sensed_ref.y);
+            }
+            if let Some((goal, gain)) = seg.target_phi {
+                w += gain * wrap(goal - sensed_phi);
             }
             if seg.comply[0] {
                 vx += robot.admittance * (fs.x - c.fx);
@@ -410,6 +426,7 @@ pub fn drive(
             );
             let sensed_pose = g_est * grasp_transform(&grasp);
             sensed_ref = sensed_pose.translation.vector;
+            sensed_phi = sensed_pose.rotation.angle();
             sensed_world = (Rotation2::new(flange.rotation.angle()) * sensed_f, sensed_t);
             let mark = if lab.contacts.is_empty() && lab.unmapped_points == 0 {
                 Mark::Free

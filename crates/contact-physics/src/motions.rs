@@ -53,8 +53,34 @@ struct PlanSpec {
     hold: f64,
     force_limit: f64,
     start: SegmentSpec,
+    #[serde(default)]
+    region: Option<PlanRegionSpec>,
     #[serde(rename = "state")]
     states: Vec<PlanStateSpec>,
+}
+
+/// Where the closed loop's insertions start: the part's reference point
+/// and orientation, world frame.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PlanRegionSpec {
+    x: [f64; 2],
+    y: [f64; 2],
+    phi_deg: [f64; 2],
+}
+
+/// A gain for both axes, or one per axis.
+#[derive(Deserialize, Clone, Copy)]
+#[serde(untagged)]
+enum Gain {
+    Both(f64),
+    PerAxis([f64; 2]),
+}
+
+impl Default for Gain {
+    fn default() -> Gain {
+        Gain::Both(0.0)
+    }
 }
 
 #[derive(Deserialize)]
@@ -136,7 +162,11 @@ struct SegmentSpec {
     #[serde(default)]
     target: Option<[[f64; 2]; 2]>,
     #[serde(default)]
-    target_gain: f64,
+    target_gain: Gain,
+    #[serde(default)]
+    target_phi_deg: Option<[f64; 2]>,
+    #[serde(default)]
+    target_phi_gain: f64,
 }
 
 fn one_second() -> [f64; 2] {
@@ -156,8 +186,27 @@ pub struct Plan {
     pub force_limit: f64,
     /// The command before the first decision (and while there is none).
     pub start: Segment,
+    /// Where insertions start (`None`: anywhere in the task's sampling
+    /// region, at the motions' start clearance).
+    pub region: Option<StartRegion>,
     /// The command of each state number.
     pub states: Vec<(u32, Segment)>,
+}
+
+/// The start poses of the closed loop's insertions: the part's reference
+/// point within `x` and `y` (world frame, mm) and its orientation within
+/// `phi` (rad), drawn uniformly, then kept only at the motions' start
+/// clearance from every obstacle. The start errors a robot programmer
+/// faces: where the part is before the fine motion, not where the states
+/// are derived.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StartRegion {
+    /// Reference point `x` range, mm.
+    pub x: Range,
+    /// Reference point `y` range, mm.
+    pub y: Range,
+    /// Orientation range, rad.
+    pub phi: Range,
 }
 
 /// The engine's settings (validated).
@@ -264,8 +313,15 @@ pub struct Segment {
     /// (world frame, mm): the commanded velocity gains `target_gain` times
     /// the distance to it (a robot moving to where it believes the goal is).
     pub target: Option<[Range; 2]>,
-    /// Gain of the target, 1/s.
-    pub target_gain: f64,
+    /// Gain of the target per axis `[x, y]`, 1/s (the file may give one
+    /// number for both; 0 on an axis leaves that axis to the force).
+    pub target_gain: [f64; 2],
+    /// An optional target orientation of the part (sensed), range in rad:
+    /// the commanded turn rate gains `target_phi_gain` times the angle to
+    /// it (keeping the part upright while the axes comply).
+    pub target_phi: Option<Range>,
+    /// Gain of the orientation target, 1/s.
+    pub target_phi_gain: f64,
 }
 
 /// A named insertion strategy.
@@ -479,6 +535,17 @@ impl Motions {
                 hold: c.positive("plan.hold", p.hold, 60.0, "s")?,
                 force_limit: c.positive("plan.force_limit", p.force_limit, 1e5, "N")?,
                 start: segment(&c, "plan.start", &p.start)?,
+                region: match &p.region {
+                    None => None,
+                    Some(r) => {
+                        let phi = c.range("plan.region.phi_deg", r.phi_deg, 180.0, "deg")?;
+                        Some(StartRegion {
+                            x: c.range("plan.region.x", r.x, 1e5, "mm")?,
+                            y: c.range("plan.region.y", r.y, 1e5, "mm")?,
+                            phi: [phi[0].to_radians(), phi[1].to_radians()],
+                        })
+                    }
+                },
                 states: p
                     .states
                     .iter()
@@ -532,6 +599,23 @@ fn segment(c: &Check, key: &str, g: &SegmentSpec) -> Result<Segment, MotionsErro
             ]),
             None => None,
         },
-        target_gain: c.non_negative(&key("target_gain"), g.target_gain, 1e4, "1/s")?,
+        target_gain: match g.target_gain {
+            Gain::Both(v) => {
+                let v = c.non_negative(&key("target_gain"), v, 1e4, "1/s")?;
+                [v, v]
+            }
+            Gain::PerAxis([gx, gy]) => [
+                c.non_negative(&key("target_gain"), gx, 1e4, "1/s")?,
+                c.non_negative(&key("target_gain"), gy, 1e4, "1/s")?,
+            ],
+        },
+        target_phi: match g.target_phi_deg {
+            Some(t) => {
+                let t = c.range(&key("target_phi_deg"), t, 180.0, "deg")?;
+                Some([t[0].to_radians(), t[1].to_radians()])
+            }
+            None => None,
+        },
+        target_phi_gain: c.non_negative(&key("target_phi_gain"), g.target_phi_gain, 1e4, "1/s")?,
     })
 }

@@ -53,20 +53,37 @@ pub const HEADER: [&str; 26] = [
     "penetration",
 ];
 
-/// Write `episodes` of `task` (numbered from 0, in order) as CSV to `out`.
+/// Write `episodes` of `task` (numbered from 0, in order) as CSV to `out`;
+/// the `strategy` column names each one's strategy in `motions`.
 pub fn write_trajectories<W: Write>(
     out: W,
     task: &Task,
     motions: &Motions,
     episodes: &[Episode],
 ) -> Result<W, FormatError> {
+    write_named(
+        out,
+        task,
+        episodes
+            .iter()
+            .map(|e| (motions.strategies[e.strategy].name.as_str(), e)),
+    )
+}
+
+/// Write `runs` of `task` (numbered from 0, in order) as CSV to `out`, each
+/// with the name its `strategy` column gives (e.g. `plan` for the closed
+/// loop's insertions).
+pub fn write_named<'a, W: Write>(
+    out: W,
+    task: &Task,
+    runs: impl IntoIterator<Item = (&'a str, &'a Episode)>,
+) -> Result<W, FormatError> {
     let mut out = out;
     let mut line = String::with_capacity(256);
     line.push_str(&HEADER.join(","));
     line.push('\n');
     out.write_all(line.as_bytes())?;
-    for (k, e) in episodes.iter().enumerate() {
-        let strategy = &motions.strategies[e.strategy].name;
+    for (k, (strategy, e)) in runs.into_iter().enumerate() {
         for s in &e.steps {
             line.clear();
             // `{}` on f64 is the shortest text that parses back to the same value

@@ -30,6 +30,7 @@ pub const P_FLOOR: f64 = 1e-9;
 
 /// The observation term: a scorer's calibrated posterior over a prior,
 /// masked by an estimator's candidate set.
+#[derive(Clone)]
 pub struct Observer<S, E> {
     scorer: S,
     mask: Option<E>,
@@ -121,6 +122,7 @@ pub fn argmax(v: &[f64]) -> usize {
 }
 
 /// The forward filter (see the module docs).
+#[derive(Clone)]
 pub struct HmmFilter<S, E> {
     trans: Transitions,
     obs: Observer<S, E>,
