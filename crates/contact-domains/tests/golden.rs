@@ -253,7 +253,9 @@ fn check_pinned(per_state: usize, pinned: &Pins) {
 }
 
 /// Computed by the estimator before its on-line test was rewritten for
-/// speed (commit d4c3a33).
+/// speed (commit d4c3a33); block-step's and peg-in-hole's re-pinned, by
+/// the same estimator code, when their sampling regions' floors moved
+/// 0.5 mm down (new inputs, not new answers to the old ones).
 #[test]
 fn every_answer_on_every_shipped_task_is_the_pinned_one() {
     check_pinned(
@@ -273,14 +275,14 @@ fn every_answer_on_every_shipped_task_is_the_pinned_one() {
             ),
             (
                 "block-step.toml",
-                0xda39f1715b2d5398,
-                0xa035304449ec8cd6,
+                0x0950422266ddab9f,
+                0x9fd8c8a2910d4afc,
                 12604,
             ),
             (
                 "peg-in-hole.toml",
-                0xfc462ee0cc074707,
-                0x7aecc22ec547f9dc,
+                0x89aeb1d465780816,
+                0x3d616368fd2ab8eb,
                 22684,
             ),
         ],
@@ -309,14 +311,14 @@ fn every_answer_on_many_samples_of_every_shipped_task_is_the_pinned_one() {
             ),
             (
                 "block-step.toml",
-                0xa75c7a99e837e976,
-                0x4e129ff654b7c84b,
+                0xeafd937c74c1f2d9,
+                0x8ed5beb5568d9666,
                 630004,
             ),
             (
                 "peg-in-hole.toml",
-                0xfba56908b88d5ecd,
-                0x1be0eb5eae4269cc,
+                0x95f51536a7fe64d2,
+                0x534074bf13a5a691,
                 1134004,
             ),
         ],

@@ -9,8 +9,9 @@
 //! once), or at the time limit the part in free space (contact lost) or in
 //! another state (jammed).
 
-use contact_model::{StateIndex, Task};
+use contact_model::{StateIndex, States, Task};
 use contact_physics::episode::{Control, draw_segment, drive, setup};
+use contact_physics::motions::{Plan, Segment};
 use contact_physics::{Episode, EpisodeError, Motions};
 use contact_track::Tracker;
 use rand::Rng;
@@ -216,5 +217,94 @@ impl LoopSummary {
                 m.into_iter().collect()
             },
         }
+    }
+}
+
+/// The command error of a decider along motions: the share of labelled
+/// steps where the plan's command of its decision differs from the command
+/// of the true state (what the assembly needs, rather than the state
+/// itself: two states with the same command are no error). Where a state
+/// has no command in the plan, or there is no decision, the last command
+/// goes on, as in the loop; before any, the plan's start command.
+pub struct CommandError<'a> {
+    by_state: Vec<Option<&'a Segment>>,
+    start: &'a Segment,
+    differ: usize,
+    steps: usize,
+}
+
+impl<'a> CommandError<'a> {
+    /// An empty count for `plan` over `states`.
+    pub fn new(plan: &'a Plan, states: &States) -> CommandError<'a> {
+        let mut by_state = vec![None; states.len()];
+        for (number, seg) in &plan.states {
+            if let Some(i) = states.index_of_number(*number) {
+                by_state[i.0] = Some(seg);
+            }
+        }
+        CommandError {
+            by_state,
+            start: &plan.start,
+            differ: 0,
+            steps: 0,
+        }
+    }
+
+    /// Count one motion: its true states and the decider's decisions, step
+    /// by step.
+    pub fn add(&mut self, truth: &[Option<StateIndex>], decisions: &[Option<StateIndex>]) {
+        let (mut want, mut got) = (self.start, self.start);
+        for (t, d) in truth.iter().zip(decisions) {
+            if let Some(s) = t.and_then(|t| self.by_state.get(t.0).copied().flatten()) {
+                want = s;
+            }
+            if let Some(s) = d.and_then(|d| self.by_state.get(d.0).copied().flatten()) {
+                got = s;
+            }
+            if t.is_some() {
+                self.steps += 1;
+                if want != got {
+                    self.differ += 1;
+                }
+            }
+        }
+    }
+
+    /// The share of labelled steps counted whose commands differ (0 with
+    /// none).
+    pub fn rate(&self) -> f64 {
+        self.differ as f64 / self.steps.max(1) as f64
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn task_and_plan() -> (Task, Motions) {
+        let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data");
+        let t = format!("{dir}/tasks/peg-in-hole.toml");
+        let m = format!("{dir}/motions/peg-in-hole.toml");
+        (
+            Task::from_toml_str(&std::fs::read_to_string(&t).unwrap(), &t).unwrap(),
+            Motions::from_toml_str(&std::fs::read_to_string(&m).unwrap(), &m).unwrap(),
+        )
+    }
+
+    #[test]
+    fn states_with_one_command_are_no_command_error_and_others_are() {
+        let (task, motions) = task_and_plan();
+        let plan = motions.plan.as_ref().unwrap();
+        let states = task.states();
+        let at = |n: u32| states.index_of_number(n);
+        let mut c = CommandError::new(plan, states);
+        // 2 and 18 (the left chamfer) share a command; 7 (the right one)
+        // does not; an undecided step carries the last command on
+        c.add(&[at(2), at(2), at(2), at(2)], &[at(2), at(18), None, at(7)]);
+        assert_eq!((c.differ, c.steps), (1, 4));
+        assert_eq!(c.rate(), 0.25);
+        // unlabelled steps are not counted
+        c.add(&[None, at(7)], &[at(2), at(7)]);
+        assert_eq!((c.differ, c.steps), (1, 5));
     }
 }

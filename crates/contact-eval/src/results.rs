@@ -120,6 +120,11 @@ pub struct TrackRow {
     pub spurious_per_motion: f64,
     /// Decisions neither the true state nor contiguous with it, per step.
     pub noncontiguous_rate: f64,
+    /// Share of labelled steps where the plan's command of the decision
+    /// differs from the true state's (`closed_loop::CommandError`); absent
+    /// without a plan.
+    #[serde(default)]
+    pub command_error: Option<f64>,
 }
 
 /// The estimators on motions in the rapier engine

@@ -14,11 +14,12 @@
 use super::HarnessError;
 use super::engine::Artifacts;
 use contact_eval::HybridEstimator;
-use contact_eval::closed_loop::{Decider, Insertion, LoopSummary, insert};
+use contact_eval::closed_loop::{CommandError, Decider, Insertion, LoopSummary, insert};
 use contact_eval::results::{TrackRow, TrackTrace, TrackingResults};
 use contact_model::{Command, Estimator, LabelledSample, StateIndex, Task};
 use contact_nn::NetEstimator;
 use contact_physics::Episode;
+use contact_physics::motions::Plan;
 use contact_track::metrics::TrackMetrics;
 use contact_track::smooth::{fixed_lag, viterbi};
 use contact_track::{
@@ -52,8 +53,39 @@ const WRENCH_WINDOWS: [usize; 2] = [5, 15];
 /// The example motion's trace keeps every this many steps.
 const TRACE_STRIDE: usize = 2;
 
-fn row(method: &str, m: &TrackMetrics) -> TrackRow {
+/// What a tracker did on the motions: the step metrics and, with a plan,
+/// the command error.
+struct Scored {
+    m: TrackMetrics,
+    command_error: Option<f64>,
+}
+
+/// Score `decisions` (one list per motion of `eps`) against the truth.
+fn score(
+    task: &Task,
+    plan: Option<&Plan>,
+    eps: &[Episode],
+    decisions: &[Vec<Option<StateIndex>>],
+) -> Scored {
+    let mut m = TrackMetrics::default();
+    let mut c = plan.map(|p| CommandError::new(p, task.states()));
+    for (e, d) in eps.iter().zip(decisions) {
+        let t = truth(e);
+        m.add(task.states(), &t, d);
+        if let Some(c) = &mut c {
+            c.add(&t, d);
+        }
+    }
+    Scored {
+        m,
+        command_error: c.map(|c| c.rate()),
+    }
+}
+
+fn row(method: &str, s: &Scored) -> TrackRow {
+    let m = &s.m;
     TrackRow {
+        command_error: s.command_error,
         method: method.to_string(),
         misclassification: m.misclassification(),
         mean_delay_ms: m.mean_delay(),
@@ -71,10 +103,11 @@ fn truth(e: &Episode) -> Vec<Option<StateIndex>> {
 /// tracker per motion) and measure it.
 fn measure<T: Tracker>(
     task: &Task,
+    plan: Option<&Plan>,
     eps: &[Episode],
     make: impl Fn() -> T + Sync,
     commands: bool,
-) -> Result<TrackMetrics, HarnessError> {
+) -> Result<Scored, HarnessError> {
     let n = task.states().len();
     let decisions: Result<Vec<Vec<Option<StateIndex>>>, HarnessError> = eps
         .par_iter()
@@ -90,22 +123,25 @@ fn measure<T: Tracker>(
                 .collect()
         })
         .collect();
-    let mut m = TrackMetrics::default();
-    for (e, d) in eps.iter().zip(decisions?) {
-        m.add(task.states(), &truth(e), &d);
-    }
-    Ok(m)
+    Ok(score(task, plan, eps, &decisions?))
 }
 
 /// A snapshot estimator as a tracker on the motions.
 fn snap<E: Estimator + Clone + Sync>(
     task: &Task,
+    plan: Option<&Plan>,
     eps: &[Episode],
     name: &str,
     est: &E,
 ) -> Result<TrackRow, HarnessError> {
     let n = task.states().len();
-    let m = measure(task, eps, || SnapshotTracker::new(est.clone(), n), false)?;
+    let m = measure(
+        task,
+        plan,
+        eps,
+        || SnapshotTracker::new(est.clone(), n),
+        false,
+    )?;
     Ok(row(name, &m))
 }
 
@@ -182,26 +218,42 @@ pub fn tracking(
     };
     let test = &art.test;
 
+    let plan = art.motions.plan.as_ref();
     let mut methods = Vec::new();
     let hybrid = HybridEstimator::new(analytic.clone(), net.clone(), n)?;
-    methods.push(snap(task, test, "analytical (single answers)", analytic)?);
-    methods.push(snap(task, test, "net (paper, snapshots)", paper)?);
     methods.push(snap(
         task,
+        plan,
+        test,
+        "analytical (single answers)",
+        analytic,
+    )?);
+    methods.push(snap(task, plan, test, "net (paper, snapshots)", paper)?);
+    methods.push(snap(
+        task,
+        plan,
         test,
         "net (modern, snapshots and motions every 10 ms)",
         &art.mixed_net,
     )?);
     methods.push(snap(
         task,
+        plan,
         test,
         "net (modern, every step of the motions)",
         net,
     )?);
-    methods.push(snap(task, test, "hybrid (the same modern net)", &hybrid)?);
+    methods.push(snap(
+        task,
+        plan,
+        test,
+        "hybrid (the same modern net)",
+        &hybrid,
+    )?);
     for (name, commands) in [("filter", true), ("filter without commands", false)] {
         let m = measure(
             task,
+            plan,
             test,
             || HmmFilter::new(trans.clone(), observer(), commands, name),
             true,
@@ -226,20 +278,24 @@ pub fn tracking(
         })
         .collect();
     let liks = liks?;
-    let mut smoothed = TrackMetrics::default();
-    let mut best_path = TrackMetrics::default();
+    let mut smoothed_d = Vec::new();
+    let mut best_d = Vec::new();
     for (e, (l, c)) in test.iter().zip(&liks) {
         let p = fixed_lag(&trans, l, c, LAG);
-        let d: Vec<Option<StateIndex>> = (0..e.steps.len())
-            .map(|k| Some(StateIndex(argmax(&p[k * n..(k + 1) * n]))))
-            .collect();
-        smoothed.add(task.states(), &truth(e), &d);
-        let v: Vec<Option<StateIndex>> = viterbi(&trans, l, c)
-            .into_iter()
-            .map(|s| Some(StateIndex(s)))
-            .collect();
-        best_path.add(task.states(), &truth(e), &v);
+        smoothed_d.push(
+            (0..e.steps.len())
+                .map(|k| Some(StateIndex(argmax(&p[k * n..(k + 1) * n]))))
+                .collect::<Vec<_>>(),
+        );
+        best_d.push(
+            viterbi(&trans, l, c)
+                .into_iter()
+                .map(|s| Some(StateIndex(s)))
+                .collect::<Vec<_>>(),
+        );
     }
+    let smoothed = score(task, plan, test, &smoothed_d);
+    let best_path = score(task, plan, test, &best_d);
     methods.push(row(&format!("fixed-lag smoother ({LAG} ms)"), &smoothed));
     methods.push(row("Viterbi (whole motions)", &best_path));
     // the observation from a short window of the wrench (the net sees the
@@ -248,6 +304,7 @@ pub fn tracking(
         let name = format!("filter, net shown the wrench averaged over {k} ms");
         let m = measure(
             task,
+            plan,
             test,
             || HmmFilter::new(trans.clone(), observer(), true, &name).with_wrench_window(k),
             true,

@@ -25,21 +25,28 @@ pub(super) fn write_tracking(o: &mut String, r: &Results) -> std::fmt::Result {
     )?;
     writeln!(
         o,
-        "| method | per-step error | mean delay | changes missed | spurious switches per motion | non-contiguous confusions |"
+        "| method | per-step error | command error | mean delay | changes missed | spurious switches per motion | non-contiguous confusions |"
     )?;
-    writeln!(o, "|---|---|---|---|---|---|")?;
+    writeln!(o, "|---|---|---|---|---|---|---|")?;
     for m in &t.methods {
         writeln!(
             o,
-            "| {} | {} | {:.1} ms | {} | {:.1} | {:.3}% |",
+            "| {} | {} | {} | {:.1} ms | {} | {:.1} | {:.3}% |",
             m.method,
             pct(m.misclassification),
+            m.command_error.map_or_else(|| "-".to_string(), pct),
             m.mean_delay_ms,
             pct(m.missed_changes),
             m.spurious_per_motion,
             100.0 * m.noncontiguous_rate,
         )?;
     }
+    writeln!(
+        o,
+        "\nCommand error: the share of labelled steps where the plan's command of the decision differs from \
+         the true state's (states that share a command are no error; undecided, the last command goes on): \
+         what the assembly needs of the estimate (`-`: the motions file has no plan)."
+    )?;
     if let Some(e) = &t.example {
         writeln!(
             o,
