@@ -52,19 +52,19 @@ pub fn run(a: &Args) -> Result<ExitCode, CliError> {
             Occurrence::AtExtremes => "at the extremes only",
         };
         let realized: Vec<String> = s.realizations.iter().map(|r| table.set_name(r)).collect();
-        println!(
+        common::print_line(&format!(
             "{:>3}  {:<8}  {:<40}  {:<20}  {}",
             s.number,
             s.kind.to_string(),
             s.name,
             found,
             realized.join(" | ")
-        );
+        ))?;
     }
     for (name, svg) in &outputs {
         let path = a.out.join(name);
         files::write_atomic(&path, a.force, svg.as_bytes())?;
-        eprintln!("wrote {}", path.display());
+        common::note(&format!("wrote {}", path.display()));
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -43,9 +43,40 @@ pub enum CliError {
     /// An estimation method could not be set up.
     #[error("{0}")]
     Method(String),
-    /// Writing to standard output failed.
-    #[error("cannot write the output: {0}")]
+    /// Writing to standard output failed (closed by its reader, full
+    /// disk, ...).
+    #[error("{}", output_message(.0))]
     Output(std::io::Error),
+}
+
+/// The message of [`CliError::Output`]: a closed pipe said in words.
+fn output_message(e: &std::io::Error) -> String {
+    if e.kind() == std::io::ErrorKind::BrokenPipe {
+        "cannot write to standard output: it was closed (broken pipe) before everything was \
+         written; the output is incomplete"
+            .to_string()
+    } else {
+        format!("cannot write to standard output: {e}")
+    }
+}
+
+/// Write `line` and a line end to standard output, flushed: a closed
+/// output is an error ([`CliError::Output`]), never a panic as `println!`
+/// gives.
+pub fn print_line(line: &str) -> Result<(), CliError> {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    writeln!(out, "{line}")
+        .and_then(|()| out.flush())
+        .map_err(CliError::Output)
+}
+
+/// Write `line` and a line end to standard error, ignoring a failure: a
+/// note must not stop a command, and `eprintln!` panics on a closed
+/// standard error.
+pub fn note(line: &str) {
+    use std::io::Write;
+    let _ = writeln!(std::io::stderr().lock(), "{line}");
 }
 
 /// Read and validate a task file.

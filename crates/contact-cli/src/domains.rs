@@ -64,12 +64,12 @@ pub fn run(a: &Args) -> Result<ExitCode, CliError> {
     for (name, caption, svg) in &panels {
         let path = a.out.join(name);
         files::write_atomic(&path, a.force, svg.as_bytes())?;
-        println!("wrote {} ({caption})", path.display());
+        common::print_line(&format!("wrote {} ({caption})", path.display()))?;
     }
-    eprintln!(
+    common::note(&format!(
         "domains of {} basic contacts built in {:.1} us",
         est.basic_contacts().len(),
         build.as_secs_f64() * 1e6
-    );
+    ));
     Ok(ExitCode::SUCCESS)
 }

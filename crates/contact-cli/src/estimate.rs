@@ -338,13 +338,13 @@ pub fn run(a: &Args) -> Result<ExitCode, CliError> {
         return Ok(ExitCode::SUCCESS);
     }
     match summary.stopped_at {
-        Some(line) => eprintln!(
+        Some(line) => crate::common::note(&format!(
             "contact estimate: stopped at data line {line}, which could not be estimated (--strict)"
-        ),
-        None => eprintln!(
+        )),
+        None => crate::common::note(&format!(
             "contact estimate: {} of {} lines could not be estimated (see the error column)",
             summary.failed, summary.lines
-        ),
+        )),
     }
     Ok(ExitCode::from(EXIT_SOME_FAILED))
 }

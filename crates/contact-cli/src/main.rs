@@ -49,7 +49,10 @@ enum Command {
 }
 
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => return clap_exit(&e),
+    };
     let result = match cli.command {
         Command::Simulate(a) => simulate::run(&a),
         Command::Estimate(a) => estimate::run(&a),
@@ -62,7 +65,21 @@ fn main() -> ExitCode {
     match result {
         Ok(code) => code,
         Err(e) => {
-            eprintln!("contact: {e}");
+            common::note(&format!("contact: {e}"));
+            ExitCode::from(common::EXIT_FAILURE)
+        }
+    }
+}
+
+/// Print what clap has to say (help, version, usage error) and exit with
+/// its code; `Error::exit` would exit 0 on a help it could not write to a
+/// closed standard output.
+fn clap_exit(e: &clap::Error) -> ExitCode {
+    match e.print() {
+        // clap's codes: 0 for help and version, 2 (EXIT_FAILURE) for usage
+        Ok(()) => ExitCode::from(u8::try_from(e.exit_code()).unwrap_or(common::EXIT_FAILURE)),
+        Err(source) => {
+            common::note(&format!("contact: {}", common::CliError::Output(source)));
             ExitCode::from(common::EXIT_FAILURE)
         }
     }

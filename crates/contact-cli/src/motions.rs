@@ -71,7 +71,7 @@ pub fn run(a: &Args) -> Result<ExitCode, CliError> {
     files::write_atomic(&a.out, a.force, &bytes)?;
     let st = MotionStats::of(&task, &motions.goal, &episodes);
     let visited = st.per_state.iter().filter(|&&n| n > 0).count();
-    println!(
+    common::print_line(&format!(
         "wrote {} motions ({} steps: {} in contact, {} dynamic, {} free, {} unmapped, {} outside the sampling region; {visited} of {} states visited; {} reached the goal) of task {} with seed {} to {}; deepest penetration {:.4} mm, {} flickers, {} jumps between non-contiguous states",
         st.episodes,
         st.steps,
@@ -88,6 +88,6 @@ pub fn run(a: &Args) -> Result<ExitCode, CliError> {
         st.max_penetration,
         st.flickers,
         st.noncontiguous_jumps,
-    );
+    ))?;
     Ok(ExitCode::SUCCESS)
 }

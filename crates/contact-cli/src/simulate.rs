@@ -153,7 +153,7 @@ pub fn run(a: &Args) -> Result<ExitCode, CliError> {
             "binary (bincode, with truth)"
         }
     };
-    println!(
+    common::print_line(&format!(
         "wrote {total} samples ({per_state} per state, {n_states} states{}) of task {} with seed {} to {}: {what}",
         if n_states < task.states().len() {
             format!(
@@ -166,6 +166,6 @@ pub fn run(a: &Args) -> Result<ExitCode, CliError> {
         task.name(),
         a.seed,
         a.out.display()
-    );
+    ))?;
     Ok(ExitCode::SUCCESS)
 }

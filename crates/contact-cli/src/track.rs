@@ -193,7 +193,7 @@ pub fn run(a: &Args) -> Result<ExitCode, CliError> {
     if summary.failed == 0 {
         return Ok(ExitCode::SUCCESS);
     }
-    eprintln!(
+    crate::common::note(&format!(
         "contact track: {name}: {} of {} lines could not be tracked (see the error column){}",
         summary.failed,
         summary.lines,
@@ -202,7 +202,7 @@ pub fn run(a: &Args) -> Result<ExitCode, CliError> {
         } else {
             ""
         }
-    );
+    ));
     Ok(ExitCode::from(EXIT_SOME_FAILED))
 }
 

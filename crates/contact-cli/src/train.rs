@@ -29,7 +29,7 @@ pub enum PresetArg {
 #[derive(clap::Args, Debug)]
 #[command(after_help = "\
 Inputs: labelled sample CSV files (columns state, x, y (mm), phi (rad), fx, fy (N), tau (N mm), \
-as `contact simulate` writes them). The test set is only measured (every --curve-every \
+as `contact simulate` writes them). The test set, if given, is only measured (every --curve-every \
 epochs, for the learning curve shown while training), never trained on; the reported training \
 time leaves out the time spent measuring it. The validation set, if given, stops the modern \
 preset early and picks its weights (without one it trains for its full epoch budget); the \
@@ -44,9 +44,11 @@ pub struct Args {
     /// Training samples (CSV).
     #[arg(long, value_name = "TRAIN.csv")]
     pub data: PathBuf,
-    /// Independent test samples (CSV).
+    /// Independent test samples (CSV). Without it the report gives the
+    /// training and (with --validation) validation misclassification only,
+    /// and no learning curve is measured.
     #[arg(long, value_name = "TEST.csv")]
-    pub test: PathBuf,
+    pub test: Option<PathBuf>,
     /// Validation samples for early stopping (CSV).
     #[arg(long, value_name = "VAL.csv")]
     pub validation: Option<PathBuf>,
@@ -91,10 +93,10 @@ fn read(path: &Path, task: &Task, skip: bool) -> Result<Vec<LabelledSample>, Cli
     if skip {
         let (samples, skipped) = read_labelled_skipping(BufReader::new(file), task).map_err(err)?;
         if skipped > 0 {
-            eprintln!(
+            crate::common::note(&format!(
                 "contact train: {}: skipped {skipped} lines without a state",
                 path.display()
-            );
+            ));
         }
         Ok(samples)
     } else {
@@ -108,7 +110,11 @@ pub fn run(a: &Args) -> Result<ExitCode, CliError> {
     common::refuse_existing(&a.out, a.force)?;
     let skip = a.skip_unlabelled;
     let train = read(&a.data, &task, skip)?;
-    let test = read(&a.test, &task, skip)?;
+    let test = a
+        .test
+        .as_deref()
+        .map(|p| read(p, &task, skip))
+        .transpose()?;
     let validation = a
         .validation
         .as_deref()
@@ -130,7 +136,7 @@ pub fn run(a: &Args) -> Result<ExitCode, CliError> {
         "{spinner} training [{bar:40}] epoch {pos}/{len} {msg}",
     );
     // the preset decides whether the validation set stops training
-    let sets = preset.sample_sets(&train, validation.as_deref(), Some(&test));
+    let sets = preset.sample_sets(&train, validation.as_deref(), test.as_deref());
     let options = TrainOptions {
         curve_every: a.curve_every as usize,
     };
@@ -163,7 +169,6 @@ pub fn run(a: &Args) -> Result<ExitCode, CliError> {
     let last = h.epochs.last().map_or(0, |r| r.epoch);
     let mut report: Vec<String> = Vec::new();
     let train_c = Confusion::of(&trained.estimator, &train);
-    let test_c = Confusion::of(&trained.estimator, &test);
     report.push(format!(
         "trained {} preset, 6-{}-{} net, on {} samples in {:.3} s: {} epochs ({:?}), weights of epoch {}",
         preset.name(),
@@ -175,10 +180,12 @@ pub fn run(a: &Args) -> Result<ExitCode, CliError> {
         h.stop,
         h.best_epoch
     ));
-    report.push(format!(
-        "learning curve: test set measured every {} epochs in {:.3} s more (not in the training time)",
-        a.curve_every, trained.curve_seconds
-    ));
+    if test.is_some() {
+        report.push(format!(
+            "learning curve: test set measured every {} epochs in {:.3} s more (not in the training time)",
+            a.curve_every, trained.curve_seconds
+        ));
+    }
     report.push(format!(
         "training misclassification: {:.2}%",
         100.0 * train_c.misclassification()
@@ -189,12 +196,18 @@ pub fn run(a: &Args) -> Result<ExitCode, CliError> {
             100.0 * Confusion::of(&trained.estimator, v).misclassification()
         ));
     }
-    report.push(format!(
-        "test misclassification: {:.2}% ({} samples), non-contiguous confusions: {:.2}%",
-        100.0 * test_c.misclassification(),
-        test.len(),
-        100.0 * test_c.noncontiguous_rate(&task)
-    ));
+    match &test {
+        Some(test) => {
+            let test_c = Confusion::of(&trained.estimator, test);
+            report.push(format!(
+                "test misclassification: {:.2}% ({} samples), non-contiguous confusions: {:.2}%",
+                100.0 * test_c.misclassification(),
+                test.len(),
+                100.0 * test_c.noncontiguous_rate(&task)
+            ));
+        }
+        None => report.push("no test set (--test): none measured".to_string()),
+    }
     report.push(format!("model written to {}", a.out.display()));
     let mut out = std::io::stdout().lock();
     for line in report {

@@ -1,5 +1,6 @@
 //! `contact train`, run as a user runs it: the learning curve's interval
-//! and the presets' validation policy change no model byte.
+//! and the presets' validation policy change no model byte; the test set
+//! is optional.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -129,4 +130,35 @@ fn the_paper_preset_only_measures_a_validation_set_and_the_modern_one_stops_on_i
         "{}",
         text(&m.stdout)
     );
+}
+
+#[test]
+fn train_runs_without_a_test_set_and_reports_validation_only() {
+    let d = setup();
+    let task = task_path();
+    let (data, val) = (d.path().join("train.csv"), d.path().join("val.csv"));
+    let out = d.path().join("no-test.model");
+    let r = contact(&[
+        "train",
+        "--task",
+        utf8(&task),
+        "--data",
+        utf8(&data),
+        "--validation",
+        utf8(&val),
+        "--hidden",
+        "6",
+        "--out",
+        utf8(&out),
+    ]);
+    assert!(r.status.success(), "{}", text(&r.stderr));
+    let report = text(&r.stdout);
+    assert!(report.contains("validation misclassification"), "{report}");
+    assert!(report.contains("no test set"), "{report}");
+    assert!(!report.contains("test misclassification"), "{report}");
+    assert!(!report.contains("learning curve"), "{report}");
+    // the test set is only measured: leaving it out changes no model byte
+    let (with, bytes) = train(d.path(), "with-test.model", &["--validation", utf8(&val)]);
+    assert!(with.status.success(), "{}", text(&with.stderr));
+    assert_eq!(std::fs::read(&out).expect("model written"), bytes);
 }
