@@ -203,20 +203,56 @@ impl Environment {
         Ok(())
     }
 
+    /// Obstacles must be apart: each one's corners are taken for corners of
+    /// free space and its edges for free boundary, which a seam or an
+    /// overlap of two obstacles is not. Errors name the later obstacle's
+    /// index and both obstacles.
     fn check_disjoint(&self) -> Result<(), (usize, String)> {
+        let advice = "obstacles must be apart (the model takes every corner and edge of an obstacle for a corner and edge of free space, which a seam or overlap of two is not): give them as one obstacle (one closed polygon or one chain) or move them apart";
+        let edge = |e: usize| {
+            let ed = &self.edges[e];
+            if ed.real {
+                format!("edge `{}`", ed.name)
+            } else {
+                "the closure behind its chain (a chain is closed behind its free side, as deep as the chain is long)".to_string()
+            }
+        };
+        let points = |o: &Obstacle| -> Vec<Point2<f64>> {
+            self.vertices[o.vertices.clone()]
+                .iter()
+                .map(|v| v.point)
+                .collect()
+        };
         for (i, a) in self.obstacles.iter().enumerate() {
-            for b in &self.obstacles[i + 1..] {
+            for (j, b) in self.obstacles.iter().enumerate().skip(i + 1) {
                 for ea in a.edges.clone() {
                     for eb in b.edges.clone() {
                         let (p, q) = self.segment(ea);
                         let (r, s) = self.segment(eb);
                         if segments_intersect(p, q, r, s) {
                             return Err((
-                                i,
-                                format!("overlaps obstacle {:?}: obstacles must not touch", b.name),
+                                j,
+                                format!(
+                                    "({:?}) touches or overlaps obstacle[{i}] ({:?}): its {} meets {} of obstacle[{i}]; {advice}",
+                                    b.name,
+                                    a.name,
+                                    edge(eb),
+                                    edge(ea),
+                                ),
                             ));
                         }
                     }
+                }
+                // no boundaries meet: one inside the other is the overlap left
+                let (pa, pb) = (points(a), points(b));
+                if inside_polygon(&pa, &pb[0]) || inside_polygon(&pb, &pa[0]) {
+                    return Err((
+                        j,
+                        format!(
+                            "({:?}) and obstacle[{i}] ({:?}) overlap: one lies inside the other; {advice}",
+                            b.name, a.name,
+                        ),
+                    ));
                 }
             }
         }

@@ -163,12 +163,14 @@ impl States {
 
     /// Renumber the states from the task file's labels. Every label must
     /// name a derived state and every derived state must be labelled, with
-    /// distinct numbers. No labels keeps the derived numbering.
+    /// distinct numbers. No labels keeps the derived numbering. An error is
+    /// the dotted key of the task file it is about (`labels[2].contacts`)
+    /// and what is wrong.
     pub fn with_labels(
         mut self,
         labels: &[LabelSpec],
         table: &ContactTable,
-    ) -> Result<States, String> {
+    ) -> Result<States, (String, String)> {
         if labels.is_empty() {
             return Ok(self);
         }
@@ -178,7 +180,7 @@ impl States {
             let mut cs = Vec::new();
             for name in &l.contacts {
                 cs.push(parse(name).ok_or_else(|| {
-                    format!("[{k}] names the contact {name:?}; contacts are written vertex-edge or edge-vertex with the task's names (part feature first), e.g. {:?}", table.name(ContactId(0)))
+                    (format!("labels[{k}].contacts"), format!("names the contact {name:?}; contacts are written vertex-edge or edge-vertex with the task's names (part feature first), e.g. {:?}", table.name(ContactId(0))))
                 })?);
             }
             let set = ContactSet::from_ids(cs);
@@ -187,24 +189,30 @@ impl States {
                 .iter()
                 .position(|s| s.contacts == set)
                 .ok_or_else(|| {
-                    format!(
-                        "[{k}] (state {}) is {:?}, which is not a derived state; derived: {}",
-                        l.state,
-                        table.set_name(&set),
-                        self.states
-                            .iter()
-                            .map(|s| s.name.as_str())
-                            .collect::<Vec<_>>()
-                            .join(", ")
+                    (
+                        format!("labels[{k}].contacts"),
+                        format!(
+                            "(state {}) is {:?}, which is not a derived state; derived: {}",
+                            l.state,
+                            table.set_name(&set),
+                            self.states
+                                .iter()
+                                .map(|s| s.name.as_str())
+                                .collect::<Vec<_>>()
+                                .join(", ")
+                        ),
                     )
                 })?;
             if numbered.iter().any(|(n, _)| *n == l.state) {
-                return Err(format!("[{k}] repeats state number {}", l.state));
+                return Err((
+                    format!("labels[{k}].state"),
+                    format!("repeats state number {}", l.state),
+                ));
             }
             if numbered.iter().any(|(_, p)| *p == pos) {
-                return Err(format!(
-                    "[{k}] labels {} a second time",
-                    self.states[pos].name
+                return Err((
+                    format!("labels[{k}].contacts"),
+                    format!("labels {} a second time", self.states[pos].name),
                 ));
             }
             numbered.push((l.state, pos));
@@ -214,9 +222,12 @@ impl States {
                 .filter(|p| !numbered.iter().any(|(_, q)| q == p))
                 .map(|p| self.states[p].name.as_str())
                 .collect();
-            return Err(format!(
-                "leave derived states unlabelled: {}",
-                missing.join(", ")
+            return Err((
+                "labels".to_string(),
+                format!(
+                    "leave derived states unlabelled: {}; one [[labels]] table per derived state is required",
+                    missing.join(", ")
+                ),
             ));
         }
         numbered.sort();

@@ -66,7 +66,116 @@ fn an_unknown_key_is_rejected() {
 #[test]
 fn a_missing_key_is_rejected() {
     let e = error_of(&with_line("sensor_torque", ""));
-    assert_names(&e, "sensor_torque", &["missing"]);
+    assert_names(&e, "`uncertainty.sensor_torque`", &["missing"]);
+    let e = error_of(&with_line("name", ""));
+    assert_names(&e, "`name`", &["missing"]);
+}
+
+#[test]
+fn a_parse_error_names_the_dotted_key() {
+    let e = error_of(&with_line("vertex_radius", "vertex_radious = 0.1"));
+    assert_names(&e, "`uncertainty.vertex_radious`", &["unknown field"]);
+    let e = error_of(&with_line("free_side", "free_side = \"up\""));
+    assert_names(&e, "`obstacle[0].free_side`", &["left", "right"]);
+    let e = error_of(&with_line("grasp", "grasp = [40.0, \"top\"]"));
+    assert_names(&e, "`part.grasp[1]`", &["invalid type"]);
+    // the third [[labels]] table
+    let text = default_text().replacen("state = 3", "state = \"three\"", 1);
+    assert_names(&error_of(&text), "`labels[2].state`", &["invalid type"]);
+}
+
+#[test]
+fn a_name_count_says_vertex_not_vertice() {
+    let e = error_of(&with_line("names", "names = [\"A\", \"B\", \"C\"]"));
+    assert_names(
+        &e,
+        "part.names",
+        &["3 names for 4 vertices", "one name per vertex is required"],
+    );
+    assert!(!e.to_string().contains("vertice "), "{e}");
+}
+
+#[test]
+fn a_grasp_outside_the_part_is_rejected() {
+    for grasp in ["[1e6, 0.0]", "[40.0, 50.001]", "[-0.5, 25.0]"] {
+        let e = error_of(&with_line("grasp", &format!("grasp = {grasp}")));
+        assert_names(
+            &e,
+            "`part.grasp`",
+            &["outside edge", "inside the part polygon or on its boundary"],
+        );
+    }
+    let e = error_of(&with_line("grasp", "grasp = [1e6, 0.0]"));
+    assert_names(
+        &e,
+        "`part.grasp`",
+        &["is [1000000, 0], 999920.000 mm outside edge `BC`"],
+    );
+    // inside, on a side and on a vertex are all allowed
+    for grasp in ["[40.0, 25.0]", "[80.0, 10.0]", "[0.0, 0.0]"] {
+        let text = with_line("grasp", &format!("grasp = {grasp}"));
+        Task::from_toml_str(&text, FILE).unwrap_or_else(|e| panic!("{grasp}: {e}"));
+    }
+}
+
+/// The default task with one more `[[obstacle]]`: a closed polygon named
+/// `box` with these corners.
+fn with_box(corners: &str) -> String {
+    format!(
+        "{}\n[[obstacle]]\nname = \"box\"\nclosed = true\nvertices = {corners}\nnames = [\"b0\", \"b1\", \"b2\", \"b3\"]\n",
+        default_text()
+    )
+}
+
+#[test]
+fn an_obstacle_the_part_always_overlaps_is_explained() {
+    // a box in free space that the block covers at every pose of the region
+    // (reference point within 10 mm of both walls, phi within 5 degrees)
+    let text = with_box("[[20.0, 20.0], [60.0, 20.0], [60.0, 40.0], [20.0, 40.0]]");
+    let e = error_of(&text);
+    assert_names(
+        &e,
+        "`sampling`",
+        &[
+            "overlaps obstacle `box` (obstacle[1]) at every pose of the sampling region",
+            "move the obstacle or the region",
+        ],
+    );
+    // a region where the part is in free space is told apart
+    let far = with_line("near_edges", "x = [100.0, 110.0]\ny = [100.0, 110.0]");
+    let far = far.replace("max_distance = 10.0       # mm", "");
+    let e = error_of(&far);
+    assert_names(&e, "`sampling`", &["never touches the environment"]);
+    assert!(!e.to_string().contains("overlaps"), "{e}");
+}
+
+#[test]
+fn obstacles_that_touch_or_overlap_are_rejected_naming_both() {
+    // standing on the floor
+    let e = error_of(&with_box(
+        "[[100.0, 0.0], [120.0, 0.0], [120.0, 10.0], [100.0, 10.0]]",
+    ));
+    assert_names(
+        &e,
+        "`obstacle[1]`",
+        &[
+            "(\"box\") touches or overlaps obstacle[0] (\"corner\")",
+            "edge `floor`",
+            "one obstacle",
+        ],
+    );
+    // buried below the floor, inside the corner's solid
+    let e = error_of(&with_box(
+        "[[50.0, -30.0], [60.0, -30.0], [60.0, -20.0], [50.0, -20.0]]",
+    ));
+    assert_names(
+        &e,
+        "`obstacle[1]`",
+        &["(\"box\") and obstacle[0] (\"corner\") overlap", "inside"],
+    );
+    // apart: accepted
+    let text = with_box("[[100.0, 30.0], [120.0, 30.0], [120.0, 40.0], [100.0, 40.0]]");
+    Task::from_toml_str(&text, FILE).expect("an obstacle apart from the others is valid");
 }
 
 #[test]
@@ -208,4 +317,20 @@ fn a_sampling_edge_that_does_not_exist_is_rejected() {
 fn a_repeated_feature_name_is_rejected() {
     let e = error_of(&with_line("edge_names", "edge_names = [\"floor\", \"O\"]"));
     assert_names(&e, "obstacle[0].edge_names[1]", &["unique"]);
+}
+
+#[test]
+fn a_label_error_names_the_labels_table() {
+    let text = default_text().replacen("contacts = [\"B-floor\"]", "contacts = [\"B-roof\"]", 1);
+    assert_names(
+        &error_of(&text),
+        "`labels[2].contacts`",
+        &["names the contact \"B-roof\""],
+    );
+    let text = default_text().replacen("state = 3", "state = 2", 1);
+    assert_names(
+        &error_of(&text),
+        "`labels[2].state`",
+        &["repeats state number 2"],
+    );
 }

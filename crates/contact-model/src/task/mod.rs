@@ -2,8 +2,12 @@
 //! invariants hold (finite numbers, positive sizes, ordered ranges, a convex
 //! block). Everything downstream takes `&Task` and never re-validates.
 
+mod diagnose;
 mod spec;
+mod toml_key;
 mod validate;
+
+pub use toml_key::dotted_key;
 
 pub use spec::{LabelSpec, ObstacleSpec, PartSpec, SamplingSpec, Side, TaskSpec, UncertaintySpec};
 
@@ -22,10 +26,13 @@ use sha2::{Digest, Sha256};
 pub enum TaskError {
     /// The text is not valid TOML for a task (syntax, unknown or missing key,
     /// wrong type).
-    #[error("{file}: {message}")]
+    #[error("{file}: {}{message}", key.as_ref().map_or(String::new(), |k| format!("`{k}`: ")))]
     Syntax {
         /// File name (or `<input>`).
         file: String,
+        /// Dotted key, e.g. `uncertainty.sensor_torque`, when the error has
+        /// one (a TOML syntax error may not).
+        key: Option<String>,
         /// Parser message, with the line and the key.
         message: String,
     },
@@ -63,6 +70,7 @@ impl Task {
     pub fn from_toml_str(text: &str, file: &str) -> Result<Task, TaskError> {
         let spec: TaskSpec = toml::from_str(text).map_err(|e| TaskError::Syntax {
             file: file.to_string(),
+            key: dotted_key(text, &e),
             message: e.to_string().trim_end().to_string(),
         })?;
         Task::from_spec(spec, file)

@@ -120,15 +120,14 @@ pub(super) fn build(spec: TaskSpec, file: &str) -> Result<Task, TaskError> {
         contacts: &contacts,
         region: &sampling,
     };
-    let states = States::derive(&scene, &uncertainty)
-        .with_labels(&spec.labels, &contacts)
-        .map_err(|m| c.err("labels", m))?;
-    if states.is_empty() {
-        return Err(c.err(
-            "sampling",
-            "admits no contact at all: the part never touches the environment within the sampling region",
-        ));
+    let derived = States::derive(&scene, &uncertainty);
+    // before the labels, which would only say that none is derived
+    if derived.is_empty() {
+        return Err(no_contact(&c, &part, &env, &sampling));
     }
+    let states = derived
+        .with_labels(&spec.labels, &contacts)
+        .map_err(|(key, m)| c.err(&key, m))?;
     Ok(Task::assemble(
         spec,
         file,
@@ -141,6 +140,25 @@ pub(super) fn build(spec: TaskSpec, file: &str) -> Result<Task, TaskError> {
     ))
 }
 
+/// The error of a task that derives no state, saying why when the
+/// diagnosis finds it (an obstacle the part always overlaps).
+fn no_contact(c: &Checker, part: &Part, env: &Environment, region: &SamplingRegion) -> TaskError {
+    match super::diagnose::always_overlapped(part, env, region) {
+        Some(o) => c.err(
+            "sampling",
+            format!(
+                "admits no contact at all: the part overlaps obstacle `{}` (obstacle[{o}]) at every pose of the sampling region (all {} poses tried: a grid of its reference points times orientations): move the obstacle or the region",
+                env.obstacles()[o].name,
+                super::diagnose::pose_count(region)
+            ),
+        ),
+        None => c.err(
+            "sampling",
+            "admits no contact at all: the part never touches the environment within the sampling region: move the region (sampling.x, sampling.y, sampling.near_edges) or the obstacles so that the part reaches one",
+        ),
+    }
+}
+
 /// Check a list of feature names: one per item, valid, unique within
 /// `taken` (names already used in the same namespace).
 fn names(
@@ -148,16 +166,16 @@ fn names(
     key: &str,
     given: &[String],
     n: usize,
-    what: &str,
+    (one, many): (&str, &str),
     taken: &mut Vec<String>,
 ) -> Result<(), TaskError> {
     if given.len() != n {
         return Err(c.err(
             key,
             format!(
-                "has {} names for {n} {what}; one name per {} is required",
+                "has {} names for {n} {}; one name per {one} is required",
                 given.len(),
-                what.trim_end_matches('s')
+                if n == 1 { one } else { many }
             ),
         ));
     }
@@ -197,13 +215,27 @@ fn part(c: &Checker, spec: &TaskSpec) -> Result<Part, TaskError> {
         ));
     }
     let mut taken = Vec::new();
-    names(c, "part.names", &b.names, n, "vertices", &mut taken)?;
+    names(
+        c,
+        "part.names",
+        &b.names,
+        n,
+        ("vertex", "vertices"),
+        &mut taken,
+    )?;
     let edge_names = b.edge_names.clone().unwrap_or_else(|| {
         (0..n)
             .map(|i| format!("{}{}", b.names[i], b.names[(i + 1) % n]))
             .collect()
     });
-    names(c, "part.edge_names", &edge_names, n, "edges", &mut taken)?;
+    names(
+        c,
+        "part.edge_names",
+        &edge_names,
+        n,
+        ("edge", "edges"),
+        &mut taken,
+    )?;
     let vertices = points(c, "part.vertices", &b.vertices)?;
     // strictly convex, counter-clockwise, no repeated vertex
     let mut extent: f64 = 0.0;
@@ -264,7 +296,28 @@ fn part(c: &Checker, spec: &TaskSpec) -> Result<Part, TaskError> {
         c.finite("part.grasp", b.grasp[0])?,
         c.finite("part.grasp", b.grasp[1])?,
     );
-    Ok(Part::new(vertices, b.names.clone(), edge_names, grasp))
+    let part = Part::new(vertices, b.names.clone(), edge_names, grasp);
+    // the gripper holds the part: its origin inside the polygon or on it
+    let (outside, edge) = (0..n)
+        .map(|i| (part.normal(i).dot(&(grasp - part.vertices()[i])), i))
+        .fold((f64::NEG_INFINITY, 0), |a, b| if b.0 > a.0 { b } else { a });
+    if outside > 1e-9 * extent.max(1.0) {
+        return Err(c.err(
+            "part.grasp",
+            format!(
+                "is [{}, {}], {} mm outside edge `{}`; allowed: a point inside the part polygon or on its boundary (part frame, mm)",
+                grasp.x,
+                grasp.y,
+                if outside >= 1e-3 {
+                    format!("{outside:.3}")
+                } else {
+                    format!("{outside:.1e}")
+                },
+                part.edge_names()[edge]
+            ),
+        ));
+    }
+    Ok(part)
 }
 
 fn environment(c: &Checker, spec: &TaskSpec, part: &Part) -> Result<Environment, TaskError> {
@@ -308,7 +361,7 @@ fn environment(c: &Checker, spec: &TaskSpec, part: &Part) -> Result<Environment,
             &format!("{key}.names"),
             &ob.names,
             n,
-            "vertices",
+            ("vertex", "vertices"),
             &mut taken,
         )?;
         let edge_names = ob.edge_names.clone().unwrap_or_else(|| {
@@ -321,7 +374,7 @@ fn environment(c: &Checker, spec: &TaskSpec, part: &Part) -> Result<Environment,
             &format!("{key}.edge_names"),
             &edge_names,
             n_edges,
-            "edges",
+            ("edge", "edges"),
             &mut taken,
         )?;
         let free_left = match (ob.closed, ob.free_side) {
