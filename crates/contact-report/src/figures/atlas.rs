@@ -14,6 +14,7 @@ use contact_model::derive::representative_pose;
 use contact_model::{Occurrence, StateIndex, Task};
 use nalgebra::Point2;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 /// Panels per row of the atlas.
 const COLUMNS: usize = 4;
@@ -156,6 +157,17 @@ pub fn state_atlas(task: &Task) -> Result<String, ReportError> {
     Ok(svg)
 }
 
+/// Font size of a contiguity node's label, px.
+const NODE_FONT: u32 = 13;
+
+/// Radius of a contiguity node, px: 12 for labels of up to two digits
+/// (a digit of the 13 px sans-serif font is about 7.5 px wide), and wider
+/// for longer ones so that the label stays inside with a margin.
+fn node_radius(label: &str) -> u32 {
+    let half_width = (label.len() as f64 * 0.58 * NODE_FONT as f64 / 2.0).ceil() as u32;
+    12.max(half_width + 4)
+}
+
 /// The contiguity graph as an SVG: states in rows by their number of
 /// contacts, joined where one's contacts are a proper subset of the
 /// other's and no state lies between them (the cover relation; the full
@@ -221,14 +233,23 @@ pub fn contiguity_graph(task: &Task) -> Result<String, ReportError> {
         }
         for (i, s) in states.iter() {
             let color = PALETTE[(s.contacts.len() - 1).min(PALETTE.len() - 1)];
+            let label = s.number.to_string();
             chart
-                .draw_series(std::iter::once(Circle::new(pos[i.0], 12, color.filled())))
+                .draw_series(std::iter::once(Circle::new(
+                    pos[i.0],
+                    node_radius(&label),
+                    color.filled(),
+                )))
                 .map_err(&err)?;
+            // centred on the node (plotters anchors text at its top left)
             chart
                 .draw_series(std::iter::once(Text::new(
-                    s.number.to_string(),
+                    label,
                     pos[i.0],
-                    ("sans-serif", 13).into_font().color(&WHITE),
+                    ("sans-serif", NODE_FONT)
+                        .into_font()
+                        .color(&WHITE)
+                        .pos(Pos::new(HPos::Center, VPos::Center)),
                 )))
                 .map_err(&err)?;
         }
@@ -287,5 +308,47 @@ mod tests {
         for n in 1..=9 {
             assert!(texts.contains(&n.to_string()), "state {n}");
         }
+    }
+
+    /// Every node label of the contiguity graph is centred on its circle
+    /// and narrower than it (two-digit labels used to start at the centre
+    /// and spill out to the right).
+    #[test]
+    fn contiguity_labels_fit_inside_their_circles() {
+        let t = task("peg-in-hole.toml");
+        let svg = contiguity_graph(&t).expect("graph");
+        let doc = roxmltree::Document::parse(&svg).expect("valid SVG");
+        let num = |n: roxmltree::Node, a: &str| -> f64 {
+            n.attribute(a)
+                .and_then(|v| v.parse().ok())
+                .unwrap_or(f64::NAN)
+        };
+        let circles: Vec<(f64, f64, f64)> = doc
+            .descendants()
+            .filter(|n| n.has_tag_name("circle"))
+            .map(|n| (num(n, "cx"), num(n, "cy"), num(n, "r")))
+            .collect();
+        let mut seen = 0;
+        for n in doc.descendants().filter(|n| n.has_tag_name("text")) {
+            let label = n.text().unwrap_or("").trim();
+            if label.parse::<u32>().is_err() {
+                continue;
+            }
+            let (x, y) = (num(n, "x"), num(n, "y"));
+            let &(_, _, r) = circles
+                .iter()
+                .find(|c| c.0 == x && c.1 == y)
+                .unwrap_or_else(|| panic!("label {label} at ({x}, {y}) is not at a node's centre"));
+            assert_eq!(n.attribute("text-anchor"), Some("middle"), "label {label}");
+            // a digit of a sans-serif font is at most 0.6 of its size wide
+            let width = 0.6 * num(n, "font-size") * label.len() as f64;
+            assert!(
+                width / 2.0 < r,
+                "label {label}: {width} px wide, radius {r} px"
+            );
+            seen += 1;
+        }
+        assert_eq!(seen, t.states().len());
+        assert!(node_radius("100") > node_radius("99"));
     }
 }

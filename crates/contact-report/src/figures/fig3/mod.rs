@@ -159,15 +159,30 @@ fn square_chart<'a, 'b>(
     Ok(chart)
 }
 
+/// Width of one panel, px.
+const PANEL_WIDTH: u32 = 400;
+
 fn svg_panels(
     figure: &str,
     title: &str,
     count: usize,
+    draw: impl FnMut(usize, &DrawingArea<SVGBackend<'_>, Shift>) -> Result<(), ReportError>,
+) -> Result<String, ReportError> {
+    svg_panels_of_width(figure, title, count, PANEL_WIDTH, draw)
+}
+
+/// [`svg_panels`] with panels `width` px wide.
+fn svg_panels_of_width(
+    figure: &str,
+    title: &str,
+    count: usize,
+    width: u32,
     mut draw: impl FnMut(usize, &DrawingArea<SVGBackend<'_>, Shift>) -> Result<(), ReportError>,
 ) -> Result<String, ReportError> {
     let mut svg = String::new();
     {
-        let root = SVGBackend::with_string(&mut svg, (400 * count as u32, 440)).into_drawing_area();
+        let root =
+            SVGBackend::with_string(&mut svg, (width * count as u32, 440)).into_drawing_area();
         let err = plot_err(figure);
         root.fill(&WHITE).map_err(&err)?;
         let body = root.titled(title, ("sans-serif", 18)).map_err(&err)?;

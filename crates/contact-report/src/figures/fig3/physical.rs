@@ -1,6 +1,9 @@
 //! Figures 3a and 3c: the physical plane and the configuration domains.
 
-use super::{Figure3Config, Figure3File, Window, clip, square_chart, svg_panels};
+use super::{
+    Figure3Config, Figure3File, PANEL_WIDTH, Window, clip, square_chart, svg_panels,
+    svg_panels_of_width,
+};
 use crate::error::ReportError;
 use crate::figures::{PALETTE, plot_err};
 use contact_domains::AnalyticEstimator;
@@ -9,6 +12,7 @@ use contact_model::Task;
 use contact_model::cspace::Pose;
 use nalgebra::{Point2, Vector2};
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 /// The sensed pose of 3a/3c: orientation `phi`; for an environment of two
 /// real edges (a corner), translated so that the part's lowest vertex is
@@ -183,10 +187,14 @@ pub(super) fn fig3c(
     let contacts = est.basic_contacts();
     let mut inside = Vec::new();
     let title = format!("Figure 3c: DC sections at phi = {} deg", cfg.phi_deg);
-    let svg = svg_panels(fig, &title, 1, |_, area| {
+    // the legend goes beside the plot, where it covers no domain
+    let legend_width = 220;
+    let svg = svg_panels_of_width(fig, &title, 1, PANEL_WIDTH + legend_width, |_, area| {
         let err = plot_err(fig);
+        let (plot, side) = area.split_horizontally(PANEL_WIDTH);
+        let mut entries: Vec<(String, RGBColor)> = Vec::new();
         let mut chart = square_chart(
-            area,
+            &plot,
             fig,
             "reference point (x, y)",
             win,
@@ -217,11 +225,8 @@ pub(super) fn fig3c(
                 if pts.len() >= 3 {
                     let color = PALETTE[i % PALETTE.len()];
                     ch.draw_series(std::iter::once(Polygon::new(pts, color.mix(0.35))))
-                        .map_err(&err)?
-                        .label(format!("DC of {name}"))
-                        .legend(move |(x, y)| {
-                            Rectangle::new([(x, y - 5), (x + 14, y + 5)], color.mix(0.5).filled())
-                        });
+                        .map_err(&err)?;
+                    entries.push((format!("DC of {name}"), color));
                 }
             }
             ch.draw_series(std::iter::once(Circle::new(
@@ -229,15 +234,33 @@ pub(super) fn fig3c(
                 5,
                 BLACK.stroke_width(2),
             )))
-            .map_err(&err)?
-            .label("sensed configuration")
-            .legend(|(x, y)| Circle::new((x + 7, y), 4, BLACK.stroke_width(2)));
-            ch.configure_series_labels()
-                .position(SeriesLabelPosition::LowerRight)
-                .background_style(WHITE.mix(0.85))
-                .border_style(RGBColor(200, 200, 200))
-                .draw()
+            .map_err(&err)?;
+            // the legend, in the area beside the plot: one row per domain
+            // drawn, then the sensed configuration
+            let (x0, y0, step) = (8, 60, 20);
+            let font = ("sans-serif", 12)
+                .into_font()
+                .into_text_style(&side)
+                .pos(Pos::new(HPos::Left, VPos::Center));
+            for (k, (label, color)) in entries.iter().enumerate() {
+                let y = y0 + step * k as i32;
+                side.draw(&Rectangle::new(
+                    [(x0, y - 5), (x0 + 14, y + 5)],
+                    color.mix(0.5).filled(),
+                ))
                 .map_err(&err)?;
+                side.draw(&Text::new(label.clone(), (x0 + 22, y), font.clone()))
+                    .map_err(&err)?;
+            }
+            let y = y0 + step * entries.len() as i32;
+            side.draw(&Circle::new((x0 + 7, y), 4, BLACK.stroke_width(2)))
+                .map_err(&err)?;
+            side.draw(&Text::new(
+                "sensed configuration",
+                (x0 + 22, y),
+                font.clone(),
+            ))
+            .map_err(&err)?;
             Ok(())
         }
     })?;
