@@ -221,9 +221,8 @@ pub fn run(a: &Args) -> Result<ExitCode, CliError> {
         )?;
         files::write_atomic(&out_files[2], a.force, &bytes)?;
     }
-    let mut stdout = std::io::stdout().lock();
     let line = format!(
-        "{} insertions of task {} with the {:?} deciding (seed {}): {} succeeded ({:.1}%), {} hit the force limit, {} lost contact, {} jammed{}; mean time to the goal {:.3} s, mean peak force {:.1} N; wrote {}\n",
+        "{} insertions of task {} with the {:?} deciding (seed {}): {} succeeded ({:.1}%), {} hit the force limit, {} lost contact, {} jammed{}; mean time to the goal {:.3} s, mean peak force {:.1} N; wrote {}",
         summary.insertions,
         task.name(),
         a.decider,
@@ -253,7 +252,7 @@ pub fn run(a: &Args) -> Result<ExitCode, CliError> {
         summary.mean_peak_force,
         a.out.display()
     );
-    std::io::Write::write_all(&mut stdout, line.as_bytes()).map_err(CliError::Output)?;
+    common::print_line(&line)?;
     Ok(if summary.success_rate == 1.0 {
         ExitCode::SUCCESS
     } else {

@@ -99,15 +99,16 @@ fn every_subcommand_fails_cleanly_on_a_closed_standard_output() {
     ok(&[&["motions"], &mot[..], &["--seed", "1", "--out", traj]].concat());
 
     let out = |name: &str| p(name).to_str().expect("utf-8 path").to_string();
-    let (s2, n2, fig, atlas, t2) = (
+    let (s2, n2, fig, atlas, t2, lp) = (
         out("s2.csv"),
         out("n2.model"),
         out("fig"),
         out("atlas"),
         out("t2.csv"),
+        out("loop"),
     );
     let est = ["--method", "analytic", "--input", samples];
-    let runs: [(&str, Vec<&str>); 10] = [
+    let runs: [(&str, Vec<&str>); 11] = [
         ("--help", vec!["--help"]),
         ("--version", vec!["--version"]),
         ("simulate --help", vec!["simulate", "--help"]),
@@ -126,6 +127,23 @@ fn every_subcommand_fails_cleanly_on_a_closed_standard_output() {
         (
             "track",
             vec!["track", "--task", task, "--model", model, "--input", traj],
+        ),
+        (
+            "loop",
+            [
+                &["loop", "--task", task, "--motions", motions],
+                &[
+                    "--decider",
+                    "oracle",
+                    "--count",
+                    "1",
+                    "--seed",
+                    "1",
+                    "--out",
+                    &lp,
+                ][..],
+            ]
+            .concat(),
         ),
     ];
     let faults: Vec<String> = runs
