@@ -2,7 +2,7 @@
 //! written as a trajectory file.
 
 use crate::common::{self, CliError, load_task};
-use contact_physics::{MotionStats, Motions, check_task, simulate, trajectory};
+use contact_physics::{MotionStats, Motions, check_task, engine_steps, simulate, trajectory};
 use contact_sim::files;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -57,10 +57,15 @@ pub fn run(a: &Args) -> Result<ExitCode, CliError> {
     let motions = load_motions(&a.motions)?;
     check_task(&task, &motions, &a.motions.display().to_string())
         .map_err(|e| CliError::Method(e.to_string()))?;
+    let steps = engine_steps(&task, &motions)
+        .map_err(|e| CliError::Method(format!("{}: {e}", a.motions.display())))?;
+    if let Some(w) = &steps.warning {
+        eprintln!("warning: {}: {w}", a.motions.display());
+    }
     common::refuse_existing(&a.out, a.force)?;
     let count = a.count as usize;
-    let episodes =
-        simulate(&task, &motions, count, a.seed).map_err(|e| CliError::Method(e.to_string()))?;
+    let episodes = simulate(&task, &motions, count, a.seed)
+        .map_err(|e| CliError::Method(format!("{}: {e}", a.motions.display())))?;
     let mut bytes = Vec::new();
     trajectory::write_trajectories(&mut bytes, &task, &motions, &episodes).map_err(|source| {
         CliError::Format {
@@ -89,5 +94,13 @@ pub fn run(a: &Args) -> Result<ExitCode, CliError> {
         st.flickers,
         st.noncontiguous_jumps,
     );
+    if let (false, Some(limit)) = (steps.fixed, steps.limit) {
+        println!(
+            "engine.steps_per_ms left out: {} engine steps per ms chosen (the wrist coupling's stability limit is {:.4} ms per step; steps within {} of it)",
+            steps.steps_per_ms,
+            limit * 1e3,
+            contact_physics::stability::MARGIN
+        );
+    }
     Ok(ExitCode::SUCCESS)
 }

@@ -54,7 +54,9 @@ impl World {
     /// The world of the actual geometry `geom` (part vertices in the part
     /// frame, environment points in the world), the part at `pose`, with
     /// Coulomb coefficient `friction` on every contact and the part's mass
-    /// `mass` in tonnes. `None` if the part polygon is degenerate.
+    /// `mass` in tonnes, stepping `dt` seconds at a time. `None` if the
+    /// part polygon is degenerate.
+    #[allow(clippy::too_many_arguments)]
     pub fn new(
         part: &Part,
         env: &Environment,
@@ -63,11 +65,12 @@ impl World {
         friction: f64,
         mass: f64,
         settings: &EngineSettings,
+        dt: f64,
     ) -> Option<World> {
         let mut world = PhysicsWorld::new();
         world.gravity = Vector::ZERO;
         let p = &mut world.integration_parameters;
-        p.dt = settings.dt();
+        p.dt = dt;
         p.length_unit = settings.length_unit;
         p.normalized_allowed_linear_error = settings.allowed_error / settings.length_unit;
         p.normalized_prediction_distance = settings.prediction_distance / settings.length_unit;
@@ -113,7 +116,7 @@ impl World {
             part: part_h,
             part_collider: part_c,
             edges,
-            dt: settings.dt(),
+            dt,
         })
     }
 

@@ -29,7 +29,8 @@
 
 use crate::engine::{EngineContact, World};
 use crate::label::{Label, Mark, label};
-use crate::motions::{Motions, Range, Segment, Strategy};
+use crate::motions::{Motions, Range, Robot, Segment, Strategy};
+use crate::stability::{MARGIN, StabilityError, engine_steps};
 use contact_model::cspace::{Geometry, Pose};
 use contact_model::environment::segment_distance;
 use contact_model::kinematics::{grasp_transform, slip};
@@ -93,6 +94,88 @@ pub enum EpisodeError {
     /// A closed loop was asked of a motions file without a `[plan]`.
     #[error("the motions file has no [plan]: the closed loop needs one")]
     NoPlan,
+    /// No engine step could be chosen for the wrist coupling
+    /// (`engine.steps_per_ms` left out).
+    #[error(transparent)]
+    Stability(#[from] StabilityError),
+    /// The engine blew up: a state not finite, a penetration past its
+    /// bound, or a wrench the wrist cannot give ([`BlowUp`]).
+    #[error(transparent)]
+    BlowUp(Box<BlowUp>),
+    /// One motion of a set failed ([`crate::simulate`]): the first by
+    /// index.
+    #[error(
+        "motion {motion} (strategy `{strategy}`; {failed} of {count} motions failed): {source}"
+    )]
+    Motion {
+        /// Index of the motion.
+        motion: usize,
+        /// Its strategy's name.
+        strategy: String,
+        /// How many of the set failed.
+        failed: usize,
+        /// How many the set has.
+        count: usize,
+        /// What went wrong.
+        source: Box<EpisodeError>,
+    },
+}
+
+/// What passed which bound when a motion blew up, and what to change.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error(
+    "at t = {t:.3} s {what} is {value:.4} {unit}, past its bound {bound:.4} {unit} ({bound_is}): the engine blew up at {steps_per_ms} engine steps per ms ({how}); {advice}"
+)]
+pub struct BlowUp {
+    /// Time since the motion's start, s.
+    pub t: f64,
+    /// What passed its bound.
+    pub what: &'static str,
+    /// Its value (NaN or infinite for a state not finite).
+    pub value: f64,
+    /// The bound.
+    pub bound: f64,
+    /// The unit of both.
+    pub unit: &'static str,
+    /// Where the bound comes from.
+    pub bound_is: String,
+    /// The engine steps per ms in use.
+    pub steps_per_ms: usize,
+    /// How they were set, with the stability limit.
+    pub how: String,
+    /// What to change.
+    pub advice: String,
+}
+
+/// The unbalanced wrench's blow-up bound is this many times what the wrist
+/// gives a part following the flange ([`wrench_bounds`]).
+pub const WRENCH_BOUND_FACTOR: f64 = 10.0;
+
+/// The blow-up bounds of the wrench the contacts do not balance (the
+/// sensed reaction, noise aside, minus the contacts' wrench in the gripper
+/// frame: what accelerates the part), force in N (magnitude) and torque in
+/// N mm, for part mass `mass` (t), inertia `inertia` (t mm^2) and lever
+/// `lever` (mm, centre of mass to gripper).
+///
+/// In a stable coupling the part follows the flange, whose velocity jumps
+/// by at most `2 v_max` between milliseconds (a reversal at the speed
+/// limit) and its turn rate by `2 w_max`. A spring-damper mode answering a
+/// velocity jump `dv` pushes with at most `sqrt(k m) dv` through its
+/// spring (the jump's kinetic energy `m dv^2 / 2` stored as `k x^2 / 2`)
+/// plus `d dv = 2 z sqrt(k m) dv` through its damper, so
+/// `F <= (1 + 2 z) sqrt(k m) 2 v_max`, and about the gripper
+/// `T <= (1 + 2 z) sqrt(k_r I) 2 w_max + |r| F`. On the shipped files
+/// (8 motions each, seed 1, sensor noise included) the unbalanced wrench
+/// reaches up to 39% of `F` and 47% of `T` (block-corner: 17 N of 44 N,
+/// 621 N mm of 1,324 N mm: contact impacts, whose impulse the engine
+/// reports over one engine step); [`WRENCH_BOUND_FACTOR`] leaves a factor
+/// of twenty above them. A blow-up passes it by orders of magnitude
+/// (3,334 N sensed in free space on a user's light part).
+pub fn wrench_bounds(robot: &Robot, mass: f64, inertia: f64, lever: f64) -> (f64, f64) {
+    let z = 1.0 + 2.0 * robot.damping_ratio;
+    let f = z * (robot.stiffness * mass).sqrt() * 2.0 * robot.max_speed;
+    let t = z * (robot.torsion * inertia).sqrt() * 2.0 * robot.max_turn + lever * f;
+    (WRENCH_BOUND_FACTOR * f, WRENCH_BOUND_FACTOR * t)
 }
 
 fn draw(rng: &mut (impl Rng + ?Sized), r: Range) -> f64 {
@@ -286,6 +369,8 @@ pub fn drive(
     let start = *start;
     let region = task.sampling();
     let robot = &motions.robot;
+    let plan = engine_steps(task, motions)?;
+    let sub = plan.steps_per_ms;
     let mut world = World::new(
         part,
         env,
@@ -294,9 +379,55 @@ pub fn drive(
         dev.friction,
         robot.mass,
         &motions.engine,
+        1e-3 / sub as f64,
     )
     .ok_or(EpisodeError::Shape)?;
     let (mass, inertia) = world.mass_inertia();
+    let penetration_bound = motions.engine.penetration_bound(&motions.labels);
+    let lever = (Point2::from(start.translation.vector) + (start.rotation * part.grasp().coords)
+        - world.center_of_mass())
+    .norm();
+    let (force_bound, torque_bound) = wrench_bounds(robot, mass, inertia, lever);
+    let blow_up = |t: f64,
+                   what: &'static str,
+                   value: f64,
+                   bound: f64,
+                   unit: &'static str,
+                   bound_is: String| {
+        let limit = plan.limit.map_or_else(
+            || "no stable step".to_string(),
+            |l| format!("stability limit {:.4} ms per step", l * 1e3),
+        );
+        let (how, advice) = if plan.fixed {
+            let need = plan.limit.map_or(String::new(), |l| {
+                format!(
+                    " ({} or more keep the step within {MARGIN} of the limit)",
+                    (1e-3 / (MARGIN * l)).ceil()
+                )
+            });
+            (
+                format!("`engine.steps_per_ms` fixed by the file; {limit}"),
+                format!("raise `engine.steps_per_ms`{need} or leave it out"),
+            )
+        } else {
+            (
+                format!("chosen under the {limit} with the margin {MARGIN}"),
+                "give a larger `engine.steps_per_ms`, or raise `robot.wrist_damping_ratio`"
+                    .to_string(),
+            )
+        };
+        EpisodeError::BlowUp(Box::new(BlowUp {
+            t,
+            what,
+            value,
+            bound,
+            unit,
+            bound_is,
+            steps_per_ms: sub,
+            how,
+            advice,
+        }))
+    };
     let damp = 2.0 * robot.damping_ratio * (robot.stiffness * mass).sqrt();
     let damp_r = 2.0 * robot.damping_ratio * (robot.torsion * inertia).sqrt();
 
@@ -309,7 +440,6 @@ pub fn drive(
     let mut flange_p = g0.translation.vector;
     let mut flange_th = g0.rotation.angle();
     let dt = world.dt();
-    let sub = motions.engine.steps_per_ms;
 
     let mut steps: Vec<Step> = Vec::with_capacity(max_steps.min(1 << 16));
     let mut points: Vec<EngineContact> = Vec::new();
@@ -411,6 +541,81 @@ pub fn drive(
             let sensed_pose = g_est * grasp_transform(&grasp);
             sensed_ref = sensed_pose.translation.vector;
             sensed_world = (Rotation2::new(flange.rotation.angle()) * sensed_f, sensed_t);
+            // a blow-up stops the motion before anyone acts on the step
+            let t_s = t_ms as f64 * 1e-3;
+            let (lin, ang) = world.velocity();
+            let finite = [
+                pose.translation.vector.x,
+                pose.translation.vector.y,
+                pose.rotation.angle(),
+                lin.x,
+                lin.y,
+                ang,
+                coupling.0.x,
+                coupling.0.y,
+                coupling.1,
+                lab.penetration,
+            ];
+            if let Some(v) = finite.iter().find(|v| !v.is_finite()) {
+                return Err(blow_up(
+                    t_s,
+                    "a state of the part or the coupling",
+                    *v,
+                    f64::MAX,
+                    "",
+                    "finite".into(),
+                ));
+            }
+            if lab.penetration > penetration_bound {
+                let bound_is = if motions.engine.max_penetration.is_some() {
+                    "`engine.max_penetration`".to_string()
+                } else if rules.penetration > 0.0 {
+                    format!(
+                        "{} x `labels.penetration`; set `engine.max_penetration` to change it",
+                        crate::motions::PENETRATION_BOUND_OF_LABELS
+                    )
+                } else if motions.engine.allowed_error > 0.0 {
+                    format!(
+                        "{} x `engine.allowed_error`; set `engine.max_penetration` to change it",
+                        crate::motions::PENETRATION_BOUND_OF_ALLOWED
+                    )
+                } else {
+                    "the default; set `engine.max_penetration` to change it".to_string()
+                };
+                return Err(blow_up(
+                    t_s,
+                    "the penetration",
+                    lab.penetration,
+                    penetration_bound,
+                    "mm",
+                    bound_is,
+                ));
+            }
+            let unbalanced = Vector2::new(fr.x - fcg.x, fr.y - fcg.y).norm();
+            if unbalanced > force_bound {
+                return Err(blow_up(
+                    t_s,
+                    "the force the contacts do not balance",
+                    unbalanced,
+                    force_bound,
+                    "N",
+                    format!(
+                        "{WRENCH_BOUND_FACTOR} x what the wrist gives a part following the flange at `robot.max_speed`"
+                    ),
+                ));
+            }
+            if (tr - tc).abs() > torque_bound {
+                return Err(blow_up(
+                    t_s,
+                    "the torque the contacts do not balance",
+                    (tr - tc).abs(),
+                    torque_bound,
+                    "N mm",
+                    format!(
+                        "{WRENCH_BOUND_FACTOR} x what the wrist gives a part following the flange at `robot.max_speed` and `robot.max_turn_deg`"
+                    ),
+                ));
+            }
             let mark = if lab.contacts.is_empty() && lab.unmapped_points == 0 {
                 Mark::Free
             } else if lab.state.is_none() {

@@ -19,13 +19,15 @@ pub mod engine;
 pub mod episode;
 pub mod label;
 pub mod motions;
+pub mod stability;
 pub mod stats;
 pub mod trajectory;
 
 pub use contact_model::Command;
-pub use episode::{Episode, EpisodeError, Step};
+pub use episode::{BlowUp, Episode, EpisodeError, Step};
 pub use label::Mark;
 pub use motions::{Motions, MotionsError};
+pub use stability::{EngineSteps, EngineWarning, StabilityError, engine_steps};
 pub use stats::MotionStats;
 
 use contact_model::Task;
@@ -84,19 +86,42 @@ pub fn quasi_static_task(task: &Task, motions: &Motions) -> Result<Task, contact
 
 /// Run `count` motions: motion `k` uses strategy `k mod strategies` and
 /// ChaCha8 stream `k` of `seed`, so the same seed gives the same motions on
-/// any thread count.
+/// any thread count. When any motion fails (a blow-up: [`EpisodeError::BlowUp`])
+/// the answer is the failure of the first by index
+/// ([`EpisodeError::Motion`], with how many failed).
 pub fn simulate(
     task: &Task,
     motions: &Motions,
     count: usize,
     seed: u64,
 ) -> Result<Vec<Episode>, EpisodeError> {
-    (0..count)
+    // steps or no engine: one answer for every motion
+    engine_steps(task, motions).map_err(EpisodeError::from)?;
+    let runs: Vec<Result<Episode, EpisodeError>> = (0..count)
         .into_par_iter()
         .map(|k| {
             let mut rng = ChaCha8Rng::seed_from_u64(seed);
             rng.set_stream(k as u64);
             episode::run(task, motions, k % motions.strategies.len(), &mut rng)
         })
-        .collect()
+        .collect();
+    let failed = runs.iter().filter(|r| r.is_err()).count();
+    let mut episodes = Vec::with_capacity(count);
+    for (k, r) in runs.into_iter().enumerate() {
+        match r {
+            Ok(e) => episodes.push(e),
+            Err(source) => {
+                return Err(EpisodeError::Motion {
+                    motion: k,
+                    strategy: motions.strategies[k % motions.strategies.len()]
+                        .name
+                        .clone(),
+                    failed,
+                    count,
+                    source: Box::new(source),
+                });
+            }
+        }
+    }
+    Ok(episodes)
 }

@@ -76,7 +76,10 @@ enum TaskNames {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct EngineSpec {
-    steps_per_ms: usize,
+    #[serde(default)]
+    steps_per_ms: Option<usize>,
+    #[serde(default)]
+    max_penetration: Option<f64>,
     length_unit: f64,
     allowed_error: f64,
     prediction_distance: f64,
@@ -163,8 +166,14 @@ pub struct Plan {
 /// The engine's settings (validated).
 #[derive(Clone, Debug, PartialEq)]
 pub struct EngineSettings {
-    /// Engine steps per recorded millisecond.
-    pub steps_per_ms: usize,
+    /// Engine steps per recorded millisecond, when the file fixes them;
+    /// `None`: chosen from the wrist and the part under the coupling's
+    /// stability limit ([`crate::stability::engine_steps`]).
+    pub steps_per_ms: Option<usize>,
+    /// A contact overlap deeper than this stops the motion as a blow-up,
+    /// mm, when the file gives it (`engine.max_penetration`); see
+    /// [`EngineSettings::penetration_bound`] for the default.
+    pub max_penetration: Option<f64>,
     /// Millimetres per engine length unit (rapier scales its internal
     /// thresholds by it).
     pub length_unit: f64,
@@ -184,10 +193,34 @@ pub struct EngineSettings {
     pub contact_damping: f64,
 }
 
+/// The default blow-up bound on penetration is this many times the
+/// labels' `penetration` (when positive), mm.
+pub const PENETRATION_BOUND_OF_LABELS: f64 = 10.0;
+/// Else this many times `engine.allowed_error`, mm.
+pub const PENETRATION_BOUND_OF_ALLOWED: f64 = 100.0;
+/// Else (both zero) this, mm.
+pub const PENETRATION_BOUND_FLOOR: f64 = 0.1;
+
 impl EngineSettings {
-    /// One engine step, s.
-    pub fn dt(&self) -> f64 {
-        1e-3 / self.steps_per_ms as f64
+    /// The penetration past which a motion stops as a blow-up, mm:
+    /// `engine.max_penetration` when given, else
+    /// [`PENETRATION_BOUND_OF_LABELS`] times `labels.penetration` when that
+    /// is positive (the contact compliance the analytical method allows),
+    /// else [`PENETRATION_BOUND_OF_ALLOWED`] times `engine.allowed_error`
+    /// (the overlap the solver leaves) when positive, else
+    /// [`PENETRATION_BOUND_FLOOR`]. Sound motions of the shipped files stay
+    /// below a tenth of it (deepest 0.0075 mm against 0.1 mm on
+    /// block-corner, 0.085 mm against 1 mm on the peg).
+    pub fn penetration_bound(&self, labels: &LabelRules) -> f64 {
+        if let Some(p) = self.max_penetration {
+            p
+        } else if labels.penetration > 0.0 {
+            PENETRATION_BOUND_OF_LABELS * labels.penetration
+        } else if self.allowed_error > 0.0 {
+            PENETRATION_BOUND_OF_ALLOWED * self.allowed_error
+        } else {
+            PENETRATION_BOUND_FLOOR
+        }
     }
 }
 
@@ -369,7 +402,16 @@ impl Motions {
         let c = Check { file };
         let e = &spec.engine;
         let engine = EngineSettings {
-            steps_per_ms: c.count("engine.steps_per_ms", e.steps_per_ms, 100)?,
+            steps_per_ms: match e.steps_per_ms {
+                Some(n) => {
+                    Some(c.count("engine.steps_per_ms", n, crate::stability::MAX_STEPS_PER_MS)?)
+                }
+                None => None,
+            },
+            max_penetration: match e.max_penetration {
+                Some(p) => Some(c.positive("engine.max_penetration", p, 100.0, "mm")?),
+                None => None,
+            },
             length_unit: c.positive("engine.length_unit", e.length_unit, 1e4, "mm")?,
             allowed_error: c.non_negative("engine.allowed_error", e.allowed_error, 1.0, "mm")?,
             prediction_distance: c.positive(
