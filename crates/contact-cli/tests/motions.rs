@@ -226,3 +226,66 @@ fn track_streams_a_trajectory_with_decisions_and_posteriors() {
         text(&r.stderr)
     );
 }
+
+/// block-corner's motions file with a 50 g part: with `steps_per_ms = 1`
+/// the wrist coupling blows up, and `contact motions` says so (a warning
+/// before, the failed motion, what passed which bound, what to change),
+/// exits non-zero and leaves the existing output file alone, `--force` or
+/// not; with `steps_per_ms` left out it chooses 11 and runs.
+#[test]
+fn a_blow_up_fails_loudly_and_the_chosen_steps_run() {
+    let d = tempfile::tempdir().unwrap();
+    let file = std::fs::read_to_string(data("motions/block-corner.toml"))
+        .unwrap()
+        .replace("mass_kg = 0.3 ", "mass_kg = 0.05");
+    let one = d.path().join("light-1.toml");
+    std::fs::write(&one, file.replace("steps_per_ms = 3 ", "steps_per_ms = 1 ")).unwrap();
+    let auto = d.path().join("light.toml");
+    std::fs::write(&auto, file.replace("steps_per_ms = 3 ", "# left out ")).unwrap();
+    let task = data("tasks/block-corner.toml");
+    let out = d.path().join("traj.csv");
+    std::fs::write(&out, "keep me\n").unwrap();
+    let run = |m: &Path, extra: &[&str]| {
+        let mut args = vec![
+            "motions",
+            "--task",
+            task.to_str().unwrap(),
+            "--motions",
+            m.to_str().unwrap(),
+            "--count",
+            "4",
+            "--seed",
+            "1",
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        args.extend_from_slice(extra);
+        contact(&args)
+    };
+    let r = run(&one, &["--force"]);
+    let err = text(&r.stderr);
+    assert!(!r.status.success(), "{err}");
+    assert_ne!(r.status.code(), Some(101), "{err}");
+    for want in [
+        "warning:",
+        "light-1.toml",
+        "motion 0",
+        "4 of 4 motions failed",
+        "blew up",
+        "past its bound",
+        "raise `engine.steps_per_ms`",
+        "or leave it out",
+    ] {
+        assert!(err.contains(want), "{want:?} not in {err}");
+    }
+    assert_eq!(std::fs::read_to_string(&out).unwrap(), "keep me\n");
+
+    let r = run(&auto, &["--force"]);
+    assert!(r.status.success(), "{}", text(&r.stderr));
+    assert!(
+        text(&r.stdout).contains("11 engine steps per ms chosen"),
+        "{}",
+        text(&r.stdout)
+    );
+    assert!(text(&r.stderr).is_empty(), "{}", text(&r.stderr));
+}
