@@ -24,9 +24,11 @@ fn a_blow_up_in_the_closed_loop_is_an_error() {
         "light-1.toml",
     )
     .unwrap();
-    let auto =
-        Motions::from_toml_str(&text.replace("steps_per_ms = 3 ", "# left out "), "light.toml")
-            .unwrap();
+    let auto = Motions::from_toml_str(
+        &text.replace("steps_per_ms = 3 ", "# left out "),
+        "light.toml",
+    )
+    .unwrap();
     for k in 0..3 {
         let mut rng = ChaCha8Rng::seed_from_u64(7);
         rng.set_stream(k);

@@ -17,6 +17,15 @@
 //! the others it is the commanded velocity. Speeds are clipped to the
 //! robot's limits.
 //!
+//! # Blow-ups
+//! The coupling is explicit: stable only below a limit on the engine step
+//! ([`crate::stability`], which also chooses the steps when the motions
+//! file leaves them out). After every recorded millisecond [`drive`]
+//! stops the motion with [`EpisodeError::BlowUp`] when a state is not
+//! finite, the penetration passes
+//! [`crate::motions::EngineSettings::penetration_bound`], or the wrench the
+//! contacts do not balance passes [`wrench_bounds`].
+//!
 //! # What is recorded
 //! Per millisecond: the sensed wrench is the coupling's reaction (the
 //! wrench the contacts balance when the part is at rest) in `G`, plus the

@@ -8,6 +8,8 @@
 //! * [`engine`]: the rapier world of one motion.
 //! * [`episode`]: one motion under the robot's force control, recorded per
 //!   millisecond.
+//! * [`stability`]: the wrist coupling's stability limit on the engine
+//!   step, and the steps per millisecond chosen under it.
 //! * [`label`]: engine contact points to the task's contacts and states.
 //! * [`stats`]: what a set of motions holds, and how physical its labels are.
 //! * [`trajectory`]: trajectory files (CSV, readable as sample files).

@@ -62,7 +62,11 @@ fn sound(steps: &[Step], bound: f64) -> Result<(), String> {
             p.translation.vector.y,
             p.rotation.angle(),
         ];
-        if !v.iter().chain(s.sensed.to_array().iter()).all(|x| x.is_finite()) {
+        if !v
+            .iter()
+            .chain(s.sensed.to_array().iter())
+            .all(|x| x.is_finite())
+        {
             return Err(format!("t {} s: a state not finite", s.t));
         }
         if s.penetration > bound {
@@ -128,9 +132,16 @@ fn every_motion_is_stable_or_fails_loudly() {
         })
         .unwrap();
     // the property was exercised both ways
-    eprintln!("{} cases blew up, {} ran stable with the steps left out", blown.get(), stable_left_out.get());
+    eprintln!(
+        "{} cases blew up, {} ran stable with the steps left out",
+        blown.get(),
+        stable_left_out.get()
+    );
     assert!(blown.get() > 0, "no case blew up");
-    assert!(stable_left_out.get() > 0, "no case ran with the steps left out");
+    assert!(
+        stable_left_out.get() > 0,
+        "no case ran with the steps left out"
+    );
 }
 
 /// The reproducer: block-corner's motions file with a 50 g part.
