@@ -570,9 +570,9 @@ pub fn drive(
                     t_s,
                     "a state of the part or the coupling",
                     *v,
-                    f64::MAX,
+                    f64::INFINITY,
                     "",
-                    "finite".into(),
+                    "a state must be finite".into(),
                 ));
             }
             if lab.penetration > penetration_bound {
