@@ -55,12 +55,13 @@ fn the_block_seats_on_the_step_with_the_true_state_known() {
     check("block-step", 30, 29);
 }
 
-/// The same on 1000 insertions each (the bar: 99.5% with the
-/// oracle); about a minute of CPU per task in release.
+/// The same on 1000 insertions each (the bar: 99.5% with the oracle);
+/// about a minute of CPU per task in release. Block-corner's plan is held
+/// to its 100 by `xtask regression`'s closed loop.
 #[test]
 #[ignore = "heavy: 1000 insertions per task"]
 fn the_plans_seat_995_of_1000_with_the_true_state_known() {
-    for name in ["peg-in-hole", "block-step", "block-corner"] {
+    for name in ["peg-in-hole", "block-step"] {
         check(name, 1000, 995);
     }
 }

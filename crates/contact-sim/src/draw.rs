@@ -305,7 +305,16 @@ mod tests {
         let text = include_str!("../../../data/tasks/peg-in-hole.toml");
         let t = Task::from_toml_str(text, "peg-in-hole.toml").expect("peg task");
         let f = fixed_cells(&t);
-        let seated = StateIndex(f.iter().position(|x| *x).expect("a fixed-cell state"));
+        // the first fixed-cell state that a balanced set draws (one found
+        // only at the extremes of the bounds is too rare for the loop)
+        let seated = StateIndex(
+            (0..f.len())
+                .find(|&i| {
+                    f[i] && t.states().get(StateIndex(i)).occurrence
+                        != contact_model::Occurrence::AtExtremes
+                })
+                .expect("a fixed-cell state"),
+        );
         let fast = Simulator::new(&t);
         let mut slow = Simulator::new(&t);
         slow.fixed = vec![false; t.states().len()];
