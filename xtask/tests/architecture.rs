@@ -5,9 +5,12 @@
 //!
 //! The document is the source of truth: change it and the code together.
 
+mod common;
+
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
-use std::process::Command;
+
+use common::{read, rel, root, workspace};
 
 /// The crates that are the doors to the outside world: they may open files.
 const DOORS: &[&str] = &["contact-cli", "xtask"];
@@ -48,67 +51,6 @@ const NN_CORE_FORBIDDEN: &[&str] = &[
     "crate::model_file",
     "crate::sweep",
 ];
-
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .expect("xtask lives in the workspace root")
-        .to_path_buf()
-}
-
-fn rel(p: &Path) -> String {
-    p.strip_prefix(root())
-        .unwrap_or(p)
-        .to_string_lossy()
-        .replace('\\', "/")
-}
-
-/// A workspace crate as `cargo metadata` describes it.
-struct Package {
-    name: String,
-    dir: PathBuf,
-    /// Workspace crates among its normal (not dev, not build) dependencies.
-    deps: BTreeSet<String>,
-}
-
-fn workspace() -> Vec<Package> {
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    let out = Command::new(cargo)
-        .args(["metadata", "--format-version", "1", "--no-deps"])
-        .current_dir(root())
-        .output()
-        .expect("cargo metadata runs");
-    assert!(
-        out.status.success(),
-        "cargo metadata failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let meta: serde_json::Value = serde_json::from_slice(&out.stdout).expect("metadata is JSON");
-    let packages = meta["packages"].as_array().expect("packages");
-    let names: BTreeSet<String> = packages
-        .iter()
-        .map(|p| p["name"].as_str().expect("name").to_string())
-        .collect();
-    packages
-        .iter()
-        .map(|p| {
-            let manifest = PathBuf::from(p["manifest_path"].as_str().expect("manifest_path"));
-            let deps = p["dependencies"]
-                .as_array()
-                .expect("dependencies")
-                .iter()
-                .filter(|d| d["kind"].is_null())
-                .map(|d| d["name"].as_str().expect("dependency name").to_string())
-                .filter(|n| names.contains(n))
-                .collect();
-            Package {
-                name: p["name"].as_str().expect("name").to_string(),
-                dir: manifest.parent().expect("crate folder").to_path_buf(),
-                deps,
-            }
-        })
-        .collect()
-}
 
 /// The table `| crate | depends on |` of `docs/architecture.md`.
 fn documented_graph(doc: &str) -> BTreeMap<String, BTreeSet<String>> {
@@ -230,10 +172,6 @@ fn the_core_of_contact_nn_knows_no_contacts() {
          (allowed only in {NN_CONTACT_FACING:?}):\n  {}",
         problems.join("\n  ")
     );
-}
-
-fn read(p: &Path) -> String {
-    std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
 }
 
 /// Every `.rs` file under `dir`, sorted.

@@ -1,0 +1,163 @@
+//! Housekeeping that stays done (issue 21): no large file is committed, and
+//! every `[workspace.dependencies]` entry is used by some member.
+//!
+//! Each check is a plain function over what it reads (the sizes of the
+//! tracked files, the manifests' text), so the last test can plant a
+//! violation and see it caught.
+
+mod common;
+
+use std::path::Path;
+use std::process::Command;
+
+use common::{read, root, workspace};
+
+/// The largest file git may track, in bytes (500 kB). Build outputs
+/// (wheels, binaries, data sets) belong in `target/` or are generated.
+const MAX_TRACKED_BYTES: u64 = 500_000;
+
+/// Every tracked file (path relative to the root) with its size in bytes,
+/// or `None` when git or a checkout is not at hand. Files tracked but
+/// deleted in the work tree are left out.
+fn tracked_files(root: &Path) -> Option<Vec<(String, u64)>> {
+    let out = Command::new("git")
+        .args(["ls-files", "-z"])
+        .current_dir(root)
+        .output()
+        .ok()?;
+    if !out.status.success() {
+        return None;
+    }
+    let files = out
+        .stdout
+        .split(|&b| b == 0)
+        .filter(|p| !p.is_empty())
+        .filter_map(|p| {
+            let path = String::from_utf8_lossy(p).into_owned();
+            let size = std::fs::metadata(root.join(&path)).ok()?.len();
+            Some((path, size))
+        })
+        .collect();
+    Some(files)
+}
+
+/// The files over `max` bytes, each as "path: size".
+fn too_large(files: &[(String, u64)], max: u64) -> Vec<String> {
+    files
+        .iter()
+        .filter(|(_, size)| *size > max)
+        .map(|(path, size)| format!("{path}: {size} bytes"))
+        .collect()
+}
+
+/// The keys of `[workspace.dependencies]` that no member manifest names
+/// with `workspace = true` (in `[dependencies]`, `[dev-dependencies]`,
+/// `[build-dependencies]`, or their `[target.'cfg'.*]` forms).
+fn unused_workspace_deps(workspace_manifest: &str, members: &[(String, String)]) -> Vec<String> {
+    let root: toml::Table = toml::from_str(workspace_manifest).expect("the root Cargo.toml parses");
+    let declared = root
+        .get("workspace")
+        .and_then(|w| w.get("dependencies"))
+        .and_then(toml::Value::as_table)
+        .cloned()
+        .unwrap_or_default();
+    let mut used = std::collections::BTreeSet::new();
+    for (path, text) in members {
+        let manifest: toml::Table =
+            toml::from_str(text).unwrap_or_else(|e| panic!("{path} does not parse: {e}"));
+        let mut tables: Vec<&toml::Value> = Vec::new();
+        let sections = ["dependencies", "dev-dependencies", "build-dependencies"];
+        tables.extend(sections.iter().filter_map(|s| manifest.get(*s)));
+        if let Some(targets) = manifest.get("target").and_then(toml::Value::as_table) {
+            for t in targets.values() {
+                tables.extend(sections.iter().filter_map(|s| t.get(*s)));
+            }
+        }
+        for table in tables.iter().filter_map(|t| t.as_table()) {
+            for (name, spec) in table {
+                if spec.get("workspace").and_then(toml::Value::as_bool) == Some(true) {
+                    used.insert(name.clone());
+                }
+            }
+        }
+    }
+    declared
+        .keys()
+        .filter(|k| !used.contains(*k))
+        .cloned()
+        .collect()
+}
+
+#[test]
+fn no_tracked_file_is_over_500_kb() {
+    let Some(files) = tracked_files(&root()) else {
+        eprintln!("skipped: `git ls-files` does not run here (no git, or not a checkout)");
+        return;
+    };
+    assert!(
+        files.iter().any(|(p, _)| p == "Cargo.toml"),
+        "git ls-files did not list Cargo.toml: is the root right?"
+    );
+    let large = too_large(&files, MAX_TRACKED_BYTES);
+    assert!(
+        large.is_empty(),
+        "tracked files over {MAX_TRACKED_BYTES} bytes (build outputs belong in target/, \
+         data that a command makes is made by it; `git rm --cached` them):\n  {}",
+        large.join("\n  ")
+    );
+}
+
+#[test]
+fn every_workspace_dependency_is_used() {
+    let members: Vec<(String, String)> = workspace()
+        .iter()
+        .map(|p| {
+            let manifest = p.dir.join("Cargo.toml");
+            (common::rel(&manifest), read(&manifest))
+        })
+        .collect();
+    assert!(members.len() >= 10, "only {} members found", members.len());
+    let unused = unused_workspace_deps(&read(&root().join("Cargo.toml")), &members);
+    assert!(
+        unused.is_empty(),
+        "[workspace.dependencies] in Cargo.toml declares what no member uses \
+         (`name.workspace = true`): remove {unused:?}"
+    );
+}
+
+/// The checks catch a planted violation: a file one byte over the bound and
+/// a declared dependency that only a non-workspace entry names.
+#[test]
+fn the_checks_see_a_planted_violation() {
+    let files = [
+        ("small.txt".to_string(), MAX_TRACKED_BYTES),
+        ("big.whl".to_string(), MAX_TRACKED_BYTES + 1),
+    ];
+    assert_eq!(
+        too_large(&files, MAX_TRACKED_BYTES),
+        ["big.whl: 500001 bytes"]
+    );
+    let ws = r#"
+        [workspace]
+        members = ["a", "b"]
+        [workspace.dependencies]
+        rand = "0.10"
+        rand_distr = "0.6"
+        serde = "1"
+        cc = "1"
+    "#;
+    let members = [
+        (
+            "a/Cargo.toml".to_string(),
+            "[dependencies]\nrand.workspace = true\nrand_distr = \"0.6\"\n\
+             [target.'cfg(unix)'.build-dependencies]\ncc = { workspace = true }\n"
+                .to_string(),
+        ),
+        (
+            "b/Cargo.toml".to_string(),
+            "[dev-dependencies]\nserde = { workspace = true, features = [\"derive\"] }\n"
+                .to_string(),
+        ),
+    ];
+    assert_eq!(unused_workspace_deps(ws, &members), ["rand_distr"]);
+}
