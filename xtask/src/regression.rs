@@ -5,7 +5,9 @@
 //! `net_paper.misclassification`), its recorded value and a tolerance: the
 //! check fails when the measured value exceeds `value + tolerance`. Each
 //! `[[count]]` entry names a key and a maximum (`max = 0` for the
-//! analytical soundness violations). A rate that falls below
+//! analytical soundness violations); each `[[floor]]` a key, its recorded
+//! value and the fall it may take (the analytical method's single
+//! answers). A `[[rate]]` that falls below
 //! `value - tolerance` passes with a note to update the file.
 
 use crate::harness::Progress;
@@ -46,6 +48,20 @@ pub struct CountBound {
     pub max: u64,
 }
 
+/// A rate that must not fall (e.g. the analytical method's single
+/// answers: an estimator that answered every state would be sound and
+/// useless, and must fail).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FloorBound {
+    /// Dotted key in `results.json`.
+    pub key: String,
+    /// Recorded value (fraction).
+    pub value: f64,
+    /// Allowed fall below it.
+    pub tolerance: f64,
+}
+
 /// `data/regression.toml`.
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -58,6 +74,9 @@ pub struct Bounds {
     /// Counts that must stay at or under a maximum.
     #[serde(default)]
     pub count: Vec<CountBound>,
+    /// Rates that must not fall.
+    #[serde(default)]
+    pub floor: Vec<FloorBound>,
 }
 
 /// The outcome of one check.
@@ -139,6 +158,30 @@ pub fn check(json: &serde_json::Value, bounds: &Bounds) -> Vec<Check> {
                 bound,
                 failure: (v > bound)
                     .then(|| format!("{} = {v} exceeds its bound {}", c.key, c.max)),
+                note: None,
+            },
+        });
+    }
+    for f in &bounds.floor {
+        let bound = f.value - f.tolerance;
+        out.push(match lookup(json, &f.key) {
+            None => Check {
+                key: f.key.clone(),
+                value: f64::NAN,
+                bound,
+                failure: Some(format!("{} is not a number in results.json", f.key)),
+                note: None,
+            },
+            Some(v) => Check {
+                key: f.key.clone(),
+                value: v,
+                bound,
+                failure: (v < bound).then(|| {
+                    format!(
+                        "{} = {v:.4} fell below its floor {bound:.4} (recorded {:.4} - tolerance {:.4})",
+                        f.key, f.value, f.tolerance
+                    )
+                }),
                 note: None,
             },
         });
@@ -257,6 +300,25 @@ mod tests {
         );
         let c = check(&serde_json::json!({}), &bounds());
         assert!(c.iter().all(|c| c.failure.is_some()));
+    }
+
+    #[test]
+    fn an_estimator_that_answers_every_state_fails_its_floor() {
+        let b: Bounds = toml::from_str(
+            "seed = 1\n[[floor]]\nkey = \"shipped_tasks.peg.analytic_unambiguous\"\nvalue = 0.066\ntolerance = 0.02\n",
+        )
+        .unwrap();
+        let at = |u: f64| serde_json::json!({"shipped_tasks": [{"name": "peg", "analytic_unambiguous": u}]});
+        assert!(check(&at(0.07), &b)[0].failure.is_none());
+        let none = check(&at(0.0), &b);
+        assert!(
+            none[0]
+                .failure
+                .as_deref()
+                .unwrap()
+                .contains("fell below its floor"),
+            "{none:?}"
+        );
     }
 
     #[test]
