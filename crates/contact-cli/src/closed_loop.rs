@@ -4,7 +4,7 @@
 
 use crate::common::{self, CliError, load_task};
 use crate::estimate::{Method, load_net};
-use crate::track::{FilterArgs, build_filter};
+use crate::track::{FilterArgs, FilterOptions, build_filter};
 use contact_domains::AnalyticEstimator;
 use contact_eval::HybridEstimator;
 use contact_eval::closed_loop::{Decider, Ending, Insertion, LoopSummary, insert_recorded};
@@ -67,19 +67,9 @@ pub struct Args {
     /// Model file of the net (net, hybrid, filter).
     #[arg(long, value_name = "FILE")]
     pub model: Option<PathBuf>,
-    /// Labelled trajectory files to learn the filter's transitions from.
-    #[arg(long, value_name = "TRAJ.csv")]
-    pub learn: Vec<PathBuf>,
-    /// Mean dwell time of a state, ms (the filter's transitions without
-    /// --learn).
-    #[arg(long, value_name = "MS", default_value_t = 200.0)]
-    pub dwell_ms: f64,
-    /// Temperature of the filter's net posterior.
-    #[arg(long, value_name = "T", default_value_t = 1.0)]
-    pub temperature: f64,
-    /// Fit the filter's temperature on this labelled file instead.
-    #[arg(long, value_name = "FILE")]
-    pub calibrate: Option<PathBuf>,
+    /// How the filter is built (`--decider filter`).
+    #[command(flatten)]
+    pub filter: FilterOptions,
     /// Number of insertions.
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=1_000_000))]
     pub count: u64,
@@ -179,10 +169,7 @@ pub fn run(a: &Args) -> Result<ExitCode, CliError> {
                 &task,
                 &FilterArgs {
                     model,
-                    learn: &a.learn,
-                    dwell_ms: a.dwell_ms,
-                    temperature: a.temperature,
-                    calibrate: a.calibrate.as_deref(),
+                    options: &a.filter,
                     mask_task: Some(&bounded),
                 },
             )?;

@@ -41,18 +41,9 @@ pub struct Args {
     /// Samples to track; standard input when absent or `-`.
     #[arg(long, value_name = "FILE")]
     pub input: Option<PathBuf>,
-    /// Labelled trajectory files to learn the transitions from.
-    #[arg(long, value_name = "TRAJ.csv")]
-    pub learn: Vec<PathBuf>,
-    /// Mean dwell time of a state, ms (transitions without --learn).
-    #[arg(long, value_name = "MS", default_value_t = 200.0)]
-    pub dwell_ms: f64,
-    /// Temperature of the net's posterior.
-    #[arg(long, value_name = "T", default_value_t = 1.0)]
-    pub temperature: f64,
-    /// Fit the temperature on this labelled file instead.
-    #[arg(long, value_name = "FILE")]
-    pub calibrate: Option<PathBuf>,
+    /// How the filter is built.
+    #[command(flatten)]
+    pub filter: FilterOptions,
     /// Motions file whose unbalanced-wrench bounds the analytical mask
     /// allows (`docs/physics.md`).
     #[arg(long, value_name = "FILE")]
@@ -109,19 +100,29 @@ fn learn(task: &Task, files: &[PathBuf]) -> Result<Transitions, CliError> {
     Ok(Transitions::learn(task.states(), &labelled, 200.0, 20.0))
 }
 
-/// How the filter is built: the parts of `contact track`'s arguments that
-/// `contact loop` shares.
+/// The filter's options, shared by `contact track` and `contact loop`.
+#[derive(clap::Args, Debug)]
+pub struct FilterOptions {
+    /// Labelled trajectory files to learn the transitions from.
+    #[arg(long, value_name = "TRAJ.csv")]
+    pub learn: Vec<PathBuf>,
+    /// Mean dwell time of a state, ms (transitions without --learn).
+    #[arg(long, value_name = "MS", default_value_t = 200.0)]
+    pub dwell_ms: f64,
+    /// Temperature of the net's posterior.
+    #[arg(long, value_name = "T", default_value_t = 1.0)]
+    pub temperature: f64,
+    /// Fit the temperature on this labelled file instead.
+    #[arg(long, value_name = "FILE")]
+    pub calibrate: Option<PathBuf>,
+}
+
+/// How the filter is built.
 pub struct FilterArgs<'a> {
     /// Model file of a modern-preset net.
     pub model: &'a Path,
-    /// Labelled trajectory files to learn the transitions from.
-    pub learn: &'a [PathBuf],
-    /// Mean dwell time, ms, without `learn`.
-    pub dwell_ms: f64,
-    /// Temperature, without `calibrate`.
-    pub temperature: f64,
-    /// Labelled file to fit the temperature on.
-    pub calibrate: Option<&'a Path>,
+    /// The command line's options.
+    pub options: &'a FilterOptions,
     /// The task the analytical mask is built from (`None`: no mask).
     pub mask_task: Option<&'a Task>,
 }
@@ -132,6 +133,7 @@ pub type Filter = HmmFilter<NetEstimator, AnalyticEstimator>;
 /// Build the filter from its files (`contact track`, `contact loop`).
 pub fn build_filter(task: &Task, a: &FilterArgs) -> Result<Filter, CliError> {
     let n = task.states().len();
+    let o = a.options;
     let bytes = std::fs::read(a.model).map_err(|source| CliError::Read {
         path: a.model.to_path_buf(),
         source,
@@ -147,13 +149,13 @@ pub fn build_filter(task: &Task, a: &FilterArgs) -> Result<Filter, CliError> {
     }
     let net = NetEstimator::new(model, task)
         .map_err(|e| CliError::Method(format!("{}: {e}", a.model.display())))?;
-    if !(a.dwell_ms.is_finite() && a.dwell_ms >= 1.0) {
+    if !(o.dwell_ms.is_finite() && o.dwell_ms >= 1.0) {
         return Err(CliError::Method(format!(
             "--dwell-ms {} : a mean dwell of at least 1 ms is required",
-            a.dwell_ms
+            o.dwell_ms
         )));
     }
-    let temperature = match a.calibrate {
+    let temperature = match o.calibrate.as_deref() {
         Some(p) => {
             let samples = contact_sim::format::read_labelled_skipping(open(p)?, task)
                 .map_err(format_err(p))?
@@ -161,18 +163,18 @@ pub fn build_filter(task: &Task, a: &FilterArgs) -> Result<Filter, CliError> {
             calibrate::fit_temperature(&net, &samples, n)
                 .map_err(|e| CliError::Method(format!("{}: {e}", p.display())))?
         }
-        None if a.temperature.is_finite() && a.temperature > 0.0 => a.temperature,
+        None if o.temperature.is_finite() && o.temperature > 0.0 => o.temperature,
         None => {
             return Err(CliError::Method(format!(
                 "--temperature {}: a positive number is required",
-                a.temperature
+                o.temperature
             )));
         }
     };
-    let trans = if a.learn.is_empty() {
-        Transitions::from_dwell(task.states(), a.dwell_ms)
+    let trans = if o.learn.is_empty() {
+        Transitions::from_dwell(task.states(), o.dwell_ms)
     } else {
-        learn(task, a.learn)?
+        learn(task, &o.learn)?
     };
     let mask = a.mask_task.map(AnalyticEstimator::new);
     let obs = Observer::new(net, mask, temperature, vec![1.0 / n as f64; n]);
@@ -193,10 +195,7 @@ pub fn run(a: &Args) -> Result<ExitCode, CliError> {
         &task,
         &FilterArgs {
             model: &a.model,
-            learn: &a.learn,
-            dwell_ms: a.dwell_ms,
-            temperature: a.temperature,
-            calibrate: a.calibrate.as_deref(),
+            options: &a.filter,
             mask_task: (!a.no_mask).then_some(&mask_task),
         },
     )?;
