@@ -46,7 +46,8 @@ millisecond the decider sees the last step's sensed sample and command; the plan
 its decision is what the robot does next (with no decision, the last command goes on).
 
 Writes into --out: insertions.csv (insertion, ending: success, force_limit, contact_lost or \
-jammed, time_to_goal in s, peak_force in N, last_state), summary.json (the counts, as the \
+jammed, time_to_goal in s, peak_force in N, last_state, recoveries: how often the plan's \
+guarded move `[plan.stall]` ran its recovery), summary.json (the counts, as the \
 report's closed-loop table), and with --trajectories trajectories.csv (every step, the columns \
 of `contact motions`, strategy `plan`). Existing files are never replaced unless --force is \
 given. Exit status 0 when every insertion succeeded, 1 when some did not, 2 when the command \
@@ -183,15 +184,16 @@ pub fn run(a: &Args) -> Result<ExitCode, CliError> {
         path: a.out.clone(),
         source,
     })?;
-    let mut csv = String::from("insertion,ending,time_to_goal,peak_force,last_state\n");
+    let mut csv = String::from("insertion,ending,time_to_goal,peak_force,last_state,recoveries\n");
     for (k, i) in insertions.iter().enumerate() {
         let _ = writeln!(
             csv,
-            "{k},{},{},{},{}",
+            "{k},{},{},{},{},{}",
             ending_name(i.ending),
             i.time_to_goal.map(|t| t.to_string()).unwrap_or_default(),
             i.peak_force,
-            i.last_state.map(|s| s.to_string()).unwrap_or_default()
+            i.last_state.map(|s| s.to_string()).unwrap_or_default(),
+            i.recoveries
         );
     }
     files::write_atomic(&out_files[0], a.force, csv.as_bytes())?;
@@ -209,7 +211,7 @@ pub fn run(a: &Args) -> Result<ExitCode, CliError> {
         files::write_atomic(&out_files[2], a.force, &bytes)?;
     }
     let line = format!(
-        "{} insertions of task {} with the {:?} deciding (seed {}): {} succeeded ({:.1}%), {} hit the force limit, {} lost contact, {} jammed{}; mean time to the goal {:.3} s, mean peak force {:.1} N; wrote {}",
+        "{} insertions of task {} with the {:?} deciding (seed {}): {} succeeded ({:.1}%), {} hit the force limit, {} lost contact, {} jammed{}; {} recoveries; mean time to the goal {:.3} s, mean peak force {:.1} N; wrote {}",
         summary.insertions,
         task.name(),
         a.decider,
@@ -235,6 +237,7 @@ pub fn run(a: &Args) -> Result<ExitCode, CliError> {
                     .join(", ")
             )
         },
+        summary.recoveries,
         summary.mean_time_to_goal,
         summary.mean_peak_force,
         a.out.display()

@@ -60,7 +60,7 @@ fn the_oracle_seats_the_peg_and_the_files_are_seeded() {
     let lines: Vec<&str> = rows.lines().collect();
     assert_eq!(
         lines[0],
-        "insertion,ending,time_to_goal,peak_force,last_state"
+        "insertion,ending,time_to_goal,peak_force,last_state,recoveries"
     );
     assert_eq!(lines.len(), 13);
     // the plan seats the peg from its start errors (the old plan with the

@@ -4,6 +4,10 @@
 //! the tracker sees the last step's sensed sample and command and picks the
 //! next command.
 //!
+//! When the plan has a guarded move (`plan.stall`), a part that makes no
+//! progress outside a decided goal state gets the plan's recovery command
+//! for its duration ([`StallWatch`]).
+//!
 //! Success: the true state is a goal state for the plan's `hold` within its
 //! `time_limit`. Failures: a sensed force above `force_limit` (aborted at
 //! once), or at the time limit the part in free space (contact lost) or in
@@ -11,7 +15,7 @@
 
 use contact_model::{StateIndex, States, Task};
 use contact_physics::episode::{Control, draw_segment, drive, setup};
-use contact_physics::motions::{Plan, Segment};
+use contact_physics::motions::{Plan, STALL_BLOCK_MS, Segment, Stall};
 use contact_physics::{Episode, EpisodeError, Motions};
 use contact_track::Tracker;
 use rand::Rng;
@@ -41,6 +45,9 @@ pub struct Insertion {
     pub peak_force: f64,
     /// The true state of the last step (its number), if it had one.
     pub last_state: Option<u32>,
+    /// How many times the plan's recovery ran (stalls).
+    #[serde(default)]
+    pub recoveries: usize,
 }
 
 /// Who decides the state in the loop.
@@ -95,6 +102,14 @@ pub fn insert_recorded(
     let mut success_at: Option<usize> = None;
     let mut peak: f64 = 0.0;
     let mut aborted = false;
+    let recovery = plan
+        .stall
+        .as_ref()
+        .map(|st| draw_segment(rng, &st.recovery));
+    let mut watch = plan.stall.as_ref().map(StallWatch::new);
+    let mut recovering = 0usize;
+    let mut recoveries = 0usize;
+    let mut decision: Option<StateIndex> = None;
     if let Decider::Tracker(t) = &mut decider {
         t.reset();
     }
@@ -122,14 +137,30 @@ pub fn insert_recorded(
                 } else {
                     held = 0;
                 }
-                let decision = match &mut decider {
+                let decided = match &mut decider {
                     Decider::Oracle => s.state,
                     Decider::Tracker(tr) => tr
                         .step(&s.sensed, Some(&s.command), &mut post)
                         .ok()
                         .flatten(),
                 };
-                if let Some(c) = decision.and_then(|d| by_state[d.0]) {
+                decision = decided.or(decision);
+                let at_goal = decision.is_some_and(|d| goal.contains(&d));
+                if let (Some(w), Some(r)) = (&mut watch, &recovery) {
+                    if recovering > 0 {
+                        recovering -= 1;
+                        if recovering == 0 {
+                            w.restart();
+                        } else {
+                            return Some(*r);
+                        }
+                    } else if w.stalled(s.sensed.x, s.sensed.y) && !at_goal {
+                        recoveries += 1;
+                        recovering = r.steps;
+                        return Some(*r);
+                    }
+                }
+                if let Some(c) = decided.and_then(|d| by_state[d.0]) {
                     current = c;
                 }
             }
@@ -153,6 +184,7 @@ pub fn insert_recorded(
             .last()
             .and_then(|s| s.state)
             .map(|i| states.get(i).number),
+        recoveries,
     };
     Ok((
         insertion,
@@ -162,6 +194,73 @@ pub fn insert_recorded(
             steps,
         },
     ))
+}
+
+/// The guarded move's watch over one insertion: the sensed reference point
+/// averaged over blocks of [`STALL_BLOCK_MS`] steps, and the block mean
+/// where the last progress was seen.
+#[derive(Clone, Debug)]
+pub struct StallWatch {
+    after_ms: usize,
+    distance: f64,
+    sum: (f64, f64),
+    in_block: usize,
+    anchor: Option<(f64, f64)>,
+    since_ms: usize,
+}
+
+impl StallWatch {
+    /// A watch for `stall`.
+    pub fn new(stall: &Stall) -> StallWatch {
+        StallWatch {
+            after_ms: (stall.after * 1000.0).round() as usize,
+            distance: stall.distance,
+            sum: (0.0, 0.0),
+            in_block: 0,
+            anchor: None,
+            since_ms: 0,
+        }
+    }
+
+    /// Forget the progress seen (after a recovery).
+    pub fn restart(&mut self) {
+        self.sum = (0.0, 0.0);
+        self.in_block = 0;
+        self.anchor = None;
+        self.since_ms = 0;
+    }
+
+    /// Add one step's sensed reference point (mm); true when it has stayed
+    /// within the distance of the anchor for the stall's time (then the
+    /// watch restarts).
+    pub fn stalled(&mut self, x: f64, y: f64) -> bool {
+        self.sum.0 += x;
+        self.sum.1 += y;
+        self.in_block += 1;
+        self.since_ms += 1;
+        if self.in_block < STALL_BLOCK_MS {
+            return false;
+        }
+        let k = self.in_block as f64;
+        let mean = (self.sum.0 / k, self.sum.1 / k);
+        self.sum = (0.0, 0.0);
+        self.in_block = 0;
+        match self.anchor {
+            Some(a)
+                if ((mean.0 - a.0).powi(2) + (mean.1 - a.1).powi(2)).sqrt() <= self.distance =>
+            {
+                if self.since_ms >= self.after_ms {
+                    self.restart();
+                    return true;
+                }
+            }
+            _ => {
+                self.anchor = Some(mean);
+                self.since_ms = 0;
+            }
+        }
+        false
+    }
 }
 
 /// Insertions of one decider, summed.
@@ -185,6 +284,9 @@ pub struct LoopSummary {
     pub jammed: usize,
     /// The jams by the state they ended in: `(state number, count)`.
     pub jammed_in: Vec<(u32, usize)>,
+    /// Recoveries of the plan's guarded move, over all insertions.
+    #[serde(default)]
+    pub recoveries: usize,
 }
 
 impl LoopSummary {
@@ -216,6 +318,7 @@ impl LoopSummary {
                 }
                 m.into_iter().collect()
             },
+            recoveries: runs.iter().map(|r| r.recoveries).sum(),
         }
     }
 }
@@ -289,6 +392,51 @@ mod tests {
             Task::from_toml_str(&std::fs::read_to_string(&t).unwrap(), &t).unwrap(),
             Motions::from_toml_str(&std::fs::read_to_string(&m).unwrap(), &m).unwrap(),
         )
+    }
+
+    fn watch(after: f64, distance: f64) -> StallWatch {
+        let (_, motions) = task_and_plan();
+        let recovery = motions.plan.unwrap().stall.unwrap().recovery;
+        StallWatch::new(&Stall {
+            after,
+            distance,
+            recovery,
+        })
+    }
+
+    #[test]
+    fn a_still_part_stalls_after_the_time_and_not_before() {
+        let mut w = watch(0.5, 0.1);
+        // still but for the positioning noise (0.1 mm each way, alternating)
+        let fired: Vec<usize> = (0..1200)
+            .filter(|&t| {
+                let e = if t % 2 == 0 { 0.1 } else { -0.1 };
+                w.stalled(3.0 + e, -20.0 - e)
+            })
+            .collect();
+        // the first block sets the anchor at 10 ms; 500 ms of blocks within
+        // 0.1 mm of it stall at 510 ms, then the watch starts over
+        assert_eq!(fired, vec![509, 1019]);
+    }
+
+    #[test]
+    fn a_part_that_moves_never_stalls() {
+        // 0.3 mm/s is 0.15 mm in 0.5 s: progress, however slow
+        let mut w = watch(0.5, 0.1);
+        assert!(!(0..5000).any(|t| w.stalled(0.0, -0.0003 * t as f64)));
+        // and back and forth by more than the distance
+        let mut w = watch(0.5, 0.1);
+        assert!(!(0..5000).any(|t| w.stalled(if (t / 200) % 2 == 0 { 0.0 } else { 0.3 }, 0.0)));
+    }
+
+    #[test]
+    fn a_restart_forgets_the_anchor() {
+        let mut w = watch(0.05, 0.1);
+        assert!(!(0..50).any(|_| w.stalled(1.0, 1.0)));
+        w.restart();
+        // 10 ms to anchor, 50 ms more to stall
+        let first = (0..200).find(|_| w.stalled(1.0, 1.0));
+        assert_eq!(first, Some(59));
     }
 
     #[test]

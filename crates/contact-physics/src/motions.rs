@@ -57,6 +57,17 @@ struct PlanSpec {
     region: Option<PlanRegionSpec>,
     #[serde(rename = "state")]
     states: Vec<PlanStateSpec>,
+    #[serde(default)]
+    stall: Option<StallSpec>,
+}
+
+/// The plan's guarded move: when the part makes no progress, a recovery.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct StallSpec {
+    after: f64,
+    distance: f64,
+    recovery: SegmentSpec,
 }
 
 /// Where the closed loop's insertions start: the part's reference point
@@ -194,7 +205,32 @@ pub struct Plan {
     pub region: Option<StartRegion>,
     /// The command of each state number.
     pub states: Vec<(u32, Segment)>,
+    /// What to do when the part makes no progress (`None`: go on).
+    pub stall: Option<Stall>,
 }
+
+/// The plan's guarded move with a recovery, as a robot programmer writes
+/// it: when the sensed reference point (averaged over blocks of
+/// [`STALL_BLOCK_MS`]) has stayed within `distance` of where it was for
+/// `after` while the decided state is not a goal state, the robot runs
+/// `recovery` for its duration, then the plan goes on from the decided
+/// state. It needs no estimate: a part perched on a corner, or held by a
+/// command the wrong state gave, gets moving again.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Stall {
+    /// How long without progress makes a stall, s.
+    pub after: f64,
+    /// Progress: the averaged sensed reference point moving this far, mm.
+    pub distance: f64,
+    /// The command while recovering, with its duration.
+    pub recovery: Segment,
+}
+
+/// The blocks (ms) over which [`Stall`] averages the sensed reference
+/// point: enough to take the positioning noise below a hundredth of a
+/// millimetre on the shipped tasks (0.1 mm uniform per step gives 0.018 mm
+/// over 10 steps), short beside any stall worth a recovery.
+pub const STALL_BLOCK_MS: usize = 10;
 
 /// The start poses of the closed loop's insertions: the part's reference
 /// point within `x` and `y` (world frame, mm) and its orientation within
@@ -599,6 +635,14 @@ impl Motions {
                         ))
                     })
                     .collect::<Result<_, MotionsError>>()?,
+                stall: match &p.stall {
+                    None => None,
+                    Some(st) => Some(Stall {
+                        after: c.positive("plan.stall.after", st.after, 60.0, "s")?,
+                        distance: c.positive("plan.stall.distance", st.distance, 1e3, "mm")?,
+                        recovery: segment(&c, "plan.stall.recovery", &st.recovery)?,
+                    }),
+                },
             }),
         };
         Ok(Motions {

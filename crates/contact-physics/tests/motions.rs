@@ -133,6 +133,26 @@ fn bad_motions_files_name_the_key() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("surprise"), "{e}");
+    // the guarded move's keys
+    let peg = data("motions/peg-in-hole.toml");
+    let m = Motions::from_toml_str(&peg, "p.toml").unwrap();
+    let stall = m.plan.unwrap().stall.unwrap();
+    assert_eq!((stall.after, stall.distance), (0.5, 0.1));
+    for (from, to, key) in [
+        ("after = 0.5 ", "after = 0.0 ", "plan.stall.after"),
+        ("distance = 0.1 ", "distance = -1.0 ", "plan.stall.distance"),
+        (
+            "duration = [0.1, 0.1]\nvelocity = [[0.0, 0.0], [5.0, 5.0]]",
+            "duration = [0.0, 0.1]\nvelocity = [[0.0, 0.0], [5.0, 5.0]]",
+            "plan.stall.recovery.duration",
+        ),
+    ] {
+        assert!(peg.contains(from), "{from}");
+        match Motions::from_toml_str(&peg.replace(from, to), "p.toml") {
+            Err(MotionsError::Invalid { key: k, .. }) => assert_eq!(k, key),
+            other => panic!("{key}: {other:?}"),
+        }
+    }
     let (task, m) = block_corner();
     let other = Task::from_toml_str(&data("tasks/peg-in-hole.toml"), "peg.toml").unwrap();
     assert!(contact_physics::check_task(&task, &m, "m").is_ok());
