@@ -10,6 +10,7 @@ mod closed_loop;
 mod common;
 mod domains;
 mod estimate;
+mod init;
 mod motions;
 mod simulate;
 mod track;
@@ -51,6 +52,10 @@ enum Command {
     /// plan steered by a decider's state; writes each outcome and
     /// trajectory.
     Loop(closed_loop::Args),
+    /// Write a commented task file and motions file (with a closed loop's
+    /// plan) from a shipped task into a folder: the start of a lab's own
+    /// task.
+    Init(init::Args),
 }
 
 fn main() -> ExitCode {
@@ -67,6 +72,7 @@ fn main() -> ExitCode {
         Command::Motions(a) => motions::run(&a),
         Command::Track(a) => track::run(&a),
         Command::Loop(a) => closed_loop::run(&a),
+        Command::Init(a) => init::run(&a),
     };
     match result {
         Ok(code) => code,

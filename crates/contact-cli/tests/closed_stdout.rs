@@ -99,16 +99,17 @@ fn every_subcommand_fails_cleanly_on_a_closed_standard_output() {
     ok(&[&["motions"], &mot[..], &["--seed", "1", "--out", traj]].concat());
 
     let out = |name: &str| p(name).to_str().expect("utf-8 path").to_string();
-    let (s2, n2, fig, atlas, t2, lp) = (
+    let (s2, n2, fig, atlas, t2, lp, lab) = (
         out("s2.csv"),
         out("n2.model"),
         out("fig"),
         out("atlas"),
         out("t2.csv"),
         out("loop"),
+        out("lab"),
     );
     let est = ["--method", "analytic", "--input", samples];
-    let runs: [(&str, Vec<&str>); 11] = [
+    let runs: [(&str, Vec<&str>); 12] = [
         ("--help", vec!["--help"]),
         ("--version", vec!["--version"]),
         ("simulate --help", vec!["simulate", "--help"]),
@@ -145,6 +146,7 @@ fn every_subcommand_fails_cleanly_on_a_closed_standard_output() {
             ]
             .concat(),
         ),
+        ("init", vec!["init", "--template", "corner", "--out", &lab]),
     ];
     let faults: Vec<String> = runs
         .iter()
