@@ -1,0 +1,248 @@
+//! Every key of every shipped task file (`data/tasks/`) and motions file
+//! (`data/motions/`) is in the reference (`docs/reference.md`, issue 24):
+//! each file is parsed as TOML and flattened to dotted key paths
+//! (`obstacle[].names` for a key of an array of tables), and each path must
+//! be the first cell of a row of the reference's part for its kind of file.
+//!
+//! The checks are plain functions over text, so the last test plants an
+//! undocumented key and drops a documented one and sees both caught.
+
+mod common;
+
+use std::collections::BTreeSet;
+use std::path::Path;
+
+/// The tables whose keys are a segment's: the reference writes them once,
+/// as `<segment>.key`.
+const SEGMENT_TABLES: [&str; 3] = ["strategy[].segment[]", "plan.start", "plan.state[]"];
+/// How the reference writes a segment's keys.
+const SEGMENT: &str = "<segment>";
+
+/// Which part of the reference a heading opens.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Kind {
+    Task,
+    Motions,
+}
+
+/// The keys the reference documents for `kind`: every backquoted key in
+/// the first cell of a table row under its `## ` heading.
+fn documented(reference: &str, kind: Kind) -> BTreeSet<String> {
+    let mut current = None;
+    let mut keys = BTreeSet::new();
+    for line in reference.lines() {
+        if let Some(h) = line.strip_prefix("## ") {
+            current = match h.trim() {
+                "Task files" => Some(Kind::Task),
+                "Motions files" => Some(Kind::Motions),
+                _ => None,
+            };
+            continue;
+        }
+        if current != Some(kind) || !line.starts_with('|') || line.starts_with("|---") {
+            continue;
+        }
+        let first = line.split('|').nth(1).unwrap_or("");
+        for (i, span) in first.split('`').enumerate() {
+            let key_like = !span.is_empty()
+                && span
+                    .chars()
+                    .all(|c| c.is_ascii_alphanumeric() || "_.[]<>".contains(c));
+            if i % 2 == 1 && key_like {
+                keys.insert(span.to_string());
+            }
+        }
+    }
+    keys
+}
+
+/// Every key path of a TOML document: tables are walked, an array whose
+/// items are all tables adds `[]` and is walked through each item, anything
+/// else is a leaf.
+fn key_paths(text: &str) -> Result<BTreeSet<String>, String> {
+    fn walk(t: &toml::Table, prefix: &str, out: &mut BTreeSet<String>) {
+        for (k, v) in t {
+            let path = if prefix.is_empty() {
+                k.clone()
+            } else {
+                format!("{prefix}.{k}")
+            };
+            match v {
+                toml::Value::Table(sub) => walk(sub, &path, out),
+                toml::Value::Array(items)
+                    if !items.is_empty() && items.iter().all(toml::Value::is_table) =>
+                {
+                    for item in items {
+                        if let toml::Value::Table(sub) = item {
+                            walk(sub, &format!("{path}[]"), out);
+                        }
+                    }
+                }
+                _ => {
+                    out.insert(path);
+                }
+            }
+        }
+    }
+    let table: toml::Table = toml::from_str(text).map_err(|e| e.to_string())?;
+    let mut out = BTreeSet::new();
+    walk(&table, "", &mut out);
+    Ok(out)
+}
+
+/// Whether the reference's `keys` document `path` (a segment's key under
+/// any of [`SEGMENT_TABLES`] by its `<segment>.key` row).
+fn is_documented(path: &str, keys: &BTreeSet<String>) -> bool {
+    keys.contains(path)
+        || SEGMENT_TABLES.iter().any(|t| {
+            path.strip_prefix(t)
+                .and_then(|rest| rest.strip_prefix('.'))
+                .is_some_and(|rest| keys.contains(&format!("{SEGMENT}.{rest}")))
+        })
+}
+
+/// The keys of the file `name` (text `text`, of `kind`) that `reference`
+/// lacks, each as "name: `key`".
+fn undocumented(name: &str, text: &str, kind: Kind, reference: &str) -> Vec<String> {
+    let keys = documented(reference, kind);
+    match key_paths(text) {
+        Ok(paths) => paths
+            .iter()
+            .filter(|p| !is_documented(p, &keys))
+            .map(|p| format!("{name}: `{p}`"))
+            .collect(),
+        Err(e) => vec![format!("{name}: not TOML: {e}")],
+    }
+}
+
+/// The `.toml` files of `dir`, sorted, as (path relative to the root, text).
+fn toml_files(dir: &Path) -> Vec<(String, String)> {
+    let mut files: Vec<_> = std::fs::read_dir(dir)
+        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
+        .map(|e| e.expect("a directory entry").path())
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    files.sort();
+    files
+        .iter()
+        .map(|p| {
+            let text =
+                std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+            (common::rel(p), text)
+        })
+        .collect()
+}
+
+fn reference() -> String {
+    std::fs::read_to_string(common::root().join("docs/reference.md"))
+        .expect("docs/reference.md reads")
+}
+
+#[test]
+fn every_key_of_every_shipped_task_and_motions_file_is_in_the_reference() {
+    let reference = reference();
+    let root = common::root();
+    let mut missing = Vec::new();
+    let mut files = 0;
+    for (dir, kind) in [("data/tasks", Kind::Task), ("data/motions", Kind::Motions)] {
+        let found = toml_files(&root.join(dir));
+        assert!(!found.is_empty(), "no .toml file in {dir}");
+        for (name, text) in &found {
+            files += 1;
+            missing.extend(undocumented(name, text, kind, &reference));
+        }
+    }
+    assert!(files >= 7, "only {files} shipped files read");
+    assert!(
+        missing.is_empty(),
+        "keys of shipped files missing from docs/reference.md (add a row whose first cell is the key):\n{}",
+        missing.join("\n")
+    );
+}
+
+#[test]
+fn the_reference_names_every_table_a_segment_stands_for() {
+    let reference = reference();
+    for t in SEGMENT_TABLES {
+        assert!(
+            reference.contains(&format!("`{t}`")),
+            "docs/reference.md does not say that `{t}` is a segment"
+        );
+    }
+}
+
+/// The check catches a planted key, a dropped row, and keys of repeated
+/// tables and of segments, on the shipped files' text.
+#[test]
+fn the_check_sees_an_undocumented_key_and_a_dropped_row() {
+    let root = common::root();
+    let reference = reference();
+    let read = |p: &str| std::fs::read_to_string(root.join(p)).expect("reads");
+    let task = read("data/tasks/block-corner.toml");
+    let motions = read("data/motions/block-corner.toml");
+    assert!(undocumented("t", &task, Kind::Task, &reference).is_empty());
+    assert!(undocumented("m", &motions, Kind::Motions, &reference).is_empty());
+
+    // planted: a key of a table, of an array of tables, of a segment
+    let task_planted = task.replacen(
+        "free_side = \"right\"",
+        "free_side = \"right\"\nbevel = 1.0",
+        1,
+    );
+    assert_eq!(
+        undocumented("t", &task_planted, Kind::Task, &reference),
+        ["t: `obstacle[].bevel`"]
+    );
+    let motions_planted = motions
+        .replacen("[robot]\n", "[robot]\nmystery_kg = 1.0\n", 1)
+        .replacen("hold = 0.1\n", "hold = 0.1\nlate = 2.0\n", 1)
+        .replacen("[plan.start]", "[plan.start]\nswing = [0.0, 1.0]", 1);
+    assert_eq!(
+        undocumented("m", &motions_planted, Kind::Motions, &reference),
+        [
+            "m: `plan.late`",
+            "m: `plan.start.swing`",
+            "m: `robot.mystery_kg`"
+        ]
+    );
+    // a task-file key is not documented by the motions part, nor back
+    assert!(!undocumented("m", &task, Kind::Motions, &reference).is_empty());
+    assert!(!undocumented("t", &motions, Kind::Task, &reference).is_empty());
+
+    // dropped: the rows of `uncertainty.slip`, `obstacle[].turn_about` and
+    // the segments' `comply`
+    let dropped: String = reference
+        .lines()
+        .filter(|l| {
+            !(l.starts_with("| `uncertainty.slip`")
+                || l.starts_with("| `obstacle[].turn_about`")
+                || l.starts_with("| `<segment>.comply`"))
+        })
+        .map(|l| format!("{l}\n"))
+        .collect();
+    assert_eq!(
+        undocumented("t", &task, Kind::Task, &dropped),
+        ["t: `obstacle[].turn_about`", "t: `uncertainty.slip`"]
+    );
+    let m = undocumented("m", &motions, Kind::Motions, &dropped);
+    for k in [
+        "m: `plan.start.comply`",
+        "m: `plan.state[].comply`",
+        "m: `strategy[].segment[].comply`",
+    ] {
+        assert!(m.iter().any(|x| x == k), "{k} not reported: {m:?}");
+    }
+}
+
+#[test]
+fn key_paths_mark_arrays_of_tables_and_keep_arrays_of_values_whole() {
+    let paths = key_paths(
+        "name = \"x\"\nv = [[0.0, 1.0]]\n[a]\nb = 1\n[a.c]\nd = [1, 2]\n[[e]]\nf = 1\n[[e.g]]\nh = true\n[[e]]\ni = 2\n",
+    )
+    .expect("TOML");
+    let want: BTreeSet<String> = ["name", "v", "a.b", "a.c.d", "e[].f", "e[].g[].h", "e[].i"]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    assert_eq!(paths, want);
+}
