@@ -195,7 +195,7 @@ fn the_check_sees_an_undocumented_key_and_a_dropped_row() {
     );
     let motions_planted = motions
         .replacen("[robot]\n", "[robot]\nmystery_kg = 1.0\n", 1)
-        .replacen("hold = 0.1\n", "hold = 0.1\nlate = 2.0\n", 1)
+        .replacen("force_limit = 60.0", "late = 2.0\nforce_limit = 60.0", 1)
         .replacen("[plan.start]", "[plan.start]\nswing = [0.0, 1.0]", 1);
     assert_eq!(
         undocumented("m", &motions_planted, Kind::Motions, &reference),
