@@ -3,9 +3,11 @@
 //! each file is parsed as TOML and flattened to dotted key paths
 //! (`obstacle[].names` for a key of an array of tables), and each path must
 //! be the first cell of a row of the reference's part for its kind of file.
+//! The other way round, every key the parsers accept (as their refusal of
+//! a planted unknown key lists them, table by table) is in it too.
 //!
-//! The checks are plain functions over text, so the last test plants an
-//! undocumented key and drops a documented one and sees both caught.
+//! The checks are plain functions over text, so tests plant an
+//! undocumented key and drop documented rows and see them caught.
 
 mod common;
 
@@ -245,4 +247,174 @@ fn key_paths_mark_arrays_of_tables_and_keep_arrays_of_values_whole() {
         .map(|s| s.to_string())
         .collect();
     assert_eq!(paths, want);
+}
+
+/// The keys the parser accepts in the table at `table` (a path as the
+/// reference writes them, `plan.state[]`: the first table of an array) of
+/// the TOML document `text`, as the parser's refusal of a planted unknown
+/// key lists them (`unknown field ..., expected one of ...`); `None` when
+/// the message lists none.
+fn accepted_keys(text: &str, table: &str, parse: &dyn Fn(&str) -> String) -> Option<Vec<String>> {
+    let mut doc: toml::Table = toml::from_str(text).expect("TOML");
+    let mut t = &mut doc;
+    for step in table.split('.').filter(|s| !s.is_empty()) {
+        let (name, first) = match step.strip_suffix("[]") {
+            Some(n) => (n, true),
+            None => (step, false),
+        };
+        let v = t
+            .get_mut(name)
+            .unwrap_or_else(|| panic!("no `{table}` in the file"));
+        t = match v {
+            toml::Value::Table(sub) if !first => sub,
+            toml::Value::Array(items) if first => items
+                .first_mut()
+                .and_then(toml::Value::as_table_mut)
+                .expect("an array of tables"),
+            _ => panic!("`{table}` is not a table of the file"),
+        };
+    }
+    t.insert("zz_planted".into(), toml::Value::Integer(1));
+    let message = parse(&toml::to_string(&doc).expect("serializes"));
+    assert!(
+        message.contains("zz_planted"),
+        "`{table}`: the planted key was not refused: {message}"
+    );
+    let listed = message.split_once("expected")?.1;
+    let keys: Vec<String> = listed
+        .lines()
+        .next()
+        .unwrap_or("")
+        .split('`')
+        .skip(1)
+        .step_by(2)
+        .map(str::to_string)
+        .collect();
+    (!keys.is_empty()).then_some(keys)
+}
+
+/// Whether `key` of the table `table` is in the reference: as a key, or
+/// as a table whose keys it documents.
+fn documents_key(keys: &BTreeSet<String>, table: &str, key: &str) -> bool {
+    let path = if table.is_empty() {
+        key.to_string()
+    } else {
+        format!("{table}.{key}")
+    };
+    is_documented(&path, keys)
+        || keys.contains(&format!("{path}[]"))
+        || keys
+            .iter()
+            .any(|k| k.starts_with(&format!("{path}.")) || k.starts_with(&format!("{path}[].")))
+}
+
+fn task_parse(t: &str) -> String {
+    match contact_model::Task::from_toml_str(t, "probe.toml") {
+        Ok(_) => String::new(),
+        Err(e) => e.to_string(),
+    }
+}
+
+fn motions_parse(t: &str) -> String {
+    match contact_physics::Motions::from_toml_str(t, "probe.toml") {
+        Ok(_) => String::new(),
+        Err(e) => e.to_string(),
+    }
+}
+
+/// The keys the parsers accept that `reference` lacks, each as "file:
+/// `table` accepts `key`", and how many keys the parsers listed. Every
+/// table of a task file and of a motions file is probed (`plan.state[]`
+/// excepted: its parser lists no keys, and they are `number` and a
+/// segment's, which `plan.start` probes).
+fn parser_keys_missing(reference: &str) -> (Vec<String>, usize) {
+    let root = common::root();
+    let read = |p: &str| std::fs::read_to_string(root.join(p)).expect("reads");
+    let probes: [(&str, Kind, &dyn Fn(&str) -> String, &[&str]); 2] = [
+        (
+            "data/tasks/block-corner.toml",
+            Kind::Task,
+            &task_parse,
+            &[
+                "",
+                "part",
+                "obstacle[]",
+                "uncertainty",
+                "sampling",
+                "labels[]",
+            ],
+        ),
+        (
+            "data/motions/peg-in-hole.toml",
+            Kind::Motions,
+            &motions_parse,
+            &[
+                "",
+                "engine",
+                "robot",
+                "labels",
+                "strategy[]",
+                "strategy[].segment[]",
+                "plan",
+                "plan.start",
+                "plan.region",
+            ],
+        ),
+    ];
+    let mut missing = Vec::new();
+    let mut seen = 0;
+    for (file, kind, parse, tables) in probes {
+        let text = read(file);
+        let keys = documented(reference, kind);
+        for table in tables {
+            let accepted = accepted_keys(&text, table, parse)
+                .unwrap_or_else(|| panic!("{file}: `{table}`: the parser listed no keys"));
+            seen += accepted.len();
+            for k in accepted {
+                if !documents_key(&keys, table, &k) {
+                    missing.push(format!("{file}: `{table}` accepts `{k}`"));
+                }
+            }
+        }
+    }
+    (missing, seen)
+}
+
+/// The other way round: every key the parsers accept, in every table of a
+/// task file and a motions file, is in the reference (not only those the
+/// shipped files use: `obstacle[].closed`, `engine.max_penetration`, ...).
+#[test]
+fn every_key_the_parsers_accept_is_in_the_reference() {
+    let (missing, seen) = parser_keys_missing(&reference());
+    assert!(seen > 60, "only {seen} keys listed by the parsers");
+    assert!(
+        missing.is_empty(),
+        "keys the parsers accept, missing from docs/reference.md:\n{}",
+        missing.join("\n")
+    );
+}
+
+/// That check sees rows dropped from the reference, of keys no shipped
+/// file uses.
+#[test]
+fn the_parser_check_sees_a_dropped_row() {
+    let dropped: String = reference()
+        .lines()
+        .filter(|l| {
+            !(l.starts_with("| `obstacle[].closed`")
+                || l.starts_with("| `engine.max_penetration`")
+                || l.starts_with("| `<segment>.torque`"))
+        })
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let (missing, _) = parser_keys_missing(&dropped);
+    assert_eq!(
+        missing,
+        [
+            "data/tasks/block-corner.toml: `obstacle[]` accepts `closed`",
+            "data/motions/peg-in-hole.toml: `engine` accepts `max_penetration`",
+            "data/motions/peg-in-hole.toml: `strategy[].segment[]` accepts `torque`",
+            "data/motions/peg-in-hole.toml: `plan.start` accepts `torque`",
+        ]
+    );
 }
