@@ -254,7 +254,7 @@ fn key_paths_mark_arrays_of_tables_and_keep_arrays_of_values_whole() {
 /// the TOML document `text`, as the parser's refusal of a planted unknown
 /// key lists them (`unknown field ..., expected one of ...`); `None` when
 /// the message lists none.
-fn accepted_keys(text: &str, table: &str, parse: &dyn Fn(&str) -> String) -> Option<Vec<String>> {
+fn accepted_keys(text: &str, table: &str, parse: Parse) -> Option<Vec<String>> {
     let mut doc: toml::Table = toml::from_str(text).expect("TOML");
     let mut t = &mut doc;
     for step in table.split('.').filter(|s| !s.is_empty()) {
@@ -308,6 +308,17 @@ fn documents_key(keys: &BTreeSet<String>, table: &str, key: &str) -> bool {
             .any(|k| k.starts_with(&format!("{path}.")) || k.starts_with(&format!("{path}[].")))
 }
 
+/// A parser's answer to a text: its error message, or empty.
+type Parse = fn(&str) -> String;
+
+/// Which tables of which file to probe with which parser.
+struct Probe {
+    file: &'static str,
+    kind: Kind,
+    parse: Parse,
+    tables: &'static [&'static str],
+}
+
 fn task_parse(t: &str) -> String {
     match contact_model::Task::from_toml_str(t, "probe.toml") {
         Ok(_) => String::new(),
@@ -330,12 +341,12 @@ fn motions_parse(t: &str) -> String {
 fn parser_keys_missing(reference: &str) -> (Vec<String>, usize) {
     let root = common::root();
     let read = |p: &str| std::fs::read_to_string(root.join(p)).expect("reads");
-    let probes: [(&str, Kind, &dyn Fn(&str) -> String, &[&str]); 2] = [
-        (
-            "data/tasks/block-corner.toml",
-            Kind::Task,
-            &task_parse,
-            &[
+    let probes = [
+        Probe {
+            file: "data/tasks/block-corner.toml",
+            kind: Kind::Task,
+            parse: task_parse,
+            tables: &[
                 "",
                 "part",
                 "obstacle[]",
@@ -343,12 +354,12 @@ fn parser_keys_missing(reference: &str) -> (Vec<String>, usize) {
                 "sampling",
                 "labels[]",
             ],
-        ),
-        (
-            "data/motions/peg-in-hole.toml",
-            Kind::Motions,
-            &motions_parse,
-            &[
+        },
+        Probe {
+            file: "data/motions/peg-in-hole.toml",
+            kind: Kind::Motions,
+            parse: motions_parse,
+            tables: &[
                 "",
                 "engine",
                 "robot",
@@ -359,11 +370,17 @@ fn parser_keys_missing(reference: &str) -> (Vec<String>, usize) {
                 "plan.start",
                 "plan.region",
             ],
-        ),
+        },
     ];
     let mut missing = Vec::new();
     let mut seen = 0;
-    for (file, kind, parse, tables) in probes {
+    for Probe {
+        file,
+        kind,
+        parse,
+        tables,
+    } in probes
+    {
         let text = read(file);
         let keys = documented(reference, kind);
         for table in tables {
