@@ -221,3 +221,44 @@ fn a_task_from_the_corner_template_with_its_part_changed_runs_end_to_end() {
     let insertions = std::fs::read_to_string(dir.join("loop/insertions.csv")).expect("reads");
     assert_eq!(insertions.lines().count(), 1 + 2, "{insertions}");
 }
+
+/// Run the commands `contact init --template template` prints, as printed,
+/// in order, on the files it wrote.
+fn run_the_printed_commands(template: &str) {
+    let d = tempfile::tempdir().expect("temp dir");
+    let r = init(template, d.path(), &[]);
+    assert_eq!(r.status.code(), Some(0), "{}", text(&r.stderr));
+    let said = text(&r.stdout);
+    let commands: Vec<Vec<&str>> = said
+        .lines()
+        .filter_map(|l| l.trim_start().strip_prefix("contact "))
+        .map(|l| l.split_whitespace().collect())
+        .collect();
+    let names: Vec<&str> = commands.iter().map(|c| c[0]).collect();
+    assert_eq!(
+        names,
+        [
+            "atlas", "simulate", "simulate", "estimate", "train", "motions", "loop"
+        ],
+        "{said}"
+    );
+    for c in &commands {
+        ok(c);
+    }
+}
+
+/// The commands `contact init` prints run as printed (the corner
+/// template).
+#[test]
+fn the_next_commands_init_prints_run_as_printed() {
+    run_the_printed_commands("corner");
+}
+
+/// The same from the hole and step templates: heavier (about 30 s for the
+/// peg's 30 states on a loaded 2-core machine).
+#[test]
+#[ignore = "heavy: the printed commands on the peg's and the step's templates"]
+fn the_next_commands_run_as_printed_on_the_hole_and_step_templates() {
+    run_the_printed_commands("hole");
+    run_the_printed_commands("step");
+}
