@@ -16,7 +16,12 @@ use std::path::Path;
 
 /// The tables whose keys are a segment's: the reference writes them once,
 /// as `<segment>.key`.
-const SEGMENT_TABLES: [&str; 3] = ["strategy[].segment[]", "plan.start", "plan.state[]"];
+const SEGMENT_TABLES: [&str; 4] = [
+    "strategy[].segment[]",
+    "plan.start",
+    "plan.state[]",
+    "plan.stall.recovery",
+];
 /// How the reference writes a segment's keys.
 const SEGMENT: &str = "<segment>";
 
@@ -369,6 +374,8 @@ fn parser_keys_missing(reference: &str) -> (Vec<String>, usize) {
                 "plan",
                 "plan.start",
                 "plan.region",
+                "plan.stall",
+                "plan.stall.recovery",
             ],
         },
     ];
@@ -432,6 +439,7 @@ fn the_parser_check_sees_a_dropped_row() {
             "data/motions/peg-in-hole.toml: `engine` accepts `max_penetration`",
             "data/motions/peg-in-hole.toml: `strategy[].segment[]` accepts `torque`",
             "data/motions/peg-in-hole.toml: `plan.start` accepts `torque`",
+            "data/motions/peg-in-hole.toml: `plan.stall.recovery` accepts `torque`",
         ]
     );
 }
