@@ -57,6 +57,12 @@ A malformed line (missing field, not a number, NaN or infinite value, unknown st
 an error row and estimation goes on with the next line; --strict stops after the first \
 one.
 
+With --motions (analytic and hybrid), the analytical method is built with the motions file's \
+engine bounds (its labels' unbalanced wrench and contact penetration, docs/physics.md), as \
+`contact track` and `contact loop` build their masks: the model under which the steps the \
+engine marks quasi-static (mark `contact` in a trajectory file) are drawn. The motions file \
+must name the task.
+
 Exit status: 0 every line estimated; 1 some lines gave error rows; 2 the command could not \
 run (bad task file, unreadable input or header, method not available).")]
 pub struct Args {
@@ -72,6 +78,10 @@ pub struct Args {
     /// Trained model file (for net and hybrid).
     #[arg(long, value_name = "FILE")]
     pub model: Option<PathBuf>,
+    /// Motions file whose engine bounds (unbalanced wrench, penetration)
+    /// the analytical method allows (analytic and hybrid; `docs/physics.md`).
+    #[arg(long, value_name = "FILE")]
+    pub motions: Option<PathBuf>,
     /// Stop at the first malformed line.
     #[arg(long)]
     pub strict: bool,
@@ -104,13 +114,18 @@ pub(crate) fn load_net(
 }
 
 /// The estimator of `method` for `task`; `model` is the model file of the
-/// methods that need one. Reading the model file is I/O, so it happens
-/// here, not in the estimator crates.
+/// methods that need one, `bounded` the task the analytical method (alone
+/// or in the hybrid) is built from when it is not `task` itself (the
+/// engine bounds of a motions file, [`crate::motions::bounded_task`]).
+/// Reading the model file is I/O, so it happens here, not in the
+/// estimator crates.
 pub fn build_estimator(
     method: Method,
     task: &Task,
     model: Option<&Path>,
+    bounded: Option<&Task>,
 ) -> Result<Box<dyn Estimator>, CliError> {
+    let analytic_task = bounded.unwrap_or(task);
     match method {
         Method::Analytic => {
             if let Some(m) = model {
@@ -119,12 +134,21 @@ pub fn build_estimator(
                     m.display()
                 )));
             }
-            Ok(Box::new(contact_domains::AnalyticEstimator::new(task)))
+            Ok(Box::new(contact_domains::AnalyticEstimator::new(
+                analytic_task,
+            )))
         }
-        Method::Net => Ok(Box::new(load_net(method, task, model)?)),
+        Method::Net => {
+            if bounded.is_some() {
+                return Err(CliError::Method(
+                    "method `net` takes no motions file: the engine bounds are the analytical method's (--method analytic or hybrid)".into(),
+                ));
+            }
+            Ok(Box::new(load_net(method, task, model)?))
+        }
         Method::Hybrid => {
             let net = load_net(method, task, model)?;
-            let analytic = contact_domains::AnalyticEstimator::new(task);
+            let analytic = contact_domains::AnalyticEstimator::new(analytic_task);
             let hybrid = contact_eval::HybridEstimator::new(analytic, net, task.states().len())
                 .map_err(|e| CliError::Method(e.to_string()))?;
             Ok(Box::new(hybrid))
@@ -303,7 +327,12 @@ fn push_csv_field(text: &mut Vec<u8>, field: &str) {
 /// Run `contact estimate`.
 pub fn run(a: &Args) -> Result<ExitCode, CliError> {
     let task = load_task(&a.task)?;
-    let estimator = build_estimator(a.method, &task, a.model.as_deref())?;
+    let bounded = a
+        .motions
+        .as_deref()
+        .map(|m| crate::motions::bounded_task(&task, m))
+        .transpose()?;
+    let estimator = build_estimator(a.method, &task, a.model.as_deref(), bounded.as_ref())?;
     let stdout = std::io::stdout();
     let output = BufWriter::new(stdout.lock());
     let summary = match a.input.as_deref() {

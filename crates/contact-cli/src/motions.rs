@@ -51,6 +51,20 @@ pub fn load_motions(path: &std::path::Path) -> Result<Motions, CliError> {
         .map_err(|e| CliError::Method(e.to_string()))
 }
 
+/// `task` with the engine bounds of the motions file at `path`
+/// ([`contact_physics::quasi_static_task`]: its labels' unbalanced-wrench
+/// and penetration bounds), the model the analytical method needs on the
+/// engine's steps. The motions file must name the task.
+pub fn bounded_task(
+    task: &contact_model::Task,
+    path: &std::path::Path,
+) -> Result<contact_model::Task, CliError> {
+    let motions = load_motions(path)?;
+    check_task(task, &motions, &path.display().to_string())
+        .map_err(|e| CliError::Method(e.to_string()))?;
+    Ok(contact_physics::quasi_static_task(task, &motions)?)
+}
+
 /// Run `contact motions`.
 pub fn run(a: &Args) -> Result<ExitCode, CliError> {
     let task = load_task(&a.task)?;
