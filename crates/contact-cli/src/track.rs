@@ -4,10 +4,11 @@
 
 use crate::common::{CliError, EXIT_SOME_FAILED, load_task};
 use contact_domains::AnalyticEstimator;
-use contact_model::{StateIndex, Task};
+use contact_eval::filter::{FilterError, FilterSpec, Run, build_filter as build, runs_of};
+use contact_model::Task;
 use contact_nn::NetEstimator;
 use contact_sim::format::{SampleReader, numbers};
-use contact_track::{HmmFilter, LabelledRun, Observer, Tracker, Transitions, calibrate};
+use contact_track::Tracker;
 use std::io::{BufReader, BufWriter, Read, Write};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -72,32 +73,19 @@ fn format_err(path: &Path) -> impl Fn(contact_sim::format::FormatError) -> CliEr
     }
 }
 
-/// Transitions learned from labelled trajectory files.
-fn learn(task: &Task, files: &[PathBuf]) -> Result<Transitions, CliError> {
-    let mut runs: Vec<(Vec<Option<StateIndex>>, Vec<contact_model::Command>)> = Vec::new();
+/// The runs of labelled trajectory files, each file a stream of its own
+/// (a new run where the episode changes).
+fn learn_runs(task: &Task, files: &[PathBuf]) -> Result<Vec<Run>, CliError> {
+    let mut runs = Vec::new();
     for f in files {
-        let mut episode = None;
-        for r in SampleReader::new(open(f)?, task).map_err(format_err(f))? {
-            let r = r.map_err(format_err(f))?;
-            if runs.is_empty() || r.episode != episode {
-                runs.push((Vec::new(), Vec::new()));
-                episode = r.episode;
-            }
-            let run = runs
-                .last_mut()
-                .ok_or_else(|| CliError::Method("no run".into()))?;
-            run.0.push(r.state);
-            run.1.push(r.command.unwrap_or_default());
-        }
+        let steps = SampleReader::new(open(f)?, task)
+            .map_err(format_err(f))?
+            .map(|r| r.map(|r| (r.episode, r.state, r.command)))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(format_err(f))?;
+        runs.extend(runs_of(steps));
     }
-    let labelled: Vec<LabelledRun> = runs
-        .iter()
-        .map(|(s, c)| LabelledRun {
-            states: s,
-            commands: Some(c),
-        })
-        .collect();
-    Ok(Transitions::learn(task.states(), &labelled, 200.0, 20.0))
+    Ok(runs)
 }
 
 /// The filter's options, shared by `contact track` and `contact loop`.
@@ -128,11 +116,11 @@ pub struct FilterArgs<'a> {
 }
 
 /// The hidden-Markov filter of `task` that `contact track` runs.
-pub type Filter = HmmFilter<NetEstimator, AnalyticEstimator>;
+pub type Filter = contact_eval::filter::Filter<AnalyticEstimator>;
 
-/// Build the filter from its files (`contact track`, `contact loop`).
+/// Build the filter from its files (`contact track`, `contact loop`): the
+/// files read here, the filter built by [`contact_eval::filter::build_filter`].
 pub fn build_filter(task: &Task, a: &FilterArgs) -> Result<Filter, CliError> {
-    let n = task.states().len();
     let o = a.options;
     let bytes = std::fs::read(a.model).map_err(|source| CliError::Read {
         path: a.model.to_path_buf(),
@@ -140,55 +128,50 @@ pub fn build_filter(task: &Task, a: &FilterArgs) -> Result<Filter, CliError> {
     })?;
     let model = contact_nn::model_file::from_bytes(&bytes, task)
         .map_err(|e| CliError::Method(format!("{}: {e}", a.model.display())))?;
-    if model.preset != "modern" {
-        return Err(CliError::Method(format!(
-            "{}: a {} net; the filter needs posterior probabilities, a net of the modern preset (`contact train --preset modern`)",
-            a.model.display(),
-            model.preset
-        )));
-    }
     let net = NetEstimator::new(model, task)
         .map_err(|e| CliError::Method(format!("{}: {e}", a.model.display())))?;
-    if !(o.dwell_ms.is_finite() && o.dwell_ms >= 1.0) {
-        return Err(CliError::Method(format!(
-            "--dwell-ms {} : a mean dwell of at least 1 ms is required",
-            o.dwell_ms
-        )));
-    }
-    let temperature = match o.calibrate.as_deref() {
-        Some(p) => {
-            let samples = contact_sim::format::read_labelled_skipping(open(p)?, task)
+    let calibration = match o.calibrate.as_deref() {
+        Some(p) => Some(
+            contact_sim::format::read_labelled_skipping(open(p)?, task)
                 .map_err(format_err(p))?
-                .0;
-            calibrate::fit_temperature(&net, &samples, n)
-                .map_err(|e| CliError::Method(format!("{}: {e}", p.display())))?
-        }
-        None if o.temperature.is_finite() && o.temperature > 0.0 => o.temperature,
-        None => {
-            return Err(CliError::Method(format!(
-                "--temperature {}: a positive number is required",
-                o.temperature
-            )));
-        }
+                .0,
+        ),
+        None => None,
     };
-    let trans = if o.learn.is_empty() {
-        Transitions::from_dwell(task.states(), o.dwell_ms)
+    let runs = if o.learn.is_empty() {
+        None
     } else {
-        learn(task, &o.learn)?
+        Some(learn_runs(task, &o.learn)?)
+    };
+    let spec = FilterSpec {
+        learn: runs.as_deref(),
+        dwell_ms: o.dwell_ms,
+        temperature: o.temperature,
+        calibrate: calibration.as_deref(),
     };
     let mask = a.mask_task.map(AnalyticEstimator::new);
-    let obs = Observer::new(net, mask, temperature, vec![1.0 / n as f64; n]);
-    Ok(HmmFilter::new(trans, obs, true, "filter"))
+    build(task, net, mask, &spec).map_err(|e| {
+        CliError::Method(match e {
+            FilterError::NotModern { .. } => format!("{}: {e}", a.model.display()),
+            FilterError::Dwell(v) => {
+                format!("--dwell-ms {v} : a mean dwell of at least 1 ms is required")
+            }
+            FilterError::Temperature(v) => {
+                format!("--temperature {v}: a positive number is required")
+            }
+            FilterError::Calibrate(e) => match o.calibrate.as_deref() {
+                Some(p) => format!("{}: {e}", p.display()),
+                None => e.to_string(),
+            },
+        })
+    })
 }
 
 /// Run `contact track`.
 pub fn run(a: &Args) -> Result<ExitCode, CliError> {
     let task = load_task(&a.task)?;
     let mask_task = match &a.motions {
-        Some(p) => {
-            let m = crate::motions::load_motions(p)?;
-            contact_physics::quasi_static_task(&task, &m)?
-        }
+        Some(p) => crate::motions::bounded_task(&task, p)?,
         None => task.clone(),
     };
     let mut filter = build_filter(

@@ -13,6 +13,7 @@
 //!   large simulated sample.
 //! * [`timing`]: median on-line time of one estimate.
 //! * [`transfer`]: the estimators on engine motions.
+//! * [`filter`]: the hidden-Markov filter as `contact track` builds it.
 //! * [`results`]: the schema of `results.json` ([`results::Results`]).
 //! * [`paper`]: the paper's numbers, each with where it comes from.
 //!
@@ -63,6 +64,7 @@
 pub mod bayes;
 pub mod closed_loop;
 pub mod error;
+pub mod filter;
 pub mod hybrid;
 pub mod metrics;
 pub mod paper;

@@ -1,0 +1,166 @@
+//! The hidden-Markov filter as `contact track` and `contact loop` build it
+//! (and the Python package's `Filter`), from data in memory: a modern
+//! net's calibrated posterior times an analytical mask, with transitions
+//! learned from labelled runs or set from a mean dwell time. The doors
+//! read the files (the model, the runs to learn from, the calibration
+//! samples) and hand their contents here, so every door builds the same
+//! filter from the same files.
+
+use contact_model::{Command, Estimator, LabelledSample, StateIndex, Task};
+use contact_nn::NetEstimator;
+use contact_track::{HmmFilter, LabelledRun, Observer, Transitions, calibrate};
+
+/// Pseudo-counts of staying in each learned transition row
+/// ([`Transitions::learn`]'s `dwell_prior`).
+pub const LEARN_DWELL_PRIOR: f64 = 200.0;
+/// Pseudo-counts of the command-free row in each class's learned row
+/// ([`Transitions::learn`]'s `backoff`).
+pub const LEARN_BACKOFF: f64 = 20.0;
+
+/// The filter of a task: the modern net's posterior, masked by the
+/// analytical estimator `E`.
+pub type Filter<E> = HmmFilter<NetEstimator, E>;
+
+/// The labelled steps of one motion, to learn transitions from.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Run {
+    /// The state of each step (`None`: a step without one).
+    pub states: Vec<Option<StateIndex>>,
+    /// The robot's command of each step (zero where the stream has none).
+    pub commands: Vec<Command>,
+}
+
+/// The runs of one labelled stream (a trajectory file's rows, in order):
+/// `(episode, state, command)` per step, a new run wherever the episode
+/// changes. Each file is a stream of its own, so that the runs of two
+/// files never join.
+pub fn runs_of<I>(steps: I) -> Vec<Run>
+where
+    I: IntoIterator<Item = (Option<u64>, Option<StateIndex>, Option<Command>)>,
+{
+    let mut runs: Vec<Run> = Vec::new();
+    let mut episode = None;
+    for (e, state, command) in steps {
+        if runs.is_empty() || e != episode {
+            episode = e;
+            runs.push(Run::default());
+        }
+        if let Some(run) = runs.last_mut() {
+            run.states.push(state);
+            run.commands.push(command.unwrap_or_default());
+        }
+    }
+    runs
+}
+
+/// How the filter is built, beside its net and mask.
+#[derive(Clone, Copy, Debug)]
+pub struct FilterSpec<'a> {
+    /// Labelled runs to learn the transitions from; `None`: transitions
+    /// from [`FilterSpec::dwell_ms`] alone.
+    pub learn: Option<&'a [Run]>,
+    /// Mean dwell time of a state, ms (steps of 1 ms), at least 1.
+    pub dwell_ms: f64,
+    /// Temperature of the net's posterior, positive; unused when
+    /// [`FilterSpec::calibrate`] is given.
+    pub temperature: f64,
+    /// Labelled samples to fit the temperature on instead.
+    pub calibrate: Option<&'a [LabelledSample]>,
+}
+
+/// Why a filter could not be built.
+#[derive(Debug, thiserror::Error)]
+pub enum FilterError {
+    /// The net gives no posterior probabilities.
+    #[error(
+        "a {preset} net; the filter needs posterior probabilities, a net of the modern preset (`contact train --preset modern`)"
+    )]
+    NotModern {
+        /// The net's preset.
+        preset: String,
+    },
+    /// The mean dwell time is under 1 ms or not finite.
+    #[error("mean dwell {0} ms: a mean dwell of at least 1 ms is required")]
+    Dwell(f64),
+    /// The temperature is not a positive number.
+    #[error("temperature {0}: a positive number is required")]
+    Temperature(f64),
+    /// The temperature could not be fitted on the calibration samples.
+    #[error("{0}")]
+    Calibrate(contact_model::EstimateError),
+}
+
+/// The filter of `task` from `net` (a modern-preset net for `task`),
+/// `mask` (the analytical estimator of `task`, or of `task` with an
+/// engine's bounds; `None`: no mask) and `spec`: a uniform prior over the
+/// states, transitions conditioned on the robot's command.
+pub fn build_filter<E: Estimator>(
+    task: &Task,
+    net: NetEstimator,
+    mask: Option<E>,
+    spec: &FilterSpec,
+) -> Result<Filter<E>, FilterError> {
+    let n = task.states().len();
+    let preset = &net.model().preset;
+    if preset != "modern" {
+        return Err(FilterError::NotModern {
+            preset: preset.clone(),
+        });
+    }
+    if !(spec.dwell_ms.is_finite() && spec.dwell_ms >= 1.0) {
+        return Err(FilterError::Dwell(spec.dwell_ms));
+    }
+    let temperature = match spec.calibrate {
+        Some(samples) => {
+            calibrate::fit_temperature(&net, samples, n).map_err(FilterError::Calibrate)?
+        }
+        None if spec.temperature.is_finite() && spec.temperature > 0.0 => spec.temperature,
+        None => return Err(FilterError::Temperature(spec.temperature)),
+    };
+    let trans = match spec.learn {
+        None => Transitions::from_dwell(task.states(), spec.dwell_ms),
+        Some(runs) => {
+            let labelled: Vec<LabelledRun> = runs
+                .iter()
+                .map(|r| LabelledRun {
+                    states: &r.states,
+                    commands: Some(&r.commands),
+                })
+                .collect();
+            Transitions::learn(task.states(), &labelled, LEARN_DWELL_PRIOR, LEARN_BACKOFF)
+        }
+    };
+    let obs = Observer::new(net, mask, temperature, vec![1.0 / n as f64; n]);
+    Ok(HmmFilter::new(trans, obs, true, "filter"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn cmd(vx: f64) -> Option<Command> {
+        Some(Command {
+            vx,
+            ..Default::default()
+        })
+    }
+
+    #[test]
+    fn a_run_starts_wherever_the_episode_changes() {
+        let s = |k| Some(StateIndex(k));
+        let runs = runs_of([
+            (Some(0), s(1), cmd(1.0)),
+            (Some(0), None, None),
+            (Some(1), s(2), cmd(2.0)),
+            (Some(0), s(3), cmd(3.0)),
+        ]);
+        assert_eq!(runs.len(), 3);
+        assert_eq!(runs[0].states, vec![s(1), None]);
+        assert_eq!(runs[0].commands[1], Command::default());
+        assert_eq!(runs[1].states, vec![s(2)]);
+        assert_eq!(runs[2].commands, vec![cmd(3.0).unwrap()]);
+        // a stream without episodes is one run
+        assert_eq!(runs_of([(None, s(0), None), (None, s(1), None)]).len(), 1);
+        assert!(runs_of([]).is_empty());
+    }
+}
