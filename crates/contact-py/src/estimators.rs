@@ -207,28 +207,32 @@ fn predict_rows<'py, C: Core>(
 }
 
 /// One sample from a 6-sequence (tuple, list, 1-D array).
-fn one_sample(sample: &Bound<'_, PyAny>) -> PyResult<SensedSample> {
-    let bad = || {
-        PyValueError::new_err("a sample is 6 numbers: x, y (mm), phi (rad), fx, fy (N), tau (N mm)")
-    };
-    if let Ok(t) = sample.cast::<PyTuple>() {
-        let a: [f64; 6] = t.extract().map_err(|_| bad())?;
-        return Ok(SensedSample::from_array(a));
+pub(crate) fn one_sample(sample: &Bound<'_, PyAny>) -> PyResult<SensedSample> {
+    six_numbers(
+        sample,
+        "a sample is 6 numbers: x, y (mm), phi (rad), fx, fy (N), tau (N mm)",
+    )
+    .map(SensedSample::from_array)
+}
+
+/// Six numbers from a 6-sequence (tuple, list, 1-D array); `ValueError`
+/// `what` otherwise.
+pub(crate) fn six_numbers(v: &Bound<'_, PyAny>, what: &str) -> PyResult<[f64; 6]> {
+    let bad = || PyValueError::new_err(what.to_string());
+    if let Ok(t) = v.cast::<PyTuple>() {
+        return t.extract().map_err(|_| bad());
     }
-    if let Ok(l) = sample.cast::<PyList>() {
-        let a: [f64; 6] = l.extract().map_err(|_| bad())?;
-        return Ok(SensedSample::from_array(a));
+    if let Ok(l) = v.cast::<PyList>() {
+        return l.extract().map_err(|_| bad());
     }
-    let np = sample.py().import("numpy")?;
-    let a = np.call_method1("asarray", (sample, np.getattr("float64")?))?;
+    let np = v.py().import("numpy")?;
+    let a = np.call_method1("asarray", (v, np.getattr("float64")?))?;
     let a: PyReadonlyArray1<'_, f64> = a.extract().map_err(|_| bad())?;
     let v = a.as_array();
     if v.len() != 6 {
         return Err(bad());
     }
-    Ok(SensedSample::from_array([
-        v[0], v[1], v[2], v[3], v[4], v[5],
-    ]))
+    Ok([v[0], v[1], v[2], v[3], v[4], v[5]])
 }
 
 fn predict_one<C: Core>(core: &C, numbers: &[i64], sample: &Bound<'_, PyAny>) -> PyResult<i64> {
@@ -439,6 +443,23 @@ pub struct PyAnalytic {
     task: Py<PyTask>,
     numbers: Vec<i64>,
     est: AnalyticEstimator,
+    bounded: bool,
+}
+
+/// The analytical estimator of `task`, with the engine bounds of
+/// `motions_file` when given (GIL released while building).
+pub(crate) fn analytic_of(
+    py: Python<'_>,
+    task: &Task,
+    motions_file: Option<&Bound<'_, PyAny>>,
+) -> PyResult<AnalyticEstimator> {
+    match motions_file {
+        Some(m) => {
+            let bounded = crate::engine::bounded_task(py, task, m)?;
+            Ok(py.detach(|| AnalyticEstimator::new(&bounded)))
+        }
+        None => Ok(py.detach(|| AnalyticEstimator::new(task))),
+    }
 }
 
 impl PyAnalytic {
@@ -449,16 +470,25 @@ impl PyAnalytic {
 
 estimator_methods!(PyAnalytic, core, true, {
     /// Build the domains of ``task`` (off-line; microseconds to
-    /// milliseconds).
+    /// milliseconds). With ``motions_file`` (a motions file naming the
+    /// task), they allow its engine bounds (its labels' unbalanced wrench
+    /// and contact penetration), as ``contact estimate --motions``: the
+    /// model of the steps the engine marks quasi-static.
     #[new]
-    fn new(py: Python<'_>, task: Bound<'_, PyTask>) -> PyAnalytic {
+    #[pyo3(signature = (task, *, motions_file = None))]
+    fn new(
+        py: Python<'_>,
+        task: Bound<'_, PyTask>,
+        motions_file: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<PyAnalytic> {
         let t = task.get();
-        let est = py.detach(|| AnalyticEstimator::new(&t.task));
-        PyAnalytic {
+        let est = analytic_of(py, &t.task, motions_file)?;
+        Ok(PyAnalytic {
             numbers: t.numbers(),
             task: task.unbind(),
             est,
-        }
+            bounded: motions_file.is_some(),
+        })
     }
 
     /// The states compatible with the configuration alone, per row:
@@ -472,7 +502,11 @@ estimator_methods!(PyAnalytic, core, true, {
     }
 
     fn __repr__(&self) -> String {
-        format!("AnalyticEstimator(task={:?})", self.task.get().task.name())
+        format!(
+            "AnalyticEstimator(task={:?}{})",
+            self.task.get().task.name(),
+            if self.bounded { ", engine bounds" } else { "" }
+        )
     }
 });
 
@@ -486,9 +520,9 @@ estimator_methods!(PyAnalytic, core, true, {
 /// --model`` reads.
 #[pyclass(frozen, name = "NetEstimator", module = "contact_estimation._native")]
 pub struct PyNet {
-    task: Py<PyTask>,
+    pub(crate) task: Py<PyTask>,
     numbers: Vec<i64>,
-    net: NetEstimator,
+    pub(crate) net: NetEstimator,
     history: Option<History>,
 }
 
@@ -736,12 +770,19 @@ impl PyHybrid {
 
 estimator_methods!(PyHybrid, core, true, {
     /// The hybrid of ``net``'s task: its analytical estimator and ``net``.
+    /// With ``motions_file``, the analytical half allows the file's engine
+    /// bounds (as ``AnalyticEstimator(task, motions_file=...)``).
     #[new]
-    fn new(py: Python<'_>, net: &Bound<'_, PyNet>) -> PyResult<PyHybrid> {
+    #[pyo3(signature = (net, *, motions_file = None))]
+    fn new(
+        py: Python<'_>,
+        net: &Bound<'_, PyNet>,
+        motions_file: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<PyHybrid> {
         let net = net.get();
         let task = net.task.clone_ref(py);
         let t = task.get();
-        let analytic = py.detach(|| AnalyticEstimator::new(&t.task));
+        let analytic = analytic_of(py, &t.task, motions_file)?;
         let est = HybridEstimator::new(analytic, net.net.clone(), t.task.states().len())
             .map_err(value_error)?;
         Ok(PyHybrid {

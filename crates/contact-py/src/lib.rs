@@ -18,6 +18,11 @@
 //! * `simulate`: `simulate`, the sample set of `contact simulate`.
 //! * `estimators`: `AnalyticEstimator`, `NetEstimator` (a trained net for
 //!   a task; model files as `contact train` writes them), `HybridEstimator`.
+//! * `engine`: `motions`, the trajectories of `contact motions`; the
+//!   engine bounds of a motions file for the analytical method
+//!   (`motions_file=`).
+//! * `filter`: `Filter`, the hidden-Markov filter of `contact track`
+//!   (built by `contact_eval::filter`).
 //! * `classifier`: `NetCore`, the task-free net behind the scikit-learn
 //!   estimator `contact_estimation.NetClassifier`.
 //!
@@ -38,8 +43,10 @@
 #![cfg(feature = "python")]
 
 mod classifier;
+mod engine;
 mod errors;
 mod estimators;
+mod filter;
 mod input;
 mod simulate;
 mod task;
@@ -59,6 +66,12 @@ mod _native {
 
     #[pymodule_export]
     use crate::estimators::{PyAnalytic, PyHybrid, PyNet};
+
+    #[pymodule_export]
+    use crate::engine::motions;
+
+    #[pymodule_export]
+    use crate::filter::PyFilter;
 
     #[pymodule_export]
     use crate::classifier::{NetCore, netcore_from_state};

@@ -23,3 +23,4 @@ def test_the_readme_python_example_runs(capsys):
     out = capsys.readouterr().out
     assert out.startswith("9 ['A-floor', 'A-floor+B-floor']")
     assert "hybrid error:" in out and "3-fold accuracy:" in out
+    assert "filter error:" in out

@@ -1,9 +1,11 @@
 """Contact-state estimation for robotic assembly, from numpy.
 
 The project's Rust crates as a native package: a planar assembly task and
-its derived contact states, the simulator of labelled samples, the
-analytical, neural and hybrid contact-state estimators, and
-:class:`NetClassifier`, a scikit-learn estimator over the project's net.
+its derived contact states, the simulator of labelled samples, insertion
+motions in the rapier physics engine (:func:`motions`), the analytical,
+neural and hybrid contact-state estimators, the hidden-Markov filter along
+a motion (:class:`Filter`), and :class:`NetClassifier`, a scikit-learn
+estimator over the project's net.
 
 Units and columns. A sensed sample is a row of six float64 values in the
 column order of the sample files (``FIELDS``): the configuration ``x, y``
@@ -20,14 +22,16 @@ Conventions. Bad input raises ``ValueError`` with the library's message
 (NaN or infinite values included: never a guess); files that cannot be
 read or written raise ``OSError``. Seeds give the same results as the
 ``contact`` command with the same seed: ``simulate(task, n, s)`` is
-``contact simulate --per-state n --seed s``, and ``NetEstimator.train``
-writes the model ``contact train`` writes. Batch work releases the GIL;
+``contact simulate --per-state n --seed s``, ``motions(task, m, n, s)`` is
+``contact motions --motions m --count n --seed s``, and
+``NetEstimator.train`` writes the model ``contact train`` writes. Batch work releases the GIL;
 float64 arrays are read in place.
 """
 
 from __future__ import annotations
 
 import os
+import warnings
 from typing import NamedTuple, Union
 
 import numpy as np
@@ -37,6 +41,7 @@ from ._native import (
     FIELDS,
     UNDECIDED,
     AnalyticEstimator,
+    Filter,
     HybridEstimator,
     NetCore,
     NetEstimator,
@@ -51,6 +56,8 @@ __all__ = [
     "FIELDS",
     "UNDECIDED",
     "AnalyticEstimator",
+    "EngineTruth",
+    "Filter",
     "HybridEstimator",
     "NetClassifier",
     "NetCore",
@@ -58,8 +65,10 @@ __all__ = [
     "Samples",
     "State",
     "Task",
+    "Trajectories",
     "Truth",
     "load_task",
+    "motions",
     "simulate",
 ]
 
@@ -106,3 +115,80 @@ def simulate(task: Task, per_state: int, seed: int) -> Samples:
 def load_task(path: Union[str, os.PathLike]) -> Task:
     """``Task.from_file(path)``: read and validate a task file."""
     return Task.from_file(path)
+
+
+class EngineTruth(NamedTuple):
+    """What the robot's sensors did not see along engine motions, one row
+    per step."""
+
+    pose: np.ndarray
+    """``(n, 3)`` float64: the actual part pose ``x, y`` (mm), ``phi`` (rad)."""
+    wrench: np.ndarray
+    """``(n, 3)`` float64: the engine's contact wrench ``fx, fy`` (N), ``tau``
+    (N mm) in the actual gripper frame."""
+    friction: np.ndarray
+    """``(n,)`` float64: the motion's friction coefficient."""
+    contacts: list[str]
+    """The touching contacts of each step, joined by ``+`` (empty: none)."""
+    penetration: np.ndarray
+    """``(n,)`` float64: the deepest penetration of the step, mm."""
+
+
+class Trajectories(NamedTuple):
+    """Engine motions, one row per recorded millisecond of every motion in
+    order: the columns of the trajectory file of ``contact motions``."""
+
+    episode: np.ndarray
+    """``(n,)`` int64: the motion, from 0 (motion ``k`` uses strategy
+    ``k mod`` the number of strategies)."""
+    t: np.ndarray
+    """``(n,)`` float64: time since the motion's start, s."""
+    X: np.ndarray
+    """``(n, 6)`` float64: the sensed ``x, y`` (mm), ``phi`` (rad), ``fx, fy``
+    (N), ``tau`` (N mm)."""
+    y: np.ndarray
+    """``(n,)`` int64: the derived state the engine labels, ``-1`` on steps
+    without one (free, unmapped)."""
+    commands: np.ndarray
+    """``(n, 6)`` float64: the commanded ``vx, vy`` (mm/s), ``w`` (rad/s),
+    ``fx, fy`` (N), ``tau`` (N mm) in the world frame."""
+    strategy: np.ndarray
+    """``(n,)`` str: the motion's strategy."""
+    mark: np.ndarray
+    """``(n,)`` str: ``contact`` (quasi-static), ``dynamic``, ``free``,
+    ``unmapped`` or ``outside`` (docs/physics.md)."""
+    truth: EngineTruth
+    """The truth behind each step."""
+
+
+def motions(
+    task: Task, motions_file: Union[str, os.PathLike], count: int, seed: int
+) -> Trajectories:
+    """Insertion motions of ``task`` in the rapier engine: the trajectories
+    of ``contact motions --task T --motions M --count N --seed S``, the same
+    values bit for bit (and on any thread count).
+
+    ``motions_file`` must name the task. A warning of the engine about the
+    file (e.g. its steps per millisecond near the stability limit) is a
+    ``UserWarning``; a motion whose engine blew up raises ``ValueError``.
+    The GIL is released while the engine runs.
+    """
+    d = _native.motions(task, motions_file, count, seed)
+    if d["warning"] is not None:
+        warnings.warn(d["warning"], stacklevel=2)
+    return Trajectories(
+        d["episode"],
+        d["t"],
+        d["X"],
+        d["y"],
+        d["commands"],
+        np.asarray(d["strategy"], dtype=str),
+        np.asarray(d["mark"], dtype=str),
+        EngineTruth(
+            d["true_pose"],
+            d["true_wrench"],
+            d["friction"],
+            d["contacts"],
+            d["penetration"],
+        ),
+    )

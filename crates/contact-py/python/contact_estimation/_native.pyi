@@ -125,11 +125,23 @@ class _Estimator:
     @property
     def state_numbers(self) -> npt.NDArray[np.int64]: ...
 
+def motions(
+    task: Task, motions_file: _Path, count: int, seed: int
+) -> dict[str, Any]:
+    """The arrays of ``contact motions --task T --motions M --count N --seed
+    S`` by column (``episode``, ``t``, ``X``, ``y``, ``commands``,
+    ``strategy``, ``mark``, ``true_pose``, ``true_wrench``, ``friction``,
+    ``contacts``, ``penetration``) and ``warning`` (``str`` or ``None``);
+    ``contact_estimation.motions`` wraps them in named tuples."""
+
 class AnalyticEstimator(_Estimator):
     """The analytical estimator: never excludes the true state of a sample
-    of the task's model; decides only a single remaining candidate."""
+    of the task's model; decides only a single remaining candidate. With
+    ``motions_file`` (naming the task), built with that file's engine
+    bounds, as ``contact estimate --motions``: it then keeps the true state
+    of the steps the engine marks quasi-static."""
 
-    def __init__(self, task: Task) -> None: ...
+    def __init__(self, task: Task, *, motions_file: Optional[_Path] = None) -> None: ...
     def config_candidates(self, X: _Rows) -> npt.NDArray[np.bool_]:
         """``(n, n_states)``: compatible with the configuration alone."""
 
@@ -171,10 +183,59 @@ class NetEstimator(_Estimator):
         """The training record of a net trained here, else ``None``."""
 
 class HybridEstimator(_Estimator):
-    """The analytical candidates ranked by the net's scores."""
+    """The analytical candidates ranked by the net's scores; with
+    ``motions_file``, the analytical half has that file's engine bounds."""
 
-    def __init__(self, net: NetEstimator) -> None: ...
+    def __init__(
+        self, net: NetEstimator, *, motions_file: Optional[_Path] = None
+    ) -> None: ...
     def config_candidates(self, X: _Rows) -> npt.NDArray[np.bool_]: ...
+
+class Filter:
+    """The hidden-Markov filter of ``contact track``: the modern net's
+    calibrated posterior times the analytical candidate set, transitions
+    learned from labelled trajectory files or from a mean dwell time. The
+    same arguments give the same decisions and posteriors, bit for bit, as
+    the command. Posterior columns: ``state_numbers``."""
+
+    def __init__(
+        self,
+        net: NetEstimator,
+        *,
+        learn: Sequence[_Path] = (),
+        dwell_ms: float = 200.0,
+        temperature: float = 1.0,
+        calibrate: Optional[_Path] = None,
+        motions_file: Optional[_Path] = None,
+        mask: bool = True,
+    ) -> None:
+        """``net``: a modern-preset net; ``learn``: labelled trajectory files
+        (``--learn``); ``dwell_ms``: mean dwell, ms, at least 1, when nothing
+        is learned (``--dwell-ms``); ``temperature`` (``--temperature``) or
+        ``calibrate``, a labelled sample file to fit it on (``--calibrate``);
+        ``motions_file``: the mask with that file's engine bounds
+        (``--motions``); ``mask=False``: no mask (``--no-mask``)."""
+    def reset(self) -> None:
+        """Forget the motion; the next step starts a new one."""
+    def step(
+        self, sample: _Sample, command: Optional[_Sample] = None
+    ) -> tuple[int, npt.NDArray[np.float64]]:
+        """One step: the decided state number and the ``(n_states,)``
+        posterior. ``command``: ``vx, vy`` (mm/s), ``w`` (rad/s), ``fx, fy``
+        (N), ``tau`` (N mm), or ``None``."""
+    def batch(
+        self,
+        X: _Rows,
+        commands: Optional[npt.ArrayLike] = None,
+        episodes: Optional[npt.ArrayLike] = None,
+    ) -> tuple[npt.NDArray[np.int64], npt.NDArray[np.float64]]:
+        """A trajectory from a fresh start, reset where ``episodes`` changes:
+        ``(n,)`` decisions and ``(n, n_states)`` posteriors; ``commands`` is
+        ``(n, 6)``."""
+    @property
+    def task(self) -> Task: ...
+    @property
+    def state_numbers(self) -> npt.NDArray[np.int64]: ...
 
 class NetCore:
     """The task-free net behind ``NetClassifier`` (labels ``0..n_classes``)."""
