@@ -100,7 +100,7 @@ fn the_engine_bounds_keep_every_quasi_static_steps_state() {
 }
 
 #[test]
-fn a_motions_file_for_another_task_or_the_net_is_refused() {
+fn a_motions_file_for_another_task_or_the_net_is_refused_by_estimate_and_track() {
     let (task, motions) = (
         data("tasks/peg-in-hole.toml"),
         data("motions/block-corner.toml"),
@@ -132,6 +132,20 @@ fn a_motions_file_for_another_task_or_the_net_is_refused() {
         "{e}"
     );
     assert!(r.stdout.is_empty());
+    // the filter's mask too (before the model file is read)
+    let r = contact(&[
+        "track",
+        "--task",
+        task.to_str().unwrap(),
+        "--model",
+        "x.model",
+        "--input",
+        input.to_str().unwrap(),
+        "--motions",
+        motions.to_str().unwrap(),
+    ]);
+    assert_eq!(r.status.code(), Some(2));
+    assert!(text(&r.stderr).contains("`task`"), "{}", text(&r.stderr));
     let r = run(
         "net",
         &data("motions/peg-in-hole.toml"),
