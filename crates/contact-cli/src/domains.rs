@@ -15,19 +15,21 @@ Writes figure3a.svg (uncertainty regions of the block vertices and obstacle edge
 figure3c.svg (sections phi = P of the configuration domains DC, with the sensed point), \
 figure3d.svg (dual-plane force domain of a single contact with the contact-point and \
 direction conditions), figure3e.svg (two single contacts at one orientation) and \
-figure3f.svg (their two-contact state). Existing files are kept unless --force is given.")]
+figure3f.svg (their two-contact state). The states are the task's own: for 3d its first \
+state of one basic contact, for 3e-3f its first state of two basic contacts that are each \
+a state (preferring two on different obstacle features); a task without such a state \
+gets no such panel. Existing files are kept unless --force is given.")]
 pub struct Args {
     /// Task file (TOML).
     #[arg(long, value_name = "FILE")]
     pub task: PathBuf,
-    /// Sensed orientation of the sections, degrees.
-    #[arg(
-        long,
-        value_name = "P",
-        default_value_t = 2.0,
-        allow_negative_numbers = true
-    )]
-    pub phi_deg: f64,
+    /// Orientation of every panel, degrees [default: the paper's, 2 for
+    /// 3a-3d and -2 for 3e-3f].
+    #[arg(long, value_name = "P", allow_negative_numbers = true)]
+    pub phi_deg: Option<f64>,
+    /// Orientation of 3e-3f, degrees [default: --phi-deg, or the paper's -2].
+    #[arg(long, value_name = "Q", allow_negative_numbers = true)]
+    pub phi_pair_deg: Option<f64>,
     /// Output folder (created if missing).
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
@@ -38,20 +40,18 @@ pub struct Args {
 
 /// Run `contact domains`.
 pub fn run(a: &Args) -> Result<ExitCode, CliError> {
-    if !a.phi_deg.is_finite() || a.phi_deg.abs() > 80.0 {
-        return Err(CliError::Method(format!(
-            "--phi-deg is {}; allowed: a finite angle within [-80, 80] degrees",
-            a.phi_deg
-        )));
+    for (flag, v) in [("--phi-deg", a.phi_deg), ("--phi-pair-deg", a.phi_pair_deg)] {
+        if let Some(v) = v.filter(|v| !v.is_finite() || v.abs() > 80.0) {
+            return Err(CliError::Method(format!(
+                "{flag} is {v}; allowed: a finite angle within [-80, 80] degrees"
+            )));
+        }
     }
     let task = load_task(&a.task)?;
     let t = std::time::Instant::now();
     let est = AnalyticEstimator::new(&task);
     let build = t.elapsed();
-    let cfg = Figure3Config {
-        phi_deg: a.phi_deg,
-        ..Figure3Config::default()
-    };
+    let cfg = Figure3Config::at(a.phi_deg, a.phi_pair_deg);
     let panels = figure3(&task, &est, &cfg).map_err(|e| CliError::Method(e.to_string()))?;
     std::fs::create_dir_all(&a.out).map_err(|source| CliError::Read {
         path: a.out.clone(),

@@ -48,14 +48,14 @@ fn a_state_the_task_lacks_is_an_error() {
     let task = common::task();
     let est = AnalyticEstimator::new(&task);
     let cfg = Figure3Config {
-        single_state: 42,
+        single_state: Some(42),
         grid: 20,
         ..Figure3Config::default()
     };
     assert!(figure3(&task, &est, &cfg).is_err());
     // state 2 has two contacts: not a single contact for 3d
     let cfg = Figure3Config {
-        single_state: 2,
+        single_state: Some(2),
         grid: 20,
         ..Figure3Config::default()
     };

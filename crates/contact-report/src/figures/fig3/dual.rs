@@ -1,6 +1,6 @@
 //! Figures 3d, 3e and 3f: force domains in the dual plane.
 
-use super::{Figure3Config, Figure3File, Window, fig_err, square_chart, state, svg_panels};
+use super::{Figure3Config, Figure3File, Window, fig_err, square_chart, svg_panels};
 use crate::error::ReportError;
 use crate::figures::{PALETTE, plot_err};
 use contact_domains::AnalyticEstimator;
@@ -13,7 +13,7 @@ use plotters::prelude::*;
 /// points of forces along each contact's (enlarged) friction cone through
 /// its nominal contact point, at sensed orientation `phi`. Those points
 /// span the force domains of the contacts and of their combinations.
-fn dual_windows(
+pub(super) fn dual_windows(
     task: &Task,
     est: &AnalyticEstimator,
     contacts: &[usize],
@@ -176,16 +176,17 @@ pub(super) fn fig3d(
     task: &Task,
     est: &AnalyticEstimator,
     cfg: &Figure3Config,
+    k: StateIndex,
+    rule: &str,
 ) -> Result<Figure3File, ReportError> {
     let fig = "figure 3d";
-    let k = state(task, fig, cfg.single_state)?;
-    let reals = est.realizations(k);
-    let i = match reals.as_slice() {
+    let number = task.states().get(k).number;
+    let i = match est.realizations(k).as_slice() {
         [r] if r.len() == 1 => r[0],
         _ => {
             return Err(fig_err(
                 fig,
-                format!("state {} is not a single basic contact", cfg.single_state),
+                format!("state {number} is not a single basic contact"),
             ));
         }
     };
@@ -197,8 +198,8 @@ pub(super) fn fig3d(
     ];
     let name = &task.states().get(k).name;
     let title = format!(
-        "Figure 3d: DGr of state {} ({name}) at phi = {} deg",
-        cfg.single_state, cfg.phi_deg
+        "Figure 3d: DGr of state {number} ({name}) at phi = {} deg",
+        cfg.phi_deg
     );
     let windows = dual_windows(task, est, &[i], phi);
     let svg = dual_panels(
@@ -219,9 +220,9 @@ pub(super) fn fig3d(
         },
     )?;
     let caption = format!(
-        "Figure 3d: dual plane of forces for state {} ({name}) at phi = {} deg: the contact-point condition, the \
-         direction condition and their intersection, the force realization domain DGr",
-        cfg.single_state, cfg.phi_deg
+        "Figure 3d: dual plane of forces for state {number} ({name}; {rule}) at phi = {} deg: the contact-point \
+         condition, the direction condition and their intersection, the force realization domain DGr",
+        cfg.phi_deg
     );
     Ok(("figure3d.svg".into(), caption, svg))
 }
@@ -232,16 +233,16 @@ pub(super) fn fig3ef(
     task: &Task,
     est: &AnalyticEstimator,
     cfg: &Figure3Config,
+    (a, b, ab): (StateIndex, StateIndex, StateIndex),
+    rule: &str,
 ) -> Result<[Figure3File; 2], ReportError> {
     let phi = cfg.phi_pair_deg.to_radians();
-    let a = state(task, "figure 3e", cfg.pair_states.0)?;
-    let b = state(task, "figure 3e", cfg.pair_states.1)?;
-    let ab = state(task, "figure 3f", cfg.double_state)?;
     let st = task.states();
     let (na, nb, nab) = (&st.get(a).name, &st.get(b).name, &st.get(ab).name);
+    let (ka, kb, kab) = (st.get(a).number, st.get(b).number, st.get(ab).number);
     let windows = dual_windows(task, est, &contacts_of(est, &[a, b, ab]), phi);
-    let la = format!("DGr of state {} ({na})", cfg.pair_states.0);
-    let lb = format!("DGr of state {} ({nb})", cfg.pair_states.1);
+    let la = format!("DGr of state {ka} ({na})");
+    let lb = format!("DGr of state {kb} ({nb})");
     let e_classes = [
         (la.as_str(), PALETTE[0].mix(0.6)),
         (lb.as_str(), PALETTE[1].mix(0.6)),
@@ -252,8 +253,8 @@ pub(super) fn fig3ef(
         in_state_domain(est, k, phi, &f, tau)
     };
     let title_e = format!(
-        "Figure 3e: states {} and {} at phi = {} deg",
-        cfg.pair_states.0, cfg.pair_states.1, cfg.phi_pair_deg
+        "Figure 3e: states {ka} and {kb} at phi = {} deg",
+        cfg.phi_pair_deg
     );
     let e = dual_panels(
         "figure 3e",
@@ -269,7 +270,7 @@ pub(super) fn fig3ef(
             _ => 0,
         },
     )?;
-    let lab = format!("DGr of state {} ({nab})", cfg.double_state);
+    let lab = format!("DGr of state {kab} ({nab})");
     let f_classes = [
         (
             "single-contact domains (3e)",
@@ -277,10 +278,7 @@ pub(super) fn fig3ef(
         ),
         (lab.as_str(), PALETTE[2].mix(0.85)),
     ];
-    let title_f = format!(
-        "Figure 3f: state {} at phi = {} deg",
-        cfg.double_state, cfg.phi_pair_deg
-    );
+    let title_f = format!("Figure 3f: state {kab} at phi = {} deg", cfg.phi_pair_deg);
     let f = dual_panels(
         "figure 3f",
         &title_f,
@@ -302,17 +300,18 @@ pub(super) fn fig3ef(
         (
             "figure3e.svg".into(),
             format!(
-                "Figure 3e: force domains DGr of states {} ({na}) and {} ({nb}) at phi = {} deg",
-                cfg.pair_states.0, cfg.pair_states.1, cfg.phi_pair_deg
+                "Figure 3e: force domains DGr of states {ka} ({na}) and {kb} ({nb}), the single contacts of \
+                 state {kab} ({nab}; {rule}), at phi = {} deg",
+                cfg.phi_pair_deg
             ),
             e,
         ),
         (
             "figure3f.svg".into(),
             format!(
-                "Figure 3f: force domain DGr of state {} ({nab}), the non-negative combinations of its contacts' forces, \
-                 at phi = {} deg",
-                cfg.double_state, cfg.phi_pair_deg
+                "Figure 3f: force domain DGr of state {kab} ({nab}), the two-contact state of 3e's states {ka} and \
+                 {kb}: the non-negative combinations of its contacts' forces, at phi = {} deg",
+                cfg.phi_pair_deg
             ),
             f,
         ),

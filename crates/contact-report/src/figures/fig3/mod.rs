@@ -1,15 +1,18 @@
 //! Figure 3 of the paper, drawn from the analytical domains of
 //! `contact-domains` (its [`contact_domains::figure`] data):
 //!
-//! * 3a: the block at a sensed pose near the corner, and zooms on its
-//!   contact vertices with the uncertainty regions of the vertex and of
-//!   the obstacle edges;
+//! * 3a: the part at a sensed pose (near the corner, for an environment
+//!   of two edges), and zooms on its contact vertices with the uncertainty
+//!   regions of the vertex and of the obstacle edges;
 //! * 3c: sections `phi = phi_o` of the configuration domains `DC` of the
 //!   single contacts (bands of the reference point), with the sensed point;
 //! * 3d: the dual plane for one single contact: the contact-point condition
 //!   (cc), the direction condition (dc) and their intersection `DGr`;
 //! * 3e: `DGr` of two single-contact states at one orientation; 3f: the
 //!   domain of their two-contact state.
+//!
+//! The states are the task's own, picked by what the panel needs
+//! ([`Figure3States::pick`]), never by the paper's state numbers.
 //!
 //! The dual plane maps a wrench `(fx, fy, tau)` to `q = (fy, -fx) / tau`
 //! (1/mm) with the sign of `tau`; each dual figure has one panel per sign.
@@ -22,44 +25,188 @@ mod physical;
 use super::plot_err;
 use crate::error::ReportError;
 use contact_domains::AnalyticEstimator;
-use contact_model::{StateIndex, Task};
+use contact_model::{BasicContact, StateIndex, Task};
 use nalgebra::Point2;
 use plotters::coord::Shift;
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use serde::{Deserialize, Serialize};
 
-/// Which orientations and states Figure 3 shows (the paper's choice by
-/// default: state 1 for 3d, states 3 and 5 and their union 4 for 3e-3f).
+/// Which orientations and states Figure 3 shows. The states are picked
+/// from the task's own derived states by what each panel needs (see
+/// [`Figure3States::pick`]) unless given here by number.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Figure3Config {
     /// Sensed orientation of 3a, 3c and 3d, degrees.
     pub phi_deg: f64,
     /// Orientation of 3e and 3f, degrees.
     pub phi_pair_deg: f64,
-    /// State number of the single contact of 3d.
-    pub single_state: u32,
-    /// State numbers of the two single contacts of 3e.
-    pub pair_states: (u32, u32),
-    /// State number of the two-contact state of 3f.
-    pub double_state: u32,
-    /// Gap of the sensed block from each edge in 3a and 3c, mm.
+    /// State number of the single contact of 3d (`None`: the task's first
+    /// state of one basic contact).
+    pub single_state: Option<u32>,
+    /// State number of the two-contact state of 3f (`None`: picked, see
+    /// [`Figure3States::pick`]); 3e draws the states of its two contacts.
+    pub double_state: Option<u32>,
+    /// Gap of the sensed part from each edge in 3a and 3c, mm.
     pub gap: f64,
     /// Grid points per side of the dual-plane rasters.
     pub grid: usize,
 }
 
+/// The paper's orientations: 3a-3d at 2 degrees, 3e-3f at -2 degrees.
+pub const PAPER_PHI_DEG: (f64, f64) = (2.0, -2.0);
+
 impl Default for Figure3Config {
     fn default() -> Self {
         Figure3Config {
-            phi_deg: 2.0,
-            phi_pair_deg: -2.0,
-            single_state: 1,
-            pair_states: (3, 5),
-            double_state: 4,
+            phi_deg: PAPER_PHI_DEG.0,
+            phi_pair_deg: PAPER_PHI_DEG.1,
+            single_state: None,
+            double_state: None,
             gap: 0.3,
             grid: 320,
         }
+    }
+}
+
+impl Figure3Config {
+    /// The orientations a user asked for: `phi_deg` draws every panel at
+    /// that orientation, `phi_pair_deg` sets 3e-3f apart; with neither,
+    /// the paper's ([`PAPER_PHI_DEG`]).
+    pub fn at(phi_deg: Option<f64>, phi_pair_deg: Option<f64>) -> Figure3Config {
+        let d = Figure3Config::default();
+        Figure3Config {
+            phi_deg: phi_deg.unwrap_or(d.phi_deg),
+            phi_pair_deg: phi_pair_deg.or(phi_deg).unwrap_or(d.phi_pair_deg),
+            ..d
+        }
+    }
+}
+
+/// The states Figure 3d-3f draw, with how each was chosen (for the
+/// captions).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Figure3States {
+    /// 3d: a state of one basic contact.
+    pub single: Option<StateIndex>,
+    /// 3e-3f: a state of two basic contacts, each a state of its own, and
+    /// those two states; `(a, b, ab)`.
+    pub pair: Option<(StateIndex, StateIndex, StateIndex)>,
+    /// How the single state was chosen ("given" or the rule).
+    pub single_rule: String,
+    /// How the two-contact state was chosen.
+    pub pair_rule: String,
+}
+
+impl Figure3States {
+    /// The states of 3d-3f: those `cfg` names, or else, from the task's
+    /// state list in order, for 3d the first state of a single basic
+    /// contact (one realization, one contact) whose dual plane has a
+    /// panel, and for 3e-3f the first state of two basic contacts that
+    /// are each a state of their own, preferring two contacts on
+    /// different environment features (an edge or a vertex of an
+    /// obstacle) over two on the same one. On the paper's task these are
+    /// its choice: state 1 (A-floor), and 4 (B-floor+A-wall) with 3 and 5.
+    /// A named state that does not fit is an error; a task with no state
+    /// that fits gets `None` (the panel is not drawn).
+    pub fn pick(
+        task: &Task,
+        est: &AnalyticEstimator,
+        cfg: &Figure3Config,
+    ) -> Result<Figure3States, ReportError> {
+        let st = task.states();
+        let single_contact = |k: StateIndex| match est.realizations(k).as_slice() {
+            [r] if r.len() == 1 => Some(r[0]),
+            _ => None,
+        };
+        let drawable =
+            |i: usize| !dual::dual_windows(task, est, &[i], cfg.phi_deg.to_radians()).is_empty();
+        let (single, single_rule) = match cfg.single_state {
+            Some(n) => {
+                let k = state(task, "figure 3d", n)?;
+                if single_contact(k).is_none() {
+                    return Err(fig_err(
+                        "figure 3d",
+                        format!("state {n} is not a single basic contact"),
+                    ));
+                }
+                (Some(k), "given".to_string())
+            }
+            None => {
+                let first = st
+                    .iter()
+                    .map(|(k, _)| k)
+                    .find(|&k| single_contact(k).is_some());
+                let k = st
+                    .iter()
+                    .map(|(k, _)| k)
+                    .find(|&k| single_contact(k).is_some_and(drawable));
+                let rule = match first {
+                    Some(f) if Some(f) != k => format!(
+                        "the task's first state of one basic contact whose forces have a torque about the \
+                         grasp (state {}'s have none)",
+                        st.get(f).number
+                    ),
+                    _ => "the task's first state of one basic contact".to_string(),
+                };
+                (k, rule)
+            }
+        };
+        // the state of table entry i alone
+        let alone = |i: usize| {
+            st.iter()
+                .map(|(k, _)| k)
+                .find(|&k| single_contact(k) == Some(i))
+        };
+        let contacts = est.basic_contacts();
+        let feature = |i: usize| match task.contacts().get(contacts[i]) {
+            BasicContact::VertexEdge { edge, .. } => (0, edge),
+            BasicContact::EdgeVertex { vertex, .. } => (1, vertex),
+        };
+        let pair_of = |ab: StateIndex| match est.realizations(ab).as_slice() {
+            [r] if r.len() == 2 => {
+                let (a, b) = (alone(r[0])?, alone(r[1])?);
+                Some((a.min(b), a.max(b), ab, feature(r[0]) != feature(r[1])))
+            }
+            _ => None,
+        };
+        let (pair, pair_rule) = match cfg.double_state {
+            Some(n) => {
+                let ab = state(task, "figure 3f", n)?;
+                let Some((a, b, ab, _)) = pair_of(ab) else {
+                    return Err(fig_err(
+                        "figure 3f",
+                        format!(
+                            "state {n} is not two basic contacts that are each a state of their own"
+                        ),
+                    ));
+                };
+                (Some((a, b, ab)), "given".to_string())
+            }
+            None => {
+                let pairs: Vec<_> = st.iter().filter_map(|(k, _)| pair_of(k)).collect();
+                match pairs.iter().find(|p| p.3).or(pairs.first()) {
+                    Some(&(a, b, ab, apart)) => (
+                        Some((a, b, ab)),
+                        if apart {
+                            "the task's first state of two basic contacts on different environment features, \
+                             each contact a state of its own"
+                        } else {
+                            "the task's first state of two basic contacts, each a state of its own (none has \
+                             its two on different environment features)"
+                        }
+                        .to_string(),
+                    ),
+                    None => (None, String::new()),
+                }
+            }
+        };
+        Ok(Figure3States {
+            single,
+            pair,
+            single_rule,
+            pair_rule,
+        })
     }
 }
 
@@ -201,19 +348,27 @@ fn state(task: &Task, figure: &str, number: u32) -> Result<StateIndex, ReportErr
 }
 
 /// Every panel of Figure 3 (3a, 3c, 3d, 3e, 3f) as `(file, caption, svg)`.
+/// A panel whose states the task lacks (no state of one basic contact for
+/// 3d; none of two contacts that are each a state for 3e-3f) is left out.
 pub fn figure3(
     task: &Task,
     est: &AnalyticEstimator,
     cfg: &Figure3Config,
 ) -> Result<Vec<Figure3File>, ReportError> {
-    let [e, f] = dual::fig3ef(task, est, cfg)?;
-    Ok(vec![
+    let picked = Figure3States::pick(task, est, cfg)?;
+    let mut out = vec![
         physical::fig3a(task, cfg)?,
         physical::fig3c(task, est, cfg)?,
-        dual::fig3d(task, est, cfg)?,
-        e,
-        f,
-    ])
+    ];
+    if let Some(k) = picked.single {
+        out.push(dual::fig3d(task, est, cfg, k, &picked.single_rule)?);
+    }
+    if let Some(pair) = picked.pair {
+        let [e, f] = dual::fig3ef(task, est, cfg, pair, &picked.pair_rule)?;
+        out.push(e);
+        out.push(f);
+    }
+    Ok(out)
 }
 
 #[cfg(test)]

@@ -65,7 +65,35 @@ fn n_dot_origin(k: usize, real: &[usize], env: &contact_model::Environment) -> f
     -env.edges()[e].normal.dot(&env.segment(e).0.coords)
 }
 
-/// Figure 3a: the block at the sensed pose, and zooms on the contact
+/// Where [`sensed_pose`] puts the part, in words from the task.
+fn pose_words(task: &Task) -> String {
+    let env = task.environment();
+    let real: Vec<usize> = env.real_edges().collect();
+    match real.as_slice() {
+        [a, b] => format!(
+            "near the corner of edges {} and {}",
+            env.edges()[*a].name,
+            env.edges()[*b].name
+        ),
+        _ => "at the middle of the sampling region".to_string(),
+    }
+}
+
+/// The task's real obstacle edges by name: `a`, `a and b`, `a, b and c`.
+fn edge_list(task: &Task) -> String {
+    let env = task.environment();
+    let names: Vec<&str> = env
+        .real_edges()
+        .map(|e| env.edges()[e].name.as_str())
+        .collect();
+    match names.split_last() {
+        None => "(none)".to_string(),
+        Some((last, [])) => (*last).to_string(),
+        Some((last, rest)) => format!("{} and {last}", rest.join(", ")),
+    }
+}
+
+/// Figure 3a: the part at the sensed pose, and zooms on the contact
 /// vertices with the vertex and edge uncertainty regions.
 pub(super) fn fig3a(task: &Task, cfg: &Figure3Config) -> Result<Figure3File, ReportError> {
     let fig = "figure 3a";
@@ -111,7 +139,7 @@ pub(super) fn fig3a(task: &Task, cfg: &Figure3Config) -> Result<Figure3File, Rep
     let svg = svg_panels(fig, &title, count, |k, area| {
         let err = plot_err(fig);
         let (win, caption) = if k == 0 {
-            (scene, "block at the sensed pose".to_string())
+            (scene, "part at the sensed pose".to_string())
         } else {
             let v = verts[k - 1];
             (
@@ -163,9 +191,13 @@ pub(super) fn fig3a(task: &Task, cfg: &Figure3Config) -> Result<Figure3File, Rep
             Ok(())
         }
     })?;
-    let caption = "Figure 3a: the block at a sensed pose near the corner (blue), the regions where its contact \
-                   vertices can be (vermillion) and where the floor and wall edges can lie (shaded)";
-    Ok(("figure3a.svg".into(), caption.into(), svg))
+    let caption = format!(
+        "Figure 3a: the part at a sensed pose {} (blue), the regions where its contact vertices can be \
+         (vermillion) and where the obstacle edges {} can lie (shaded)",
+        pose_words(task),
+        edge_list(task)
+    );
+    Ok(("figure3a.svg".into(), caption, svg))
 }
 
 /// Figure 3c: sections of the configuration domains at the sensed
@@ -269,7 +301,7 @@ pub(super) fn fig3c(
          turn 0; the on-line test widens them by the turn); the circle is the sensed configuration, which lies in {}",
         cfg.phi_deg,
         if inside.is_empty() {
-            "no domain DC, as in the paper's figure".to_string()
+            "no domain DC".to_string()
         } else {
             format!("DC of {}", inside.join(", "))
         }
