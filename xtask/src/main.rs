@@ -8,6 +8,9 @@ mod regression;
 mod reproduce;
 mod seeds;
 
+#[cfg(test)]
+mod any_task_tests;
+
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 

@@ -208,6 +208,8 @@ pub fn run(a: &Args) -> Result<(), String> {
         seed: bounds.seed,
         quick: true,
         task: None,
+        motions: None,
+        phi_deg: None,
     };
     let progress = Progress::new(14);
     let (results, out) = reproduce::reproduce(&args, &progress).map_err(|e| e.to_string())?;

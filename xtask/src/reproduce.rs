@@ -17,11 +17,12 @@
 //! estimator on these sets and writes `report.md`, `results.json` and the
 //! SVG figures beside them (see `docs/results.md`).
 
-use crate::harness::{self, HarnessError, Plan, Progress, RunSpec, Sets};
+use crate::harness::{self, HarnessError, Plan, Progress, RunSpec, SecondTask, Sets};
 use crate::seeds::derive_seed;
 use contact_eval::results::Results;
 use contact_model::Task;
 use contact_report::Outputs;
+use contact_report::figures::Figure3Config;
 use contact_sim::format::SampleWriter;
 use contact_sim::{Simulator, files};
 use serde::Serialize;
@@ -42,6 +43,15 @@ pub struct Args {
     /// Task file [default: data/tasks/block-corner.toml in the workspace].
     #[arg(long, value_name = "FILE")]
     pub task: Option<PathBuf>,
+    /// Motions file for the engine, tracking and closed-loop sections; its
+    /// `tasks` list must name the task [default: the first file of
+    /// data/motions/ that names it; none: those sections say they need one].
+    #[arg(long, value_name = "FILE")]
+    pub motions: Option<PathBuf>,
+    /// Orientation of every Figure 3 panel, degrees, within [-80, 80]
+    /// [default: the paper's, 2 for 3a-3d and -2 for 3e-3f].
+    #[arg(long, value_name = "P", allow_negative_numbers = true)]
+    pub phi_deg: Option<f64>,
 }
 
 /// Why the task failed.
@@ -89,6 +99,12 @@ pub enum Error {
     /// The report could not be built.
     #[error("{0}")]
     Report(#[from] contact_report::ReportError),
+    /// The motions file does not fit the task.
+    #[error("{0}")]
+    Motions(String),
+    /// An option is out of range.
+    #[error("{0}")]
+    Option(String),
 }
 
 /// One data set to simulate.
@@ -186,6 +202,20 @@ pub fn reproduce(a: &Args, progress: &Progress) -> Result<(Results, PathBuf), Er
         source,
     })?;
     let task = Task::from_toml_str(&text, &task_path.display().to_string())?;
+    if let Some(p) = a.phi_deg.filter(|p| !p.is_finite() || p.abs() > 80.0) {
+        return Err(Error::Option(format!(
+            "--phi-deg is {p}; allowed: a finite angle within [-80, 80] degrees"
+        )));
+    }
+    // refuse a motions file for another task before any work
+    let motions = match &a.motions {
+        Some(path) => {
+            check_motions(&task, &task_path, path)?;
+            Some(path.clone())
+        }
+        None => motions_file(&root, task.name()),
+    };
+    let second_task = second_task(&root, &task);
     std::fs::create_dir_all(&out).map_err(|source| Error::Folder {
         path: out.clone(),
         source,
@@ -226,9 +256,10 @@ pub fn reproduce(a: &Args, progress: &Progress) -> Result<(Results, PathBuf), Er
         seed: a.seed,
         plan: Plan::new(a.quick),
         task_file: display_relative(&task_path, &root),
-        second_task: root.join("data/tasks/big-block.toml"),
+        second_task,
         shipped_tasks: shipped_task_files(&root)?,
-        motions: motions_file(&root, task.name()),
+        motions: motions.map(|p| (display_relative(&p, &root), p)),
+        figure3: Figure3Config::at(a.phi_deg, None),
     };
     let (results, fig3) = harness::run(&task, &sets, &spec, progress)?;
     progress.step("writing the report and figures");
@@ -237,6 +268,47 @@ pub fn reproduce(a: &Args, progress: &Progress) -> Result<(Results, PathBuf), Er
         files::write_atomic(path, true, bytes).map_err(std::io::Error::other)
     })?;
     Ok((results, out))
+}
+
+/// The task "changing the task" moves to: for the paper's task (the
+/// fingerprint of `data/tasks/block-corner.toml`), the paper's experiment,
+/// another block in the same corner (`data/tasks/big-block.toml`); for any
+/// other task, a variant of the task itself ([`SecondTask::Variant`]).
+pub fn second_task(root: &Path, task: &Task) -> SecondTask {
+    let paper = root.join("data/tasks/block-corner.toml");
+    let is_paper = std::fs::read_to_string(&paper)
+        .ok()
+        .and_then(|t| Task::from_toml_str(&t, "block-corner.toml").ok())
+        .is_some_and(|p| p.fingerprint() == task.fingerprint());
+    let big = root.join("data/tasks/big-block.toml");
+    if is_paper && big.is_file() {
+        SecondTask::File(big)
+    } else {
+        SecondTask::Variant
+    }
+}
+
+/// Read a motions file given with `--motions` and check that it is for
+/// `task`: its `tasks` list names it and its goal states are the task's.
+pub fn check_motions(task: &Task, task_path: &Path, path: &Path) -> Result<(), Error> {
+    let text = std::fs::read_to_string(path).map_err(|source| Error::Read {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let name = path.display().to_string();
+    let motions = contact_physics::Motions::from_toml_str(&text, &name)
+        .map_err(|e| Error::Motions(e.to_string()))?;
+    if !motions.tasks.iter().any(|t| t == task.name()) {
+        return Err(Error::Motions(format!(
+            "--motions {name}: its `tasks` list is {:?}, which does not name task {:?} of {}; give the \
+             motions file written for this task, or add {:?} to its `tasks`",
+            motions.tasks,
+            task.name(),
+            task_path.display(),
+            task.name()
+        )));
+    }
+    contact_physics::check_task(task, &motions, &name).map_err(|e| Error::Motions(e.to_string()))
 }
 
 /// The motions file of `data/motions/` that names task `name` (the first
@@ -390,6 +462,52 @@ mod tests {
             sets.iter().find(|s| s.name == "test").map(|s| s.per_state),
             Some(30)
         );
+    }
+
+    fn shipped(name: &str) -> (PathBuf, Task) {
+        let path = workspace_root().join(format!("data/tasks/{name}.toml"));
+        let text = std::fs::read_to_string(&path).expect("task");
+        let task = Task::from_toml_str(&text, &path.display().to_string()).expect("valid");
+        (path, task)
+    }
+
+    #[test]
+    fn a_motions_file_for_another_task_is_refused_naming_both() {
+        let (path, task) = shipped("block-corner");
+        let other = workspace_root().join("data/motions/peg-in-hole.toml");
+        let e = check_motions(&task, &path, &other).unwrap_err().to_string();
+        assert!(e.contains("peg-in-hole.toml"), "{e}");
+        assert!(
+            e.contains("\"block-corner\"") && e.contains("block-corner.toml"),
+            "{e}"
+        );
+        assert!(e.contains("tasks"), "{e}");
+        let own = workspace_root().join("data/motions/block-corner.toml");
+        check_motions(&task, &path, &own).expect("its own motions file");
+        let missing = workspace_root().join("data/motions/none.toml");
+        assert!(matches!(
+            check_motions(&task, &path, &missing),
+            Err(Error::Read { .. })
+        ));
+    }
+
+    #[test]
+    fn changing_the_task_is_the_big_block_for_the_paper_and_a_variant_for_any_other() {
+        let root = workspace_root();
+        let (_, corner) = shipped("block-corner");
+        assert_eq!(
+            second_task(&root, &corner),
+            SecondTask::File(root.join("data/tasks/big-block.toml"))
+        );
+        for name in ["peg-in-hole", "block-step", "big-block"] {
+            let (_, t) = shipped(name);
+            assert_eq!(second_task(&root, &t), SecondTask::Variant, "{name}");
+        }
+        // by fingerprint (the whole spec, its name included): a renamed copy is a task of its own
+        let mut spec = corner.spec().clone();
+        spec.name = "my-corner".into();
+        let renamed = Task::from_spec(spec, "mine.toml").expect("valid");
+        assert_eq!(second_task(&root, &renamed), SecondTask::Variant);
     }
 
     #[test]

@@ -127,11 +127,12 @@ pub struct TrackRow {
     pub command_error: Option<f64>,
 }
 
-/// The estimators on motions in the rapier engine
-/// (`data/motions/<task>.toml`).
+/// The estimators on motions in the rapier engine (the task's motions
+/// file: `--motions`, or the one of `data/motions/` that names the task).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct EngineResults {
-    /// The motions file, relative to `data/motions/`.
+    /// The motions file, relative to the workspace root when inside it
+    /// (as given otherwise).
     pub motions_file: String,
     /// Its strategies.
     pub strategies: Vec<String>,
@@ -438,10 +439,14 @@ pub struct TimingNs {
 /// domains; the learning method resimulates and retrains.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct TaskChange {
-    /// The second task file.
+    /// The second task file (empty for a variant of the first task).
     pub task_file: String,
     /// Its name.
     pub task_name: String,
+    /// What the second task is, in words (another task file, or the
+    /// variant of the first task the harness derived).
+    #[serde(default)]
+    pub variant: String,
     /// Recomputing the analytical domains, s.
     pub domains_s: f64,
     /// Simulating the training, validation and test sets, s.

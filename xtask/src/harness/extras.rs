@@ -2,7 +2,7 @@
 //! sweeps, the cost of changing the task, and the uncertainty scaling.
 
 use super::nets::{HIDDEN, train_on};
-use super::{HarnessError, Plan, Sets, median_secs, simulate};
+use super::{HarnessError, Plan, SecondTask, Sets, VARIANT_BOUNDS_FACTOR, median_secs, simulate};
 use crate::seeds::{self, derive_seed};
 use contact_domains::AnalyticEstimator;
 use contact_eval::HybridEstimator;
@@ -82,16 +82,41 @@ pub fn load_task(path: &Path) -> Result<Task, HarnessError> {
     Ok(Task::from_toml_str(&text, &path.display().to_string())?)
 }
 
-/// Cost of changing the task: the analytical method recomputes its
-/// domains; the learning method resimulates its sets and retrains. `stale`
-/// is the first task's paper net, applied unchanged to the second task.
+/// Cost of changing the task from `first` to `second`: the analytical
+/// method recomputes its domains; the learning method resimulates its sets
+/// and retrains. `stale` is the first task's paper net, applied unchanged
+/// to the second task; its answers are matched to the second task's states
+/// by their contacts (the state's name), so that a state the second task
+/// numbers otherwise, or lacks, is judged by what it is.
 pub fn task_change(
-    path: &Path,
+    first: &Task,
+    second: &SecondTask,
     stale: &NetEstimator,
     plan: &Plan,
     seed: u64,
 ) -> Result<TaskChange, HarnessError> {
-    let task = load_task(path)?;
+    let (task, task_file, variant) = match second {
+        SecondTask::File(path) => {
+            let task = load_task(path)?;
+            let file = path
+                .strip_prefix(crate::reproduce::workspace_root())
+                .unwrap_or(path)
+                .display()
+                .to_string();
+            let variant = format!("another task file, `{file}` (task `{}`)", task.name());
+            (task, file, variant)
+        }
+        SecondTask::Variant => {
+            let task = first.with_uncertainty_scaled(VARIANT_BOUNDS_FACTOR)?;
+            let variant = format!(
+                "the same task with every uncertainty bound (geometric and sensor) multiplied by {} \
+                 (friction and force range kept): {} states derived",
+                VARIANT_BOUNDS_FACTOR,
+                task.states().len()
+            );
+            (task, String::new(), variant)
+        }
+    };
     let n = task.states().len();
     let domains_s = median_secs(21, || AnalyticEstimator::new(&task));
     let analytic = AnalyticEstimator::new(&task);
@@ -105,19 +130,19 @@ pub fn task_change(
     let modern = train_on(&task, Preset::Modern, &train, Some(&validation), None, s(4))?;
     let a = evaluate_par(&analytic, &test, n)?;
     let net = evaluate_par(&paper.net.estimator, &test, n)?;
-    // the stale net's decisions, by index: meaningful when both tasks number
-    // their states alike (the same corner task with another block)
+    // the stale net's decisions, by the states' contacts
+    let (from, to) = (first.states(), task.states());
     let stale_wrong = test
         .iter()
-        .filter(|x| stale.decide(&x.sensed) != Ok(x.state))
+        .filter(|x| match stale.decide(&x.sensed) {
+            Ok(d) => from.get(d).name != to.get(x.state).name,
+            Err(_) => true,
+        })
         .count();
     Ok(TaskChange {
-        task_file: path
-            .strip_prefix(crate::reproduce::workspace_root())
-            .unwrap_or(path)
-            .display()
-            .to_string(),
+        task_file,
         task_name: task.name().to_string(),
+        variant,
         domains_s,
         simulate_s,
         train_paper_s: paper.secs,

@@ -15,6 +15,8 @@ mod progress;
 mod tasks;
 mod tracking;
 
+#[cfg(test)]
+pub use extras::load_task;
 pub use progress::Progress;
 
 use crate::seeds::{self, derive_seed};
@@ -166,14 +168,34 @@ pub struct RunSpec {
     pub plan: Plan,
     /// The task file, as given.
     pub task_file: String,
-    /// The second task file (for the cost of changing the task).
-    pub second_task: PathBuf,
+    /// The task moved to for the cost of changing the task.
+    pub second_task: SecondTask,
     /// The shipped task files, for one row each (empty: no rows).
     pub shipped_tasks: Vec<PathBuf>,
-    /// The task's motions file for the physics-engine section (none: no
-    /// section).
-    pub motions: Option<PathBuf>,
+    /// The task's motions file for the engine, tracking and closed-loop
+    /// sections, as the report names it and its path (none: the report
+    /// says those sections need one).
+    pub motions: Option<(String, PathBuf)>,
+    /// Orientations (and states, if named) of Figure 3; its grid is the
+    /// plan's.
+    pub figure3: Figure3Config,
 }
+
+/// The task "changing the task" moves to.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SecondTask {
+    /// Another task file (the paper's experiment: a bigger block in the
+    /// same corner).
+    File(PathBuf),
+    /// The same task with every uncertainty bound multiplied by
+    /// [`VARIANT_BOUNDS_FACTOR`] (`Task::with_uncertainty_scaled`: the
+    /// geometric and sensor bounds; friction and force range kept), a
+    /// variant any task has.
+    Variant,
+}
+
+/// The factor of [`SecondTask::Variant`]: every uncertainty bound doubled.
+pub const VARIANT_BOUNDS_FACTOR: f64 = 2.0;
 
 /// Labelled samples of a balanced simulated set.
 pub fn simulate(task: &Task, per_state: usize, seed: u64) -> Result<Vec<LabelledSample>, SimError> {
@@ -363,8 +385,13 @@ pub fn run(
     let sweeps = extras::sweeps(task, sets, plan, spec.seed)?;
 
     progress.step("changing the task");
-    let task_change =
-        extras::task_change(&spec.second_task, &paper_net.net.estimator, plan, spec.seed)?;
+    let task_change = extras::task_change(
+        task,
+        &spec.second_task,
+        &paper_net.net.estimator,
+        plan,
+        spec.seed,
+    )?;
 
     progress.step("uncertainty scaling");
     let uncertainty_scaling = extras::scaling(task, plan, spec.seed)?;
@@ -384,7 +411,7 @@ pub fn run(
     let shipped_tasks = tasks::shipped_tasks(&loaded, plan, spec.seed)?;
 
     let (engine, tracking) = match &spec.motions {
-        Some(path) => {
+        Some((shown, path)) => {
             progress.step("motions in the physics engine");
             let text = std::fs::read_to_string(path).map_err(|source| HarnessError::Read {
                 path: path.clone(),
@@ -395,12 +422,9 @@ pub fn run(
                 .map_err(|e| HarnessError::Engine(e.to_string()))?;
             contact_physics::check_task(task, &motions, &name)
                 .map_err(|e| HarnessError::Engine(e.to_string()))?;
-            let file = path
-                .file_name()
-                .map_or(name.clone(), |f| f.to_string_lossy().into_owned());
             let (results, artifacts) = engine::engine(
                 task,
-                &file,
+                shown,
                 &motions,
                 sets,
                 engine::Trained {
@@ -429,7 +453,7 @@ pub fn run(
         &analytic,
         &Figure3Config {
             grid: plan.figure3_grid,
-            ..Figure3Config::default()
+            ..spec.figure3.clone()
         },
     )?;
 
@@ -525,10 +549,14 @@ mod tests {
             seed,
             plan: Plan::new(true),
             task_file: "block-corner.toml".into(),
-            second_task: root.join("data/tasks/big-block.toml"),
+            second_task: SecondTask::File(root.join("data/tasks/big-block.toml")),
             // one other task's row: peg-in-hole (two contact kinds, marginal states)
             shipped_tasks: vec![root.join("data/tasks/peg-in-hole.toml")],
-            motions: Some(root.join("data/motions/block-corner.toml")),
+            motions: Some((
+                "data/motions/block-corner.toml".into(),
+                root.join("data/motions/block-corner.toml"),
+            )),
+            figure3: Figure3Config::default(),
         };
         let run_on = |threads: usize| {
             let pool = rayon::ThreadPoolBuilder::new()

@@ -5,15 +5,24 @@ use contact_eval::results::Results;
 use std::fmt::Write;
 
 pub(super) fn write_engine(o: &mut String, r: &Results) -> std::fmt::Result {
+    writeln!(o, "## Motions in a physics engine\n")?;
     let Some(e) = &r.engine else {
+        writeln!(
+            o,
+            "Not run: this run had no motions file for task `{}` (none was given and none in `data/motions/` \
+             names it). This section, estimation along a motion and the closed loop need one: a motions file \
+             whose `tasks` list names the task, with its engine settings, strategies and, for the closed loop, a \
+             `[plan]` (docs/physics.md, docs/tracking.md). Give it with `cargo xtask reproduce-paper --task {} \
+             --motions FILE`.\n",
+            r.task.name, r.run.task_file
+        )?;
         return Ok(());
     };
     let t = &e.test;
     let a = &e.analytic;
-    writeln!(o, "## Motions in a physics engine\n")?;
     writeln!(
         o,
-        "An independent referee: insertion motions of `data/motions/{}` in the rapier engine (strategies {}; \
+        "An independent referee: insertion motions of `{}` in the rapier engine (strategies {}; \
          a stiff compliant wrist under force control; per motion one draw of the part's shape, the fixture, \
          the slip and friction, per millisecond the positioning and sensor errors; labels from the engine's \
          contact points, docs/physics.md). Motions: {} for training, {} for validation, {} held out for the \

@@ -217,8 +217,8 @@ fn write_report(o: &mut String, r: &Results, figure3: &[FigureRef]) -> std::fmt:
     )?;
     writeln!(
         o,
-        "The Bayes limit, {} (upper estimate; the Cover-Hart lower bound is {}), is the floor: the paper-preset \
-         net is {} above it, the modern preset ({}, {}) {} above it.\n",
+        "The Bayes limit, {} (upper estimate; the Cover-Hart lower bound is {}), is the least error any classifier \
+         can reach: the paper-preset net is {} above it, the modern preset ({}, {}) {} above it.\n",
         pct(r.bayes_limit.misclassification),
         r.bayes_limit
             .cover_hart_lower_bound
@@ -371,11 +371,28 @@ fn write_report(o: &mut String, r: &Results, figure3: &[FigureRef]) -> std::fmt:
     if figure3.is_empty() {
         writeln!(o, "Not drawn in this run.\n")?;
     } else {
+        let has = |panel: &str| {
+            figure3
+                .iter()
+                .any(|f| f.file == format!("figure3{panel}.svg"))
+        };
         writeln!(
             o,
             "The paper's Figure 3 did not survive in its text; these are drawn from our domains (computed from the task \
              file's bounds), for comparison with the captions: 3a uncertainty regions of vertices and edges, 3c DC \
-             sections at one orientation, 3d-3f dual-plane force domains.\n"
+             sections at one orientation, 3d-3f dual-plane force domains of states picked from this task's own by the \
+             contacts each panel needs (each caption says which and why).{}{}\n",
+            if has("d") {
+                ""
+            } else {
+                " 3d is not drawn: no state of this task is a single basic contact whose forces have a torque about \
+                 the grasp."
+            },
+            if has("e") {
+                ""
+            } else {
+                " 3e-3f are not drawn: no state of this task is two basic contacts that are each a state of their own."
+            }
         )?;
         for f in figure3 {
             writeln!(o, "![{}]({})\n\n*{}*\n", f.caption, f.file, f.caption)?;
@@ -385,11 +402,16 @@ fn write_report(o: &mut String, r: &Results, figure3: &[FigureRef]) -> std::fmt:
     writeln!(o, "## How this was made\n")?;
     writeln!(
         o,
-        "`cargo xtask reproduce-paper{} --seed {}`: simulated sets of {} training, {} validation, {} test and {} large-test \
+        "`cargo xtask reproduce-paper{} --seed {} --task {}{}`: simulated sets of {} training, {} validation, {} test and {} large-test \
          samples, balanced over states; the Bayes estimate used {} more. The same seed gives the same numbers apart \
          from the timings.",
         if r.run.quick { " --quick" } else { "" },
         r.run.seed,
+        r.run.task_file,
+        r.engine
+            .as_ref()
+            .map(|e| format!(" --motions {}", e.motions_file))
+            .unwrap_or_default(),
         r.datasets.train,
         r.datasets.validation,
         r.datasets.test,

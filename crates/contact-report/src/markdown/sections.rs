@@ -155,8 +155,10 @@ pub(super) fn write_sweeps(o: &mut String, r: &Results) -> std::fmt::Result {
     )?;
     writeln!(
         o,
-        "Each point: test misclassification of the {} preset, mean over {} seeds, bar from min to max.\n",
-        s.preset, s.seeds
+        "Each point: test misclassification of the {} preset, mean over {} seed{}, bar from min to max.\n",
+        s.preset,
+        s.seeds,
+        if s.seeds == 1 { "" } else { "s" }
     )?;
     writeln!(o, "![Hidden-neuron sweep]({})\n", files::SWEEP_HIDDEN)?;
     if let Some(b) = best_mean(&s.hidden) {
@@ -188,21 +190,37 @@ pub(super) fn write_sweeps(o: &mut String, r: &Results) -> std::fmt::Result {
         let small_mean = small.iter().map(|q| q.mean).sum::<f64>() / small.len().max(1) as f64;
         let poor = !small.is_empty() && small_mean > 1.5 * k1.mean;
         let enough = k1.mean <= largest.mean + 0.01 + 2.0 * largest.sd;
+        // the largest set is 1000 itself in a plan without larger sets:
+        // "suffice" then has nothing to compare with
+        let larger = largest.x > k1.x;
+        let sizes: Vec<String> = small.iter().map(|q| format!("{}", q.x)).collect();
         writeln!(
             o,
-            "The paper: under 300 samples the results were poor, and 1000 were appropriate. Ours: mean {} under 300 samples, \
-             {} at 1000, {} at {}. Rules: \"poor\" when the error under 300 is over 1.5 times that at 1000: {}; \"1000 \
+            "The paper: under 300 samples the results were poor, and 1000 were appropriate. Ours: mean {} under 300 samples{}, \
+             {} at 1000{}. Rules: \"poor\" when the error under 300 is over 1.5 times that at 1000: {}; \"1000 \
              suffice\" when 1000 is within 1 point (plus two standard deviations) of the largest set: {}.\n",
             if small.is_empty() {
                 "n/a".to_string()
             } else {
                 pct(small_mean)
             },
+            if sizes.is_empty() {
+                String::new()
+            } else {
+                format!(" ({})", sizes.join(", "))
+            },
             pct(k1.mean),
-            pct(largest.mean),
-            largest.x,
+            if larger {
+                format!(", {} at {}", pct(largest.mean), largest.x)
+            } else {
+                String::new()
+            },
             verdict(poor),
-            verdict(enough)
+            if larger {
+                verdict(enough)
+            } else {
+                "not tested (this run has no set larger than 1000)"
+            }
         )?;
     }
     Ok(())
@@ -283,23 +301,40 @@ pub(super) fn write_comparison(o: &mut String, r: &Results) -> std::fmt::Result 
         ns(t.net),
         ns(t.hybrid)
     )?;
+    let second = if c.task_file.is_empty() {
+        "to a variant of this task, below".to_string()
+    } else {
+        format!("to `{}`", c.task_name)
+    };
     writeln!(
         o,
-        "| changing the task (`{}`) | recompute domains: {} | resimulate {} + retrain {} = {} | both | analytical is cheap to change, learning must re-learn |\n",
-        c.task_name,
+        "| changing the task ({}) | recompute domains: {} | resimulate {} + retrain {} = {} | both | analytical is cheap to change, learning must re-learn |\n",
+        second,
         secs(c.domains_s),
         secs(c.simulate_s),
         secs(c.train_paper_s),
         secs(retrain),
     )?;
     let quicker = t.net < t.analytic;
+    let what = if c.variant.is_empty() {
+        format!("`{}`", c.task_name)
+    } else {
+        c.variant.clone()
+    };
+    // the unchanged net is worse when its error exceeds the retrained
+    // net's by more than twice the standard error of the difference
+    let n = c.test_samples as f64;
+    let diff_se = (super::se(c.stale_net_misclassification, n).powi(2)
+        + super::se(c.net_paper_misclassification, n).powi(2))
+    .sqrt();
+    let relearn = c.stale_net_misclassification > c.net_paper_misclassification + 2.0 * diff_se;
     writeln!(
         o,
         "On-line time: the paper says the learning approach is quicker on-line; measured, the net takes {} and the \
          analytical test {}: {}. Changing the task: recomputing the domains takes {}, resimulating and retraining {} \
-         ({:.0} times longer): {}. On `{}`, the analytical method stays sound ({} violations, {} unambiguous), the retrained \
-         net misclassifies {}, and the first task's net used unchanged misclassifies {}: re-learning is needed, as the \
-         paper says.\n",
+         ({:.0} times longer): {}. The second task is {what}. On it the analytical method {} ({} violations, {} \
+         unambiguous), the retrained net misclassifies {}, and the first task's net used unchanged (its answers \
+         matched to the second task's states by their contacts) misclassifies {}: {}.\n",
         ns(t.net),
         ns(t.analytic),
         verdict(quicker),
@@ -307,11 +342,20 @@ pub(super) fn write_comparison(o: &mut String, r: &Results) -> std::fmt::Result 
         secs(retrain),
         retrain / c.domains_s.max(1e-9),
         verdict(c.domains_s < retrain),
-        c.task_name,
+        if c.analytic_soundness_violations == 0 {
+            "stays sound"
+        } else {
+            "**excludes the true state**"
+        },
         c.analytic_soundness_violations,
         pct(c.analytic_unambiguous_fraction),
         pct(c.net_paper_misclassification),
-        pct(c.stale_net_misclassification)
+        pct(c.stale_net_misclassification),
+        if relearn {
+            "re-learning is needed, as the paper says"
+        } else {
+            "within twice the standard error of the retrained net's, so this change needs no re-learning"
+        }
     )?;
     Ok(())
 }

@@ -46,16 +46,34 @@ pub(super) fn write_tasks(o: &mut String, r: &Results) -> std::fmt::Result {
         .shipped_tasks
         .iter()
         .all(|t| t.analytic_soundness_violations == 0);
+    // the task with the highest Bayes limit: where the states are hardest
+    // to tell apart, for every method
+    let hardest = r
+        .shipped_tasks
+        .iter()
+        .max_by(|a, b| a.bayes_limit.total_cmp(&b.bayes_limit));
     writeln!(
         o,
-        "\nThe analytical method is {} on every task; where the clearance is as small as the uncertainties \
-         (peg-in-hole) every method's error rises, and so does the Bayes limit. The Bayes limit here is the k-NN \
-         estimate on a set of its own, an upper estimate: on the smaller sets of a quick run it can lie above the \
-         best net's error.\n",
+        "\nThe analytical method is {} on every task.{} The Bayes limit here is the k-NN estimate on a set of its \
+         own, an upper estimate: on the smaller sets of a quick run it can lie above the best net's error.\n",
         if all_sound {
             "sound (no true state excluded)"
         } else {
             "**not** sound"
+        },
+        match hardest {
+            Some(h) if r.shipped_tasks.len() > 1 => format!(
+                " The hardest task to tell apart is `{}`: Bayes limit {}, single analytical answers on {}, its \
+                 best method {}.",
+                h.name,
+                pct(h.bayes_limit),
+                pct(h.analytic_unambiguous),
+                pct(h
+                    .net_modern_misclassification
+                    .min(h.hybrid_misclassification)
+                    .min(h.net_paper_misclassification))
+            ),
+            _ => String::new(),
         }
     )
 }

@@ -5,10 +5,20 @@ use contact_eval::results::Results;
 use std::fmt::Write;
 
 pub(super) fn write_tracking(o: &mut String, r: &Results) -> std::fmt::Result {
+    writeln!(o, "## Estimation along a motion\n")?;
     let Some(t) = &r.tracking else {
+        writeln!(
+            o,
+            "Not run: it needs the engine's motions, and this run had no motions file (see the section on motions \
+             in a physics engine: `--motions FILE`).\n"
+        )?;
+        writeln!(o, "### Closing the loop\n")?;
+        writeln!(
+            o,
+            "Not run: the closed loop needs a motions file with a fine-motion plan (`[plan]`, docs/tracking.md).\n"
+        )?;
         return Ok(());
     };
-    writeln!(o, "## Estimation along a motion\n")?;
     writeln!(
         o,
         "Every estimator on the same held-out engine motions, step by step (1 ms), each snapshot estimator as a \
@@ -61,10 +71,15 @@ pub(super) fn write_tracking(o: &mut String, r: &Results) -> std::fmt::Result {
          one motion's steps; `cargo bench -p contact-track --bench filter` for the filter alone).\n",
         t.filter_step_s * 1e6
     )?;
+    writeln!(o, "### Closing the loop\n")?;
     if t.closed_loop.is_empty() {
+        writeln!(
+            o,
+            "Not run: the motions file has no fine-motion plan (`[plan]`: for each state the command that makes \
+             progress to the goal, docs/tracking.md); the closed loop needs one.\n"
+        )?;
         return Ok(());
     }
-    writeln!(o, "### Closing the loop\n")?;
     writeln!(
         o,
         "The motions file's fine-motion plan (`[plan]`: for each state the command that makes progress to the \

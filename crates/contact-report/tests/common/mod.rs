@@ -11,8 +11,16 @@ use contact_model::{Estimate, StateIndex, StateSet, Task};
 use std::collections::BTreeMap;
 
 pub fn task() -> Task {
-    let text = include_str!("../../../../data/tasks/block-corner.toml");
-    Task::from_toml_str(text, "block-corner.toml").unwrap()
+    shipped("block-corner")
+}
+
+/// A task of `data/tasks/` by its file stem.
+pub fn shipped(name: &str) -> Task {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../data/tasks")
+        .join(format!("{name}.toml"));
+    let text = std::fs::read_to_string(&path).unwrap();
+    Task::from_toml_str(&text, &format!("{name}.toml")).unwrap()
 }
 
 /// Per state `per` samples; `wrong_every` of them decided as the next state.
@@ -66,7 +74,13 @@ fn net(task: &Task, preset: &str, wrong_every: usize) -> NetResult {
 }
 
 pub fn results() -> Results {
-    let task = task();
+    results_for(&task())
+}
+
+/// The synthetic results of a run on `task` (no engine section; see
+/// [`with_engine`]). "Changing the task" goes to big-block from the
+/// paper's task, to the doubled-bounds variant from any other.
+pub fn results_for(task: &Task) -> Results {
     let st = task.states();
     let n = st.len();
     let paper = contact_eval::paper::figure6().unwrap();
@@ -100,12 +114,13 @@ pub fn results() -> Results {
     };
     let contiguity = st.contiguity_matrix();
     let matches = contiguity == paper.contiguity_bool();
+    let paper_task = task.name() == "block-corner";
     Results {
         schema_version: SCHEMA_VERSION,
         run: RunInfo {
             seed: 7,
             quick: true,
-            task_file: "data/tasks/block-corner.toml".into(),
+            task_file: format!("data/tasks/{}.toml", task.name()),
         },
         task: TaskInfo {
             name: task.name().to_string(),
@@ -131,8 +146,8 @@ pub fn results() -> Results {
             bayes: 9000,
         },
         paper: paper.numbers(),
-        net_paper: net(&task, "paper", 12),
-        net_modern: net(&task, "modern", 20),
+        net_paper: net(task, "paper", 12),
+        net_modern: net(task, "modern", 20),
         analytic: AnalyticResult {
             samples: evs.samples,
             soundness_violations: evs.candidates.soundness_violations,
@@ -181,8 +196,23 @@ pub fn results() -> Results {
             details: BTreeMap::from([("net".to_string(), timing)]),
         },
         task_change: TaskChange {
-            task_file: "data/tasks/big-block.toml".into(),
-            task_name: "big-block".into(),
+            task_file: if paper_task {
+                "data/tasks/big-block.toml".into()
+            } else {
+                String::new()
+            },
+            task_name: if paper_task {
+                "big-block".into()
+            } else {
+                task.name().into()
+            },
+            variant: if paper_task {
+                "another task file, `data/tasks/big-block.toml` (task `big-block`)".into()
+            } else {
+                "the same task with every uncertainty bound (geometric and sensor) multiplied by 2 (friction \
+                 and force range kept)"
+                    .into()
+            },
             domains_s: 0.001,
             simulate_s: 0.05,
             train_paper_s: 0.3,
@@ -233,4 +263,55 @@ pub fn results() -> Results {
         engine: None,
         tracking: None,
     }
+}
+
+/// `r` with a synthetic engine section, tracking and closed loop, as a run
+/// given a motions file (`file`) would have them.
+pub fn with_engine(mut r: Results, file: &str) -> Results {
+    let n = r.task.states.len();
+    let engine = serde_json::json!({
+        "motions_file": file,
+        "strategies": ["slide", "tilt"],
+        "episodes": [20, 5, 10],
+        "test": {
+            "episodes": 10, "steps": 20000, "marks": [15000, 3000, 2000, 0, 0],
+            "per_state": vec![15000 / n; n], "max_penetration": 0.01, "mean_penetration": 0.002,
+            "changes": 40, "flickers": 2, "noncontiguous_jumps": 0, "reached_goal": 9
+        },
+        "sim_rate_steps_per_s": 50000.0,
+        "elapsed_s": 3.0,
+        "analytic": {
+            "steps": 18000, "quasi_static_steps": 15000, "unbalanced_force": 1.0,
+            "unbalanced_torque": 20.0, "penetration": 0.02, "violations": 3,
+            "quasi_static_violations": 0, "unambiguous": 0.5, "bounded_violations": 0,
+            "bounded_violations_all": 1, "bounded_unambiguous": 0.4, "bounded_mean_set_size": 1.8,
+            "snapshot_unambiguous": [0.6, 0.5]
+        },
+        "transfer": [{
+            "method": "net (modern)", "snapshot_misclassification": 0.1,
+            "engine_misclassification": 0.12, "engine_quasi_static_misclassification": 0.11,
+            "per_state": vec![Some(0.1); n],
+            "by_gap": [{"range": "0-0.1 mm", "steps": 100, "misclassification": 0.2}]
+        }],
+        "training": [{
+            "data": "snapshots", "train_samples": 1000,
+            "snapshot_misclassification": 0.1, "engine_misclassification": 0.12
+        }],
+        "example": {"strategy": "slide", "t": [], "state": [], "x": [], "y": [], "fx": [], "fy": [], "tau": []}
+    });
+    let tracking = serde_json::json!({
+        "net_train_samples": 5000, "temperature": 1.2, "lag": 20, "dwell_prior": 100.0, "backoff": 10.0,
+        "methods": [{
+            "method": "filter", "misclassification": 0.02, "mean_delay_ms": 3.0, "missed_changes": 0.0,
+            "spurious_per_motion": 0.1, "noncontiguous_rate": 0.0, "command_error": 0.01
+        }],
+        "filter_step_s": 1e-6,
+        "closed_loop": [{
+            "method": "filter", "insertions": 100, "success_rate": 0.99, "mean_time_to_goal": 1.5,
+            "mean_peak_force": 20.0, "force_limit": 0, "contact_lost": 0, "jammed": 1, "jammed_in": []
+        }]
+    });
+    r.engine = Some(serde_json::from_value(engine).unwrap());
+    r.tracking = Some(serde_json::from_value(tracking).unwrap());
+    r
 }
