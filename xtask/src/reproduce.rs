@@ -44,7 +44,7 @@ pub struct Args {
     #[arg(long, value_name = "FILE")]
     pub task: Option<PathBuf>,
     /// Motions file for the engine, tracking and closed-loop sections; its
-    /// `tasks` list must name the task [default: the first file of
+    /// `task` key must name the task [default: the first file of
     /// data/motions/ that names it; none: those sections say they need one].
     #[arg(long, value_name = "FILE")]
     pub motions: Option<PathBuf>,
@@ -289,7 +289,7 @@ pub fn second_task(root: &Path, task: &Task) -> SecondTask {
 }
 
 /// Read a motions file given with `--motions` and check that it is for
-/// `task`: its `tasks` list names it and its goal states are the task's.
+/// `task`: its `task` key names it and its goal states are the task's.
 pub fn check_motions(task: &Task, task_path: &Path, path: &Path) -> Result<(), Error> {
     let text = std::fs::read_to_string(path).map_err(|source| Error::Read {
         path: path.to_path_buf(),
@@ -300,8 +300,8 @@ pub fn check_motions(task: &Task, task_path: &Path, path: &Path) -> Result<(), E
         .map_err(|e| Error::Motions(e.to_string()))?;
     if !motions.tasks.iter().any(|t| t == task.name()) {
         return Err(Error::Motions(format!(
-            "--motions {name}: its `tasks` list is {:?}, which does not name task {:?} of {}; give the \
-             motions file written for this task, or add {:?} to its `tasks`",
+            "--motions {name}: its `task` key is {:?}, which does not name task {:?} of {}; give the \
+             motions file written for this task, or add {:?} to its `task`",
             motions.tasks,
             task.name(),
             task_path.display(),
@@ -481,7 +481,7 @@ mod tests {
             e.contains("\"block-corner\"") && e.contains("block-corner.toml"),
             "{e}"
         );
-        assert!(e.contains("tasks"), "{e}");
+        assert!(e.contains("its `task` key"), "{e}");
         let own = workspace_root().join("data/motions/block-corner.toml");
         check_motions(&task, &path, &own).expect("its own motions file");
         let missing = workspace_root().join("data/motions/none.toml");

@@ -11,7 +11,7 @@ pub(super) fn write_engine(o: &mut String, r: &Results) -> std::fmt::Result {
             o,
             "Not run: this run had no motions file for task `{}` (none was given and none in `data/motions/` \
              names it). This section, estimation along a motion and the closed loop need one: a motions file \
-             whose `tasks` list names the task, with its engine settings, strategies and, for the closed loop, a \
+             whose `task` key names the task, with its engine settings, strategies and, for the closed loop, a \
              `[plan]` (docs/physics.md, docs/tracking.md). Give it with `cargo xtask reproduce-paper --task {} \
              --motions FILE`.\n",
             r.task.name, r.run.task_file
