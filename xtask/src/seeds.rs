@@ -25,6 +25,9 @@ pub const SCALING: u64 = 60;
 pub const TASKS: u64 = 100;
 /// The physics-engine section (motions and the nets trained on them).
 pub const ENGINE: u64 = 200;
+/// The plan's own motions of the tracking section (oracle insertions:
+/// train, validation, test).
+pub const PLAN_MOTIONS: u64 = 300;
 
 /// The seed of random process `stream` under base seed `base`: output
 /// number `stream + 1` of a SplitMix64 generator seeded with `base`, i.e.

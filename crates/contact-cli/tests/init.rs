@@ -202,6 +202,38 @@ fn a_task_from_the_corner_template_with_its_part_changed_runs_end_to_end() {
     .concat());
     let traj = std::fs::read_to_string(p("traj.csv")).expect("reads");
     assert!(traj.lines().count() > 1000, "4 motions of a second or more");
+    // the analytical method with the engine's bounds keeps the true state
+    // of every step the engine marks quasi-static
+    let r = ok(&[
+        &[
+            "estimate",
+            "--method",
+            "analytic",
+            "--input",
+            &p("traj.csv"),
+        ][..],
+        &mot[..],
+    ]
+    .concat());
+    let est = text(&r.stdout);
+    let mut lines = traj.lines();
+    let header: Vec<&str> = lines.next().expect("a header").split(',').collect();
+    let col = |name| header.iter().position(|h| *h == name).expect("a column");
+    let (state, mark) = (col("state"), col("mark"));
+    let (mut quasi, mut lost) = (0, 0);
+    for (t, e) in lines.zip(est.lines().skip(1)) {
+        let t: Vec<&str> = t.split(',').collect();
+        if t[mark] != "contact" {
+            continue;
+        }
+        quasi += 1;
+        let candidates = e.split(',').nth(2).expect("a candidates column");
+        if !candidates.split('|').any(|c| c == t[state]) {
+            lost += 1;
+        }
+    }
+    assert!(quasi > 500, "{quasi} quasi-static steps");
+    assert_eq!(lost, 0, "quasi-static steps whose true state was excluded");
 
     ok(&[
         &["loop"][..],

@@ -196,6 +196,28 @@ pub fn insert_recorded(
     ))
 }
 
+/// `count` insertions with the true state deciding, recorded: the plan's
+/// own motions (insertion `k` on ChaCha8 stream `k` of `seed`, as `contact
+/// loop` runs them), to train and test estimators on the motions the
+/// loop makes.
+pub fn oracle_motions(
+    task: &Task,
+    motions: &Motions,
+    count: usize,
+    seed: u64,
+) -> Result<Vec<Episode>, EpisodeError> {
+    use rand::SeedableRng;
+    use rayon::prelude::*;
+    (0..count)
+        .into_par_iter()
+        .map(|k| {
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+            rng.set_stream(k as u64);
+            insert_recorded(task, motions, Decider::Oracle, &mut rng).map(|(_, e)| e)
+        })
+        .collect()
+}
+
 /// The guarded move's watch over one insertion: the sensed reference point
 /// averaged over blocks of [`STALL_BLOCK_MS`] steps, and the block mean
 /// where the last progress was seen.

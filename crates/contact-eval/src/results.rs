@@ -72,8 +72,17 @@ pub struct TrackingResults {
     pub dwell_prior: f64,
     /// Back-off pseudo-counts of each command class's row.
     pub backoff: f64,
-    /// One row per method, same streams.
+    /// One row per method, same streams (the held-out strategy motions).
     pub methods: Vec<TrackRow>,
+    /// The plan's own motions (held-out insertions with the true state
+    /// deciding), `[train, validation, test]` counts: the first two are in
+    /// the filter's training and validation with the strategy motions.
+    #[serde(default)]
+    pub plan_motions: [usize; 3],
+    /// The main methods on the held-out plan motions (empty without a
+    /// plan).
+    #[serde(default)]
+    pub plan_methods: Vec<TrackRow>,
     /// Median wall-clock time of one filter step with its observation
     /// (the net and the analytical test), s.
     pub filter_step_s: f64,

@@ -14,7 +14,9 @@
 use super::HarnessError;
 use super::engine::Artifacts;
 use contact_eval::HybridEstimator;
-use contact_eval::closed_loop::{CommandError, Decider, Insertion, LoopSummary, insert};
+use contact_eval::closed_loop::{
+    CommandError, Decider, Insertion, LoopSummary, insert, oracle_motions,
+};
 use contact_eval::results::{TrackRow, TrackTrace, TrackingResults};
 use contact_model::{Command, Estimator, LabelledSample, StateIndex, Task};
 use contact_nn::NetEstimator;
@@ -43,6 +45,12 @@ type Likelihoods = (Vec<f64>, Vec<usize>);
 
 /// Seeds of the filter's net; the best on the validation motions is kept.
 const NET_SEEDS: u64 = 3;
+
+/// The plan's own motions `[train, validation, test]` (oracle insertions),
+/// quick and full runs.
+fn plan_counts(quick: bool) -> [usize; 3] {
+    if quick { [12, 4, 12] } else { [120, 24, 72] }
+}
 
 /// The fixed-lag smoother's lag, steps (ms).
 const LAG: usize = 25;
@@ -157,8 +165,32 @@ pub fn tracking(
     let steps = |eps: &[Episode]| -> Vec<LabelledSample> {
         contact_eval::transfer::EngineSet::of(task, eps, 1).samples
     };
-    let train = steps(&art.train);
-    let val = steps(&art.validation);
+    // the plan's own motions (the oracle's insertions): what the loop
+    // makes, which the strategies may not (measured on the peg: a filter
+    // trained on strategy motions alone erred on 40% of the plan's steps,
+    // its wall following taken for a side on the lip)
+    let plan_n = if art.motions.plan.is_some() {
+        plan_counts(quick)
+    } else {
+        [0; 3]
+    };
+    let plan_eps = |k: usize| -> Result<Vec<Episode>, HarnessError> {
+        oracle_motions(
+            task,
+            &art.motions,
+            plan_n[k],
+            crate::seeds::derive_seed(seed, crate::seeds::PLAN_MOTIONS + k as u64),
+        )
+        .map_err(|e| HarnessError::Engine(e.to_string()))
+    };
+    let (plan_train, plan_val, plan_test) = (plan_eps(0)?, plan_eps(1)?, plan_eps(2)?);
+    let train_eps: Vec<&Episode> = art.train.iter().chain(&plan_train).collect();
+    let val_eps: Vec<Episode> = art.validation.iter().chain(&plan_val).cloned().collect();
+    let train: Vec<LabelledSample> = steps(&art.train)
+        .into_iter()
+        .chain(steps(&plan_train))
+        .collect();
+    let val = steps(&val_eps);
     // training on these correlated steps varies much from seed to seed
     // (0.5% to 8% per step, measured): keep the best of a few seeds on the
     // validation motions
@@ -182,8 +214,7 @@ pub fn tracking(
     let (_, trained) = best.ok_or_else(|| HarnessError::Engine("no net trained".into()))?;
     let net = &trained;
     let analytic = &art.bounded;
-    let validation: Vec<LabelledSample> = art
-        .validation
+    let validation: Vec<LabelledSample> = val_eps
         .iter()
         .flat_map(|e| e.steps.iter())
         .filter_map(|s| {
@@ -194,8 +225,7 @@ pub fn tracking(
         })
         .collect();
     let temperature = calibrate::fit_temperature(net, &validation, n)?;
-    let runs: Vec<(Vec<Option<StateIndex>>, Vec<Command>)> = art
-        .train
+    let runs: Vec<(Vec<Option<StateIndex>>, Vec<Command>)> = train_eps
         .iter()
         .map(|e| (truth(e), e.steps.iter().map(|s| s.command).collect()))
         .collect();
@@ -311,6 +341,41 @@ pub fn tracking(
         )?;
         methods.push(row(&name, &m));
     }
+    // the same on the plan's held-out motions: what the loop needs
+    let mut plan_methods = Vec::new();
+    if !plan_test.is_empty() {
+        let p = &plan_test;
+        plan_methods.push(snap(
+            task,
+            plan,
+            p,
+            "analytical (single answers)",
+            analytic,
+        )?);
+        plan_methods.push(snap(task, plan, p, "net (paper, snapshots)", paper)?);
+        plan_methods.push(snap(
+            task,
+            plan,
+            p,
+            "net (modern, every step of the motions)",
+            net,
+        )?);
+        plan_methods.push(snap(
+            task,
+            plan,
+            p,
+            "hybrid (the same modern net)",
+            &hybrid,
+        )?);
+        let m = measure(
+            task,
+            plan,
+            p,
+            || HmmFilter::new(trans.clone(), observer(), true, "filter"),
+            true,
+        )?;
+        plan_methods.push(row("filter", &m));
+    }
     let example = example_trace(
         task,
         &art.motions,
@@ -396,6 +461,8 @@ pub fn tracking(
         }
     }
     Ok(TrackingResults {
+        plan_motions: plan_n,
+        plan_methods,
         closed_loop,
         net_train_samples: train.len(),
         temperature,

@@ -269,6 +269,7 @@ mod tests {
             contact_lost: 0,
             jammed: 0,
             jammed_in: vec![],
+            recoveries: 0,
         };
         let svg = closed_loop_chart(&[l]).unwrap();
         let texts = svg_texts(&svg);

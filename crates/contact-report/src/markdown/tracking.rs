@@ -37,26 +37,28 @@ pub(super) fn write_tracking(o: &mut String, r: &Results) -> std::fmt::Result {
         o,
         "| method | per-step error | command error | mean delay | changes missed | spurious switches per motion | non-contiguous confusions |"
     )?;
-    writeln!(o, "|---|---|---|---|---|---|---|")?;
-    for m in &t.methods {
-        writeln!(
-            o,
-            "| {} | {} | {} | {:.1} ms | {} | {:.1} | {:.3}% |",
-            m.method,
-            pct(m.misclassification),
-            m.command_error.map_or_else(|| "-".to_string(), pct),
-            m.mean_delay_ms,
-            pct(m.missed_changes),
-            m.spurious_per_motion,
-            100.0 * m.noncontiguous_rate,
-        )?;
-    }
+    method_rows(o, &t.methods)?;
     writeln!(
         o,
         "\nCommand error: the share of labelled steps where the plan's command of the decision differs from \
          the true state's (states that share a command are no error; undecided, the last command goes on): \
          what the assembly needs of the estimate (`-`: the motions file has no plan)."
     )?;
+    if !t.plan_methods.is_empty() {
+        writeln!(
+            o,
+            "\nOn the plan's own motions: {} held-out insertions with the true state deciding (the plan's \
+             commands, the starts of its `[plan.region]`), after {} such insertions joined the filter's training \
+             motions and {} its validation motions (the strategies alone do not make the plan's motions: its \
+             upright wall following, its recoveries).\n",
+            t.plan_motions[2], t.plan_motions[0], t.plan_motions[1]
+        )?;
+        writeln!(
+            o,
+            "| method | per-step error | command error | mean delay | changes missed | spurious switches per motion | non-contiguous confusions |"
+        )?;
+        method_rows(o, &t.plan_methods)?;
+    }
     if let Some(e) = &t.example {
         writeln!(
             o,
@@ -85,17 +87,17 @@ pub(super) fn write_tracking(o: &mut String, r: &Results) -> std::fmt::Result {
         "The motions file's fine-motion plan (`[plan]`: for each state the command that makes progress to the \
          goal) run in the engine with each estimator in the loop, and an oracle that knows the true state; \
          the same insertions (starts, deviations, commands) for every decider. Success: the goal state held \
-         for the plan's hold time within its time limit.\n"
+         for the plan's hold time within its time limit. Recoveries: how often the plan's guarded move (`[plan.stall]`) ran its recovery.\n"
     )?;
     writeln!(
         o,
-        "| decider | insertions | success | mean time to goal | mean peak force | force limit | contact lost | jammed |"
+        "| decider | insertions | success | mean time to goal | mean peak force | force limit | contact lost | jammed | recoveries |"
     )?;
-    writeln!(o, "|---|---|---|---|---|---|---|---|")?;
+    writeln!(o, "|---|---|---|---|---|---|---|---|---|")?;
     for l in &t.closed_loop {
         writeln!(
             o,
-            "| {} | {} | {} | {:.2} s | {:.1} N | {} | {} | {} |",
+            "| {} | {} | {} | {:.2} s | {:.1} N | {} | {} | {} | {} |",
             l.method,
             l.insertions,
             pct(l.success_rate),
@@ -103,7 +105,8 @@ pub(super) fn write_tracking(o: &mut String, r: &Results) -> std::fmt::Result {
             l.mean_peak_force,
             l.force_limit,
             l.contact_lost,
-            l.jammed
+            l.jammed,
+            l.recoveries
         )?;
     }
     writeln!(
@@ -111,5 +114,24 @@ pub(super) fn write_tracking(o: &mut String, r: &Results) -> std::fmt::Result {
         "\n![How each decider's insertions ended: success, jammed, contact lost, force limit](closed-loop.svg)"
     )?;
     writeln!(o)?;
+    Ok(())
+}
+
+/// The rows of a method table (after its header).
+fn method_rows(o: &mut String, rows: &[contact_eval::results::TrackRow]) -> std::fmt::Result {
+    writeln!(o, "|---|---|---|---|---|---|---|")?;
+    for m in rows {
+        writeln!(
+            o,
+            "| {} | {} | {} | {:.1} ms | {} | {:.1} | {:.3}% |",
+            m.method,
+            pct(m.misclassification),
+            m.command_error.map_or_else(|| "-".to_string(), pct),
+            m.mean_delay_ms,
+            pct(m.missed_changes),
+            m.spurious_per_motion,
+            100.0 * m.noncontiguous_rate,
+        )?;
+    }
     Ok(())
 }
