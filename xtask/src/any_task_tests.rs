@@ -80,3 +80,79 @@ fn the_quick_report_on_peg_in_hole_fits_the_task_and_has_its_engine_sections() {
         assert!(svg.contains("phi = 1.5 deg"), "figure3{panel}.svg");
     }
 }
+
+/// A lab's own task, end to end: the corner template (`contact init
+/// --template corner` writes the shipped files) with its part changed to a
+/// 100 x 60 mm block under the lab's name, through the whole quick
+/// reproduction with its motions file: the analytical method keeps every
+/// true state on its snapshots and on the engine's quasi-static steps
+/// under the engine bounds, and the report has its engine, tracking and
+/// closed-loop sections, the loop seating with the filter. Minutes:
+/// `#[ignore]`d, run by hand with `cargo test --profile ci -p xtask --
+/// --ignored a_lab_task_from_the_corner_template`.
+#[test]
+#[ignore]
+fn a_lab_task_from_the_corner_template_runs_through_the_quick_reproduction() {
+    let root = workspace_root();
+    let d = tempfile::tempdir().expect("temp dir");
+    let read = |p: &str| std::fs::read_to_string(root.join(p)).expect("reads");
+    let edit = |t: String, from: &str, to: &str| {
+        assert!(t.contains(from), "no {from:?}");
+        t.replacen(from, to, 1)
+    };
+    let task = edit(
+        edit(
+            edit(
+                read("data/tasks/block-corner.toml"),
+                "vertices = [[0.0, 0.0], [80.0, 0.0], [80.0, 50.0], [0.0, 50.0]]",
+                "vertices = [[0.0, 0.0], [100.0, 0.0], [100.0, 60.0], [0.0, 60.0]]",
+            ),
+            "grasp = [40.0, 50.0]",
+            "grasp = [50.0, 60.0]",
+        ),
+        "name = \"block-corner\"",
+        "name = \"lab-block\"",
+    );
+    let motions = edit(
+        read("data/motions/block-corner.toml"),
+        "task = [\"block-corner\", \"big-block\"]",
+        "task = \"lab-block\"",
+    );
+    let (tf, mf) = (d.path().join("task.toml"), d.path().join("motions.toml"));
+    std::fs::write(&tf, task).expect("writes");
+    std::fs::write(&mf, motions).expect("writes");
+    let args = Args {
+        out: Some(d.path().join("report")),
+        seed: 5,
+        quick: true,
+        task: Some(tf),
+        motions: Some(mf),
+        phi_deg: None,
+    };
+    let (results, out) = reproduce(&args, &Progress::new(1)).expect("the run");
+    let md = std::fs::read_to_string(out.join("report.md")).expect("report.md");
+    for section in [
+        "## Motions in a physics engine",
+        "## Estimation along a motion",
+        "### Closing the loop",
+    ] {
+        let at = md.find(section).unwrap_or_else(|| panic!("no {section:?}"));
+        assert!(
+            !md[at..].lines().nth(2).unwrap_or("").starts_with("Not run"),
+            "{section:?} did not run"
+        );
+    }
+    assert_eq!(results.analytic.soundness_violations, 0, "on snapshots");
+    let engine = results.engine.as_ref().expect("the engine section");
+    assert_eq!(
+        engine.analytic.bounded_violations, 0,
+        "quasi-static engine steps under the engine bounds"
+    );
+    let tracking = results.tracking.as_ref().expect("the tracking section");
+    let filter = tracking
+        .closed_loop
+        .iter()
+        .find(|l| l.method == "filter")
+        .expect("the filter in the loop");
+    assert!(filter.success_rate >= 0.95, "{filter:?}");
+}
