@@ -33,10 +33,10 @@ use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use std::time::Instant;
 
-/// Pseudo-counts of staying in the learned transitions' prior.
-const DWELL_PRIOR: f64 = 200.0;
-/// Pseudo-counts of the command-free row in each command class's row.
-const BACKOFF: f64 = 20.0;
+// the learned transitions' pseudo-counts, as `contact track` and the
+// Python filter learn them
+use contact_eval::filter::{LEARN_BACKOFF as BACKOFF, LEARN_DWELL_PRIOR as DWELL_PRIOR};
+
 /// Makes a fresh tracker for one insertion (`None`: the oracle).
 type MakeDecider<'a> = dyn Fn() -> Option<Box<dyn Tracker + 'a>> + Sync + 'a;
 
