@@ -83,6 +83,14 @@ pub struct TrackingResults {
     /// plan).
     #[serde(default)]
     pub plan_methods: Vec<TrackRow>,
+    /// The filter's per-state confusion on the held-out strategy motions,
+    /// `percent[decision][truth]` of each true state's labelled steps
+    /// (undecided steps left out).
+    #[serde(default)]
+    pub filter_confusion: Vec<Vec<f64>>,
+    /// The same on the held-out plan motions (empty without a plan).
+    #[serde(default)]
+    pub plan_filter_confusion: Vec<Vec<f64>>,
     /// Median wall-clock time of one filter step with its observation
     /// (the net and the analytical test), s.
     pub filter_step_s: f64,

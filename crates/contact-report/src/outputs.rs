@@ -24,6 +24,8 @@ pub mod files {
     pub const FIGURE6: &str = "figure6.svg";
     /// The paper's and our confusion matrices side by side (README).
     pub const CONFUSION: &str = "confusion.svg";
+    /// The filter's per-state confusion on the engine's held-out motions.
+    pub const TRACKING_CONFUSION: &str = "tracking-confusion.svg";
     /// Figure 4: misclassification per epoch.
     pub const FIGURE4: &str = "figure4.svg";
     /// Hidden-neuron sweep.
@@ -248,6 +250,29 @@ impl Outputs {
         if let Some(t) = &r.tracking {
             if let Some(e) = &t.example {
                 push(files::TRACKING_EPISODE, crate::figures::tracking_figure(e)?);
+            }
+            if !t.filter_confusion.is_empty() {
+                let strategies = (
+                    "The filter, held-out strategy motions",
+                    &t.filter_confusion[..],
+                );
+                let svg = if t.plan_filter_confusion.is_empty() {
+                    crate::figures::confusion_one(
+                        "The filter's confusion on engine motions (each true state's steps)",
+                        &lab,
+                        strategies,
+                        Some(&r.task.contiguity),
+                    )?
+                } else {
+                    confusion_pair(
+                        "The filter's confusion on engine motions (each true state's steps)",
+                        &lab,
+                        strategies,
+                        ("The filter, the plan's motions", &t.plan_filter_confusion),
+                        Some(&r.task.contiguity),
+                    )?
+                };
+                push(files::TRACKING_CONFUSION, svg);
             }
             if !t.closed_loop.is_empty() {
                 push(

@@ -66,6 +66,9 @@ const TRACE_STRIDE: usize = 2;
 struct Scored {
     m: TrackMetrics,
     command_error: Option<f64>,
+    /// `percent[decision][truth]` over the labelled steps (undecided steps
+    /// left out: a column sums to less than 100 where some were).
+    confusion: Vec<Vec<f64>>,
 }
 
 /// Score `decisions` (one list per motion of `eps`) against the truth.
@@ -75,18 +78,39 @@ fn score(
     eps: &[Episode],
     decisions: &[Vec<Option<StateIndex>>],
 ) -> Scored {
+    let n = task.states().len();
     let mut m = TrackMetrics::default();
     let mut c = plan.map(|p| CommandError::new(p, task.states()));
+    let mut counts = vec![vec![0usize; n]; n];
+    let mut per_truth = vec![0usize; n];
     for (e, d) in eps.iter().zip(decisions) {
         let t = truth(e);
         m.add(task.states(), &t, d);
         if let Some(c) = &mut c {
             c.add(&t, d);
         }
+        for (t, d) in t.iter().zip(d) {
+            if let Some(t) = t {
+                per_truth[t.0] += 1;
+                if let Some(d) = d {
+                    counts[d.0][t.0] += 1;
+                }
+            }
+        }
     }
+    let confusion = counts
+        .iter()
+        .map(|row| {
+            row.iter()
+                .zip(&per_truth)
+                .map(|(&k, &all)| 100.0 * k as f64 / all.max(1) as f64)
+                .collect()
+        })
+        .collect();
     Scored {
         m,
         command_error: c.map(|c| c.rate()),
+        confusion,
     }
 }
 
@@ -280,6 +304,7 @@ pub fn tracking(
         "hybrid (the same modern net)",
         &hybrid,
     )?);
+    let mut filter_confusion = Vec::new();
     for (name, commands) in [("filter", true), ("filter without commands", false)] {
         let m = measure(
             task,
@@ -289,6 +314,9 @@ pub fn tracking(
             true,
         )?;
         methods.push(row(name, &m));
+        if commands {
+            filter_confusion = m.confusion;
+        }
     }
     // the offline passes on the same likelihoods
     let obs = observer();
@@ -343,6 +371,7 @@ pub fn tracking(
     }
     // the same on the plan's held-out motions: what the loop needs
     let mut plan_methods = Vec::new();
+    let mut plan_filter_confusion = Vec::new();
     if !plan_test.is_empty() {
         let p = &plan_test;
         plan_methods.push(snap(
@@ -375,6 +404,7 @@ pub fn tracking(
             true,
         )?;
         plan_methods.push(row("filter", &m));
+        plan_filter_confusion = m.confusion;
     }
     let example = example_trace(
         task,
@@ -463,6 +493,8 @@ pub fn tracking(
     Ok(TrackingResults {
         plan_motions: plan_n,
         plan_methods,
+        filter_confusion,
+        plan_filter_confusion,
         closed_loop,
         net_train_samples: train.len(),
         temperature,

@@ -7,8 +7,26 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-/// Width and height of one panel, px.
+/// Width and height of one panel, px, up to [`SMALL`] states.
 const PANEL: (u32, u32) = (430, 470);
+
+/// Up to this many states a panel has the fixed [`PANEL`] size; beyond,
+/// each cell gets [`CELL`] px and the values whole percents from 10 on,
+/// so a 30-state matrix stays legible.
+const SMALL: usize = 12;
+
+/// A cell's side beyond [`SMALL`] states, px.
+const CELL: f64 = 30.0;
+
+/// The size of one panel for `n` states, px.
+fn panel_size(n: usize) -> (u32, u32) {
+    if n <= SMALL {
+        PANEL
+    } else {
+        let side = |extra: f64| (CELL * (n as f64 + extra) + 40.0).round() as u32;
+        (side(1.2), side(1.7) + 40)
+    }
+}
 
 /// What a cell shows.
 enum Cell {
@@ -38,6 +56,8 @@ fn panel(
     axis_note: &str,
 ) -> Result<(), ReportError> {
     let n = labels.len() as f64;
+    let small = labels.len() <= SMALL;
+    let (value_font, label_font) = if small { (13, 14) } else { (11, 12) };
     let err = plot_err(figure);
     let mut chart = ChartBuilder::on(area)
         .caption(title, ("sans-serif", 17))
@@ -53,7 +73,11 @@ fn panel(
             let (fill, text, dark) = match cell {
                 Cell::Percent(p, _) => {
                     let t = if *p >= 0.05 {
-                        format!("{p:.1}")
+                        if small || *p < 9.95 {
+                            format!("{p:.1}")
+                        } else {
+                            format!("{p:.0}")
+                        }
                     } else {
                         String::new()
                     };
@@ -85,7 +109,7 @@ fn panel(
             }
             if !text.is_empty() {
                 let color = if dark { WHITE } else { BLACK };
-                let style = ("sans-serif", 13)
+                let style = ("sans-serif", value_font)
                     .into_font()
                     .color(&color)
                     .pos(Pos::new(HPos::Center, VPos::Center));
@@ -99,8 +123,8 @@ fn panel(
             }
         }
     }
-    let label_style =
-        TextStyle::from(("sans-serif", 14).into_font()).pos(Pos::new(HPos::Center, VPos::Center));
+    let label_style = TextStyle::from(("sans-serif", label_font).into_font())
+        .pos(Pos::new(HPos::Center, VPos::Center));
     for (i, l) in labels.iter().enumerate() {
         let i = i as f64;
         chart
@@ -169,11 +193,13 @@ fn panels(
     figure: &str,
     title: &str,
     count: usize,
+    states: usize,
     draw: impl Fn(usize, &DrawingArea<SVGBackend<'_>, Shift>) -> Result<(), ReportError>,
 ) -> Result<String, ReportError> {
     let mut svg = String::new();
     {
-        let size = (PANEL.0 * count as u32, PANEL.1 + 40);
+        let one = panel_size(states);
+        let size = (one.0 * count as u32, one.1 + 40);
         let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
         let err = plot_err(figure);
         root.fill(&WHITE).map_err(&err)?;
@@ -195,7 +221,7 @@ pub fn contiguity_heatmap(
     let fig = "contiguity";
     check_square(fig, labels, contiguity)?;
     let cells = contiguity_cells(contiguity);
-    panels(fig, title, 1, |_, a| {
+    panels(fig, title, 1, labels.len(), |_, a| {
         panel(
             a,
             fig,
@@ -233,8 +259,32 @@ pub fn confusion_pair(
     } else {
         CONFUSION_NOTE
     };
-    panels(fig, title, 2, |k, a| {
+    panels(fig, title, 2, labels.len(), |k, a| {
         panel(a, fig, titles[k], labels, &cells[k], note)
+    })
+}
+
+/// One confusion matrix (`percent[decision][truth]`); with `contiguity`,
+/// confusions between non-contiguous states get a red frame.
+pub fn confusion_one(
+    title: &str,
+    labels: &[String],
+    matrix: (&str, &[Vec<f64>]),
+    contiguity: Option<&[Vec<bool>]>,
+) -> Result<String, ReportError> {
+    let fig = "confusion";
+    check_square(fig, labels, matrix.1)?;
+    if let Some(c) = contiguity {
+        check_square(fig, labels, c)?;
+    }
+    let cells = percent_cells(matrix.1, contiguity);
+    let note = if contiguity.is_some() {
+        FLAGGED_NOTE
+    } else {
+        CONFUSION_NOTE
+    };
+    panels(fig, title, 1, labels.len(), |_, a| {
+        panel(a, fig, matrix.0, labels, &cells, note)
     })
 }
 
@@ -267,6 +317,7 @@ pub fn figure6(
         fig,
         "Figure 6: contiguity and confusion matrices",
         3,
+        labels.len(),
         |k, a| panel(a, fig, titles[k], labels, &cells[k], notes[k]),
     )
 }
@@ -278,6 +329,43 @@ mod tests {
 
     fn labels(n: usize) -> Vec<String> {
         (1..=n).map(|i| i.to_string()).collect()
+    }
+
+    #[test]
+    fn a_large_matrix_gets_cells_its_values_fit_in() {
+        let n = 30;
+        let m: Vec<Vec<f64>> = (0..n)
+            .map(|r| (0..n).map(|c| if r == c { 97.25 } else { 0.0 }).collect())
+            .collect();
+        let m = {
+            let mut m = m;
+            m[1][0] = 2.75;
+            m
+        };
+        let svg = confusion_one("big", &labels(n), ("ours", &m), None).unwrap();
+        let width = |svg: &str| -> u32 {
+            let at = svg.find("width=\"").unwrap() + 7;
+            svg[at..].split('"').next().unwrap().parse().unwrap()
+        };
+        assert!(width(&svg) as f64 >= CELL * n as f64, "{}", width(&svg));
+        let t = svg_texts(&svg);
+        // whole percents from 10 on, one decimal below
+        assert!(
+            t.iter().any(|x| x == "97") && t.iter().any(|x| x == "2.8"),
+            "{t:?}"
+        );
+        // up to SMALL states the fixed panel
+        let small = confusion_one(
+            "small",
+            &labels(9),
+            (
+                "ours",
+                &m[..9].iter().map(|r| r[..9].to_vec()).collect::<Vec<_>>(),
+            ),
+            None,
+        )
+        .unwrap();
+        assert_eq!(width(&small), PANEL.0);
     }
 
     #[test]

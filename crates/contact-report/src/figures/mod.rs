@@ -25,7 +25,7 @@ pub mod tracking;
 pub use atlas::{contiguity_graph, state_atlas};
 pub use episode::episode_figure;
 pub use fig3::{Figure3Config, figure3};
-pub use heatmap::{confusion_pair, contiguity_heatmap, figure6};
+pub use heatmap::{confusion_one, confusion_pair, contiguity_heatmap, figure6};
 pub use lines::{Legend, LineChart, LineStyle, Series, line_chart};
 pub use tracking::{closed_loop_chart, tracking_figure};
 

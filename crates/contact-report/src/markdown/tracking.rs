@@ -59,6 +59,14 @@ pub(super) fn write_tracking(o: &mut String, r: &Results) -> std::fmt::Result {
         )?;
         method_rows(o, &t.plan_methods)?;
     }
+    if !t.filter_confusion.is_empty() {
+        writeln!(
+            o,
+            "\n![The filter's per-state confusion on the held-out engine motions: of each true state's labelled \
+             steps (columns), the share it decided as each state (rows); red frames: confusions between \
+             non-contiguous states](tracking-confusion.svg)"
+        )?;
+    }
     if let Some(e) = &t.example {
         writeln!(
             o,
