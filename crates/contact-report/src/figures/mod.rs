@@ -60,9 +60,37 @@ pub fn xml_escape(s: &str) -> String {
         .replace('"', "&quot;")
 }
 
-/// The colour of state `number` in every figure.
+/// The colour of state `number` in every figure: [`PALETTE`]'s for 1 to 7
+/// (the colour-blind-safe set), then hues a golden angle apart at four
+/// lightnesses, so no two states of a task share a colour however many it
+/// has (the palette alone repeated every 8: states 11 and 19 were one
+/// colour on the peg).
 pub(crate) fn state_color(number: u32) -> RGBColor {
-    PALETTE[number as usize % PALETTE.len()]
+    if (1..PALETTE.len() as u32).contains(&number) {
+        return PALETTE[number as usize];
+    }
+    let k = f64::from(number);
+    let hue = (k * 137.507_764).rem_euclid(360.0);
+    let light = [0.3, 0.45, 0.6, 0.72][number as usize % 4];
+    hsl(hue, 0.7, light)
+}
+
+/// An HSL colour (hue in degrees, saturation and lightness in [0, 1]).
+fn hsl(hue: f64, sat: f64, light: f64) -> RGBColor {
+    let c = (1.0 - (2.0 * light - 1.0).abs()) * sat;
+    let h = hue / 60.0;
+    let x = c * (1.0 - (h.rem_euclid(2.0) - 1.0).abs());
+    let (r, g, b) = match h as u32 {
+        0 => (c, x, 0.0),
+        1 => (x, c, 0.0),
+        2 => (0.0, c, x),
+        3 => (0.0, x, c),
+        4 => (x, 0.0, c),
+        _ => (c, 0.0, x),
+    };
+    let m = light - c / 2.0;
+    let to = |v: f64| ((v + m) * 255.0).round().clamp(0.0, 255.0) as u8;
+    RGBColor(to(r), to(g), to(b))
 }
 
 /// The state band of a motion: a rectangle per run of equal states (from
@@ -120,5 +148,32 @@ pub(crate) mod testing {
             .filter_map(|n| n.text().map(|t| t.trim().to_string()))
             .filter(|t| !t.is_empty())
             .collect()
+    }
+}
+
+#[cfg(test)]
+mod colour_tests {
+    use super::*;
+
+    #[test]
+    fn no_two_states_share_a_colour() {
+        let colours: Vec<(u8, u8, u8)> = (1..=60)
+            .map(|n| {
+                let c = state_color(n);
+                (c.0, c.1, c.2)
+            })
+            .collect();
+        for (i, a) in colours.iter().enumerate() {
+            for b in &colours[i + 1..] {
+                // apart by more than a rounding step in some channel
+                let d = (a.0 as i32 - b.0 as i32).abs()
+                    + (a.1 as i32 - b.1 as i32).abs()
+                    + (a.2 as i32 - b.2 as i32).abs();
+                assert!(d > 24, "states {} share a colour: {a:?} {b:?}", i + 1);
+            }
+        }
+        // the first seven keep the colour-blind-safe palette
+        assert_eq!(state_color(1), PALETTE[1]);
+        assert_eq!(state_color(7), PALETTE[7]);
     }
 }
