@@ -38,7 +38,7 @@ use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 
 /// Whether the motions file `motions` is written for `task` (by name), and
-/// its goal names states of the task.
+/// its goal and its plan's commands name states of the task.
 pub fn check_task(task: &Task, motions: &Motions, file: &str) -> Result<(), MotionsError> {
     if !motions.tasks.iter().any(|t| t == task.name()) {
         return Err(MotionsError::Invalid {
@@ -61,6 +61,23 @@ pub fn check_task(task: &Task, motions: &Motions, file: &str) -> Result<(), Moti
                     task.name()
                 ),
             });
+        }
+    }
+    // a plan's command for a state the task lacks would never run: a typo
+    // or a plan written for another numbering
+    if let Some(plan) = &motions.plan {
+        for (k, (number, _)) in plan.states.iter().enumerate() {
+            if task.states().index_of_number(*number).is_none() {
+                return Err(MotionsError::Invalid {
+                    file: file.to_string(),
+                    key: format!("plan.state[{k}].number"),
+                    message: format!(
+                        "is {number}, a state task {:?} does not have (its states are 1 to {})",
+                        task.name(),
+                        task.states().len()
+                    ),
+                });
+            }
         }
     }
     Ok(())

@@ -157,6 +157,19 @@ fn bad_motions_files_name_the_key() {
     let other = Task::from_toml_str(&data("tasks/peg-in-hole.toml"), "peg.toml").unwrap();
     assert!(contact_physics::check_task(&task, &m, "m").is_ok());
     assert!(contact_physics::check_task(&other, &m, "m").is_err());
+    // a plan's state the task lacks is refused, naming the entry
+    let peg = Task::from_toml_str(&data("tasks/peg-in-hole.toml"), "peg.toml").unwrap();
+    let text = data("motions/peg-in-hole.toml");
+    let bad = text.replacen("number = 8\n", "number = 99\n", 1);
+    assert_ne!(bad, text);
+    let m = Motions::from_toml_str(&bad, "p.toml").unwrap();
+    match contact_physics::check_task(&peg, &m, "p.toml") {
+        Err(MotionsError::Invalid { key, message, .. }) => {
+            assert_eq!(key, "plan.state[1].number");
+            assert!(message.contains("99"), "{message}");
+        }
+        other => panic!("{other:?}"),
+    }
 }
 
 /// The other shipped tasks' motions files: they load, serve their tasks,
