@@ -1,5 +1,7 @@
-//! The block-in-corner contact task: geometry, uncertainty model, task files,
-//! contact states and their contiguity.
+//! The planar contact task: a polygonal part held by a gripper among
+//! polygonal obstacles, its uncertainty model and task files, and the
+//! contact states derived from them with their contiguity (the paper's
+//! block in a corner is one such task, `data/tasks/block-corner.toml`).
 //!
 //! This crate is the bottom of the workspace. It does no I/O beyond parsing
 //! the text it is handed, and it knows nothing about estimators beyond the
@@ -10,26 +12,26 @@
 //! * **Units.** Lengths in millimetres, angles in radians, forces in newtons,
 //!   torques in newton-millimetres. Task files may give angles in degrees
 //!   only in keys ending in `_deg`.
-//! * **World frame W.** Origin at the nominal corner point `O`; the floor edge
-//!   runs from `O` along `+x`; the wall edge runs from `O` at the corner angle
-//!   `alpha` (90 degrees by default, so along `+y`). Free space is the wedge
-//!   between them. Every obstacle edge carries a unit *inward* normal `n`
-//!   pointing into free space, so a point `p` is free of edge `j` when
-//!   `n_j . (p - o_j) >= 0` (its signed distance, positive in free space).
-//! * **Block frame B.** The frame the block's vertices are written in by the
-//!   task file (by default the origin is vertex A, `+x` along side A-B, `+y`
-//!   along side A-D). A configuration `(x, y, phi)` is the pose of frame B in
-//!   W: the position of B's origin (the *reference point*) and the angle of
-//!   B's `x` axis, counter-clockwise positive.
+//! * **World frame W.** The frame the task file writes the obstacles in
+//!   (`[[obstacle]] vertices`; on block-corner the origin is the corner
+//!   point, the floor along `+x`, the wall along `+y`). Every real obstacle
+//!   edge carries a unit normal `n` pointing into free space (outside a
+//!   closed obstacle; for an open chain the side its `free_side` names), so
+//!   a point `p` is free of edge `j` when `n_j . (p - o_j) >= 0` (its
+//!   signed distance, positive in free space).
+//! * **Part frame B.** The frame the part's vertices are written in by the
+//!   task file (`[part] vertices`). A configuration `(x, y, phi)` is the
+//!   pose of frame B in W: the position of B's origin (the *reference
+//!   point*) and the angle of B's `x` axis, counter-clockwise positive.
 //! * **Gripper frame G.** Attached to the gripper and the force/torque
-//!   sensor; nominally at the grasp point `g` of the block frame (the middle
-//!   of the top side by default) with axes parallel to B.
+//!   sensor; nominally at the grasp point `g` of the part frame
+//!   (`[part] grasp`) with axes parallel to B.
 //! * **Wrench.** `(fx, fy, tau)` is the total contact reaction force acting on
-//!   the block, with `(fx, fy)` in the (actual) gripper frame and `tau` the
+//!   the part, with `(fx, fy)` in the (actual) gripper frame and `tau` the
 //!   torque about the gripper origin, counter-clockwise positive:
 //!   `tau = sum_k (c_k - o_G) x f_k` with the planar cross product
 //!   `a x b = a_x b_y - a_y b_x`.
-//! * **Sensed configuration.** The block pose the robot believes: its own
+//! * **Sensed configuration.** The part pose the robot believes: its own
 //!   sensed gripper pose composed with the *nominal* grasp. See
 //!   [`kinematics`] for the exact composition of slip and positioning error.
 //!
