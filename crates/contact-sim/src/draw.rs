@@ -2,9 +2,9 @@
 //!
 //! This is the hot loop of the simulator. It follows the procedure written
 //! in the crate docs step by step; the only shortcut is for cells without a
-//! free coordinate (C-vertices, such as the realizations of the seated
-//! block), where every configuration try of one draw of the deviations
-//! places the block at the same pose: there each realization is checked
+//! free coordinate (states whose every realization has three contacts or
+//! more: C-vertices), where every configuration try of one draw of the
+//! deviations places the part at the same pose: there each realization is checked
 //! once, and the outcome of the `config_tries` tries is drawn directly from
 //! its exact law (see [`Simulator::sample_fixed`]).
 
@@ -18,8 +18,10 @@ use contact_model::{ContactSet, Deviations, SensedSample, StateIndex};
 use nalgebra::Vector2;
 use rand::{Rng, RngExt};
 
-/// Most realizations of one state the fixed-cell shortcut handles at once
-/// (the seated block has four); states with more take the general loop.
+/// Most realizations of one state the fixed-cell shortcut handles at once;
+/// states with more take the general loop (as do states with a realization
+/// of fewer than three contacts, such as block-corner's seated state, two of
+/// whose six realizations are pairs with a free orientation).
 const MAX_FIXED: usize = 8;
 /// Most contacts of one realization whose weights live on the stack.
 const MAX_WEIGHTS: usize = 8;
