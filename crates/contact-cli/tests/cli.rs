@@ -1,17 +1,12 @@
 //! The `contact` binary, run as a user runs it.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
+mod common;
+use common::{contact, text};
 
 fn task_path() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/tasks/block-corner.toml")
-}
-
-fn contact(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_contact"))
-        .args(args)
-        .output()
-        .expect("the contact binary runs")
 }
 
 fn simulate(out: &Path, extra: &[&str]) -> Output {
@@ -29,10 +24,6 @@ fn simulate(out: &Path, extra: &[&str]) -> Output {
     ];
     args.extend_from_slice(extra);
     contact(&args)
-}
-
-fn text(b: &[u8]) -> String {
-    String::from_utf8_lossy(b).into_owned()
 }
 
 #[test]

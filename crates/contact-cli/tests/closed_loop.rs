@@ -2,7 +2,9 @@
 //! outcome and trajectory files.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
+mod common;
+use common::{contact, text};
 
 fn data(p: &str) -> String {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -10,17 +12,6 @@ fn data(p: &str) -> String {
         .join(p)
         .display()
         .to_string()
-}
-
-fn contact(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_contact"))
-        .args(args)
-        .output()
-        .expect("the contact binary runs")
-}
-
-fn text(b: &[u8]) -> String {
-    String::from_utf8_lossy(b).into_owned()
 }
 
 fn run_loop(task: &str, decider: &str, count: &str, out: &Path, extra: &[&str]) -> Output {

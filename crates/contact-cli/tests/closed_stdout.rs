@@ -3,25 +3,12 @@
 //! line on standard error and the CLI's failure status, 2, never the
 //! panic of `println!` (status 101, "failed printing to stdout").
 
-use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
+mod common;
+use common::{data, text, utf8};
 
 /// `contact`'s status when a command could not run (`common::EXIT_FAILURE`).
 const EXIT_FAILURE: i32 = 2;
-
-fn data(rel: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../data")
-        .join(rel)
-}
-
-fn utf8(p: &Path) -> &str {
-    p.to_str().expect("utf-8 path")
-}
-
-fn text(b: &[u8]) -> String {
-    String::from_utf8_lossy(b).into_owned()
-}
 
 /// `contact args` with standard output a pipe whose read end is closed
 /// before the child starts, so that every write to it fails (EPIPE).

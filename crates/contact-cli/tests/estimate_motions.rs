@@ -1,25 +1,9 @@
 //! `contact estimate --motions`: the analytical method with the engine
 //! bounds of a motions file, on the engine's own steps.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn data(p: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../data")
-        .join(p)
-}
-
-fn contact(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_contact"))
-        .args(args)
-        .output()
-        .expect("the contact binary runs")
-}
-
-fn text(b: &[u8]) -> String {
-    String::from_utf8_lossy(b).into_owned()
-}
+use std::path::Path;
+mod common;
+use common::{contact, data, text};
 
 /// Labelled steps of `traj` whose true state `contact estimate`'s output
 /// `est` excludes: (those marked `contact`, all).

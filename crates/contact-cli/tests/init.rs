@@ -6,22 +6,9 @@
 //! insertions.
 
 use std::path::Path;
-use std::process::{Command, Output};
-
-fn contact(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_contact"))
-        .args(args)
-        .output()
-        .expect("the contact binary runs")
-}
-
-fn text(b: &[u8]) -> String {
-    String::from_utf8_lossy(b).into_owned()
-}
-
-fn utf8(p: &Path) -> &str {
-    p.to_str().expect("utf-8 path")
-}
+use std::process::Output;
+mod common;
+use common::{contact, text, utf8};
 
 /// Run `contact args` and demand exit status 0.
 fn ok(args: &[&str]) -> Output {

@@ -1,25 +1,10 @@
 //! `contact motions`: trajectory files from the physics engine, read back
 //! by `contact estimate` and `contact train`.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn data(p: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../data")
-        .join(p)
-}
-
-fn contact(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_contact"))
-        .args(args)
-        .output()
-        .expect("the contact binary runs")
-}
-
-fn text(b: &[u8]) -> String {
-    String::from_utf8_lossy(b).into_owned()
-}
+use std::path::Path;
+use std::process::Output;
+mod common;
+use common::{contact, data, text};
 
 fn motions(out: &Path, count: &str, seed: &str, task: &str) -> Output {
     let t = data(&format!("tasks/{task}.toml"));

@@ -3,25 +3,12 @@
 //! is optional.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
+mod common;
+use common::{contact, text, utf8};
 
 fn task_path() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/tasks/block-corner.toml")
-}
-
-fn contact(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_contact"))
-        .args(args)
-        .output()
-        .expect("the contact binary runs")
-}
-
-fn text(b: &[u8]) -> String {
-    String::from_utf8_lossy(b).into_owned()
-}
-
-fn utf8(p: &Path) -> &str {
-    p.to_str().expect("utf-8 path")
 }
 
 /// Simulated labelled samples (`per_state` per state) into `out`.
