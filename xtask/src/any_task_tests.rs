@@ -9,6 +9,22 @@
 use crate::harness::Progress;
 use crate::reproduce::{Args, reproduce, workspace_root};
 
+/// The report `md` has its engine, tracking and closed-loop sections, each
+/// run (not the "Not run" of a run without a motions file).
+fn assert_engine_sections_ran(md: &str) {
+    for section in [
+        "## Motions in a physics engine",
+        "## Estimation along a motion",
+        "### Closing the loop",
+    ] {
+        let at = md.find(section).unwrap_or_else(|| panic!("no {section:?}"));
+        assert!(
+            !md[at..].lines().nth(2).unwrap_or("").starts_with("Not run"),
+            "{section:?} did not run"
+        );
+    }
+}
+
 #[test]
 #[ignore]
 fn the_quick_report_on_peg_in_hole_fits_the_task_and_has_its_engine_sections() {
@@ -60,17 +76,7 @@ fn the_quick_report_on_peg_in_hole_fits_the_task_and_has_its_engine_sections() {
             text.lines().find(|l| l.contains(word)).unwrap_or_default()
         );
     }
-    for section in [
-        "## Motions in a physics engine",
-        "## Estimation along a motion",
-        "### Closing the loop",
-    ] {
-        let at = md.find(section).unwrap_or_else(|| panic!("no {section:?}"));
-        assert!(
-            !md[at..].lines().nth(2).unwrap_or("").starts_with("Not run"),
-            "{section:?} did not run"
-        );
-    }
+    assert_engine_sections_ran(&md);
     assert!(results.engine.is_some() && results.tracking.is_some());
     assert!(results.task_change.variant.contains("multiplied by 2"));
     // --phi-deg reached every Figure 3 panel of an orientation
@@ -131,17 +137,7 @@ fn a_lab_task_from_the_corner_template_runs_through_the_quick_reproduction() {
     };
     let (results, out) = reproduce(&args, &Progress::new(1)).expect("the run");
     let md = std::fs::read_to_string(out.join("report.md")).expect("report.md");
-    for section in [
-        "## Motions in a physics engine",
-        "## Estimation along a motion",
-        "### Closing the loop",
-    ] {
-        let at = md.find(section).unwrap_or_else(|| panic!("no {section:?}"));
-        assert!(
-            !md[at..].lines().nth(2).unwrap_or("").starts_with("Not run"),
-            "{section:?} did not run"
-        );
-    }
+    assert_engine_sections_ran(&md);
     assert_eq!(results.analytic.soundness_violations, 0, "on snapshots");
     let engine = results.engine.as_ref().expect("the engine section");
     assert_eq!(
