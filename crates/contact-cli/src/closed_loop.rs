@@ -8,7 +8,7 @@ use crate::track::{FilterArgs, FilterOptions, build_filter};
 use contact_domains::AnalyticEstimator;
 use contact_eval::HybridEstimator;
 use contact_eval::closed_loop::{Decider, Ending, Insertion, LoopSummary, insert_recorded};
-use contact_model::Task;
+use contact_model::{SensedSample, Task};
 use contact_physics::{Episode, check_task, quasi_static_task, trajectory};
 use contact_sim::files;
 use contact_track::{SnapshotTracker, Tracker};
@@ -89,7 +89,7 @@ pub struct Args {
 }
 
 /// Makes a fresh decider for one insertion (`None`: the oracle).
-type Make<'a> = dyn Fn() -> Option<Box<dyn Tracker + 'a>> + Sync + 'a;
+type Make<'a> = dyn Fn() -> Option<Box<dyn Tracker<Sample = SensedSample> + 'a>> + Sync + 'a;
 
 fn ending_name(e: Ending) -> &'static str {
     match e {

@@ -124,7 +124,7 @@ pub fn build_estimator(
     task: &Task,
     model: Option<&Path>,
     bounded: Option<&Task>,
-) -> Result<Box<dyn Estimator>, CliError> {
+) -> Result<Box<dyn Estimator<Sample = SensedSample>>, CliError> {
     let analytic_task = bounded.unwrap_or(task);
     match method {
         Method::Analytic => {
@@ -187,7 +187,7 @@ pub fn estimate_stream<R: Read, W: Write>(
     input: R,
     output: W,
     task: &Task,
-    estimator: &dyn Estimator,
+    estimator: &dyn Estimator<Sample = SensedSample>,
     strict: bool,
     input_name: &str,
 ) -> Result<Summary, CliError> {
@@ -388,6 +388,8 @@ mod tests {
     struct Fake;
 
     impl Estimator for Fake {
+        type Sample = SensedSample;
+
         fn name(&self) -> &str {
             "fake"
         }

@@ -5,7 +5,7 @@
 use crate::common::{CliError, EXIT_SOME_FAILED, load_task};
 use contact_domains::AnalyticEstimator;
 use contact_eval::filter::{FilterError, FilterSpec, Run, build_filter as build, runs_of};
-use contact_model::Task;
+use contact_model::{SensedSample, Task};
 use contact_nn::NetEstimator;
 use contact_sim::format::{SampleReader, numbers};
 use contact_track::Tracker;
@@ -246,7 +246,7 @@ pub fn track_stream<R: Read, W: Write>(
     input: R,
     output: W,
     task: &Task,
-    tracker: &mut dyn Tracker,
+    tracker: &mut dyn Tracker<Sample = SensedSample>,
     strict: bool,
     input_name: &str,
 ) -> Result<Summary, CliError> {

@@ -278,6 +278,8 @@ impl AnalyticEstimate {
 }
 
 impl Estimator for AnalyticEstimator {
+    type Sample = SensedSample;
+
     fn name(&self) -> &str {
         "analytic"
     }

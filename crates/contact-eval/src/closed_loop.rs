@@ -13,7 +13,7 @@
 //! once), or at the time limit the part in free space (contact lost) or in
 //! another state (jammed).
 
-use contact_model::{StateIndex, States, Task};
+use contact_model::{SensedSample, StateIndex, States, Task};
 use contact_physics::episode::{Control, draw_segment, drive, setup};
 use contact_physics::motions::{Plan, STALL_BLOCK_MS, Segment, Stall};
 use contact_physics::{Episode, EpisodeError, Motions};
@@ -55,7 +55,7 @@ pub enum Decider<'a> {
     /// The true state (the engine's label): the best any estimator can do.
     Oracle,
     /// A tracker (any estimator through [`contact_track::SnapshotTracker`]).
-    Tracker(&'a mut dyn Tracker),
+    Tracker(&'a mut dyn Tracker<Sample = SensedSample>),
 }
 
 /// Run one insertion of `task` with the plan of `motions`; `rng` draws the

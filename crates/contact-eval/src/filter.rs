@@ -6,7 +6,7 @@
 //! samples) and hand their contents here, so every door builds the same
 //! filter from the same files.
 
-use contact_model::{Command, Estimator, LabelledSample, StateIndex, Task};
+use contact_model::{Command, Estimator, LabelledSample, SensedSample, StateIndex, Task};
 use contact_nn::NetEstimator;
 use contact_track::{HmmFilter, LabelledRun, Observer, Transitions, calibrate};
 
@@ -94,7 +94,7 @@ pub enum FilterError {
 /// `mask` (the analytical estimator of `task`, or of `task` with an
 /// engine's bounds; `None`: no mask) and `spec`: a uniform prior over the
 /// states, transitions conditioned on the robot's command.
-pub fn build_filter<E: Estimator>(
+pub fn build_filter<E: Estimator<Sample = SensedSample>>(
     task: &Task,
     net: NetEstimator,
     mask: Option<E>,
@@ -120,7 +120,7 @@ pub fn build_filter<E: Estimator>(
     let trans = match spec.learn {
         None => Transitions::from_dwell(task.states(), spec.dwell_ms),
         Some(runs) => {
-            let labelled: Vec<LabelledRun> = runs
+            let labelled: Vec<LabelledRun<Command>> = runs
                 .iter()
                 .map(|r| LabelledRun {
                     states: &r.states,

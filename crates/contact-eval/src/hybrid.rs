@@ -10,19 +10,17 @@
 
 use crate::error::EvalError;
 use crate::metrics::MAX_STATES;
-use contact_model::{
-    Estimate, EstimateError, Estimator, Scorer, SensedSample, StateIndex, StateSet,
-};
+use contact_model::{Estimate, EstimateError, Estimator, Scorer, StateIndex, StateSet};
 
 /// Analytical candidates ranked by a scorer's grades.
 #[derive(Clone, Debug)]
-pub struct HybridEstimator<A: Estimator, S: Scorer> {
+pub struct HybridEstimator<A: Estimator, S: Scorer<Sample = A::Sample>> {
     analytic: A,
     scorer: S,
     n_states: usize,
 }
 
-impl<A: Estimator, S: Scorer> HybridEstimator<A, S> {
+impl<A: Estimator, S: Scorer<Sample = A::Sample>> HybridEstimator<A, S> {
     /// Combine an analytical (set-valued) estimator and a scorer of the
     /// same task, which has `n_states` states (1 to [`MAX_STATES`]).
     pub fn new(analytic: A, scorer: S, n_states: usize) -> Result<Self, EvalError> {
@@ -47,7 +45,7 @@ impl<A: Estimator, S: Scorer> HybridEstimator<A, S> {
     }
 
     /// The hybrid's answer from the analytical one `a` of `sample`.
-    fn rank(&self, sample: &SensedSample, a: Estimate) -> Result<Estimate, EstimateError> {
+    fn rank(&self, sample: &A::Sample, a: Estimate) -> Result<Estimate, EstimateError> {
         let decision = match a.candidates.len() {
             0 => None,
             1 => a.candidates.single_state(),
@@ -87,7 +85,9 @@ pub fn best_in(set: &StateSet, scores: &[f64]) -> Option<StateIndex> {
     best.map(|(s, _)| s)
 }
 
-impl<A: Estimator, S: Scorer> Estimator for HybridEstimator<A, S> {
+impl<A: Estimator, S: Scorer<Sample = A::Sample>> Estimator for HybridEstimator<A, S> {
+    type Sample = A::Sample;
+
     fn name(&self) -> &str {
         "hybrid"
     }
@@ -95,18 +95,14 @@ impl<A: Estimator, S: Scorer> Estimator for HybridEstimator<A, S> {
     /// `candidates` and `config_candidates` are the analytical ones; the
     /// decision is the only candidate, the best-scored one among several,
     /// or none when the set is empty. The scorer runs only when needed.
-    fn estimate(&self, sample: &SensedSample) -> Result<Estimate, EstimateError> {
+    fn estimate(&self, sample: &A::Sample) -> Result<Estimate, EstimateError> {
         let a = self.analytic.estimate(sample)?;
         self.rank(sample, a)
     }
 
     /// The analytical stage through its batch form, then the scorer where
     /// several candidates remain: the same answers as one at a time.
-    fn estimate_batch(
-        &self,
-        samples: &[SensedSample],
-        out: &mut [Result<Estimate, EstimateError>],
-    ) {
+    fn estimate_batch(&self, samples: &[A::Sample], out: &mut [Result<Estimate, EstimateError>]) {
         self.analytic.estimate_batch(samples, out);
         for (s, o) in samples.iter().zip(out.iter_mut()) {
             if let Ok(a) = o {
@@ -116,7 +112,7 @@ impl<A: Estimator, S: Scorer> Estimator for HybridEstimator<A, S> {
         }
     }
 
-    fn config_candidates(&self, sample: &SensedSample) -> Option<Result<StateSet, EstimateError>> {
+    fn config_candidates(&self, sample: &A::Sample) -> Option<Result<StateSet, EstimateError>> {
         self.analytic.config_candidates(sample)
     }
 }
@@ -124,11 +120,14 @@ impl<A: Estimator, S: Scorer> Estimator for HybridEstimator<A, S> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use contact_model::SensedSample;
     use proptest::prelude::*;
 
     /// An "analytical" estimator answering a fixed set.
     struct Fixed(StateSet);
     impl Estimator for Fixed {
+        type Sample = SensedSample;
+
         fn name(&self) -> &str {
             "fixed"
         }
@@ -150,6 +149,8 @@ mod tests {
     /// A scorer with fixed grades.
     struct Grades(Vec<f64>);
     impl Scorer for Grades {
+        type Sample = SensedSample;
+
         fn scores(&self, _: &SensedSample, out: &mut [f64]) -> Result<(), EstimateError> {
             out.copy_from_slice(&self.0[..out.len()]);
             Ok(())

@@ -9,7 +9,7 @@
 //! the results that is not reproducible from the seed.
 
 use crate::error::EvalError;
-use contact_model::{Estimator, LabelledSample};
+use contact_model::{Estimator, Labelled};
 use serde::{Deserialize, Serialize};
 use std::hint::black_box;
 use std::time::Instant;
@@ -33,7 +33,7 @@ pub struct Timing {
 /// untimed warm-up pass over the first batch. Refused samples are errors.
 pub fn time_estimator<E: Estimator + ?Sized>(
     est: &E,
-    samples: &[LabelledSample],
+    samples: &[Labelled<E::Sample>],
     batch: usize,
 ) -> Result<Timing, EvalError> {
     if samples.is_empty() || batch == 0 {
@@ -41,7 +41,7 @@ pub fn time_estimator<E: Estimator + ?Sized>(
             "timing needs samples and a batch size of at least 1".into(),
         ));
     }
-    let run = |chunk: &[LabelledSample], offset: usize| -> Result<(), EvalError> {
+    let run = |chunk: &[Labelled<E::Sample>], offset: usize| -> Result<(), EvalError> {
         for (i, s) in chunk.iter().enumerate() {
             let e = est
                 .estimate(black_box(&s.sensed))
@@ -84,10 +84,12 @@ fn summarize(mut per: Vec<f64>, estimates: usize) -> Timing {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use contact_model::{Estimate, EstimateError, SensedSample, StateIndex};
+    use contact_model::{Estimate, EstimateError, LabelledSample, SensedSample, StateIndex};
 
     struct Always;
     impl Estimator for Always {
+        type Sample = SensedSample;
+
         fn name(&self) -> &str {
             "always"
         }

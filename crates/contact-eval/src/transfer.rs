@@ -156,7 +156,7 @@ fn bin_names() -> Vec<String> {
 
 /// Evaluate `est` on the engine steps `set` (and record its snapshot
 /// error `snapshot`).
-pub fn transfer<E: Estimator + Sync + ?Sized>(
+pub fn transfer<E: Estimator<Sample = SensedSample> + Sync + ?Sized>(
     method: &str,
     est: &E,
     set: &EngineSet,

@@ -79,6 +79,8 @@ mod guarded_move {
     struct Stuck(StateIndex, usize);
 
     impl Tracker for Stuck {
+        type Sample = SensedSample;
+
         fn name(&self) -> &str {
             "stuck"
         }

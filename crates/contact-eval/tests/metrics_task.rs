@@ -42,6 +42,8 @@ fn non_contiguous_confusions_follow_the_task_contiguity() {
 /// sound) analytical estimator.
 struct AllStates(usize);
 impl Estimator for AllStates {
+    type Sample = SensedSample;
+
     fn name(&self) -> &str {
         "all"
     }
@@ -61,6 +63,8 @@ impl Estimator for AllStates {
 /// Scores state k by -|k - round(phi * 100)|: arbitrary but deterministic.
 struct PhiScore;
 impl Scorer for PhiScore {
+    type Sample = SensedSample;
+
     fn scores(&self, s: &SensedSample, out: &mut [f64]) -> Result<(), EstimateError> {
         for (k, o) in out.iter_mut().enumerate() {
             *o = -(k as f64 - (s.phi * 100.0).round()).abs();

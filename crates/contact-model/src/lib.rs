@@ -55,12 +55,12 @@
 //! assert_eq!(states.get(two).name, "A-floor+B-floor");
 //! ```
 
-pub mod bitset;
+pub use contact_core::bitset;
 pub mod contacts;
 pub mod cspace;
 pub mod derive;
 pub mod environment;
-pub mod estimate;
+pub use contact_core::estimate;
 pub mod geometry;
 pub mod kinematics;
 pub mod part;
@@ -71,9 +71,11 @@ pub mod task;
 pub mod tolerance;
 pub mod uncertainty;
 
+pub use contact_core::{
+    Commanded, Estimate, EstimateError, Estimator, Labelled, Record, Scorer, Sensed, StateGraph,
+};
 pub use contacts::{BasicContact, ContactId, ContactSet, ContactTable};
 pub use environment::Environment;
-pub use estimate::{Estimate, EstimateError, Estimator, Scorer};
 pub use part::Part;
 pub use region::SamplingRegion;
 pub use sample::{Command, LabelledSample, SensedSample};

@@ -1,7 +1,6 @@
 //! What the sensors report ([`SensedSample`]) and a labelled sample.
 
-use crate::estimate::EstimateError;
-use crate::states::StateIndex;
+use contact_core::{Commanded, EstimateError, Labelled, Record, Sensed};
 use serde::{Deserialize, Serialize};
 
 /// One sensed sample: configuration `(x, y)` mm, `phi` rad, and wrench
@@ -43,28 +42,35 @@ impl SensedSample {
         }
     }
 
-    /// Reject a sample with a non-finite value, naming the field.
+    /// Reject a sample with a non-finite value, naming the field
+    /// ([`Record::check_finite`], here without the trait in scope).
     pub fn check_finite(&self) -> Result<(), EstimateError> {
-        for (name, v) in FIELDS.iter().zip(self.to_array()) {
-            if !v.is_finite() {
-                return Err(EstimateError::NotFinite {
-                    field: name,
-                    value: v,
-                });
-            }
-        }
-        Ok(())
+        Record::check_finite(self)
     }
 }
 
-/// A sensed sample with its true state.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct LabelledSample {
-    /// True state.
-    pub state: StateIndex,
-    /// What the sensors reported.
-    pub sensed: SensedSample,
+impl Record for SensedSample {
+    const COLUMNS: &'static [&'static str] = &FIELDS;
+
+    #[inline]
+    fn value(&self, i: usize) -> f64 {
+        self.to_array()[i]
+    }
+
+    fn from_values(values: &[f64]) -> Self {
+        let a: [f64; 6] = values.try_into().expect("six sensed values");
+        SensedSample::from_array(a)
+    }
 }
+
+impl Sensed for SensedSample {
+    /// `x, y, phi`; then the wrench `fx, fy, tau`.
+    const CONFIGURATION: usize = 3;
+    type Command = Command;
+}
+
+/// A planar sensed sample with its true state.
+pub type LabelledSample = Labelled<SensedSample>;
 
 /// What the robot asked for at a step of a motion: the commanded twist
 /// and the commanded reaction wrench (the force the environment is to push
@@ -84,4 +90,59 @@ pub struct Command {
     pub fy: f64,
     /// Commanded reaction torque about the gripper origin, N mm.
     pub tau: f64,
+}
+
+/// Names of the six command columns, in order (the trajectory files'
+/// `cmd_` columns without the prefix).
+pub const COMMAND_FIELDS: [&str; 6] = ["vx", "vy", "w", "fx", "fy", "tau"];
+
+impl Record for Command {
+    const COLUMNS: &'static [&'static str] = &COMMAND_FIELDS;
+
+    #[inline]
+    fn value(&self, i: usize) -> f64 {
+        [self.vx, self.vy, self.w, self.fx, self.fy, self.tau][i]
+    }
+
+    fn from_values(values: &[f64]) -> Self {
+        let [vx, vy, w, fx, fy, tau]: [f64; 6] = values.try_into().expect("six command values");
+        Command {
+            vx,
+            vy,
+            w,
+            fx,
+            fy,
+            tau,
+        }
+    }
+}
+
+/// Commanded speed below this is no motion, mm/s.
+pub const STILL_SPEED: f64 = 0.5;
+/// Commanded reaction below this is no push, N.
+pub const STILL_FORCE: f64 = 0.5;
+/// Direction sectors of the commanded drive (45 degrees each).
+pub const SECTORS: usize = 8;
+
+/// Class 0: the robot asks for nothing (commanded speed under
+/// [`STILL_SPEED`] and commanded reaction under [`STILL_FORCE`]).
+/// Otherwise the direction the robot drives the part, the commanded
+/// velocity when it moves, else the opposite of the commanded reaction
+/// (pushing into the environment), in one of [`SECTORS`] sectors of 45
+/// degrees centred on `+x`, `+x+y`, ...: classes 1 to 8.
+impl Commanded for Command {
+    const CLASSES: usize = SECTORS + 1;
+
+    fn class(&self) -> usize {
+        let v = (self.vx, self.vy);
+        let d = if (v.0 * v.0 + v.1 * v.1).sqrt() >= STILL_SPEED {
+            v
+        } else if (self.fx * self.fx + self.fy * self.fy).sqrt() >= STILL_FORCE {
+            (-self.fx, -self.fy)
+        } else {
+            return 0;
+        };
+        let a = d.1.atan2(d.0).rem_euclid(std::f64::consts::TAU);
+        1 + ((a / (std::f64::consts::TAU / SECTORS as f64)).round() as usize % SECTORS)
+    }
 }

@@ -7,87 +7,12 @@
 //! set of one is a proper subset of the other's (the incidence of the
 //! cells).
 
-use crate::bitset::BitSet;
+pub use contact_core::{StateGraph, StateIndex, StateSet};
+
 use crate::contacts::{ContactId, ContactSet, ContactTable};
 use crate::task::LabelSpec;
 use serde::{Deserialize, Serialize};
 use std::fmt;
-
-/// Index of a state in [`States`] (0-based, in state-number order).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
-pub struct StateIndex(pub usize);
-
-/// A set of states (by [`StateIndex`]), sized to the task.
-#[derive(Clone, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
-pub struct StateSet(BitSet);
-
-impl StateSet {
-    /// The empty set.
-    pub const EMPTY: StateSet = StateSet(BitSet::new());
-
-    /// All of the first `n` states.
-    pub fn all(n: usize) -> Self {
-        StateSet(BitSet::full(n))
-    }
-
-    /// The set holding only `s`.
-    pub fn single(s: StateIndex) -> Self {
-        StateSet(BitSet::single(s.0))
-    }
-
-    /// The set of the indices of the one bits of `bits` (bit `i` for
-    /// state index `i`): a compact way to write small sets.
-    pub fn from_bits(bits: u128) -> Self {
-        (0..128)
-            .filter(|i| bits >> i & 1 == 1)
-            .map(StateIndex)
-            .collect()
-    }
-
-    /// Add a state.
-    #[inline]
-    pub fn insert(&mut self, s: StateIndex) {
-        self.0.insert(s.0);
-    }
-
-    /// Whether `s` is in the set.
-    #[inline]
-    pub fn contains(&self, s: StateIndex) -> bool {
-        self.0.contains(s.0)
-    }
-
-    /// Number of states in the set.
-    #[inline]
-    pub fn len(&self) -> usize {
-        self.0.len()
-    }
-
-    /// Whether the set is empty.
-    #[inline]
-    pub fn is_empty(&self) -> bool {
-        self.0.is_empty()
-    }
-
-    /// The only state, if the set has exactly one.
-    pub fn single_state(&self) -> Option<StateIndex> {
-        if self.len() == 1 {
-            self.0.first().map(StateIndex)
-        } else {
-            None
-        }
-    }
-
-    /// States in increasing index order.
-    pub fn iter(&self) -> impl Iterator<Item = StateIndex> + '_ {
-        self.0.iter().map(StateIndex)
-    }
-}
-
-impl FromIterator<StateIndex> for StateSet {
-    fn from_iter<I: IntoIterator<Item = StateIndex>>(it: I) -> Self {
-        StateSet(it.into_iter().map(|s| s.0).collect())
-    }
-}
 
 /// One contact state.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -153,6 +78,16 @@ impl fmt::Display for CellKind {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct States {
     states: Vec<ContactState>,
+}
+
+impl StateGraph for States {
+    fn n_states(&self) -> usize {
+        self.len()
+    }
+
+    fn contiguous(&self, a: StateIndex, b: StateIndex) -> bool {
+        States::contiguous(self, a, b)
+    }
 }
 
 impl States {

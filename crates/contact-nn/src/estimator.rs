@@ -528,6 +528,8 @@ impl NetEstimator {
 }
 
 impl Estimator for NetEstimator {
+    type Sample = SensedSample;
+
     fn name(&self) -> &str {
         "net"
     }
@@ -563,6 +565,8 @@ impl Estimator for NetEstimator {
 }
 
 impl Scorer for NetEstimator {
+    type Sample = SensedSample;
+
     /// The net's outputs per state: linear outputs for the paper preset,
     /// softmax probabilities for the modern one. Writes the first
     /// `min(out.len(), n_states)` of them.

@@ -14,6 +14,8 @@ use std::hint::black_box;
 /// A posterior that costs nothing to compute.
 struct Flat(usize);
 impl Scorer for Flat {
+    type Sample = SensedSample;
+
     fn scores(&self, s: &SensedSample, out: &mut [f64]) -> Result<(), EstimateError> {
         let k = (s.x.abs() as usize) % self.0;
         for (i, o) in out.iter_mut().enumerate() {

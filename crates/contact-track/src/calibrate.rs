@@ -3,12 +3,12 @@
 //! validation set under `p(s)^(1/T)` normalized (a golden-section search on
 //! `log T` over `[1/20, 20]`).
 
-use contact_model::{EstimateError, LabelledSample, Scorer};
+use contact_core::{EstimateError, Labelled, Scorer};
 
 /// The fitted temperature for `scorer` on `samples` of `n` states.
 pub fn fit_temperature<S: Scorer + ?Sized>(
     scorer: &S,
-    samples: &[LabelledSample],
+    samples: &[Labelled<S::Sample>],
     n: usize,
 ) -> Result<f64, EstimateError> {
     let mut probs = vec![0.0; samples.len() * n];

@@ -23,7 +23,8 @@
 
 use crate::tracker::Tracker;
 use crate::transitions::{Transitions, command_class};
-use contact_model::{Command, EstimateError, Estimator, Scorer, SensedSample, StateIndex};
+use contact_core::{EstimateError, Estimator, Record, Scorer, Sensed, StateIndex};
+use std::marker::PhantomData;
 
 /// Least probability a scorer's posterior is taken to give a state.
 pub const P_FLOOR: f64 = 1e-9;
@@ -38,7 +39,7 @@ pub struct Observer<S, E> {
     prior: Vec<f64>,
 }
 
-impl<S: Scorer, E: Estimator> Observer<S, E> {
+impl<S: Scorer, E: Estimator<Sample = S::Sample>> Observer<S, E> {
     /// `scorer` must give probabilities (a softmax); `temperature > 0`
     /// calibrates them (fitted with [`crate::calibrate`]); `prior` is the
     /// class distribution the scorer was trained on (uniform for balanced
@@ -60,7 +61,7 @@ impl<S: Scorer, E: Estimator> Observer<S, E> {
     /// The likelihood of each state for `sample` into `out` (not
     /// normalized to a distribution over samples; summing to 1 over
     /// states).
-    pub fn likelihood(&self, sample: &SensedSample, out: &mut [f64]) -> Result<(), EstimateError> {
+    pub fn likelihood(&self, sample: &S::Sample, out: &mut [f64]) -> Result<(), EstimateError> {
         self.likelihood_of(sample, sample, out)
     }
 
@@ -68,8 +69,8 @@ impl<S: Scorer, E: Estimator> Observer<S, E> {
     /// mask testing `sensed` (the filter's wrench window).
     pub fn likelihood_of(
         &self,
-        scored: &SensedSample,
-        sensed: &SensedSample,
+        scored: &S::Sample,
+        sensed: &S::Sample,
         out: &mut [f64],
     ) -> Result<(), EstimateError> {
         self.scorer.scores(scored, out)?;
@@ -123,65 +124,92 @@ pub fn argmax(v: &[f64]) -> usize {
 
 /// The forward filter (see the module docs).
 #[derive(Clone)]
-pub struct HmmFilter<S, E> {
-    trans: Transitions,
+pub struct HmmFilter<S: Scorer, E> {
+    trans: Transitions<<S::Sample as Sensed>::Command>,
     obs: Observer<S, E>,
     alpha: Vec<f64>,
     lik: Vec<f64>,
     started: bool,
     use_commands: bool,
     name: String,
-    window: WrenchWindow,
+    window: WrenchWindow<S::Sample>,
 }
 
-/// The last `k` sensed wrenches (a ring), for the scorer's averaged
-/// wrench.
-#[derive(Clone, Debug, Default)]
-struct WrenchWindow {
+/// The last `k` sensed wrenches (a ring, one row of the sample's wrench
+/// columns per step), for the scorer's averaged wrench.
+#[derive(Clone, Debug)]
+struct WrenchWindow<T> {
     k: usize,
-    ring: Vec<[f64; 3]>,
+    /// Rows of `T::width() - T::CONFIGURATION` values, oldest first until
+    /// the ring is full.
+    ring: Vec<f64>,
+    rows: usize,
     next: usize,
+    /// The averaged sample's values, reused from step to step.
+    scratch: Vec<f64>,
+    sample: PhantomData<T>,
 }
 
-impl WrenchWindow {
+impl<T: Sensed> WrenchWindow<T> {
+    fn new(k: usize) -> Self {
+        WrenchWindow {
+            k,
+            ring: Vec::new(),
+            rows: 0,
+            next: 0,
+            scratch: Vec::new(),
+            sample: PhantomData,
+        }
+    }
+
     /// Push the sample's wrench; the sample with the window's mean wrench.
-    fn push(&mut self, s: &SensedSample) -> SensedSample {
+    fn push(&mut self, s: &T) -> T {
         if self.k <= 1 {
             return *s;
         }
-        let w = [s.fx, s.fy, s.tau];
-        if self.ring.len() < self.k {
-            self.ring.push(w);
+        let (c, w) = (T::CONFIGURATION, T::width() - T::CONFIGURATION);
+        let row = if self.rows < self.k {
+            self.rows += 1;
+            self.ring.resize(self.rows * w, 0.0);
+            self.rows - 1
         } else {
-            self.ring[self.next] = w;
+            let r = self.next;
             self.next = (self.next + 1) % self.k;
+            r
+        };
+        for j in 0..w {
+            self.ring[row * w + j] = s.value(c + j);
         }
-        let m = self.ring.len() as f64;
-        let mut sum = [0.0; 3];
-        for r in &self.ring {
-            for (a, b) in sum.iter_mut().zip(r) {
+        let m = self.rows as f64;
+        self.scratch.clear();
+        self.scratch.extend((0..c).map(|i| s.value(i)));
+        self.scratch.resize(c + w, 0.0);
+        for r in self.ring.chunks(w) {
+            for (a, b) in self.scratch[c..].iter_mut().zip(r) {
                 *a += b;
             }
         }
-        SensedSample {
-            fx: sum[0] / m,
-            fy: sum[1] / m,
-            tau: sum[2] / m,
-            ..*s
-        }
+        self.scratch[c..].iter_mut().for_each(|a| *a /= m);
+        T::from_values(&self.scratch)
     }
 
     fn clear(&mut self) {
         self.ring.clear();
+        self.rows = 0;
         self.next = 0;
     }
 }
 
-impl<S: Scorer, E: Estimator> HmmFilter<S, E> {
+impl<S: Scorer, E: Estimator<Sample = S::Sample>> HmmFilter<S, E> {
     /// A filter with transitions `trans` and observations `obs` (of the
     /// same number of states). With `use_commands` false the command-free
     /// class is used at every step.
-    pub fn new(trans: Transitions, obs: Observer<S, E>, use_commands: bool, name: &str) -> Self {
+    pub fn new(
+        trans: Transitions<<S::Sample as Sensed>::Command>,
+        obs: Observer<S, E>,
+        use_commands: bool,
+        name: &str,
+    ) -> Self {
         let n = trans.n_states();
         HmmFilter {
             trans,
@@ -191,17 +219,14 @@ impl<S: Scorer, E: Estimator> HmmFilter<S, E> {
             started: false,
             use_commands,
             name: name.to_string(),
-            window: WrenchWindow::default(),
+            window: WrenchWindow::new(0),
         }
     }
 
     /// Show the scorer the wrench averaged over the last `k` steps (`k`
     /// of 0 or 1: the latest only); see the module docs.
     pub fn with_wrench_window(mut self, k: usize) -> Self {
-        self.window = WrenchWindow {
-            k,
-            ..Default::default()
-        };
+        self.window = WrenchWindow::new(k);
         self
     }
 
@@ -211,12 +236,12 @@ impl<S: Scorer, E: Estimator> HmmFilter<S, E> {
     }
 
     /// The transition model.
-    pub fn transitions(&self) -> &Transitions {
+    pub fn transitions(&self) -> &Transitions<<S::Sample as Sensed>::Command> {
         &self.trans
     }
 
     /// The command class the filter uses for `command`.
-    pub fn class_of(&self, command: Option<&Command>) -> usize {
+    pub fn class_of(&self, command: Option<&<S::Sample as Sensed>::Command>) -> usize {
         if self.use_commands {
             command_class(command)
         } else {
@@ -225,7 +250,9 @@ impl<S: Scorer, E: Estimator> HmmFilter<S, E> {
     }
 }
 
-impl<S: Scorer, E: Estimator> Tracker for HmmFilter<S, E> {
+impl<S: Scorer, E: Estimator<Sample = S::Sample>> Tracker for HmmFilter<S, E> {
+    type Sample = S::Sample;
+
     fn name(&self) -> &str {
         &self.name
     }
@@ -243,8 +270,8 @@ impl<S: Scorer, E: Estimator> Tracker for HmmFilter<S, E> {
 
     fn step(
         &mut self,
-        sample: &SensedSample,
-        command: Option<&Command>,
+        sample: &S::Sample,
+        command: Option<&<S::Sample as Sensed>::Command>,
         posterior: &mut [f64],
     ) -> Result<Option<StateIndex>, EstimateError> {
         let n = self.alpha.len();
@@ -283,13 +310,15 @@ impl<S: Scorer, E: Estimator> Tracker for HmmFilter<S, E> {
 #[cfg(test)]
 mod window_tests {
     use super::*;
-    use contact_model::{Estimate, StateSet};
+    use contact_model::{Estimate, SensedSample, StateSet};
     use std::cell::RefCell;
 
     /// Records the wrench it is shown; uniform scores.
     #[derive(Default)]
     struct Seen(RefCell<Vec<f64>>);
     impl Scorer for &Seen {
+        type Sample = SensedSample;
+
         fn scores(&self, s: &SensedSample, out: &mut [f64]) -> Result<(), EstimateError> {
             self.0.borrow_mut().push(s.fx);
             out.iter_mut().for_each(|o| *o = 0.5);
@@ -300,6 +329,8 @@ mod window_tests {
     #[derive(Default)]
     struct Tested(RefCell<Vec<f64>>);
     impl Estimator for &Tested {
+        type Sample = SensedSample;
+
         fn name(&self) -> &str {
             "tested"
         }

@@ -10,7 +10,7 @@
 //! * non-contiguous confusions: decisions neither the true state nor
 //!   contiguous with it.
 
-use contact_model::{StateIndex, States};
+use contact_core::{StateGraph, StateIndex};
 use serde::{Deserialize, Serialize};
 
 /// A decision change within this many steps after a true change is not
@@ -40,9 +40,9 @@ pub struct TrackMetrics {
 
 impl TrackMetrics {
     /// Add one motion: `truth` and `decision` per step.
-    pub fn add(
+    pub fn add<G: StateGraph + ?Sized>(
         &mut self,
-        states: &States,
+        states: &G,
         truth: &[Option<StateIndex>],
         decision: &[Option<StateIndex>],
     ) {

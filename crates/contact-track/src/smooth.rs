@@ -8,9 +8,10 @@
 
 use crate::filter::{argmax, normalize};
 use crate::transitions::Transitions;
+use contact_core::Commanded;
 
 /// Forward posteriors of every step (`liks.len() / n` steps).
-pub fn forward(trans: &Transitions, liks: &[f64], classes: &[usize]) -> Vec<f64> {
+pub fn forward<C: Commanded>(trans: &Transitions<C>, liks: &[f64], classes: &[usize]) -> Vec<f64> {
     let n = trans.n_states();
     let steps = liks.len() / n;
     let mut alpha = vec![0.0; liks.len()];
@@ -41,7 +42,12 @@ pub fn forward(trans: &Transitions, liks: &[f64], classes: &[usize]) -> Vec<f64>
 
 /// Fixed-lag smoothed posteriors: step `t` from the forward posterior at
 /// `t` and the likelihoods of steps `t+1 ..= t+lag`.
-pub fn fixed_lag(trans: &Transitions, liks: &[f64], classes: &[usize], lag: usize) -> Vec<f64> {
+pub fn fixed_lag<C: Commanded>(
+    trans: &Transitions<C>,
+    liks: &[f64],
+    classes: &[usize],
+    lag: usize,
+) -> Vec<f64> {
     let n = trans.n_states();
     let steps = liks.len() / n;
     let alpha = forward(trans, liks, classes);
@@ -76,7 +82,11 @@ pub fn fixed_lag(trans: &Transitions, liks: &[f64], classes: &[usize], lag: usiz
 }
 
 /// The most likely state path (Viterbi), one state index per step.
-pub fn viterbi(trans: &Transitions, liks: &[f64], classes: &[usize]) -> Vec<usize> {
+pub fn viterbi<C: Commanded>(
+    trans: &Transitions<C>,
+    liks: &[f64],
+    classes: &[usize],
+) -> Vec<usize> {
     let n = trans.n_states();
     let steps = liks.len() / n;
     if steps == 0 {

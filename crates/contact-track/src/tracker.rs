@@ -2,7 +2,7 @@
 //! with a posterior over the states out; and every snapshot estimator as a
 //! tracker, so all methods are compared on the same streams.
 
-use contact_model::{Command, EstimateError, Estimator, SensedSample, StateIndex};
+use contact_core::{EstimateError, Estimator, Sensed, StateIndex};
 
 /// A sequential contact-state estimator.
 ///
@@ -12,6 +12,10 @@ use contact_model::{Command, EstimateError, Estimator, SensedSample, StateIndex}
 /// returns the decision. Non-finite input is an error and leaves the
 /// tracker's state as it was.
 pub trait Tracker {
+    /// What one sensed sample is; its command is `<Self::Sample as
+    /// Sensed>::Command`.
+    type Sample: Sensed;
+
     /// Short name (`analytic`, `net`, `filter`, ...).
     fn name(&self) -> &str;
     /// Number of states.
@@ -21,8 +25,8 @@ pub trait Tracker {
     /// One step; `posterior.len()` must be [`Tracker::n_states`].
     fn step(
         &mut self,
-        sample: &SensedSample,
-        command: Option<&Command>,
+        sample: &Self::Sample,
+        command: Option<&<Self::Sample as Sensed>::Command>,
         posterior: &mut [f64],
     ) -> Result<Option<StateIndex>, EstimateError>;
 }
@@ -50,6 +54,8 @@ impl<E: Estimator> SnapshotTracker<E> {
 }
 
 impl<E: Estimator> Tracker for SnapshotTracker<E> {
+    type Sample = E::Sample;
+
     fn name(&self) -> &str {
         &self.name
     }
@@ -62,8 +68,8 @@ impl<E: Estimator> Tracker for SnapshotTracker<E> {
 
     fn step(
         &mut self,
-        sample: &SensedSample,
-        _command: Option<&Command>,
+        sample: &E::Sample,
+        _command: Option<&<E::Sample as Sensed>::Command>,
         posterior: &mut [f64],
     ) -> Result<Option<StateIndex>, EstimateError> {
         let e = self.est.estimate(sample)?;

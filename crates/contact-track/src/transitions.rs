@@ -3,12 +3,9 @@
 //! from labelled trajectories, per class of the robot's command.
 //!
 //! # Command classes
-//! Class 0: no command known, or the robot asks for nothing (commanded
-//! speed under [`STILL_SPEED`] and commanded reaction under
-//! [`STILL_FORCE`]). Otherwise the direction the robot drives the part,
-//! the commanded velocity when it moves, else the opposite of the
-//! commanded reaction (pushing into the environment), in one of
-//! [`SECTORS`] sectors of 45 degrees: classes 1 to 8.
+//! The command's own ([`Commanded::class`]; the planar command's are the
+//! direction it drives the part in, in 45-degree sectors). Class 0 is "no
+//! command known, or the robot asks for nothing".
 //!
 //! # Learning
 //! Counts of consecutive labelled steps `(s_t, s_t+1)` per class, plus a
@@ -19,52 +16,35 @@
 //! does not have (the engine crosses vertex-on-vertex configurations in
 //! one step) costs much but is never impossible, so the filter recovers.
 
-use contact_model::{Command, StateIndex, States};
+pub use contact_core::command_class;
+use contact_core::{Commanded, StateGraph, StateIndex};
 use serde::{Deserialize, Serialize};
+use std::marker::PhantomData;
 
-/// Commanded speed below this is no motion, mm/s.
-pub const STILL_SPEED: f64 = 0.5;
-/// Commanded reaction below this is no push, N.
-pub const STILL_FORCE: f64 = 0.5;
-/// Direction sectors of the commanded drive.
-pub const SECTORS: usize = 8;
 /// Probability of any move, per step, that the contiguity graph does not
 /// allow.
 pub const TELEPORT: f64 = 1e-6;
 
-/// The class of a command (see the module docs).
-pub fn command_class(c: Option<&Command>) -> usize {
-    let Some(c) = c else { return 0 };
-    let v = (c.vx, c.vy);
-    let d = if (v.0 * v.0 + v.1 * v.1).sqrt() >= STILL_SPEED {
-        v
-    } else if (c.fx * c.fx + c.fy * c.fy).sqrt() >= STILL_FORCE {
-        (-c.fx, -c.fy)
-    } else {
-        return 0;
-    };
-    let a = d.1.atan2(d.0).rem_euclid(std::f64::consts::TAU);
-    1 + ((a / (std::f64::consts::TAU / SECTORS as f64)).round() as usize % SECTORS)
-}
-
-/// Row-stochastic transition matrices, one per command class.
+/// Row-stochastic transition matrices, one per class of the command `C`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Transitions {
+#[serde(bound = "")]
+pub struct Transitions<C> {
     n: usize,
-    /// `(SECTORS + 1) * n * n`: class, from, to.
+    /// `C::CLASSES * n * n`: class, from, to.
     p: Vec<f64>,
+    command: PhantomData<fn() -> C>,
 }
 
 /// Labelled steps of one motion: the state of each step (`None` for a step
 /// without one) and the command of each step.
-pub struct LabelledRun<'a> {
+pub struct LabelledRun<'a, C> {
     /// States per step.
     pub states: &'a [Option<StateIndex>],
     /// Commands per step (same length), if the run has them.
-    pub commands: Option<&'a [Command]>,
+    pub commands: Option<&'a [C]>,
 }
 
-impl Transitions {
+impl<C: Commanded> Transitions<C> {
     /// Number of states.
     pub fn n_states(&self) -> usize {
         self.n
@@ -85,8 +65,8 @@ impl Transitions {
 
     /// From a mean dwell time, the same for every class: stay with
     /// `1 - 1/dwell_steps`, move to each contiguous state alike.
-    pub fn from_dwell(states: &States, dwell_steps: f64) -> Transitions {
-        let n = states.len();
+    pub fn from_dwell<G: StateGraph + ?Sized>(states: &G, dwell_steps: f64) -> Self {
+        let n = states.n_states();
         let stay = 1.0 - 1.0 / dwell_steps.max(1.0);
         let mut row_counts = vec![0.0; n * n];
         for a in 0..n {
@@ -98,11 +78,15 @@ impl Transitions {
                 row_counts[a * n + b] = (1.0 - stay) / nb.len() as f64;
             }
         }
-        let mut p = Vec::with_capacity((SECTORS + 1) * n * n);
-        for _ in 0..=SECTORS {
+        let mut p = Vec::with_capacity(C::CLASSES * n * n);
+        for _ in 0..C::CLASSES {
             p.extend_from_slice(&row_counts);
         }
-        let mut t = Transitions { n, p };
+        let mut t = Transitions {
+            n,
+            p,
+            command: PhantomData,
+        };
         t.finish();
         t
     }
@@ -110,14 +94,14 @@ impl Transitions {
     /// Learned from labelled runs (see the module docs), with
     /// `dwell_prior` pseudo-counts of staying and `backoff` pseudo-counts
     /// of the command-free row in each class's row.
-    pub fn learn(
-        states: &States,
-        runs: &[LabelledRun],
+    pub fn learn<G: StateGraph + ?Sized>(
+        states: &G,
+        runs: &[LabelledRun<C>],
         dwell_prior: f64,
         backoff: f64,
-    ) -> Transitions {
-        let n = states.len();
-        let classes = SECTORS + 1;
+    ) -> Self {
+        let n = states.n_states();
+        let classes = C::CLASSES;
         let mut counts = vec![0.0; classes * n * n];
         let mut free = vec![0.0; n * n];
         for r in runs {
@@ -155,7 +139,11 @@ impl Transitions {
                 }
             }
         }
-        let mut t = Transitions { n, p };
+        let mut t = Transitions {
+            n,
+            p,
+            command: PhantomData,
+        };
         t.finish();
         t
     }

@@ -20,6 +20,8 @@ fn task() -> Task {
 /// A scorer that believes the state written in the sample's `x`.
 struct Oracle(usize, f64);
 impl Scorer for Oracle {
+    type Sample = SensedSample;
+
     fn scores(&self, s: &SensedSample, out: &mut [f64]) -> Result<(), EstimateError> {
         if !s.x.is_finite() {
             return Err(EstimateError::NotFinite {
@@ -43,6 +45,8 @@ impl Scorer for Oracle {
 /// when `y` is 0).
 struct Mask;
 impl Estimator for Mask {
+    type Sample = SensedSample;
+
     fn name(&self) -> &str {
         "mask"
     }
@@ -67,7 +71,7 @@ fn transition_rows_are_distributions_over_contiguous_moves() {
     let t = task();
     let st = t.states();
     let n = st.len();
-    let tr = Transitions::from_dwell(st, 100.0);
+    let tr = Transitions::<Command>::from_dwell(st, 100.0);
     for c in 0..9 {
         for a in 0..n {
             let row: f64 = (0..n).map(|b| tr.get(c, a, b)).sum();
@@ -107,7 +111,7 @@ fn transition_rows_are_distributions_over_contiguous_moves() {
 
 #[test]
 fn command_classes_follow_the_drive_direction() {
-    assert_eq!(command_class(None), 0);
+    assert_eq!(command_class::<Command>(None), 0);
     assert_eq!(command_class(Some(&Command::default())), 0);
     let right = Command {
         vx: 5.0,
@@ -178,7 +182,7 @@ fn offline_passes_recover_a_path_through_noise() {
     let t = task();
     let st = t.states();
     let n = st.len();
-    let tr = Transitions::from_dwell(st, 30.0);
+    let tr = Transitions::<Command>::from_dwell(st, 30.0);
     let one = st.index_of_number(1).unwrap().0;
     let two = st.index_of_number(2).unwrap().0;
     let truth: Vec<usize> = [vec![one; 40], vec![two; 40]].concat();

@@ -15,7 +15,7 @@ use contact_eval::HybridEstimator;
 use contact_eval::metrics::evaluate_par;
 use contact_eval::results::{EngineAnalytic, EngineResults, EpisodeTrace, TrainingVariant};
 use contact_eval::transfer::{EngineSet, transfer};
-use contact_model::{Estimator, LabelledSample, Task};
+use contact_model::{Estimator, LabelledSample, SensedSample, Task};
 use contact_nn::{NetEstimator, Preset};
 use contact_physics::{Episode, MotionStats, Motions, simulate};
 use std::time::Instant;
@@ -134,15 +134,19 @@ pub fn engine(
         ],
     };
 
-    let snapshot = |e: &(dyn Estimator + Sync)| -> Result<f64, HarnessError> {
-        Ok(evaluate_par(e, &sets.large, n)?
-            .decision
-            .misclassification())
-    };
+    let snapshot =
+        |e: &(dyn Estimator<Sample = SensedSample> + Sync)| -> Result<f64, HarnessError> {
+            Ok(evaluate_par(e, &sets.large, n)?
+                .decision
+                .misclassification())
+        };
     let hybrid = HybridEstimator::new(analytic.clone(), nets.modern.clone(), n)?;
     let mut rows = Vec::new();
     for (name, e) in [
-        ("net (paper)", nets.paper as &(dyn Estimator + Sync)),
+        (
+            "net (paper)",
+            nets.paper as &(dyn Estimator<Sample = SensedSample> + Sync),
+        ),
         ("net (modern)", nets.modern),
         ("hybrid (modern)", &hybrid),
     ] {

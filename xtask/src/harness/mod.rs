@@ -343,7 +343,7 @@ pub fn run(
 
     progress.step("on-line timing");
     let timed = &sets.large[..plan.timing_samples.min(sets.large.len())];
-    let methods: [(&str, &(dyn Estimator + Sync)); 5] = [
+    let methods: [(&str, &(dyn Estimator<Sample = SensedSample> + Sync)); 5] = [
         ("analytic", &analytic),
         ("net", &paper_net.net.estimator),
         ("net_modern", &modern_net.net.estimator),

@@ -3,7 +3,7 @@
 use super::{HarnessError, Sets};
 use contact_eval::metrics::{evaluate_par, ruled_out_fraction};
 use contact_eval::results::{EpochHistory, HybridResult, NetResult, SeedSpread, SweepPoint};
-use contact_model::{Estimator, LabelledSample, StateSet, Task};
+use contact_model::{Estimator, LabelledSample, SensedSample, StateSet, Task};
 use contact_nn::{Preset, StopReason, TrainedNet, train_net};
 use std::time::Instant;
 
@@ -172,7 +172,7 @@ pub fn spread(
 }
 
 /// Measure a hybrid estimator.
-pub fn hybrid_result<E: Estimator + Sync>(
+pub fn hybrid_result<E: Estimator<Sample = SensedSample> + Sync>(
     est: &E,
     task: &Task,
     sets: &Sets,

@@ -18,7 +18,7 @@ use contact_eval::closed_loop::{
     CommandError, Decider, Insertion, LoopSummary, insert, oracle_motions,
 };
 use contact_eval::results::{TrackRow, TrackTrace, TrackingResults};
-use contact_model::{Command, Estimator, LabelledSample, StateIndex, Task};
+use contact_model::{Command, Estimator, LabelledSample, SensedSample, StateIndex, Task};
 use contact_nn::NetEstimator;
 use contact_physics::Episode;
 use contact_physics::motions::Plan;
@@ -38,7 +38,7 @@ use std::time::Instant;
 use contact_eval::filter::{LEARN_BACKOFF as BACKOFF, LEARN_DWELL_PRIOR as DWELL_PRIOR};
 
 /// Makes a fresh tracker for one insertion (`None`: the oracle).
-type MakeDecider<'a> = dyn Fn() -> Option<Box<dyn Tracker + 'a>> + Sync + 'a;
+type MakeDecider<'a> = dyn Fn() -> Option<Box<dyn Tracker<Sample = SensedSample> + 'a>> + Sync + 'a;
 
 /// One motion's likelihoods (`steps * n`) and command classes.
 type Likelihoods = (Vec<f64>, Vec<usize>);
@@ -133,7 +133,7 @@ fn truth(e: &Episode) -> Vec<Option<StateIndex>> {
 
 /// Run a tracker made by `make` over every motion (in parallel, one
 /// tracker per motion) and measure it.
-fn measure<T: Tracker>(
+fn measure<T: Tracker<Sample = SensedSample>>(
     task: &Task,
     plan: Option<&Plan>,
     eps: &[Episode],
@@ -159,7 +159,7 @@ fn measure<T: Tracker>(
 }
 
 /// A snapshot estimator as a tracker on the motions.
-fn snap<E: Estimator + Clone + Sync>(
+fn snap<E: Estimator<Sample = SensedSample> + Clone + Sync>(
     task: &Task,
     plan: Option<&Plan>,
     eps: &[Episode],
@@ -253,7 +253,7 @@ pub fn tracking(
         .iter()
         .map(|e| (truth(e), e.steps.iter().map(|s| s.command).collect()))
         .collect();
-    let labelled: Vec<LabelledRun> = runs
+    let labelled: Vec<LabelledRun<Command>> = runs
         .iter()
         .map(|(s, c)| LabelledRun {
             states: s,
@@ -412,7 +412,8 @@ pub fn tracking(
         test,
         &[
             ("analytical", &|| {
-                Box::new(SnapshotTracker::new(analytic.clone(), n)) as Box<dyn Tracker + '_>
+                Box::new(SnapshotTracker::new(analytic.clone(), n))
+                    as Box<dyn Tracker<Sample = SensedSample> + '_>
             }),
             ("net", &|| Box::new(SnapshotTracker::new(net.clone(), n))),
             ("hybrid", &|| {
@@ -508,7 +509,7 @@ pub fn tracking(
 }
 
 /// Makes a fresh tracker for the example motion.
-type MakeTracker<'a> = dyn Fn() -> Box<dyn Tracker + 'a> + 'a;
+type MakeTracker<'a> = dyn Fn() -> Box<dyn Tracker<Sample = SensedSample> + 'a> + 'a;
 
 /// The held-out motion with the most true state changes (the first of
 /// equal ones) as each tracker saw it; the last tracker's posterior is

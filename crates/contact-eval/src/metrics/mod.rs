@@ -18,9 +18,7 @@
 //! all samples (equal for a balanced set).
 
 use crate::error::EvalError;
-use contact_model::{
-    Estimate, EstimateError, Estimator, LabelledSample, StateIndex, StateSet, States,
-};
+use contact_model::{Estimate, EstimateError, Estimator, Labelled, StateIndex, StateSet, States};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -133,7 +131,7 @@ pub struct EvaluationSummary {
 /// estimator refuses is an error naming its position.
 pub fn evaluate<E: Estimator + ?Sized>(
     est: &E,
-    samples: &[LabelledSample],
+    samples: &[Labelled<E::Sample>],
     n_states: usize,
 ) -> Result<Evaluation, EvalError> {
     let mut ev = Evaluation::new(n_states)?;
@@ -171,7 +169,7 @@ const PAR_CHUNK: usize = 4096;
 /// the first refused sample.
 pub fn evaluate_par<E: Estimator + Sync + ?Sized>(
     est: &E,
-    samples: &[LabelledSample],
+    samples: &[Labelled<E::Sample>],
     n_states: usize,
 ) -> Result<Evaluation, EvalError> {
     let parts: Vec<Result<Evaluation, EvalError>> = samples

@@ -1,8 +1,11 @@
 //! The one protocol every estimator implements: a sensed sample in, a
-//! set-valued estimate with a best guess out.
+//! set-valued estimate with a best guess out. The sample is any
+//! [`Sensed`] record: the protocol knows no dimension.
 
-use crate::sample::SensedSample;
-use crate::states::{StateIndex, StateSet};
+#[cfg(doc)]
+use crate::record::Record;
+use crate::record::Sensed;
+use crate::state::{StateIndex, StateSet};
 
 /// A state estimate.
 ///
@@ -39,7 +42,7 @@ pub enum EstimateError {
     /// A sensed value is NaN or infinite.
     #[error("sensed value `{field}` is not finite ({value})")]
     NotFinite {
-        /// Field name (`x`, `y`, `phi`, `fx`, `fy`, `tau`).
+        /// Column name ([`Record::COLUMNS`]).
         field: &'static str,
         /// The value.
         value: f64,
@@ -48,13 +51,20 @@ pub enum EstimateError {
 
 /// A contact-state estimator: the analytical, neural and hybrid methods all
 /// implement it, so they can be compared line by line.
+///
+/// An estimator is built for one kind of sensed sample, its
+/// [`Estimator::Sample`] (the planar task's six columns, a spatial task's
+/// twelve).
 pub trait Estimator {
+    /// What one sensed sample is.
+    type Sample: Sensed;
+
     /// Short name (`analytic`, `net`, `hybrid`).
     fn name(&self) -> &str;
 
     /// Estimate the state of one sensed sample. Non-finite input is an
     /// error, never a guess.
-    fn estimate(&self, sample: &SensedSample) -> Result<Estimate, EstimateError>;
+    fn estimate(&self, sample: &Self::Sample) -> Result<Estimate, EstimateError>;
 
     /// [`Estimator::estimate`] of each of many samples, into `out` (one per
     /// sample, in order): the same answers as one at a time, bit for bit.
@@ -65,7 +75,7 @@ pub trait Estimator {
     /// If `out` and `samples` differ in length (a programming error).
     fn estimate_batch(
         &self,
-        samples: &[SensedSample],
+        samples: &[Self::Sample],
         out: &mut [Result<Estimate, EstimateError>],
     ) {
         assert_eq!(samples.len(), out.len(), "one output per sample");
@@ -84,7 +94,7 @@ pub trait Estimator {
     /// If `out` and `samples` differ in length (a programming error).
     fn decision_batch(
         &self,
-        samples: &[SensedSample],
+        samples: &[Self::Sample],
         out: &mut [Result<Option<StateIndex>, EstimateError>],
     ) {
         assert_eq!(samples.len(), out.len(), "one output per sample");
@@ -103,7 +113,7 @@ pub trait Estimator {
     /// The states compatible with the configuration alone, for an
     /// estimator with such a stage (the analytical method and what builds
     /// on it); `None` for the others, which have nothing honest to say.
-    fn config_candidates(&self, sample: &SensedSample) -> Option<Result<StateSet, EstimateError>> {
+    fn config_candidates(&self, sample: &Self::Sample) -> Option<Result<StateSet, EstimateError>> {
         let _ = sample;
         None
     }
@@ -112,7 +122,10 @@ pub trait Estimator {
 /// An estimator that also grades every state (higher is more likely), such
 /// as the neural net; the hybrid estimator ranks analytical candidates by it.
 pub trait Scorer {
-    /// Write one score per state (in [`crate::StateIndex`] order) into `out`,
+    /// What one sensed sample is.
+    type Sample: Sensed;
+
+    /// Write one score per state (in [`StateIndex`] order) into `out`,
     /// whose length is the number of states.
-    fn scores(&self, sample: &SensedSample, out: &mut [f64]) -> Result<(), EstimateError>;
+    fn scores(&self, sample: &Self::Sample, out: &mut [f64]) -> Result<(), EstimateError>;
 }
