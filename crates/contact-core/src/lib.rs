@@ -22,6 +22,7 @@
 //!
 //! impl Record for Gap {
 //!     const COLUMNS: &'static [&'static str] = &["gap", "force"];
+//!     const UNITS: &'static [&'static str] = &["mm", "N"];
 //!     fn value(&self, i: usize) -> f64 { [self.gap, self.force][i] }
 //!     fn from_values(v: &[f64]) -> Self { Gap { gap: v[0], force: v[1] } }
 //! }

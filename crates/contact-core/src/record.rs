@@ -19,6 +19,10 @@ pub trait Record: Copy + Default + PartialEq + Debug + Send + Sync + 'static {
     /// The column names, in order.
     const COLUMNS: &'static [&'static str];
 
+    /// The unit of each column, in order (`mm`, `rad`, `N`, `N mm`, ...),
+    /// for documents and error messages.
+    const UNITS: &'static [&'static str];
+
     /// The value in column `i`.
     ///
     /// # Panics
@@ -82,6 +86,7 @@ pub trait Commanded: Record {
 /// No command: for streams without one (zero columns, one class).
 impl Record for () {
     const COLUMNS: &'static [&'static str] = &[];
+    const UNITS: &'static [&'static str] = &[];
 
     fn value(&self, i: usize) -> f64 {
         panic!("() has no column {i}")

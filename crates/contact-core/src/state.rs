@@ -81,13 +81,31 @@ impl FromIterator<StateIndex> for StateSet {
     }
 }
 
-/// The states of a task as a graph: how many there are, and which pairs
-/// are contiguous (one's contact set a proper subset of the other's, so a
-/// motion can pass between them without breaking or making another
-/// contact). Trackers and metrics need nothing else of the states.
+/// The states of a task as a graph: how many there are, the number each
+/// carries in files and reports, and which pairs are contiguous (one's
+/// contact set a proper subset of the other's, so a motion can pass
+/// between them without breaking or making another contact). Trackers,
+/// metrics and file formats need nothing else of the states.
 pub trait StateGraph {
     /// Number of states.
     fn n_states(&self) -> usize;
+    /// The number of state `s`, as files and reports write it.
+    fn number(&self, s: StateIndex) -> u32;
     /// Whether `a` and `b` are contiguous (never a state with itself).
     fn contiguous(&self, a: StateIndex, b: StateIndex) -> bool;
+
+    /// The state numbered `number`, if any.
+    fn index_of_number(&self, number: u32) -> Option<StateIndex> {
+        (0..self.n_states())
+            .map(StateIndex)
+            .find(|&s| self.number(s) == number)
+    }
+
+    /// The state whose number `text` is (surrounding spaces allowed).
+    fn parse_number(&self, text: &str) -> Option<StateIndex> {
+        text.trim()
+            .parse::<u32>()
+            .ok()
+            .and_then(|n| self.index_of_number(n))
+    }
 }

@@ -51,6 +51,7 @@ impl SensedSample {
 
 impl Record for SensedSample {
     const COLUMNS: &'static [&'static str] = &FIELDS;
+    const UNITS: &'static [&'static str] = &["mm", "mm", "rad", "N", "N", "N mm"];
 
     #[inline]
     fn value(&self, i: usize) -> f64 {
@@ -98,6 +99,7 @@ pub const COMMAND_FIELDS: [&str; 6] = ["vx", "vy", "w", "fx", "fy", "tau"];
 
 impl Record for Command {
     const COLUMNS: &'static [&'static str] = &COMMAND_FIELDS;
+    const UNITS: &'static [&'static str] = &["mm/s", "mm/s", "rad/s", "N", "N", "N mm"];
 
     #[inline]
     fn value(&self, i: usize) -> f64 {

@@ -85,8 +85,16 @@ impl StateGraph for States {
         self.len()
     }
 
+    fn number(&self, s: StateIndex) -> u32 {
+        self.get(s).number
+    }
+
     fn contiguous(&self, a: StateIndex, b: StateIndex) -> bool {
         States::contiguous(self, a, b)
+    }
+
+    fn index_of_number(&self, number: u32) -> Option<StateIndex> {
+        States::index_of_number(self, number)
     }
 }
 

@@ -21,6 +21,7 @@ struct Gap {
 
 impl Record for Gap {
     const COLUMNS: &'static [&'static str] = &["gap", "force"];
+    const UNITS: &'static [&'static str] = &["mm", "N"];
     fn value(&self, i: usize) -> f64 {
         [self.gap, self.force][i]
     }
@@ -46,6 +47,7 @@ struct Approach {
 
 impl Record for Approach {
     const COLUMNS: &'static [&'static str] = &["speed"];
+    const UNITS: &'static [&'static str] = &["mm/s"];
     fn value(&self, i: usize) -> f64 {
         [self.speed][i]
     }
@@ -70,6 +72,9 @@ struct Chain;
 impl StateGraph for Chain {
     fn n_states(&self) -> usize {
         3
+    }
+    fn number(&self, s: StateIndex) -> u32 {
+        s.0 as u32 + 1
     }
     fn contiguous(&self, a: StateIndex, b: StateIndex) -> bool {
         a.0.abs_diff(b.0) == 1

@@ -41,7 +41,7 @@ pub enum FormatError {
         /// 1-based data line.
         line: usize,
         /// Column name.
-        column: &'static str,
+        column: String,
         /// The text found.
         value: String,
         /// The column's unit.
@@ -55,7 +55,7 @@ pub enum FormatError {
         /// 1-based data line.
         line: usize,
         /// Column name.
-        column: &'static str,
+        column: String,
         /// The value.
         value: f64,
         /// The column's unit.

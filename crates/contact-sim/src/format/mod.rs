@@ -41,7 +41,7 @@ mod records;
 mod writer;
 
 pub use error::FormatError;
-pub use reader::{COMMAND_COLUMNS, Record, SampleReader};
+pub use reader::{MAX_COLUMNS, Record, SampleReader, command_columns};
 pub use writer::{SampleWriter, write_samples};
 
 use contact_model::{LabelledSample, Task};
@@ -54,10 +54,6 @@ pub const HEADER: [&str; 7] = ["state", "x", "y", "phi", "fx", "fy", "tau"];
 pub const TRUTH_COLUMNS: [&str; 8] = [
     "true_x", "true_y", "true_phi", "true_fx", "true_fy", "true_tau", "friction", "contacts",
 ];
-
-/// Unit of each sensed column, in the order of
-/// [`contact_model::sample::FIELDS`].
-pub const UNITS: [&str; 6] = ["mm", "mm", "rad", "N", "N", "N mm"];
 
 /// Read every record of a sample file; the first bad line is an error.
 pub fn read_samples<R: Read>(input: R, task: &Task) -> Result<Vec<Record>, FormatError> {

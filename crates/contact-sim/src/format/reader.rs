@@ -1,37 +1,52 @@
-//! Reading sample files line by line.
+//! Reading sample files line by line, for any kind of sensed sample: the
+//! columns are the sample's ([`Sensed`]), the command's with the prefix
+//! `cmd_`, and `state` and `episode`.
 
 use super::FormatError;
-use super::UNITS;
 use super::numbers::parse_f64;
 use super::records::Records;
-use contact_model::sample::FIELDS;
-use contact_model::{Command, LabelledSample, SensedSample, StateIndex, Task};
+use contact_model::{
+    Labelled, Record as Columns, Sensed, SensedSample, StateGraph, StateIndex, Task,
+};
 use std::io::Read;
+
+/// The widest sample or command the reader takes, in columns.
+pub const MAX_COLUMNS: usize = 32;
+
+/// The command of a sample kind.
+type CommandOf<S> = <S as Sensed>::Command;
 
 /// One data line of a sample file.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Record {
+pub struct Record<S: Sensed = SensedSample> {
     /// 1-based data line (the header is not counted).
     pub line: usize,
     /// The state, when the file has a `state` column with a value.
     pub state: Option<StateIndex>,
     /// The sensed values.
-    pub sensed: SensedSample,
+    pub sensed: S,
     /// The motion the line belongs to, when the file has an `episode`
     /// column (a trajectory file).
     pub episode: Option<u64>,
-    /// The robot's command, when the file has all of [`COMMAND_COLUMNS`].
-    pub command: Option<Command>,
+    /// The robot's command, when the file has all of the command's
+    /// columns ([`command_columns`]).
+    pub command: Option<CommandOf<S>>,
 }
 
-/// The command columns of a trajectory file (world frame: mm/s, rad/s, N,
-/// N, N mm), read when all are present.
-pub const COMMAND_COLUMNS: [&str; 6] = ["cmd_vx", "cmd_vy", "cmd_w", "cmd_fx", "cmd_fy", "cmd_tau"];
+/// The command columns of a trajectory file: the command's own names with
+/// the prefix `cmd_` (planar: `cmd_vx, cmd_vy, cmd_w, cmd_fx, cmd_fy,
+/// cmd_tau`, world frame, mm/s, rad/s, N, N mm), read when all are present.
+pub fn command_columns<S: Sensed>() -> Vec<String> {
+    CommandOf::<S>::COLUMNS
+        .iter()
+        .map(|c| format!("cmd_{c}"))
+        .collect()
+}
 
-impl Record {
+impl<S: Sensed> Record<S> {
     /// The labelled sample, when the record has a state.
-    pub fn labelled(&self) -> Option<LabelledSample> {
-        self.state.map(|state| LabelledSample {
+    pub fn labelled(&self) -> Option<Labelled<S>> {
+        self.state.map(|state| Labelled {
             state,
             sensed: self.sensed,
         })
@@ -41,22 +56,43 @@ impl Record {
 /// Reads a sample file line by line: an iterator of one result per data
 /// line. After an error about one line ([`FormatError::is_line_error`]) the
 /// next call reads the next line; after an I/O error it ends.
-pub struct SampleReader<'t, R: Read> {
+pub struct SampleReader<'t, R: Read, S: Sensed = SensedSample> {
     input: Records<R>,
-    task: &'t Task,
-    /// Column index of each sensed field, in the order of `FIELDS`.
-    columns: [usize; 6],
+    states: &'t dyn StateGraph,
+    /// Column index of each sensed field, in the sample's column order.
+    columns: Vec<usize>,
     state_column: Option<usize>,
     episode_column: Option<usize>,
-    command_columns: Option<[usize; 6]>,
+    /// The command's names and their column indices, when all are present.
+    command_columns: Option<(Vec<String>, Vec<usize>)>,
     width: usize,
     line: usize,
     done: bool,
+    sample: std::marker::PhantomData<S>,
 }
 
 impl<'t, R: Read> SampleReader<'t, R> {
-    /// Read and check the header of `input`.
+    /// Read and check the header of `input`, a sample file of `task`.
     pub fn new(input: R, task: &'t Task) -> Result<Self, FormatError> {
+        Self::with_states(input, task.states())
+    }
+}
+
+impl<'t, R: Read, S: Sensed> SampleReader<'t, R, S> {
+    /// Read and check the header of `input`, a file of samples of kind `S`
+    /// whose `state` column holds the numbers of `states`.
+    pub fn with_states(input: R, states: &'t dyn StateGraph) -> Result<Self, FormatError> {
+        let fields = S::COLUMNS;
+        let command_names = command_columns::<S>();
+        if fields.len() > MAX_COLUMNS || command_names.len() > MAX_COLUMNS {
+            return Err(FormatError::Header {
+                message: format!(
+                    "a sample of {} columns and a command of {}; at most {MAX_COLUMNS} each are read",
+                    fields.len(),
+                    command_names.len()
+                ),
+            });
+        }
         let mut input = Records::new(input);
         let names: Vec<String> = if input.next_record()? {
             (0..input.len())
@@ -65,7 +101,7 @@ impl<'t, R: Read> SampleReader<'t, R> {
         } else {
             Vec::new()
         };
-        let required = FIELDS.join(",");
+        let required = fields.join(",");
         if names.is_empty() || (names.len() == 1 && names[0].is_empty()) {
             return Err(FormatError::Header {
                 message: format!(
@@ -85,8 +121,8 @@ impl<'t, R: Read> SampleReader<'t, R> {
             }
             Ok(first)
         };
-        let mut columns = [0; 6];
-        for (k, field) in FIELDS.iter().enumerate() {
+        let mut columns = vec![0; fields.len()];
+        for (k, field) in fields.iter().enumerate() {
             columns[k] = find(field)?.ok_or_else(|| FormatError::Header {
                 message: format!(
                     "the column `{field}` is missing (found: {}); required: {required}, optional: state, other columns are ignored",
@@ -96,28 +132,28 @@ impl<'t, R: Read> SampleReader<'t, R> {
         }
         let state_column = find("state")?;
         let episode_column = find("episode")?;
-        let mut command_columns = [0; 6];
+        let mut command_at = vec![0; command_names.len()];
         let mut all_commands = true;
-        for (k, c) in COMMAND_COLUMNS.iter().enumerate() {
+        for (k, c) in command_names.iter().enumerate() {
             match find(c)? {
-                Some(i) => command_columns[k] = i,
+                Some(i) => command_at[k] = i,
                 None => all_commands = false,
             }
         }
-        let command_columns = all_commands.then_some(command_columns);
+        let command_columns = all_commands.then_some((command_names, command_at));
         // the fields after the last column read are only counted
         let last = columns
             .iter()
             .chain(&state_column)
             .chain(&episode_column)
-            .chain(command_columns.iter().flatten())
+            .chain(command_columns.iter().flat_map(|(_, at)| at))
             .max()
             .copied()
             .unwrap_or_default();
         input.keep_fields(last + 1);
         Ok(SampleReader {
             input,
-            task,
+            states,
             columns,
             state_column,
             episode_column,
@@ -125,6 +161,7 @@ impl<'t, R: Read> SampleReader<'t, R> {
             width: names.len(),
             line: 0,
             done: false,
+            sample: std::marker::PhantomData,
         })
     }
 
@@ -140,12 +177,7 @@ impl<'t, R: Read> SampleReader<'t, R> {
 
     /// The value of field `col`, a finite number, or why not.
     #[inline]
-    fn number(
-        &self,
-        col: usize,
-        column: &'static str,
-        unit: &'static str,
-    ) -> Result<f64, FormatError> {
+    fn number(&self, col: usize, column: &str, unit: &'static str) -> Result<f64, FormatError> {
         match parse_f64(self.input.field(col)) {
             Some(v) if v.is_finite() => Ok(v),
             _ => Err(self.number_error(col, column, unit)),
@@ -154,13 +186,13 @@ impl<'t, R: Read> SampleReader<'t, R> {
 
     /// Why field `col` is not a finite number.
     #[cold]
-    fn number_error(&self, col: usize, column: &'static str, unit: &'static str) -> FormatError {
+    fn number_error(&self, col: usize, column: &str, unit: &'static str) -> FormatError {
         let line = self.line;
         let bytes = self.input.field(col);
         match parse_f64(bytes) {
             Some(value) => FormatError::NotFinite {
                 line,
-                column,
+                column: column.to_string(),
                 value,
                 unit,
             },
@@ -173,7 +205,7 @@ impl<'t, R: Read> SampleReader<'t, R> {
                 },
                 Ok(text) => FormatError::NotANumber {
                     line,
-                    column,
+                    column: column.to_string(),
                     value: text.to_string(),
                     unit,
                 },
@@ -181,7 +213,7 @@ impl<'t, R: Read> SampleReader<'t, R> {
         }
     }
 
-    fn parse(&self) -> Result<Record, FormatError> {
+    fn parse(&self) -> Result<Record<S>, FormatError> {
         let line = self.line;
         let r = &self.input;
         if r.len() != self.width {
@@ -191,9 +223,9 @@ impl<'t, R: Read> SampleReader<'t, R> {
                 expected: self.width,
             });
         }
-        let mut values = [0.0; 6];
+        let mut values = [0.0; MAX_COLUMNS];
         for (k, &col) in self.columns.iter().enumerate() {
-            values[k] = self.number(col, FIELDS[k], UNITS[k])?;
+            values[k] = self.number(col, S::COLUMNS[k], S::UNITS[k])?;
         }
         let state = match self.state_column {
             None => None,
@@ -202,14 +234,13 @@ impl<'t, R: Read> SampleReader<'t, R> {
                 if text.is_empty() {
                     None
                 } else {
-                    let states = self.task.states();
+                    let states = self.states;
                     Some(states.parse_number(&text).ok_or_else(|| {
                         FormatError::UnknownState {
                             line,
                             value: text.to_string(),
-                            allowed: states
-                                .iter()
-                                .map(|(_, s)| s.number.to_string())
+                            allowed: (0..states.n_states())
+                                .map(|s| states.number(StateIndex(s)).to_string())
                                 .collect::<Vec<_>>()
                                 .join(", "),
                         }
@@ -224,7 +255,7 @@ impl<'t, R: Read> SampleReader<'t, R> {
                 if v < 0.0 || v.fract() != 0.0 || v > 9.0e15 {
                     return Err(FormatError::NotANumber {
                         line,
-                        column: "episode",
+                        column: "episode".to_string(),
                         value: v.to_string(),
                         unit: "(a whole number, 0 or more)",
                     });
@@ -232,36 +263,28 @@ impl<'t, R: Read> SampleReader<'t, R> {
                 Some(v as u64)
             }
         };
-        let command = match self.command_columns {
+        let command = match &self.command_columns {
             None => None,
-            Some(cols) => {
-                const UNITS: [&str; 6] = ["mm/s", "mm/s", "rad/s", "N", "N", "N mm"];
-                let mut c = [0.0; 6];
-                for k in 0..6 {
-                    c[k] = self.number(cols[k], COMMAND_COLUMNS[k], UNITS[k])?;
+            Some((names, at)) => {
+                let mut c = [0.0; MAX_COLUMNS];
+                for (k, (&col, name)) in at.iter().zip(names).enumerate() {
+                    c[k] = self.number(col, name, CommandOf::<S>::UNITS[k])?;
                 }
-                Some(Command {
-                    vx: c[0],
-                    vy: c[1],
-                    w: c[2],
-                    fx: c[3],
-                    fy: c[4],
-                    tau: c[5],
-                })
+                Some(CommandOf::<S>::from_values(&c[..at.len()]))
             }
         };
         Ok(Record {
             line,
             state,
-            sensed: SensedSample::from_array(values),
+            sensed: S::from_values(&values[..self.columns.len()]),
             episode,
             command,
         })
     }
 }
 
-impl<R: Read> Iterator for SampleReader<'_, R> {
-    type Item = Result<Record, FormatError>;
+impl<R: Read, S: Sensed> Iterator for SampleReader<'_, R, S> {
+    type Item = Result<Record<S>, FormatError>;
 
     fn next(&mut self) -> Option<Self::Item> {
         if self.done {
