@@ -4,7 +4,7 @@
 //! the task's states and their contiguity.
 
 use crate::estimator::NetEstimator;
-use contact_model::{LabelledSample, StateIndex, States, Task};
+use contact_model::{LabelledSample, StateGraph, StateIndex, Task};
 use serde::{Deserialize, Serialize};
 
 /// Largest number of states a confusion matrix accepts: a sanity bound on
@@ -256,14 +256,17 @@ impl ConfusionMatrix {
     }
 
     /// Non-contiguous confusion: the decision is a state other than the
-    /// truth and not contiguous with it ([`States::contiguous`]): the
+    /// truth and not contiguous with it ([`StateGraph::contiguous`]): the
     /// serious errors of the paper's section 3.3. `states` must be the
     /// task's states (same count).
-    pub fn non_contiguous_rates(&self, states: &States) -> Result<Rates, ConfusionError> {
-        if states.len() != self.n {
+    pub fn non_contiguous_rates<G: StateGraph + ?Sized>(
+        &self,
+        states: &G,
+    ) -> Result<Rates, ConfusionError> {
+        if states.n_states() != self.n {
             return Err(ConfusionError::LengthMismatch {
                 what: "states of the task and of the confusion matrix",
-                left: states.len(),
+                left: states.n_states(),
                 right: self.n,
             });
         }
@@ -299,7 +302,10 @@ impl ConfusionMatrix {
     }
 
     /// A serializable summary.
-    pub fn summary(&self, states: &States) -> Result<ClassificationSummary, ConfusionError> {
+    pub fn summary<G: StateGraph + ?Sized>(
+        &self,
+        states: &G,
+    ) -> Result<ClassificationSummary, ConfusionError> {
         let (n, c) = (self.n, &self.counts);
         Ok(ClassificationSummary {
             samples: self.total(),

@@ -18,7 +18,7 @@
 //! all samples (equal for a balanced set).
 
 use crate::error::EvalError;
-use contact_model::{Estimate, EstimateError, Estimator, Labelled, StateIndex, StateSet, States};
+use contact_model::{Estimate, EstimateError, Estimator, Labelled, StateGraph, StateIndex, StateSet};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -101,7 +101,11 @@ impl Evaluation {
     }
 
     /// A serializable summary, named after the method.
-    pub fn summary(&self, method: &str, states: &States) -> Result<EvaluationSummary, EvalError> {
+    pub fn summary<G: StateGraph + ?Sized>(
+        &self,
+        method: &str,
+        states: &G,
+    ) -> Result<EvaluationSummary, EvalError> {
         Ok(EvaluationSummary {
             method: method.to_string(),
             samples: self.decision.total(),
