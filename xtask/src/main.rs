@@ -4,6 +4,7 @@
 //! the `contact` binary). Run `cargo xtask --help` for the list.
 
 mod harness;
+mod readme_table;
 mod regression;
 mod reproduce;
 mod seeds;
@@ -35,6 +36,11 @@ enum Task {
     /// and fail if a misclassification rate rises past its bound or the
     /// analytical method excludes a true state.
     Regression(regression::Args),
+    /// Write README.md's results table from the committed results of the
+    /// full run (docs/results/block-corner.json), or with --check fail
+    /// when it differs; --from-run first writes that file from a run's
+    /// results.json.
+    ReadmeTable(readme_table::Args),
 }
 
 fn main() -> ExitCode {
@@ -42,6 +48,7 @@ fn main() -> ExitCode {
     let result = match cli.task {
         Task::ReproducePaper(a) => reproduce::run(&a).map_err(|e| e.to_string()),
         Task::Regression(a) => regression::run(&a),
+        Task::ReadmeTable(a) => readme_table::run(&a).map_err(|e| e.to_string()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
