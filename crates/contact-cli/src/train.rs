@@ -53,7 +53,7 @@ pub struct Args {
     #[arg(long, value_name = "VAL.csv")]
     pub validation: Option<PathBuf>,
     /// Hidden (tanh) neurons.
-    #[arg(long, value_name = "N", default_value_t = 15, value_parser = clap::value_parser!(u32).range(1..=10_000))]
+    #[arg(long, value_name = "N", default_value_t = 15, value_parser = clap::value_parser!(u32).range(1..=contact_nn::MAX_HIDDEN as i64))]
     pub hidden: u32,
     /// Training preset.
     #[arg(long, value_enum, default_value_t = PresetArg::Paper)]

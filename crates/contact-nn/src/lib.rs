@@ -213,7 +213,7 @@ pub use estimator::{
     NetError, NetEstimator, NetModel, Preset, StateLabel, Stopping, TrainOptions, TrainedNet,
     cost_matrix, train_net, train_net_with,
 };
-pub use mlp::{Mlp, OutputKind, Shape};
+pub use mlp::{MAX_HIDDEN, Mlp, OutputKind, Shape};
 pub use model_file::ModelFileError;
 pub use scaling::Scaling;
 pub use train::{EpochRecord, History, StopReason, TrainConfig};

@@ -24,6 +24,13 @@ pub enum OutputKind {
     Softmax,
 }
 
+/// Most hidden neurons a net of this workspace has: the one bound of every
+/// door that trains a net (`contact train --hidden`, the Python package's
+/// `hidden=`) and of the model-file reader. At the bound a 6-100000-9 net
+/// (block-corner's nine states) has 1.6 million parameters, 12.8 MB as
+/// `f64`, which a model file still holds (its payload limit is 16 MiB).
+pub const MAX_HIDDEN: usize = 100_000;
+
 /// Layer sizes of a one-hidden-layer perceptron.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub struct Shape {

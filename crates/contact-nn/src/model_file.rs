@@ -42,8 +42,8 @@ pub const MAGIC: [u8; 8] = [0x89, b'C', b'N', b'E', b'T', 0x0D, 0x0A, 0x1A];
 pub const VERSION: u32 = 1;
 /// Largest payload accepted, bytes (a 6-1000-32 net is about 300 kB).
 pub const MAX_PAYLOAD: usize = 16 << 20;
-/// Largest hidden layer accepted in a file.
-pub const MAX_HIDDEN: usize = 100_000;
+/// Largest hidden layer accepted in a file: the crate's one bound.
+pub use crate::mlp::MAX_HIDDEN;
 
 /// The model file format: [`MAGIC`], [`VERSION`], at most [`MAX_PAYLOAD`]
 /// bytes of payload, a SHA-256 trailer.

@@ -18,8 +18,9 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 
-/// Most hidden neurons and classes a `NetCore` takes.
-const MAX_HIDDEN: usize = 10_000;
+/// Most hidden neurons a `NetCore` takes (the workspace's one bound).
+use contact_nn::MAX_HIDDEN;
+/// Most classes a `NetCore` takes.
 const MAX_CLASSES: usize = 100_000;
 /// The pickled state's layout version.
 const STATE_VERSION: u32 = 1;

@@ -29,7 +29,7 @@ use std::sync::Mutex;
 pub const UNDECIDED: i64 = -1;
 
 /// Most hidden neurons `NetEstimator.train` takes (as `contact train`).
-const MAX_HIDDEN: usize = 10_000;
+use contact_nn::MAX_HIDDEN;
 
 /// What the three estimators share, for the batch functions below.
 trait Core: Sync {

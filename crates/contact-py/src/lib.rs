@@ -81,6 +81,11 @@ mod _native {
     #[pymodule_export]
     const UNDECIDED: i64 = crate::estimators::UNDECIDED;
 
+    /// The most hidden neurons a net takes (`contact train --hidden`'s
+    /// bound, and the model-file reader's).
+    #[pymodule_export]
+    const MAX_HIDDEN: usize = contact_nn::MAX_HIDDEN;
+
     /// The names of the six sensed columns, in order: x, y (mm), phi
     /// (rad), fx, fy (N), tau (N mm).
     #[pymodule_export]

@@ -15,6 +15,9 @@ __version__: str
 UNDECIDED: int
 """-1: the decision of an estimate that names no single state."""
 
+MAX_HIDDEN: int
+"""100000: the most hidden neurons a net takes (``contact train --hidden``'s bound)."""
+
 FIELDS: Sequence[str]
 """``("x", "y", "phi", "fx", "fy", "tau")``: the columns of ``X``."""
 

@@ -14,7 +14,7 @@ from sklearn.utils.validation import check_is_fitted, validate_data
 from . import _native
 
 _PRESETS = ("paper", "modern")
-_MAX_HIDDEN = 10_000
+_MAX_HIDDEN = _native.MAX_HIDDEN
 
 
 def _seed(random_state) -> int:
@@ -54,7 +54,7 @@ class NetClassifier(ClassifierMixin, BaseEstimator):
     ----------
     preset : {"paper", "modern"}, default="modern"
     hidden : int, default=15
-        Hidden (tanh) neurons, 1 to 10000.
+        Hidden (tanh) neurons, 1 to ``MAX_HIDDEN`` (100000).
     max_iter : int or None, default=None
         Epoch limit; ``None`` for the preset's (2000 paper, 400 modern).
     validation_fraction : float in (0, 1) or None, default=None
