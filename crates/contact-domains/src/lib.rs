@@ -37,6 +37,9 @@
 //! assert_eq!(numbers, vec![2]);
 //! ```
 
+// every `unsafe` block states why it is sound, in a `// SAFETY:` comment
+#![deny(clippy::undocumented_unsafe_blocks)]
+
 pub mod compact;
 pub mod config;
 pub mod config_flat;

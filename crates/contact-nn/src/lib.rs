@@ -193,6 +193,9 @@
 //! assert!(e.decision.is_some()); // the net always answers one state
 //! ```
 
+// every `unsafe` block states why it is sound, in a `// SAFETY:` comment
+#![deny(clippy::undocumented_unsafe_blocks)]
+
 pub mod confusion;
 pub mod estimator;
 pub mod init;

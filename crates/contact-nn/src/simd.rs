@@ -191,48 +191,59 @@ mod x86 {
         type Mask = __m256d;
         #[inline(always)]
         fn splat(v: f64) -> Self {
+            // SAFETY: AVX2 is present (argument above the impl); no memory access.
             Avx2(unsafe { _mm256_set1_pd(v) })
         }
         #[inline(always)]
         fn load(s: &[f64]) -> Self {
             let s = &s[..4];
+            // SAFETY: AVX2 is present (argument above the impl); `s` has the 4 values read.
             Avx2(unsafe { _mm256_loadu_pd(s.as_ptr()) })
         }
         #[inline(always)]
         fn store(self, s: &mut [f64]) {
             let s = &mut s[..4];
+            // SAFETY: AVX2 is present (argument above the impl); `s` has the 4 values written.
             unsafe { _mm256_storeu_pd(s.as_mut_ptr(), self.0) }
         }
         #[inline(always)]
         fn add(self, o: Self) -> Self {
+            // SAFETY: AVX2 is present (argument above the impl); no memory access.
             Avx2(unsafe { _mm256_add_pd(self.0, o.0) })
         }
         #[inline(always)]
         fn sub(self, o: Self) -> Self {
+            // SAFETY: AVX2 is present (argument above the impl); no memory access.
             Avx2(unsafe { _mm256_sub_pd(self.0, o.0) })
         }
         #[inline(always)]
         fn mul(self, o: Self) -> Self {
+            // SAFETY: AVX2 is present (argument above the impl); no memory access.
             Avx2(unsafe { _mm256_mul_pd(self.0, o.0) })
         }
         #[inline(always)]
         fn div(self, o: Self) -> Self {
+            // SAFETY: AVX2 is present (argument above the impl); no memory access.
             Avx2(unsafe { _mm256_div_pd(self.0, o.0) })
         }
         #[inline(always)]
         fn abs(self) -> Self {
+            // SAFETY: AVX2 is present (argument above the impl); no memory access.
             Avx2(unsafe { _mm256_andnot_pd(_mm256_set1_pd(-0.0), self.0) })
         }
         #[inline(always)]
         fn or_sign(self, s: Self) -> Self {
+            // SAFETY: AVX2 is present (argument above the impl); no memory access.
             Avx2(unsafe { _mm256_or_pd(self.0, _mm256_and_pd(s.0, _mm256_set1_pd(-0.0))) })
         }
         #[inline(always)]
         fn gt(self, o: Self) -> __m256d {
+            // SAFETY: AVX2 is present (argument above the impl); no memory access.
             unsafe { _mm256_cmp_pd::<_CMP_GT_OQ>(self.0, o.0) }
         }
         #[inline(always)]
         fn select(m: __m256d, a: Self, b: Self) -> Self {
+            // SAFETY: AVX2 is present (argument above the impl); no memory access.
             Avx2(unsafe { _mm256_blendv_pd(b.0, a.0, m) })
         }
     }
@@ -252,36 +263,44 @@ mod x86 {
         type Mask = __mmask8;
         #[inline(always)]
         fn splat(v: f64) -> Self {
+            // SAFETY: AVX-512F is present (argument above the impl); no memory access.
             Avx512(unsafe { _mm512_set1_pd(v) })
         }
         #[inline(always)]
         fn load(s: &[f64]) -> Self {
             let s = &s[..8];
+            // SAFETY: AVX-512F is present (argument above the impl); `s` has the 8 values read.
             Avx512(unsafe { _mm512_loadu_pd(s.as_ptr()) })
         }
         #[inline(always)]
         fn store(self, s: &mut [f64]) {
             let s = &mut s[..8];
+            // SAFETY: AVX-512F is present (argument above the impl); `s` has the 8 values written.
             unsafe { _mm512_storeu_pd(s.as_mut_ptr(), self.0) }
         }
         #[inline(always)]
         fn add(self, o: Self) -> Self {
+            // SAFETY: AVX-512F is present (argument above the impl); no memory access.
             Avx512(unsafe { _mm512_add_pd(self.0, o.0) })
         }
         #[inline(always)]
         fn sub(self, o: Self) -> Self {
+            // SAFETY: AVX-512F is present (argument above the impl); no memory access.
             Avx512(unsafe { _mm512_sub_pd(self.0, o.0) })
         }
         #[inline(always)]
         fn mul(self, o: Self) -> Self {
+            // SAFETY: AVX-512F is present (argument above the impl); no memory access.
             Avx512(unsafe { _mm512_mul_pd(self.0, o.0) })
         }
         #[inline(always)]
         fn div(self, o: Self) -> Self {
+            // SAFETY: AVX-512F is present (argument above the impl); no memory access.
             Avx512(unsafe { _mm512_div_pd(self.0, o.0) })
         }
         #[inline(always)]
         fn abs(self) -> Self {
+            // SAFETY: AVX-512F is present (argument above the impl); no memory access.
             Avx512(unsafe { _mm512_abs_pd(self.0) })
         }
         #[inline(always)]
@@ -289,6 +308,7 @@ mod x86 {
             // bit by bit: self | (s & sign), as one ternary-logic op: with
             // A = self, B = s, C = the sign mask, the truth table of
             // A | (B & C) over (A, B, C) = 7 ... 0 is 1111_1000 = 0xF8
+            // SAFETY: AVX-512F is present (argument above the impl); no memory access.
             unsafe {
                 let sign = _mm512_set1_epi64(i64::MIN);
                 let r = _mm512_ternarylogic_epi64::<0xF8>(
@@ -301,10 +321,12 @@ mod x86 {
         }
         #[inline(always)]
         fn gt(self, o: Self) -> __mmask8 {
+            // SAFETY: AVX-512F is present (argument above the impl); no memory access.
             unsafe { _mm512_cmp_pd_mask::<_CMP_GT_OQ>(self.0, o.0) }
         }
         #[inline(always)]
         fn select(m: __mmask8, a: Self, b: Self) -> Self {
+            // SAFETY: AVX-512F is present (argument above the impl); no memory access.
             Avx512(unsafe { _mm512_mask_blend_pd(m, b.0, a.0) })
         }
     }
