@@ -70,99 +70,17 @@
 //! a net confuses are the neighbouring ones. The term is kept (it costs
 //! nothing) for tasks where that is not so.
 //!
-//! # Speed (measured on the project's 2-core machines, shared with other
-//! builds, so wall times scatter; each figure names its command and the
-//! load average, from `uptime`, when it was taken)
+//! # Speed
 //!
-//! **Training, paper preset** (6-15-9, full-batch `traingdx`, 2000 epochs,
-//! 1008 samples). The training kernel (`train::kernel`) tiles its loops by
-//! chunks of 16 samples so that sums stay in vector registers, computes
-//! several dot products per pass with hand-written AVX-512 or AVX2
-//! (`train::dots`; the compiler's own vectorization of them packed across
-//! rows and spilled), runs the rest as AVX-512 where the processor has
-//! it, gathers the training set into blocks of 128 once per run
-//! (`train::blocks`), and adds the blocks' squared errors side by side.
-//! Below 32 blocks a run with more than one rayon thread brings one helper
-//! thread of its own that takes blocks of each pass from an atomic
-//! counter (rayon's own hand-off, which injects every pass into the pool
-//! and puts the trainer to sleep, cost tens of microseconds an epoch and
-//! measured no faster than one thread); each thread computes into its own
-//! copy of a block, so a helper that is descheduled delays the trainer by
-//! at most one and a half blocks, and a helper late too often ends (see
-//! `train::blocks`). **Every sum keeps the order of the plain kernel it
-//! replaced**: a test compares gradients, losses and counts bit for bit
-//! with that kernel (kept for the tests) on every instruction set the
-//! processor has, tests train on one and two threads, and 18 model files
-//! written by `contact train` (both presets, 15 and 40 hidden neurons,
-//! block-corner and peg-in-hole, `RAYON_NUM_THREADS` 1 and 2) are the same
-//! bytes before and after these changes (`train_cpu_time` model hash
-//! `b8c017a76c15af81` on one and two threads).
-//!
-//! | measure (load) | before (commit d4c3a33) | after |
-//! |---|---|---|
-//! | `cargo run --release -p contact-nn --example callgrind -- train 3`, CPU time of the trainer's thread, one thread (5-8) | 166 ms | 157-165 ms |
-//! | same, best wall time, with the helper / `RAYON_NUM_THREADS=1` (3.7-5) | 163 ms (one thread only) | 129-133 ms / 163 ms |
-//! | `cargo bench -p contact-nn --bench train -- --warm-up-time 1 --measurement-time 3`, `train_1008/paper` (5.2-6.2) | 256-264 ms | 271-294 ms |
-//! | same, `train_1008/modern` (5.2-6.2) | 35.4-35.9 ms | 32.5-33.0 ms |
-//!
-//! So on a machine whose other core is free the helper makes the paper
-//! preset about 1.25 times faster (best wall times); under a load of 5
-//! to 6 on the two cores the criterion means were 5-12% slower with it
-//! than the single thread before (the helper then mostly shares a
-//! processor). The aim of 100 ms is not reached on one core: without
-//! fused multiply-add (which would change the bits) an epoch is about 610
-//! multiply-adds a sample (225 forward, 384 backward) plus 15 `tanh` of
-//! about 40 operations and a division each, about 1850 operations; at
-//! two AVX-512 operations of eight lanes a cycle that is at least 116
-//! cycles a sample, some 70 ms for the run at 3.3 GHz, and the run takes
-//! about 2.3 times that; the division alone (15 a sample, about 1.2
-//! cycles each) is some 10% of the run.
-//!
-//! **faer does not pay at these sizes**, measured with `cargo bench -p
-//! contact-nn --bench faer --features faer-bench -- --warm-up-time 1
-//! --measurement-time 3` (load 5-8): the five matrix products of one
-//! epoch through faer 0.24 (`Par::Seq`) take 0.89 ms, eleven times this
-//! crate's whole epoch (82 us: products, `tanh`, loss and all); glibc's
-//! `tanh` over the hidden layer's 15 x 1008 values takes 0.22 ms alone
-//! and 3.88 ms right after one faer product (the AVX-state hazard of the
-//! dependency notes); this crate's vector `tanh` takes 29 us alone and
-//! about 24 us after one (100 us including the 76 us product): no
-//! slowdown. Its products also sum in their own, processor-dependent
-//! order, which would tie the model bytes to the machine. faer stays out
-//! of the library (the bench's optional dependency only).
-//!
-//! **Estimation.** [`NetEstimator::decide_batch`], `estimate_batch` and
-//! [`NetEstimator::scores_batch`] run blocks of 256 samples as columns
-//! through the batch pass of [`packed`], one SIMD lane per sample (eight
-//! with AVX-512), the scaling applied as the columns load, the decisions
-//! kept in vectors; [`NetEstimator::decide_batch_par`] and
-//! `estimate_batch_par` split the samples over rayon's threads. The same
-//! bits as one at a time (tested on every instruction set present, with
-//! non-finite samples and remainders). Per sample, 10,008 samples:
-//!
-//! | measure (load) | before (commit d4c3a33) | after |
-//! |---|---|---|
-//! | `cargo run --release -p contact-nn --example callgrind -- batch 100`, CPU time (5-6) | 42.9 ns | 30-34 ns |
-//! | same, `estimate-batch 100` (5-6) | 53 ns | 32-35 ns |
-//! | `cargo bench -p contact-nn --bench estimate -- --warm-up-time 1 --measurement-time 3`, `estimate_6_15_9_batch/270` (5.4-5.7) | 17.9 us (66 ns) | 13.7 us (51 ns) |
-//! | same, `batch/10008`, `estimate_batch/10008` (5.4-5.7) | - | 485 us (48 ns), 544 us (54 ns) |
-//! | same, `par/10008`, `estimate_batch_par/10008`, two threads (5.4-5.7) | - | 451 us (45 ns), 520 us (52 ns) |
-//! | same, `estimate_6_15_9_one` (5.4-5.7) | 124 ns | 131 ns (the one-sample path is unchanged) |
-//!
-//! The aim of 10 ns a sample is out of reach on one core and was not
-//! reached on two under that load: a 6-15-9 pass is 225 multiplications
-//! and 225 additions (no fused multiply-add, for the bits) and 15 `tanh`
-//! of about 40 operations with a division: about 1000 vector operations
-//! per group of eight lanes, at two a cycle some 64 cycles or 19 ns a
-//! sample at 3.3 GHz; measured, the pass runs at about 1.6 times that.
-//! Two idle cores would halve it (about 10-12 ns); under a load of 5 the
-//! parallel call gained 7%. The aim of 40 ns for one sample is not
-//! reached either: its latency is bounded by its chains (scaling, six
-//! dependent additions, `tanh` with its division, then 16 dependent
-//! additions per output, kept in order for the bits), about 120 cycles,
-//! and a variant of the one-sample pass with the common shape's loops
-//! compiled with fixed trip counts measured no faster (CPU time 76-81 ns
-//! against 76-78 ns at load 5), so it was not kept.
+//! The training kernel (`train::kernel`, `train::dots`, `train::blocks`)
+//! tiles its loops by 16 samples, computes its dot products with
+//! hand-written AVX2 or AVX-512 and gathers the training set into blocks
+//! of 128 once per run (on rayon's pool from 4096 samples on); the batch
+//! pass of [`packed`] runs one SIMD lane per sample. Every sum keeps the
+//! order of the plain kernel (kept for the tests, which compare bit for
+//! bit on every instruction set the processor has and on one and two
+//! threads). What each optimisation measured, side by side, with the
+//! commands, is in `docs/performance.md`.
 //!
 //! # Units
 //! The net's inputs are the sensed sample `(x, y)` mm, `phi` rad,

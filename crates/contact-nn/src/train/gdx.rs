@@ -135,7 +135,7 @@ pub fn decide(cfg: &GdxConfig, perf: f64, perf2: f64, lr: f64) -> Step {
 
 /// Error, gradient (as the descent direction `-dE/dX`) and misclassified
 /// count at the net's current weights.
-fn error_and_descent(net: &Mlp, data: &Blocks, loss: &Loss, g: &mut [f64]) -> (f64, f64) {
+fn error_and_descent(net: &Mlp, data: &mut Blocks, loss: &Loss, g: &mut [f64]) -> (f64, f64) {
     let t = data.gradient(net, loss, 1.0, g);
     for v in g.iter_mut() {
         *v = -*v;
@@ -171,10 +171,10 @@ pub(crate) fn train_with(
     sets.check(net)?;
     let n = net.shape().n_params();
     let mut ws = Workspace::new(net);
-    let train = Blocks::new(net, sets.train, loss);
-    Ok(train.with_helper(loss, || {
-        epochs_loop(net, sets, loss, cfg, curve, progress, &train, &mut ws, n)
-    }))
+    let mut train = Blocks::new(net, sets.train, loss);
+    Ok(epochs_loop(
+        net, sets, loss, cfg, curve, progress, &mut train, &mut ws, n,
+    ))
 }
 
 /// The epochs of [`train_with`], on the gathered training set `train`.
@@ -186,7 +186,7 @@ fn epochs_loop(
     cfg: &GdxConfig,
     curve: &mut Curve,
     progress: &mut dyn FnMut(&EpochRecord),
-    train: &Blocks,
+    train: &mut Blocks,
     ws: &mut Workspace,
     n: usize,
 ) -> History {
@@ -458,50 +458,6 @@ mod tests {
             })
         };
         assert_eq!(run(1), run(2));
-    }
-
-    /// Below `PAR_MIN_BLOCKS` a run with two rayon threads brings its own
-    /// helper thread that shares the blocks of each pass (see
-    /// `train::blocks`): the same bits as one thread, for one block (no
-    /// helper), a few, and the paper preset's eight, also when the steps
-    /// are rejected now and then.
-    #[test]
-    fn the_helper_thread_changes_no_bit() {
-        for rows in [100, 300, 1008, 1100] {
-            let data = toy(rows, 6);
-            let run = |threads: usize| {
-                let pool = rayon::ThreadPoolBuilder::new()
-                    .num_threads(threads)
-                    .build()
-                    .unwrap();
-                pool.install(|| {
-                    let mut net = toy_net(OutputKind::Linear, 4);
-                    let cfg = GdxConfig {
-                        epochs: 150,
-                        lr: 0.05,
-                        ..GdxConfig::default()
-                    };
-                    let sets = Sets {
-                        train: &data,
-                        validation: None,
-                        test: None,
-                    };
-                    let h = train(&mut net, sets, &Loss::SumSquares, &cfg, &mut |_| {}).unwrap();
-                    let bits: Vec<u64> = net.params().iter().map(|v| v.to_bits()).collect();
-                    (bits, h)
-                })
-            };
-            let one = run(1);
-            assert!(
-                one.1
-                    .epochs
-                    .windows(2)
-                    .any(|w| w[1].learning_rate < w[0].learning_rate),
-                "{rows} rows: some step is rejected"
-            );
-            assert_eq!(one, run(2), "{rows} rows");
-            assert_eq!(one, run(2), "{rows} rows, again");
-        }
     }
 
     #[test]

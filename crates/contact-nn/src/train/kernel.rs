@@ -58,11 +58,6 @@ pub(crate) struct Workspace {
 }
 
 impl Workspace {
-    /// Samples gathered in it.
-    pub(super) fn rows(&self) -> usize {
-        self.b
-    }
-
     pub(crate) fn new(net: &Mlp) -> Workspace {
         let s = net.shape();
         Workspace {
