@@ -209,15 +209,12 @@ pub fn table(d: &Doc) -> Result<String, Error> {
         ),
         format!("{:.0}%", 100.0 * d.f64("/paper/test_misclassification")?),
         format!(
-            "{} on {} test samples ({}); {} on a paper-sized set of {}",
+            "{} on {} test samples ({}); {} ± {} on a paper-sized set of {}",
             spread(d, "/net_paper/seeds/large_test", seeds_paper)?,
             count(d.u64("/datasets/large_test")?),
             range(d, "/net_paper/seeds/large_test")?,
-            format!(
-                "{} ± {}",
-                pct(d.f64("/net_paper/seeds/small_test/mean")?),
-                points(d.f64("/net_paper/seeds/small_test/sd")?)
-            ),
+            pct(d.f64("/net_paper/seeds/small_test/mean")?),
+            points(d.f64("/net_paper/seeds/small_test/sd")?),
             count(d.u64("/datasets/test")?),
         ),
     ]);
