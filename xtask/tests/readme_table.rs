@@ -76,6 +76,14 @@ fn a_changed_cell_in_the_readme_or_the_results_is_caught() {
     assert!(!o.status.success(), "the changed result was not caught");
     assert!(stderr(&o).contains("50.0%"), "{}", stderr(&o));
 
+    // a quick run's results are refused
+    let mut quick = v.clone();
+    *quick.pointer_mut("/run/quick").expect("run.quick") = serde_json::json!(true);
+    std::fs::write(&changed, serde_json::to_string(&quick).expect("JSON")).expect("write");
+    let o = check(&root().join("README.md"), &changed);
+    assert!(!o.status.success(), "a quick run's results were taken");
+    assert!(stderr(&o).contains("key /run/quick"), "{}", stderr(&o));
+
     // a key the table needs, gone: the message names the file and the key
     v.as_object_mut().expect("object").remove("tracking");
     std::fs::write(&changed, serde_json::to_string(&v).expect("JSON")).expect("write");

@@ -198,6 +198,12 @@ fn range(d: &Doc, key: &str) -> Result<String, Error> {
 /// The table, markers excluded: a caption line, a blank line, the rows
 /// and a blank line, each line ending in a newline.
 pub fn table(d: &Doc) -> Result<String, Error> {
+    if d.get("/run/quick")?.as_bool() != Some(false) {
+        return Err(d.err(
+            "/run/quick",
+            "not false: the table is the full run's (cargo xtask reproduce-paper without --quick)",
+        ));
+    }
     let seeds_paper = d.array("/net_paper/seeds/seeds")?.len();
     let seeds_modern = d.array("/net_modern/seeds/seeds")?.len();
     let mut rows: Vec<[String; 3]> = Vec::new();
