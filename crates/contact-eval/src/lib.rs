@@ -41,6 +41,7 @@
 //!
 //! struct Highest;
 //! impl Scorer for Highest {
+//!     type Sample = SensedSample;
 //!     fn scores(&self, _: &SensedSample, out: &mut [f64]) -> Result<(), EstimateError> {
 //!         for (k, o) in out.iter_mut().enumerate() {
 //!             *o = k as f64;

@@ -18,7 +18,9 @@
 //! all samples (equal for a balanced set).
 
 use crate::error::EvalError;
-use contact_model::{Estimate, EstimateError, Estimator, Labelled, StateGraph, StateIndex, StateSet};
+use contact_model::{
+    Estimate, EstimateError, Estimator, Labelled, StateGraph, StateIndex, StateSet,
+};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
