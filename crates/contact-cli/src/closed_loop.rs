@@ -112,7 +112,8 @@ pub fn run(a: &Args) -> Result<ExitCode, CliError> {
             a.motions.display()
         )));
     }
-    let bounded = quasi_static_task(&task, &motions)?;
+    let bounded = quasi_static_task(&task, &motions)
+        .map_err(|e| CliError::Method(format!("{}: {e}", a.motions.display())))?;
     let needs_model = !matches!(a.decider, DeciderName::Oracle | DeciderName::Analytic);
     match (&a.model, needs_model) {
         (None, true) => {

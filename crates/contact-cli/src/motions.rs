@@ -52,8 +52,8 @@ pub fn load_motions(path: &std::path::Path) -> Result<Motions, CliError> {
 }
 
 /// `task` with the engine bounds of the motions file at `path`
-/// ([`contact_physics::quasi_static_task`]: its labels' unbalanced-wrench
-/// and penetration bounds), the model the analytical method needs on the
+/// ([`contact_physics::quasi_static_task`]: the unbalanced-wrench bound
+/// derived from its robot and the part, its labels' penetration bound), the model the analytical method needs on the
 /// engine's steps. The motions file must name the task.
 pub fn bounded_task(
     task: &contact_model::Task,
@@ -62,7 +62,8 @@ pub fn bounded_task(
     let motions = load_motions(path)?;
     check_task(task, &motions, &path.display().to_string())
         .map_err(|e| CliError::Method(e.to_string()))?;
-    Ok(contact_physics::quasi_static_task(task, &motions)?)
+    contact_physics::quasi_static_task(task, &motions)
+        .map_err(|e| CliError::Method(format!("{}: {e}", path.display())))
 }
 
 /// Run `contact motions`.

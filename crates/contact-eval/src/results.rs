@@ -194,18 +194,26 @@ pub struct EpisodeTrace {
 }
 
 /// The analytical method on engine steps: built from the task as it is
-/// (the quasi-static model), and from the task with the engine's
-/// unbalanced-wrench bounds added to the sensor error.
+/// (the quasi-static model), from the task with the unbalanced-wrench
+/// bound derived from the robot and the part added to the sensor error
+/// (`bounded_*`, `contact_physics::quasi_static_task`), and with the
+/// labels' quasi-static threshold as that bound (`threshold_*`, what it was
+/// given before the bound was derived).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct EngineAnalytic {
     /// Labelled steps (a derived state: marks contact, dynamic, outside).
     pub steps: u64,
     /// Of them quasi-static (mark contact).
     pub quasi_static_steps: u64,
-    /// The unbalanced-force bound per component, N.
+    /// The unbalanced-force bound per component, N (derived from the robot
+    /// and the part, `contact_physics::unbalanced_bound`).
     pub unbalanced_force: f64,
     /// The unbalanced-torque bound, N mm.
     pub unbalanced_torque: f64,
+    /// The labels' threshold of a quasi-static step (`labels.dynamic_force`,
+    /// N, and `dynamic_torque`, N mm).
+    #[serde(default)]
+    pub dynamic_threshold: [f64; 2],
     /// The contact-compliance bound (`uncertainty.penetration` of the
     /// bounded task), mm.
     #[serde(default)]
@@ -230,6 +238,22 @@ pub struct EngineAnalytic {
     /// Share of single answers on the snapshot test set: the task as it is,
     /// and with the bounds (the snapshots drawn from each model).
     pub snapshot_unambiguous: [f64; 2],
+    /// With the threshold as the bound: quasi-static steps whose true state
+    /// it excluded.
+    #[serde(default)]
+    pub threshold_violations: u64,
+    /// With the threshold as the bound: labelled steps inside the region
+    /// (dynamic ones included) whose true state it excluded.
+    #[serde(default)]
+    pub threshold_violations_all: u64,
+    /// With the threshold as the bound: share of quasi-static steps with
+    /// exactly the true state.
+    #[serde(default)]
+    pub threshold_unambiguous: f64,
+    /// With the threshold as the bound: share of single answers on
+    /// snapshots drawn from that model.
+    #[serde(default)]
+    pub threshold_snapshot_unambiguous: f64,
 }
 
 /// The modern net trained on one kind of data, measured on snapshots and on

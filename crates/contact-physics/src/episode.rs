@@ -66,6 +66,11 @@ pub struct Step {
     /// actual gripper frame, torque about its origin: the wrench of the
     /// quasi-static model, `(fx, fy, tau)` in N, N mm.
     pub wrench: [f64; 3],
+    /// The wrench the contacts do not balance, `(fx, fy, tau)` in N, N mm,
+    /// gripper frame, torque about its origin: the sensed reaction with the
+    /// sensor error left out, minus [`Step::wrench`] (what accelerates the
+    /// part: `-M dv / h` over the last engine step, [`crate::bound`]).
+    pub unbalanced: [f64; 3],
     /// The touching contacts.
     pub contacts: ContactSet,
     /// Deepest penetration, mm.
@@ -111,6 +116,26 @@ pub enum EpisodeError {
     /// bound, or a wrench the wrist cannot give ([`BlowUp`]).
     #[error(transparent)]
     BlowUp(Box<BlowUp>),
+    /// The wrist's wrench passed its protective limit (`robot.max_force`,
+    /// `robot.max_torque`), on which the unbalanced-wrench bound rests
+    /// ([`crate::bound`]).
+    #[error(
+        "at t = {t:.3} s the wrist {what} is {value:.4} {unit}, past `{key}` = {bound} {unit}, the wrist's protective limit on which the analytical method's unbalanced-wrench bound rests (docs/physics.md); if the robot takes it, raise `{key}` (the bound grows with it), else command a gentler motion; a calm motion that jumps there within milliseconds is the engine blowing up (raise `engine.steps_per_ms` or leave it out)"
+    )]
+    WristLimit {
+        /// Time since the motion's start, s.
+        t: f64,
+        /// `force` or `torque`.
+        what: &'static str,
+        /// Its magnitude.
+        value: f64,
+        /// The limit.
+        bound: f64,
+        /// The unit of both.
+        unit: &'static str,
+        /// The key of the limit.
+        key: &'static str,
+    },
     /// One motion of a set failed ([`crate::simulate`]): the first by
     /// index.
     #[error(
@@ -642,6 +667,36 @@ pub fn drive(
                     ),
                 ));
             }
+            // the wrist's protective limits: the unbalanced-wrench bound
+            // (`crate::bound`) rests on them, so a motion past them stops
+            // with the error
+            for (what, value, bound, unit, key) in [
+                (
+                    "force",
+                    coupling.0.norm(),
+                    robot.max_force,
+                    "N",
+                    "robot.max_force",
+                ),
+                (
+                    "torque",
+                    coupling.1.abs(),
+                    robot.max_torque,
+                    "N mm",
+                    "robot.max_torque",
+                ),
+            ] {
+                if value > bound {
+                    return Err(EpisodeError::WristLimit {
+                        t: t_s,
+                        what,
+                        value,
+                        bound,
+                        unit,
+                        key,
+                    });
+                }
+            }
             let mark = if lab.contacts.is_empty() && lab.unmapped_points == 0 {
                 Mark::Free
             } else if lab.state.is_none() {
@@ -670,6 +725,7 @@ pub fn drive(
                 mark,
                 pose,
                 wrench: [fcg.x, fcg.y, tc],
+                unbalanced: [fr.x - fcg.x, fr.y - fcg.y, tr - tc],
                 contacts: lab.contacts,
                 penetration: lab.penetration,
             });

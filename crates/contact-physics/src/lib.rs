@@ -17,6 +17,7 @@
 //! Units: mm, s, N, N mm, rad; the engine's masses are in tonnes so that
 //! its forces are newtons.
 
+pub mod bound;
 pub mod engine;
 pub mod episode;
 pub mod label;
@@ -25,6 +26,7 @@ pub mod stability;
 pub mod stats;
 pub mod trajectory;
 
+pub use bound::{UnbalancedBound, unbalanced_bound};
 pub use contact_model::Command;
 pub use episode::{BlowUp, Episode, EpisodeError, Step};
 pub use label::Mark;
@@ -83,24 +85,72 @@ pub fn check_task(task: &Task, motions: &Motions, file: &str) -> Result<(), Moti
     Ok(())
 }
 
-/// `task` with the unbalanced-wrench bounds of `motions`' labels
-/// (`uncertainty.unbalanced_force = [d, d]`, `unbalanced_torque = t` with
-/// `d`, `t` the labels' `dynamic_force`, `dynamic_torque`) and their
-/// contact compliance (`uncertainty.penetration`, the larger of the task's
-/// and the labels' `penetration`): the model under which the steps the
-/// engine marks quasi-static are drawn. The analytical method built from
-/// it allows for what the contacts leave unbalanced and for contacts that
-/// overlap.
-pub fn quasi_static_task(task: &Task, motions: &Motions) -> Result<Task, contact_model::TaskError> {
-    let mut spec = task.spec().clone();
+/// `task` as the analytical method needs it on the engine's motions of
+/// `motions`: with the unbalanced-wrench bound derived from the robot and
+/// the part ([`unbalanced_bound`]: `uncertainty.unbalanced_force = [F, F]`,
+/// `unbalanced_torque = T`) and the labels' contact compliance
+/// (`uncertainty.penetration`, the larger of the task's and the labels'
+/// `penetration`). Every labelled step inside the sampling region, dynamic
+/// ones included, is a sample of this model: the analytical method built
+/// from it allows for what the contacts leave unbalanced (inertia, the
+/// wrist's damping, an impact, a release) and for contacts that overlap.
+/// `Err` when the bound has no engine step ([`EngineTaskError::Stability`]) or
+/// the task does not validate.
+pub fn quasi_static_task(task: &Task, motions: &Motions) -> Result<Task, EngineTaskError> {
+    let b = unbalanced_bound(task, motions)?;
+    Ok(with_unbalanced(
+        task,
+        motions,
+        b.force,
+        b.torque,
+        "the engine's unbalanced-wrench bound",
+    )?)
+}
+
+/// `task` with the label threshold of a quasi-static step
+/// (`labels.dynamic_force`, `dynamic_torque`) as its unbalanced-wrench
+/// bound, and the labels' contact compliance: what [`quasi_static_task`]
+/// gave before the bound was derived. Sound on the steps marked
+/// quasi-static by construction, not on the dynamic ones; kept to measure
+/// what the derived bound costs and to show that the engine-soundness
+/// check can fail.
+pub fn label_threshold_task(
+    task: &Task,
+    motions: &Motions,
+) -> Result<Task, contact_model::TaskError> {
     let l = &motions.labels;
-    spec.uncertainty.unbalanced_force = [l.dynamic_force, l.dynamic_force];
-    spec.uncertainty.unbalanced_torque = l.dynamic_torque;
-    spec.uncertainty.penetration = spec.uncertainty.penetration.max(l.penetration);
-    Task::from_spec(
-        spec,
-        &format!("{} with the engine's unbalanced-wrench bounds", task.name()),
+    with_unbalanced(
+        task,
+        motions,
+        l.dynamic_force,
+        l.dynamic_torque,
+        "the labels' quasi-static threshold",
     )
+}
+
+fn with_unbalanced(
+    task: &Task,
+    motions: &Motions,
+    force: f64,
+    torque: f64,
+    what: &str,
+) -> Result<Task, contact_model::TaskError> {
+    let mut spec = task.spec().clone();
+    spec.uncertainty.unbalanced_force = [force, force];
+    spec.uncertainty.unbalanced_torque = torque;
+    spec.uncertainty.penetration = spec.uncertainty.penetration.max(motions.labels.penetration);
+    Task::from_spec(spec, &format!("{} with {what}", task.name()))
+}
+
+/// The engine's task could not be built ([`quasi_static_task`]).
+#[derive(Debug, thiserror::Error)]
+pub enum EngineTaskError {
+    /// No engine step, so no bound.
+    #[error(transparent)]
+    Stability(#[from] StabilityError),
+    /// The task with the bounds does not validate.
+    #[error(transparent)]
+    Task(#[from] contact_model::TaskError),
 }
 
 /// Run `count` motions: motion `k` uses strategy `k mod strategies` and

@@ -138,6 +138,23 @@ struct RobotSpec {
     max_speed: f64,
     max_turn_deg: f64,
     start_clearance: f64,
+    #[serde(default = "default_max_force")]
+    max_force: f64,
+    #[serde(default = "default_max_torque")]
+    max_torque: f64,
+}
+
+/// `robot.max_force` when the file leaves it out, N.
+pub const DEFAULT_MAX_FORCE: f64 = 100.0;
+/// `robot.max_torque` when the file leaves it out, N mm.
+pub const DEFAULT_MAX_TORQUE: f64 = 5000.0;
+
+fn default_max_force() -> f64 {
+    DEFAULT_MAX_FORCE
+}
+
+fn default_max_torque() -> f64 {
+    DEFAULT_MAX_TORQUE
 }
 
 #[derive(Deserialize)]
@@ -331,6 +348,12 @@ pub struct Robot {
     pub max_turn: f64,
     /// Least distance of the start pose from every obstacle, mm.
     pub start_clearance: f64,
+    /// The wrist force's protective limit, N (magnitude): a motion whose
+    /// wrist force passes it stops there (the robot's protective stop);
+    /// the unbalanced-wrench bound reads it ([`crate::bound`]).
+    pub max_force: f64,
+    /// The wrist torque's protective limit, N mm.
+    pub max_torque: f64,
 }
 
 /// How engine contacts become labels (validated, mm and N).
@@ -552,6 +575,8 @@ impl Motions {
                 100.0,
                 "mm",
             )?,
+            max_force: c.positive("robot.max_force", r.max_force, 1e5, "N")?,
+            max_torque: c.positive("robot.max_torque", r.max_torque, 1e8, "N mm")?,
         };
         let l = &spec.labels;
         let labels = LabelRules {

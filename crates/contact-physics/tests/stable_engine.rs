@@ -41,6 +41,10 @@ fn motions(
             "wrist_stiffness" => format!("wrist_stiffness = {stiffness}"),
             "wrist_torsion" => format!("wrist_torsion = {torsion}"),
             "wrist_damping_ratio" => format!("wrist_damping_ratio = {damping}"),
+            // the wrist's protective limits out of the way: these runs
+            // are about the engine's step, and a blow-up passes them first
+            "max_force" => "max_force = 1e5".to_string(),
+            "max_torque" => "max_torque = 1e8".to_string(),
             _ => line.to_string(),
         };
         head.push_str(&line);
@@ -151,7 +155,12 @@ fn every_motion_is_stable_or_fails_loudly() {
 #[test]
 fn a_light_block_runs_stable_with_the_steps_left_out_and_fails_loudly_with_one() {
     let task = task("block-corner");
-    let text = data("motions/block-corner.toml").replace("mass_kg = 0.3 ", "mass_kg = 0.05");
+    // the wrist's protective limits out of the way (a blow-up passes them
+    // first: `EpisodeError::WristLimit`)
+    let text = data("motions/block-corner.toml")
+        .replace("mass_kg = 0.3 ", "mass_kg = 0.05")
+        .replace("max_force = 120.0 ", "max_force = 1e5 ")
+        .replace("max_torque = 4000.0 ", "max_torque = 1e8 ");
     let auto = text.replace("steps_per_ms = 3 ", "# steps_per_ms left out ");
     let m = Motions::from_toml_str(&auto, "light.toml").unwrap();
     assert_eq!(m.engine.steps_per_ms, None);

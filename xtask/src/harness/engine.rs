@@ -100,12 +100,18 @@ pub fn engine(
     let analytic = AnalyticEstimator::new(task);
     let a_all = evaluate_par(&analytic, &test.samples, n)?;
     let a_qs = evaluate_par(&analytic, &quasi, n)?;
-    let bounded_task = contact_physics::quasi_static_task(task, motions)?;
+    let bounded_task = contact_physics::quasi_static_task(task, motions)
+        .map_err(|e| HarnessError::Engine(format!("{file}: {e}")))?;
     let bounded = AnalyticEstimator::new(&bounded_task);
     let b_all = evaluate_par(&bounded, &test.samples, n)?;
     let b_qs = evaluate_par(&bounded, &quasi, n)?;
     let b_fr = b_qs.candidates.overall().fractions();
     // single answers on snapshots drawn from each model
+    let threshold_task = contact_physics::label_threshold_task(task, motions)?;
+    let threshold = AnalyticEstimator::new(&threshold_task);
+    let t_all = evaluate_par(&threshold, &test.samples, n)?;
+    let t_qs = evaluate_par(&threshold, &quasi, n)?;
+    let threshold_snapshots = super::simulate(&threshold_task, plan.side_test_per_state, s(3))?;
     let bounded_snapshots = super::simulate(&bounded_task, plan.side_test_per_state, s(3))?;
     let plain_snapshots = super::simulate(task, plan.side_test_per_state, s(3))?;
     let unamb = |e: &AnalyticEstimator, set: &[LabelledSample]| -> Result<f64, HarnessError> {
@@ -118,8 +124,9 @@ pub fn engine(
     let analytic_row = EngineAnalytic {
         steps: test.samples.len() as u64,
         quasi_static_steps: quasi.len() as u64,
-        unbalanced_force: motions.labels.dynamic_force,
-        unbalanced_torque: motions.labels.dynamic_torque,
+        unbalanced_force: bounded_task.uncertainty().unbalanced_force.x,
+        unbalanced_torque: bounded_task.uncertainty().unbalanced_torque,
+        dynamic_threshold: [motions.labels.dynamic_force, motions.labels.dynamic_torque],
         penetration: bounded_task.uncertainty().penetration,
         violations: a_all.candidates.soundness_violations(),
         quasi_static_violations: a_qs.candidates.soundness_violations(),
@@ -132,6 +139,10 @@ pub fn engine(
             unamb(&analytic, &plain_snapshots)?,
             unamb(&bounded, &bounded_snapshots)?,
         ],
+        threshold_violations: t_qs.candidates.soundness_violations(),
+        threshold_violations_all: t_all.candidates.soundness_violations(),
+        threshold_unambiguous: t_qs.candidates.overall().fractions().correct_unambiguous,
+        threshold_snapshot_unambiguous: unamb(&threshold, &threshold_snapshots)?,
     };
 
     let snapshot = |e: &(dyn Estimator + Sync)| -> Result<f64, HarnessError> {

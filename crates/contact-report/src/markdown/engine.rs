@@ -58,8 +58,8 @@ pub(super) fn write_engine(o: &mut String, r: &Results) -> std::fmt::Result {
          end in the goal state.\n",
         t.marks[0],
         t.marks[1],
-        a.unbalanced_force,
-        a.unbalanced_torque,
+        a.dynamic_threshold[0],
+        a.dynamic_threshold[1],
         t.marks[2],
         t.marks[3],
         t.marks[4],
@@ -80,27 +80,38 @@ pub(super) fn write_engine(o: &mut String, r: &Results) -> std::fmt::Result {
     writeln!(
         o,
         "**The analytical method on engine steps.** Built from the task as it is (the quasi-static model), it \
-         excluded the true state on {} of {} labelled steps, {} of them quasi-static. The engine's wrench is \
-         not the model's while the part moves: the contacts leave inertia and the wrist's damping \
-         unbalanced. With that bounded (`uncertainty.unbalanced_force = [{f}, {f}]` N, `unbalanced_torque = \
-         {tq}` N mm, added to the sensor error, the motions file's threshold of a quasi-static step){pen} it \
-         excluded the true state on **{} of {}** quasi-static steps ({} of all {} labelled steps, the dynamic \
-         ones included). The cost in single answers: {} of the quasi-static steps without the bounds, {} with \
-         them (mean set size {:.2}); on snapshots drawn from each model {} and {}.\n",
+         excluded the true state on {} of {} labelled steps inside the region, {} of them quasi-static. The \
+         engine's wrench is not the model's while the part moves: the contacts leave inertia, the wrist's \
+         damping, an impact or a release unbalanced. With that bounded from the robot and the part \
+         (`uncertainty.unbalanced_force = [{f:.1}, {f:.1}]` N, `unbalanced_torque = {tq:.0}` N mm added to the \
+         sensor error: the part's mass and inertia, the flange's speed limits, the wrist's protective limits \
+         and the engine step, docs/physics.md){pen} it excluded the true state on **{} of {}** labelled steps \
+         inside the region, dynamic ones included ({} of the {} quasi-static ones). The cost in single \
+         answers: {} of the quasi-static steps without the bound, {} with it (mean set size {:.2}); on \
+         snapshots drawn from each model {} and {}. With the labels' quasi-static threshold as the bound \
+         ({thf} N, {tht} N mm, what the method was given before the bound was derived, sound on the \
+         quasi-static steps by construction) it excluded {} of the labelled steps ({} quasi-static) and \
+         answered {} of the quasi-static steps singly ({} of its snapshots).\n",
         a.violations,
         a.steps,
         a.quasi_static_violations,
-        a.bounded_violations,
-        a.quasi_static_steps,
         a.bounded_violations_all,
         a.steps,
+        a.bounded_violations,
+        a.quasi_static_steps,
         pct(a.unambiguous),
         pct(a.bounded_unambiguous),
         a.bounded_mean_set_size,
         pct(a.snapshot_unambiguous[0]),
         pct(a.snapshot_unambiguous[1]),
+        a.threshold_violations_all,
+        a.threshold_violations,
+        pct(a.threshold_unambiguous),
+        pct(a.threshold_snapshot_unambiguous),
         f = a.unbalanced_force,
         tq = a.unbalanced_torque,
+        thf = a.dynamic_threshold[0],
+        tht = a.dynamic_threshold[1],
         pen = if a.penetration > 0.0 {
             format!(
                 " and the engine's contact compliance (`uncertainty.penetration = {}` mm, the motions file's \
