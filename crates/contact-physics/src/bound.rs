@@ -108,3 +108,53 @@ pub fn bound_of(m: f64, i: f64, r: f64, robot: &crate::motions::Robot, h: f64) -
         step: h,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::motions::Robot;
+
+    fn robot(max_force: f64, max_torque: f64) -> Robot {
+        Robot {
+            mass: 3e-4,
+            stiffness: 200.0,
+            torsion: 2e5,
+            damping_ratio: 1.0,
+            admittance: 1.0,
+            admittance_turn: 0.0,
+            max_speed: 30.0,
+            max_turn: 0.0,
+            start_clearance: 0.5,
+            max_force,
+            max_torque,
+        }
+    }
+
+    /// Without a lever or a turn, and with a wrist that gives no torque,
+    /// the bound is an impact at the speed limit plus a release of the
+    /// wrist's force: `m v_max / h + F_w`.
+    #[test]
+    fn a_part_without_lever_or_turn_gets_its_impact_plus_the_wrist_force() {
+        let (m, h) = (3e-4, 1e-3 / 3.0);
+        let b = bound_of(m, 0.1, 0.0, &robot(50.0, 1e-9), h);
+        let impact = m * 30.0 / h;
+        assert!((b.impact_force - impact).abs() < 1e-9, "{b:?}");
+        assert!((b.release_force - 50.0).abs() < 1e-6, "{b:?}");
+        assert!((b.force - (impact + 50.0)).abs() < 1e-6, "{b:?}");
+        // the torque about G: the same velocity change through sqrt(I)
+        let scale = (0.1 / m).sqrt();
+        assert!((b.torque - scale * b.force).abs() < 1e-6, "{b:?}");
+    }
+
+    /// A wrist torque released at a pivot turns into force: the bound
+    /// grows with the torque limit over the inertia's radius.
+    #[test]
+    fn the_wrist_torque_adds_to_the_force_bound_through_the_inertia() {
+        let (m, i, h) = (3e-4, 0.1, 1e-3 / 3.0);
+        let a = bound_of(m, i, 0.0, &robot(50.0, 1e-9), h);
+        let b = bound_of(m, i, 0.0, &robot(50.0, 1000.0), h);
+        let expected = (50.0f64 * 50.0 + m * 1000.0 * 1000.0 / i).sqrt();
+        assert!((b.release_force - expected).abs() < 1e-6, "{b:?}");
+        assert!(b.force > a.force);
+    }
+}

@@ -213,3 +213,32 @@ fn the_quasi_static_task_keeps_every_shipped_tasks_states() {
         assert_eq!(q.states(), task.states(), "{t}");
     }
 }
+
+/// A motion whose wrist force passes `robot.max_force` stops with the
+/// error that names the key (the unbalanced-wrench bound rests on it),
+/// never a trajectory past it.
+#[test]
+fn a_motion_past_the_wrists_protective_limit_stops_naming_the_key() {
+    let task = Task::from_toml_str(&data("tasks/block-corner.toml"), "block-corner").unwrap();
+    let text = data("motions/block-corner.toml").replace("max_force = 120.0 ", "max_force = 2.0 ");
+    let m = Motions::from_toml_str(&text, "weak.toml").unwrap();
+    assert_eq!(m.robot.max_force, 2.0);
+    match contact_physics::simulate(&task, &m, 4, 1) {
+        Err(contact_physics::EpisodeError::Motion { source, .. }) => {
+            let msg = source.to_string();
+            assert!(
+                matches!(*source, contact_physics::EpisodeError::WristLimit { .. }),
+                "{msg}"
+            );
+            assert!(msg.contains("`robot.max_force` = 2 N"), "{msg}");
+        }
+        other => panic!("{:?}", other.map(|e| e.len())),
+    }
+    // left out, the documented default
+    let text = data("motions/block-corner.toml").replace("max_force = 120.0 ", "# max_force ");
+    let m = Motions::from_toml_str(&text, "default.toml").unwrap();
+    assert_eq!(
+        m.robot.max_force,
+        contact_physics::motions::DEFAULT_MAX_FORCE
+    );
+}
