@@ -58,10 +58,10 @@ an error row and estimation goes on with the next line; --strict stops after the
 one.
 
 With --motions (analytic and hybrid), the analytical method is built with the motions file's \
-engine bounds (its labels' unbalanced wrench and contact penetration, docs/physics.md), as \
-`contact track` and `contact loop` build their masks: the model under which the steps the \
-engine marks quasi-static (mark `contact` in a trajectory file) are drawn. The motions file \
-must name the task.
+engine bounds (the unbalanced-wrench bound derived from its robot and the part, and its labels' \
+contact penetration, docs/physics.md), as `contact track` and `contact loop` build their masks: \
+the model under which every labelled step of the engine inside the task's region (marks \
+`contact` and `dynamic` in a trajectory file) is drawn. The motions file must name the task.
 
 Exit status: 0 every line estimated; 1 some lines gave error rows; 2 the command could not \
 run (bad task file, unreadable input or header, method not available).")]

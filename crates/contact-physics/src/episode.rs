@@ -687,6 +687,22 @@ pub fn drive(
                 ),
             ] {
                 if value > bound {
+                    // past the coupling's stability limit, this is the
+                    // engine blowing up: said as such, with what to change
+                    if plan.limit.is_none_or(|l| dt > l) {
+                        return Err(blow_up(
+                            t_s,
+                            if what == "force" {
+                                "the wrist force"
+                            } else {
+                                "the wrist torque"
+                            },
+                            value,
+                            bound,
+                            unit,
+                            format!("`{key}`, the wrist's protective limit"),
+                        ));
+                    }
                     return Err(EpisodeError::WristLimit {
                         t: t_s,
                         what,

@@ -471,9 +471,10 @@ impl PyAnalytic {
 estimator_methods!(PyAnalytic, core, true, {
     /// Build the domains of ``task`` (off-line; microseconds to
     /// milliseconds). With ``motions_file`` (a motions file naming the
-    /// task), they allow its engine bounds (its labels' unbalanced wrench
-    /// and contact penetration), as ``contact estimate --motions``: the
-    /// model of the steps the engine marks quasi-static.
+    /// task), they allow its engine bounds (the unbalanced-wrench bound
+    /// derived from its robot and the part, its labels' contact
+    /// penetration), as ``contact estimate --motions``: the model of every
+    /// labelled engine step inside the task's region.
     #[new]
     #[pyo3(signature = (task, *, motions_file = None))]
     fn new(
