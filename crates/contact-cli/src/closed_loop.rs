@@ -9,7 +9,7 @@ use contact_domains::AnalyticEstimator;
 use contact_eval::HybridEstimator;
 use contact_eval::closed_loop::{Decider, Ending, Insertion, LoopSummary, insert_recorded};
 use contact_model::{SensedSample, Task};
-use contact_physics::{Episode, check_task, quasi_static_task, trajectory};
+use contact_physics::{Episode, check_task, engine_task, quasi_static_task, trajectory};
 use contact_sim::files;
 use contact_track::{SnapshotTracker, Tracker};
 use rand::SeedableRng;
@@ -112,7 +112,9 @@ pub fn run(a: &Args) -> Result<ExitCode, CliError> {
             a.motions.display()
         )));
     }
-    let bounded = quasi_static_task(&task, &motions)
+    let bounded = engine_task(&task, &motions)
+        .map_err(|e| CliError::Method(format!("{}: {e}", a.motions.display())))?;
+    let quasi = quasi_static_task(&task, &motions)
         .map_err(|e| CliError::Method(format!("{}: {e}", a.motions.display())))?;
     let needs_model = !matches!(a.decider, DeciderName::Oracle | DeciderName::Analytic);
     match (&a.model, needs_model) {
@@ -173,6 +175,7 @@ pub fn run(a: &Args) -> Result<ExitCode, CliError> {
                     model,
                     options: &a.filter,
                     mask_task: Some(&bounded),
+                    prefer_task: Some(&quasi),
                 },
             )?;
             run_all(&task, &motions, a, &|| Some(Box::new(filter.clone())))?

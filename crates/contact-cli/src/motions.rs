@@ -52,7 +52,7 @@ pub fn load_motions(path: &std::path::Path) -> Result<Motions, CliError> {
 }
 
 /// `task` with the engine bounds of the motions file at `path`
-/// ([`contact_physics::quasi_static_task`]: the unbalanced-wrench bound
+/// ([`contact_physics::engine_task`]: the unbalanced-wrench bound
 /// derived from its robot and the part, its labels' penetration bound), the model the analytical method needs on the
 /// engine's steps. The motions file must name the task.
 pub fn bounded_task(
@@ -62,8 +62,23 @@ pub fn bounded_task(
     let motions = load_motions(path)?;
     check_task(task, &motions, &path.display().to_string())
         .map_err(|e| CliError::Method(e.to_string()))?;
-    contact_physics::quasi_static_task(task, &motions)
+    contact_physics::engine_task(task, &motions)
         .map_err(|e| CliError::Method(format!("{}: {e}", path.display())))
+}
+
+/// The analytical filter's two models on the engine's motions of the
+/// motions file at `path`: `(engine, quasi-static)`, the mask and the
+/// preference of [`contact_eval::filter::build_filter`]
+/// ([`contact_physics::engine_task`], [`contact_physics::quasi_static_task`]).
+pub fn engine_tasks(
+    task: &contact_model::Task,
+    path: &std::path::Path,
+) -> Result<(contact_model::Task, contact_model::Task), CliError> {
+    let bounded = bounded_task(task, path)?;
+    let motions = load_motions(path)?;
+    let quasi = contact_physics::quasi_static_task(task, &motions)
+        .map_err(|e| CliError::Method(format!("{}: {e}", path.display())))?;
+    Ok((bounded, quasi))
 }
 
 /// Run `contact motions`.

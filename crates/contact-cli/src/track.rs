@@ -113,6 +113,9 @@ pub struct FilterArgs<'a> {
     pub options: &'a FilterOptions,
     /// The task the analytical mask is built from (`None`: no mask).
     pub mask_task: Option<&'a Task>,
+    /// The task of the preferred analytical set (on engine data the
+    /// quasi-static model), if any.
+    pub prefer_task: Option<&'a Task>,
 }
 
 /// The hidden-Markov filter of `task` that `contact track` runs.
@@ -150,7 +153,8 @@ pub fn build_filter(task: &Task, a: &FilterArgs) -> Result<Filter, CliError> {
         calibrate: calibration.as_deref(),
     };
     let mask = a.mask_task.map(AnalyticEstimator::new);
-    build(task, net, mask, &spec).map_err(|e| {
+    let preference = a.prefer_task.map(AnalyticEstimator::new);
+    build(task, net, mask, preference, &spec).map_err(|e| {
         CliError::Method(match e {
             FilterError::NotModern { .. } => format!("{}: {e}", a.model.display()),
             FilterError::Dwell(v) => {
@@ -170,9 +174,12 @@ pub fn build_filter(task: &Task, a: &FilterArgs) -> Result<Filter, CliError> {
 /// Run `contact track`.
 pub fn run(a: &Args) -> Result<ExitCode, CliError> {
     let task = load_task(&a.task)?;
-    let mask_task = match &a.motions {
-        Some(p) => crate::motions::bounded_task(&task, p)?,
-        None => task.clone(),
+    let (mask_task, prefer_task) = match &a.motions {
+        Some(p) => {
+            let (engine, quasi) = crate::motions::engine_tasks(&task, p)?;
+            (engine, Some(quasi))
+        }
+        None => (task.clone(), None),
     };
     let mut filter = build_filter(
         &task,
@@ -180,6 +187,7 @@ pub fn run(a: &Args) -> Result<ExitCode, CliError> {
             model: &a.model,
             options: &a.filter,
             mask_task: (!a.no_mask).then_some(&mask_task),
+            prefer_task: prefer_task.as_ref().filter(|_| !a.no_mask),
         },
     )?;
     let out = BufWriter::new(std::io::stdout().lock());

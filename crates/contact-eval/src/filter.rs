@@ -17,6 +17,20 @@ pub const LEARN_DWELL_PRIOR: f64 = 200.0;
 /// ([`Transitions::learn`]'s `backoff`).
 pub const LEARN_BACKOFF: f64 = 20.0;
 
+/// The weight the filter's observation leaves a state that the preferred
+/// (tighter, not always sound) analytical set rules out
+/// ([`contact_track::Observer::with_preference`]). On engine data the
+/// preferred set is the quasi-static model's, which loses the truth on
+/// about 3 in 10^4 labelled steps (31 of 120,671 in the full run, all
+/// dynamic), each time beside some 7 states it rightly rules out: about
+/// 4 in 10^5 of its exclusions are wrong. The net's posterior is sharper
+/// than calibrated on such steps, so the weight is set below that, by
+/// measurement (block-corner's quick run, per-step error of the filter:
+/// 10^-3 1.95%, 10^-6 1.29%, 10^-12 1.21%; the quasi-static set as a hard
+/// mask 1.21%, but not sound): such a state is a million times less likely,
+/// never impossible, so the filter recovers when the motion says so.
+pub const PREFERENCE_WEIGHT: f64 = 1e-6;
+
 /// The filter of a task: the modern net's posterior, masked by the
 /// analytical estimator `E`.
 pub type Filter<E> = HmmFilter<NetEstimator, E>;
@@ -91,13 +105,17 @@ pub enum FilterError {
 }
 
 /// The filter of `task` from `net` (a modern-preset net for `task`),
-/// `mask` (the analytical estimator of `task`, or of `task` with an
-/// engine's bounds; `None`: no mask) and `spec`: a uniform prior over the
-/// states, transitions conditioned on the robot's command.
+/// `mask` (a sound analytical estimator: of `task`, or on engine data of
+/// [`contact_physics::engine_task`]; `None`: no mask), `preference` (a
+/// tighter one whose exclusions weigh [`PREFERENCE_WEIGHT`] instead of
+/// ruling out: on engine data that of
+/// [`contact_physics::quasi_static_task`]) and `spec`: a uniform prior over
+/// the states, transitions conditioned on the robot's command.
 pub fn build_filter<E: Estimator<Sample = SensedSample>>(
     task: &Task,
     net: NetEstimator,
     mask: Option<E>,
+    preference: Option<E>,
     spec: &FilterSpec,
 ) -> Result<Filter<E>, FilterError> {
     let n = task.states().len();
@@ -130,7 +148,10 @@ pub fn build_filter<E: Estimator<Sample = SensedSample>>(
             Transitions::learn(task.states(), &labelled, LEARN_DWELL_PRIOR, LEARN_BACKOFF)
         }
     };
-    let obs = Observer::new(net, mask, temperature, vec![1.0 / n as f64; n]);
+    let mut obs = Observer::new(net, mask, temperature, vec![1.0 / n as f64; n]);
+    if let Some(p) = preference {
+        obs = obs.with_preference(p, PREFERENCE_WEIGHT);
+    }
     Ok(HmmFilter::new(trans, obs, true, "filter"))
 }
 

@@ -196,7 +196,7 @@ pub struct EpisodeTrace {
 /// The analytical method on engine steps: built from the task as it is
 /// (the quasi-static model), from the task with the unbalanced-wrench
 /// bound derived from the robot and the part added to the sensor error
-/// (`bounded_*`, `contact_physics::quasi_static_task`), and with the
+/// (`bounded_*`, `contact_physics::engine_task`), and with the
 /// labels' quasi-static threshold as that bound (`threshold_*`, what it was
 /// given before the bound was derived).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

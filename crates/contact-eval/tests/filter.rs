@@ -40,7 +40,9 @@ fn the_filter_is_built_from_its_data_and_bad_options_are_refused() {
     let mask = || Some(AnalyticEstimator::new(&task));
 
     let paper = net(&task, Preset::Paper, &samples);
-    let e = build_filter(&task, paper, mask(), &spec()).err().unwrap();
+    let e = build_filter(&task, paper, mask(), None, &spec())
+        .err()
+        .unwrap();
     assert!(matches!(e, FilterError::NotModern { .. }), "{e}");
     assert!(e.to_string().contains("modern preset"), "{e}");
     for dwell in [0.5, f64::NAN] {
@@ -48,7 +50,7 @@ fn the_filter_is_built_from_its_data_and_bad_options_are_refused() {
             dwell_ms: dwell,
             ..spec()
         };
-        let e = build_filter(&task, modern.clone(), mask(), &s)
+        let e = build_filter(&task, modern.clone(), mask(), None, &s)
             .err()
             .unwrap();
         assert!(matches!(e, FilterError::Dwell(_)), "{e}");
@@ -58,7 +60,7 @@ fn the_filter_is_built_from_its_data_and_bad_options_are_refused() {
             temperature: t,
             ..spec()
         };
-        let e = build_filter(&task, modern.clone(), mask(), &s)
+        let e = build_filter(&task, modern.clone(), mask(), None, &s)
             .err()
             .unwrap();
         assert!(matches!(e, FilterError::Temperature(_)), "{e}");
@@ -69,10 +71,10 @@ fn the_filter_is_built_from_its_data_and_bad_options_are_refused() {
         calibrate: Some(&samples),
         ..spec()
     };
-    assert!(build_filter(&task, modern.clone(), mask(), &s).is_ok());
+    assert!(build_filter(&task, modern.clone(), mask(), None, &s).is_ok());
 
     // without runs: the dwell's transitions; with runs: learned ones
-    let dwell = build_filter(&task, modern.clone(), mask(), &spec()).unwrap();
+    let dwell = build_filter(&task, modern.clone(), mask(), None, &spec()).unwrap();
     assert_eq!(
         dwell.transitions(),
         &Transitions::from_dwell(task.states(), 200.0)
@@ -83,7 +85,7 @@ fn the_filter_is_built_from_its_data_and_bad_options_are_refused() {
         learn: Some(&runs),
         ..spec()
     };
-    let mut learned = build_filter(&task, modern, mask(), &s).unwrap();
+    let mut learned = build_filter(&task, modern, mask(), None, &s).unwrap();
     assert_ne!(learned.transitions(), dwell.transitions());
     let mut post = vec![0.0; n];
     learned.step(&samples[0].sensed, None, &mut post).unwrap();

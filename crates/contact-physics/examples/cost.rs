@@ -8,7 +8,7 @@
 //! state drawn from each model.
 
 use contact_model::{Estimator, SensedSample, StateIndex, Task};
-use contact_physics::{Mark, Motions, label_threshold_task, quasi_static_task, simulate};
+use contact_physics::{Mark, Motions, engine_task, quasi_static_task, simulate};
 
 /// Excluded and single answers of `task`'s analytical method on `samples`.
 fn tally(
@@ -50,8 +50,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     );
     for (name, t) in [
         ("as it is", task.clone()),
-        ("label threshold", label_threshold_task(&task, &m)?),
-        ("derived bound", quasi_static_task(&task, &m)?),
+        ("label threshold", quasi_static_task(&task, &m)?),
+        ("derived bound", engine_task(&task, &m)?),
     ] {
         let u = t.uncertainty();
         let (bq, sq) = tally(&t, &quasi)?;

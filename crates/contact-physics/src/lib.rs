@@ -96,7 +96,7 @@ pub fn check_task(task: &Task, motions: &Motions, file: &str) -> Result<(), Moti
 /// wrist's damping, an impact, a release) and for contacts that overlap.
 /// `Err` when the bound has no engine step ([`EngineTaskError::Stability`]) or
 /// the task does not validate.
-pub fn quasi_static_task(task: &Task, motions: &Motions) -> Result<Task, EngineTaskError> {
+pub fn engine_task(task: &Task, motions: &Motions) -> Result<Task, EngineTaskError> {
     let b = unbalanced_bound(task, motions)?;
     Ok(with_unbalanced(
         task,
@@ -109,15 +109,12 @@ pub fn quasi_static_task(task: &Task, motions: &Motions) -> Result<Task, EngineT
 
 /// `task` with the label threshold of a quasi-static step
 /// (`labels.dynamic_force`, `dynamic_torque`) as its unbalanced-wrench
-/// bound, and the labels' contact compliance: what [`quasi_static_task`]
+/// bound, and the labels' contact compliance: what [`engine_task`]
 /// gave before the bound was derived. Sound on the steps marked
 /// quasi-static by construction, not on the dynamic ones; kept to measure
 /// what the derived bound costs and to show that the engine-soundness
 /// check can fail.
-pub fn label_threshold_task(
-    task: &Task,
-    motions: &Motions,
-) -> Result<Task, contact_model::TaskError> {
+pub fn quasi_static_task(task: &Task, motions: &Motions) -> Result<Task, contact_model::TaskError> {
     let l = &motions.labels;
     with_unbalanced(
         task,
@@ -142,7 +139,7 @@ fn with_unbalanced(
     Task::from_spec(spec, &format!("{} with {what}", task.name()))
 }
 
-/// The engine's task could not be built ([`quasi_static_task`]).
+/// The engine's task could not be built ([`engine_task`]).
 #[derive(Debug, thiserror::Error)]
 pub enum EngineTaskError {
     /// No engine step, so no bound.

@@ -374,7 +374,7 @@ pub struct LabelRules {
     pub dynamic_torque: f64,
     /// How deep the engine's contacts may overlap, mm (contact
     /// compliance; optional, 0 by default): the analytical method's task
-    /// allows it ([`crate::quasi_static_task`], `uncertainty.penetration`).
+    /// allows it ([`crate::engine_task`], `uncertainty.penetration`).
     pub penetration: f64,
 }
 

@@ -209,7 +209,7 @@ fn the_quasi_static_task_keeps_every_shipped_tasks_states() {
     ] {
         let m = Motions::from_toml_str(&data(&format!("motions/{motions}.toml")), motions).unwrap();
         let task = Task::from_toml_str(&data(&format!("tasks/{t}.toml")), t).unwrap();
-        let q = contact_physics::quasi_static_task(&task, &m).unwrap();
+        let q = contact_physics::engine_task(&task, &m).unwrap();
         assert_eq!(q.states(), task.states(), "{t}");
     }
 }

@@ -2,13 +2,13 @@
 //! the sampling region, quasi-static and dynamic alike, it never excludes
 //! the true state, under the task's bounds with the unbalanced-wrench
 //! bound derived from the robot and the part and the labels' contact
-//! compliance ([`contact_physics::quasi_static_task`]); and the
+//! compliance ([`contact_physics::engine_task`]); and the
 //! unbalanced wrench of every labelled step is within that bound
 //! ([`contact_physics::unbalanced_bound`]).
 
 use contact_model::{Estimator, Task};
 use contact_physics::{
-    Episode, Mark, Motions, label_threshold_task, quasi_static_task, simulate, unbalanced_bound,
+    Episode, Mark, Motions, engine_task, quasi_static_task, simulate, unbalanced_bound,
 };
 
 fn data(path: &str) -> String {
@@ -86,7 +86,7 @@ fn check(task: &Task, m: &Motions, bounded: &Task, eps: &[Episode]) -> Tally {
 fn no_labelled_engine_step_loses_its_state() {
     let (task, m) = shipped("block-corner");
     let eps = simulate(&task, &m, 8, 21).unwrap();
-    let t = check(&task, &m, &quasi_static_task(&task, &m).unwrap(), &eps);
+    let t = check(&task, &m, &engine_task(&task, &m).unwrap(), &eps);
     assert!(t.contact.0 + t.dynamic.0 > 10_000, "{t:?}");
     assert_eq!((t.contact.1, t.dynamic.1), (0, 0), "{t:?}");
 }
@@ -114,8 +114,8 @@ fn no_labelled_engine_step_of_any_shipped_task_loses_its_state() {
             assert_eq!(count % m.strategies.len(), 0, "every strategy alike");
             eps.extend(simulate(&task, &m, count, seed).unwrap());
         }
-        let t = check(&task, &m, &quasi_static_task(&task, &m).unwrap(), &eps);
-        let old = check(&task, &m, &label_threshold_task(&task, &m).unwrap(), &eps);
+        let t = check(&task, &m, &engine_task(&task, &m).unwrap(), &eps);
+        let old = check(&task, &m, &quasi_static_task(&task, &m).unwrap(), &eps);
         eprintln!("{name}: derived bound {t:?}; label threshold {old:?}");
         let n = t.contact.0 + t.dynamic.0;
         assert!(n >= 100_000, "{name}: {n} steps");

@@ -6,7 +6,7 @@ use crate::errors::value_error;
 use crate::input;
 use crate::task::PyTask;
 use contact_model::Task;
-use contact_physics::{Motions, check_task, engine_steps, quasi_static_task, simulate};
+use contact_physics::{Motions, check_task, engine_steps, engine_task, simulate};
 use numpy::ndarray::Array2;
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
@@ -31,11 +31,20 @@ pub fn load_motions(
 }
 
 /// `task` with the engine bounds of the motions file at `path`
-/// (`contact_physics::quasi_static_task`), as `contact estimate --motions`
+/// (`contact_physics::engine_task`), as `contact estimate --motions`
 /// builds the analytical method.
 pub fn bounded_task(py: Python<'_>, task: &Task, path: &Bound<'_, PyAny>) -> PyResult<Task> {
     let (_, motions) = load_motions(py, task, path)?;
-    py.detach(|| quasi_static_task(task, &motions))
+    py.detach(|| engine_task(task, &motions))
+        .map_err(value_error)
+}
+
+/// `task` with the quasi-static threshold of the motions file at `path`
+/// (`contact_physics::quasi_static_task`): the filter's preferred set on
+/// engine data, as `contact track --motions` builds it.
+pub fn quasi_static_task(py: Python<'_>, task: &Task, path: &Bound<'_, PyAny>) -> PyResult<Task> {
+    let (_, motions) = load_motions(py, task, path)?;
+    py.detach(|| contact_physics::quasi_static_task(task, &motions))
         .map_err(value_error)
 }
 

@@ -142,10 +142,17 @@ impl PyFilter {
         } else {
             Some(learn_runs(py, t, &learn)?)
         };
-        let mask = if mask {
+        let mask_est = if mask {
             Some(analytic_of(py, t, motions_file)?)
         } else {
             None
+        };
+        let preference = match motions_file {
+            Some(m) if mask => {
+                let q = crate::engine::quasi_static_task(py, t, m)?;
+                Some(py.detach(|| AnalyticEstimator::new(&q)))
+            }
+            _ => None,
         };
         let spec = FilterSpec {
             learn: runs.as_deref(),
@@ -155,7 +162,7 @@ impl PyFilter {
         };
         let n = net.net.clone();
         let filter = py
-            .detach(|| build_filter(t, n, mask, &spec))
+            .detach(|| build_filter(t, n, mask_est, preference, &spec))
             .map_err(|e| match e {
                 FilterError::Dwell(v) => PyValueError::new_err(format!(
                     "dwell_ms = {v}: a mean dwell of at least 1 ms is required"

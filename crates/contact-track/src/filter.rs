@@ -6,7 +6,14 @@
 //!
 //! Forward filtering, per step `t` with command class `c`:
 //! `alpha_t(b) ∝ L_t(b) * sum_a alpha_t-1(a) P_c(a, b)`, with the
-//! likelihood `L_t(s) = mask_t(s) * (p_t(s)^(1/T) / prior(s))`.
+//! likelihood `L_t(s) = mask_t(s) * pref_t(s) * (p_t(s)^(1/T) / prior(s))`.
+//!
+//! The mask is 0 or 1: a state a sound estimator rules out is out. The
+//! optional preference ([`Observer::with_preference`]) is 1 or a weight
+//! `w < 1`: a state a tighter but not always sound estimator rules out
+//! (on engine data, the analytical method of the quasi-static model, which
+//! loses the truth on a few dynamic steps) keeps `w` of its likelihood, so
+//! the tighter test sharpens the filter without ever excluding the truth.
 //!
 //! Optionally ([`HmmFilter::with_wrench_window`]) the scorer sees the
 //! sensed wrench averaged over the last `k` steps (the configuration of
@@ -35,6 +42,7 @@ pub const P_FLOOR: f64 = 1e-9;
 pub struct Observer<S, E> {
     scorer: S,
     mask: Option<E>,
+    preference: Option<(E, f64)>,
     inv_temperature: f64,
     prior: Vec<f64>,
 }
@@ -48,9 +56,24 @@ impl<S: Scorer, E: Estimator<Sample = S::Sample>> Observer<S, E> {
         Observer {
             scorer,
             mask,
+            preference: None,
             inv_temperature: 1.0 / temperature.max(1e-6),
             prior,
         }
+    }
+
+    /// Weigh the likelihood of each state that `tight` rules out by
+    /// `weight` (in `(0, 1]`; clamped there) instead of excluding it: see
+    /// the module docs. A step where `tight` rules out every state leaves
+    /// the likelihood as it is.
+    pub fn with_preference(mut self, tight: E, weight: f64) -> Self {
+        let w = if weight.is_finite() {
+            weight.clamp(f64::MIN_POSITIVE, 1.0)
+        } else {
+            1.0
+        };
+        self.preference = Some((tight, w));
+        self
     }
 
     /// Number of states.
@@ -89,6 +112,16 @@ impl<S: Scorer, E: Estimator<Sample = S::Sample>> Observer<S, E> {
                 for (s, o) in out.iter_mut().enumerate() {
                     if !c.contains(StateIndex(s)) {
                         *o = 0.0;
+                    }
+                }
+            }
+        }
+        if let Some((p, w)) = &self.preference {
+            let c = p.estimate(sensed)?.candidates;
+            if !c.is_empty() {
+                for (s, o) in out.iter_mut().enumerate() {
+                    if !c.contains(StateIndex(s)) {
+                        *o *= w;
                     }
                 }
             }

@@ -284,3 +284,24 @@ mod ranked {
         }
     }
 }
+
+#[test]
+fn a_preference_weighs_the_states_it_rules_out_and_a_mask_removes_them() {
+    // gap 2 mm: ByGap keeps only "free"; the force says "touching"
+    let s = Gap {
+        gap: 2.0,
+        force: 2.0,
+    };
+    let mut lik = [0.0; 3];
+    let preferred =
+        Observer::new(ByForce, None::<ByGap>, 1.0, vec![1.0 / 3.0; 3]).with_preference(ByGap, 0.01);
+    preferred.likelihood(&s, &mut lik).unwrap();
+    // scores 0.1, 0.8, 0.1 over a uniform prior; states 1 and 2 weighed by 0.01
+    let z = 0.1 + 0.8 * 0.01 + 0.1 * 0.01;
+    for (l, want) in lik.iter().zip([0.1 / z, 0.008 / z, 0.001 / z]) {
+        assert!((l - want).abs() < 1e-12, "{lik:?}");
+    }
+    let masked = Observer::new(ByForce, Some(ByGap), 1.0, vec![1.0 / 3.0; 3]);
+    masked.likelihood(&s, &mut lik).unwrap();
+    assert_eq!(lik, [1.0, 0.0, 0.0]);
+}

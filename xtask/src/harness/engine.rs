@@ -65,6 +65,9 @@ pub struct Artifacts {
     pub mixed_net: NetEstimator,
     /// The analytical estimator with the unbalanced-wrench bounds.
     pub bounded: AnalyticEstimator,
+    /// The analytical estimator of the quasi-static model (the labels'
+    /// threshold as its bound): the filter's preferred set.
+    pub quasi_static: AnalyticEstimator,
     /// The motions file.
     pub motions: Motions,
 }
@@ -100,14 +103,14 @@ pub fn engine(
     let analytic = AnalyticEstimator::new(task);
     let a_all = evaluate_par(&analytic, &test.samples, n)?;
     let a_qs = evaluate_par(&analytic, &quasi, n)?;
-    let bounded_task = contact_physics::quasi_static_task(task, motions)
+    let bounded_task = contact_physics::engine_task(task, motions)
         .map_err(|e| HarnessError::Engine(format!("{file}: {e}")))?;
     let bounded = AnalyticEstimator::new(&bounded_task);
     let b_all = evaluate_par(&bounded, &test.samples, n)?;
     let b_qs = evaluate_par(&bounded, &quasi, n)?;
     let b_fr = b_qs.candidates.overall().fractions();
     // single answers on snapshots drawn from each model
-    let threshold_task = contact_physics::label_threshold_task(task, motions)?;
+    let threshold_task = contact_physics::quasi_static_task(task, motions)?;
     let threshold = AnalyticEstimator::new(&threshold_task);
     let t_all = evaluate_par(&threshold, &test.samples, n)?;
     let t_qs = evaluate_par(&threshold, &quasi, n)?;
@@ -280,6 +283,7 @@ pub fn engine(
             test: test_eps,
             mixed_net,
             bounded,
+            quasi_static: threshold,
             motions: motions.clone(),
         },
     ))

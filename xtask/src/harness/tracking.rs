@@ -35,7 +35,9 @@ use std::time::Instant;
 
 // the learned transitions' pseudo-counts, as `contact track` and the
 // Python filter learn them
-use contact_eval::filter::{LEARN_BACKOFF as BACKOFF, LEARN_DWELL_PRIOR as DWELL_PRIOR};
+use contact_eval::filter::{
+    LEARN_BACKOFF as BACKOFF, LEARN_DWELL_PRIOR as DWELL_PRIOR, PREFERENCE_WEIGHT,
+};
 
 /// Makes a fresh tracker for one insertion (`None`: the oracle).
 type MakeDecider<'a> = dyn Fn() -> Option<Box<dyn Tracker<Sample = SensedSample> + 'a>> + Sync + 'a;
@@ -269,6 +271,7 @@ pub fn tracking(
             temperature,
             prior.clone(),
         )
+        .with_preference(art.quasi_static.clone(), PREFERENCE_WEIGHT)
     };
     let test = &art.test;
 
