@@ -366,14 +366,17 @@ pub fn table(d: &Doc) -> Result<String, Error> {
     let both = d.find("/engine/training", "data", "snapshots and engine motions")?;
     rows.push([
         format!(
-            "In a physics engine (rapier, {} held-out insertion motions, {} quasi-static steps)",
+            "In a physics engine (rapier, {} held-out insertion motions, {} labelled steps, {} of them quasi-static)",
             d.u64("/engine/episodes/2")?,
+            count(d.u64("/engine/analytic/steps")?),
             count(d.u64("/engine/analytic/quasi_static_steps")?)
         ),
         "-".into(),
         format!(
-            "analytical: {} excluded; modern net trained on snapshots {} per step, on snapshots and motions {}",
-            d.u64("/engine/analytic/bounded_violations")?,
+            "analytical, the unbalanced wrench bounded from the robot and the part ({:.0} N): {} excluded, dynamic steps included (under the quasi-static threshold {}); modern net trained on snapshots {} per step, on snapshots and motions {}",
+            d.f64("/engine/analytic/unbalanced_force")?,
+            d.u64("/engine/analytic/bounded_violations_all")?,
+            d.u64("/engine/analytic/threshold_violations_all")?,
             pct(d.f64(&format!("{snapshots}/engine_misclassification"))?),
             pct(d.f64(&format!("{both}/engine_misclassification"))?)
         ),
