@@ -203,7 +203,8 @@ pub fn estimate_stream<R: Read, W: Write>(
     text.push(b'\n');
     let mut chunk: Vec<Result<Record, FormatError>> = Vec::with_capacity(CHUNK);
     let mut samples: Vec<SensedSample> = Vec::with_capacity(CHUNK);
-    let mut estimates: Vec<Result<Estimate, EstimateError>> = Vec::with_capacity(CHUNK);
+    let mut estimates: Vec<Result<(Estimate, Option<StateSet>), EstimateError>> =
+        Vec::with_capacity(CHUNK);
     let mut summary = Summary::default();
     let mut ended = false;
     while !ended {
@@ -233,28 +234,27 @@ pub fn estimate_stream<R: Read, W: Write>(
         estimates.clear();
         estimates.resize(
             samples.len(),
-            Ok(Estimate {
-                candidates: StateSet::EMPTY,
-                decision: None,
-            }),
+            Ok((
+                Estimate {
+                    candidates: StateSet::EMPTY,
+                    decision: None,
+                },
+                None,
+            )),
         );
-        estimator.estimate_batch(&samples, &mut estimates);
-        let mut estimated = estimates.iter().zip(&samples);
+        estimator.estimate_with_config_batch(&samples, true, &mut estimates);
+        let mut estimated = estimates.iter();
         for record in &chunk {
             summary.lines += 1;
             let (row, outcome) = match record {
                 Ok(r) => {
-                    let (est, sensed) = estimated.next().ok_or_else(|| {
+                    let est = estimated.next().ok_or_else(|| {
                         CliError::Method("the estimator gave fewer estimates than samples".into())
                     })?;
                     let outcome = est
                         .as_ref()
-                        .map_err(EstimateError::to_string)
-                        .and_then(|e| match estimator.config_candidates(sensed) {
-                            None => Ok((e, None)),
-                            Some(Ok(c)) => Ok((e, Some(c))),
-                            Some(Err(err)) => Err(err.to_string()),
-                        });
+                        .map(|(e, c)| (e, c.as_ref()))
+                        .map_err(EstimateError::to_string);
                     (r.line, outcome)
                 }
                 Err(e) => (e.line().unwrap_or_default(), Err(e.to_string())),
@@ -271,7 +271,7 @@ pub fn estimate_stream<R: Read, W: Write>(
                     text.push(b',');
                     // empty for estimators without a configuration stage
                     if let Some(c) = config {
-                        push_set(&mut text, &numbers, &c);
+                        push_set(&mut text, &numbers, c);
                     }
                     text.extend_from_slice(b",\n");
                 }

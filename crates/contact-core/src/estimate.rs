@@ -110,6 +110,37 @@ pub trait Estimator {
         }
     }
 
+    /// [`Estimator::estimate_batch`] with, when `config` is true and the
+    /// estimator has that stage, each sample's
+    /// [`Estimator::config_candidates`] (`None` otherwise), into `out`:
+    /// the same answers as the two one at a time, bit for bit. The
+    /// analytical method overrides it to compute both in one pass; the
+    /// default runs the batch form, then the configuration stage per
+    /// sample.
+    ///
+    /// # Panics
+    /// If `out` and `samples` differ in length (a programming error).
+    fn estimate_with_config_batch(
+        &self,
+        samples: &[Self::Sample],
+        config: bool,
+        out: &mut [Result<(Estimate, Option<StateSet>), EstimateError>],
+    ) {
+        assert_eq!(samples.len(), out.len(), "one output per sample");
+        let mut e = vec![Ok(Estimate::single(StateIndex(0))); samples.len()];
+        self.estimate_batch(samples, &mut e);
+        for ((s, e), o) in samples.iter().zip(e).zip(out.iter_mut()) {
+            *o = e.and_then(|e| {
+                let c = if config {
+                    self.config_candidates(s).transpose()?
+                } else {
+                    None
+                };
+                Ok((e, c))
+            });
+        }
+    }
+
     /// The states compatible with the configuration alone, for an
     /// estimator with such a stage (the analytical method and what builds
     /// on it); `None` for the others, which have nothing honest to say.

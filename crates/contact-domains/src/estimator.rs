@@ -302,6 +302,21 @@ impl Estimator for AnalyticEstimator {
         });
     }
 
+    /// Both stages in one pass ([`AnalyticEstimator::estimate_detailed_batch`]'s
+    /// blocks): the configuration candidates come with every estimate,
+    /// `config` or not.
+    fn estimate_with_config_batch(
+        &self,
+        samples: &[SensedSample],
+        _config: bool,
+        out: &mut [Result<(Estimate, Option<StateSet>), EstimateError>],
+    ) {
+        assert_eq!(samples.len(), out.len(), "one output per sample");
+        self.each_answer(samples, Want::Candidates, |i, r| {
+            out[i] = r.map(|e| (e.estimate, Some(e.config_candidates)))
+        });
+    }
+
     /// The decisions alone: through the compiled tables, the force stage
     /// of a sample stops at the second state that holds the box (the
     /// sample is then undecided whatever the other states' tests say); the

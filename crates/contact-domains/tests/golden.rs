@@ -338,11 +338,24 @@ fn the_batch_answers_are_the_one_at_a_time_answers_on_every_shipped_task() {
             for (k, chunk) in ss.chunks(len).enumerate() {
                 let mut out = vec![Ok(Estimate::single(contact_model::StateIndex(0))); chunk.len()];
                 est.estimate_batch(chunk, &mut out);
+                let mut both =
+                    vec![Ok((Estimate::single(contact_model::StateIndex(0)), None)); chunk.len()];
+                est.estimate_with_config_batch(chunk, true, &mut both);
                 for (j, (a, b)) in out.iter().zip(&one[k * len..]).enumerate() {
                     assert_eq!(
                         key(a),
                         key(b),
                         "{file}: batch of {len}, sample {}",
+                        k * len + j
+                    );
+                    let s = &chunk[j];
+                    let want = est
+                        .estimate(s)
+                        .map(|e| (e, est.config_candidates(s).map(|c| c.unwrap())));
+                    assert_eq!(
+                        key(&both[j]),
+                        key(&want),
+                        "{file}: both stages in a batch of {len}, sample {}",
                         k * len + j
                     );
                 }

@@ -31,117 +31,15 @@ pub const UNDECIDED: i64 = -1;
 /// Most hidden neurons `NetEstimator.train` takes (as `contact train`).
 use contact_nn::MAX_HIDDEN;
 
-/// What the three estimators share, for the batch functions below.
-trait Core: Sync {
-    /// The estimate of one sample and, for an estimator with that stage,
-    /// its configuration-only candidates.
-    fn one(
-        &self,
-        s: &SensedSample,
-        config: bool,
-    ) -> Result<(Estimate, Option<StateSet>), EstimateError>;
-
-    /// Decisions (state indices) of many samples into `out`.
-    fn decide(&self, ss: &[SensedSample], out: &mut [Result<Option<usize>, EstimateError>]) {
-        for (s, o) in ss.iter().zip(out.iter_mut()) {
-            *o = self.one(s, false).map(|(e, _)| e.decision.map(|d| d.0));
-        }
-    }
-
-    /// [`Core::one`] of many samples into `out`.
-    fn many(&self, ss: &[SensedSample], config: bool, out: &mut [One]) {
-        for (s, o) in ss.iter().zip(out.iter_mut()) {
-            *o = self.one(s, config);
-        }
-    }
-}
-
-/// What [`Core::one`] answers.
+/// What [`Estimator::estimate_with_config_batch`] answers per sample.
 type One = Result<(Estimate, Option<StateSet>), EstimateError>;
 
-/// The analytical estimator answers many samples through its batch forms
-/// (the same answers as one at a time).
-impl Core for AnalyticEstimator {
-    fn one(
-        &self,
-        s: &SensedSample,
-        _config: bool,
-    ) -> Result<(Estimate, Option<StateSet>), EstimateError> {
-        let d = self.estimate_detailed(s)?;
-        Ok((d.estimate, Some(d.config_candidates)))
-    }
-
-    fn decide(&self, ss: &[SensedSample], out: &mut [Result<Option<usize>, EstimateError>]) {
-        // the decisions alone: a force stage that stops at the second
-        // holding state
-        let mut d: [Result<Option<StateIndex>, EstimateError>; PASS] =
-            std::array::from_fn(|_| Ok(None));
-        for (ss, os) in ss.chunks(PASS).zip(out.chunks_mut(PASS)) {
-            let d = &mut d[..ss.len()];
-            self.decision_batch(ss, d);
-            for (o, r) in os.iter_mut().zip(d.iter()) {
-                *o = r.as_ref().map(|d| d.map(|k| k.0)).map_err(Clone::clone);
-            }
-        }
-    }
-
-    fn many(&self, ss: &[SensedSample], _config: bool, out: &mut [One]) {
-        let mut d: Vec<Result<contact_domains::AnalyticEstimate, EstimateError>> =
-            vec![
-                Err(EstimateError::NotFinite {
-                    field: "x",
-                    value: 0.0
-                });
-                ss.len()
-            ];
-        self.estimate_detailed_batch(ss, &mut d);
-        for (o, r) in out.iter_mut().zip(d) {
-            *o = r.map(|d| (d.estimate, Some(d.config_candidates)));
-        }
-    }
-}
-
-impl Core for NetEstimator {
-    fn one(
-        &self,
-        s: &SensedSample,
-        _config: bool,
-    ) -> Result<(Estimate, Option<StateSet>), EstimateError> {
-        Ok((self.estimate(s)?, None))
-    }
-
-    fn decide(&self, ss: &[SensedSample], out: &mut [Result<Option<usize>, EstimateError>]) {
-        const LOCAL: usize = 64;
-        let mut d: [Result<contact_model::StateIndex, EstimateError>; LOCAL] =
-            std::array::from_fn(|_| Ok(contact_model::StateIndex(0)));
-        for (ss, os) in ss.chunks(LOCAL).zip(out.chunks_mut(LOCAL)) {
-            let d = &mut d[..ss.len()];
-            self.decide_batch(ss, d);
-            for (o, r) in os.iter_mut().zip(d.iter()) {
-                *o = r.clone().map(|s| Some(s.0));
-            }
-        }
-    }
-}
+/// What every batch function below takes: one of the three estimators,
+/// through the protocol alone.
+trait Batch: Estimator<Sample = SensedSample> + Sync {}
+impl<E: Estimator<Sample = SensedSample> + Sync> Batch for E {}
 
 type Hybrid = HybridEstimator<AnalyticEstimator, NetEstimator>;
-
-impl Core for Hybrid {
-    fn one(
-        &self,
-        s: &SensedSample,
-        config: bool,
-    ) -> Result<(Estimate, Option<StateSet>), EstimateError> {
-        let e = self.estimate(s)?;
-        // as `contact estimate`: the configuration stage is the analytical one
-        let c = if config {
-            self.config_candidates(s).transpose()?
-        } else {
-            None
-        };
-        Ok((e, c))
-    }
-}
 
 /// The first error of a batch (by row), kept across threads.
 struct FirstError(Mutex<Option<(usize, EstimateError)>>);
@@ -171,7 +69,7 @@ impl FirstError {
 /// Samples converted per pass (stack buffer).
 const PASS: usize = 64;
 
-fn predict_rows<'py, C: Core>(
+fn predict_rows<'py, C: Batch>(
     py: Python<'py>,
     core: &C,
     numbers: &[i64],
@@ -187,15 +85,16 @@ fn predict_rows<'py, C: Core>(
     let errors = FirstError::new();
     input::for_rows(py, n, 1, &mut out, |start, o| {
         let mut ss = [SensedSample::default(); PASS];
-        let mut d: [Result<Option<usize>, EstimateError>; PASS] = std::array::from_fn(|_| Ok(None));
+        let mut d: [Result<Option<StateIndex>, EstimateError>; PASS] =
+            std::array::from_fn(|_| Ok(None));
         for (c, oc) in o.chunks_mut(PASS).enumerate() {
             let first = start + c * PASS;
             let k = oc.len();
             rows.samples_into(first, &mut ss[..k]);
-            core.decide(&ss[..k], &mut d[..k]);
+            core.decision_batch(&ss[..k], &mut d[..k]);
             for (j, (o, r)) in oc.iter_mut().zip(&d[..k]).enumerate() {
                 match r {
-                    Ok(Some(i)) => *o = numbers[*i],
+                    Ok(Some(i)) => *o = numbers[i.0],
                     Ok(None) => *o = UNDECIDED,
                     Err(e) => errors.note(first + j, e.clone()),
                 }
@@ -235,9 +134,9 @@ pub(crate) fn six_numbers(v: &Bound<'_, PyAny>, what: &str) -> PyResult<[f64; 6]
     Ok([v[0], v[1], v[2], v[3], v[4], v[5]])
 }
 
-fn predict_one<C: Core>(core: &C, numbers: &[i64], sample: &Bound<'_, PyAny>) -> PyResult<i64> {
+fn predict_one<C: Batch>(core: &C, numbers: &[i64], sample: &Bound<'_, PyAny>) -> PyResult<i64> {
     let s = one_sample(sample)?;
-    let (e, _) = core.one(&s, false).map_err(value_error)?;
+    let e = core.estimate(&s).map_err(value_error)?;
     Ok(e.decision.map_or(UNDECIDED, |d| numbers[d.0]))
 }
 
@@ -273,7 +172,7 @@ type Estimates<'py> = (
     Option<Bound<'py, PyArray2<bool>>>,
 );
 
-fn estimate_rows<'py, C: Core>(
+fn estimate_rows<'py, C: Batch>(
     py: Python<'py>,
     core: &C,
     numbers: &[i64],
@@ -299,7 +198,7 @@ fn estimate_rows<'py, C: Core>(
             let first = start + c * PASS;
             let m = d.len();
             rows.samples_into(first, &mut ss[..m]);
-            core.many(&ss[..m], config, &mut answers[..m]);
+            core.estimate_with_config_batch(&ss[..m], config, &mut answers[..m]);
             for (j, ((d, s), a)) in d.iter_mut().zip(s.chunks_mut(w)).zip(&answers).enumerate() {
                 match a {
                     Ok((e, c)) => {
@@ -416,7 +315,7 @@ macro_rules! estimator_methods {
 }
 
 /// Shared by the classes that have a configuration-only stage.
-fn config_rows<'py, C: Core>(
+fn config_rows<'py, C: Batch>(
     py: Python<'py>,
     core: &C,
     numbers: &[i64],

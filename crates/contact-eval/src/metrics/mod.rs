@@ -141,26 +141,23 @@ pub fn evaluate<E: Estimator + ?Sized>(
     n_states: usize,
 ) -> Result<Evaluation, EvalError> {
     let mut ev = Evaluation::new(n_states)?;
-    // the estimates through the estimator's batch form, a block at a time
+    // both stages through the estimator's batch form, a block at a time
     const BLOCK: usize = 256;
     let mut sensed = Vec::with_capacity(BLOCK.min(samples.len()));
-    let mut out: Vec<Result<Estimate, EstimateError>> = Vec::with_capacity(sensed.capacity());
+    let mut out: Vec<Result<(Estimate, Option<StateSet>), EstimateError>> =
+        Vec::with_capacity(sensed.capacity());
     for (b, block) in samples.chunks(BLOCK).enumerate() {
         sensed.clear();
         sensed.extend(block.iter().map(|s| s.sensed));
         out.clear();
-        out.resize(block.len(), Ok(Estimate::single(StateIndex(0))));
-        est.estimate_batch(&sensed, &mut out);
-        for (j, (s, e)) in block.iter().zip(&out).enumerate() {
+        out.resize(block.len(), Ok((Estimate::single(StateIndex(0)), None)));
+        est.estimate_with_config_batch(&sensed, true, &mut out);
+        for (j, (s, r)) in block.iter().zip(&out).enumerate() {
             let index = b * BLOCK + j;
-            let e = e.as_ref().map_err(|source| EvalError::Estimate {
+            let (e, config) = r.as_ref().map_err(|source| EvalError::Estimate {
                 index,
                 source: source.clone(),
             })?;
-            let config = est
-                .config_candidates(&s.sensed)
-                .transpose()
-                .map_err(|source| EvalError::Estimate { index, source })?;
             ev.add(s.state, e, config.as_ref())?;
         }
     }
