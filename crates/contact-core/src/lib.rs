@@ -51,6 +51,7 @@ pub mod bitset;
 pub mod estimate;
 pub mod record;
 pub mod state;
+pub mod toy;
 
 pub use estimate::{Estimate, EstimateError, Estimator, Scorer};
 pub use record::{Commanded, Labelled, Record, Sensed, command_class};

@@ -1,32 +1,8 @@
-//! The protocol's provided batch forms answer as the single ones, on a
-//! two-column sample and an estimator with a configuration stage.
+//! The protocol's provided batch forms answer as the single ones, on the
+//! toy two-column sample and an estimator with a configuration stage.
 
-use contact_core::{Estimate, EstimateError, Estimator, Record, Sensed, StateIndex, StateSet};
-
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-struct Gap {
-    gap: f64,
-    force: f64,
-}
-
-impl Record for Gap {
-    const COLUMNS: &'static [&'static str] = &["gap", "force"];
-    const UNITS: &'static [&'static str] = &["mm", "N"];
-    fn value(&self, i: usize) -> f64 {
-        [self.gap, self.force][i]
-    }
-    fn from_values(v: &[f64]) -> Self {
-        Gap {
-            gap: v[0],
-            force: v[1],
-        }
-    }
-}
-
-impl Sensed for Gap {
-    const CONFIGURATION: usize = 1;
-    type Command = ();
-}
+use contact_core::toy::Gap;
+use contact_core::{Estimate, EstimateError, Estimator, Record, StateIndex, StateSet};
 
 /// States 0 free, 1 touching, 2 pressed. The gap alone rules out freedom
 /// under 0.1 mm; the force then tells touching (under 5 N) from pressed.

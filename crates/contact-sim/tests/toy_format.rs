@@ -1,73 +1,14 @@
-//! The sample reader on a sample that is not planar: a two-column record
-//! (a gap and a force) with a one-column command, states numbered 10 and
-//! 20. The columns, units and the `cmd_` prefix come from the record.
+//! The sample reader on a sample that is not planar (`contact_core::toy`:
+//! a two-column record, a gap and a force, with a one-column command,
+//! states numbered 10, 20, 30). The columns, units and the `cmd_` prefix
+//! come from the record.
 
-use contact_model::{Commanded, Record, Sensed, StateGraph, StateIndex};
+use contact_core::toy::{Approach, Chain, Gap};
+use contact_model::StateIndex;
 use contact_sim::format::{FormatError, SampleReader, command_columns};
 
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-struct Gap {
-    gap: f64,
-    force: f64,
-}
-
-impl Record for Gap {
-    const COLUMNS: &'static [&'static str] = &["gap", "force"];
-    const UNITS: &'static [&'static str] = &["mm", "N"];
-    fn value(&self, i: usize) -> f64 {
-        [self.gap, self.force][i]
-    }
-    fn from_values(v: &[f64]) -> Self {
-        Gap {
-            gap: v[0],
-            force: v[1],
-        }
-    }
-}
-
-impl Sensed for Gap {
-    const CONFIGURATION: usize = 1;
-    type Command = Speed;
-}
-
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-struct Speed {
-    speed: f64,
-}
-
-impl Record for Speed {
-    const COLUMNS: &'static [&'static str] = &["speed"];
-    const UNITS: &'static [&'static str] = &["mm/s"];
-    fn value(&self, i: usize) -> f64 {
-        [self.speed][i]
-    }
-    fn from_values(v: &[f64]) -> Self {
-        Speed { speed: v[0] }
-    }
-}
-
-impl Commanded for Speed {
-    const CLASSES: usize = 2;
-    fn class(&self) -> usize {
-        usize::from(self.speed != 0.0)
-    }
-}
-
-struct Two;
-impl StateGraph for Two {
-    fn n_states(&self) -> usize {
-        2
-    }
-    fn number(&self, s: StateIndex) -> u32 {
-        10 * (s.0 as u32 + 1)
-    }
-    fn contiguous(&self, a: StateIndex, b: StateIndex) -> bool {
-        a != b
-    }
-}
-
 fn read(text: &str) -> Result<Vec<contact_sim::format::Record<Gap>>, FormatError> {
-    SampleReader::<_, Gap>::with_states(text.as_bytes(), &Two)?.collect()
+    SampleReader::<_, Gap>::with_states(text.as_bytes(), &Chain)?.collect()
 }
 
 #[test]
@@ -84,7 +25,7 @@ fn a_two_column_file_reads_with_its_command_and_states() {
         }
     );
     assert_eq!(r[0].state, Some(StateIndex(1)));
-    assert_eq!(r[0].command, Some(Speed { speed: 1.5 }));
+    assert_eq!(r[0].command, Some(Approach { speed: 1.5 }));
     assert_eq!(r[0].episode, Some(0));
     assert_eq!(r[1].state, None);
     assert!(r[1].labelled().is_none());
@@ -109,7 +50,7 @@ fn the_errors_name_the_records_columns_units_and_numbers() {
         e.contains("column `cmd_speed`") && e.contains("in mm/s"),
         "{e}"
     );
-    let e = read("gap,force,state\n1,2,30\n").unwrap_err().to_string();
+    let e = read("gap,force,state\n1,2,40\n").unwrap_err().to_string();
     assert!(
         e.contains("10, 20"),
         "the allowed numbers are the graph's: {e}"

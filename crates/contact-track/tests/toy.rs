@@ -1,85 +1,15 @@
-//! The tracker on a task that is not planar: a two-column sample (a gap
-//! and a force) with a one-column command, three states in a chain. No
-//! type of `contact-model` appears: what compiles and runs here is what
-//! a spatial task gets from this crate.
+//! The tracker on a task that is not planar (`contact_core::toy`: a
+//! two-column sample, a gap and a force, with a one-column command, three
+//! states in a chain). No type of `contact-model` appears: what compiles
+//! and runs here is what a spatial task gets from this crate.
 
+use contact_core::toy::{Approach, Chain, Gap};
 use contact_core::{
-    Commanded, Estimate, EstimateError, Estimator, Labelled, Record, Scorer, Sensed, StateGraph,
-    StateIndex, StateSet,
+    Estimate, EstimateError, Estimator, Labelled, Record, Scorer, StateIndex, StateSet,
 };
 use contact_track::calibrate::fit_temperature;
 use contact_track::metrics::TrackMetrics;
 use contact_track::{HmmFilter, LabelledRun, Observer, SnapshotTracker, Tracker, Transitions};
-
-/// The sensed gap (mm, the configuration) and the contact force (N, the
-/// wrench).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-struct Gap {
-    gap: f64,
-    force: f64,
-}
-
-impl Record for Gap {
-    const COLUMNS: &'static [&'static str] = &["gap", "force"];
-    const UNITS: &'static [&'static str] = &["mm", "N"];
-    fn value(&self, i: usize) -> f64 {
-        [self.gap, self.force][i]
-    }
-    fn from_values(v: &[f64]) -> Self {
-        Gap {
-            gap: v[0],
-            force: v[1],
-        }
-    }
-}
-
-impl Sensed for Gap {
-    const CONFIGURATION: usize = 1;
-    type Command = Approach;
-}
-
-/// The commanded speed towards the surface, mm/s: class 1 approaching,
-/// 2 leaving, 0 still.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-struct Approach {
-    speed: f64,
-}
-
-impl Record for Approach {
-    const COLUMNS: &'static [&'static str] = &["speed"];
-    const UNITS: &'static [&'static str] = &["mm/s"];
-    fn value(&self, i: usize) -> f64 {
-        [self.speed][i]
-    }
-    fn from_values(v: &[f64]) -> Self {
-        Approach { speed: v[0] }
-    }
-}
-
-impl Commanded for Approach {
-    const CLASSES: usize = 3;
-    fn class(&self) -> usize {
-        match self.speed {
-            s if s > 0.1 => 1,
-            s if s < -0.1 => 2,
-            _ => 0,
-        }
-    }
-}
-
-/// States 0 free, 1 touching, 2 pressed: a chain.
-struct Chain;
-impl StateGraph for Chain {
-    fn n_states(&self) -> usize {
-        3
-    }
-    fn number(&self, s: StateIndex) -> u32 {
-        s.0 as u32 + 1
-    }
-    fn contiguous(&self, a: StateIndex, b: StateIndex) -> bool {
-        a.0.abs_diff(b.0) == 1
-    }
-}
 
 /// Believes the force: under 0.5 N free, under 5 N touching, else pressed,
 /// with probability 0.8 (0.1 to each other state).
