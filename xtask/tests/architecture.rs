@@ -33,8 +33,25 @@ const FILE_IO_PATTERNS: &[&str] = &[
     "OpenOptions",
 ];
 
+/// The crates that know no dimension: they work on any task through
+/// `contact_core`'s protocol (a sensed record, a state graph, a task
+/// schema) and their tests instantiate them with the toy task.
+const DIMENSION_FREE: &[&str] = &["contact-core", "contact-track", "contact-nn"];
+
+/// What a dimension-free crate's library code must not name: the planar
+/// geometry crate and its types, a fixed sample width, the planar angle.
+const PLANAR_NAMES: &[&str] = &[
+    "contact_model",
+    "SensedSample",
+    "LabelledSample",
+    "BasicContact",
+    "N_INPUTS",
+    "wrap_angle",
+];
+
 /// `contact-nn`'s contact-facing layer: the only modules that may know
-/// contacts (import `contact_model`). Every other module is its core.
+/// contacts (import `contact_core`'s states and tasks). Every other
+/// module is its core.
 const NN_CONTACT_FACING: &[&str] = &[
     "crates/contact-nn/src/estimator.rs",
     "crates/contact-nn/src/estimator/batch.rs",
@@ -46,6 +63,7 @@ const NN_CONTACT_FACING: &[&str] = &[
 /// What a core module of `contact-nn` must not name.
 const NN_CORE_FORBIDDEN: &[&str] = &[
     "contact_model",
+    "contact_core",
     "crate::estimator",
     "crate::confusion",
     "crate::model_file",
@@ -142,6 +160,33 @@ fn no_library_crate_opens_a_file() {
             "{f} is allowed to open files ({why}) but no longer does: remove it from the list"
         );
     }
+}
+
+#[test]
+fn the_dimension_free_crates_name_no_planar_type() {
+    let mut problems = Vec::new();
+    let mut files = 0;
+    for name in DIMENSION_FREE {
+        let krate = workspace()
+            .into_iter()
+            .find(|p| p.name == *name)
+            .unwrap_or_else(|| panic!("{name} is in the workspace"));
+        for file in rust_files(&krate.dir.join("src")) {
+            files += 1;
+            for (line, pat) in find(&library_code(&read(&file)), PLANAR_NAMES) {
+                problems.push(format!("{}:{line}: `{pat}`", rel(&file)));
+            }
+        }
+    }
+    assert!(
+        files >= 20,
+        "only {files} files found: are the paths right?"
+    );
+    assert!(
+        problems.is_empty(),
+        "a dimension-free crate ({DIMENSION_FREE:?}) names a planar type:\n  {}",
+        problems.join("\n  ")
+    );
 }
 
 #[test]

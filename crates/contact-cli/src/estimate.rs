@@ -96,7 +96,7 @@ pub(crate) fn load_net(
     method: Method,
     task: &Task,
     model: Option<&Path>,
-) -> Result<contact_nn::NetEstimator, CliError> {
+) -> Result<contact_nn::NetEstimator<SensedSample>, CliError> {
     let path = model.ok_or_else(|| {
         CliError::Method(format!(
             "method `{}` needs --model FILE, a model file trained for this task",

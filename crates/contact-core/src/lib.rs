@@ -2,8 +2,10 @@
 //! states by index and sets of them ([`StateIndex`], [`StateSet`]), the
 //! sensed record ([`Record`]: a fixed-width row of named numbers, such as
 //! a planar sample `x, y, phi, fx, fy, tau` or a spatial pose and wrench),
-//! a labelled sample ([`Labelled`]), and the protocol every estimator
-//! implements ([`Estimator`], [`Scorer`], [`Estimate`]).
+//! a labelled sample ([`Labelled`]), a task as the code that knows no
+//! geometry sees it ([`TaskSchema`]: its sample kind, states and identity),
+//! and the protocol every estimator implements ([`Estimator`], [`Scorer`],
+//! [`Estimate`]).
 //!
 //! This crate is the bottom of the workspace. It knows no geometry, no
 //! contact kinds and no column names of its own: the geometry crates
@@ -51,8 +53,10 @@ pub mod bitset;
 pub mod estimate;
 pub mod record;
 pub mod state;
+pub mod task;
 pub mod toy;
 
 pub use estimate::{Estimate, EstimateError, Estimator, Scorer};
 pub use record::{Commanded, Labelled, Record, Sensed, command_class};
 pub use state::{StateGraph, StateIndex, StateSet};
+pub use task::TaskSchema;

@@ -70,6 +70,18 @@ pub trait Sensed: Record {
     const CONFIGURATION: usize;
     /// The robot's command at a step of a motion of this kind of task.
     type Command: Commanded;
+
+    /// The same sample in its canonical coordinates: equal physical
+    /// samples give equal values (the planar sample wraps its orientation
+    /// into `(-pi, pi]`; a spatial one would bring its rotation vector to
+    /// an angle of at most `pi`). Estimators that learn from the values
+    /// (the net) see canonical samples, so a pose is one input whatever
+    /// its turn count. The default is the identity. It must give finite
+    /// values for finite ones and leave a canonical sample's bits alone.
+    #[inline]
+    fn canonical(self) -> Self {
+        self
+    }
 }
 
 /// What the robot asked for at a step (a commanded twist and reaction

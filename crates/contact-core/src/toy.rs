@@ -6,6 +6,7 @@
 
 use crate::record::{Commanded, Record, Sensed};
 use crate::state::{StateGraph, StateIndex};
+use crate::task::TaskSchema;
 
 /// The sensed gap to the surface (mm, the configuration) and the contact
 /// force (N, the wrench).
@@ -87,5 +88,22 @@ impl StateGraph for Chain {
 
     fn contiguous(&self, a: StateIndex, b: StateIndex) -> bool {
         a.0.abs_diff(b.0) == 1
+    }
+}
+
+impl TaskSchema for Chain {
+    type Sample = Gap;
+
+    fn name(&self) -> &str {
+        "chain"
+    }
+
+    /// A fixed digest: the toy task has one version.
+    fn fingerprint(&self) -> &str {
+        "c4a1f00dc4a1f00dc4a1f00dc4a1f00dc4a1f00dc4a1f00dc4a1f00dc4a1f00d"
+    }
+
+    fn state_name(&self, s: StateIndex) -> &str {
+        ["free", "touching", "pressed"][s.0]
     }
 }

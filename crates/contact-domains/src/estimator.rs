@@ -149,21 +149,6 @@ impl AnalyticEstimator {
         })
     }
 
-    /// [`Self::estimate_detailed`] of each of many samples, into `out` (one
-    /// per sample, in order): the same answers, with the configuration
-    /// test of a block of samples in SIMD registers.
-    ///
-    /// # Panics
-    /// If `out` and `samples` differ in length (a programming error).
-    pub fn estimate_detailed_batch(
-        &self,
-        samples: &[SensedSample],
-        out: &mut [Result<AnalyticEstimate, EstimateError>],
-    ) {
-        assert_eq!(samples.len(), out.len(), "one output per sample");
-        self.each_answer(samples, Want::Candidates, |i, r| out[i] = r);
-    }
-
     /// The answers of `samples`, one at a time to `emit` with the sample's
     /// position: blocks of [`LANES`] samples through the compiled tables,
     /// or each through the sets.
@@ -226,24 +211,6 @@ impl AnalyticEstimator {
         }
     }
 
-    /// The states compatible with the configuration alone, of each of many
-    /// samples, into `out` (one per sample, in order): the
-    /// `config_candidates` of [`Self::estimate_detailed`], without the
-    /// force stage.
-    ///
-    /// # Panics
-    /// If `out` and `samples` differ in length (a programming error).
-    pub fn config_candidates_batch(
-        &self,
-        samples: &[SensedSample],
-        out: &mut [Result<StateSet, EstimateError>],
-    ) {
-        assert_eq!(samples.len(), out.len(), "one output per sample");
-        self.each_answer(samples, Want::Config, |i, r| {
-            out[i] = r.map(|e| e.config_candidates)
-        });
-    }
-
     /// Whether the wrench of `s` is compatible with state `k` (through any
     /// realization), ignoring the configuration: the force test alone.
     pub fn force_compatible(&self, k: StateIndex, s: &SensedSample) -> bool {
@@ -288,9 +255,9 @@ impl Estimator for AnalyticEstimator {
         Ok(self.estimate_detailed(s)?.estimate)
     }
 
-    /// [`Estimator::estimate`] of each sample through
-    /// [`AnalyticEstimator::estimate_detailed_batch`]'s blocks: the same
-    /// answers as one at a time.
+    /// [`Estimator::estimate`] of each sample, blocks of [`LANES`]
+    /// samples through the compiled tables (the configuration test in
+    /// SIMD registers): the same answers as one at a time.
     fn estimate_batch(
         &self,
         samples: &[SensedSample],
@@ -302,9 +269,9 @@ impl Estimator for AnalyticEstimator {
         });
     }
 
-    /// Both stages in one pass ([`AnalyticEstimator::estimate_detailed_batch`]'s
-    /// blocks): the configuration candidates come with every estimate,
-    /// `config` or not.
+    /// Both stages in one pass (the blocks of `estimate_batch`): the
+    /// configuration candidates come with every estimate, `config` or
+    /// not.
     fn estimate_with_config_batch(
         &self,
         samples: &[SensedSample],

@@ -15,10 +15,10 @@
 //! **On-line cost.** The test runs on tables compiled off-line
 //! ([`compact`]: bit masks of contacts, windows and realizations; the
 //! configuration domains as straight-line arithmetic, [`config_flat`]);
-//! many samples at once go through `Estimator::estimate_batch`,
-//! [`AnalyticEstimator::estimate_detailed_batch`] and
-//! [`AnalyticEstimator::config_candidates_batch`] (SIMD across samples in
-//! the configuration stage). The answers are the same bits as the
+//! many samples at once go through the protocol's batch calls
+//! (`Estimator::estimate_batch`, `decision_batch`,
+//! `estimate_with_config_batch`: SIMD across samples in the
+//! configuration stage). The answers are the same bits as the
 //! set-based reference ([`general`], [`AnalyticEstimator::general`]).
 //!
 //! **Soundness.** Every approximation is an outer one (documented in each

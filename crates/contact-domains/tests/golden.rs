@@ -374,26 +374,17 @@ fn the_compiled_test_answers_as_the_general_one_on_every_shipped_task() {
         let reference = AnalyticEstimator::general(&task);
         assert!(fast.is_compiled() && !reference.is_compiled(), "{file}");
         let ss = samples(&task, 0xc0de_0000 + t as u64, 60);
-        let mut detailed = vec![
-            Err(EstimateError::NotFinite {
-                field: "x",
-                value: 0.0
-            });
-            ss.len()
-        ];
-        fast.estimate_detailed_batch(&ss, &mut detailed);
-        let mut config = vec![Ok(contact_model::StateSet::EMPTY); ss.len()];
-        fast.config_candidates_batch(&ss, &mut config);
+        let mut both = vec![Ok((Estimate::single(contact_model::StateIndex(0)), None)); ss.len()];
+        fast.estimate_with_config_batch(&ss, true, &mut both);
         for (j, s) in ss.iter().enumerate() {
             let want = reference.estimate_detailed(s);
             assert_eq!(key(&fast.estimate_detailed(s)), key(&want), "{file}: {s:?}");
-            assert_eq!(key(&detailed[j]), key(&want), "{file}: batch, {s:?}");
+            let want_both = want
+                .as_ref()
+                .map(|d| (d.estimate.clone(), Some(d.config_candidates.clone())))
+                .map_err(Clone::clone);
+            assert_eq!(key(&both[j]), key(&want_both), "{file}: batch, {s:?}");
             let want_config = want.map(|d| d.config_candidates);
-            assert_eq!(
-                key(&config[j]),
-                key(&want_config),
-                "{file}: config batch, {s:?}"
-            );
             assert_eq!(
                 key(&fast.config_candidates(s).expect("a configuration stage")),
                 key(&want_config),

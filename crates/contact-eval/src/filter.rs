@@ -33,7 +33,7 @@ pub const PREFERENCE_WEIGHT: f64 = 1e-6;
 
 /// The filter of a task: the modern net's posterior, masked by the
 /// analytical estimator `E`.
-pub type Filter<E> = HmmFilter<NetEstimator, E>;
+pub type Filter<E> = HmmFilter<NetEstimator<SensedSample>, E>;
 
 /// The labelled steps of one motion, to learn transitions from.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -113,7 +113,7 @@ pub enum FilterError {
 /// the states, transitions conditioned on the robot's command.
 pub fn build_filter<E: Estimator<Sample = SensedSample>>(
     task: &Task,
-    net: NetEstimator,
+    net: NetEstimator<SensedSample>,
     mask: Option<E>,
     preference: Option<E>,
     spec: &FilterSpec,

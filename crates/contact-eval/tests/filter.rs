@@ -5,11 +5,11 @@ mod common;
 
 use contact_domains::AnalyticEstimator;
 use contact_eval::filter::{FilterError, FilterSpec, build_filter, runs_of};
-use contact_model::{LabelledSample, StateIndex, Task};
+use contact_model::{LabelledSample, SensedSample, StateIndex, Task};
 use contact_nn::{NetEstimator, Preset, train_net};
 use contact_track::{Tracker, Transitions};
 
-fn net(task: &Task, preset: Preset, samples: &[LabelledSample]) -> NetEstimator {
+fn net(task: &Task, preset: Preset, samples: &[LabelledSample]) -> NetEstimator<SensedSample> {
     let cfg = preset.config(task, 6).unwrap();
     let sets = preset.sample_sets(samples, None, None);
     train_net(task, sets, &cfg, preset.name(), 1, &mut |_| {})

@@ -73,6 +73,7 @@ pub mod uncertainty;
 
 pub use contact_core::{
     Commanded, Estimate, EstimateError, Estimator, Labelled, Record, Scorer, Sensed, StateGraph,
+    TaskSchema,
 };
 pub use contacts::{BasicContact, ContactId, ContactSet, ContactTable};
 pub use environment::Environment;

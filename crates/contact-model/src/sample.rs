@@ -68,6 +68,16 @@ impl Sensed for SensedSample {
     /// `x, y, phi`; then the wrench `fx, fy, tau`.
     const CONFIGURATION: usize = 3;
     type Command = Command;
+
+    /// The orientation wrapped into `(-pi, pi]` when it is beyond `±pi`
+    /// (a sample within is returned bit for bit).
+    #[inline]
+    fn canonical(mut self) -> Self {
+        if self.phi.abs() > std::f64::consts::PI {
+            self.phi = crate::geometry::wrap_angle(self.phi);
+        }
+        self
+    }
 }
 
 /// A planar sensed sample with its true state.

@@ -12,7 +12,11 @@ use contact_sim::Simulator;
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use std::hint::black_box;
 
-fn setup() -> (NetEstimator, Vec<SensedSample>, Vec<SensedSample>) {
+fn setup() -> (
+    NetEstimator<SensedSample>,
+    Vec<SensedSample>,
+    Vec<SensedSample>,
+) {
     let path = concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../../data/tasks/block-corner.toml"
@@ -74,21 +78,21 @@ fn bench(c: &mut Criterion) {
     // the time per estimate is the reported time / 270
     let mut g = c.benchmark_group("estimate_6_15_9_batch");
     g.throughput(Throughput::Elements(samples.len() as u64));
-    let mut out = vec![Ok(contact_model::StateIndex(0)); samples.len()];
+    let mut out = vec![Ok(None); samples.len()];
     g.bench_function("270", |b| {
         b.iter(|| {
-            est.decide_batch(black_box(&samples), &mut out);
+            est.decision_batch(black_box(&samples), &mut out);
             black_box(&out);
         })
     });
     // 10,008 samples (1112 per state): the time per estimate is the
-    // reported time / 10,008; `decide_batch` and the trait's
+    // reported time / 10,008; the trait's `decision_batch` and
     // `estimate_batch` (which builds an `Estimate` per sample)
     g.throughput(Throughput::Elements(big.len() as u64));
-    let mut out = vec![Ok(contact_model::StateIndex(0)); big.len()];
+    let mut out = vec![Ok(None); big.len()];
     g.bench_function("10008", |b| {
         b.iter(|| {
-            est.decide_batch(black_box(&big), &mut out);
+            est.decision_batch(black_box(&big), &mut out);
             black_box(&out);
         })
     });
@@ -101,26 +105,6 @@ fn bench(c: &mut Criterion) {
     g.bench_function("estimate_batch/10008", |b| {
         b.iter(|| {
             est.estimate_batch(black_box(&big), &mut out);
-            black_box(&out);
-        })
-    });
-    // the same on all of rayon's threads (the parallel entry points)
-    let mut out = vec![Ok(contact_model::StateIndex(0)); big.len()];
-    g.bench_function("par/10008", |b| {
-        b.iter(|| {
-            est.decide_batch_par(black_box(&big), &mut out);
-            black_box(&out);
-        })
-    });
-    let mut out = vec![
-        Ok(contact_model::Estimate::single(contact_model::StateIndex(
-            0
-        )));
-        big.len()
-    ];
-    g.bench_function("estimate_batch_par/10008", |b| {
-        b.iter(|| {
-            est.estimate_batch_par(black_box(&big), &mut out);
             black_box(&out);
         })
     });

@@ -4,7 +4,7 @@
 //! block-corner samples, as the `estimate` bench does), then runs one part:
 //!
 //! * `one N`: `decide` on one sample, N times;
-//! * `batch N`: `decide_batch` over 10,008 samples, N times;
+//! * `batch N`: `Estimator::decision_batch` over 10,008 samples, N times;
 //! * `estimate-batch N`: `Estimator::estimate_batch` over the same, N times;
 //! * `train N`: the paper preset's full training (2000 epochs), N times;
 //! * `train-modern N`: the modern preset's (early stopping on 252
@@ -110,9 +110,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             per(t, 1);
         }
         "batch" => {
-            let mut out = vec![Ok(StateIndex(0)); samples.len()];
+            let mut out = vec![Ok(None); samples.len()];
             let t = best(n, || {
-                est.decide_batch(black_box(&samples), &mut out);
+                est.decision_batch(black_box(&samples), &mut out);
                 black_box(&out);
             });
             per(t, samples.len());

@@ -4,7 +4,7 @@
 //! the task's states and their contiguity.
 
 use crate::estimator::NetEstimator;
-use contact_model::{LabelledSample, StateGraph, StateIndex, Task};
+use contact_core::{Labelled, Sensed, StateGraph, StateIndex};
 use serde::{Deserialize, Serialize};
 
 /// Largest number of states a confusion matrix accepts: a sanity bound on
@@ -107,7 +107,7 @@ impl ConfusionMatrix {
     /// The decisions of `est` on `samples`: a sample the net refuses (a
     /// non-finite one) is undecided, so it counts as misclassified; a
     /// sample whose true state is not one of the net's is left out.
-    pub fn of(est: &NetEstimator, samples: &[LabelledSample]) -> ConfusionMatrix {
+    pub fn of<S: Sensed>(est: &NetEstimator<S>, samples: &[Labelled<S>]) -> ConfusionMatrix {
         let n = est.model().states.len();
         let mut m = ConfusionMatrix {
             n,
@@ -285,9 +285,9 @@ impl ConfusionMatrix {
     /// not contiguous with it, on `task`'s states: the `overall` of
     /// [`Self::non_contiguous_rates`]. A pair with a state the task does
     /// not have counts as no event; 0 without samples.
-    pub fn noncontiguous_rate(&self, task: &Task) -> f64 {
-        let st = task.states();
-        let n = self.n.min(st.len());
+    pub fn noncontiguous_rate<G: StateGraph + ?Sized>(&self, states: &G) -> f64 {
+        let st = states;
+        let n = self.n.min(st.n_states());
         let events: u64 = (0..n)
             .flat_map(|t| (0..n).map(move |d| (d, t)))
             .filter(|&(d, t)| d != t && !st.contiguous(StateIndex(d), StateIndex(t)))
@@ -344,6 +344,7 @@ pub struct ClassificationSummary {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use contact_model::Task;
 
     fn s(i: usize) -> StateIndex {
         StateIndex(i)

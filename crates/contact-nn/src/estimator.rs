@@ -9,17 +9,19 @@ use crate::train::{
     self, AdamConfig, Algorithm, CostMatrix, Dataset, EpochRecord, GdxConfig, History, Loss, Sets,
     TrainConfig, TrainError,
 };
-use contact_model::{
-    Estimate, EstimateError, Estimator, LabelledSample, Scorer, SensedSample, StateIndex, Task,
+use contact_core::{
+    Estimate, EstimateError, Estimator, Labelled, Record, Scorer, Sensed, StateGraph, StateIndex,
+    TaskSchema,
 };
 use serde::{Deserialize, Serialize};
+use std::marker::PhantomData;
 
 mod batch;
 
-pub use batch::PAR_PIECE;
-
-/// Inputs of the net: the six sensed values, in [`contact_model::sample::FIELDS`] order.
-pub const N_INPUTS: usize = 6;
+/// Most inputs of a contact net: the sensed values of one sample (six for
+/// a planar task, twelve for a spatial pose and wrench), in the sample's
+/// column order ([`Record::COLUMNS`]).
+pub const MAX_INPUTS: usize = crate::packed::MAX_IN;
 /// Most states of the packed (stack, SIMD) forward pass; a net for a task
 /// with more states runs the plain forward pass of [`Mlp`] instead, with
 /// the same decisions up to the order of additions. No limit of any type.
@@ -39,13 +41,16 @@ pub struct StateLabel {
 pub struct NetModel {
     /// The net.
     pub net: Mlp,
+    /// The input columns, in order: the column names of the task's sensed
+    /// sample ([`Record::COLUMNS`]) it was trained on.
+    pub inputs: Vec<String>,
     /// Input scaling from the training set.
     pub scaling: Scaling,
     /// One label per output, in [`StateIndex`] order.
     pub states: Vec<StateLabel>,
     /// Name of the task it was trained for.
     pub task_name: String,
-    /// [`Task::fingerprint`] of that task.
+    /// [`TaskSchema::fingerprint`] of that task.
     pub task_fingerprint: String,
     /// The preset it was trained with (`paper`, `modern`, or `custom`).
     pub preset: String,
@@ -165,12 +170,12 @@ impl Preset {
     /// [stops on it](Stopping::Validation). Every caller that trains a
     /// preset (`contact train`, the reproduction harness) goes through
     /// this, so they train alike.
-    pub fn sample_sets<'a>(
+    pub fn sample_sets<'a, S: Sensed>(
         &self,
-        train: &'a [LabelledSample],
-        validation: Option<&'a [LabelledSample]>,
-        test: Option<&'a [LabelledSample]>,
-    ) -> SampleSets<'a> {
+        train: &'a [Labelled<S>],
+        validation: Option<&'a [Labelled<S>]>,
+        test: Option<&'a [Labelled<S>]>,
+    ) -> SampleSets<'a, S> {
         SampleSets {
             train,
             validation: match self.stopping() {
@@ -184,7 +189,11 @@ impl Preset {
     /// The training configuration of this preset for `task` with `hidden`
     /// hidden neurons: [`Preset::task_free_config`], and for the modern
     /// preset the task's contiguity cost ([`cost_matrix`]) in its loss.
-    pub fn config(&self, task: &Task, hidden: usize) -> Result<TrainConfig, NetError> {
+    pub fn config<G: StateGraph + ?Sized>(
+        &self,
+        task: &G,
+        hidden: usize,
+    ) -> Result<TrainConfig, NetError> {
         let mut cfg = self.task_free_config(hidden);
         if let Loss::CrossEntropy { cost, .. } = &mut cfg.loss {
             *cost = Some(cost_matrix(task, NONCONTIGUOUS_COST)?);
@@ -225,9 +234,11 @@ impl Preset {
 /// The contiguity cost matrix of a task: `C[t][d]` is 0 for `d == t`, 1
 /// when states `t` and `d` are contiguous, `noncontiguous` otherwise (which
 /// must be finite and non-negative).
-pub fn cost_matrix(task: &Task, noncontiguous: f64) -> Result<CostMatrix, NetError> {
-    let states = task.states();
-    let n = states.len();
+pub fn cost_matrix<G: StateGraph + ?Sized>(
+    states: &G,
+    noncontiguous: f64,
+) -> Result<CostMatrix, NetError> {
+    let n = states.n_states();
     let mut c = vec![0.0; n * n];
     for t in 0..n {
         for d in 0..n {
@@ -243,13 +254,14 @@ pub fn cost_matrix(task: &Task, noncontiguous: f64) -> Result<CostMatrix, NetErr
     Ok(CostMatrix::new(n, c)?)
 }
 
-/// Raw inputs of samples, row-major, in [`contact_model::sample::FIELDS`] order; checks
-/// finiteness and labels.
-fn raw_inputs(
-    samples: &[LabelledSample],
+/// Raw inputs of samples, row-major, in the sample's column order and
+/// canonical coordinates ([`Sensed::canonical`], as at estimation);
+/// checks finiteness and labels.
+fn raw_inputs<S: Sensed>(
+    samples: &[Labelled<S>],
     n_states: usize,
 ) -> Result<(Vec<f64>, Vec<usize>), NetError> {
-    let mut x = Vec::with_capacity(samples.len() * N_INPUTS);
+    let mut x = Vec::with_capacity(samples.len() * S::width());
     let mut y = Vec::with_capacity(samples.len());
     for (row, s) in samples.iter().enumerate() {
         s.sensed
@@ -262,43 +274,44 @@ fn raw_inputs(
                 n_states,
             });
         }
-        let mut a = s.sensed.to_array();
-        // as at estimation: an orientation is an angle
-        if a[2].abs() > std::f64::consts::PI {
-            a[2] = contact_model::geometry::wrap_angle(a[2]);
-        }
-        x.extend_from_slice(&a);
+        let c = s.sensed.canonical();
+        x.extend((0..S::width()).map(|i| c.value(i)));
         y.push(s.state.0);
     }
     Ok((x, y))
 }
 
 /// A data set of labelled samples, scaled by `scaling`.
-pub fn dataset(
-    samples: &[LabelledSample],
+pub fn dataset<S: Sensed>(
+    samples: &[Labelled<S>],
     scaling: &Scaling,
     n_states: usize,
 ) -> Result<Dataset, NetError> {
     let (x, y) = raw_inputs(samples, n_states)?;
-    Ok(Dataset::new(scaling.apply_rows(&x), y, N_INPUTS, n_states)?)
+    Ok(Dataset::new(
+        scaling.apply_rows(&x),
+        y,
+        S::width(),
+        n_states,
+    )?)
 }
 
 /// The samples a training run sees.
 #[derive(Clone, Copy, Debug)]
-pub struct SampleSets<'a> {
+pub struct SampleSets<'a, S: Sensed> {
     /// Training samples (their ranges fix the scaling).
-    pub train: &'a [LabelledSample],
+    pub train: &'a [Labelled<S>],
     /// Validation samples for early stopping.
-    pub validation: Option<&'a [LabelledSample]>,
+    pub validation: Option<&'a [Labelled<S>]>,
     /// Independent test samples, measured every epoch.
-    pub test: Option<&'a [LabelledSample]>,
+    pub test: Option<&'a [Labelled<S>]>,
 }
 
 /// A trained estimator and its training history.
 #[derive(Clone, Debug)]
-pub struct TrainedNet {
+pub struct TrainedNet<S: Sensed> {
     /// The estimator.
-    pub estimator: NetEstimator,
+    pub estimator: NetEstimator<S>,
     /// Per-epoch record.
     pub history: History,
     /// Wall-clock seconds spent measuring the test set for the learning
@@ -328,14 +341,14 @@ impl Default for TrainOptions {
 /// the configuration in the model. Calls `progress` after every epoch.
 /// The test set, if any, is measured every epoch ([`train_net_with`] to
 /// measure it less often).
-pub fn train_net(
-    task: &Task,
-    sets: SampleSets<'_>,
+pub fn train_net<T: TaskSchema>(
+    task: &T,
+    sets: SampleSets<'_, T::Sample>,
     cfg: &TrainConfig,
     preset: &str,
     seed: u64,
     progress: &mut dyn FnMut(&EpochRecord),
-) -> Result<TrainedNet, NetError> {
+) -> Result<TrainedNet<T::Sample>, NetError> {
     train_net_with(
         task,
         sets,
@@ -349,19 +362,20 @@ pub fn train_net(
 
 /// [`train_net`] with `options` (how often the learning curve measures
 /// the test set). The trained net is the same bits whatever the options.
-pub fn train_net_with(
-    task: &Task,
-    sets: SampleSets<'_>,
+pub fn train_net_with<T: TaskSchema>(
+    task: &T,
+    sets: SampleSets<'_, T::Sample>,
     cfg: &TrainConfig,
     preset: &str,
     seed: u64,
     options: &TrainOptions,
     progress: &mut dyn FnMut(&EpochRecord),
-) -> Result<TrainedNet, NetError> {
-    let n_states = task.states().len();
+) -> Result<TrainedNet<T::Sample>, NetError> {
+    let n_states = task.n_states();
+    let width = T::Sample::width();
     let (x, y) = raw_inputs(sets.train, n_states)?;
-    let scaling = Scaling::fit(&x, N_INPUTS)?;
-    let train_set = Dataset::new(scaling.apply_rows(&x), y, N_INPUTS, n_states)?;
+    let scaling = Scaling::fit(&x, width)?;
+    let train_set = Dataset::new(scaling.apply_rows(&x), y, width, n_states)?;
     let validation = sets
         .validation
         .map(|v| dataset(v, &scaling, n_states))
@@ -379,13 +393,12 @@ pub fn train_net_with(
     let (net, history) = train::fit_with(data, &scaling.active(), cfg, seed, &mut curve, progress)?;
     let model = NetModel {
         net,
+        inputs: T::Sample::COLUMNS.iter().map(|c| c.to_string()).collect(),
         scaling,
-        states: task
-            .states()
-            .iter()
-            .map(|(_, s)| StateLabel {
-                number: s.number,
-                name: s.name.clone(),
+        states: (0..n_states)
+            .map(|k| StateLabel {
+                number: task.number(StateIndex(k)),
+                name: task.state_name(StateIndex(k)).to_string(),
             })
             .collect(),
         task_name: task.name().to_string(),
@@ -400,24 +413,31 @@ pub fn train_net_with(
 }
 
 /// The neural estimator: a trained net for one task, with the competitive
-/// layer (the state of the largest output).
+/// layer (the state of the largest output), over the task's sensed
+/// sample `S` (any width up to [`MAX_INPUTS`]).
 #[derive(Clone, Debug)]
-pub struct NetEstimator {
+pub struct NetEstimator<S: Sensed> {
     model: NetModel,
     /// The packed net, for up to [`MAX_STATES`] outputs; `None` beyond.
     packed: Option<PackedMlp>,
-    /// The scaling's coefficients as fixed arrays (see `Scaling::apply`).
-    lo: [f64; N_INPUTS],
-    gain: [f64; N_INPUTS],
-    one: [f64; N_INPUTS],
+    /// The scaling's coefficients as fixed arrays (see `Scaling::apply`),
+    /// the first `S::width()` of each used.
+    lo: [f64; MAX_INPUTS],
+    gain: [f64; MAX_INPUTS],
+    one: [f64; MAX_INPUTS],
     /// `Estimate::single` of each state, for the batch estimates.
     singles: Vec<Estimate>,
+    sample: PhantomData<S>,
 }
 
-impl NetEstimator {
+impl<S: Sensed> NetEstimator<S> {
     /// An estimator from a model, for `task`: the model must have been
-    /// trained for it (same fingerprint, same states) and have its shape.
-    pub fn new(model: NetModel, task: &Task) -> Result<NetEstimator, NetError> {
+    /// trained for it (same fingerprint, same states) on its kind of
+    /// sample (same input columns) and have its shape.
+    pub fn new<T>(model: NetModel, task: &T) -> Result<NetEstimator<S>, NetError>
+    where
+        T: TaskSchema<Sample = S> + ?Sized,
+    {
         if model.task_fingerprint != task.fingerprint() {
             return Err(NetError::WrongTask {
                 model_task: model.task_name.clone(),
@@ -427,12 +447,30 @@ impl NetEstimator {
             });
         }
         let s = model.net.shape();
-        let n_states = task.states().len();
-        if s.n_in != N_INPUTS || model.scaling.len() != N_INPUTS {
+        let n_states = task.n_states();
+        let width = S::width();
+        if width > MAX_INPUTS {
             return Err(NetError::Shape(format!(
-                "{} inputs and {} input ranges; the sensed sample has {N_INPUTS}",
+                "the sensed sample has {width} values; a net takes at most {MAX_INPUTS}"
+            )));
+        }
+        if s.n_in != width || model.scaling.len() != width {
+            return Err(NetError::Shape(format!(
+                "{} inputs and {} input ranges; the sensed sample has {width}",
                 s.n_in,
                 model.scaling.len()
+            )));
+        }
+        if model
+            .inputs
+            .iter()
+            .map(String::as_str)
+            .ne(S::COLUMNS.iter().copied())
+        {
+            return Err(NetError::Shape(format!(
+                "inputs {:?}; the sensed sample's columns are {:?}",
+                model.inputs,
+                S::COLUMNS
             )));
         }
         if s.n_out != n_states || model.states.len() != n_states {
@@ -442,11 +480,12 @@ impl NetEstimator {
                 model.states.len()
             )));
         }
-        for ((_, st), l) in task.states().iter().zip(&model.states) {
-            if st.number != l.number {
+        for (k, l) in model.states.iter().enumerate() {
+            let number = task.number(StateIndex(k));
+            if number != l.number {
                 return Err(NetError::Shape(format!(
-                    "output for state {} where the task has state {}",
-                    l.number, st.number
+                    "output for state {} where the task has state {number}",
+                    l.number
                 )));
             }
         }
@@ -455,11 +494,11 @@ impl NetEstimator {
         } else {
             None
         };
-        let (mut lo, mut gain, mut one) = ([0.0; N_INPUTS], [0.0; N_INPUTS], [0.0; N_INPUTS]);
+        let (mut lo, mut gain, mut one) = ([0.0; MAX_INPUTS], [0.0; MAX_INPUTS], [0.0; MAX_INPUTS]);
         let (l, g, o) = model.scaling.coefficients();
-        lo.copy_from_slice(l);
-        gain.copy_from_slice(g);
-        one.copy_from_slice(o);
+        lo[..width].copy_from_slice(l);
+        gain[..width].copy_from_slice(g);
+        one[..width].copy_from_slice(o);
         Ok(NetEstimator {
             model,
             packed,
@@ -469,6 +508,7 @@ impl NetEstimator {
             singles: (0..n_states)
                 .map(|k| Estimate::single(StateIndex(k)))
                 .collect(),
+            sample: PhantomData,
         })
     }
 
@@ -485,7 +525,7 @@ impl NetEstimator {
     /// The decided state of one sample: scaling, forward pass, competitive
     /// layer. Allocation-free.
     #[inline]
-    pub fn decide(&self, sample: &SensedSample) -> Result<StateIndex, EstimateError> {
+    pub fn decide(&self, sample: &S) -> Result<StateIndex, EstimateError> {
         let u = self.inputs(sample)?;
         Ok(StateIndex(match &self.packed {
             Some(p) => p.argmax(&u),
@@ -497,80 +537,65 @@ impl NetEstimator {
     /// the packed one holds).
     fn plain_argmax(&self, u: &[f64]) -> usize {
         let mut z = vec![0.0; self.model.net.shape().n_out];
-        self.model.net.argmax(u, &mut z)
+        self.model.net.argmax(&u[..S::width()], &mut z)
     }
 
-    /// The scaled inputs of a sample (the same bits as `Scaling::apply`).
+    /// The scaled inputs of a sample in its canonical coordinates
+    /// ([`Sensed::canonical`]; the same bits as `Scaling::apply`), the
+    /// first `S::width()` of the array.
     #[inline(always)]
-    fn inputs(&self, sample: &SensedSample) -> Result<[f64; N_INPUTS], EstimateError> {
-        let mut x = sample.to_array();
-        if !x.iter().all(|v| v.is_finite()) {
+    fn inputs(&self, sample: &S) -> Result<[f64; MAX_INPUTS], EstimateError> {
+        let x = sample.canonical();
+        let mut u = [0.0; MAX_INPUTS];
+        let mut finite = true;
+        for (i, u) in u.iter_mut().enumerate().take(S::width()) {
+            let v = x.value(i);
+            finite &= v.is_finite();
+            *u = self.gain[i] * (v - self.lo[i]) - self.one[i];
+        }
+        if !finite {
             sample.check_finite()?;
-        }
-        // an orientation is an angle: the same pose whatever the turn count
-        if x[2].abs() > std::f64::consts::PI {
-            x[2] = contact_model::geometry::wrap_angle(x[2]);
-        }
-        let mut u = [0.0; N_INPUTS];
-        for i in 0..N_INPUTS {
-            u[i] = self.gain[i] * (x[i] - self.lo[i]) - self.one[i];
         }
         Ok(u)
     }
-
-    /// Decisions for many samples (`None` for a non-finite one).
-    pub fn decide_all(&self, samples: &[LabelledSample]) -> Vec<Option<StateIndex>> {
-        samples
-            .iter()
-            .map(|s| self.decide(&s.sensed).ok())
-            .collect()
-    }
 }
 
-impl Estimator for NetEstimator {
-    type Sample = SensedSample;
+impl<S: Sensed> Estimator for NetEstimator<S> {
+    type Sample = S;
 
     fn name(&self) -> &str {
         "net"
     }
 
-    fn estimate(&self, sample: &SensedSample) -> Result<Estimate, EstimateError> {
+    fn estimate(&self, sample: &S) -> Result<Estimate, EstimateError> {
         self.decide(sample).map(Estimate::single)
     }
 
     /// [`Estimator::estimate`] of each of many samples, into `out` (one per
-    /// sample), through [`NetEstimator::decide_batch`]: the same answers as
+    /// sample), through the batch pass (`estimator::batch`): the same answers as
     /// one at a time.
     ///
     /// # Panics
     /// If `out` and `samples` differ in length (a programming error).
-    fn estimate_batch(
-        &self,
-        samples: &[SensedSample],
-        out: &mut [Result<Estimate, EstimateError>],
-    ) {
+    fn estimate_batch(&self, samples: &[S], out: &mut [Result<Estimate, EstimateError>]) {
         // a clone of a prepared estimate inlines (no call per sample)
         self.batch_into(samples, out, |k| self.singles[k].clone());
     }
 
-    /// [`NetEstimator::decide_batch`]: the net names a state for every
+    /// The batch pass's decisions: the net names a state for every
     /// finite sample.
-    fn decision_batch(
-        &self,
-        samples: &[SensedSample],
-        out: &mut [Result<Option<StateIndex>, EstimateError>],
-    ) {
+    fn decision_batch(&self, samples: &[S], out: &mut [Result<Option<StateIndex>, EstimateError>]) {
         self.batch_into(samples, out, |k| Some(StateIndex(k)));
     }
 }
 
-impl Scorer for NetEstimator {
-    type Sample = SensedSample;
+impl<S: Sensed> Scorer for NetEstimator<S> {
+    type Sample = S;
 
     /// The net's outputs per state: linear outputs for the paper preset,
     /// softmax probabilities for the modern one. Writes the first
     /// `min(out.len(), n_states)` of them.
-    fn scores(&self, sample: &SensedSample, out: &mut [f64]) -> Result<(), EstimateError> {
+    fn scores(&self, sample: &S, out: &mut [f64]) -> Result<(), EstimateError> {
         let u = self.inputs(sample)?;
         let n = self.model.net.shape().n_out;
         let k = n.min(out.len());
@@ -582,7 +607,7 @@ impl Scorer for NetEstimator {
             }
             None => {
                 let mut z = vec![0.0; n];
-                self.model.net.forward(&u, &mut z);
+                self.model.net.forward(&u[..S::width()], &mut z);
                 out[..k].copy_from_slice(&z[..k]);
             }
         }
@@ -591,13 +616,14 @@ impl Scorer for NetEstimator {
 }
 
 /// Test misclassification of a net's decisions on `samples` (0..1).
-pub fn misclassification(est: &NetEstimator, samples: &[LabelledSample]) -> f64 {
+pub fn misclassification<S: Sensed>(est: &NetEstimator<S>, samples: &[Labelled<S>]) -> f64 {
     crate::confusion::ConfusionMatrix::of(est, samples).misclassification()
 }
 
 #[cfg(test)]
 mod plain_path_tests {
     use super::*;
+    use contact_model::{LabelledSample, SensedSample, Task};
 
     /// The plain forward pass that nets of more than [`MAX_STATES`]
     /// outputs take decides as the packed one does, and scores the same
@@ -653,6 +679,7 @@ mod plain_path_tests {
 #[cfg(test)]
 mod preset_tests {
     use super::*;
+    use contact_model::Task;
 
     /// A preset's task-free configuration is its task configuration less
     /// the contiguity cost, so a classifier of arbitrary data trains as

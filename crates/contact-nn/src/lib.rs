@@ -19,18 +19,23 @@
 //! * [`model_file`]: the self-describing model file, a format of the
 //!   workspace's binary container (`contact-codec`, the one place that
 //!   encodes bytes).
-//! * [`estimator`]: the thin contact layer: samples to inputs, outputs to
-//!   states, the two presets, the contiguity cost matrix, [`NetEstimator`]
-//!   (its batch calls in `estimator::batch`).
+//! * [`estimator`]: the thin contact layer: samples of any task (a
+//!   [`contact_core::TaskSchema`] and its [`contact_core::Sensed`] sample,
+//!   up to [`estimator::MAX_INPUTS`] values) to inputs, outputs to states,
+//!   the two presets, the contiguity cost matrix, [`NetEstimator`] (its
+//!   batch calls in `estimator::batch`).
 //! * [`confusion`]: the workspace's confusion matrix (paper orientation,
 //!   undecided row, rates per state), contact-facing like [`estimator`];
 //!   `contact-eval`'s metrics use it.
 //! * [`sweep`]: the paper's model selection (hidden neurons, training-set
 //!   size) as library functions.
 //!
-//! **Architecture invariants.** `tanh`, `mlp`, `packed`, `simd`,
-//! `scaling`, `init` and `train` know nothing about contacts (no
-//! `contact_model` import). No
+//! **Architecture invariants.** The crate knows no dimension: it depends
+//! on `contact-core` (states, the sensed record, the task schema), not on
+//! a geometry crate, and its tests train and read back a net of the
+//! two-column toy task (`tests/toy.rs`) as of the planar ones. `tanh`,
+//! `mlp`, `packed`, `simd`, `scaling`, `init` and `train` know nothing
+//! about contacts at all (no `contact_core` import). No
 //! module does I/O: model files are bytes in and bytes out. Every random
 //! process takes a seed, and results do not depend on the thread count.
 //!

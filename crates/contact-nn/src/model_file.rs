@@ -23,17 +23,17 @@
 //! checksum, then the bincode decoding under a size limit, every length
 //! capped before anything is allocated; see [`contact_codec`]), the shapes
 //! against the data lengths and the finiteness of every number, and
-//! finally the task fingerprint. Any failure is a [`ModelFileError`],
+//! finally the task fingerprint and the task's sensed columns (the input
+//! names, e.g. `x,y,phi,fx,fy,tau` for a planar task). Any failure is a [`ModelFileError`],
 //! never a panic and never a model that answers differently from the one
 //! written.
 
-use crate::estimator::{N_INPUTS, NetModel, StateLabel};
+use crate::estimator::{MAX_INPUTS, NetModel, StateLabel};
 use crate::mlp::{Mlp, OutputKind, Shape};
 use crate::scaling::Scaling;
 pub use contact_codec::CodecError;
 use contact_codec::{Format, Integrity};
-use contact_model::Task;
-use contact_model::sample::FIELDS;
+use contact_core::{Record, TaskSchema};
 use serde::{Deserialize, Serialize};
 
 /// First bytes of every model file.
@@ -113,7 +113,7 @@ pub fn to_bytes(model: &NetModel) -> Result<Vec<u8>, ModelFileError> {
         n_out: to_u32(s.n_out)?,
         output: model.net.output(),
         params: model.net.params().to_vec(),
-        input_names: FIELDS.iter().take(s.n_in).map(|f| f.to_string()).collect(),
+        input_names: model.inputs.clone(),
         input_min: model.scaling.min().to_vec(),
         input_max: model.scaling.max().to_vec(),
         states: model.states.clone(),
@@ -131,8 +131,13 @@ pub fn decode(bytes: &[u8]) -> Result<NetModel, ModelFileError> {
     validate(payload)
 }
 
-/// Decode a model file and check that it was trained for `task`.
-pub fn from_bytes(bytes: &[u8], task: &Task) -> Result<NetModel, ModelFileError> {
+/// Decode a model file and check that it was trained for `task`: its
+/// fingerprint, then its inputs against the columns of the task's sensed
+/// sample.
+pub fn from_bytes<T: TaskSchema + ?Sized>(
+    bytes: &[u8],
+    task: &T,
+) -> Result<NetModel, ModelFileError> {
     let model = decode(bytes)?;
     if model.task_fingerprint != task.fingerprint() {
         return Err(ModelFileError::WrongTask {
@@ -142,14 +147,26 @@ pub fn from_bytes(bytes: &[u8], task: &Task) -> Result<NetModel, ModelFileError>
             task_fingerprint: task.fingerprint().to_string(),
         });
     }
+    let columns = <T::Sample as Record>::COLUMNS;
+    if model
+        .inputs
+        .iter()
+        .map(String::as_str)
+        .ne(columns.iter().copied())
+    {
+        return Err(ModelFileError::Invalid(format!(
+            "inputs {:?}; the task's sensed sample has the columns {columns:?}",
+            model.inputs
+        )));
+    }
     Ok(model)
 }
 
 fn validate(p: PayloadV1) -> Result<NetModel, ModelFileError> {
     let bad = |m: String| Err(ModelFileError::Invalid(m));
     let (n_in, n_hidden, n_out) = (p.n_in as usize, p.n_hidden as usize, p.n_out as usize);
-    if n_in != N_INPUTS {
-        return bad(format!("{n_in} inputs; a contact net has {N_INPUTS}"));
+    if n_in == 0 || n_in > MAX_INPUTS {
+        return bad(format!("{n_in} inputs; 1 to {MAX_INPUTS} are allowed"));
     }
     if n_hidden == 0 || n_hidden > MAX_HIDDEN {
         return bad(format!(
@@ -174,8 +191,8 @@ fn validate(p: PayloadV1) -> Result<NetModel, ModelFileError> {
             p.params.len()
         ));
     }
-    if p.input_names.len() != n_in || p.input_names.iter().zip(FIELDS).any(|(a, b)| a != b) {
-        return bad(format!("inputs {:?}, expected {:?}", p.input_names, FIELDS));
+    if p.input_names.len() != n_in || p.input_names.iter().any(|n| n.is_empty()) {
+        return bad(format!("input names {:?} for {n_in} inputs", p.input_names));
     }
     if p.input_min.len() != n_in || p.input_max.len() != n_in {
         return bad(format!(
@@ -204,6 +221,7 @@ fn validate(p: PayloadV1) -> Result<NetModel, ModelFileError> {
         .map_err(|e| ModelFileError::Invalid(e.to_string()))?;
     Ok(NetModel {
         net,
+        inputs: p.input_names,
         scaling,
         states: p.states,
         task_name: p.task_name,
@@ -217,6 +235,8 @@ mod tests {
     use super::*;
     use crate::init::{InitConfig, init_net};
     use contact_codec::{CHECKSUM_LEN as CHECKSUM, HEADER_LEN as HEADER};
+    use contact_model::Task;
+    use contact_model::sample::FIELDS;
     use rand::SeedableRng;
     use rand_chacha::ChaCha8Rng;
     use sha2::{Digest, Sha256};
@@ -248,6 +268,7 @@ mod tests {
         .unwrap();
         NetModel {
             net,
+            inputs: FIELDS.iter().map(|f| f.to_string()).collect(),
             scaling: Scaling::from_ranges(
                 vec![-1.0, 0.0, -0.1, -30.0, -30.0, -900.0],
                 vec![10.0, 10.0, 0.1, 30.0, 30.0, 900.0],
@@ -353,6 +374,53 @@ mod tests {
                 assert_eq!(task_fingerprint, other.fingerprint());
             }
             r => panic!("expected WrongTask, got {r:?}"),
+        }
+    }
+
+    /// A file records the columns it was trained on: the toy task's net
+    /// (two inputs, `gap,force`) reads back for the toy task, and a net
+    /// with the planar columns is refused for it even under the toy's
+    /// fingerprint.
+    #[test]
+    fn the_inputs_must_be_the_task_samples_columns() {
+        use contact_core::TaskSchema;
+        use contact_core::toy::Chain;
+        let shape = Shape {
+            n_in: 2,
+            n_hidden: 3,
+            n_out: 3,
+        };
+        let net = init_net(
+            shape,
+            OutputKind::Softmax,
+            &[true; 2],
+            &InitConfig::default(),
+            &mut ChaCha8Rng::seed_from_u64(2),
+        )
+        .unwrap();
+        let toy = NetModel {
+            net,
+            inputs: vec!["gap".into(), "force".into()],
+            scaling: Scaling::from_ranges(vec![-1.0, 0.0], vec![1.0, 20.0]).unwrap(),
+            states: (0..3)
+                .map(|k| StateLabel {
+                    number: 10 * (k + 1),
+                    name: Chain
+                        .state_name(contact_core::StateIndex(k as usize))
+                        .into(),
+                })
+                .collect(),
+            task_name: Chain.name().into(),
+            task_fingerprint: Chain.fingerprint().into(),
+            preset: "modern".into(),
+        };
+        let b = to_bytes(&toy).unwrap();
+        assert_eq!(from_bytes(&b, &Chain).unwrap(), toy);
+        let mut planar = model(2);
+        planar.task_fingerprint = Chain.fingerprint().into();
+        match from_bytes(&to_bytes(&planar).unwrap(), &Chain) {
+            Err(ModelFileError::Invalid(m)) => assert!(m.contains("gap"), "{m}"),
+            r => panic!("expected the inputs refused, got {r:?}"),
         }
     }
 

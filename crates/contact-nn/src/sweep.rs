@@ -11,7 +11,7 @@
 use crate::confusion::ConfusionMatrix;
 use crate::estimator::{NetError, SampleSets, train_net};
 use crate::train::{StopReason, TrainConfig};
-use contact_model::{LabelledSample, Task};
+use contact_core::{Labelled, Sensed, TaskSchema};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
@@ -19,14 +19,14 @@ use serde::Serialize;
 
 /// The samples a sweep draws from.
 #[derive(Clone, Copy, Debug)]
-pub struct SweepData<'a> {
+pub struct SweepData<'a, S: Sensed> {
     /// Training sets are balanced subsets of this pool.
-    pub pool: &'a [LabelledSample],
+    pub pool: &'a [Labelled<S>],
     /// Validation set for early stopping (the modern preset needs one to
     /// stop early; the paper preset uses it as MATLAB does).
-    pub validation: Option<&'a [LabelledSample]>,
+    pub validation: Option<&'a [Labelled<S>]>,
     /// Independent test set.
-    pub test: &'a [LabelledSample],
+    pub test: &'a [Labelled<S>],
 }
 
 /// What to sweep: every combination of `hidden` x `train_sizes` x `seeds`.
@@ -106,12 +106,12 @@ pub struct SweepResult {
 /// remainder; states without samples, such as those a simulator leaves
 /// out of balanced sets, are skipped), chosen by `seed`, interleaved by
 /// state as the simulator's balanced sets are.
-pub fn balanced_subset(
-    pool: &[LabelledSample],
+pub fn balanced_subset<S: Sensed>(
+    pool: &[Labelled<S>],
     n_states: usize,
     size: usize,
     seed: u64,
-) -> Result<Vec<LabelledSample>, NetError> {
+) -> Result<Vec<Labelled<S>>, NetError> {
     let mut by_state: Vec<Vec<usize>> = vec![Vec::new(); n_states];
     for (i, s) in pool.iter().enumerate() {
         if s.state.0 >= n_states {
@@ -160,8 +160,12 @@ pub fn balanced_subset(
 }
 
 /// Run every configuration of `spec` on `data` for `task`.
-pub fn run(task: &Task, data: SweepData<'_>, spec: &SweepSpec) -> Result<SweepResult, NetError> {
-    let n_states = task.states().len();
+pub fn run<T: TaskSchema + Sync>(
+    task: &T,
+    data: SweepData<'_, T::Sample>,
+    spec: &SweepSpec,
+) -> Result<SweepResult, NetError> {
+    let n_states = task.n_states();
     let mut configs = Vec::new();
     for &hidden in &spec.hidden {
         for &size in &spec.train_sizes {

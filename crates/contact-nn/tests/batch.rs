@@ -1,6 +1,5 @@
 //! The batch calls of the net estimator give the answers of one sample at
-//! a time, bit for bit: decisions, estimates and scores, on the calling
-//! thread and in parallel on one and two threads, for batches that do and
+//! a time, bit for bit: decisions and estimates, for batches that do and
 //! do not fill the last block of the batch pass or its last group of SIMD
 //! lanes, with non-finite samples (which get their error) and
 //! orientations past a turn (which are wrapped) among them.
@@ -8,7 +7,7 @@
 mod common;
 
 use common::{samples, task};
-use contact_model::{Estimate, EstimateError, Estimator, Scorer, SensedSample, StateIndex, Task};
+use contact_model::{Estimate, Estimator, SensedSample, StateIndex, Task};
 use contact_nn::estimator::{NetEstimator, SampleSets};
 use contact_nn::train::Algorithm;
 use contact_nn::{Preset, train_net};
@@ -16,7 +15,7 @@ use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 /// A short training of `preset` (the answers, not the quality, matter).
-fn trained(task: &Task, preset: Preset) -> NetEstimator {
+fn trained(task: &Task, preset: Preset) -> NetEstimator<SensedSample> {
     let train = samples(task, 40, 21);
     let mut cfg = preset.config(task, 15).unwrap();
     match &mut cfg.algorithm {
@@ -63,17 +62,9 @@ fn same<T: std::fmt::Debug>(a: &T, b: &T) -> bool {
     format!("{a:?}") == format!("{b:?}")
 }
 
-fn pool(threads: usize) -> rayon::ThreadPool {
-    rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .unwrap()
-}
-
 #[test]
 fn batch_answers_are_those_of_one_sample_at_a_time_bit_for_bit() {
     let task = task();
-    let n_states = task.states().len();
     for preset in [Preset::Paper, Preset::Modern] {
         let est = trained(&task, preset);
         for (n, seed) in [
@@ -93,68 +84,30 @@ fn batch_answers_are_those_of_one_sample_at_a_time_bit_for_bit() {
             let what = format!("{} preset, {n} samples", preset.name());
             let want_d: Vec<_> = s.iter().map(|x| est.decide(x)).collect();
             let want_e: Vec<_> = s.iter().map(|x| est.estimate(x)).collect();
-            let mut want_s = vec![0.0; n * n_states];
-            let want_st: Vec<_> = s
-                .iter()
-                .zip(want_s.chunks_exact_mut(n_states))
-                .map(|(x, o)| est.scores(x, o))
-                .collect();
-            let check_d = |d: &[Result<StateIndex, EstimateError>], how: &str| {
-                for (i, (a, b)) in d.iter().zip(&want_d).enumerate() {
-                    assert!(same(a, b), "{what}, {how}: sample {i}: {a:?} vs {b:?}");
-                }
-            };
-            let check_e = |e: &[Result<Estimate, EstimateError>], how: &str| {
-                for (i, (a, b)) in e.iter().zip(&want_e).enumerate() {
-                    assert!(same(a, b), "{what}, {how}: sample {i}: {a:?} vs {b:?}");
-                }
-            };
-            let mut d = vec![Ok(StateIndex(99)); n];
-            est.decide_batch(&s, &mut d);
-            check_d(&d, "decide_batch");
             let mut e = vec![Ok(Estimate::single(StateIndex(99))); n];
             est.estimate_batch(&s, &mut e);
-            check_e(&e, "estimate_batch");
-            // the protocol's decisions: the estimates' (every finite
-            // sample decided)
-            let mut o = vec![Ok(None); n];
-            est.decision_batch(&s, &mut o);
-            for (i, (a, b)) in o.iter().zip(&want_e).enumerate() {
-                let b = b.as_ref().map(|e| e.decision).map_err(Clone::clone);
+            for (i, (a, b)) in e.iter().zip(&want_e).enumerate() {
+                assert!(
+                    same(a, b),
+                    "{what}, estimate_batch: sample {i}: {a:?} vs {b:?}"
+                );
+            }
+            // the protocol's decisions: `decide`'s (every finite sample
+            // decided)
+            let mut d = vec![Ok(None); n];
+            est.decision_batch(&s, &mut d);
+            for (i, (a, b)) in d.iter().zip(&want_d).enumerate() {
+                let b = b.clone().map(Some);
                 assert!(
                     same(a, &b),
                     "{what}, decision_batch: sample {i}: {a:?} vs {b:?}"
                 );
             }
-            for threads in [1, 2] {
-                let mut d = vec![Ok(StateIndex(99)); n];
-                pool(threads).install(|| est.decide_batch_par(&s, &mut d));
-                check_d(&d, &format!("decide_batch_par, {threads} threads"));
-                let mut e = vec![Ok(Estimate::single(StateIndex(99))); n];
-                pool(threads).install(|| est.estimate_batch_par(&s, &mut e));
-                check_e(&e, &format!("estimate_batch_par, {threads} threads"));
-            }
-            let mut got = vec![0.0; n * n_states];
-            let mut st = vec![Ok(()); n];
-            est.scores_batch(&s, &mut got, &mut st);
-            for i in 0..n {
-                assert!(same(&st[i], &want_st[i]), "{what}: status {i}");
-                let (g, w) = (
-                    &got[i * n_states..(i + 1) * n_states],
-                    &want_s[i * n_states..(i + 1) * n_states],
-                );
-                if st[i].is_ok() {
-                    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-                    assert_eq!(bits(g), bits(w), "{what}: scores of sample {i}");
-                } else {
-                    assert!(g.iter().all(|v| v.is_nan()), "{what}: scores of {i}");
-                }
-            }
             // the comparison is not vacuous: errors and several states
             if n > 1000 {
                 assert!(d.iter().any(|r| r.is_err()), "{what}");
                 let states: std::collections::BTreeSet<_> =
-                    d.iter().filter_map(|r| r.as_ref().ok()).collect();
+                    d.iter().filter_map(|r| r.clone().ok().flatten()).collect();
                 assert!(states.len() > 3, "{what}: {states:?}");
             }
         }

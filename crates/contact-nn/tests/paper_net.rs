@@ -11,7 +11,10 @@ use contact_nn::model_file::{self, ModelFileError};
 use contact_nn::train::Algorithm;
 use contact_nn::{ConfusionMatrix, Preset, StopReason, train_net};
 
-fn trained(task: &Task, epochs: usize) -> (contact_nn::TrainedNet, Vec<LabelledSample>) {
+fn trained(
+    task: &Task,
+    epochs: usize,
+) -> (contact_nn::TrainedNet<SensedSample>, Vec<LabelledSample>) {
     let train = samples(task, 112, 11);
     let test = samples(task, 30, 12);
     let mut cfg = Preset::Paper.config(task, 15).unwrap();
@@ -127,9 +130,9 @@ fn same_seed_same_model_bytes_on_any_thread_count() {
 
 /// Whether the batch decisions contain the errors of the bad samples (so
 /// the comparison above is not vacuous).
-fn d_has_errors(est: &NetEstimator, s: &[SensedSample]) -> bool {
-    let mut d = vec![Ok(contact_model::StateIndex(0)); s.len()];
-    est.decide_batch(s, &mut d);
+fn d_has_errors(est: &NetEstimator<SensedSample>, s: &[SensedSample]) -> bool {
+    let mut d = vec![Ok(None); s.len()];
+    est.decision_batch(s, &mut d);
     d[5].is_err() && d[77].is_err() && d.iter().filter(|r| r.is_ok()).count() == s.len() - 2
 }
 
@@ -146,8 +149,8 @@ fn batch_estimates_are_those_of_one_sample_at_a_time() {
     sensed[9].phi += 4.0 * std::f64::consts::PI;
     for n in [0, 1, 63, 64, 65, sensed.len()] {
         let s = &sensed[..n];
-        let mut d = vec![Ok(contact_model::StateIndex(99)); n];
-        est.decide_batch(s, &mut d);
+        let mut d = vec![Ok(None); n];
+        est.decision_batch(s, &mut d);
         let mut e = vec![
             Err(contact_model::EstimateError::NotFinite {
                 field: "",
@@ -160,7 +163,7 @@ fn batch_estimates_are_those_of_one_sample_at_a_time() {
         for (i, x) in s.iter().enumerate() {
             assert_eq!(
                 format!("{:?}", d[i]),
-                format!("{:?}", est.decide(x)),
+                format!("{:?}", est.decide(x).map(Some)),
                 "sample {i}"
             );
             assert_eq!(

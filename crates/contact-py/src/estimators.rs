@@ -1,6 +1,7 @@
 //! The three contact-state estimators of a task: analytical, net, hybrid.
 //!
-//! All three take sensed samples as rows of an `(n, 6)` array and answer
+//! All three take sensed samples as rows of an `(n, width)` array (six
+//! columns for a planar task: `x, y, phi, fx, fy, tau`) and answer
 //! with state numbers (`predict`, [`UNDECIDED`] where there is no single
 //! answer) and candidate sets as `(n, n_states)` bool arrays whose columns
 //! are the task's states in index order (`Task.state_numbers`): the same
@@ -12,8 +13,8 @@ use crate::task::PyTask;
 use contact_domains::AnalyticEstimator;
 use contact_eval::HybridEstimator;
 use contact_model::{
-    Estimate, EstimateError, Estimator, LabelledSample, Scorer, SensedSample, StateIndex, StateSet,
-    Task,
+    Estimate, EstimateError, Estimator, LabelledSample, Scorer, Sensed, SensedSample, StateIndex,
+    StateSet, Task,
 };
 use contact_nn::{History, NetEstimator, Preset, model_file, train_net};
 use numpy::ndarray::Array2;
@@ -34,12 +35,13 @@ use contact_nn::MAX_HIDDEN;
 /// What [`Estimator::estimate_with_config_batch`] answers per sample.
 type One = Result<(Estimate, Option<StateSet>), EstimateError>;
 
-/// What every batch function below takes: one of the three estimators,
-/// through the protocol alone.
-trait Batch: Estimator<Sample = SensedSample> + Sync {}
-impl<E: Estimator<Sample = SensedSample> + Sync> Batch for E {}
+/// What every batch function below takes: an estimator of any kind of
+/// sample, through the protocol alone (the rows are read as its
+/// `Sample`).
+trait Batch: Estimator + Sync {}
+impl<E: Estimator + Sync> Batch for E {}
 
-type Hybrid = HybridEstimator<AnalyticEstimator, NetEstimator>;
+type Hybrid = HybridEstimator<AnalyticEstimator, NetEstimator<SensedSample>>;
 
 /// The first error of a batch (by row), kept across threads.
 struct FirstError(Mutex<Option<(usize, EstimateError)>>);
@@ -76,7 +78,7 @@ fn predict_rows<'py, C: Batch>(
     x: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyArray1<i64>>> {
     let arr = input::float_rows(x, "X")?;
-    let rows = Rows::sensed(arr.as_array(), "X")?;
+    let rows = Rows::sensed::<C::Sample>(arr.as_array(), "X")?;
     // no serial pass for non-finite values first: every estimator's batch
     // answers a non-finite row with its error, and the first by row is
     // raised below (the same message)
@@ -84,13 +86,13 @@ fn predict_rows<'py, C: Batch>(
     let mut out = vec![UNDECIDED; n];
     let errors = FirstError::new();
     input::for_rows(py, n, 1, &mut out, |start, o| {
-        let mut ss = [SensedSample::default(); PASS];
+        let mut ss = [C::Sample::default(); PASS];
         let mut d: [Result<Option<StateIndex>, EstimateError>; PASS] =
             std::array::from_fn(|_| Ok(None));
         for (c, oc) in o.chunks_mut(PASS).enumerate() {
             let first = start + c * PASS;
             let k = oc.len();
-            rows.samples_into(first, &mut ss[..k]);
+            rows.records_into(first, &mut ss[..k]);
             core.decision_batch(&ss[..k], &mut d[..k]);
             for (j, (o, r)) in oc.iter_mut().zip(&d[..k]).enumerate() {
                 match r {
@@ -105,37 +107,39 @@ fn predict_rows<'py, C: Batch>(
     Ok(PyArray1::from_vec(py, out))
 }
 
-/// One sample from a 6-sequence (tuple, list, 1-D array).
-pub(crate) fn one_sample(sample: &Bound<'_, PyAny>) -> PyResult<SensedSample> {
-    six_numbers(
-        sample,
-        "a sample is 6 numbers: x, y (mm), phi (rad), fx, fy (N), tau (N mm)",
-    )
-    .map(SensedSample::from_array)
+/// One sensed sample of type `S` from a sequence of its width (tuple,
+/// list, 1-D array).
+pub(crate) fn one_sample<S: Sensed>(sample: &Bound<'_, PyAny>) -> PyResult<S> {
+    let what = format!(
+        "a sample is {} numbers: {}",
+        S::width(),
+        input::columns::<S>()
+    );
+    numbers(sample, S::width(), &what).map(|v| S::from_values(&v))
 }
 
-/// Six numbers from a 6-sequence (tuple, list, 1-D array); `ValueError`
-/// `what` otherwise.
-pub(crate) fn six_numbers(v: &Bound<'_, PyAny>, what: &str) -> PyResult<[f64; 6]> {
+/// `n` numbers from a sequence of `n` (tuple, list, 1-D array);
+/// `ValueError` `what` otherwise.
+pub(crate) fn numbers(v: &Bound<'_, PyAny>, n: usize, what: &str) -> PyResult<Vec<f64>> {
     let bad = || PyValueError::new_err(what.to_string());
-    if let Ok(t) = v.cast::<PyTuple>() {
-        return t.extract().map_err(|_| bad());
-    }
-    if let Ok(l) = v.cast::<PyList>() {
-        return l.extract().map_err(|_| bad());
-    }
-    let np = v.py().import("numpy")?;
-    let a = np.call_method1("asarray", (v, np.getattr("float64")?))?;
-    let a: PyReadonlyArray1<'_, f64> = a.extract().map_err(|_| bad())?;
-    let v = a.as_array();
-    if v.len() != 6 {
+    let values: Vec<f64> = if let Ok(t) = v.cast::<PyTuple>() {
+        t.extract().map_err(|_| bad())?
+    } else if let Ok(l) = v.cast::<PyList>() {
+        l.extract().map_err(|_| bad())?
+    } else {
+        let np = v.py().import("numpy")?;
+        let a = np.call_method1("asarray", (v, np.getattr("float64")?))?;
+        let a: PyReadonlyArray1<'_, f64> = a.extract().map_err(|_| bad())?;
+        a.as_array().to_vec()
+    };
+    if values.len() != n {
         return Err(bad());
     }
-    Ok([v[0], v[1], v[2], v[3], v[4], v[5]])
+    Ok(values)
 }
 
 fn predict_one<C: Batch>(core: &C, numbers: &[i64], sample: &Bound<'_, PyAny>) -> PyResult<i64> {
-    let s = one_sample(sample)?;
+    let s = one_sample::<C::Sample>(sample)?;
     let e = core.estimate(&s).map_err(value_error)?;
     Ok(e.decision.map_or(UNDECIDED, |d| numbers[d.0]))
 }
@@ -181,8 +185,8 @@ fn estimate_rows<'py, C: Batch>(
     has_config: bool,
 ) -> PyResult<Estimates<'py>> {
     let arr = input::float_rows(x, "X")?;
-    let rows = Rows::sensed(arr.as_array(), "X")?;
-    rows.check_sensed_finite("X")?;
+    let rows = Rows::sensed::<C::Sample>(arr.as_array(), "X")?;
+    rows.check_finite::<C::Sample>("X")?;
     let (n, k) = (rows.len(), numbers.len());
     let config = has_config && want != Want::Candidates;
     let mut dec = vec![UNDECIDED; n];
@@ -191,13 +195,13 @@ fn estimate_rows<'py, C: Batch>(
     let mut sets = vec![false; n * w];
     let errors = FirstError::new();
     input::for_rows2(py, n, (&mut dec, 1), (&mut sets, w), |start, d, s| {
-        let mut ss = [SensedSample::default(); PASS];
+        let mut ss = [C::Sample::default(); PASS];
         let mut answers: Vec<One> =
             vec![Ok((Estimate::single(contact_model::StateIndex(0)), None)); PASS];
         for (c, (d, s)) in d.chunks_mut(PASS).zip(s.chunks_mut(PASS * w)).enumerate() {
             let first = start + c * PASS;
             let m = d.len();
-            rows.samples_into(first, &mut ss[..m]);
+            rows.records_into(first, &mut ss[..m]);
             core.estimate_with_config_batch(&ss[..m], config, &mut answers[..m]);
             for (j, ((d, s), a)) in d.iter_mut().zip(s.chunks_mut(w)).zip(&answers).enumerate() {
                 match a {
@@ -422,12 +426,12 @@ estimator_methods!(PyAnalytic, core, true, {
 pub struct PyNet {
     pub(crate) task: Py<PyTask>,
     numbers: Vec<i64>,
-    pub(crate) net: NetEstimator,
+    pub(crate) net: NetEstimator<SensedSample>,
     history: Option<History>,
 }
 
 impl PyNet {
-    fn core(&self) -> &NetEstimator {
+    fn core(&self) -> &NetEstimator<SensedSample> {
         &self.net
     }
 }
@@ -441,7 +445,7 @@ fn labelled(
 ) -> PyResult<Vec<LabelledSample>> {
     let (xn, yn) = (format!("{what} X"), format!("{what} y"));
     let arr = input::float_rows(x, &xn)?;
-    let rows = Rows::sensed(arr.as_array(), &xn)?;
+    let rows = Rows::sensed::<SensedSample>(arr.as_array(), &xn)?;
     let labels = input::int_labels(y, &yn)?;
     let labels = labels.as_array();
     if labels.len() != rows.len() {
@@ -456,7 +460,7 @@ fn labelled(
         let state = task.index_of(number, &|| format!("{yn}[{i}]"))?;
         out.push(LabelledSample {
             state,
-            sensed: rows.sample(i),
+            sensed: rows.record(i),
         });
     }
     Ok(out)
@@ -479,7 +483,7 @@ fn history_dict<'py>(py: Python<'py>, h: &History) -> PyResult<Bound<'py, PyDict
 
 /// A model's net checked against `task` (both the model file's and the
 /// estimator's checks), with `context` before the message.
-fn net_for(task: &Task, bytes: &[u8], context: &str) -> PyResult<NetEstimator> {
+fn net_for(task: &Task, bytes: &[u8], context: &str) -> PyResult<NetEstimator<SensedSample>> {
     let model = model_file::from_bytes(bytes, task)
         .map_err(|e| PyValueError::new_err(format!("{context}{e}")))?;
     NetEstimator::new(model, task).map_err(|e| PyValueError::new_err(format!("{context}{e}")))
@@ -588,14 +592,14 @@ estimator_methods!(PyNet, core, false, {
         x: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let arr = input::float_rows(x, "X")?;
-        let rows = Rows::sensed(arr.as_array(), "X")?;
-        rows.check_sensed_finite("X")?;
+        let rows = Rows::sensed::<SensedSample>(arr.as_array(), "X")?;
+        rows.check_finite::<SensedSample>("X")?;
         let (n, k) = (rows.len(), self.numbers.len());
         let mut out = vec![0.0; n * k];
         let errors = FirstError::new();
         input::for_rows(py, n, k, &mut out, |start, o| {
             for (j, o) in o.chunks_mut(k).enumerate() {
-                if let Err(e) = self.net.scores(&rows.sample(start + j), o) {
+                if let Err(e) = self.net.scores(&rows.record(start + j), o) {
                     errors.note(start + j, e);
                 }
             }

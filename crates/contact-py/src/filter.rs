@@ -2,12 +2,12 @@
 //! `contact_eval::filter::build_filter` from the same files.
 
 use crate::errors::value_error;
-use crate::estimators::{PyNet, analytic_of, six_numbers};
+use crate::estimators::{PyNet, analytic_of, numbers};
 use crate::input::{self, Rows};
 use crate::task::PyTask;
 use contact_domains::AnalyticEstimator;
 use contact_eval::filter::{Filter, FilterError, FilterSpec, Run, build_filter, runs_of};
-use contact_model::{Command, SensedSample, Task};
+use contact_model::{Command, Record, SensedSample, Task};
 use contact_sim::format::{SampleReader, read_labelled_skipping};
 use contact_track::Tracker;
 use numpy::ndarray::Array2;
@@ -40,7 +40,7 @@ const COMMAND: &str = "a command is 6 numbers: vx, vy (mm/s), w (rad/s), fx, fy 
 
 /// A command from a row `vx, vy` (mm/s), `w` (rad/s), `fx, fy` (N), `tau`
 /// (N mm), every value finite (`what` names the row in the error).
-fn checked_command(r: [f64; 6], what: &str) -> PyResult<Command> {
+fn checked_command(r: &[f64], what: &str) -> PyResult<Command> {
     const NAMES: [&str; 6] = ["vx", "vy", "w", "fx", "fy", "tau"];
     if let Some(k) = r.iter().position(|v| !v.is_finite()) {
         return Err(PyValueError::new_err(format!(
@@ -48,14 +48,7 @@ fn checked_command(r: [f64; 6], what: &str) -> PyResult<Command> {
             NAMES[k], r[k]
         )));
     }
-    Ok(Command {
-        vx: r[0],
-        vy: r[1],
-        w: r[2],
-        fx: r[3],
-        fy: r[4],
-        tau: r[5],
-    })
+    Ok(Command::from_values(r))
 }
 
 /// The hidden-Markov filter along a motion, as ``contact track`` builds
@@ -199,9 +192,11 @@ impl PyFilter {
         sample: &Bound<'py, PyAny>,
         command: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<(i64, Bound<'py, PyArray1<f64>>)> {
-        let s = crate::estimators::one_sample(sample)?;
+        let s = crate::estimators::one_sample::<SensedSample>(sample)?;
         let c = command
-            .map(|c| six_numbers(c, COMMAND).and_then(|c| checked_command(c, "command")))
+            .map(|c| {
+                numbers(c, Command::width(), COMMAND).and_then(|c| checked_command(&c, "command"))
+            })
             .transpose()?;
         let mut post = vec![0.0; self.numbers.len()];
         let d = self.one(&s, c.as_ref(), &mut post).map_err(value_error)?;
@@ -226,14 +221,14 @@ impl PyFilter {
         episodes: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Tracked<'py>> {
         let arr = input::float_rows(X, "X")?;
-        let rows = Rows::sensed(arr.as_array(), "X")?;
+        let rows = Rows::sensed::<SensedSample>(arr.as_array(), "X")?;
         let n = rows.len();
         let cmd_arr: Option<PyReadonlyArray2<'py, f64>> = commands
             .map(|c| input::float_rows(c, "commands"))
             .transpose()?;
         let cmd_rows = cmd_arr
             .as_ref()
-            .map(|a| Rows::sensed(a.as_array(), "commands"))
+            .map(|a| Rows::records::<Command>(a.as_array(), "commands", "commands"))
             .transpose()
             .map_err(|_| PyValueError::new_err(format!("commands: {COMMAND}, one per row")))?;
         // the commands as the filter takes them, checked before it runs
@@ -241,7 +236,10 @@ impl PyFilter {
             .as_ref()
             .map(|c| {
                 (0..c.len())
-                    .map(|i| checked_command(c.sample(i).to_array(), &format!("commands row {i}")))
+                    .map(|i| {
+                        let r = c.record::<Command>(i).values();
+                        checked_command(&r, &format!("commands row {i}"))
+                    })
                     .collect::<PyResult<Vec<_>>>()
             })
             .transpose()?;
@@ -275,7 +273,7 @@ impl PyFilter {
                 }
                 let c = cmds.as_ref().map(|c| &c[i]);
                 dec[i] = self
-                    .one(&rows.sample(i), c, &mut post[i * k..(i + 1) * k])
+                    .one(&rows.record(i), c, &mut post[i * k..(i + 1) * k])
                     .map_err(|e| format!("X row {i}: {e}"))?;
             }
             Ok::<(), String>(())

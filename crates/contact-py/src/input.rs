@@ -7,8 +7,7 @@
 //! chunks of [`CHUNK`] rows on rayon's threads; every row's answer is its
 //! own, so the results do not depend on the thread count.
 
-use contact_model::SensedSample;
-use contact_model::sample::FIELDS;
+use contact_model::{Record, Sensed};
 use numpy::ndarray::ArrayView2;
 use numpy::{PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::exceptions::PyValueError;
@@ -22,6 +21,25 @@ pub const PARALLEL_FROM: usize = 4096;
 pub const DETACH_FROM: usize = 64;
 /// Rows per parallel chunk.
 pub const CHUNK: usize = 2048;
+/// Most columns of a record read from an array.
+pub const MAX_WIDTH: usize = 32;
+
+/// A record's columns with their units, consecutive columns of one unit
+/// grouped: `x, y (mm), phi (rad), fx, fy (N), tau (N mm)` for a planar
+/// sensed sample.
+pub fn columns<R: Record>() -> String {
+    let mut out = String::new();
+    for (i, (c, u)) in R::COLUMNS.iter().zip(R::UNITS).enumerate() {
+        if i > 0 {
+            out.push_str(", ");
+        }
+        out.push_str(c);
+        if R::UNITS.get(i + 1) != Some(u) {
+            out.push_str(&format!(" ({u})"));
+        }
+    }
+    out
+}
 
 /// A float64 2-D array from `x`: itself when it is one (no copy), else
 /// `numpy.asarray(x, dtype=float64)`. `what` names the argument in errors.
@@ -90,12 +108,24 @@ impl<'a> Rows<'a> {
         })
     }
 
-    /// Sensed samples: six columns in the sample files' order.
-    pub fn sensed(view: ArrayView2<'a, f64>, what: &str) -> PyResult<Rows<'a>> {
-        if view.ncols() != FIELDS.len() {
+    /// Sensed samples of type `S`: its columns in the files' order.
+    pub fn sensed<S: Sensed>(view: ArrayView2<'a, f64>, what: &str) -> PyResult<Rows<'a>> {
+        Rows::records::<S>(view, what, "sensed samples")
+    }
+
+    /// Records of type `R` (`kind` names them in the error): its
+    /// columns in the files' order.
+    pub fn records<R: Record>(
+        view: ArrayView2<'a, f64>,
+        what: &str,
+        kind: &str,
+    ) -> PyResult<Rows<'a>> {
+        if view.ncols() != R::width() {
             return Err(PyValueError::new_err(format!(
-                "{what} has {} columns; sensed samples have 6: x, y (mm), phi (rad), fx, fy (N), tau (N mm)",
-                view.ncols()
+                "{what} has {} columns; {kind} have {}: {}",
+                view.ncols(),
+                R::width(),
+                columns::<R>()
             )));
         }
         Rows::any(view, what)
@@ -125,27 +155,28 @@ impl<'a> Rows<'a> {
         }
     }
 
-    /// Row `i` as a sensed sample (the array has six columns).
+    /// Row `i` as a record (the array has its columns: [`Rows::records`]).
     #[inline]
-    pub fn sample(&self, i: usize) -> SensedSample {
-        let mut a = [0.0; 6];
-        self.row_into(i, &mut a);
-        SensedSample::from_array(a)
+    pub fn record<R: Record>(&self, i: usize) -> R {
+        let mut a = [0.0; MAX_WIDTH];
+        let w = R::width();
+        self.row_into(i, &mut a[..w]);
+        R::from_values(&a[..w])
     }
 
-    /// Rows `start..start + out.len()` as sensed samples.
+    /// Rows `start..start + out.len()` as records.
     #[inline]
-    pub fn samples_into(&self, start: usize, out: &mut [SensedSample]) {
+    pub fn records_into<R: Record>(&self, start: usize, out: &mut [R]) {
         for (k, o) in out.iter_mut().enumerate() {
-            *o = self.sample(start + k);
+            *o = self.record(start + k);
         }
     }
 
-    /// The first sensed row with a NaN or infinite value, as the error
-    /// the estimators give (naming the row and the field).
-    pub fn check_sensed_finite(&self, what: &str) -> PyResult<()> {
+    /// The first row with a NaN or infinite value, read as a record `R`,
+    /// as the error the estimators give (naming the row and the field).
+    pub fn check_finite<R: Record>(&self, what: &str) -> PyResult<()> {
         for i in 0..self.len() {
-            if let Err(e) = self.sample(i).check_finite() {
+            if let Err(e) = self.record::<R>(i).check_finite() {
                 return Err(PyValueError::new_err(format!("{what} row {i}: {e}")));
             }
         }

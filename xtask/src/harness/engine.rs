@@ -30,9 +30,9 @@ pub const TRAIN_EVERY: usize = 10;
 /// The snapshot-trained estimators the section compares.
 pub struct Trained<'a> {
     /// The paper-preset net.
-    pub paper: &'a NetEstimator,
+    pub paper: &'a NetEstimator<SensedSample>,
     /// The modern-preset net.
-    pub modern: &'a NetEstimator,
+    pub modern: &'a NetEstimator<SensedSample>,
 }
 
 /// Motions per set `[train, validation, test]`.
@@ -62,7 +62,7 @@ pub struct Artifacts {
     /// Held-out test motions.
     pub test: Vec<Episode>,
     /// The modern net trained on snapshots and engine motions.
-    pub mixed_net: NetEstimator,
+    pub mixed_net: NetEstimator<SensedSample>,
     /// The analytical estimator with the unbalanced-wrench bounds.
     pub bounded: AnalyticEstimator,
     /// The analytical estimator of the quasi-static model (the labels'

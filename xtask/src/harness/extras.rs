@@ -8,7 +8,7 @@ use contact_domains::AnalyticEstimator;
 use contact_eval::HybridEstimator;
 use contact_eval::metrics::evaluate_par;
 use contact_eval::results::{ScalingPoint, SweepPoint, Sweeps, TaskChange};
-use contact_model::Task;
+use contact_model::{SensedSample, Task};
 use contact_nn::sweep::{SweepData, SweepSpec, run as run_sweep};
 use contact_nn::{NetEstimator, Preset};
 use rayon::prelude::*;
@@ -91,7 +91,7 @@ pub fn load_task(path: &Path) -> Result<Task, HarnessError> {
 pub fn task_change(
     first: &Task,
     second: &SecondTask,
-    stale: &NetEstimator,
+    stale: &NetEstimator<SensedSample>,
     plan: &Plan,
     seed: u64,
 ) -> Result<TaskChange, HarnessError> {

@@ -23,7 +23,7 @@ pub enum Which {
 /// A trained net and its wall-clock training time.
 pub struct Trained {
     /// The net and its history.
-    pub net: TrainedNet,
+    pub net: TrainedNet<SensedSample>,
     /// Training time, s.
     pub secs: f64,
     /// Preset name.
@@ -95,7 +95,11 @@ pub fn result(
     let small = evaluate_par(est, &sets.test, n)?
         .decision
         .summary(task.states())?;
-    let decisions = est.decide_all(&sets.large);
+    let decisions: Vec<_> = sets
+        .large
+        .iter()
+        .map(|s| est.decide(&s.sensed).ok())
+        .collect();
     let h = &t.net.history;
     let recs: Vec<_> = h.epochs.iter().filter(|r| r.epoch >= 1).collect();
     Ok(NetResult {
@@ -145,7 +149,7 @@ pub fn spread(
     let mut large = Vec::new();
     let mut small = Vec::new();
     let mut times = vec![first.secs];
-    let mut measure = |e: &contact_nn::NetEstimator| -> Result<(), HarnessError> {
+    let mut measure = |e: &contact_nn::NetEstimator<SensedSample>| -> Result<(), HarnessError> {
         large.push(
             evaluate_par(e, &sets.large, n)?
                 .decision

@@ -183,7 +183,7 @@ fn snap<E: Estimator<Sample = SensedSample> + Clone + Sync>(
 pub fn tracking(
     task: &Task,
     art: &Artifacts,
-    paper: &NetEstimator,
+    paper: &NetEstimator<SensedSample>,
     seed: u64,
     quick: bool,
 ) -> Result<TrackingResults, HarnessError> {
@@ -220,7 +220,7 @@ pub fn tracking(
     // training on these correlated steps varies much from seed to seed
     // (0.5% to 8% per step, measured): keep the best of a few seeds on the
     // validation motions
-    let mut best: Option<(f64, NetEstimator)> = None;
+    let mut best: Option<(f64, NetEstimator<SensedSample>)> = None;
     for k in 0..NET_SEEDS {
         let t = super::nets::train_on(
             task,

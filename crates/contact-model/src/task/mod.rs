@@ -181,3 +181,36 @@ impl Task {
         }
     }
 }
+
+/// A planar task's states, by delegation to [`Task::states`].
+impl contact_core::StateGraph for Task {
+    fn n_states(&self) -> usize {
+        self.states.len()
+    }
+
+    fn number(&self, s: crate::StateIndex) -> u32 {
+        self.states.get(s).number
+    }
+
+    fn contiguous(&self, a: crate::StateIndex, b: crate::StateIndex) -> bool {
+        self.states.contiguous(a, b)
+    }
+}
+
+/// What the dimension-free code (the net, its model file) needs of a
+/// planar task: its sample is [`SensedSample`](crate::SensedSample).
+impl contact_core::TaskSchema for Task {
+    type Sample = crate::SensedSample;
+
+    fn name(&self) -> &str {
+        &self.name
+    }
+
+    fn fingerprint(&self) -> &str {
+        &self.fingerprint
+    }
+
+    fn state_name(&self, s: crate::StateIndex) -> &str {
+        &self.states.get(s).name
+    }
+}

@@ -15,7 +15,7 @@
 mod batch;
 
 pub use batch::{BLOCK_ROWS, InputMap, MAX_IN};
-pub(crate) use batch::{Decisions, Logits, run};
+pub(crate) use batch::{Decisions, run};
 
 use crate::mlp::{Mlp, OutputKind, Shape, softmax_in_place};
 use crate::tanh::tanh;

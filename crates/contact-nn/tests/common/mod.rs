@@ -39,6 +39,10 @@ pub fn shape(task: &Task, hidden: usize) -> Shape {
 pub fn model(task: &Task, net: Mlp) -> NetModel {
     NetModel {
         net,
+        inputs: contact_model::sample::FIELDS
+            .iter()
+            .map(|f| f.to_string())
+            .collect(),
         scaling: Scaling::from_ranges(
             vec![-1.0, -1.0, -0.1, -30.0, -30.0, -900.0],
             vec![10.0, 10.0, 0.1, 30.0, 30.0, 900.0],
