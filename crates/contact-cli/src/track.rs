@@ -95,10 +95,10 @@ pub struct FilterOptions {
     #[arg(long, value_name = "TRAJ.csv")]
     pub learn: Vec<PathBuf>,
     /// Mean dwell time of a state, ms (transitions without --learn).
-    #[arg(long, value_name = "MS", default_value_t = 200.0)]
+    #[arg(long, value_name = "MS", default_value_t = contact_eval::filter::DEFAULT_DWELL_MS)]
     pub dwell_ms: f64,
     /// Temperature of the net's posterior.
-    #[arg(long, value_name = "T", default_value_t = 1.0)]
+    #[arg(long, value_name = "T", default_value_t = contact_eval::filter::DEFAULT_TEMPERATURE)]
     pub temperature: f64,
     /// Fit the temperature on this labelled file instead.
     #[arg(long, value_name = "FILE")]

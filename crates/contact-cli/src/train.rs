@@ -3,7 +3,7 @@
 
 use crate::common::{self, CliError, load_task};
 use contact_model::{LabelledSample, Task};
-use contact_nn::{Confusion, Preset, TrainOptions, model_file, train_net_with};
+use contact_nn::{ConfusionMatrix, Preset, TrainOptions, model_file, train_net_with};
 use contact_sim::files;
 use contact_sim::format::{read_labelled, read_labelled_skipping};
 use std::io::{BufReader, Write};
@@ -168,7 +168,7 @@ pub fn run(a: &Args) -> Result<ExitCode, CliError> {
     let h = &trained.history;
     let last = h.epochs.last().map_or(0, |r| r.epoch);
     let mut report: Vec<String> = Vec::new();
-    let train_c = Confusion::of(&trained.estimator, &train);
+    let train_c = ConfusionMatrix::of(&trained.estimator, &train);
     report.push(format!(
         "trained {} preset, 6-{}-{} net, on {} samples in {:.3} s: {} epochs ({:?}), weights of epoch {}",
         preset.name(),
@@ -193,12 +193,12 @@ pub fn run(a: &Args) -> Result<ExitCode, CliError> {
     if let Some(v) = &validation {
         report.push(format!(
             "validation misclassification: {:.2}%",
-            100.0 * Confusion::of(&trained.estimator, v).misclassification()
+            100.0 * ConfusionMatrix::of(&trained.estimator, v).misclassification()
         ));
     }
     match &test {
         Some(test) => {
-            let test_c = Confusion::of(&trained.estimator, test);
+            let test_c = ConfusionMatrix::of(&trained.estimator, test);
             report.push(format!(
                 "test misclassification: {:.2}% ({} samples), non-contiguous confusions: {:.2}%",
                 100.0 * test_c.misclassification(),

@@ -10,6 +10,14 @@ use contact_model::{Command, Estimator, LabelledSample, SensedSample, StateIndex
 use contact_nn::NetEstimator;
 use contact_track::{HmmFilter, LabelledRun, Observer, Transitions, calibrate};
 
+/// The mean dwell time of a state without learned transitions, ms (the
+/// default of `contact track --dwell-ms` and of the Python `Filter`).
+pub const DEFAULT_DWELL_MS: f64 = 200.0;
+/// The temperature of the net's posterior when none is fitted (the
+/// default of `--temperature` and of the Python `Filter`: the net's own
+/// softmax).
+pub const DEFAULT_TEMPERATURE: f64 = 1.0;
+
 /// Pseudo-counts of staying in each learned transition row
 /// ([`Transitions::learn`]'s `dwell_prior`).
 pub const LEARN_DWELL_PRIOR: f64 = 200.0;

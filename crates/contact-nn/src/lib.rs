@@ -131,9 +131,6 @@ pub mod sweep;
 pub mod tanh;
 pub mod train;
 
-/// The former name of [`ConfusionMatrix`], kept while `contact-cli`'s
-/// `train` still uses it.
-pub use confusion::ConfusionMatrix as Confusion;
 pub use confusion::{ClassificationSummary, ConfusionError, ConfusionMatrix, Rates};
 pub use estimator::{
     NetError, NetEstimator, NetModel, Preset, StateLabel, Stopping, TrainOptions, TrainedNet,

@@ -6,7 +6,10 @@ use crate::estimators::{PyNet, analytic_of, numbers};
 use crate::input::{self, Rows};
 use crate::task::PyTask;
 use contact_domains::AnalyticEstimator;
-use contact_eval::filter::{Filter, FilterError, FilterSpec, Run, build_filter, runs_of};
+use contact_eval::filter::{
+    DEFAULT_DWELL_MS, DEFAULT_TEMPERATURE, Filter, FilterError, FilterSpec, Run, build_filter,
+    runs_of,
+};
 use contact_model::{Command, Record, SensedSample, Task};
 use contact_sim::format::{SampleReader, read_labelled_skipping};
 use contact_track::Tracker;
@@ -97,7 +100,8 @@ impl PyFilter {
     /// with the command line's messages on a bad file or value.
     #[new]
     #[pyo3(signature = (
-        net, *, learn = Vec::new(), dwell_ms = 200.0, temperature = 1.0, calibrate = None,
+        net, *, learn = Vec::new(), dwell_ms = DEFAULT_DWELL_MS, temperature = DEFAULT_TEMPERATURE,
+        calibrate = None,
         motions_file = None, mask = true
     ))]
     #[allow(clippy::too_many_arguments)]
