@@ -39,6 +39,7 @@
 use crate::engine::{EngineContact, World};
 use crate::label::{Label, Mark, label};
 use crate::motions::{Motions, Range, Robot, Segment, StartRegion, Strategy};
+use crate::perturb::{MotionChanges, SensorError};
 use crate::stability::{MARGIN, StabilityError, engine_steps};
 use contact_model::cspace::{Geometry, Pose};
 use contact_model::environment::segment_distance;
@@ -368,8 +369,24 @@ pub fn run(
     which: usize,
     rng: &mut (impl Rng + ?Sized),
 ) -> Result<Episode, EpisodeError> {
+    run_with(task, motions, which, rng, &MotionChanges::default())
+}
+
+/// [`run`] with `changes` (a friction coefficient in place of the drawn
+/// one, a sensor error of the motion: [`crate::perturb`]); the default
+/// changes nothing.
+pub fn run_with(
+    task: &Task,
+    motions: &Motions,
+    which: usize,
+    rng: &mut (impl Rng + ?Sized),
+    changes: &MotionChanges,
+) -> Result<Episode, EpisodeError> {
     let strategy: &Strategy = &motions.strategies[which];
-    let (dev, geom, start) = setup(task, motions, None, rng)?;
+    let (mut dev, geom, start) = setup(task, motions, None, rng)?;
+    if let Some(f) = changes.friction {
+        dev.friction = f;
+    }
     let drawn: Vec<Control> = strategy
         .segments
         .iter()
@@ -379,14 +396,24 @@ pub fn run(
     // the segments one after the other, a step at a time
     let mut seg = 0;
     let mut left = drawn.first().map_or(0, |d| d.steps);
-    let steps = drive(task, motions, &dev, &geom, &start, total, rng, |_, _| {
-        while left == 0 {
-            seg += 1;
-            left = drawn.get(seg)?.steps;
-        }
-        left -= 1;
-        drawn.get(seg).copied()
-    })?;
+    let steps = drive_with(
+        task,
+        motions,
+        &dev,
+        &geom,
+        &start,
+        total,
+        rng,
+        &changes.sensor,
+        |_, _| {
+            while left == 0 {
+                seg += 1;
+                left = drawn.get(seg)?.steps;
+            }
+            left -= 1;
+            drawn.get(seg).copied()
+        },
+    )?;
     Ok(Episode {
         strategy: which,
         deviations: dev,
@@ -406,6 +433,25 @@ pub fn drive(
     start: &Pose,
     max_steps: usize,
     rng: &mut (impl Rng + ?Sized),
+    control: impl FnMut(usize, Option<&Step>) -> Option<Control>,
+) -> Result<Vec<Step>, EpisodeError> {
+    let sensor = SensorError::default();
+    drive_with(
+        task, motions, dev, geom, start, max_steps, rng, &sensor, control,
+    )
+}
+
+/// [`drive`] with the sensor error `sensor` ([`crate::perturb`]).
+#[allow(clippy::too_many_arguments)]
+pub fn drive_with(
+    task: &Task,
+    motions: &Motions,
+    dev: &Deviations,
+    geom: &Geometry,
+    start: &Pose,
+    max_steps: usize,
+    rng: &mut (impl Rng + ?Sized),
+    sensor: &SensorError,
     mut control: impl FnMut(usize, Option<&Step>) -> Option<Control>,
 ) -> Result<Vec<Step>, EpisodeError> {
     let u = task.uncertainty();
@@ -564,11 +610,11 @@ pub fn drive(
             // sensing: reaction = -coupling, in the actual gripper frame
             let fr = to_g * (-coupling.0);
             let tr = -coupling.1;
-            let e_f = [
+            let e_f = sensor.apply([
                 sym(rng, u.sensor_force.x),
                 sym(rng, u.sensor_force.y),
                 sym(rng, u.sensor_torque),
-            ];
+            ]);
             let e_p = Vector2::new(sym(rng, u.position.x), sym(rng, u.position.y));
             let e_th = sym(rng, u.position_turn);
             let sensed_f = Vector2::new(fr.x + e_f[0], fr.y + e_f[1]);

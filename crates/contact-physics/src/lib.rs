@@ -10,6 +10,8 @@
 //!   millisecond.
 //! * [`stability`]: the wrist coupling's stability limit on the engine
 //!   step, and the steps per millisecond chosen under it.
+//! * [`perturb`]: changes to the engine, the robot and the sensor at run
+//!   time (robustness experiments); the default changes nothing.
 //! * [`label`]: engine contact points to the task's contacts and states.
 //! * [`stats`]: what a set of motions holds, and how physical its labels are.
 //! * [`trajectory`]: trajectory files (CSV, readable as sample files).
@@ -22,6 +24,7 @@ pub mod engine;
 pub mod episode;
 pub mod label;
 pub mod motions;
+pub mod perturb;
 pub mod stability;
 pub mod stats;
 pub mod trajectory;
@@ -31,6 +34,7 @@ pub use contact_model::Command;
 pub use episode::{BlowUp, Episode, EpisodeError, Step};
 pub use label::Mark;
 pub use motions::{Motions, MotionsError};
+pub use perturb::{Perturbation, simulate_perturbed};
 pub use stability::{EngineSteps, EngineWarning, StabilityError, engine_steps};
 pub use stats::MotionStats;
 
