@@ -40,6 +40,15 @@ pub enum EvalError {
     /// An input is too small or otherwise unusable.
     #[error("{0}")]
     Input(String),
+    /// A net could not be trained.
+    #[error(transparent)]
+    Net(#[from] contact_nn::NetError),
+    /// A net's temperature could not be fitted.
+    #[error("calibration: {0}")]
+    Calibrate(EstimateError),
+    /// Motions in a changed engine could not be run at all.
+    #[error(transparent)]
+    Perturbed(#[from] contact_physics::perturb::PerturbedError),
     /// The paper's data (Figure 6 CSV) could not be read.
     #[error("paper data {file}: {message}")]
     PaperData {

@@ -14,6 +14,8 @@
 //! * [`timing`]: median on-line time of one estimate.
 //! * [`transfer`]: the estimators on engine motions.
 //! * [`filter`]: the hidden-Markov filter as `contact track` builds it.
+//! * [`robustness`]: the filter on motions it was not trained on (held-out
+//!   strategies, a changed engine, training seeds).
 //! * [`results`]: the schema of `results.json` ([`results::Results`]).
 //! * [`paper`]: the paper's numbers, each with where it comes from.
 //!
@@ -70,6 +72,7 @@ pub mod hybrid;
 pub mod metrics;
 pub mod paper;
 pub mod results;
+pub mod robustness;
 pub mod timing;
 pub mod transfer;
 

@@ -101,6 +101,10 @@ pub struct TrackingResults {
     /// One held-out motion as the trackers saw it (the report's figure).
     #[serde(default)]
     pub example: Option<TrackTrace>,
+    /// The filter on motions it was not trained on
+    /// ([`crate::robustness`]); `None` where the run left it out.
+    #[serde(default)]
+    pub robustness: Option<crate::robustness::RobustnessTable>,
 }
 
 /// One held-out motion as the trackers saw it: the true state, each

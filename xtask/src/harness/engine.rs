@@ -61,6 +61,8 @@ pub struct Artifacts {
     pub validation: Vec<Episode>,
     /// Held-out test motions.
     pub test: Vec<Episode>,
+    /// Their seed (`simulate(task, motions, test.len(), test_seed)`).
+    pub test_seed: u64,
     /// The modern net trained on snapshots and engine motions.
     pub mixed_net: NetEstimator,
     /// The analytical estimator with the unbalanced-wrench bounds.
@@ -281,6 +283,7 @@ pub fn engine(
             train: train_eps,
             validation: val_eps,
             test: test_eps,
+            test_seed: s(2),
             mixed_net,
             bounded,
             quasi_static: threshold,

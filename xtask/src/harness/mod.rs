@@ -12,6 +12,7 @@ mod engine;
 mod extras;
 mod nets;
 mod progress;
+mod robustness;
 mod tasks;
 mod tracking;
 

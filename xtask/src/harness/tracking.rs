@@ -18,16 +18,14 @@ use contact_eval::closed_loop::{
     CommandError, Decider, Insertion, LoopSummary, insert, oracle_motions,
 };
 use contact_eval::results::{TrackRow, TrackTrace, TrackingResults};
-use contact_model::{Command, Estimator, LabelledSample, SensedSample, StateIndex, Task};
+use contact_eval::robustness::{FilterRecipe, learn_filter};
+use contact_model::{Command, Estimator, SensedSample, StateIndex, Task};
 use contact_nn::NetEstimator;
 use contact_physics::Episode;
 use contact_physics::motions::Plan;
 use contact_track::metrics::TrackMetrics;
 use contact_track::smooth::{fixed_lag, viterbi};
-use contact_track::{
-    HmmFilter, LabelledRun, Observer, SnapshotTracker, Tracker, Transitions, calibrate,
-    command_class, filter::argmax,
-};
+use contact_track::{HmmFilter, Observer, SnapshotTracker, Tracker, command_class, filter::argmax};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
@@ -47,6 +45,15 @@ type Likelihoods = (Vec<f64>, Vec<usize>);
 
 /// Seeds of the filter's net; the best on the validation motions is kept.
 const NET_SEEDS: u64 = 3;
+
+/// How the filter's net is trained (here and in the robustness
+/// experiment).
+pub fn recipe() -> FilterRecipe {
+    FilterRecipe {
+        hidden: super::nets::HIDDEN,
+        candidates: NET_SEEDS,
+    }
+}
 
 /// The plan's own motions `[train, validation, test]` (oracle insertions),
 /// quick and full runs.
@@ -188,9 +195,6 @@ pub fn tracking(
     quick: bool,
 ) -> Result<TrackingResults, HarnessError> {
     let n = task.states().len();
-    let steps = |eps: &[Episode]| -> Vec<LabelledSample> {
-        contact_eval::transfer::EngineSet::of(task, eps, 1).samples
-    };
     // the plan's own motions (the oracle's insertions): what the loop
     // makes, which the strategies may not (measured on the peg: a filter
     // trained on strategy motions alone erred on 40% of the plan's steps,
@@ -211,58 +215,15 @@ pub fn tracking(
     };
     let (plan_train, plan_val, plan_test) = (plan_eps(0)?, plan_eps(1)?, plan_eps(2)?);
     let train_eps: Vec<&Episode> = art.train.iter().chain(&plan_train).collect();
-    let val_eps: Vec<Episode> = art.validation.iter().chain(&plan_val).cloned().collect();
-    let train: Vec<LabelledSample> = steps(&art.train)
-        .into_iter()
-        .chain(steps(&plan_train))
-        .collect();
-    let val = steps(&val_eps);
+    let val_eps: Vec<&Episode> = art.validation.iter().chain(&plan_val).collect();
     // training on these correlated steps varies much from seed to seed
     // (0.5% to 8% per step, measured): keep the best of a few seeds on the
     // validation motions
-    let mut best: Option<(f64, NetEstimator)> = None;
-    for k in 0..NET_SEEDS {
-        let t = super::nets::train_on(
-            task,
-            contact_nn::Preset::Modern,
-            &train,
-            Some(&val),
-            None,
-            seed.wrapping_add(k),
-        )?;
-        let e = contact_eval::metrics::evaluate_par(&t.net.estimator, &val, n)?
-            .decision
-            .misclassification();
-        if best.as_ref().is_none_or(|(b, _)| e < *b) {
-            best = Some((e, t.net.estimator));
-        }
-    }
-    let (_, trained) = best.ok_or_else(|| HarnessError::Engine("no net trained".into()))?;
-    let net = &trained;
+    let learned = learn_filter(task, &train_eps, &val_eps, &recipe(), seed)?;
+    let net = &learned.net;
     let analytic = &art.bounded;
-    let validation: Vec<LabelledSample> = val_eps
-        .iter()
-        .flat_map(|e| e.steps.iter())
-        .filter_map(|s| {
-            s.state.map(|state| LabelledSample {
-                state,
-                sensed: s.sensed,
-            })
-        })
-        .collect();
-    let temperature = calibrate::fit_temperature(net, &validation, n)?;
-    let runs: Vec<(Vec<Option<StateIndex>>, Vec<Command>)> = train_eps
-        .iter()
-        .map(|e| (truth(e), e.steps.iter().map(|s| s.command).collect()))
-        .collect();
-    let labelled: Vec<LabelledRun<Command>> = runs
-        .iter()
-        .map(|(s, c)| LabelledRun {
-            states: s,
-            commands: Some(c),
-        })
-        .collect();
-    let trans = Transitions::learn(task.states(), &labelled, DWELL_PRIOR, BACKOFF);
+    let temperature = learned.temperature;
+    let trans = learned.transitions.clone();
     let prior = vec![1.0 / n as f64; n];
     let observer = || {
         Observer::new(
@@ -494,13 +455,16 @@ pub fn tracking(
             closed_loop.push(LoopSummary::of(name, &run_loop(make)?));
         }
     }
+    let robustness =
+        super::robustness::run(task, art, &learned, &plan_train, &plan_val, seed, quick)?;
     Ok(TrackingResults {
+        robustness: Some(robustness),
         plan_motions: plan_n,
         plan_methods,
         filter_confusion,
         plan_filter_confusion,
         closed_loop,
-        net_train_samples: train.len(),
+        net_train_samples: learned.train_samples,
         temperature,
         lag: LAG,
         dwell_prior: DWELL_PRIOR,

@@ -6,6 +6,7 @@ mod sections;
 use crate::files;
 use contact_eval::results::Results;
 mod engine;
+mod robustness;
 mod tasks;
 mod tracking;
 

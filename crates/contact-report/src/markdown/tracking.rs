@@ -81,6 +81,7 @@ pub(super) fn write_tracking(o: &mut String, r: &Results) -> std::fmt::Result {
          one motion's steps; `cargo bench -p contact-track --bench filter` for the filter alone).\n",
         t.filter_step_s * 1e6
     )?;
+    super::robustness::write_robustness(o, t.robustness.as_ref())?;
     writeln!(o, "### Closing the loop\n")?;
     if t.closed_loop.is_empty() {
         writeln!(

@@ -1,0 +1,139 @@
+//! The hidden-Markov filter learned from labelled engine motions, as the
+//! report's tracking section learns it (and the robustness experiment
+//! relearns it without a strategy, or with another seed): a modern net
+//! trained on every labelled step of the training motions, the best of a
+//! few seeds on the validation motions' steps, its temperature fitted on
+//! the same steps, transitions learned from the training motions.
+
+use crate::EvalError;
+use crate::filter::{Filter, LEARN_BACKOFF, LEARN_DWELL_PRIOR, PREFERENCE_WEIGHT};
+use crate::metrics::evaluate_par;
+use contact_model::{Command, Estimator, LabelledSample, SensedSample, StateIndex, Task};
+use contact_nn::{NetEstimator, Preset, train_net};
+use contact_physics::Episode;
+use contact_track::{HmmFilter, LabelledRun, Observer, Transitions, calibrate};
+
+/// How the filter's net is trained.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FilterRecipe {
+    /// Hidden neurons of the modern net.
+    pub hidden: usize,
+    /// Seeds tried (`seed, seed + 1, ...`); the net with the least error
+    /// on the validation steps is kept (training on correlated steps
+    /// varies much from seed to seed). At least 1.
+    pub candidates: u64,
+}
+
+/// The learned pieces of the filter.
+#[derive(Clone)]
+pub struct LearnedFilter {
+    /// The modern net.
+    pub net: NetEstimator,
+    /// Its temperature, fitted on the validation steps.
+    pub temperature: f64,
+    /// Transitions learned from the training motions, per command class.
+    pub transitions: Transitions<Command>,
+    /// The net's training samples (labelled steps).
+    pub train_samples: usize,
+}
+
+/// Every step with a derived state of `episodes`, in order.
+pub fn labelled_steps<'a>(episodes: impl IntoIterator<Item = &'a Episode>) -> Vec<LabelledSample> {
+    episodes
+        .into_iter()
+        .flat_map(|e| e.steps.iter())
+        .filter_map(|s| {
+            s.state.map(|state| LabelledSample {
+                state,
+                sensed: s.sensed,
+            })
+        })
+        .collect()
+}
+
+/// Learn the filter of `task` from the motions `train` (net and
+/// transitions) and `validation` (the choice among the seeds and the
+/// temperature), the net's seeds from `seed` (`recipe`).
+pub fn learn_filter(
+    task: &Task,
+    train: &[&Episode],
+    validation: &[&Episode],
+    recipe: &FilterRecipe,
+    seed: u64,
+) -> Result<LearnedFilter, EvalError> {
+    let n = task.states().len();
+    let train_s = labelled_steps(train.iter().copied());
+    let val_s = labelled_steps(validation.iter().copied());
+    let preset = Preset::Modern;
+    let cfg = preset.config(task, recipe.hidden)?;
+    let mut best: Option<(f64, NetEstimator)> = None;
+    for k in 0..recipe.candidates.max(1) {
+        let sets = preset.sample_sets(&train_s, Some(&val_s), None);
+        let t = train_net(
+            task,
+            sets,
+            &cfg,
+            preset.name(),
+            seed.wrapping_add(k),
+            &mut |_| {},
+        )?;
+        let e = evaluate_par(&t.estimator, &val_s, n)?
+            .decision
+            .misclassification();
+        if best.as_ref().is_none_or(|(b, _)| e < *b) {
+            best = Some((e, t.estimator));
+        }
+    }
+    let (_, net) = best.ok_or_else(|| EvalError::Input("no net trained".into()))?;
+    let temperature = calibrate::fit_temperature(&net, &val_s, n).map_err(EvalError::Calibrate)?;
+    let runs: Vec<(Vec<Option<StateIndex>>, Vec<Command>)> = train
+        .iter()
+        .map(|e| {
+            (
+                e.steps.iter().map(|s| s.state).collect(),
+                e.steps.iter().map(|s| s.command).collect(),
+            )
+        })
+        .collect();
+    let labelled: Vec<LabelledRun<Command>> = runs
+        .iter()
+        .map(|(s, c)| LabelledRun {
+            states: s,
+            commands: Some(c),
+        })
+        .collect();
+    let transitions =
+        Transitions::learn(task.states(), &labelled, LEARN_DWELL_PRIOR, LEARN_BACKOFF);
+    Ok(LearnedFilter {
+        net,
+        temperature,
+        transitions,
+        train_samples: train_s.len(),
+    })
+}
+
+impl LearnedFilter {
+    /// The filter over `n` states: a uniform prior, the net's calibrated
+    /// posterior times the analytical `mask`, the states `preference` rules
+    /// out weighed [`PREFERENCE_WEIGHT`], transitions conditioned on the
+    /// command when `commands`.
+    pub fn filter<E: Estimator<Sample = SensedSample> + Clone>(
+        &self,
+        n: usize,
+        mask: &E,
+        preference: Option<&E>,
+        commands: bool,
+        name: &str,
+    ) -> Filter<E> {
+        let mut obs = Observer::new(
+            self.net.clone(),
+            Some(mask.clone()),
+            self.temperature,
+            vec![1.0 / n as f64; n],
+        );
+        if let Some(p) = preference {
+            obs = obs.with_preference(p.clone(), PREFERENCE_WEIGHT);
+        }
+        HmmFilter::new(self.transitions.clone(), obs, commands, name)
+    }
+}
