@@ -10,7 +10,10 @@ use std::fmt::Write;
 pub(super) fn write_robustness(o: &mut String, t: Option<&RobustnessTable>) -> std::fmt::Result {
     writeln!(o, "### On motions it was not trained on\n")?;
     let Some(t) = t else {
-        writeln!(o, "Left out of this run (`tracking.robustness` is empty).\n")?;
+        writeln!(
+            o,
+            "Left out of this run (`tracking.robustness` is empty).\n"
+        )?;
         return Ok(());
     };
     writeln!(
