@@ -46,6 +46,9 @@ pub enum EvalError {
     /// A net's temperature could not be fitted.
     #[error("calibration: {0}")]
     Calibrate(EstimateError),
+    /// An engine motion (an insertion of the closed loop) failed.
+    #[error(transparent)]
+    Episode(#[from] contact_physics::EpisodeError),
     /// Motions in a changed engine could not be run at all.
     #[error(transparent)]
     Perturbed(#[from] contact_physics::perturb::PerturbedError),

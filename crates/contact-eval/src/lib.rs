@@ -74,6 +74,7 @@ pub mod paper;
 pub mod results;
 pub mod robustness;
 pub mod timing;
+pub mod tracking;
 pub mod transfer;
 
 pub use error::EvalError;
