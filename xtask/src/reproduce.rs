@@ -20,11 +20,12 @@
 use crate::harness::{self, HarnessError, Plan, Progress, RunSpec, SecondTask, Sets};
 use crate::seeds::derive_seed;
 use contact_eval::results::Results;
+use contact_formats::files;
 use contact_model::Task;
 use contact_report::Outputs;
 use contact_report::figures::Figure3Config;
+use contact_sim::Simulator;
 use contact_sim::format::SampleWriter;
-use contact_sim::{Simulator, files};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 
@@ -88,7 +89,7 @@ pub enum Error {
         /// The file.
         path: PathBuf,
         /// The problem.
-        source: contact_sim::format::FormatError,
+        source: contact_formats::sample_csv::FormatError,
     },
     /// The manifest could not be encoded.
     #[error("cannot encode the manifest: {0}")]
@@ -399,7 +400,7 @@ fn write_csv<W: std::io::Write>(
     w: W,
     task: &Task,
     samples: &[contact_sim::Sample],
-) -> Result<(), contact_sim::format::FormatError> {
+) -> Result<(), contact_formats::sample_csv::FormatError> {
     let mut writer = SampleWriter::new(w, task, true)?;
     for x in samples {
         writer.write(x)?;

@@ -3,9 +3,9 @@
 //! standard output. The way to check a task file by eye.
 
 use crate::common::{self, CliError, load_task};
+use contact_formats::files;
 use contact_model::Occurrence;
 use contact_report::figures::{contiguity_graph, state_atlas};
-use contact_sim::files;
 use std::path::PathBuf;
 use std::process::ExitCode;
 

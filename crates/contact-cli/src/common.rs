@@ -23,20 +23,21 @@ pub enum CliError {
         /// The system's error.
         source: std::io::Error,
     },
-    /// An output file could not be written.
-    #[error("{0}")]
-    File(#[from] contact_sim::files::FileError),
+    /// An output file could not be written (an existing one with the
+    /// command line's remedy).
+    #[error("{}", file_message(.0))]
+    File(#[from] contact_formats::files::FileError),
     /// Sample data could not be read or written.
     #[error("{context}: {source}")]
     Format {
         /// Which file or stream.
         context: String,
         /// The problem.
-        source: contact_sim::format::FormatError,
+        source: contact_formats::sample_csv::FormatError,
     },
     /// A binary sample file could not be written or read.
     #[error("{0}")]
-    Codec(#[from] contact_sim::codec::SampleFileError),
+    Codec(#[from] contact_formats::sample_binary::SampleFileError),
     /// The simulator failed.
     #[error("{0}")]
     Sim(#[from] contact_sim::SimError),
@@ -47,6 +48,17 @@ pub enum CliError {
     /// disk, ...).
     #[error("{}", output_message(.0))]
     Output(std::io::Error),
+}
+
+/// The message of [`CliError::File`]: the writer's, and for an existing
+/// file the flag that replaces it.
+fn file_message(e: &contact_formats::files::FileError) -> String {
+    match e {
+        contact_formats::files::FileError::Exists { .. } => {
+            format!("{e}; pass --force to overwrite it")
+        }
+        _ => e.to_string(),
+    }
 }
 
 /// The message of [`CliError::Output`]: a closed pipe said in words.
@@ -106,7 +118,7 @@ pub fn progress_bar(len: u64, template: &str) -> indicatif::ProgressBar {
 /// (`files::write_atomic` checks again when it writes).
 pub fn refuse_existing(out: &Path, force: bool) -> Result<(), CliError> {
     if !force && std::fs::symlink_metadata(out).is_ok() {
-        return Err(contact_sim::files::FileError::Exists {
+        return Err(contact_formats::files::FileError::Exists {
             path: out.to_path_buf(),
         }
         .into());

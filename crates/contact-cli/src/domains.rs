@@ -3,8 +3,8 @@
 
 use crate::common::{self, CliError, load_task};
 use contact_domains::AnalyticEstimator;
+use contact_formats::files;
 use contact_report::figures::fig3::{Figure3Config, figure3};
-use contact_sim::files;
 use std::path::PathBuf;
 use std::process::ExitCode;
 

@@ -1,12 +1,14 @@
 //! `contact estimate`: run an estimator on every line of a sample file.
 //!
 //! The machinery is generic: any `&dyn Estimator` runs on the records of a
-//! [`SampleReader`], one output row per input line. Which crate implements
+//! [`SampleReader`](contact_formats::sample_csv::SampleReader), one output row per input line. Which crate implements
 //! which method is decided in one place, [`build_estimator`].
 
 use crate::common::{CliError, EXIT_SOME_FAILED, load_task};
+use contact_formats::numbers;
+use contact_formats::sample_csv::{FormatError, SampleLine};
 use contact_model::{Estimate, EstimateError, Estimator, SensedSample, StateSet, Task};
-use contact_sim::format::{FormatError, Record, SampleReader, numbers};
+use contact_sim::format::sample_reader;
 use std::io::{BufReader, BufWriter, Read, Write};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -191,7 +193,7 @@ pub fn estimate_stream<R: Read, W: Write>(
     strict: bool,
     input_name: &str,
 ) -> Result<Summary, CliError> {
-    let mut records = SampleReader::new(input, task).map_err(|source| CliError::Format {
+    let mut records = sample_reader(input, task).map_err(|source| CliError::Format {
         context: input_name.to_string(),
         source,
     })?;
@@ -201,7 +203,7 @@ pub fn estimate_stream<R: Read, W: Write>(
     let mut text: Vec<u8> = Vec::with_capacity(32 * CHUNK);
     text.extend_from_slice(HEADER.join(",").as_bytes());
     text.push(b'\n');
-    let mut chunk: Vec<Result<Record, FormatError>> = Vec::with_capacity(CHUNK);
+    let mut chunk: Vec<Result<SampleLine<SensedSample>, FormatError>> = Vec::with_capacity(CHUNK);
     let mut samples: Vec<SensedSample> = Vec::with_capacity(CHUNK);
     let mut estimates: Vec<Result<(Estimate, Option<StateSet>), EstimateError>> =
         Vec::with_capacity(CHUNK);

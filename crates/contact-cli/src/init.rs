@@ -6,7 +6,7 @@
 //! template always runs as the shipped task does.
 
 use crate::common::{self, CliError};
-use contact_sim::files;
+use contact_formats::files;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 

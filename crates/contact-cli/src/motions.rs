@@ -2,8 +2,8 @@
 //! written as a trajectory file.
 
 use crate::common::{self, CliError, load_task};
+use contact_formats::files;
 use contact_physics::{MotionStats, Motions, check_task, engine_steps, simulate, trajectory};
-use contact_sim::files;
 use std::path::PathBuf;
 use std::process::ExitCode;
 

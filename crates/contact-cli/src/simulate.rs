@@ -1,8 +1,9 @@
 //! `contact simulate`: a balanced sample set of a task, written to a file.
 
 use crate::common::{self, CliError, load_task};
+use contact_formats::files;
 use contact_sim::format::SampleWriter;
-use contact_sim::{Simulator, codec, files};
+use contact_sim::{Simulator, codec};
 use indicatif::ProgressBar;
 use std::path::PathBuf;
 use std::process::ExitCode;

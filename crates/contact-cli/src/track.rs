@@ -5,9 +5,10 @@
 use crate::common::{CliError, EXIT_SOME_FAILED, load_task};
 use contact_domains::AnalyticEstimator;
 use contact_eval::filter::{FilterError, FilterSpec, Run, build_filter as build, runs_of};
+use contact_formats::numbers;
 use contact_model::{SensedSample, Task};
 use contact_nn::NetEstimator;
-use contact_sim::format::{SampleReader, numbers};
+use contact_sim::format::sample_reader;
 use contact_track::Tracker;
 use std::io::{BufReader, BufWriter, Read, Write};
 use std::path::{Path, PathBuf};
@@ -66,7 +67,7 @@ fn open(path: &Path) -> Result<BufReader<std::fs::File>, CliError> {
         })
 }
 
-fn format_err(path: &Path) -> impl Fn(contact_sim::format::FormatError) -> CliError + '_ {
+fn format_err(path: &Path) -> impl Fn(contact_formats::sample_csv::FormatError) -> CliError + '_ {
     move |source| CliError::Format {
         context: path.display().to_string(),
         source,
@@ -78,7 +79,7 @@ fn format_err(path: &Path) -> impl Fn(contact_sim::format::FormatError) -> CliEr
 fn learn_runs(task: &Task, files: &[PathBuf]) -> Result<Vec<Run>, CliError> {
     let mut runs = Vec::new();
     for f in files {
-        let steps = SampleReader::new(open(f)?, task)
+        let steps = sample_reader(open(f)?, task)
             .map_err(format_err(f))?
             .map(|r| r.map(|r| (r.episode, r.state, r.command)))
             .collect::<Result<Vec<_>, _>>()
@@ -246,7 +247,7 @@ pub struct Summary {
 /// `output`. An error that is not about one line (unreadable input) is
 /// returned, after the rows of the lines before it.
 ///
-/// Rows are built as bytes (numbers through `contact_sim::format::numbers`:
+/// Rows are built as bytes (numbers through `contact_formats::numbers`:
 /// the same text as `{}`) and written 8 KiB at a time (as often as
 /// the standard output's buffer wrote them before, for a reader that
 /// follows the stream).
@@ -258,7 +259,7 @@ pub fn track_stream<R: Read, W: Write>(
     strict: bool,
     input_name: &str,
 ) -> Result<Summary, CliError> {
-    let records = SampleReader::new(input, task).map_err(|source| CliError::Format {
+    let records = sample_reader(input, task).map_err(|source| CliError::Format {
         context: input_name.to_string(),
         source,
     })?;

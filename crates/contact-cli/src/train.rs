@@ -2,9 +2,9 @@
 //! write its model file.
 
 use crate::common::{self, CliError, load_task};
+use contact_formats::files;
 use contact_model::{LabelledSample, Task};
 use contact_nn::{Confusion, Preset, TrainOptions, model_file, train_net_with};
-use contact_sim::files;
 use contact_sim::format::{read_labelled, read_labelled_skipping};
 use std::io::{BufReader, Write};
 use std::path::{Path, PathBuf};

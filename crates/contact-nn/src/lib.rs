@@ -17,7 +17,7 @@
 //!   expected-cost term), MATLAB's `traingdx` ([`train::gdx`]), mini-batch
 //!   Adam with early stopping ([`train::adam`]), per-epoch history.
 //! * [`model_file`]: the self-describing model file, a format of the
-//!   workspace's binary container (`contact-codec`, the one place that
+//!   workspace's binary container (`contact_formats::container`, the one place that
 //!   encodes bytes).
 //! * [`estimator`]: the thin contact layer: samples to inputs, outputs to
 //!   states, the two presets, the contiguity cost matrix, [`NetEstimator`]

@@ -30,8 +30,8 @@
 use crate::estimator::{N_INPUTS, NetModel, StateLabel};
 use crate::mlp::{Mlp, OutputKind, Shape};
 use crate::scaling::Scaling;
-pub use contact_codec::CodecError;
-use contact_codec::{Format, Integrity};
+pub use contact_formats::container::CodecError;
+use contact_formats::container::{Format, Integrity};
 use contact_model::Task;
 use contact_model::sample::FIELDS;
 use serde::{Deserialize, Serialize};
@@ -216,7 +216,7 @@ fn validate(p: PayloadV1) -> Result<NetModel, ModelFileError> {
 mod tests {
     use super::*;
     use crate::init::{InitConfig, init_net};
-    use contact_codec::{CHECKSUM_LEN as CHECKSUM, HEADER_LEN as HEADER};
+    use contact_formats::container::{CHECKSUM_LEN as CHECKSUM, HEADER_LEN as HEADER};
     use rand::SeedableRng;
     use rand_chacha::ChaCha8Rng;
     use sha2::{Digest, Sha256};

@@ -1,4 +1,7 @@
-//! Trajectory files: one CSV row per recorded millisecond of every motion.
+//! Trajectory files of planar motions: the format of
+//! [`contact_formats::trajectory_csv`] with the planar sample and command
+//! and the engine's step ([`StepColumns`]), one CSV row per recorded
+//! millisecond of every motion.
 //!
 //! # Columns
 //! `episode,t` (s since the motion's start), then the sample columns
@@ -10,17 +13,18 @@
 //! `unmapped`: [`crate::Mark`]) and the truth: `true_x,true_y,true_phi`
 //! (the actual pose), `true_fx,true_fy,true_tau` (the engine's contact
 //! wrench in the actual gripper frame), `friction`, `contacts` (names
-//! joined by `+`) and `penetration` (mm).
+//! joined by `+`) and `penetration` (mm): the 26 columns of [`HEADER`].
 //!
 //! So every sample-file reader reads a trajectory file (it needs the six
 //! sensed columns and ignores the others); readers that need labels skip
 //! the rows with an empty state, or keep them as unlabelled samples.
 
-use crate::episode::Episode;
+use crate::episode::{Episode, Step};
 use crate::motions::Motions;
-use contact_model::Task;
-use contact_sim::format::FormatError;
-use std::fmt::Write as _;
+use contact_formats::sample_csv::FormatError;
+use contact_formats::trajectory_csv::{TrajectoryStep, TrajectoryWriter};
+use contact_formats::{Columns, Field};
+use contact_model::{SensedSample, Task};
 use std::io::Write;
 
 /// The header of a trajectory file.
@@ -53,6 +57,57 @@ pub const HEADER: [&str; 26] = [
     "penetration",
 ];
 
+/// What a planar trajectory row holds after the sample and the command:
+/// the strategy's name, the step's mark and the engine's truth (the actual
+/// pose and contact wrench, the motion's friction coefficient, the contacts
+/// by name, the penetration).
+pub struct StepColumns<'a> {
+    /// The task the motion is of (for the contacts' names).
+    pub task: &'a Task,
+    /// The name the `strategy` column gives.
+    pub strategy: &'a str,
+    /// The motion.
+    pub episode: &'a Episode,
+    /// The step.
+    pub step: &'a Step,
+}
+
+impl Columns for StepColumns<'_> {
+    const NAMES: &'static [&'static str] = &[
+        "strategy",
+        "mark",
+        "true_x",
+        "true_y",
+        "true_phi",
+        "true_fx",
+        "true_fy",
+        "true_tau",
+        "friction",
+        "contacts",
+        "penetration",
+    ];
+
+    fn fields(&self, field: &mut dyn FnMut(Field<'_>)) {
+        let s = self.step;
+        field(Field::Text(self.strategy));
+        field(Field::Text(s.mark.name()));
+        let p = &s.pose;
+        for v in [
+            p.translation.vector.x,
+            p.translation.vector.y,
+            p.rotation.angle(),
+            s.wrench[0],
+            s.wrench[1],
+            s.wrench[2],
+            self.episode.deviations.friction,
+        ] {
+            field(Field::Number(v));
+        }
+        field(Field::Text(&self.task.contacts().set_name(&s.contacts)));
+        field(Field::Number(s.penetration));
+    }
+}
+
 /// Write `episodes` of `task` (numbered from 0, in order) as CSV to `out`;
 /// the `strategy` column names each one's strategy in `motions`.
 pub fn write_trajectories<W: Write>(
@@ -78,51 +133,35 @@ pub fn write_named<'a, W: Write>(
     task: &Task,
     runs: impl IntoIterator<Item = (&'a str, &'a Episode)>,
 ) -> Result<W, FormatError> {
-    let mut out = out;
-    let mut line = String::with_capacity(256);
-    line.push_str(&HEADER.join(","));
-    line.push('\n');
-    out.write_all(line.as_bytes())?;
-    for (k, (strategy, e)) in runs.into_iter().enumerate() {
-        for s in &e.steps {
-            line.clear();
-            // `{}` on f64 is the shortest text that parses back to the same value
-            let _ = write!(line, "{k},{}", s.t);
-            match s.state {
-                Some(i) => {
-                    let _ = write!(line, ",{}", task.states().get(i).number);
-                }
-                None => line.push(','),
-            }
-            for v in s.sensed.to_array() {
-                let _ = write!(line, ",{v}");
-            }
-            let c = &s.command;
-            for v in [c.vx, c.vy, c.w, c.fx, c.fy, c.tau] {
-                let _ = write!(line, ",{v}");
-            }
-            let _ = write!(line, ",{strategy},{}", s.mark.name());
-            let p = &s.pose;
-            for v in [
-                p.translation.vector.x,
-                p.translation.vector.y,
-                p.rotation.angle(),
-                s.wrench[0],
-                s.wrench[1],
-                s.wrench[2],
-                e.deviations.friction,
-            ] {
-                let _ = write!(line, ",{v}");
-            }
-            let _ = write!(
-                line,
-                ",{},{}",
-                task.contacts().set_name(&s.contacts),
-                s.penetration
-            );
-            line.push('\n');
-            out.write_all(line.as_bytes())?;
+    let mut w = TrajectoryWriter::<W, SensedSample, StepColumns<'_>>::new(out, task.states())?;
+    for (k, (strategy, episode)) in runs.into_iter().enumerate() {
+        for step in &episode.steps {
+            let columns = StepColumns {
+                task,
+                strategy,
+                episode,
+                step,
+            };
+            let row = TrajectoryStep {
+                t: step.t,
+                state: step.state,
+                sensed: &step.sensed,
+                command: &step.command,
+                columns: &columns,
+            };
+            w.write(k, &row)?;
         }
     }
-    Ok(out)
+    Ok(w.finish())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_header_is_the_26_columns_of_the_planar_trajectory_file() {
+        let header = contact_formats::trajectory_csv::header::<SensedSample, StepColumns<'_>>();
+        assert_eq!(header, HEADER);
+    }
 }

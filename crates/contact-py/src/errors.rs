@@ -6,7 +6,7 @@
 //! Reading goes through Python's `pathlib`, whose `OSError`s pass through
 //! unchanged.
 
-use contact_sim::files::FileError;
+use contact_formats::files::FileError;
 use pyo3::PyErr;
 use pyo3::exceptions::{PyFileExistsError, PyOSError, PyValueError};
 use std::fmt::Display;
@@ -16,14 +16,14 @@ pub fn value_error(e: impl Display) -> PyErr {
     PyValueError::new_err(e.to_string())
 }
 
-/// A failed write of `contact_sim::files` as an `OSError`.
+/// A failed write of `contact_formats::files` as an `OSError`: the
+/// writer's message, and for an existing file the argument that replaces
+/// it.
 pub fn file_error(e: FileError) -> PyErr {
     match e {
-        // the library's message speaks of the command line's --force
-        FileError::Exists { path } => PyFileExistsError::new_err(format!(
-            "{} already exists; pass overwrite=True to replace it",
-            path.display()
-        )),
+        FileError::Exists { .. } => {
+            PyFileExistsError::new_err(format!("{e}; pass overwrite=True to replace it"))
+        }
         other => PyOSError::new_err(other.to_string()),
     }
 }

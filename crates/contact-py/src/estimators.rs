@@ -576,7 +576,7 @@ estimator_methods!(PyNet, core, false, {
     #[pyo3(signature = (path, *, overwrite = false))]
     fn save(&self, path: PathBuf, overwrite: bool) -> PyResult<()> {
         let bytes = model_file::to_bytes(self.net.model()).map_err(value_error)?;
-        contact_sim::files::write_atomic(&path, overwrite, &bytes).map_err(file_error)
+        contact_formats::files::write_atomic(&path, overwrite, &bytes).map_err(file_error)
     }
 
     /// The net's outputs per state for each row: ``(n, n_states)``

@@ -8,7 +8,7 @@ use crate::task::PyTask;
 use contact_domains::AnalyticEstimator;
 use contact_eval::filter::{Filter, FilterError, FilterSpec, Run, build_filter, runs_of};
 use contact_model::{Command, SensedSample, Task};
-use contact_sim::format::{SampleReader, read_labelled_skipping};
+use contact_sim::format::{read_labelled_skipping, sample_reader};
 use contact_track::Tracker;
 use numpy::ndarray::Array2;
 use numpy::{PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
@@ -21,8 +21,8 @@ fn learn_runs(py: Python<'_>, task: &Task, paths: &[Bound<'_, PyAny>]) -> PyResu
     let mut runs = Vec::new();
     for p in paths {
         let (name, bytes) = input::read_path(py, p)?;
-        let err = |e: contact_sim::format::FormatError| value_error(format!("{name}: {e}"));
-        let steps = SampleReader::new(&bytes[..], task)
+        let err = |e: contact_formats::sample_csv::FormatError| value_error(format!("{name}: {e}"));
+        let steps = sample_reader(&bytes[..], task)
             .map_err(err)?
             .map(|r| r.map(|r| (r.episode, r.state, r.command)))
             .collect::<Result<Vec<_>, _>>()

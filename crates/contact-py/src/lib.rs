@@ -30,7 +30,7 @@
 //! arrays and errors and calls the libraries, which do the science. Its
 //! Rust code opens no file: it reads through Python's own `pathlib` (so a
 //! missing file is Python's `FileNotFoundError`) and writes through
-//! `contact_sim::files`, the workspace's atomic writer.
+//! `contact_formats::files`, the workspace's atomic writer.
 //!
 //! # Units
 //! Sensed samples are rows `x, y` (mm), `phi` (rad), `fx, fy` (N), `tau`

@@ -12,7 +12,7 @@
 //!   is pure ([`Outputs::build`] returns the files' bytes); the files are
 //!   written by [`Outputs::write_dir`], which takes the output directory
 //!   (made by its caller) and the caller's writer for each file (e.g.
-//!   `contact_sim::files::write_atomic`).
+//!   `contact_formats::files::write_atomic`).
 //!
 //! Architecture invariant: this crate draws and writes text, and opens no
 //! file; the science it shows is `contact-eval`'s, which never draws.

@@ -1,5 +1,5 @@
-//! Rows per second of the sample reader alone, on one core:
-//! `cargo bench -p contact-sim --bench read`.
+//! Rows per second of the sample reader (`contact_formats::sample_csv`)
+//! alone, on planar samples, on one core: `cargo bench -p contact-sim --bench read`.
 //!
 //! Two in-memory files of block-corner's simulated samples: a sample file
 //! (`state,x,y,phi,fx,fy,tau`, as `contact simulate` writes it) and the
@@ -8,9 +8,10 @@
 //! eleven truth columns that the reader counts but does not parse).
 //! Criterion reports elements (rows) per second.
 
+use contact_formats::numbers;
 use contact_model::Task;
 use contact_sim::Simulator;
-use contact_sim::format::{SampleReader, numbers, write_samples};
+use contact_sim::format::{sample_reader, write_samples};
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use std::hint::black_box;
 
@@ -19,7 +20,7 @@ const TASK: &str = include_str!("../../../data/tasks/block-corner.toml");
 /// Every record of `bytes`, checked, summed so nothing is optimized away.
 fn read_all(bytes: &[u8], task: &Task) -> f64 {
     let mut sum = 0.0;
-    for r in SampleReader::new(bytes, task).expect("header") {
+    for r in sample_reader(bytes, task).expect("header") {
         sum += r.expect("a good line").sensed.x;
     }
     sum

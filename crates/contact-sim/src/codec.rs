@@ -1,158 +1,72 @@
-//! Sample files: the [`SAMPLES`] format of the workspace's binary
-//! container ([`contact_codec`], which owns the header, the byte limits and
-//! the one place that encodes bincode).
-//!
-//! # Layout (version 1)
-//!
-//! | bytes | content                                             |
-//! |-------|-----------------------------------------------------|
-//! | 8     | magic number `CNTCTSMP`                              |
-//! | 4     | format version, `u32` little endian                 |
-//! | 8     | payload length in bytes, `u64` little endian         |
-//! | n     | payload: task name, task fingerprint, the samples, in bincode's standard encoding |
-//!
-//! No checksum follows ([`Integrity::None`]): a damaged file is caught by
-//! the container's checks, the decoding and the checks against the task.
-//! Decoding checks the magic number (a foreign file), the version (exactly
-//! version 1), the declared length against the bytes there (a truncated
-//! file) and against [`SAMPLES_LIMIT`]; bincode then runs with a limit that
-//! follows the payload's size, which caps every length it reads before it
-//! allocates.
-//!
-//! Sample files ([`encode_samples`], [`decode_samples`]) also carry the
-//! task's fingerprint, so samples are never read against another task.
+//! Binary sample files of a task's simulated samples: the format of
+//! [`contact_formats::sample_binary`] (magic `CNTCTSMP`, version 1, the
+//! task's name and fingerprint, the samples with their truth, in the
+//! workspace's binary container) with the planar checks of every sample
+//! against the task: its state, vertex, edge and contact indices.
 
 use crate::sample::Sample;
-pub use contact_codec::CodecError;
-use contact_codec::{Format, Integrity};
+use contact_formats::sample_binary::{self, TaskId};
+pub use contact_formats::sample_binary::{CodecError, SAMPLES, SAMPLES_LIMIT, SampleFileError};
 use contact_model::Task;
-use serde::Serialize;
 
-/// Largest sample payload accepted, bytes (about 30 million samples).
-#[cfg(target_pointer_width = "64")]
-pub const SAMPLES_LIMIT: usize = 16 << 30;
-/// Largest sample payload accepted, bytes.
-#[cfg(not(target_pointer_width = "64"))]
-pub const SAMPLES_LIMIT: usize = 1 << 30;
-
-/// The sample file format: magic `CNTCTSMP`, version 1, no checksum.
-pub const SAMPLES: Format = Format {
-    kind: "sample file",
-    magic: *b"CNTCTSMP",
-    version: 1,
-    max_payload: SAMPLES_LIMIT,
-    integrity: Integrity::None,
-};
-
-/// A sample file that cannot be written or read.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum SampleFileError {
-    /// The container is damaged, foreign, of another version or too large.
-    #[error(transparent)]
-    Container(#[from] CodecError),
-    /// A sample file of another task.
-    #[error(
-        "the samples were drawn for task {file_task:?} (fingerprint {file_fingerprint}), not for {task:?} (fingerprint {fingerprint})"
-    )]
-    OtherTask {
-        /// Task name in the file.
-        file_task: String,
-        /// Fingerprint in the file.
-        file_fingerprint: String,
-        /// The task given.
-        task: String,
-        /// Its fingerprint.
-        fingerprint: String,
-    },
-    /// A sample that does not fit its task.
-    #[error("sample {index}: {message}")]
-    Invalid {
-        /// 0-based sample index.
-        index: usize,
-        /// What does not fit.
-        message: String,
-    },
-}
-
-#[derive(Serialize, serde::Deserialize)]
-struct SamplesPayload {
-    task: String,
-    fingerprint: String,
-    samples: Vec<Sample>,
-}
-
-#[derive(Serialize)]
-struct SamplesPayloadRef<'a> {
-    task: &'a str,
-    fingerprint: &'a str,
-    samples: &'a [Sample],
+fn task_id(task: &Task) -> TaskId<'_> {
+    TaskId {
+        name: task.name(),
+        fingerprint: task.fingerprint(),
+    }
 }
 
 /// A sample file: `samples` of `task`, with its name and fingerprint.
 pub fn encode_samples(task: &Task, samples: &[Sample]) -> Result<Vec<u8>, SampleFileError> {
-    let payload = SamplesPayloadRef {
-        task: task.name(),
-        fingerprint: task.fingerprint(),
-        samples,
-    };
-    Ok(SAMPLES.encode(&payload)?)
+    sample_binary::encode_samples(task_id(task), samples)
 }
 
 /// Read a sample file of `task`: the fingerprint must be `task`'s, and
 /// every sample must fit the task (state, vertex and edge indices).
 pub fn decode_samples(bytes: &[u8], task: &Task) -> Result<Vec<Sample>, SampleFileError> {
-    let p: SamplesPayload = SAMPLES.decode(bytes)?;
-    if p.fingerprint != task.fingerprint() {
-        return Err(SampleFileError::OtherTask {
-            file_task: p.task,
-            file_fingerprint: p.fingerprint,
-            task: task.name().to_string(),
-            fingerprint: task.fingerprint().to_string(),
-        });
-    }
+    sample_binary::decode_samples(bytes, task_id(task), |s| fits(s, task))
+}
+
+/// Why `s` does not fit `task`, if it does not.
+fn fits(s: &Sample, task: &Task) -> Result<(), String> {
     let n_states = task.states().len();
-    let n_vertices = task.n_vertices();
-    for (index, s) in p.samples.iter().enumerate() {
-        let bad = |message: String| SampleFileError::Invalid { index, message };
-        if s.state.0 >= n_states {
-            return Err(bad(format!(
-                "state index {} (the task has {n_states} states)",
-                s.state.0
-            )));
-        }
-        if s.truth.deviations.vertex.len() != n_vertices {
-            return Err(bad(format!(
-                "{} vertex deviations (the block has {n_vertices} vertices)",
-                s.truth.deviations.vertex.len()
-            )));
-        }
-        let n_edges = task.environment().edges().len();
-        if s.truth.deviations.edge_turn.len() != n_edges
-            || s.truth.deviations.edge_offset.len() != n_edges
-        {
-            return Err(bad(format!(
-                "edge deviations for {} and {} edges (the environment has {n_edges})",
-                s.truth.deviations.edge_turn.len(),
-                s.truth.deviations.edge_offset.len()
-            )));
-        }
-        let n_contacts = task.contacts().len();
-        let contacts_fit = s.truth.contacts.iter().all(|c| c.contact.0 < n_contacts)
-            && s.truth.realization.iter().all(|c| c.0 < n_contacts);
-        if !contacts_fit {
-            return Err(bad(
-                "a contact id the task's contact table does not have".to_string()
-            ));
-        }
+    if s.state.0 >= n_states {
+        return Err(format!(
+            "state index {} (the task has {n_states} states)",
+            s.state.0
+        ));
     }
-    Ok(p.samples)
+    let n_vertices = task.n_vertices();
+    if s.truth.deviations.vertex.len() != n_vertices {
+        return Err(format!(
+            "{} vertex deviations (the block has {n_vertices} vertices)",
+            s.truth.deviations.vertex.len()
+        ));
+    }
+    let n_edges = task.environment().edges().len();
+    if s.truth.deviations.edge_turn.len() != n_edges
+        || s.truth.deviations.edge_offset.len() != n_edges
+    {
+        return Err(format!(
+            "edge deviations for {} and {} edges (the environment has {n_edges})",
+            s.truth.deviations.edge_turn.len(),
+            s.truth.deviations.edge_offset.len()
+        ));
+    }
+    let n_contacts = task.contacts().len();
+    let contacts_fit = s.truth.contacts.iter().all(|c| c.contact.0 < n_contacts)
+        && s.truth.realization.iter().all(|c| c.0 < n_contacts);
+    if !contacts_fit {
+        return Err("a contact id the task's contact table does not have".to_string());
+    }
+    Ok(())
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::Simulator;
-    use contact_codec::HEADER_LEN;
+    use contact_formats::container::HEADER_LEN;
 
     fn task() -> Task {
         let text = include_str!("../../../data/tasks/block-corner.toml");
@@ -247,11 +161,7 @@ mod tests {
         assert_eq!(bytes[8..12], 1u32.to_le_bytes());
         let declared = u64::from_le_bytes(bytes[12..20].try_into().expect("8 bytes"));
         assert_eq!(declared as usize, bytes.len() - HEADER_LEN, "no trailer");
-        let payload = SamplesPayloadRef {
-            task: t.name(),
-            fingerprint: t.fingerprint(),
-            samples: &s,
-        };
+        let payload = (t.name(), t.fingerprint(), &s);
         let body =
             bincode::serde::encode_to_vec(&payload, bincode::config::standard()).expect("encodes");
         assert_eq!(bytes[HEADER_LEN..], body[..]);

@@ -38,7 +38,6 @@
 
 pub mod codec;
 mod draw;
-pub mod files;
 pub mod format;
 mod sample;
 

@@ -21,7 +21,7 @@ mod rows;
 
 pub use rows::{Doc, extract, table};
 
-use contact_sim::files;
+use contact_formats::files;
 use serde_json::Value;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};

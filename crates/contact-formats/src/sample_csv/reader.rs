@@ -3,11 +3,9 @@
 //! `cmd_`, and `state` and `episode`.
 
 use super::FormatError;
-use super::numbers::parse_f64;
 use super::records::Records;
-use contact_model::{
-    Labelled, Record as Columns, Sensed, SensedSample, StateGraph, StateIndex, Task,
-};
+use crate::numbers::parse_f64;
+use contact_core::{Labelled, Record, Sensed, StateGraph, StateIndex};
 use std::io::Read;
 
 /// The widest sample or command the reader takes, in columns.
@@ -16,9 +14,10 @@ pub const MAX_COLUMNS: usize = 32;
 /// The command of a sample kind.
 type CommandOf<S> = <S as Sensed>::Command;
 
-/// One data line of a sample file.
+/// One data line of a sample file: its number, what it holds of the
+/// sample, its state, its motion and its command.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Record<S: Sensed = SensedSample> {
+pub struct SampleLine<S: Sensed> {
     /// 1-based data line (the header is not counted).
     pub line: usize,
     /// The state, when the file has a `state` column with a value.
@@ -43,7 +42,7 @@ pub fn command_columns<S: Sensed>() -> Vec<String> {
         .collect()
 }
 
-impl<S: Sensed> Record<S> {
+impl<S: Sensed> SampleLine<S> {
     /// The labelled sample, when the record has a state.
     pub fn labelled(&self) -> Option<Labelled<S>> {
         self.state.map(|state| Labelled {
@@ -56,7 +55,7 @@ impl<S: Sensed> Record<S> {
 /// Reads a sample file line by line: an iterator of one result per data
 /// line. After an error about one line ([`FormatError::is_line_error`]) the
 /// next call reads the next line; after an I/O error it ends.
-pub struct SampleReader<'t, R: Read, S: Sensed = SensedSample> {
+pub struct SampleReader<'t, R: Read, S: Sensed> {
     input: Records<R>,
     states: &'t dyn StateGraph,
     /// Column index of each sensed field, in the sample's column order.
@@ -69,13 +68,6 @@ pub struct SampleReader<'t, R: Read, S: Sensed = SensedSample> {
     line: usize,
     done: bool,
     sample: std::marker::PhantomData<S>,
-}
-
-impl<'t, R: Read> SampleReader<'t, R> {
-    /// Read and check the header of `input`, a sample file of `task`.
-    pub fn new(input: R, task: &'t Task) -> Result<Self, FormatError> {
-        Self::with_states(input, task.states())
-    }
 }
 
 impl<'t, R: Read, S: Sensed> SampleReader<'t, R, S> {
@@ -213,7 +205,7 @@ impl<'t, R: Read, S: Sensed> SampleReader<'t, R, S> {
         }
     }
 
-    fn parse(&self) -> Result<Record<S>, FormatError> {
+    fn parse(&self) -> Result<SampleLine<S>, FormatError> {
         let line = self.line;
         let r = &self.input;
         if r.len() != self.width {
@@ -273,7 +265,7 @@ impl<'t, R: Read, S: Sensed> SampleReader<'t, R, S> {
                 Some(CommandOf::<S>::from_values(&c[..at.len()]))
             }
         };
-        Ok(Record {
+        Ok(SampleLine {
             line,
             state,
             sensed: S::from_values(&values[..self.columns.len()]),
@@ -284,7 +276,7 @@ impl<'t, R: Read, S: Sensed> SampleReader<'t, R, S> {
 }
 
 impl<R: Read, S: Sensed> Iterator for SampleReader<'_, R, S> {
-    type Item = Result<Record<S>, FormatError>;
+    type Item = Result<SampleLine<S>, FormatError>;
 
     fn next(&mut self) -> Option<Self::Item> {
         if self.done {

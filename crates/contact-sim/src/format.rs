@@ -1,13 +1,12 @@
-//! Sample files as CSV: writing simulated samples, and reading sensed
-//! samples back for estimators and training.
+//! Sample files of planar samples as CSV: the format of
+//! [`contact_formats::sample_csv`] with the planar sample
+//! ([`SensedSample`]) and a simulated sample's truth ([`SampleTruth`]).
 //!
 //! # Columns
 //!
 //! `state,x,y,phi,fx,fy,tau`: the state *number* (as in the task file's
 //! labels), the sensed configuration `x, y` (mm) and `phi` (rad), and the
-//! sensed wrench `fx, fy` (N) and `tau` (N mm) in the gripper frame. Numbers
-//! are written in Rust's shortest round-trip form, so reading a file gives
-//! back exactly the values that were written.
+//! sensed wrench `fx, fy` (N) and `tau` (N mm) in the gripper frame.
 //!
 //! With truth ([`TRUTH_COLUMNS`]), each row goes on with the actual block
 //! pose `true_x, true_y` (mm), `true_phi` (rad), the noise-free wrench
@@ -15,92 +14,148 @@
 //! coefficient and the realized contacts as names joined by `+` (e.g.
 //! `A-floor+B-floor+A-wall`).
 //!
-//! # Reading
-//!
-//! The header must hold the six sensed columns, in any order; `state` is
-//! optional; any other column (such as the truth columns) is ignored. Every
-//! data line must have one field per header column, each sensed value a
-//! finite number and the state, when present and not empty, one of the
-//! task's state numbers. A line that breaks a rule is an error naming its
-//! 1-based data line (the header is not counted; blank lines are skipped)
-//! and the column; it is never skipped silently. [`SampleReader`] yields one
-//! result per line, so a caller can report a bad line and go on.
-//!
-//! # Speed
-//!
-//! Reading is a hand-written CSV layer (a line without a quote is split in
-//! place in the read buffer, a line with one goes to `csv-core`) and the
-//! number parser of [`numbers`]; the rules are exactly those of the `csv`
-//! crate's reader that it replaced, and of `str::parse` (the tests compare
-//! them).
+//! Reading follows the rules of [`contact_formats::sample_csv`]: the six
+//! sensed columns in any order, `state` optional, other columns (such as
+//! the truth) ignored, every bad line an error naming its line and column.
 
-mod error;
-pub mod numbers;
-mod reader;
-mod records;
-mod writer;
+use crate::sample::{Sample, Truth};
+use contact_formats::sample_csv::{self, FormatError, SampleLine, SampleReader};
+use contact_formats::{Columns, Field};
+use contact_model::{LabelledSample, SensedSample, Task};
+use std::io::{Read, Write};
 
-pub use error::FormatError;
-pub use reader::{MAX_COLUMNS, Record, SampleReader, command_columns};
-pub use writer::{SampleWriter, write_samples};
-
-use contact_model::{LabelledSample, Task};
-use std::io::Read;
-
-/// The header of a sample file without truth.
-pub const HEADER: [&str; 7] = ["state", "x", "y", "phi", "fx", "fy", "tau"];
-
-/// The columns that `truth = true` appends to [`HEADER`].
+/// The columns that the truth appends to a sample file's.
 pub const TRUTH_COLUMNS: [&str; 8] = [
     "true_x", "true_y", "true_phi", "true_fx", "true_fy", "true_tau", "friction", "contacts",
 ];
 
-/// Read every record of a sample file; the first bad line is an error.
-pub fn read_samples<R: Read>(input: R, task: &Task) -> Result<Vec<Record>, FormatError> {
-    SampleReader::new(input, task)?.collect()
+/// A simulated sample's truth as the columns of a sample file
+/// ([`TRUTH_COLUMNS`]): the actual pose and noise-free wrench, the friction
+/// coefficient and the names of the realized contacts.
+pub struct SampleTruth {
+    /// `true_x, true_y` (mm), `true_phi` (rad), `true_fx, true_fy` (N),
+    /// `true_tau` (N mm), `friction`.
+    numbers: [f64; 7],
+    /// The realized contacts' names joined by `+`.
+    contacts: String,
 }
 
-/// Read a labelled sample file (for training): as [`read_samples`], and
-/// every line must carry a state.
-pub fn read_labelled<R: Read>(input: R, task: &Task) -> Result<Vec<LabelledSample>, FormatError> {
-    let reader = SampleReader::new(input, task)?;
-    if !reader.has_state_column() {
-        return Err(FormatError::Header {
-            message: "the column `state` is missing; labelled samples need it".to_string(),
-        });
+impl SampleTruth {
+    /// The truth columns of `truth`, a sample of `task` (whose contact
+    /// table names the contacts).
+    pub fn of(task: &Task, truth: &Truth) -> Self {
+        let p = &truth.pose;
+        SampleTruth {
+            numbers: [
+                p.translation.vector.x,
+                p.translation.vector.y,
+                p.rotation.angle(),
+                truth.wrench[0],
+                truth.wrench[1],
+                truth.wrench[2],
+                truth.deviations.friction,
+            ],
+            contacts: task.contacts().set_name(&truth.realization),
+        }
     }
-    reader
-        .map(|r| {
-            let r = r?;
-            r.labelled()
-                .ok_or(FormatError::MissingState { line: r.line })
-        })
-        .collect()
 }
 
-/// Read the labelled lines of a sample file and skip those without a
-/// state (a trajectory file's steps in free space or with unmapped
-/// contacts); returns the samples and how many lines were skipped. Every
-/// other rule of [`read_labelled`] holds.
+impl Columns for SampleTruth {
+    const NAMES: &'static [&'static str] = &TRUTH_COLUMNS;
+
+    fn fields(&self, field: &mut dyn FnMut(Field<'_>)) {
+        for v in self.numbers {
+            field(Field::Number(v));
+        }
+        field(Field::Text(&self.contacts));
+    }
+}
+
+/// Writes a task's simulated samples as CSV, one row per sample.
+pub struct SampleWriter<'t, W: Write> {
+    out: sample_csv::SampleWriter<'t, W, SensedSample, SampleTruth>,
+    task: &'t Task,
+    truth: bool,
+}
+
+impl<'t, W: Write> SampleWriter<'t, W> {
+    /// A writer of `task`'s samples to `out`; writes the header now. With
+    /// `truth`, rows carry the [`TRUTH_COLUMNS`].
+    pub fn new(out: W, task: &'t Task, truth: bool) -> Result<Self, FormatError> {
+        Ok(SampleWriter {
+            out: sample_csv::SampleWriter::new(out, task.states(), truth)?,
+            task,
+            truth,
+        })
+    }
+
+    /// Write one sample.
+    pub fn write(&mut self, s: &Sample) -> Result<(), FormatError> {
+        let truth = if self.truth {
+            SampleTruth::of(self.task, &s.truth)
+        } else {
+            // not written: no contact names to build
+            SampleTruth {
+                numbers: [0.0; 7],
+                contacts: String::new(),
+            }
+        };
+        self.out.write(s.state, &s.sensed, &truth)
+    }
+
+    /// Flush and hand back the output.
+    pub fn finish(self) -> Result<W, FormatError> {
+        self.out.finish()
+    }
+}
+
+/// Write `samples` of `task` as CSV to `out` (see the module docs).
+pub fn write_samples<W: Write>(
+    out: W,
+    task: &Task,
+    samples: &[Sample],
+    truth: bool,
+) -> Result<W, FormatError> {
+    let mut w = SampleWriter::new(out, task, truth)?;
+    for s in samples {
+        w.write(s)?;
+    }
+    w.finish()
+}
+
+/// A line-by-line reader of a sample file of `task`: reads and checks the
+/// header now.
+pub fn sample_reader<R: Read>(
+    input: R,
+    task: &Task,
+) -> Result<SampleReader<'_, R, SensedSample>, FormatError> {
+    SampleReader::with_states(input, task.states())
+}
+
+/// Read every line of a sample file of `task`; the first bad line is an
+/// error.
+pub fn read_samples<R: Read>(
+    input: R,
+    task: &Task,
+) -> Result<Vec<SampleLine<SensedSample>>, FormatError> {
+    sample_csv::read_samples(input, task.states())
+}
+
+/// Read a labelled sample file of `task` (for training): as
+/// [`read_samples`], and every line must carry a state.
+pub fn read_labelled<R: Read>(input: R, task: &Task) -> Result<Vec<LabelledSample>, FormatError> {
+    sample_csv::read_labelled(input, task.states())
+}
+
+/// Read the labelled lines of a sample file of `task` and skip those
+/// without a state (a trajectory file's steps in free space or with
+/// unmapped contacts); returns the samples and how many lines were
+/// skipped.
 pub fn read_labelled_skipping<R: Read>(
     input: R,
     task: &Task,
 ) -> Result<(Vec<LabelledSample>, usize), FormatError> {
-    let reader = SampleReader::new(input, task)?;
-    if !reader.has_state_column() {
-        return Err(FormatError::Header {
-            message: "the column `state` is missing; labelled samples need it".to_string(),
-        });
-    }
-    let mut out = Vec::new();
-    let mut skipped = 0;
-    for r in reader {
-        match r?.labelled() {
-            Some(s) => out.push(s),
-            None => skipped += 1,
-        }
-    }
-    Ok((out, skipped))
+    sample_csv::read_labelled_skipping(input, task.states())
 }
 
 #[cfg(test)]
@@ -109,7 +164,7 @@ mod tests {
     use crate::Simulator;
 
     fn task() -> Task {
-        let text = include_str!("../../../../data/tasks/block-corner.toml");
+        let text = include_str!("../../../data/tasks/block-corner.toml");
         Task::from_toml_str(text, "block-corner.toml").expect("default task")
     }
 
@@ -200,7 +255,7 @@ mod tests {
     fn the_streaming_reader_goes_on_after_a_bad_line() {
         let t = task();
         let text = "x,y,phi,fx,fy,tau\n1,2,3,4,5,6\n1,2,x,4,5,6\n\n1,2,3,4,5,7\n";
-        let all: Vec<_> = SampleReader::new(text.as_bytes(), &t)
+        let all: Vec<_> = sample_reader(text.as_bytes(), &t)
             .expect("header")
             .collect();
         assert_eq!(all.len(), 3);
@@ -220,7 +275,7 @@ mod tests {
         let mut bytes = b"x,y,phi,fx,fy,tau\n1,2,3,4,5,6\n1,2,".to_vec();
         bytes.extend_from_slice(&[0xff, b'3']);
         bytes.extend_from_slice(b",4,5,6\n");
-        let all: Vec<_> = SampleReader::new(&bytes[..], &t).expect("header").collect();
+        let all: Vec<_> = sample_reader(&bytes[..], &t).expect("header").collect();
         let e = all[1].as_ref().expect_err("not UTF-8");
         assert!(matches!(e, FormatError::Csv { line: 2, .. }), "{e}");
         assert!(e.to_string().contains("`phi` is not UTF-8"), "{e}");
@@ -243,7 +298,7 @@ mod tests {
             }
         }
         let t = task();
-        let all: Vec<_> = SampleReader::new(Failing(0), &t).expect("header").collect();
+        let all: Vec<_> = sample_reader(Failing(0), &t).expect("header").collect();
         assert_eq!(all.len(), 2, "{all:?}");
         assert!(all[0].is_ok());
         let e = all[1].as_ref().expect_err("the failure");
@@ -278,7 +333,7 @@ mod tests {
             let t = task();
             let mut text = b"state,x,y,phi,fx,fy,tau,episode\n".to_vec();
             text.extend_from_slice(&body);
-            let reader = SampleReader::new(&text[..], &t).expect("a good header");
+            let reader = sample_reader(&text[..], &t).expect("a good header");
             for (k, r) in reader.enumerate() {
                 let line = match r {
                     Ok(r) => r.line,

@@ -6,6 +6,10 @@
 //! `overwrite` the final step fails if the name exists (checked atomically
 //! where the file system allows hard links), so an existing file is left
 //! untouched whatever happens.
+//!
+//! The messages say what happened, never what to do about it: the remedy
+//! is each caller's to word (the command line's `--force`, the Python
+//! package's `overwrite=True`).
 
 use std::fs::{self, File, OpenOptions};
 use std::io::{self, BufWriter, Write};
@@ -16,7 +20,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 #[derive(Debug, thiserror::Error)]
 pub enum FileError {
     /// The file exists and overwriting was not asked for.
-    #[error("{path} already exists; pass --force to overwrite it")]
+    #[error("{path} already exists")]
     Exists {
         /// The target path.
         path: PathBuf,
@@ -162,7 +166,8 @@ mod tests {
         let e = write_atomic(&p, false, b"second").unwrap_err();
         assert!(matches!(e, FileError::Exists { .. }));
         let m = e.to_string();
-        assert!(m.contains("out.csv") && m.contains("--force"), "{m}");
+        assert!(m.ends_with("out.csv already exists"), "{m}");
+        assert!(!m.contains("--force"), "the remedy is the caller's: {m}");
         assert_eq!(fs::read(&p).expect("reads"), b"first");
         write_atomic(&p, true, b"second").expect("overwrites");
         assert_eq!(fs::read(&p).expect("reads"), b"second");

@@ -1,6 +1,6 @@
 //! The binary container of the workspace's files: the one place that
 //! encodes binary data (bincode 2 over serde), so the format can change
-//! here alone. Sample files (`contact_sim::codec`) and model files
+//! here alone. Sample files ([`crate::sample_binary`]) and model files
 //! (`contact_nn::model_file`) are two [`Format`]s of this container.
 //!
 //! # Layout
@@ -24,8 +24,7 @@
 //! a corrupt length never makes the decoder allocate more than a small
 //! multiple of the file. Every failure is a [`CodecError`], never a panic.
 //!
-//! **Architecture invariant:** no workspace crate below it; bytes in and
-//! bytes out, no file I/O.
+//! Bytes in and bytes out, no file I/O; it knows no sample, task or net.
 
 use serde::Serialize;
 use serde::de::DeserializeOwned;
