@@ -1,7 +1,8 @@
 //! The architecture of `docs/architecture.md`, checked (rust-analyzer's
 //! tidy tests): the dependency graph between the workspace crates is the
-//! document's table, no library crate opens a file, and `contact-nn`'s
-//! core knows nothing about contacts.
+//! document's table, no library crate opens a file, `contact-formats`
+//! names no planar type or column, and `contact-nn`'s core knows nothing
+//! about contacts.
 //!
 //! The document is the source of truth: change it and the code together.
 
@@ -17,11 +18,25 @@ const DOORS: &[&str] = &["contact-cli", "xtask"];
 
 /// Library source files that may open files, each with its reason.
 const FILE_IO_ALLOWED: &[(&str, &str)] = &[(
-    "crates/contact-sim/src/files.rs",
+    "crates/contact-formats/src/files.rs",
     "the sanctioned atomic writer (temporary file, fsync, rename, never \
-     replacing a file unasked); it writes only where contact-cli or xtask \
-     tells it to",
+     replacing a file unasked); it writes only where contact-cli, xtask or \
+     contact-py tells it to",
 )];
+
+/// What naming the planar task looks like: its crate, its sample type and
+/// the columns of its sample, command and truth as text.
+const PLANAR_NAMES: &[&str] = &[
+    "contact_model",
+    "SensedSample",
+    "LabelledSample",
+    "N_INPUTS",
+    "\"phi\"",
+    "\"tau\"",
+    "\"cmd_vx\"",
+    "\"true_x\"",
+    "nalgebra",
+];
 
 /// What opening, reading or writing a file looks like in code.
 const FILE_IO_PATTERNS: &[&str] = &[
@@ -133,7 +148,7 @@ fn no_library_crate_opens_a_file() {
     assert!(
         problems.is_empty(),
         "library crates open files (only contact-cli and xtask may, through \
-         contact_sim::files; see docs/architecture.md):\n  {}",
+         contact_formats::files; see docs/architecture.md):\n  {}",
         problems.join("\n  ")
     );
     for (f, why) in FILE_IO_ALLOWED {
@@ -142,6 +157,35 @@ fn no_library_crate_opens_a_file() {
             "{f} is allowed to open files ({why}) but no longer does: remove it from the list"
         );
     }
+}
+
+#[test]
+fn the_formats_name_no_planar_type_or_column() {
+    let formats = workspace()
+        .into_iter()
+        .find(|p| p.name == "contact-formats")
+        .expect("contact-formats is in the workspace");
+    let mut problems = Vec::new();
+    let mut files = rust_files(&formats.dir.join("src"));
+    files.extend(rust_files(&formats.dir.join("tests")));
+    assert!(
+        files.len() >= 8,
+        "only {} files found: is the path right?",
+        files.len()
+    );
+    for file in &files {
+        // the whole text, literals and comments too: a column name is a
+        // string, and a doc that names a planar type is a planar doc
+        for (line, pat) in find(&read(file), PLANAR_NAMES) {
+            problems.push(format!("{}:{line}: `{pat}`", rel(file)));
+        }
+    }
+    assert!(
+        problems.is_empty(),
+        "contact-formats names the planar task (its instantiations belong to \
+         contact-sim and contact-physics; see docs/architecture.md):\n  {}",
+        problems.join("\n  ")
+    );
 }
 
 #[test]

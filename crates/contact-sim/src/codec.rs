@@ -163,7 +163,7 @@ mod tests {
         assert_eq!(declared as usize, bytes.len() - HEADER_LEN, "no trailer");
         let payload = (t.name(), t.fingerprint(), &s);
         let body =
-            bincode::serde::encode_to_vec(&payload, bincode::config::standard()).expect("encodes");
+            bincode::serde::encode_to_vec(payload, bincode::config::standard()).expect("encodes");
         assert_eq!(bytes[HEADER_LEN..], body[..]);
     }
 
