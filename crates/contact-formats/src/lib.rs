@@ -39,7 +39,7 @@
 //! use contact_formats::sample_csv::{SampleWriter, read_samples};
 //!
 //! let mut w = SampleWriter::<_, Gap>::new(Vec::new(), &Chain, false).unwrap();
-//! w.write(StateIndex(1), &Gap { gap: -0.25, force: 3.0 }, &()).unwrap();
+//! w.write(StateIndex(1), &Gap { gap: -0.25, force: 3.0 }, None).unwrap();
 //! let bytes = w.finish().unwrap();
 //! assert_eq!(bytes, b"state,gap,force\n20,-0.25,3\n");
 //! let back = read_samples::<Gap, _>(&bytes[..], &Chain).unwrap();

@@ -65,7 +65,7 @@ fn a_sample_file_of_two_columns_is_written_and_read_back_exactly() {
     for truth in [false, true] {
         let mut w = SampleWriter::<_, Gap, Surface>::new(Vec::new(), &Chain, truth).unwrap();
         for (state, sensed, t) in &samples() {
-            w.write(*state, sensed, t).unwrap();
+            w.write(*state, sensed, Some(t)).unwrap();
         }
         let bytes = w.finish().unwrap();
         let text = String::from_utf8(bytes.clone()).unwrap();
@@ -93,6 +93,23 @@ fn a_sample_file_of_two_columns_is_written_and_read_back_exactly() {
             }
         );
     }
+}
+
+#[test]
+fn a_writer_with_truth_leaves_the_truth_fields_empty_without_one() {
+    let mut w = SampleWriter::<_, Gap, Surface>::new(Vec::new(), &Chain, true).unwrap();
+    w.write(
+        StateIndex(1),
+        &Gap {
+            gap: 1.0,
+            force: 2.0,
+        },
+        None,
+    )
+    .unwrap();
+    let bytes = w.finish().unwrap();
+    assert_eq!(bytes, b"state,gap,force,true_gap,surface\n20,1,2,,\n");
+    assert_eq!(read_samples::<Gap, _>(&bytes[..], &Chain).unwrap().len(), 1);
 }
 
 /// A toy trajectory step's own columns: its mark.

@@ -91,16 +91,8 @@ impl<'t, W: Write> SampleWriter<'t, W> {
 
     /// Write one sample.
     pub fn write(&mut self, s: &Sample) -> Result<(), FormatError> {
-        let truth = if self.truth {
-            SampleTruth::of(self.task, &s.truth)
-        } else {
-            // not written: no contact names to build
-            SampleTruth {
-                numbers: [0.0; 7],
-                contacts: String::new(),
-            }
-        };
-        self.out.write(s.state, &s.sensed, &truth)
+        let truth = self.truth.then(|| SampleTruth::of(self.task, &s.truth));
+        self.out.write(s.state, &s.sensed, truth.as_ref())
     }
 
     /// Flush and hand back the output.

@@ -56,8 +56,14 @@ impl<'g, W: Write, S: Sensed, T: Columns> SampleWriter<'g, W, S, T> {
     }
 
     /// Write one sample: its state, what the sensors saw and, if the
-    /// writer was made with truth, `truth` (ignored otherwise).
-    pub fn write(&mut self, state: StateIndex, sensed: &S, truth: &T) -> Result<(), FormatError> {
+    /// writer was made with truth, `truth` (ignored otherwise; without it
+    /// a writer with truth leaves the truth fields empty).
+    pub fn write(
+        &mut self,
+        state: StateIndex,
+        sensed: &S,
+        truth: Option<&T>,
+    ) -> Result<(), FormatError> {
         let number = self.states.number(state);
         self.buf.clear();
         let _ = write!(self.buf, "{number}");
@@ -67,7 +73,9 @@ impl<'g, W: Write, S: Sensed, T: Columns> SampleWriter<'g, W, S, T> {
         for i in 0..S::width() {
             self.number(sensed.value(i))?;
         }
-        if self.truth {
+        if self.truth
+            && let Some(truth) = truth
+        {
             let mut result = Ok(());
             let mut count = 0;
             truth.fields(&mut |f| {
@@ -81,6 +89,10 @@ impl<'g, W: Write, S: Sensed, T: Columns> SampleWriter<'g, W, S, T> {
             });
             result?;
             debug_assert_eq!(count, T::NAMES.len(), "one field per truth column");
+        } else if self.truth {
+            for _ in T::NAMES {
+                self.out.write_field(b"").map_err(|e| csv_to_format(e, 0))?;
+            }
         }
         self.out
             .write_record(None::<&[u8]>)
