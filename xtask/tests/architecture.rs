@@ -1,7 +1,8 @@
 //! The architecture of `docs/architecture.md`, checked (rust-analyzer's
 //! tidy tests): the dependency graph between the workspace crates is the
-//! document's table, no library crate opens a file, and `contact-nn`'s
-//! core knows nothing about contacts.
+//! document's table, no library crate opens a file, `contact-formats`
+//! names no planar type or column, and `contact-nn`'s core knows nothing
+//! about contacts.
 //!
 //! The document is the source of truth: change it and the code together.
 
@@ -17,11 +18,25 @@ const DOORS: &[&str] = &["contact-cli", "xtask"];
 
 /// Library source files that may open files, each with its reason.
 const FILE_IO_ALLOWED: &[(&str, &str)] = &[(
-    "crates/contact-sim/src/files.rs",
+    "crates/contact-formats/src/files.rs",
     "the sanctioned atomic writer (temporary file, fsync, rename, never \
-     replacing a file unasked); it writes only where contact-cli or xtask \
-     tells it to",
+     replacing a file unasked); it writes only where contact-cli, xtask or \
+     contact-py tells it to",
 )];
+
+/// What naming the planar task looks like: its crate, its sample type and
+/// the columns of its sample, command and truth as text.
+const PLANAR_NAMES: &[&str] = &[
+    "contact_model",
+    "SensedSample",
+    "LabelledSample",
+    "N_INPUTS",
+    "\"phi\"",
+    "\"tau\"",
+    "\"cmd_vx\"",
+    "\"true_x\"",
+    "nalgebra",
+];
 
 /// What opening, reading or writing a file looks like in code.
 const FILE_IO_PATTERNS: &[&str] = &[
@@ -36,11 +51,16 @@ const FILE_IO_PATTERNS: &[&str] = &[
 /// The crates that know no dimension: they work on any task through
 /// `contact_core`'s protocol (a sensed record, a state graph, a task
 /// schema) and their tests instantiate them with the toy task.
-const DIMENSION_FREE: &[&str] = &["contact-core", "contact-track", "contact-nn"];
+const DIMENSION_FREE: &[&str] = &[
+    "contact-core",
+    "contact-track",
+    "contact-nn",
+    "contact-formats",
+];
 
 /// What a dimension-free crate's library code must not name: the planar
 /// geometry crate and its types, a fixed sample width, the planar angle.
-const PLANAR_NAMES: &[&str] = &[
+const DIMENSION_FREE_FORBIDDEN: &[&str] = &[
     "contact_model",
     "SensedSample",
     "LabelledSample",
@@ -151,7 +171,7 @@ fn no_library_crate_opens_a_file() {
     assert!(
         problems.is_empty(),
         "library crates open files (only contact-cli and xtask may, through \
-         contact_sim::files; see docs/architecture.md):\n  {}",
+         contact_formats::files; see docs/architecture.md):\n  {}",
         problems.join("\n  ")
     );
     for (f, why) in FILE_IO_ALLOWED {
@@ -173,7 +193,7 @@ fn the_dimension_free_crates_name_no_planar_type() {
             .unwrap_or_else(|| panic!("{name} is in the workspace"));
         for file in rust_files(&krate.dir.join("src")) {
             files += 1;
-            for (line, pat) in find(&library_code(&read(&file)), PLANAR_NAMES) {
+            for (line, pat) in find(&library_code(&read(&file)), DIMENSION_FREE_FORBIDDEN) {
                 problems.push(format!("{}:{line}: `{pat}`", rel(&file)));
             }
         }
@@ -185,6 +205,35 @@ fn the_dimension_free_crates_name_no_planar_type() {
     assert!(
         problems.is_empty(),
         "a dimension-free crate ({DIMENSION_FREE:?}) names a planar type:\n  {}",
+        problems.join("\n  ")
+    );
+}
+
+#[test]
+fn the_formats_name_no_planar_type_or_column() {
+    let formats = workspace()
+        .into_iter()
+        .find(|p| p.name == "contact-formats")
+        .expect("contact-formats is in the workspace");
+    let mut problems = Vec::new();
+    let mut files = rust_files(&formats.dir.join("src"));
+    files.extend(rust_files(&formats.dir.join("tests")));
+    assert!(
+        files.len() >= 8,
+        "only {} files found: is the path right?",
+        files.len()
+    );
+    for file in &files {
+        // the whole text, literals and comments too: a column name is a
+        // string, and a doc that names a planar type is a planar doc
+        for (line, pat) in find(&read(file), PLANAR_NAMES) {
+            problems.push(format!("{}:{line}: `{pat}`", rel(file)));
+        }
+    }
+    assert!(
+        problems.is_empty(),
+        "contact-formats names the planar task (its instantiations belong to \
+         contact-sim and contact-physics; see docs/architecture.md):\n  {}",
         problems.join("\n  ")
     );
 }

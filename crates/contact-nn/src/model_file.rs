@@ -1,5 +1,5 @@
 //! The model file: self-describing, checked, and the [`MODEL`] format of
-//! the workspace's binary container ([`contact_codec`], the one place that
+//! the workspace's binary container ([`contact_formats::container`], the one place that
 //! encodes bincode, so the format can change there alone).
 //!
 //! # Layout (version 1)
@@ -21,7 +21,7 @@
 //!
 //! Reading checks, in order: the container (magic, version, length,
 //! checksum, then the bincode decoding under a size limit, every length
-//! capped before anything is allocated; see [`contact_codec`]), the shapes
+//! capped before anything is allocated; see [`contact_formats::container`]), the shapes
 //! against the data lengths and the finiteness of every number, and
 //! finally the task fingerprint and the task's sensed columns (the input
 //! names, e.g. `x,y,phi,fx,fy,tau` for a planar task). Any failure is a [`ModelFileError`],
@@ -31,9 +31,9 @@
 use crate::estimator::{MAX_INPUTS, NetModel, StateLabel};
 use crate::mlp::{Mlp, OutputKind, Shape};
 use crate::scaling::Scaling;
-pub use contact_codec::CodecError;
-use contact_codec::{Format, Integrity};
 use contact_core::{Record, TaskSchema};
+pub use contact_formats::container::CodecError;
+use contact_formats::container::{Format, Integrity};
 use serde::{Deserialize, Serialize};
 
 /// First bytes of every model file.
@@ -234,7 +234,7 @@ fn validate(p: PayloadV1) -> Result<NetModel, ModelFileError> {
 mod tests {
     use super::*;
     use crate::init::{InitConfig, init_net};
-    use contact_codec::{CHECKSUM_LEN as CHECKSUM, HEADER_LEN as HEADER};
+    use contact_formats::container::{CHECKSUM_LEN as CHECKSUM, HEADER_LEN as HEADER};
     use contact_model::Task;
     use contact_model::sample::FIELDS;
     use rand::SeedableRng;
