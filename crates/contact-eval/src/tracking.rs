@@ -11,7 +11,6 @@
 use crate::EvalError;
 use crate::HybridEstimator;
 use crate::closed_loop::{CommandError, Decider, Insertion, LoopSummary, insert};
-use crate::filter::PREFERENCE_WEIGHT;
 use crate::results::{TrackRow, TrackTrace};
 use crate::robustness::LearnedFilter;
 use contact_model::{Command, Estimator, SensedSample, StateIndex, Task};
@@ -20,7 +19,7 @@ use contact_physics::motions::Plan;
 use contact_physics::{Episode, Motions};
 use contact_track::metrics::TrackMetrics;
 use contact_track::smooth::{fixed_lag, viterbi};
-use contact_track::{HmmFilter, Observer, SnapshotTracker, Tracker, command_class, filter::argmax};
+use contact_track::{Observer, SnapshotTracker, Tracker, command_class, filter::argmax};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
@@ -196,7 +195,7 @@ pub struct TrackingData<'a, E> {
     /// The analytical estimator of the engine model: the filter's mask.
     pub mask: &'a E,
     /// The analytical estimator of the quasi-static model: the filter's
-    /// preference ([`PREFERENCE_WEIGHT`]).
+    /// preference ([`crate::filter::PREFERENCE_WEIGHT`]).
     pub preference: &'a E,
 }
 
@@ -217,23 +216,19 @@ pub struct Comparison {
 }
 
 impl<'a, E: Estimator<Sample = SensedSample> + Clone + Sync + 'a> TrackingData<'a, E> {
-    /// The filter's observation: the net with the mask and the preference.
+    /// The filter's observation: the net with the mask and the preference
+    /// ([`LearnedFilter::observer`]).
     pub fn observer(&self) -> Observer<NetEstimator<SensedSample>, E> {
-        let n = self.task.states().len();
-        Observer::new(
-            self.learned.net.clone(),
-            Some(self.mask.clone()),
-            self.learned.temperature,
-            vec![1.0 / n as f64; n],
-        )
-        .with_preference(self.preference.clone(), PREFERENCE_WEIGHT)
+        self.learned
+            .observer(self.task.states().len(), self.mask, Some(self.preference))
     }
 
     /// A fresh filter named `name` (the commands shown when `commands`).
     pub fn filter(&self, commands: bool, name: &str) -> crate::filter::Filter<E> {
-        HmmFilter::new(
-            self.learned.transitions.clone(),
-            self.observer(),
+        self.learned.filter(
+            self.task.states().len(),
+            self.mask,
+            Some(self.preference),
             commands,
             name,
         )

@@ -113,18 +113,15 @@ pub fn learn_filter(
 }
 
 impl LearnedFilter {
-    /// The filter over `n` states: a uniform prior, the net's calibrated
-    /// posterior times the analytical `mask`, the states `preference` rules
-    /// out weighed [`PREFERENCE_WEIGHT`], transitions conditioned on the
-    /// command when `commands`.
-    pub fn filter<E: Estimator<Sample = SensedSample> + Clone>(
+    /// The filter's observation: the net at its temperature over a
+    /// uniform prior, `mask` ruling states out and `preference`, if any,
+    /// weighing those it rules out by [`PREFERENCE_WEIGHT`].
+    pub fn observer<E: Estimator<Sample = SensedSample> + Clone>(
         &self,
         n: usize,
         mask: &E,
         preference: Option<&E>,
-        commands: bool,
-        name: &str,
-    ) -> Filter<E> {
+    ) -> Observer<NetEstimator<SensedSample>, E> {
         let mut obs = Observer::new(
             self.net.clone(),
             Some(mask.clone()),
@@ -134,6 +131,24 @@ impl LearnedFilter {
         if let Some(p) = preference {
             obs = obs.with_preference(p.clone(), PREFERENCE_WEIGHT);
         }
-        HmmFilter::new(self.transitions.clone(), obs, commands, name)
+        obs
+    }
+
+    /// A fresh filter of [`LearnedFilter::observer`] and the learned
+    /// transitions, named `name` (the commands shown when `commands`).
+    pub fn filter<E: Estimator<Sample = SensedSample> + Clone>(
+        &self,
+        n: usize,
+        mask: &E,
+        preference: Option<&E>,
+        commands: bool,
+        name: &str,
+    ) -> Filter<E> {
+        HmmFilter::new(
+            self.transitions.clone(),
+            self.observer(n, mask, preference),
+            commands,
+            name,
+        )
     }
 }
