@@ -34,6 +34,7 @@ use crate::general::Realization;
 use crate::windows::PairWindow;
 use contact_model::bitset::BitSet;
 use contact_model::{StateIndex, StateSet};
+use contact_simd::Isa;
 
 /// A realization as bits: its contacts, its windows, its admitted
 /// supersets' realizations, and its contacts in their order (a range of
@@ -63,6 +64,8 @@ enum Cone {
 /// The compiled test; see the module docs.
 #[derive(Clone, Debug)]
 pub struct Compact {
+    /// The instruction set the configuration and force tests run on.
+    isa: Isa,
     flat: FlatDomains,
     windows: Vec<PairWindow>,
     reals: Vec<Real>,
@@ -124,12 +127,14 @@ pub fn bitset_of(bits: u64) -> BitSet {
 }
 
 impl Compact {
-    /// The compiled form of the domains and realizations, or `None` when
-    /// the task has more than 64 basic contacts, realizations or windows.
+    /// The compiled form of the domains and realizations, its tests to run
+    /// on `isa`, or `None` when the task has more than 64 basic contacts,
+    /// realizations or windows.
     pub fn new(
         config: &[ConfigDomain],
         force: &[ContactForce],
         states: &[Vec<Realization>],
+        isa: Isa,
     ) -> Option<Self> {
         if config.len() > 64 || states.iter().map(Vec::len).sum::<usize>() > 64 {
             return None;
@@ -185,6 +190,7 @@ impl Compact {
         let mut by_size: Vec<u8> = (0..reals.len() as u8).collect();
         by_size.sort_by_key(|&i| reals[i as usize].len);
         Some(Compact {
+            isa,
             flat,
             windows,
             by_size,
@@ -201,13 +207,13 @@ impl Compact {
     /// The contacts (bits) whose domain holds one sample.
     #[inline]
     pub fn mask(&self, x: f64, y: f64, sin: f64, cos: f64) -> u64 {
-        self.flat.mask(x, y, sin, cos)
+        self.flat.mask(self.isa, x, y, sin, cos)
     }
 
     /// [`Self::mask`] of each lane of a block.
     #[inline]
     pub fn masks(&self, lanes: &Lanes, out: &mut [u64; LANES]) {
-        self.flat.masks(lanes, out)
+        self.flat.masks(self.isa, lanes, out)
     }
 
     /// The admitted realizations (bits) of a sample of contact mask
@@ -343,6 +349,6 @@ impl Compact {
         b: &BoxBounds,
     ) -> bool {
         let list = &self.order[r.start as usize..(r.start + r.len) as usize];
-        compatible_listed(cones, force, list, b)
+        compatible_listed(self.isa, cones, force, list, b)
     }
 }

@@ -23,6 +23,7 @@
 
 use crate::config::CONFIG_SLACK;
 use crate::regions::{Arc, SensedVertexRegion};
+use contact_simd::Isa;
 use nalgebra::Vector2;
 
 /// `(arc_max(a, b), arc_max(-a, -b))`, sharing their work: the same bits
@@ -390,14 +391,15 @@ impl FlatDomains {
     }
 
     /// The contacts (bits) whose domain holds one sample: the vertex-on-edge
-    /// domains four at a time (one per lane, in AVX2 where the CPU has it),
+    /// domains four at a time (one per lane, in AVX2 where `isa` has it),
     /// the same bits as each alone.
     #[inline]
-    pub fn mask(&self, x: f64, y: f64, sin_phi: f64, cos_phi: f64) -> u64 {
+    pub fn mask(&self, isa: Isa, x: f64, y: f64, sin_phi: f64, cos_phi: f64) -> u64 {
         #[cfg(target_arch = "x86_64")]
-        if std::is_x86_feature_detected!("avx2") {
-            // SAFETY: AVX2 was just detected on this CPU, the only
-            // requirement of `mask_groups_avx2`.
+        if isa.has_avx2() {
+            // SAFETY: the CPU runs AVX2, the only requirement of
+            // `mask_groups_avx2`: an `Isa` that has AVX2 exists only where
+            // it does (`contact_simd`'s contract).
             return unsafe { self.mask_groups_avx2(x, y, sin_phi, cos_phi) };
         }
         self.mask_groups(x, y, sin_phi, cos_phi)
@@ -476,13 +478,14 @@ impl FlatDomains {
 
     /// The contacts (bits) whose domain holds each lane's sample: the same
     /// bits as [`Self::mask`] lane by lane (the same operations, in SIMD
-    /// registers when the CPU has AVX2; no fused multiply-add is enabled,
-    /// so no rounding differs).
-    pub fn masks(&self, l: &Lanes, out: &mut [u64; LANES]) {
+    /// registers when `isa` has AVX2; no fused multiply-add is enabled, so
+    /// no rounding differs).
+    pub fn masks(&self, isa: Isa, l: &Lanes, out: &mut [u64; LANES]) {
         #[cfg(target_arch = "x86_64")]
-        if std::is_x86_feature_detected!("avx2") {
-            // SAFETY: AVX2 was just detected on this CPU, the only
-            // requirement of `masks_lanes_avx2`.
+        if isa.has_avx2() {
+            // SAFETY: the CPU runs AVX2, the only requirement of
+            // `masks_lanes_avx2`: an `Isa` that has AVX2 exists only where
+            // it does (`contact_simd`'s contract).
             unsafe { self.masks_lanes_avx2(l, out) };
             return;
         }
@@ -559,8 +562,8 @@ mod tests {
 
     proptest! {
         #![proptest_config(ProptestConfig { cases: 64, .. ProptestConfig::default() })]
-        /// The lanes, compiled without AVX2 and with it where the CPU has
-        /// it, give each sample's mask; both contact kinds (the peg's).
+        /// The lanes, on every instruction set the CPU has, give each
+        /// sample's mask; both contact kinds (the peg's).
         #[test]
         fn every_lane_path_gives_the_one_sample_mask(
             pts in proptest::collection::vec((-80.0..80.0f64, -20.0..120.0f64, -0.3..0.3f64), LANES),
@@ -572,16 +575,19 @@ mod tests {
                     l.y[k] = y;
                     (l.sin[k], l.cos[k]) = phi.sin_cos();
                 }
-                let (mut scalar, mut any) = ([0; LANES], [0; LANES]);
+                let mut scalar = [0; LANES];
                 flat.masks_lanes(&l, &mut scalar);
-                flat.masks(&l, &mut any);
-                for k in 0..LANES {
-                    let one = flat.mask_each(l.x[k], l.y[k], l.sin[k], l.cos[k]);
-                    prop_assert_eq!(scalar[k], one);
-                    prop_assert_eq!(any[k], one);
-                    // one sample, four domains a lane each
-                    prop_assert_eq!(flat.mask(l.x[k], l.y[k], l.sin[k], l.cos[k]), one);
-                    prop_assert_eq!(flat.mask_groups(l.x[k], l.y[k], l.sin[k], l.cos[k]), one);
+                for isa in Isa::available() {
+                    let mut any = [0; LANES];
+                    flat.masks(isa, &l, &mut any);
+                    for k in 0..LANES {
+                        let one = flat.mask_each(l.x[k], l.y[k], l.sin[k], l.cos[k]);
+                        prop_assert_eq!(scalar[k], one);
+                        prop_assert_eq!(any[k], one, "{:?}", isa);
+                        // one sample, four domains a lane each
+                        prop_assert_eq!(flat.mask(isa, l.x[k], l.y[k], l.sin[k], l.cos[k]), one);
+                        prop_assert_eq!(flat.mask_groups(l.x[k], l.y[k], l.sin[k], l.cos[k]), one);
+                    }
                 }
             }
         }

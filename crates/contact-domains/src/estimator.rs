@@ -12,12 +12,15 @@ use contact_model::geometry::wrap_angle;
 use contact_model::{
     ContactId, Estimate, EstimateError, Estimator, SensedSample, StateIndex, StateSet, Task,
 };
+use contact_simd::Isa;
 use nalgebra::Vector2;
 
 /// The analytical estimator: the domains of every basic contact of a task,
 /// computed off-line in closed form from the task's bounds.
 #[derive(Clone, Debug)]
 pub struct AnalyticEstimator {
+    /// The instruction set its tests run on, detected when it is built.
+    isa: Isa,
     config: Vec<ConfigDomain>,
     force: Vec<ContactForce>,
     states: Vec<Vec<Realization>>,
@@ -41,11 +44,28 @@ pub struct AnalyticEstimate {
 }
 
 impl AnalyticEstimator {
-    /// Build the domains of `task` (off-line phase).
+    /// Build the domains of `task` (off-line phase), for the widest
+    /// instruction set the processor has (detected here, once).
     pub fn new(task: &Task) -> Self {
         let mut est = Self::general(task);
-        est.compact = Compact::new(&est.config, &est.force, &est.states);
+        est.compact = Compact::new(&est.config, &est.force, &est.states, est.isa);
         est
+    }
+
+    /// The same estimator with its tests on `isa` (one of
+    /// [`Isa::available`]): the same answers, for the tests that compare
+    /// every instruction set present.
+    pub fn on(mut self, isa: Isa) -> Self {
+        self.isa = isa;
+        if self.compact.is_some() {
+            self.compact = Compact::new(&self.config, &self.force, &self.states, isa);
+        }
+        self
+    }
+
+    /// The instruction set its tests run on.
+    pub fn isa(&self) -> Isa {
+        self.isa
     }
 
     /// [`Self::new`] without the compiled tables: every sample through the
@@ -54,6 +74,7 @@ impl AnalyticEstimator {
     pub fn general(task: &Task) -> Self {
         let basic: Vec<ContactId> = task.states().basic_contacts();
         AnalyticEstimator {
+            isa: Isa::detect(),
             config: basic.iter().map(|&c| ConfigDomain::new(task, c)).collect(),
             force: basic.iter().map(|&c| ContactForce::new(task, c)).collect(),
             states: general::realizations(task, &basic),
@@ -127,6 +148,7 @@ impl AnalyticEstimator {
         } else {
             let b = self.bounds(s);
             general::force_states(
+                self.isa,
                 &self.force,
                 &self.states,
                 &config_candidates,
@@ -217,6 +239,7 @@ impl AnalyticEstimator {
         let (sin, cos) = s.phi.sin_cos();
         let cones = general::cones_at(&self.force, None, sin, cos);
         general::force_state(
+            self.isa,
             &self.force,
             &self.states[k.0],
             |_| true,

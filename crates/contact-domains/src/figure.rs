@@ -115,6 +115,6 @@ pub fn in_state_domain(
     let (s, c) = phi.sin_cos();
     est.realizations(k).iter().any(|r| {
         let cs: Vec<_> = r.iter().map(|&i| est.contact_force(i)).collect();
-        compatible(&cs, &b, s, c)
+        compatible(est.isa(), &cs, &b, s, c)
     })
 }

@@ -11,6 +11,7 @@ use crate::force::{
 use crate::windows::PairWindow;
 use contact_model::bitset::BitSet;
 use contact_model::{ContactId, StateIndex, StateSet, Task};
+use contact_simd::Isa;
 
 /// One realization of a state: its contacts as indices into the
 /// estimator's basic-contact table, and as a set over that table.
@@ -118,8 +119,9 @@ pub fn cones_at(
 }
 
 /// Whether the wrench box is compatible with a state through one of its
-/// realizations `rs` that `admit` lets through.
+/// realizations `rs` that `admit` lets through; the test on `isa`.
 pub fn force_state(
+    isa: Isa,
     force: &[ContactForce],
     rs: &[Realization],
     admit: impl Fn(&Realization) -> bool,
@@ -130,12 +132,13 @@ pub fn force_state(
         .filter(|r| admit(r))
         // a realization whose admitted superset is tested anyway
         .filter(|r| !r.supersets.iter().any(|&s| admit(&rs[s])))
-        .any(|r| realization_holds(force, r, b, cones))
+        .any(|r| realization_holds(isa, force, r, b, cones))
 }
 
 /// The exact wrench test of one realization, on the cones of the sample
 /// (a contact whose cone was not evaluated answers soundly, true).
 fn realization_holds(
+    isa: Isa,
     force: &[ContactForce],
     r: &Realization,
     b: &BoxBounds,
@@ -149,7 +152,7 @@ fn realization_holds(
             list.push(c);
             regions.push(&force[i].region);
         }
-        return compatible_cones(&list, &regions, b);
+        return compatible_cones(isa, &list, &regions, b);
     }
     let zero = ConeAt::default();
     let mut list: [&ConeAt; STACK_CONTACTS] = [&zero; STACK_CONTACTS];
@@ -161,13 +164,15 @@ fn realization_holds(
         *reg = &force[i].region;
     }
     let k = r.contacts.len();
-    compatible_cones(&list[..k], &regions[..k], b)
+    compatible_cones(isa, &list[..k], &regions[..k], b)
 }
 
 /// The candidates of a sample whose configuration candidates are
-/// `config` (more than one) and contact mask `mask`.
+/// `config` (more than one) and contact mask `mask`; the force tests on
+/// `isa`.
 #[allow(clippy::too_many_arguments)]
 pub fn force_states(
+    isa: Isa,
     force: &[ContactForce],
     states: &[Vec<Realization>],
     config: &StateSet,
@@ -212,7 +217,7 @@ pub fn force_states(
         let r = &states[k][j];
         if held.iter().any(|h| h.is_subset(&r.mask)) {
             out.insert(StateIndex(k));
-        } else if realization_holds(force, r, b, &cones) {
+        } else if realization_holds(isa, force, r, b, &cones) {
             out.insert(StateIndex(k));
             held.push(&r.mask);
         }

@@ -364,15 +364,21 @@ fn the_batch_answers_are_the_one_at_a_time_answers_on_every_shipped_task() {
     }
 }
 
-/// The compiled tables answer as the set-based reference, detailed answers
-/// included, one at a time and in batches, on every shipped task.
+/// The compiled tables answer as the set-based reference (on the portable
+/// code), detailed answers included, one at a time and in batches, on
+/// every shipped task and every instruction set the processor has.
 #[test]
 fn the_compiled_test_answers_as_the_general_one_on_every_shipped_task() {
-    for (t, file) in TASKS.iter().enumerate() {
+    for ((t, file), isa) in TASKS.iter().enumerate().flat_map(|tf| {
+        contact_simd::Isa::available()
+            .into_iter()
+            .map(move |i| (tf, i))
+    }) {
         let task = shipped(file);
-        let fast = AnalyticEstimator::new(&task);
-        let reference = AnalyticEstimator::general(&task);
+        let fast = AnalyticEstimator::new(&task).on(isa);
+        let reference = AnalyticEstimator::general(&task).on(contact_simd::Isa::baseline());
         assert!(fast.is_compiled() && !reference.is_compiled(), "{file}");
+        let file = format!("{file} on {isa:?}");
         let ss = samples(&task, 0xc0de_0000 + t as u64, 60);
         let mut both = vec![Ok((Estimate::single(contact_model::StateIndex(0)), None)); ss.len()];
         fast.estimate_with_config_batch(&ss, true, &mut both);

@@ -10,70 +10,12 @@
 //! **Soundness of the intrinsics.** The AVX-512 and AVX2 types are
 //! `pub(crate)` but only ever used inside functions compiled with
 //! `#[target_feature(enable = ...)]` for their instruction set, and those
-//! functions are only called after `is_x86_feature_detected!` found it
-//! (see each kernel's dispatch). Their operations are `#[inline(always)]`
-//! so that they are compiled inside those functions.
+//! functions are only called on a [`contact_simd::Isa`] of that kind (see
+//! each kernel's dispatch), whose existence proves the processor runs it
+//! (the safety contract of `contact_simd`). Their operations are
+//! `#[inline(always)]` so that they are compiled inside those functions.
 
-/// The instruction sets the kernels are compiled for; the widest the
-/// processor has is used (the same bits on each).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) enum IsaKind {
-    /// Whatever the build targets (SSE2 on plain x86-64).
-    Baseline,
-    /// AVX2.
-    #[cfg(target_arch = "x86_64")]
-    Avx2,
-    /// AVX-512F.
-    #[cfg(target_arch = "x86_64")]
-    Avx512,
-}
-
-/// An instruction set this processor has: made only by [`Isa::detect`]
-/// and [`Isa::available`], which ask the processor (the field is
-/// private), so a kernel's dispatch on [`Isa::kind`] may call the
-/// instruction set's `#[target_feature]` code: holding an `Isa` is the
-/// proof that the processor runs it.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) struct Isa(IsaKind);
-
-impl Isa {
-    /// The best the processor has.
-    #[inline]
-    pub(crate) fn detect() -> Isa {
-        #[cfg(target_arch = "x86_64")]
-        {
-            if std::is_x86_feature_detected!("avx512f") {
-                return Isa(IsaKind::Avx512);
-            }
-            if std::is_x86_feature_detected!("avx2") {
-                return Isa(IsaKind::Avx2);
-            }
-        }
-        Isa(IsaKind::Baseline)
-    }
-
-    /// Every one the processor has (for the tests, which compare them).
-    #[cfg(test)]
-    pub(crate) fn available() -> Vec<Isa> {
-        let mut v = vec![Isa(IsaKind::Baseline)];
-        #[cfg(target_arch = "x86_64")]
-        {
-            if std::is_x86_feature_detected!("avx2") {
-                v.push(Isa(IsaKind::Avx2));
-            }
-            if std::is_x86_feature_detected!("avx512f") {
-                v.push(Isa(IsaKind::Avx512));
-            }
-        }
-        v
-    }
-
-    /// Which instruction set it is.
-    #[inline]
-    pub(crate) fn kind(self) -> IsaKind {
-        self.0
-    }
-}
+pub(crate) use contact_simd::{Isa, IsaKind};
 
 /// A vector of `LANES` `f64` values (see the module docs).
 pub(crate) trait Vector: Copy {
@@ -177,15 +119,16 @@ mod x86 {
     use std::arch::x86_64::*;
 
     /// Four lanes in an AVX2 register. Only used in functions compiled
-    /// for AVX2 (or AVX-512F, which implies it) and run after detecting it.
+    /// for AVX2 (or AVX-512F, which implies it) and run on an `Isa` that
+    /// has AVX2.
     #[derive(Clone, Copy, Debug)]
     pub(crate) struct Avx2(__m256d);
 
     // SAFETY (every `unsafe` block of this impl): the intrinsics need AVX
     // or AVX2, and these methods are inlined only into functions compiled
-    // with AVX2 enabled that run after `is_x86_feature_detected!("avx2")`
-    // (see the module docs); the loads and stores are bounds-checked on
-    // the slice just before.
+    // with AVX2 enabled that run only on an `Isa` that has AVX2 (see the
+    // module docs); the loads and stores are bounds-checked on the slice
+    // just before.
     impl Vector for Avx2 {
         const LANES: usize = 4;
         type Mask = __m256d;
@@ -249,15 +192,15 @@ mod x86 {
     }
 
     /// Eight lanes in an AVX-512 register. Only used in functions compiled
-    /// for AVX-512F and run after detecting it.
+    /// for AVX-512F and run on an `Isa` of that kind.
     #[derive(Clone, Copy, Debug)]
     pub(crate) struct Avx512(__m512d);
 
     // SAFETY (every `unsafe` block of this impl): the intrinsics need
     // AVX-512F, and these methods are inlined only into functions compiled
-    // with it that run after `is_x86_feature_detected!("avx512f")` (see
-    // the module docs); the loads and stores are bounds-checked on the
-    // slice just before.
+    // with it that run only on an `Isa` of kind AVX-512 (see the module
+    // docs); the loads and stores are bounds-checked on the slice just
+    // before.
     impl Vector for Avx512 {
         const LANES: usize = 8;
         type Mask = __mmask8;

@@ -23,7 +23,7 @@
 //!
 //! NaN passes through all of them unchanged (it fails every comparison).
 
-use crate::simd::Vector;
+use crate::simd::{Isa, Vector};
 
 // Rational tanh on |x| <= RC (tools/fit_tanh.py 13).
 const RC: f64 = 13.0;
@@ -161,13 +161,23 @@ pub fn exp_nonpositive(y: f64) -> f64 {
     scale * p + scale
 }
 
-/// `tanh` of every element, in place; four at a time with AVX2 where the
-/// processor has it (the same bits either way).
+/// `tanh` of every element, in place, on the widest instruction set the
+/// processor has: [`tanh_in_place_on`] with [`Isa::detect`], a
+/// convenience of the public API that detects at each call (the crate's
+/// own code holds a token and calls `tanh_in_place_on`).
 #[inline]
 pub fn tanh_in_place(v: &mut [f64]) {
+    tanh_in_place_on(Isa::detect(), v);
+}
+
+/// `tanh` of every element, in place; four at a time with AVX2 where
+/// `isa` has it (the same bits either way).
+#[inline]
+pub fn tanh_in_place_on(isa: Isa, v: &mut [f64]) {
     #[cfg(target_arch = "x86_64")]
-    if std::is_x86_feature_detected!("avx2") {
-        // SAFETY: the processor has AVX2, checked just above.
+    if isa.has_avx2() {
+        // SAFETY: an `Isa` that has AVX2 exists only where the processor
+        // runs it (`contact_simd`'s contract).
         unsafe { tanh_in_place_avx2(v) };
         return;
     }
@@ -340,22 +350,20 @@ mod tests {
         assert_eq!(LN2_LO.to_bits(), 0x3dea_39ef_3579_3c76);
     }
 
-    #[cfg(target_arch = "x86_64")]
     #[test]
-    fn avx2_and_baseline_agree_bit_for_bit() {
-        if !std::is_x86_feature_detected!("avx2") {
-            return;
-        }
+    fn every_instruction_set_gives_the_baseline_bits() {
         let xs: Vec<f64> = (-4000..4000)
             .map(|i| i as f64 * 0.0061)
             .chain([f64::NAN, f64::INFINITY, -0.0])
             .collect();
-        let (mut a, mut b) = (xs.clone(), xs);
+        let mut a = xs.clone();
         tanh_in_place_impl(&mut a);
-        // SAFETY: AVX2 is present, checked above.
-        unsafe { tanh_in_place_avx2(&mut b) };
-        for (x, y) in a.iter().zip(&b) {
-            assert_eq!(x.to_bits(), y.to_bits());
+        for isa in Isa::available() {
+            let mut b = xs.clone();
+            tanh_in_place_on(isa, &mut b);
+            for (x, y) in a.iter().zip(&b) {
+                assert_eq!(x.to_bits(), y.to_bits(), "{isa:?}");
+            }
         }
     }
 
@@ -385,7 +393,7 @@ mod tests {
     /// NaN).
     #[test]
     fn vector_tanh_is_the_scalar_one_bit_for_bit() {
-        use crate::simd::{Isa, IsaKind};
+        use crate::simd::IsaKind;
         let mut rng = ChaCha8Rng::seed_from_u64(4);
         let mut xs: Vec<f64> = (-200_000..200_000).map(|i| i as f64 * 1e-4).collect();
         for _ in 0..100_000 {
@@ -415,10 +423,11 @@ mod tests {
             let mut v = xs.clone();
             match isa.kind() {
                 IsaKind::Baseline => tanh_v_all::<crate::simd::Portable>(&mut v),
-                // SAFETY: `Isa::available` found AVX2 on this processor.
+                // SAFETY: an `Isa` of kind AVX2 exists only where the
+                // processor runs it (`contact_simd`'s contract).
                 #[cfg(target_arch = "x86_64")]
                 IsaKind::Avx2 => unsafe { tanh_v_avx2(&mut v) },
-                // SAFETY: `Isa::available` found AVX-512F on this processor.
+                // SAFETY: as above, for AVX-512F.
                 #[cfg(target_arch = "x86_64")]
                 IsaKind::Avx512 => unsafe { tanh_v_avx512(&mut v) },
             }

@@ -1,9 +1,11 @@
 //! The wrench test's entry points: the contacts' cones and point regions
 //! gathered into the arrays of [`super::vertices`]'s test, on the stack for
-//! the common sizes.
+//! the common sizes, in AVX2 where the caller's [`Isa`] has it (the
+//! estimator's, detected when it is built).
 
 use super::vertices::test;
 use super::{BoxBounds, ConeAt, ContactForce, PointRegion, WrenchBox};
+use contact_simd::Isa;
 use nalgebra::Vector2;
 
 /// Contacts of one realization whose generators live on the stack;
@@ -11,22 +13,34 @@ use nalgebra::Vector2;
 pub const STACK_CONTACTS: usize = 4;
 
 /// Whether some wrench of the sum of the given contacts' sets lies in the
-/// box, at sensed orientation `(sin_phi, cos_phi)`.
-pub fn compatible(contacts: &[&ContactForce], b: &WrenchBox, sin_phi: f64, cos_phi: f64) -> bool {
+/// box, at sensed orientation `(sin_phi, cos_phi)`; on `isa` (the same
+/// answer on each).
+pub fn compatible(
+    isa: Isa,
+    contacts: &[&ContactForce],
+    b: &WrenchBox,
+    sin_phi: f64,
+    cos_phi: f64,
+) -> bool {
     let cones: Vec<ConeAt> = contacts.iter().map(|c| c.at(sin_phi, cos_phi)).collect();
     let refs: Vec<&ConeAt> = cones.iter().collect();
     let regions: Vec<&PointRegion> = contacts.iter().map(|c| &c.region).collect();
-    compatible_cones(&refs, &regions, &BoxBounds::new(b))
+    compatible_cones(isa, &refs, &regions, &BoxBounds::new(b))
 }
 
 /// [`compatible`] on cones already evaluated at the sensed orientation,
 /// with their contacts' point regions, against the bounds of the box.
 /// Any number of contacts: the polytope's vertices have at most two
 /// non-zero weights whatever the number of generators.
-pub fn compatible_cones(cones: &[&ConeAt], regions: &[&PointRegion], b: &BoxBounds) -> bool {
+pub fn compatible_cones(
+    isa: Isa,
+    cones: &[&ConeAt],
+    regions: &[&PointRegion],
+    b: &BoxBounds,
+) -> bool {
     const FIRST: [u8; STACK_CONTACTS] = [0, 1, 2, 3];
     match cones.len() {
-        k @ 0..=STACK_CONTACTS => compatible_each(cones, regions, &FIRST[..k], b),
+        k @ 0..=STACK_CONTACTS => compatible_each(isa, cones, regions, &FIRST[..k], b),
         k => on_heap(cones, regions, 0..k, b),
     }
 }
@@ -35,13 +49,14 @@ pub fn compatible_cones(cones: &[&ConeAt], regions: &[&PointRegion], b: &BoxBoun
 /// `force`), gathered straight into the test's arrays: the same test on
 /// the same values.
 pub fn compatible_listed(
+    isa: Isa,
     cones: &[ConeAt],
     force: &[ContactForce],
     list: &[u8],
     b: &BoxBounds,
 ) -> bool {
     match list.len() {
-        0..=STACK_CONTACTS => compatible_each(cones, force, list, b),
+        0..=STACK_CONTACTS => compatible_each(isa, cones, force, list, b),
         _ => on_heap(cones, force, list.iter().map(|&i| i as usize), b),
     }
 }
@@ -90,6 +105,7 @@ impl AsRegion for &PointRegion {
 /// Slices, not a struct, so that the arguments pass in registers.
 #[inline(always)]
 fn compatible_each<C: AsCone, R: AsRegion>(
+    isa: Isa,
     cones: &[C],
     regions: &[R],
     list: &[u8],
@@ -98,10 +114,10 @@ fn compatible_each<C: AsCone, R: AsRegion>(
     match list.len() {
         // no contact exerts no force
         0 => false,
-        1 => on_stack::<2, C, R>(cones, regions, list, b),
-        2 => on_stack::<4, C, R>(cones, regions, list, b),
-        3 => on_stack::<6, C, R>(cones, regions, list, b),
-        _ => on_stack::<8, C, R>(cones, regions, list, b),
+        1 => on_stack::<2, C, R>(isa, cones, regions, list, b),
+        2 => on_stack::<4, C, R>(isa, cones, regions, list, b),
+        3 => on_stack::<6, C, R>(isa, cones, regions, list, b),
+        _ => on_stack::<8, C, R>(isa, cones, regions, list, b),
     }
 }
 
@@ -130,19 +146,20 @@ fn on_heap<C: AsCone, R: AsRegion>(
 }
 
 /// [`test`] of the `N / 2` (at least one, at most [`STACK_CONTACTS`])
-/// contacts `list` on arrays of `N` generators, in AVX2 where the
-/// processor has it (the same operations on the same values: the same
-/// bits).
+/// contacts `list` on arrays of `N` generators, in AVX2 where `isa` has
+/// it (the same operations on the same values: the same bits).
 #[inline]
 fn on_stack<const N: usize, C: AsCone, R: AsRegion>(
+    isa: Isa,
     cones: &[C],
     regions: &[R],
     list: &[u8],
     b: &BoxBounds,
 ) -> bool {
     #[cfg(target_arch = "x86_64")]
-    if std::is_x86_feature_detected!("avx2") {
-        // SAFETY: the processor has AVX2, checked just above.
+    if isa.has_avx2() {
+        // SAFETY: an `Isa` that has AVX2 exists only where the processor
+        // runs it (`contact_simd`'s contract).
         return unsafe { on_stack_avx2::<N, C, R>(cones, regions, list, b) };
     }
     on_stack_impl::<N, C, R>(cones, regions, list, b)
@@ -229,7 +246,8 @@ mod tests {
     proptest! {
         /// Both entry points gather the same generators, supports and
         /// regions as the test's plain arrays, for every list size (on the
-        /// stack up to four contacts, on the heap past them).
+        /// stack up to four contacts, on the heap past them), on every
+        /// instruction set the processor has.
         #[test]
         fn listed_and_referenced_cones_test_as_the_plain_arrays(
             picks in proptest::collection::vec(0..64usize, 1..7),
@@ -261,8 +279,10 @@ mod tests {
             let regions: Vec<&PointRegion> =
                 list.iter().map(|&i| &force[i as usize].region).collect();
             let plain = test(&gens, &owner, &hi, &lo, &regions, &b);
-            prop_assert_eq!(compatible_listed(&cones, force, &list, &b), plain);
-            prop_assert_eq!(compatible_cones(&refs, &regions, &b), plain);
+            for isa in Isa::available() {
+                prop_assert_eq!(compatible_listed(isa, &cones, force, &list, &b), plain);
+                prop_assert_eq!(compatible_cones(isa, &refs, &regions, &b), plain);
+            }
         }
     }
 }

@@ -14,7 +14,6 @@
 
 use super::{MAX_INPUTS, NetEstimator};
 use crate::packed::{BLOCK_ROWS, Decisions, InputMap};
-use crate::simd::Isa;
 use contact_core::{EstimateError, Sensed};
 
 /// A block of samples laid out for the batch pass
@@ -29,8 +28,6 @@ struct Block<'a> {
     /// Each sample's error, where the block needed the per-sample checks
     /// (else empty: no sample has one).
     bad: &'a [Option<EstimateError>],
-    /// The instruction set to run on.
-    isa: Isa,
     /// The input scaling.
     map: InputMap<'a>,
 }
@@ -91,7 +88,7 @@ impl<S: Sensed> NetEstimator<S> {
             let os = &mut out[b.r0..b.r0 + b.n];
             let idx = &mut idx[..b.n];
             crate::packed::run(
-                b.isa,
+                p.isa(),
                 p,
                 b.cols,
                 BLOCK_ROWS,
@@ -125,7 +122,6 @@ impl<S: Sensed> NetEstimator<S> {
             gain: &self.gain[..width],
             one: &self.one[..width],
         };
-        let isa = Isa::detect();
         for (q, ss) in samples.chunks(B).enumerate() {
             let n = ss.len();
             for (r, s) in ss.iter().enumerate() {
@@ -150,7 +146,6 @@ impl<S: Sensed> NetEstimator<S> {
                 r0: q * B,
                 n,
                 bad: if care { &bad[..n] } else { &[] },
-                isa,
                 map,
             });
         }

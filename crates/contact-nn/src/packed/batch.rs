@@ -115,7 +115,8 @@ impl Sink for Logits<'_> {
 
 /// The pass over `rows` rows of `cols` (`n_in` columns of `ld` values;
 /// `ld` at least `rows` rounded up to a multiple of 8, the padding values
-/// finite or not, they only reach padding lanes).
+/// finite or not, they only reach padding lanes) on `isa`: the net's own
+/// ([`PackedMlp::isa`]), or any of [`Isa::available`] in the tests.
 ///
 /// # Panics
 /// If the net has more than [`MAX_IN`] inputs, or `cols` or `map` are too
@@ -141,8 +142,8 @@ pub(crate) fn run<S: Sink>(
     assert!(map.lo.len() >= n_in && map.gain.len() >= n_in && map.one.len() >= n_in);
     match isa.kind() {
         IsaKind::Baseline => pass::<Portable, S>(net, cols, ld, rows, map, sink),
-        // SAFETY: an `Isa` of kind AVX2 is only made where the processor
-        // has AVX2 (`Isa::detect`, `Isa::available`).
+        // SAFETY: an `Isa` of kind AVX2 exists only where the processor
+        // runs AVX2 (`contact_simd`'s contract).
         #[cfg(target_arch = "x86_64")]
         IsaKind::Avx2 => unsafe { pass_avx2(net, cols, ld, rows, map, sink) },
         // SAFETY: as above, for AVX-512F.
@@ -310,11 +311,10 @@ impl PackedMlp {
             }
             return;
         }
-        let isa = Isa::detect();
         self.by_blocks(x, |cols, r0, rows| {
             let out = &mut out[r0 * n_out..(r0 + rows) * n_out];
             run(
-                isa,
+                self.isa,
                 self,
                 cols,
                 BLOCK_ROWS,
@@ -344,11 +344,10 @@ impl PackedMlp {
             }
             return;
         }
-        let isa = Isa::detect();
         self.by_blocks(x, |cols, r0, rows| {
             let out = &mut out[r0..r0 + rows];
             run(
-                isa,
+                self.isa,
                 self,
                 cols,
                 BLOCK_ROWS,

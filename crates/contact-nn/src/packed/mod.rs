@@ -8,7 +8,8 @@
 //! registers: per block, `n_in` broadcast multiply-adds into the hidden
 //! accumulators, one vectorized `tanh` over them, and per output chunk one
 //! multiply-add per hidden neuron. AVX2 code runs where the processor has
-//! it. The sums run in the same order as [`Mlp::logits`] and the training
+//! it (detected once, by [`PackedMlp::new`], and kept with the net). The
+//! sums run in the same order as [`Mlp::logits`] and the training
 //! kernel (bias first, then terms in index order; no fused multiply-add),
 //! so all three give the same bits.
 
@@ -18,6 +19,7 @@ pub use batch::{BLOCK_ROWS, InputMap, MAX_IN};
 pub(crate) use batch::{Decisions, run};
 
 use crate::mlp::{Mlp, OutputKind, Shape, softmax_in_place};
+use crate::simd::Isa;
 use crate::tanh::tanh;
 
 /// Hidden neurons per block.
@@ -46,6 +48,8 @@ pub struct PackedMlp {
     b2: Vec<[f64; LANES_O]>,
     /// The plain parameter vector (layout of [`Mlp`]), for the batch pass.
     plain: Vec<f64>,
+    /// The instruction set both passes run on, detected by [`Self::new`].
+    isa: Isa,
 }
 
 /// A net too wide in its outputs to pack.
@@ -54,7 +58,8 @@ pub struct PackedMlp {
 pub struct TooManyOutputs(pub usize);
 
 impl PackedMlp {
-    /// Pack `net`.
+    /// Pack `net`, for the widest instruction set the processor has
+    /// (detected here, once).
     pub fn new(net: &Mlp) -> Result<PackedMlp, TooManyOutputs> {
         let s = net.shape();
         if s.n_out > MAX_OUT {
@@ -91,7 +96,14 @@ impl PackedMlp {
             w2,
             b2,
             plain: p.to_vec(),
+            isa: Isa::detect(),
         })
+    }
+
+    /// The instruction set the net runs on.
+    #[inline]
+    pub(crate) fn isa(&self) -> Isa {
+        self.isa
     }
 
     /// Layer sizes.
@@ -122,13 +134,7 @@ impl PackedMlp {
     #[inline(always)]
     fn chunks(&self, x: &[f64], z: &mut [[f64; LANES_O]; MAX_OUT / LANES_O]) {
         assert!(x.len() >= self.shape.n_in, "input length mismatch");
-        #[cfg(target_arch = "x86_64")]
-        if std::is_x86_feature_detected!("avx2") {
-            // SAFETY: the processor has AVX2, checked just above.
-            unsafe { logits_avx2(self, x, z) };
-            return;
-        }
-        logits_impl(self, x, z);
+        logits_on(self.isa, self, x, z);
     }
 
     /// The outputs (softmaxed for [`OutputKind::Softmax`]) into `out`.
@@ -157,6 +163,19 @@ impl PackedMlp {
         }
         best
     }
+}
+
+/// The one-sample pass, in AVX2 where `isa` has it (the same bits).
+#[inline(always)]
+fn logits_on(isa: Isa, net: &PackedMlp, x: &[f64], z: &mut [[f64; LANES_O]; MAX_OUT / LANES_O]) {
+    #[cfg(target_arch = "x86_64")]
+    if isa.has_avx2() {
+        // SAFETY: an `Isa` that has AVX2 exists only where the processor
+        // runs it (`contact_simd`'s contract).
+        unsafe { logits_avx2(net, x, z) };
+        return;
+    }
+    logits_impl(net, x, z);
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -250,12 +269,10 @@ mod tests {
         }
     }
 
-    #[cfg(target_arch = "x86_64")]
+    /// The one-sample pass gives the same bits on every instruction set
+    /// the processor has.
     #[test]
-    fn avx2_and_baseline_code_agree_bit_for_bit() {
-        if !std::is_x86_feature_detected!("avx2") {
-            return;
-        }
+    fn every_instruction_set_gives_the_baseline_bits() {
         let mut rng = ChaCha8Rng::seed_from_u64(3);
         let shape = Shape {
             n_in: 6,
@@ -274,11 +291,12 @@ mod tests {
         for _ in 0..500 {
             let x: Vec<f64> = (0..6).map(|_| 4.0 * rng.random::<f64>() - 2.0).collect();
             let mut a = [[0.0; LANES_O]; MAX_OUT / LANES_O];
-            let mut b = a;
             logits_impl(&packed, &x, &mut a);
-            // SAFETY: AVX2 is present, checked above.
-            unsafe { logits_avx2(&packed, &x, &mut b) };
-            assert_eq!(a, b);
+            for isa in Isa::available() {
+                let mut b = [[0.0; LANES_O]; MAX_OUT / LANES_O];
+                logits_on(isa, &packed, &x, &mut b);
+                assert_eq!(a, b, "{isa:?}");
+            }
         }
     }
 

@@ -14,6 +14,7 @@ use super::{
     accumulate_gradient, evaluate,
 };
 use crate::mlp::Mlp;
+use crate::simd::Isa;
 use rand::{Rng, RngExt};
 use serde::{Deserialize, Serialize};
 
@@ -146,7 +147,8 @@ pub(crate) fn train_with<R: Rng + ?Sized>(
             if weight { cfg.l2 } else { 0.0 }
         })
         .collect();
-    let mut ws = Workspace::new(net);
+    // the run's instruction set, detected once
+    let mut ws = Workspace::new(net, Isa::detect());
     let mut grad = vec![0.0; n];
     let mut m = vec![0.0; n];
     let mut v = vec![0.0; n];
@@ -291,7 +293,7 @@ mod tests {
             "test misclassification {:?}",
             best.test_misclass
         );
-        let mut ws = Workspace::new(&net);
+        let mut ws = Workspace::new(&net, Isa::detect());
         let t = evaluate(&net, &val, &loss, &mut ws);
         assert_eq!(Some(t.loss / t.rows as f64), best.validation_error);
     }

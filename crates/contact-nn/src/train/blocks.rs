@@ -29,7 +29,6 @@ struct Slot {
 
 /// A data set gathered into blocks once (see the module docs).
 pub(crate) struct Blocks {
-    pub(super) isa: Isa,
     blocks: Vec<Slot>,
     /// Fewest blocks run on rayon's pool (see [`PAR_MIN_BLOCKS`]).
     pub(super) par_min: usize,
@@ -41,20 +40,21 @@ pub(crate) struct Blocks {
 pub(crate) const PAR_MIN_BLOCKS: usize = 32;
 
 /// Compute one block into `slot`.
-fn compute(isa: Isa, slot: &mut Slot, net: &Mlp, loss: &Loss, scale: f64) {
+fn compute(slot: &mut Slot, net: &Mlp, loss: &Loss, scale: f64) {
     let Slot { ws, g, t } = slot;
     g.fill(0.0);
-    *t = block_on(isa, net, loss, scale, ws, Some(g));
+    *t = block_on(net, loss, scale, ws, Some(g));
 }
 
 impl Blocks {
     /// All rows of `data`, in order, for `net`'s shape and `loss` (the
-    /// one [`Blocks::gradient`] must then be given).
-    pub(crate) fn new(net: &Mlp, data: &Dataset, loss: &Loss) -> Blocks {
+    /// one [`Blocks::gradient`] must then be given), the kernels to run on
+    /// `isa` (the run's).
+    pub(crate) fn new(net: &Mlp, data: &Dataset, loss: &Loss, isa: Isa) -> Blocks {
         let mut rows = 0..data.len();
         let mut blocks = Vec::new();
         loop {
-            let mut ws = Workspace::new(net);
+            let mut ws = Workspace::new(net, isa);
             if gather(data, &mut rows, &mut ws) == 0 {
                 break;
             }
@@ -68,7 +68,6 @@ impl Blocks {
             });
         }
         Blocks {
-            isa: Isa::detect(),
             blocks,
             par_min: PAR_MIN_BLOCKS,
         }
@@ -85,14 +84,13 @@ impl Blocks {
         scale: f64,
         grad: &mut [f64],
     ) -> Totals {
-        let isa = self.isa;
         if rayon::current_num_threads() > 1 && self.blocks.len() >= self.par_min.max(2) {
             self.blocks
                 .par_iter_mut()
-                .for_each(|b| compute(isa, b, net, loss, scale));
+                .for_each(|b| compute(b, net, loss, scale));
         } else {
             for b in &mut self.blocks {
-                compute(isa, b, net, loss, scale);
+                compute(b, net, loss, scale);
             }
         }
         let losses = losses(&self.blocks);

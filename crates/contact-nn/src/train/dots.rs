@@ -42,8 +42,9 @@ impl Dots for Avx2Dots {
     const TILE: usize = 3;
     #[inline(always)]
     fn dots<const KN: usize>(y: &[f64], rows: [&[f64]; KN]) -> [f64; KN] {
-        // SAFETY: only reached from the AVX2 kernels, which run only after
-        // `Isa::detect` found AVX2.
+        // SAFETY: only reached from the AVX2 kernels, which run only on an
+        // `Isa` of kind AVX2, proof that the processor runs it
+        // (`contact_simd`'s contract).
         unsafe { avx2::dots(y, rows) }
     }
 }
@@ -58,8 +59,8 @@ impl Dots for Avx512Dots {
     const TILE: usize = 6;
     #[inline(always)]
     fn dots<const KN: usize>(y: &[f64], rows: [&[f64]; KN]) -> [f64; KN] {
-        // SAFETY: only reached from the AVX-512 kernels, which run only
-        // after `Isa::detect` found AVX-512F.
+        // SAFETY: only reached from the AVX-512 kernels, which run only on
+        // an `Isa` of kind AVX-512 (`contact_simd`'s contract).
         unsafe { avx512::dots(y, rows) }
     }
 }

@@ -26,6 +26,7 @@ use super::{
     norm,
 };
 use crate::mlp::Mlp;
+use crate::simd::Isa;
 use serde::{Deserialize, Serialize};
 
 /// `traingdx` parameters (MATLAB's names and defaults).
@@ -170,8 +171,10 @@ pub(crate) fn train_with(
     cfg.check()?;
     sets.check(net)?;
     let n = net.shape().n_params();
-    let mut ws = Workspace::new(net);
-    let mut train = Blocks::new(net, sets.train, loss);
+    // the run's instruction set, detected once
+    let isa = Isa::detect();
+    let mut ws = Workspace::new(net, isa);
+    let mut train = Blocks::new(net, sets.train, loss, isa);
     Ok(epochs_loop(
         net, sets, loss, cfg, curve, progress, &mut train, &mut ws, n,
     ))
@@ -393,7 +396,7 @@ mod tests {
             .filter_map(|r| r.validation_error)
             .fold(f64::INFINITY, f64::min);
         assert_eq!(best.validation_error, Some(min_v));
-        let mut ws = Workspace::new(&net);
+        let mut ws = Workspace::new(&net, Isa::detect());
         assert_eq!(evaluate(&net, &val, &Loss::SumSquares, &mut ws).loss, min_v);
         if h.stop == StopReason::Validation {
             assert!(h.epochs.len() > best.epoch + cfg.max_fail);

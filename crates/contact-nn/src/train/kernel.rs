@@ -38,8 +38,12 @@ use crate::tanh::tanh;
 pub(crate) const BLOCK: usize = 128;
 const _: () = assert!(BLOCK.is_multiple_of(ACC));
 
-/// Buffers for one block, made once per training run.
+/// Buffers for one block, made once per training run, and the
+/// instruction set the run's kernels run on (detected once, at the
+/// trainer's setup).
 pub(crate) struct Workspace {
+    /// The instruction set of the run.
+    isa: Isa,
     /// Inputs, `n_in x BLOCK`.
     x: Vec<f64>,
     /// Labels of the block.
@@ -58,9 +62,11 @@ pub(crate) struct Workspace {
 }
 
 impl Workspace {
-    pub(crate) fn new(net: &Mlp) -> Workspace {
+    /// Buffers for `net`'s shape, the kernels to run on `isa`.
+    pub(crate) fn new(net: &Mlp, isa: Isa) -> Workspace {
         let s = net.shape();
         Workspace {
+            isa,
             x: vec![0.0; s.n_in * BLOCK],
             labels: [0; BLOCK],
             b: 0,
@@ -241,20 +247,19 @@ fn block<D: Dots>(
     }
 }
 
-/// [`block`] compiled for `isa`.
+/// [`block`] compiled for the workspace's instruction set.
 #[inline]
 pub(super) fn block_on(
-    isa: Isa,
     net: &Mlp,
     loss: &Loss,
     scale: f64,
     ws: &mut Workspace,
     grad: Option<&mut [f64]>,
 ) -> Totals {
-    match isa.kind() {
+    match ws.isa.kind() {
         IsaKind::Baseline => block::<PlainDots>(net, loss, scale, ws, grad),
-        // SAFETY: an `Isa` of kind AVX2 is only made where the processor
-        // has AVX2 (`Isa::detect`, `Isa::available`).
+        // SAFETY: an `Isa` of kind AVX2 exists only where the processor
+        // runs AVX2 (`contact_simd`'s contract).
         #[cfg(target_arch = "x86_64")]
         IsaKind::Avx2 => unsafe { block_avx2(net, loss, scale, ws, grad) },
         // SAFETY: as above, for AVX-512F.
@@ -298,14 +303,10 @@ pub(super) fn add(t: &mut Totals, u: Totals) {
 /// Loss and misclassification of `net` on every row of `data`, forward
 /// only (the loss summed over rows).
 pub(crate) fn evaluate(net: &Mlp, data: &Dataset, loss: &Loss, ws: &mut Workspace) -> Totals {
-    evaluate_on(Isa::detect(), net, data, loss, ws)
-}
-
-fn evaluate_on(isa: Isa, net: &Mlp, data: &Dataset, loss: &Loss, ws: &mut Workspace) -> Totals {
     let mut t = Totals::default();
     let mut rows = 0..data.len();
     while gather(data, &mut rows, ws) > 0 {
-        add(&mut t, block_on(isa, net, loss, 1.0, ws, None));
+        add(&mut t, block_on(net, loss, 1.0, ws, None));
     }
     t
 }
@@ -323,23 +324,9 @@ pub(crate) fn accumulate_gradient(
     ws: &mut Workspace,
 ) -> Totals {
     let mut rows = rows;
-    accumulate_on(Isa::detect(), net, data, &mut rows, loss, scale, grad, ws)
-}
-
-#[allow(clippy::too_many_arguments)]
-fn accumulate_on(
-    isa: Isa,
-    net: &Mlp,
-    data: &Dataset,
-    rows: &mut dyn Iterator<Item = usize>,
-    loss: &Loss,
-    scale: f64,
-    grad: &mut [f64],
-    ws: &mut Workspace,
-) -> Totals {
     let mut t = Totals::default();
-    while gather(data, rows, ws) > 0 {
-        add(&mut t, block_on(isa, net, loss, scale, ws, Some(grad)));
+    while gather(data, &mut rows, ws) > 0 {
+        add(&mut t, block_on(net, loss, scale, ws, Some(grad)));
     }
     t
 }
@@ -387,10 +374,6 @@ mod tests {
         Dataset::new(x, y, n_in, n_classes).unwrap()
     }
 
-    fn isas() -> Vec<Isa> {
-        Isa::available()
-    }
-
     /// The tiled kernel, on every instruction set the processor has, gives
     /// the same bits as the plain kernel it replaced: gradients, losses,
     /// counts, for sizes with and without left-over chunks and samples.
@@ -431,25 +414,16 @@ mod tests {
                     &mut rws,
                 );
                 let ew = reference::evaluate_impl(&net, &data, &loss, &mut rws);
-                let mut ws = Workspace::new(&net);
-                for isa in isas() {
+                for isa in Isa::available() {
+                    let mut ws = Workspace::new(&net, isa);
                     let mut got = vec![0.0; shape.n_params()];
-                    let t = accumulate_on(
-                        isa,
-                        &net,
-                        &data,
-                        &mut (0..rows),
-                        &loss,
-                        0.01,
-                        &mut got,
-                        &mut ws,
-                    );
+                    let t =
+                        accumulate_gradient(&net, &data, 0..rows, &loss, 0.01, &mut got, &mut ws);
                     assert_eq!(t, tw, "{isa:?} {shape:?} {loss:?}");
                     let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
                     assert_eq!(bits(&got), bits(&want), "{isa:?} {shape:?}");
-                    assert_eq!(evaluate_on(isa, &net, &data, &loss, &mut ws), ew);
-                    let mut blocks = Blocks::new(&net, &data, &loss);
-                    blocks.isa = isa;
+                    assert_eq!(evaluate(&net, &data, &loss, &mut ws), ew);
+                    let mut blocks = Blocks::new(&net, &data, &loss, isa);
                     blocks.par_min = 2;
                     let mut full = vec![1.0; shape.n_params()];
                     assert_eq!(blocks.gradient(&net, &loss, 0.01, &mut full), tw);
@@ -471,7 +445,7 @@ mod tests {
                 .build()
                 .unwrap();
             pool.install(|| {
-                let mut blocks = Blocks::new(&net, &data, &Loss::SumSquares);
+                let mut blocks = Blocks::new(&net, &data, &Loss::SumSquares, Isa::detect());
                 blocks.par_min = 2;
                 let mut g = vec![0.0; net.shape().n_params()];
                 let t = blocks.gradient(&net, &Loss::SumSquares, 1.0, &mut g);

@@ -527,7 +527,7 @@ mod tests {
             &mut ChaCha8Rng::seed_from_u64(2),
         )
         .unwrap();
-        let mut ws = Workspace::new(&net);
+        let mut ws = Workspace::new(&net, crate::simd::Isa::detect());
         let mut grad = vec![0.0; shape.n_params()];
         accumulate_gradient(&net, &data, 0..data.len(), &loss, 1.0, &mut grad, &mut ws);
         let h = 1e-6;
