@@ -10,7 +10,10 @@
 //!   estimation hot path) and a batch pass (`packed::batch`: SIMD across
 //!   samples, inputs as columns), same bits as [`mlp`].
 //! * `simd`: the vector of `f64` lanes the batch pass is written on
-//!   (AVX-512, AVX2, portable), one IEEE operation per lane.
+//!   (AVX-512, AVX2, portable), one IEEE operation per lane; which one
+//!   runs is a `contact_simd::Isa` token, detected once by
+//!   [`packed::PackedMlp::new`] (so [`NetEstimator`]) and by each training
+//!   run's setup.
 //! * [`scaling`]: inputs to [-1, 1] from the training set's ranges.
 //! * [`init`]: Nguyen-Widrow initialization as MATLAB's `initnw`.
 //! * [`train`]: data sets, losses (sum of squares; cross-entropy with an
