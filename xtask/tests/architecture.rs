@@ -75,6 +75,7 @@ const DIMENSION_FREE_FORBIDDEN: &[&str] = &[
 const NN_CONTACT_FACING: &[&str] = &[
     "crates/contact-nn/src/estimator.rs",
     "crates/contact-nn/src/estimator/batch.rs",
+    "crates/contact-nn/src/estimator/preset.rs",
     "crates/contact-nn/src/confusion.rs",
     "crates/contact-nn/src/model_file.rs",
     "crates/contact-nn/src/sweep.rs",
