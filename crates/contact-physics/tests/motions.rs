@@ -1,20 +1,12 @@
 //! The engine's motions of the shipped tasks: labels, penetration, the
 //! static wrench against the quasi-static model, determinism, bad files.
 
+mod common;
+
+use common::{block_corner, data};
+
 use contact_model::Task;
 use contact_physics::{Mark, MotionStats, Motions, MotionsError, simulate};
-
-fn data(path: &str) -> String {
-    let p = format!("{}/../../data/{path}", env!("CARGO_MANIFEST_DIR"));
-    std::fs::read_to_string(&p).unwrap_or_else(|e| panic!("{p}: {e}"))
-}
-
-fn block_corner() -> (Task, Motions) {
-    let task = Task::from_toml_str(&data("tasks/block-corner.toml"), "block-corner.toml").unwrap();
-    let m =
-        Motions::from_toml_str(&data("motions/block-corner.toml"), "block-corner.toml").unwrap();
-    (task, m)
-}
 
 #[test]
 fn block_corner_motions_visit_every_state_with_physical_labels() {

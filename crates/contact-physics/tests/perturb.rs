@@ -2,21 +2,13 @@
 //! changes nothing, bit for bit; each change reaches the engine's
 //! trajectory; the sensor bias is what its docs say.
 
+mod common;
+
+use common::block_corner;
+
 use contact_model::Task;
 use contact_physics::perturb::PerturbedError;
 use contact_physics::{Episode, Motions, Perturbation, simulate, simulate_perturbed};
-
-fn data(path: &str) -> String {
-    let p = format!("{}/../../data/{path}", env!("CARGO_MANIFEST_DIR"));
-    std::fs::read_to_string(&p).unwrap_or_else(|e| panic!("{p}: {e}"))
-}
-
-fn block_corner() -> (Task, Motions) {
-    let task = Task::from_toml_str(&data("tasks/block-corner.toml"), "block-corner.toml").unwrap();
-    let m =
-        Motions::from_toml_str(&data("motions/block-corner.toml"), "block-corner.toml").unwrap();
-    (task, m)
-}
 
 /// Every number of a motion's steps as bits: equal bits, equal bytes in
 /// any file written from them.

@@ -6,15 +6,14 @@
 //! unbalanced wrench of every labelled step is within that bound
 //! ([`contact_physics::unbalanced_bound`]).
 
+mod common;
+
+use common::data;
+
 use contact_model::{Estimator, Task};
 use contact_physics::{
     Episode, Mark, Motions, engine_task, quasi_static_task, simulate, unbalanced_bound,
 };
-
-fn data(path: &str) -> String {
-    let p = format!("{}/../../data/{path}", env!("CARGO_MANIFEST_DIR"));
-    std::fs::read_to_string(&p).unwrap_or_else(|e| panic!("{p}: {e}"))
-}
 
 /// The shipped task `name` and the motions file that names it.
 fn shipped(name: &str) -> (Task, Motions) {

@@ -6,15 +6,14 @@
 //! coupling's stability limit; the property also runs with a few fixed
 //! (too few) steps per ms, where motions do blow up and must say so.
 
+mod common;
+
+use common::data;
+
 use contact_model::Task;
 use contact_physics::{EpisodeError, Motions, StabilityError, Step, simulate};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
-
-fn data(path: &str) -> String {
-    let p = format!("{}/../../data/{path}", env!("CARGO_MANIFEST_DIR"));
-    std::fs::read_to_string(&p).unwrap_or_else(|e| panic!("{p}: {e}"))
-}
 
 fn task(name: &str) -> Task {
     Task::from_toml_str(&data(&format!("tasks/{name}.toml")), name).unwrap()
