@@ -107,7 +107,7 @@ pub fn run(a: &Args) -> Result<ExitCode, CliError> {
     let st = MotionStats::of(&task, &motions.goal, &episodes);
     let visited = st.per_state.iter().filter(|&&n| n > 0).count();
     common::print_line(&format!(
-        "wrote {} motions ({} steps: {} in contact, {} dynamic, {} free, {} unmapped, {} outside the sampling region; {visited} of {} states visited; {} reached the goal) of task {} with seed {} to {}; deepest penetration {:.4} mm, {} flickers, {} jumps between non-contiguous states",
+        "wrote {} motions ({} steps: {} in contact, {} dynamic, {} free, {} unmapped, {} outside the sampling region; {visited} of {} states visited; {} reached the goal) of task {} with seed {} to {}; deepest penetration {:.4} mm, {} flickers, {} jumps between non-contiguous states ({} more across a corner within one step)",
         st.episodes,
         st.steps,
         st.marks[0],
@@ -123,6 +123,7 @@ pub fn run(a: &Args) -> Result<ExitCode, CliError> {
         st.max_penetration,
         st.flickers,
         st.noncontiguous_jumps,
+        st.corner_crossings,
     ))?;
     if let (false, Some(limit)) = (steps.fixed, steps.limit) {
         common::print_line(&format!(

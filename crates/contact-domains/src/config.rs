@@ -172,6 +172,29 @@ impl ConfigDomain {
                     bounds,
                 })
             }
+            BasicContact::VertexVertex { vertex, env_vertex } => {
+                // the actual corner on the actual vertex: the nominal corner
+                // seen from the sensed part frame lies in `v + W +
+                // disc(reach)`, the test of an edge on a vertex with the
+                // edge shrunk to the vertex, across both part edges there
+                let v = task.part().vertices()[vertex].coords;
+                let region = sensed_region(task, vertex);
+                let n = task.part().len();
+                let (m0, m1) = (
+                    task.part().normal((vertex + n - 1) % n).into_inner(),
+                    task.part().normal(vertex).into_inner(),
+                );
+                let reach = vertex_reach(task, env_vertex) + u.penetration;
+                let dirs = [m0, -m0, m1, -m1];
+                let bounds = dirs.map(|u| u.dot(&v) + region.support(&u) + reach + CONFIG_SLACK);
+                let point = env.vertices()[env_vertex].point;
+                Kind::EdgeVertex(EdgeVertexFlat {
+                    px: point.x,
+                    py: point.y,
+                    dirs: dirs.map(|u| [u.x, u.y]),
+                    bounds,
+                })
+            }
         };
         ConfigDomain { contact: id, kind }
     }

@@ -189,6 +189,32 @@ impl ContactForce {
                     half_angle: half,
                 }
             }
+            BasicContact::VertexVertex { vertex, env_vertex } => {
+                // any normal the corner admits, between its edges' normals
+                // (an outer bound of those the part vertex admits too),
+                // each with the vertex-on-edge cone's enlargement
+                let half = mu + u.edge_turn + u.position_turn;
+                let env = task.environment();
+                let corner = &env.vertices()[env_vertex];
+                let (a, b) = (
+                    env.edges()[corner.prev].normal.into_inner(),
+                    env.edges()[corner.next].normal.into_inner(),
+                );
+                // clockwise end first
+                let (lo, hi) = if contact_model::geometry::cross(&a, &b) >= 0.0 {
+                    (a, b)
+                } else {
+                    (b, a)
+                };
+                ContactForce {
+                    contact: id,
+                    generators: [rotate(&lo, -half), rotate(&hi, half)],
+                    world: true,
+                    region: PointRegion::new(vertex_region(task, vertex, u.penetration), None),
+                    half_angle: half
+                        + 0.5 * contact_model::geometry::cross(&lo, &hi).atan2(lo.dot(&hi)),
+                }
+            }
         }
     }
 

@@ -293,14 +293,23 @@ fn true_state_always_compatible_on_a_million_samples_of_each_shipped_task() {
         let n = marginal
             .par_iter()
             .map(|&k| {
-                let samples = patient
-                    .of_state(k, 12, seed ^ k.0 as u64)
-                    .unwrap_or_else(|e| {
-                        panic!(
-                            "{file}: marginal state {}: {e}",
-                            task.states().get(k).number
-                        )
-                    });
+                let st = task.states().get(k);
+                let samples = match patient.of_state(k, 12, seed ^ k.0 as u64) {
+                    Ok(v) => v,
+                    // too rare for uniform draws: at the derivation's
+                    // extreme deviations instead
+                    Err(SimError::Unreachable { .. })
+                        if st.occurrence == contact_model::Occurrence::AtExtremes =>
+                    {
+                        at_extremes(&task, &patient, k, 12, seed ^ k.0 as u64)
+                    }
+                    Err(e) => panic!("{file}: marginal state {}: {e}", st.number),
+                };
+                assert!(
+                    !samples.is_empty(),
+                    "{file}: marginal state {} never drawn",
+                    st.number
+                );
                 check_samples(&task, &est, &samples).samples
             })
             .sum::<usize>();
@@ -310,6 +319,52 @@ fn true_state_always_compatible_on_a_million_samples_of_each_shipped_task() {
             start.elapsed().as_secs_f64()
         );
     }
+}
+
+/// Up to `n` samples of `state` (found by the derivation only at the
+/// extremes of the bounds) under the derivation's kind of extreme draws
+/// (every part vertex on its disc's rim, every edge at its full turn and
+/// offset, random signs; no other error), each placed on a grid of its
+/// realizations' cells: what uniform draws reach too rarely to test.
+fn at_extremes(
+    task: &Task,
+    sim: &Simulator,
+    state: StateIndex,
+    n: usize,
+    seed: u64,
+) -> Vec<Sample> {
+    use contact_model::Deviations;
+    use contact_model::cspace::{Geometry, place, realizes};
+    use rand::SeedableRng;
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let scene = task.scene();
+    let st = task.states().get(state);
+    let mut out = Vec::new();
+    for _ in 0..20_000 {
+        let dev = Deviations::draw_extreme(
+            task.uncertainty(),
+            task.n_vertices(),
+            task.environment(),
+            &mut rng,
+        );
+        let geom = Geometry::actual(task.part(), task.environment(), &dev);
+        for set in &st.realizations {
+            for i in 0..61 {
+                for j in 0..31 {
+                    let (u, w) = ((i as f64 + 0.5) / 61.0, (j as f64 + 0.5) / 31.0);
+                    if let Some(pose) = place(&scene, &geom, set, u, w)
+                        && realizes(&scene, &geom, set, &pose)
+                    {
+                        out.push(sim.sample_at(state, set, &pose, &dev, &mut rng));
+                        if out.len() == n {
+                            return out;
+                        }
+                    }
+                }
+            }
+        }
+    }
+    out
 }
 
 proptest! {

@@ -100,6 +100,10 @@ pub fn gap_to_other_state(task: &Task, geom: &Geometry, pose: &Pose, contacts: &
                 }
                 -geom.part_normals[edge].dot(&(q.coords - va))
             }
+            // never nearer than the vertex to either edge at the corner
+            BasicContact::VertexVertex { vertex, env_vertex } => {
+                (geom.vertex_at(pose, vertex) - geom.points[env_vertex]).norm()
+            }
         };
         if g >= 0.0 {
             gap = gap.min(g);

@@ -1,13 +1,19 @@
 //! Basic contacts (principal contacts, in Xiao's terms) between the part
 //! and the environment, their table, and sets of them.
 //!
-//! Two kinds touch in a planar task:
+//! Three kinds touch in a planar task:
 //! * [`BasicContact::VertexEdge`]: a part vertex on a (real) environment edge;
-//! * [`BasicContact::EdgeVertex`]: a part edge on a convex environment vertex.
+//! * [`BasicContact::EdgeVertex`]: a part edge on a convex environment vertex;
+//! * [`BasicContact::VertexVertex`]: a part vertex on a convex environment
+//!   vertex, the common limit of the four contacts that meet there (the part
+//!   vertex on either edge at the corner, the corner on either part edge at
+//!   the vertex: [`ContactTable::coincident`]). Its cell has one dimension
+//!   fewer than theirs, but a physics engine rests on it (a corner perched on
+//!   a lip) and a corner passing over a lip crosses it.
 //!
 //! A flush edge-on-edge contact is a set of these (both part vertices on
-//! the edge, or one of them and the edge's convex end on the part edge);
-//! vertex-on-vertex is not a contact of its own. The task's
+//! the edge, or one of them and the edge's convex end on the part edge).
+//! The task's
 //! [`ContactTable`] lists every candidate contact once and gives it a
 //! [`ContactId`]; a [`ContactSet`] is a set of ids.
 
@@ -34,6 +40,13 @@ pub enum BasicContact {
         /// Index of the environment vertex.
         vertex: usize,
     },
+    /// Part vertex `vertex` on the convex environment vertex `env_vertex`.
+    VertexVertex {
+        /// Index of the part vertex.
+        vertex: usize,
+        /// Index of the environment (feature) vertex.
+        env_vertex: usize,
+    },
 }
 
 /// Index of a contact in the task's [`ContactTable`].
@@ -41,11 +54,16 @@ pub enum BasicContact {
 pub struct ContactId(pub usize);
 
 /// Every candidate basic contact of a task: each part vertex against each
-/// real environment edge, then each part edge against each feature vertex.
+/// real environment edge, then each part edge against each feature vertex,
+/// then each part vertex against each feature vertex (last, so that adding
+/// the third kind kept every earlier contact's id).
 #[derive(Clone, Debug, PartialEq)]
 pub struct ContactTable {
     contacts: Vec<BasicContact>,
     names: Vec<String>,
+    /// Per contact, the contacts it is the common limit of (empty but for
+    /// vertex-on-vertex).
+    coincident: Vec<ContactSet>,
 }
 
 impl ContactTable {
@@ -65,6 +83,14 @@ impl ContactTable {
                 });
             }
         }
+        for v in 0..part.len() {
+            for w in env.feature_vertices() {
+                contacts.push(BasicContact::VertexVertex {
+                    vertex: v,
+                    env_vertex: w,
+                });
+            }
+        }
         let names = contacts
             .iter()
             .map(|c| match *c {
@@ -78,9 +104,74 @@ impl ContactTable {
                         env.vertices()[vertex].name
                     )
                 }
+                BasicContact::VertexVertex { vertex, env_vertex } => {
+                    format!(
+                        "{}-{}",
+                        part.names()[vertex],
+                        env.vertices()[env_vertex].name
+                    )
+                }
             })
             .collect();
-        ContactTable { contacts, names }
+        let id_of = |c: BasicContact| contacts.iter().position(|x| *x == c).map(ContactId);
+        let n = part.len();
+        let coincident = contacts
+            .iter()
+            .map(|c| match *c {
+                BasicContact::VertexVertex { vertex, env_vertex } => {
+                    let corner = &env.vertices()[env_vertex];
+                    ContactSet::from_ids(
+                        [
+                            BasicContact::VertexEdge {
+                                vertex,
+                                edge: corner.prev,
+                            },
+                            BasicContact::VertexEdge {
+                                vertex,
+                                edge: corner.next,
+                            },
+                            BasicContact::EdgeVertex {
+                                edge: (vertex + n - 1) % n,
+                                vertex: env_vertex,
+                            },
+                            BasicContact::EdgeVertex {
+                                edge: vertex,
+                                vertex: env_vertex,
+                            },
+                        ]
+                        .into_iter()
+                        .filter_map(id_of),
+                    )
+                }
+                _ => ContactSet::new(),
+            })
+            .collect();
+        ContactTable {
+            contacts,
+            names,
+            coincident,
+        }
+    }
+
+    /// The contacts that meet at contact `id`, of which it is the common
+    /// limit: for a part vertex on an environment corner, the vertex on
+    /// either edge at the corner and the corner on either part edge at the
+    /// vertex; empty for the other kinds.
+    pub fn coincident(&self, id: ContactId) -> &ContactSet {
+        &self.coincident[id.0]
+    }
+
+    /// `set` with the contacts that meet at each of its contacts
+    /// ([`ContactTable::coincident`]): what contiguity compares.
+    pub fn closure(&self, set: &ContactSet) -> ContactSet {
+        set.iter()
+            .fold(set.clone(), |all, c| all.union(&self.coincident[c.0]))
+    }
+
+    /// Whether `set` holds a vertex-on-vertex contact.
+    pub fn has_vertex_on_vertex(&self, set: &ContactSet) -> bool {
+        set.iter()
+            .any(|c| matches!(self.contacts[c.0], BasicContact::VertexVertex { .. }))
     }
 
     /// Number of candidate contacts.
@@ -98,8 +189,8 @@ impl ContactTable {
         self.contacts[id.0]
     }
 
-    /// Its name: `vertex-edge` or `edge-vertex` with the task's names
-    /// (part feature first), e.g. `A-floor`.
+    /// Its name: `vertex-edge`, `edge-vertex` or `vertex-vertex` with the
+    /// task's names (part feature first), e.g. `A-floor`, `BL-lip_l`.
     pub fn name(&self, id: ContactId) -> &str {
         &self.names[id.0]
     }

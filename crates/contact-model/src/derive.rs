@@ -34,12 +34,11 @@
 //!    allows it, but the simulator's balanced sets leave it out (its
 //!    probability under the uniform model is too small to draw).
 //!
-//! States are numbered 1, 2, ... by contact count, then by contact ids.
+//! States are numbered 1, 2, ... by contact count, then by contact ids,
+//! those with a vertex-on-vertex contact after all others.
 
 use crate::contacts::{ContactId, ContactSet};
-use crate::cspace::{
-    Geometry, Pose, Scene, cell_dims, contacts_at, place, realizes, vertex_on_vertex,
-};
+use crate::cspace::{Geometry, Pose, Scene, cell_dims, contacts_at, place, realizes};
 use crate::region::{HalfPlane, SamplingRegion};
 use crate::states::{CellKind, ContactState, Occurrence, States};
 use crate::uncertainty::{Deviations, Uncertainty};
@@ -116,7 +115,7 @@ fn search(scene: &Scene, geom: &Geometry, set: &ContactSet, discover: bool) -> F
                 .contains_point(&Point2::from(pose.translation.vector))
             && let Some(t) = contacts_at(scene, geom, pose)
             && set.is_proper_subset_of(&t)
-            && !vertex_on_vertex(scene, geom, pose)
+            && !scene.contacts.has_vertex_on_vertex(&t)
             && !found.larger.contains(&t)
         {
             found.larger.push(t);
@@ -352,12 +351,13 @@ impl States {
                 _ => own.push((s.clone(), extreme)),
             }
         }
-        let kind = |s: &ContactSet| match s.len() {
+        let table = scene.contacts;
+        // a vertex on a corner fixes two coordinates, the others one each
+        let kind = |s: &ContactSet| match s.len() + usize::from(table.has_vertex_on_vertex(s)) {
             1 => CellKind::Face,
             2 => CellKind::Edge,
             _ => CellKind::Vertex,
         };
-        let table = scene.contacts;
         for s in &d.nominal_sets {
             states.push(ContactState {
                 number: 0,
@@ -399,12 +399,14 @@ impl States {
                 },
             });
         }
-        states
-            .sort_by(|a, b| (a.contacts.len(), &a.contacts).cmp(&(b.contacts.len(), &b.contacts)));
+        // vertex-on-vertex states last: adding the third kind kept every
+        // earlier state's number
+        let order = |s: &ContactState| (table.has_vertex_on_vertex(&s.contacts), s.contacts.len());
+        states.sort_by(|a, b| (order(a), &a.contacts).cmp(&(order(b), &b.contacts)));
         for (k, s) in states.iter_mut().enumerate() {
             s.number = k as u32 + 1;
         }
-        States::from_list(states)
+        States::from_list(states, table)
     }
 }
 

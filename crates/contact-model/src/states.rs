@@ -5,7 +5,10 @@
 //! deviation of the geometry within the task's bounds (see [`crate::derive`]
 //! for how they are found). Two states are *contiguous* when the contact
 //! set of one is a proper subset of the other's (the incidence of the
-//! cells).
+//! cells), a vertex-on-vertex contact counted with the contacts that meet
+//! at it ([`ContactTable::closure`]): the part vertex on the corner is
+//! contiguous with the vertex on either edge and with the corner on either
+//! part edge, the limits it is the common end of.
 
 pub use contact_core::{StateGraph, StateIndex, StateSet};
 
@@ -78,6 +81,9 @@ impl fmt::Display for CellKind {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct States {
     states: Vec<ContactState>,
+    /// Per state, its contacts with those that meet at each of them
+    /// ([`ContactTable::closure`]): what contiguity compares.
+    closures: Vec<ContactSet>,
 }
 
 impl StateGraph for States {
@@ -100,8 +106,9 @@ impl StateGraph for States {
 
 impl States {
     /// States from a list in state-number order.
-    pub(crate) fn from_list(states: Vec<ContactState>) -> States {
-        States { states }
+    pub(crate) fn from_list(states: Vec<ContactState>, table: &ContactTable) -> States {
+        let closures = states.iter().map(|s| table.closure(&s.contacts)).collect();
+        States { states, closures }
     }
 
     /// Renumber the states from the task file's labels. Every label must
@@ -175,6 +182,11 @@ impl States {
         }
         numbered.sort();
         let old = std::mem::take(&mut self.states);
+        let old_closures = std::mem::take(&mut self.closures);
+        self.closures = numbered
+            .iter()
+            .map(|&(_, p)| old_closures[p].clone())
+            .collect();
         self.states = numbered
             .into_iter()
             .map(|(n, p)| ContactState {
@@ -246,10 +258,13 @@ impl States {
     }
 
     /// Whether states `a` and `b` are contiguous (one's contacts a proper
-    /// subset of the other's). A state is not contiguous with itself.
+    /// subset of the other's, each vertex-on-vertex contact counted with
+    /// the contacts that meet at it). A state is not contiguous with itself.
     pub fn contiguous(&self, a: StateIndex, b: StateIndex) -> bool {
         let (x, y) = (&self.states[a.0].contacts, &self.states[b.0].contacts);
-        x.is_proper_subset_of(y) || y.is_proper_subset_of(x)
+        a != b
+            && (x.is_proper_subset_of(&self.closures[b.0])
+                || y.is_proper_subset_of(&self.closures[a.0]))
     }
 
     /// The contiguity matrix, `m[a][b] = contiguous(a, b)`.

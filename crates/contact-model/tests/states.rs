@@ -225,3 +225,62 @@ fn peg_in_hole_states_include_the_classic_contact_formations() {
         }
     }
 }
+
+#[test]
+fn a_part_vertex_on_a_convex_corner_is_a_state_of_its_own_contiguous_with_the_contacts_that_meet_there()
+ {
+    let text = std::fs::read_to_string(repo("data/tasks/peg-in-hole.toml")).unwrap();
+    let t = Task::from_toml_str(&text, "peg-in-hole.toml").unwrap();
+    let states = t.states();
+    let number = |name: &str| {
+        states
+            .iter()
+            .find(|(_, s)| s.name == name)
+            .map(|(i, _)| i)
+            .unwrap_or_else(|| panic!("no state {name}"))
+    };
+    // the corner BL perched on the lip's corner: one contact, a cell of one
+    // free coordinate (the orientation), numbered after every state of the
+    // first two kinds
+    let perched = number("BL-lip_l");
+    let st = states.get(perched);
+    assert_eq!(st.contacts.len(), 1);
+    assert_eq!(st.kind, contact_model::states::CellKind::Edge);
+    assert!(
+        states
+            .iter()
+            .filter(|(_, s)| !t.contacts().has_vertex_on_vertex(&s.contacts))
+            .all(|(_, s)| s.number < st.number)
+    );
+    // contiguous with the vertex on either edge at the corner, the corner
+    // on the peg's side, and the flush peg whose vertex and side meet there
+    for other in [
+        "BL-chamfer_l",
+        "BL-wall_l",
+        "left-lip_l",
+        "BL-wall_l+left-lip_l",
+    ] {
+        assert!(states.contiguous(perched, number(other)), "{other}");
+    }
+    // not with a contact elsewhere, nor the chamfer's other end
+    for other in ["BR-wall_r", "BL-top_l", "BL-rim_l"] {
+        assert!(!states.contiguous(perched, number(other)), "{other}");
+    }
+    // the corner passing over the lip: chamfer to flush on the wall through
+    // the vertex on the corner (the engine's jump between non-contiguous
+    // states, docs/physics.md)
+    assert!(!states.contiguous(number("BR-chamfer_r"), number("BR-wall_r+right-lip_r")));
+    let over = number("BR-lip_r");
+    assert!(states.contiguous(number("BR-chamfer_r"), over));
+    assert!(states.contiguous(over, number("BR-wall_r+right-lip_r")));
+    // the blocks in a concave corner have no convex corner: no contact of
+    // the third kind, and the paper's nine states
+    let text = std::fs::read_to_string(repo("data/tasks/block-corner.toml")).unwrap();
+    let b = Task::from_toml_str(&text, "block-corner.toml").unwrap();
+    assert!(
+        b.contacts()
+            .iter()
+            .all(|(_, c)| !matches!(c, contact_model::BasicContact::VertexVertex { .. }))
+    );
+    assert_eq!(b.states().len(), 9);
+}

@@ -8,6 +8,11 @@
 //! `feature_radius` of the point (nearer than any feature vertex of the
 //! environment); otherwise it is the nearest part edge on environment
 //! vertex `w` when the feature vertex `w` lies within `feature_radius`.
+//! When the point is within `feature_radius` of both, and so are the part
+//! vertex and the corner of each other, it is the part vertex on the corner
+//! (the third kind, [`BasicContact::VertexVertex`]), and the set keeps that
+//! one contact for the engine's points there (the vertex on either edge at
+//! the corner, the corner on either part edge at the vertex).
 //! A point near neither is unmapped (a contact the task's feature model
 //! has no name for, such as a part edge on a non-feature vertex).
 
@@ -108,7 +113,15 @@ pub fn label(
                 (usize::MAX, f64::INFINITY),
                 |a, b| if b.1 < a.1 { b } else { a },
             );
-        let basic = if dv <= rules.feature_radius && dv <= dw {
+        let at_corner = dv <= rules.feature_radius
+            && dw <= rules.feature_radius
+            && (geom.vertex_at(pose, vi) - geom.points[w]).norm() <= rules.feature_radius;
+        let basic = if at_corner {
+            Some(BasicContact::VertexVertex {
+                vertex: vi,
+                env_vertex: w,
+            })
+        } else if dv <= rules.feature_radius && dv <= dw {
             Some(BasicContact::VertexEdge {
                 vertex: vi,
                 edge: c.edge,
@@ -137,6 +150,17 @@ pub fn label(
             Some(id) => contacts.insert(id),
             None => unmapped += 1,
         }
+    }
+    // a vertex on a corner is that one contact: the engine's other points
+    // there (the vertex on either edge, the corner on either part edge)
+    // are the same contact
+    let at_corners = table.closure(&contacts);
+    if at_corners != contacts {
+        let coincident: Vec<_> = contacts
+            .iter()
+            .flat_map(|c| table.coincident(c).iter().collect::<Vec<_>>())
+            .collect();
+        contacts = ContactSet::from_ids(contacts.iter().filter(|c| !coincident.contains(c)));
     }
     let state = if unmapped == 0 && !contacts.is_empty() {
         task.states().of_set(&contacts)

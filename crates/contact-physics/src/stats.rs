@@ -32,8 +32,13 @@ pub struct MotionStats {
     /// slamming back, or the reverse).
     pub flickers: usize,
     /// Consecutive labelled steps in two different states that are not
-    /// contiguous.
+    /// contiguous and that no corner crossing explains.
     pub noncontiguous_jumps: usize,
+    /// Consecutive labelled steps in two states that are not contiguous
+    /// but are both contiguous with one state of a part vertex on a corner:
+    /// the corner crossed within one engine step (a corner passing over a
+    /// lip), the state between them never labelled.
+    pub corner_crossings: usize,
     /// Motions whose last step is in a goal state (the motions file's
     /// `goal`).
     pub reached_goal: usize,
@@ -57,6 +62,7 @@ impl MotionStats {
             changes: 0,
             flickers: 0,
             noncontiguous_jumps: 0,
+            corner_crossings: 0,
             reached_goal: 0,
         };
         let mut pen_sum = 0.0;
@@ -75,7 +81,16 @@ impl MotionStats {
                         && p != i
                         && !states.contiguous(p, i)
                     {
-                        st.noncontiguous_jumps += 1;
+                        let through_a_corner = states.iter().any(|(k, c)| {
+                            task.contacts().has_vertex_on_vertex(&c.contacts)
+                                && states.contiguous(p, k)
+                                && states.contiguous(k, i)
+                        });
+                        if through_a_corner {
+                            st.corner_crossings += 1;
+                        } else {
+                            st.noncontiguous_jumps += 1;
+                        }
                     }
                     last_state = Some(i);
                 }

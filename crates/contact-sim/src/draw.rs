@@ -10,8 +10,9 @@
 
 use crate::sample::{ContactTruth, Sample, Truth};
 use crate::{SimError, Simulator};
+use contact_model::BasicContact;
 use contact_model::cspace::{Geometry, Pose, place, realizes};
-use contact_model::geometry::rotate;
+use contact_model::geometry::{cross, rotate};
 use contact_model::kinematics::{gripper_pose, sensed_pose, wrench_in_gripper};
 use contact_model::task::Task;
 use contact_model::{ContactSet, Deviations, SensedSample, StateIndex};
@@ -182,8 +183,19 @@ impl Simulator<'_> {
         let mut contacts: Vec<ContactTruth> = Vec::with_capacity(set.len());
         contacts.extend(set.iter().map(|c| {
             // the force pushes along the normal of the flat feature: the
-            // environment edge's, or the part edge's (into the part)
-            let (point, n) = geom.contact_frame(&pose, task.contacts().get(c));
+            // environment edge's, or the part edge's (into the part), or for
+            // a vertex on a corner one drawn uniformly between the normals
+            // both corners admit
+            let contact = task.contacts().get(c);
+            let (point, mut n) = geom.contact_frame(&pose, contact);
+            if let BasicContact::VertexVertex { .. } = contact {
+                // a vertex on a corner: any normal both corners admit
+                let (lo, hi) = geom.normal_arc(&pose, contact);
+                n = rotate(
+                    &lo,
+                    cross(&lo, &hi).atan2(lo.dot(&hi)) * rng.random::<f64>(),
+                );
+            }
             let beta = half_cone * (2.0 * rng.random::<f64>() - 1.0);
             ContactTruth {
                 contact: c,

@@ -9,14 +9,18 @@ use crate::tolerance::{CONTACT, SEPARATION};
 use nalgebra::Point2;
 
 /// The contact set of a configuration: every feature pair whose gap is at
-/// most [`CONTACT`] at a point of both segments. `None` when the
+/// most [`CONTACT`] at a point of both segments, a part vertex on an
+/// environment corner counted as that one contact (not the four that meet
+/// there, [`crate::contacts::ContactTable::coincident`]). `None` when the
 /// configuration is invalid: a gap between [`CONTACT`] and [`SEPARATION`]
-/// (neither touching nor apart), or penetration deeper than [`CONTACT`].
+/// (neither touching nor apart, a part vertex that near a corner
+/// included), or penetration deeper than [`CONTACT`].
 pub fn contacts_at(scene: &Scene, geom: &Geometry, pose: &Pose) -> Option<ContactSet> {
     let world = WorldVertices::new(geom, pose);
     let world = world.get();
     let env = scene.env;
     let mut set = ContactSet::new();
+    let mut at_corners = ContactSet::new();
     // classify one gap: Some(true) contact, Some(false) apart, None invalid
     let classify = |gap: f64| -> Option<bool> {
         if gap.abs() <= CONTACT {
@@ -43,6 +47,12 @@ pub fn contacts_at(scene: &Scene, geom: &Geometry, pose: &Pose) -> Option<Contac
                     set.insert(id);
                 }
             }
+            BasicContact::VertexVertex { vertex, env_vertex } => {
+                if classify((world[vertex] - geom.points[env_vertex]).norm())? {
+                    set.insert(id);
+                    at_corners = at_corners.union(scene.contacts.coincident(id));
+                }
+            }
             BasicContact::EdgeVertex { edge, vertex } => {
                 let q = inv * geom.points[vertex];
                 let (ia, ib) = scene.part.edge_ends(edge);
@@ -62,7 +72,13 @@ pub fn contacts_at(scene: &Scene, geom: &Geometry, pose: &Pose) -> Option<Contac
     if penetrates_at(scene, geom, pose, world, CONTACT) {
         return None;
     }
-    Some(set)
+    if at_corners.is_empty() {
+        return Some(set);
+    }
+    // a vertex on a corner is one contact, not the four that meet there
+    Some(ContactSet::from_ids(
+        set.iter().filter(|&c| !at_corners.contains(c)),
+    ))
 }
 
 /// The part's vertices in the world at a pose: on the stack for parts of
@@ -165,18 +181,8 @@ fn penetrates_at(
     false
 }
 
-/// Whether some part vertex is within [`SEPARATION`] of a feature vertex
-/// of the environment (vertex on vertex, not a contact state).
-pub fn vertex_on_vertex(scene: &Scene, geom: &Geometry, pose: &Pose) -> bool {
-    scene.env.feature_vertices().any(|w| {
-        (0..geom.part.len())
-            .any(|i| (geom.vertex_at(pose, i) - geom.points[w]).norm() <= SEPARATION)
-    })
-}
-
 /// Whether `pose` realizes exactly the contacts of `set` in `geom`, inside
-/// the sampling region (see [`contacts_at`] for the tolerances), without a
-/// vertex on a vertex.
+/// the sampling region (see [`contacts_at`] for the tolerances).
 pub fn realizes(scene: &Scene, geom: &Geometry, set: &ContactSet, pose: &Pose) -> bool {
     let region = scene.region;
     if !region.contains_phi(pose.rotation.angle())
@@ -185,7 +191,7 @@ pub fn realizes(scene: &Scene, geom: &Geometry, set: &ContactSet, pose: &Pose) -
         return false;
     }
     match contacts_at(scene, geom, pose) {
-        Some(found) => found == *set && !vertex_on_vertex(scene, geom, pose),
+        Some(found) => found == *set,
         None => false,
     }
 }

@@ -27,13 +27,13 @@
 mod check;
 mod place;
 
-pub use check::{contacts_at, penetrates, realizes, vertex_on_vertex};
+pub use check::{contacts_at, penetrates, realizes};
 pub use place::{CellDims, PairKind, cell_dims, pair_kind, place};
 
 use crate::contacts::BasicContact;
 use crate::contacts::ContactTable;
 use crate::environment::Environment;
-use crate::geometry::{Line, perp};
+use crate::geometry::{Line, cross, perp};
 use crate::part::Part;
 use crate::region::SamplingRegion;
 use crate::uncertainty::Deviations;
@@ -67,6 +67,9 @@ pub struct Geometry {
     pub lines: Vec<Line>,
     /// Every environment vertex, world frame, mm.
     pub points: Vec<Point2<f64>>,
+    /// Every environment vertex's previous and next edge (its obstacle's
+    /// boundary order).
+    pub corner_edges: Vec<(usize, usize)>,
 }
 
 impl Geometry {
@@ -77,6 +80,7 @@ impl Geometry {
             part_normals: Vec::new(),
             lines: Vec::new(),
             points: Vec::new(),
+            corner_edges: env.vertices().iter().map(|v| (v.prev, v.next)).collect(),
         };
         g.set(part, env, None);
         g
@@ -145,6 +149,9 @@ impl Geometry {
     }
 
     /// The line `a . p = b` of contact `c` at orientation `(cos, sin)`.
+    /// A part vertex on an environment corner lies on two such lines, the
+    /// corner's edges': this is the first (its previous edge's); [`place`]
+    /// fixes such a contact's point whole.
     #[inline]
     pub fn row(&self, c: BasicContact, cos: f64, sin: f64) -> (Vector2<f64>, f64) {
         let rot = |v: &Vector2<f64>| Vector2::new(cos * v.x - sin * v.y, sin * v.x + cos * v.y);
@@ -162,6 +169,61 @@ impl Geometry {
                     a.dot(&self.points[vertex].coords) - m.dot(&self.part[edge]),
                 )
             }
+            BasicContact::VertexVertex { vertex, env_vertex } => {
+                let l = &self.lines[self.corner_edges[env_vertex].0];
+                let n = l.normal.into_inner();
+                (n, l.offset - n.dot(&rot(&self.part[vertex])))
+            }
+        }
+    }
+
+    /// Where the reference point is when part vertex `vertex` sits on
+    /// environment vertex `env_vertex` at orientation `(cos, sin)`:
+    /// `p = w - R(phi) v`.
+    #[inline]
+    pub fn corner_point(
+        &self,
+        vertex: usize,
+        env_vertex: usize,
+        cos: f64,
+        sin: f64,
+    ) -> Point2<f64> {
+        let v = self.part[vertex];
+        self.points[env_vertex] - Vector2::new(cos * v.x - sin * v.y, sin * v.x + cos * v.y)
+    }
+
+    /// The directions the force of contact `c` at `pose` may take before
+    /// friction, as the ends of an arc counter-clockwise from the first
+    /// (world frame, unit): the one normal of [`Geometry::contact_frame`]
+    /// twice for a vertex on an edge or an edge on a vertex; for a vertex on
+    /// a corner every normal both corners admit, the environment corner's
+    /// normal cone (between its edges' normals) met with the part vertex's
+    /// (between its edges' outward normals, negated). Where the two do not
+    /// meet (a pose that penetrates), the environment corner's normal
+    /// nearest to the part's.
+    pub fn normal_arc(&self, pose: &Pose, c: BasicContact) -> (Vector2<f64>, Vector2<f64>) {
+        match c {
+            BasicContact::VertexVertex { vertex, env_vertex } => {
+                let (prev, next) = self.corner_edges[env_vertex];
+                let n = self.part.len();
+                let env_arc = arc(
+                    self.lines[prev].normal.into_inner(),
+                    self.lines[next].normal.into_inner(),
+                );
+                let part_arc = arc(
+                    -(pose.rotation * self.part_normals[(vertex + n - 1) % n]),
+                    -(pose.rotation * self.part_normals[vertex]),
+                );
+                let (lo, hi) = meet(env_arc, part_arc);
+                (
+                    Vector2::new(lo.cos(), lo.sin()),
+                    Vector2::new(hi.cos(), hi.sin()),
+                )
+            }
+            _ => {
+                let (_, n) = self.contact_frame(pose, c);
+                (n, n)
+            }
         }
     }
 
@@ -178,8 +240,41 @@ impl Geometry {
                 self.points[vertex],
                 -(pose.rotation * self.part_normals[edge]),
             ),
+            BasicContact::VertexVertex { env_vertex, .. } => {
+                let (lo, hi) = self.normal_arc(pose, c);
+                (self.points[env_vertex], (lo + hi).normalize())
+            }
         }
     }
+}
+
+/// An arc of directions from `a` counter-clockwise to `b` (less than a half
+/// turn) as its start angle and width, rad.
+fn arc(a: Vector2<f64>, b: Vector2<f64>) -> (f64, f64) {
+    let start = a.y.atan2(a.x);
+    let width = cross(&a, &b).atan2(a.dot(&b));
+    if width >= 0.0 {
+        (start, width)
+    } else {
+        (start + width, -width)
+    }
+}
+
+/// The common part of two arcs `(start, width)` as its end angles; where
+/// they do not meet, the end of `a` nearest to `b`, twice.
+fn meet(a: (f64, f64), b: (f64, f64)) -> (f64, f64) {
+    use std::f64::consts::{PI, TAU};
+    // b's start seen from a's, in (-pi, pi]
+    let mut d = (b.0 - a.0).rem_euclid(TAU);
+    if d > PI {
+        d -= TAU;
+    }
+    let (lo, hi) = (d.max(0.0), (d + b.1).min(a.1));
+    if lo <= hi {
+        return (a.0 + lo, a.0 + hi);
+    }
+    let end = if d > a.1 { a.1 } else { 0.0 };
+    (a.0 + end, a.0 + end)
 }
 
 fn intersect(a: &Line, b: &Line) -> Option<Point2<f64>> {

@@ -29,7 +29,8 @@ pub enum PairKind {
 /// Below this sine two normals count as parallel.
 const PARALLEL: f64 = 1e-12;
 
-/// The kind of the pair `(c1, c2)` in `geom`.
+/// The kind of the pair `(c1, c2)` in `geom` (`Generic` for a pair with a
+/// vertex-on-vertex contact, which [`place`] solves on its own).
 pub fn pair_kind(
     part: &Part,
     env: &Environment,
@@ -48,6 +49,8 @@ pub fn pair_kind(
         }
     };
     match (c1, c2) {
+        // a corner contact fixes its point: `place` solves its pairs
+        (VertexVertex { .. }, _) | (_, VertexVertex { .. }) => PairKind::Generic,
         (VertexEdge { edge: e1, .. }, VertexEdge { edge: e2, .. }) => {
             parallel(&geom.lines[e1].normal, &geom.lines[e2].normal)
         }
@@ -212,6 +215,9 @@ pub fn place(
     u_phi: f64,
     u_along: f64,
 ) -> Option<Pose> {
+    if let Some(pose) = place_at_corner(scene, geom, set, u_phi) {
+        return pose;
+    }
     let mut ids = [ContactId(0); 3];
     let k = set.len();
     if k > 3 {
@@ -299,6 +305,47 @@ pub fn place(
     }
 }
 
+/// [`place`] for a set with a part vertex on an environment corner:
+/// `Some(placement)` for such a set, `None` for any other. The corner fixes
+/// the reference point at each orientation ([`Geometry::corner_point`]), so
+/// alone its cell is the orientation over the region's range; with one more
+/// contact the orientation is a root of that contact's line through the
+/// point (found by a scan, then bisection), and further contacts must hold
+/// there too ([`super::realizes`] checks them). Two corner contacts in one
+/// set have no placement.
+fn place_at_corner(
+    scene: &Scene,
+    geom: &Geometry,
+    set: &ContactSet,
+    u_phi: f64,
+) -> Option<Option<Pose>> {
+    let corner = |c: BasicContact| match c {
+        BasicContact::VertexVertex { vertex, env_vertex } => Some((vertex, env_vertex)),
+        _ => None,
+    };
+    let contacts = || set.iter().map(|id| scene.contacts.get(id));
+    let (vertex, env_vertex) = contacts().find_map(corner)?;
+    if contacts().filter(|&c| corner(c).is_some()).count() > 1 {
+        return Some(None);
+    }
+    let range = scene.region.phi;
+    let at = |phi: f64| {
+        let (s, co) = phi.sin_cos();
+        Isometry2::new(geom.corner_point(vertex, env_vertex, co, s).coords, phi)
+    };
+    let Some(other) = contacts().find(|&c| corner(c).is_none()) else {
+        return Some(Some(at(range.0 + u_phi * (range.1 - range.0))));
+    };
+    let off_line = |phi: f64| {
+        let (s, co) = phi.sin_cos();
+        let (a, b) = geom.row(other, co, s);
+        a.dot(&geom.corner_point(vertex, env_vertex, co, s).coords) - b
+    };
+    let mut phis = [0.0; 6];
+    let n = scan_roots(off_line, range, &mut phis);
+    Some(pick(&phis[..n], u_phi).map(at))
+}
+
 /// Roots in `range` of the concurrency determinant of three contacts.
 fn triple_roots(
     geom: &Geometry,
@@ -317,10 +364,17 @@ fn triple_roots(
             - r[0].0.y * (r[1].0.x * r[2].1 - r[1].1 * r[2].0.x)
             + r[0].1 * (r[1].0.x * r[2].0.y - r[1].0.y * r[2].0.x)
     };
+    scan_roots(det, range, out)
+}
+
+/// Roots in `range` of a continuous `f`, written into `out` (at most its
+/// length): a scan over [`TRIPLE_SCAN`] intervals, each sign change refined
+/// by bisection.
+fn scan_roots(f: impl Fn(f64) -> f64, range: (f64, f64), out: &mut [f64]) -> usize {
     let mut k = 0;
     let step = (range.1 - range.0) / TRIPLE_SCAN as f64;
     let mut x0 = range.0;
-    let mut f0 = det(x0);
+    let mut f0 = f(x0);
     if f0 == 0.0 {
         out[k] = x0;
         k += 1;
@@ -331,7 +385,7 @@ fn triple_roots(
         } else {
             range.0 + step * i as f64
         };
-        let f1 = det(x1);
+        let f1 = f(x1);
         if f1 == 0.0 {
             if k < out.len() {
                 out[k] = x1;
@@ -341,7 +395,7 @@ fn triple_roots(
             let (mut a, mut b, mut fa) = (x0, x1, f0);
             for _ in 0..80 {
                 let m = 0.5 * (a + b);
-                let fm = det(m);
+                let fm = f(m);
                 if fm == 0.0 {
                     a = m;
                     b = m;
@@ -386,6 +440,15 @@ impl CellDims {
 /// The free coordinates of the cell of `set` in `geom`.
 pub fn cell_dims(scene: &Scene, geom: &Geometry, set: &ContactSet) -> CellDims {
     let c: Vec<BasicContact> = set.iter().map(|i| scene.contacts.get(i)).collect();
+    if c.iter()
+        .any(|c| matches!(c, BasicContact::VertexVertex { .. }))
+    {
+        // the corner fixes the point: alone the orientation is free
+        return CellDims {
+            phi: c.len() == 1,
+            along: false,
+        };
+    }
     let kind = |a: usize, b: usize| pair_kind(scene.part, scene.env, geom, c[a], c[b]);
     match c.len() {
         0 => CellDims {

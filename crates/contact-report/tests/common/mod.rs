@@ -276,7 +276,7 @@ pub fn with_engine(mut r: Results, file: &str) -> Results {
         "test": {
             "episodes": 10, "steps": 20000, "marks": [15000, 3000, 2000, 0, 0],
             "per_state": vec![15000 / n; n], "max_penetration": 0.01, "mean_penetration": 0.002,
-            "changes": 40, "flickers": 2, "noncontiguous_jumps": 0, "reached_goal": 9
+            "changes": 40, "flickers": 2, "noncontiguous_jumps": 0, "corner_crossings": 0, "reached_goal": 9
         },
         "sim_rate_steps_per_s": 50000.0,
         "elapsed_s": 3.0,

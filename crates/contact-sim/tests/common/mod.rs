@@ -100,6 +100,10 @@ fn gap(task: &Task, geom: &Geometry, s: &Sample, c: BasicContact) -> (f64, f64, 
                 d.norm(),
             )
         }
+        BasicContact::VertexVertex { vertex, env_vertex } => {
+            let w = pose * Point2::from(geom.part[vertex]);
+            ((w - geom.points[env_vertex]).norm(), 0.0, 0.0)
+        }
     }
 }
 
@@ -218,7 +222,12 @@ pub fn check_sample(task: &Task, s: &Sample) -> Result<(), String> {
     // the realized contacts hold on the actual geometry; no other feature
     // pair touches, and nothing penetrates
     let geom = Geometry::actual(task.part(), env, dev);
+    // the contacts that meet at a realized vertex-on-corner touch too
+    let at_corners = table.closure(&t.realization);
     for (id, c) in table.iter() {
+        if at_corners.contains(id) && !t.realization.contains(id) {
+            continue;
+        }
         let (g, along, len) = gap(task, &geom, s, c);
         let on_feature = along >= -CONTACT && along <= len + CONTACT;
         if t.realization.contains(id) {
@@ -245,9 +254,16 @@ pub fn check_sample(task: &Task, s: &Sample) -> Result<(), String> {
             return Err(format!("penetrates obstacle {}: {why}", o.name));
         }
     }
+    // a part vertex on a corner only where the realization says so
     for w in env.feature_vertices() {
         for (i, v) in part.iter().enumerate() {
-            if (v - geom.points[w]).norm() <= SEPARATION {
+            let realized = table
+                .id_of(BasicContact::VertexVertex {
+                    vertex: i,
+                    env_vertex: w,
+                })
+                .is_some_and(|id| t.realization.contains(id));
+            if (v - geom.points[w]).norm() <= SEPARATION && !realized {
                 return Err(format!("part vertex {i} is on environment vertex {w}"));
             }
         }
@@ -265,14 +281,21 @@ pub fn check_sample(task: &Task, s: &Sample) -> Result<(), String> {
     for c in &t.contacts {
         // the point and the normal of the flat feature, pointing into free
         // space for an environment edge and into the part for a part edge
-        let (at, n) = match table.get(c.contact) {
+        // (for a vertex on a corner: the middle of the normals both corners
+        // admit, and half their spread more cone)
+        let (at, n, spread) = match table.get(c.contact) {
             BasicContact::VertexEdge { vertex, edge } => {
-                (part[vertex], geom.lines[edge].normal.into_inner())
+                (part[vertex], geom.lines[edge].normal.into_inner(), 0.0)
             }
             BasicContact::EdgeVertex { edge, vertex } => {
                 let (ia, ib) = task.part().edge_ends(edge);
                 let d = part[ib] - part[ia];
-                (geom.points[vertex], Vector2::new(-d.y, d.x) / d.norm())
+                (geom.points[vertex], Vector2::new(-d.y, d.x) / d.norm(), 0.0)
+            }
+            corner @ BasicContact::VertexVertex { vertex, .. } => {
+                let (lo, hi) = geom.normal_arc(&t.pose, corner);
+                let width = cross(&lo, &hi).atan2(lo.dot(&hi));
+                (part[vertex], rotate(&lo, 0.5 * width), 0.5 * width)
             }
         };
         if (at - c.point).norm() > EXACT {
@@ -284,7 +307,7 @@ pub fn check_sample(task: &Task, s: &Sample) -> Result<(), String> {
         }
         let into_free = n.dot(&c.force);
         let angle = cross(&n, &c.force).atan2(into_free);
-        if c.force.norm() > 0.0 && (into_free <= 0.0 || angle.abs() > half_cone + 1e-12) {
+        if c.force.norm() > 0.0 && (into_free <= 0.0 || angle.abs() > half_cone + spread + 1e-12) {
             return Err(format!(
                 "force {:?} at {} is {angle} rad from the normal, cone {half_cone} rad",
                 c.force,

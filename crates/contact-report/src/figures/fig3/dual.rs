@@ -29,7 +29,8 @@ pub(super) fn dual_windows(
         let Some(bc) = table.get(i) else { continue };
         // the contact point: the part vertex, or the middle of the part edge
         let p0 = match task.contacts().get(*bc) {
-            contact_model::BasicContact::VertexEdge { vertex, .. } => {
+            contact_model::BasicContact::VertexEdge { vertex, .. }
+            | contact_model::BasicContact::VertexVertex { vertex, .. } => {
                 task.part().vertices()[vertex].coords - g
             }
             contact_model::BasicContact::EdgeVertex { edge, .. } => {

@@ -162,6 +162,7 @@ impl Figure3States {
         let feature = |i: usize| match task.contacts().get(contacts[i]) {
             BasicContact::VertexEdge { edge, .. } => (0, edge),
             BasicContact::EdgeVertex { vertex, .. } => (1, vertex),
+            BasicContact::VertexVertex { env_vertex, .. } => (2, env_vertex),
         };
         let pair_of = |ab: StateIndex| match est.realizations(ab).as_slice() {
             [r] if r.len() == 2 => {

@@ -106,7 +106,8 @@ pub(super) fn fig3a(task: &Task, cfg: &Figure3Config) -> Result<Figure3File, Rep
         .iter()
         .filter_map(|c| match task.contacts().get(*c) {
             contact_model::BasicContact::VertexEdge { vertex, .. } => Some(vertex),
-            contact_model::BasicContact::EdgeVertex { .. } => None,
+            contact_model::BasicContact::EdgeVertex { .. }
+            | contact_model::BasicContact::VertexVertex { .. } => None,
         })
         .collect();
     verts.dedup();
