@@ -28,7 +28,6 @@
 //! paths below).
 
 use crate::config::ConfigDomain;
-use crate::config_flat::{FlatDomains, LANES, Lanes};
 use crate::force::{BoxBounds, ConeAt, ContactForce, compatible_listed};
 use crate::general::Realization;
 use crate::windows::PairWindow;
@@ -66,7 +65,6 @@ enum Cone {
 pub struct Compact {
     /// The instruction set the configuration and force tests run on.
     isa: Isa,
-    flat: FlatDomains,
     windows: Vec<PairWindow>,
     reals: Vec<Real>,
     /// Per state, its realizations' bits.
@@ -139,10 +137,6 @@ impl Compact {
         if config.len() > 64 || states.iter().map(Vec::len).sum::<usize>() > 64 {
             return None;
         }
-        let mut flat = FlatDomains::default();
-        for (i, d) in config.iter().enumerate() {
-            d.push_flat(i as u32, &mut flat);
-        }
         let mut windows: Vec<PairWindow> = Vec::new();
         let mut reals = Vec::new();
         let mut order = Vec::new();
@@ -191,7 +185,6 @@ impl Compact {
         by_size.sort_by_key(|&i| reals[i as usize].len);
         Some(Compact {
             isa,
-            flat,
             windows,
             by_size,
             reals,
@@ -204,16 +197,14 @@ impl Compact {
         })
     }
 
-    /// The contacts (bits) whose domain holds one sample.
+    /// The contacts (bits) of `config` whose domain holds one sample.
     #[inline]
-    pub fn mask(&self, x: f64, y: f64, sin: f64, cos: f64) -> u64 {
-        self.flat.mask(self.isa, x, y, sin, cos)
-    }
-
-    /// [`Self::mask`] of each lane of a block.
-    #[inline]
-    pub fn masks(&self, lanes: &Lanes, out: &mut [u64; LANES]) {
-        self.flat.masks(self.isa, lanes, out)
+    pub fn mask(config: &[ConfigDomain], x: f64, y: f64, sin: f64, cos: f64) -> u64 {
+        let mut m = 0;
+        for (i, d) in config.iter().enumerate() {
+            m |= u64::from(d.contains(x, y, sin, cos)) << i;
+        }
+        m
     }
 
     /// The admitted realizations (bits) of a sample of contact mask

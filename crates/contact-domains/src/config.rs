@@ -22,7 +22,6 @@
 //! The boundary of the section `phi = phi_o` is two curves parametrized in
 //! `phi_o`: testing a sensed `(x, y)` takes a few operations in the plane.
 
-use crate::config_flat::{EdgeVertexFlat, FlatDomains, VertexEdgeFlat, VertexEdgeParts};
 use crate::regions::{Arc, SensedVertexRegion};
 use contact_model::geometry::rotate;
 use contact_model::{BasicContact, ContactId, Task, tolerance};
@@ -94,18 +93,43 @@ enum Kind {
     /// disc(reach)`, tested along and across the edge; per direction `u`
     /// the bound `max(u . v_a, u . v_b) + max(h_Wa(u), h_Wb(u)) + reach +
     /// slack` is fixed in the part frame, computed off-line.
-    EdgeVertex(EdgeVertexFlat),
+    EdgeVertex(EdgeVertex),
 }
 
-/// A part vertex on an environment edge: what drawing its band needs, and
-/// its test.
+/// A part vertex on an environment edge (see the module docs).
 #[derive(Clone, Debug)]
 struct VertexEdge {
+    /// The part vertex, sensed part frame, mm.
+    vertex: Vector2<f64>,
+    /// The edge's pivot, world frame, mm.
+    origin: Vector2<f64>,
+    /// The nominal edge line's signed distance from the pivot, mm.
+    pivot_gap: f64,
     normal: Vector2<f64>,
+    /// The edge turn bound, rad.
     turn: f64,
+    /// The normal turned by up to the edge turn.
+    turned_normal: Arc,
+    /// The edge offset bound plus the penetration, mm.
     offset: f64,
     region: SensedVertexRegion,
-    flat: VertexEdgeFlat,
+    /// `radius(W) psi_max + CONFIG_SLACK`, mm.
+    slack: f64,
+    /// The nominal edge direction.
+    along: Vector2<f64>,
+    /// The actual segment's points projected on `along`, mm.
+    along_range: (f64, f64),
+}
+
+/// A part edge on an environment vertex (see [`Kind::EdgeVertex`]).
+#[derive(Clone, Debug)]
+struct EdgeVertex {
+    /// The environment vertex, nominal, world frame, mm.
+    point: Point2<f64>,
+    /// The test directions in the part frame.
+    dirs: [Vector2<f64>; 4],
+    /// Their bounds, mm.
+    bounds: [f64; 4],
 }
 
 impl ConfigDomain {
@@ -121,15 +145,16 @@ impl ConfigDomain {
                 let t = env.direction(edge);
                 let region = sensed_region(task, vertex);
                 let normal = e.normal.into_inner();
-                let flat = VertexEdgeFlat::new(VertexEdgeParts {
+                Kind::VertexEdge(Box::new(VertexEdge {
                     vertex: v,
                     origin: e.pivot.coords,
                     pivot_gap: env.line(edge).signed_distance(&e.pivot),
                     normal,
                     turn: u.edge_turn,
-                    turned_normal: &Arc::new(normal, u.edge_turn),
+                    turned_normal: Arc::new(normal, u.edge_turn),
                     offset: u.edge_offset + u.penetration,
-                    region: &region,
+                    slack: region.radius() * u.edge_turn + CONFIG_SLACK,
+                    region,
                     along: t,
                     // the interval of the actual segment's points projected
                     // on the nominal edge direction, mm
@@ -139,13 +164,6 @@ impl ConfigDomain {
                         t.dot(&a.coords) - vertex_reach(task, e.start) - u.penetration,
                         t.dot(&b.coords) + vertex_reach(task, e.end) + u.penetration,
                     ),
-                });
-                Kind::VertexEdge(Box::new(VertexEdge {
-                    normal,
-                    turn: u.edge_turn,
-                    offset: u.edge_offset + u.penetration,
-                    region,
-                    flat,
                 }))
             }
             BasicContact::EdgeVertex { edge, vertex } => {
@@ -164,11 +182,9 @@ impl ConfigDomain {
                     let w = regions[0].support(&u).max(regions[1].support(&u));
                     seg + w + reach + CONFIG_SLACK
                 });
-                let point = env.vertices()[vertex].point;
-                Kind::EdgeVertex(EdgeVertexFlat {
-                    px: point.x,
-                    py: point.y,
-                    dirs: dirs.map(|u| [u.x, u.y]),
+                Kind::EdgeVertex(EdgeVertex {
+                    point: env.vertices()[vertex].point,
+                    dirs,
                     bounds,
                 })
             }
@@ -181,16 +197,8 @@ impl ConfigDomain {
     #[inline]
     pub fn contains(&self, x: f64, y: f64, sin_phi: f64, cos_phi: f64) -> bool {
         match &self.kind {
-            Kind::VertexEdge(d) => d.flat.contains(x, y, sin_phi, cos_phi),
+            Kind::VertexEdge(d) => d.contains(x, y, sin_phi, cos_phi),
             Kind::EdgeVertex(d) => d.contains(x, y, sin_phi, cos_phi),
-        }
-    }
-
-    /// Add this domain's flat test to `flat` under contact bit `bit`.
-    pub(crate) fn push_flat(&self, bit: u32, flat: &mut FlatDomains) {
-        match &self.kind {
-            Kind::VertexEdge(d) => flat.push_vertex_edge(bit, d.flat),
-            Kind::EdgeVertex(d) => flat.push_edge_vertex(bit, *d),
         }
     }
 
@@ -214,5 +222,56 @@ impl ConfigDomain {
             -d.offset - d.region.support(&u) - slack,
             d.offset + d.region.support(&-u) + slack,
         ))
+    }
+}
+
+/// `R(phi)^T v`: a world-frame vector seen from the sensed part frame.
+#[inline]
+fn to_part(v: &Vector2<f64>, sin_phi: f64, cos_phi: f64) -> Vector2<f64> {
+    Vector2::new(
+        cos_phi * v.x + sin_phi * v.y,
+        -sin_phi * v.x + cos_phi * v.y,
+    )
+}
+
+impl VertexEdge {
+    #[inline]
+    fn contains(&self, x: f64, y: f64, sin_phi: f64, cos_phi: f64) -> bool {
+        let rv = Vector2::new(
+            cos_phi * self.vertex.x - sin_phi * self.vertex.y,
+            sin_phi * self.vertex.x + cos_phi * self.vertex.y,
+        );
+        let world = Vector2::new(x, y) + rv;
+        let yv = world - self.origin;
+        // extrema over the edge turn of the gap n_psi . y + s_0
+        let m_hi = self.turned_normal.max_dot(&yv) + self.pivot_gap;
+        let m_lo = -self.turned_normal.max_dot(&-yv) + self.pivot_gap;
+        // the edge normal seen from the sensed part frame: R(phi)^T n
+        let u = to_part(&self.normal, sin_phi, cos_phi);
+        let h_plus = self.region.support(&u) + self.slack;
+        let h_minus = self.region.support(&-u) + self.slack;
+        if !(m_lo <= self.offset + h_minus && m_hi >= -self.offset - h_plus) {
+            return false;
+        }
+        // the contact point projected on the nominal edge direction lies in
+        // the actual segment's projection
+        let ta = to_part(&self.along, sin_phi, cos_phi);
+        let t0 = self.along.dot(&world);
+        t0 + self.region.support(&ta) + CONFIG_SLACK >= self.along_range.0
+            && t0 - self.region.support(&-ta) - CONFIG_SLACK <= self.along_range.1
+    }
+}
+
+impl EdgeVertex {
+    #[inline]
+    fn contains(&self, x: f64, y: f64, sin_phi: f64, cos_phi: f64) -> bool {
+        // the environment vertex seen from the sensed part frame
+        let q = to_part(&(self.point.coords - Vector2::new(x, y)), sin_phi, cos_phi);
+        // q lies in segment + conv(W_a, W_b) + disc(reach): test the
+        // bounding directions along and across the edge
+        self.dirs
+            .iter()
+            .zip(&self.bounds)
+            .all(|(u, b)| u.dot(&q) <= *b)
     }
 }

@@ -3,7 +3,6 @@
 
 use crate::compact::{Answer, Compact, Want, bitset_of};
 use crate::config::ConfigDomain;
-use crate::config_flat::{LANES, Lanes};
 use crate::force::{BoxBounds, ContactForce, WrenchBox};
 use crate::general::{self, Realization};
 use crate::windows::wrap_angle_fast;
@@ -132,7 +131,7 @@ impl AnalyticEstimator {
     fn compact_answer(&self, c: &Compact, s: &SensedSample, want: Want) -> Answer {
         let phi = wrap_angle_fast(s.phi);
         let (sin, cos) = phi.sin_cos();
-        let mask = c.mask(s.x, s.y, sin, cos);
+        let mask = Compact::mask(&self.config, s.x, s.y, sin, cos);
         c.answer(&self.force, mask, phi, sin, cos, want, || self.bounds(s))
     }
 
@@ -172,64 +171,19 @@ impl AnalyticEstimator {
     }
 
     /// The answers of `samples`, one at a time to `emit` with the sample's
-    /// position: blocks of [`LANES`] samples through the compiled tables,
-    /// or each through the sets.
+    /// position.
     fn each_answer(
         &self,
         samples: &[SensedSample],
         want: Want,
         mut emit: impl FnMut(usize, Result<AnalyticEstimate, EstimateError>),
     ) {
-        match &self.compact {
-            Some(c) => self.compact_blocks(c, samples, want, |i, r| {
-                emit(i, r.map(AnalyticEstimate::of))
-            }),
-            None => {
-                for (i, s) in samples.iter().enumerate() {
-                    emit(i, s.check_finite().map(|()| self.general_detailed(s, want)));
-                }
-            }
-        }
-    }
-
-    /// The compiled tables' answers of `samples`, in blocks of [`LANES`],
-    /// one at a time to `emit` with the sample's position.
-    fn compact_blocks(
-        &self,
-        c: &Compact,
-        samples: &[SensedSample],
-        want: Want,
-        mut emit: impl FnMut(usize, Result<Answer, EstimateError>),
-    ) {
-        for (b, block) in samples.chunks(LANES).enumerate() {
-            // lanes of non-finite samples (answered by their error) and
-            // past a short block's end hold zeros
-            let mut lanes = Lanes::default();
-            let mut phi = [0.0; LANES];
-            for (k, s) in block.iter().enumerate() {
-                if s.check_finite().is_ok() {
-                    phi[k] = wrap_angle_fast(s.phi);
-                    (lanes.sin[k], lanes.cos[k]) = phi[k].sin_cos();
-                    lanes.x[k] = s.x;
-                    lanes.y[k] = s.y;
-                }
-            }
-            let mut masks = [0u64; LANES];
-            c.masks(&lanes, &mut masks);
-            for (k, s) in block.iter().enumerate() {
-                let r = s.check_finite().map(|()| {
-                    c.answer(
-                        &self.force,
-                        masks[k],
-                        phi[k],
-                        lanes.sin[k],
-                        lanes.cos[k],
-                        want,
-                        || self.bounds(s),
-                    )
-                });
-                emit(b * LANES + k, r);
-            }
+        for (i, s) in samples.iter().enumerate() {
+            let r = s.check_finite().map(|()| match &self.compact {
+                Some(c) => AnalyticEstimate::of(self.compact_answer(c, s, want)),
+                None => self.general_detailed(s, want),
+            });
+            emit(i, r);
         }
     }
 
@@ -278,23 +232,8 @@ impl Estimator for AnalyticEstimator {
         Ok(self.estimate_detailed(s)?.estimate)
     }
 
-    /// [`Estimator::estimate`] of each sample, blocks of [`LANES`]
-    /// samples through the compiled tables (the configuration test in
-    /// SIMD registers): the same answers as one at a time.
-    fn estimate_batch(
-        &self,
-        samples: &[SensedSample],
-        out: &mut [Result<Estimate, EstimateError>],
-    ) {
-        assert_eq!(samples.len(), out.len(), "one output per sample");
-        self.each_answer(samples, Want::Candidates, |i, r| {
-            out[i] = r.map(|e| e.estimate)
-        });
-    }
-
-    /// Both stages in one pass (the blocks of `estimate_batch`): the
-    /// configuration candidates come with every estimate, `config` or
-    /// not.
+    /// Both stages in one pass: the configuration candidates come with
+    /// every estimate, `config` or not.
     fn estimate_with_config_batch(
         &self,
         samples: &[SensedSample],
@@ -317,14 +256,9 @@ impl Estimator for AnalyticEstimator {
         out: &mut [Result<Option<StateIndex>, EstimateError>],
     ) {
         assert_eq!(samples.len(), out.len(), "one output per sample");
-        match &self.compact {
-            Some(c) => self.compact_blocks(c, samples, Want::Decision, |i, r| {
-                out[i] = r.map(|a| a.candidates.single_state())
-            }),
-            None => self.each_answer(samples, Want::Decision, |i, r| {
-                out[i] = r.map(|e| e.estimate.decision)
-            }),
-        }
+        self.each_answer(samples, Want::Decision, |i, r| {
+            out[i] = r.map(|e| e.estimate.decision)
+        });
     }
 
     /// The configuration stage alone (no force test).

@@ -42,7 +42,6 @@
 
 pub mod compact;
 pub mod config;
-pub mod config_flat;
 pub mod estimator;
 pub mod figure;
 pub mod force;
