@@ -1,13 +1,13 @@
 //! The on-line analytical estimate: configuration first, force when more
 //! than one state remains (the order of the paper).
 
-use crate::compact::{Answer, Compact, Want, bitset_of};
+use crate::bit_tables::{Answer, BitTables, Sample, Want};
+use crate::bits::Bits;
 use crate::config::ConfigDomain;
-use crate::force::{BoxBounds, ContactForce, WrenchBox};
-use crate::general::{self, Realization};
+use crate::force::{BoxBounds, ContactForce, WrenchBox, compatible};
+use crate::realizations::{Realization, realizations};
 use crate::windows::wrap_angle_fast;
 use contact_model::bitset::BitSet;
-use contact_model::geometry::wrap_angle;
 use contact_model::{
     ContactId, Estimate, EstimateError, Estimator, SensedSample, StateIndex, StateSet, Task,
 };
@@ -23,11 +23,17 @@ pub struct AnalyticEstimator {
     config: Vec<ConfigDomain>,
     force: Vec<ContactForce>,
     states: Vec<Vec<Realization>>,
-    /// The same test compiled into tables of bits, when the task is small
-    /// enough (every shipped task).
-    compact: Option<Compact>,
+    tables: Tables,
     force_err: Vector2<f64>,
     torque_err: f64,
+}
+
+/// The on-line test's tables: in machine words when the task is small
+/// enough (every shipped task), else in sets of any size.
+#[derive(Clone, Debug)]
+enum Tables {
+    Words(BitTables<u64>),
+    Sets(BitTables<BitSet>),
 }
 
 /// The analytical answer for one sample, with the intermediate sets.
@@ -46,9 +52,7 @@ impl AnalyticEstimator {
     /// Build the domains of `task` (off-line phase), for the widest
     /// instruction set the processor has (detected here, once).
     pub fn new(task: &Task) -> Self {
-        let mut est = Self::general(task);
-        est.compact = Compact::new(&est.config, &est.force, &est.states, est.isa);
-        est
+        Self::build(task, true)
     }
 
     /// The same estimator with its tests on `isa` (one of
@@ -56,9 +60,7 @@ impl AnalyticEstimator {
     /// every instruction set present.
     pub fn on(mut self, isa: Isa) -> Self {
         self.isa = isa;
-        if self.compact.is_some() {
-            self.compact = Compact::new(&self.config, &self.force, &self.states, isa);
-        }
+        self.tables = Self::tables(&self.force, &self.states, isa, self.is_compiled());
         self
     }
 
@@ -67,29 +69,52 @@ impl AnalyticEstimator {
         self.isa
     }
 
-    /// [`Self::new`] without the compiled tables: every sample through the
-    /// set-based test of [`crate::general`], the reference of the compiled
-    /// one (the same answers, slower). For tests and comparisons.
+    /// [`Self::new`] with the tables in sets of any size, whatever the
+    /// task's size: the reference the word tables are compared with (the
+    /// same answers, slower). For tests and comparisons.
     pub fn general(task: &Task) -> Self {
+        Self::build(task, false)
+    }
+
+    fn build(task: &Task, words: bool) -> Self {
         let basic: Vec<ContactId> = task.states().basic_contacts();
+        let isa = Isa::detect();
+        let force: Vec<ContactForce> = basic.iter().map(|&c| ContactForce::new(task, c)).collect();
+        let states = realizations(task, &basic);
+        let e = task.uncertainty().wrench_error();
         AnalyticEstimator {
-            isa: Isa::detect(),
+            isa,
             config: basic.iter().map(|&c| ConfigDomain::new(task, c)).collect(),
-            force: basic.iter().map(|&c| ContactForce::new(task, c)).collect(),
-            states: general::realizations(task, &basic),
-            compact: None,
+            tables: Self::tables(&force, &states, isa, words),
+            force,
+            states,
             // the sensor's error plus the unbalanced wrench's bound
-            force_err: {
-                let e = task.uncertainty().wrench_error();
-                nalgebra::Vector2::new(e[0], e[1])
-            },
-            torque_err: task.uncertainty().wrench_error()[2],
+            force_err: Vector2::new(e[0], e[1]),
+            torque_err: e[2],
         }
     }
 
-    /// Whether samples go through the compiled tables (see [`Self::general`]).
+    /// The tables of the realizations `states`: in words when `words` and
+    /// the task is small enough.
+    fn tables(
+        force: &[ContactForce],
+        states: &[Vec<Realization>],
+        isa: Isa,
+        words: bool,
+    ) -> Tables {
+        words
+            .then(|| BitTables::new(force, states, isa))
+            .flatten()
+            .map_or_else(
+                || Tables::Sets(BitTables::new(force, states, isa).expect("sets of any size")),
+                Tables::Words,
+            )
+    }
+
+    /// Whether samples go through the tables in machine words (see
+    /// [`Self::general`]).
     pub fn is_compiled(&self) -> bool {
-        self.compact.is_some()
+        matches!(self.tables, Tables::Words(_))
     }
 
     /// The basic contacts the estimator tests, in table order.
@@ -117,57 +142,40 @@ impl AnalyticEstimator {
 
     /// The sensor's box around the sensed wrench.
     #[inline]
-    fn bounds(&self, s: &SensedSample) -> BoxBounds {
-        BoxBounds::new(&WrenchBox {
+    fn wrench_box(&self, s: &SensedSample) -> WrenchBox {
+        WrenchBox {
             force: Vector2::new(s.fx, s.fy),
             torque: s.tau,
             force_err: self.force_err,
             torque_err: self.torque_err,
-        })
+        }
     }
 
-    /// The answer of a finite sample through the compiled tables.
+    /// The answer of a finite sample, as far as `want` asks.
     #[inline]
-    fn compact_answer(&self, c: &Compact, s: &SensedSample, want: Want) -> Answer {
+    fn answer(&self, s: &SensedSample, want: Want) -> AnalyticEstimate {
         let phi = wrap_angle_fast(s.phi);
         let (sin, cos) = phi.sin_cos();
-        let mask = Compact::mask(&self.config, s.x, s.y, sin, cos);
-        c.answer(&self.force, mask, phi, sin, cos, want, || self.bounds(s))
-    }
-
-    /// The full analytical answer of a finite sample through the sets of
-    /// [`crate::general`].
-    fn general_detailed(&self, s: &SensedSample, want: Want) -> AnalyticEstimate {
-        let phi = wrap_angle(s.phi);
-        let (sin, cos) = phi.sin_cos();
-        let (config_candidates, mask) =
-            general::config_states(&self.config, &self.states, s.x, s.y, phi, sin, cos);
-        let candidates = if config_candidates.len() <= 1 || want == Want::Config {
-            config_candidates.clone()
-        } else {
-            let b = self.bounds(s);
-            general::force_states(
-                self.isa,
-                &self.force,
-                &self.states,
-                &config_candidates,
-                &mask,
-                phi,
-                sin,
-                cos,
-                &b,
-            )
+        let sample = Sample {
+            config: &self.config,
+            force: &self.force,
+            x: s.x,
+            y: s.y,
+            phi,
+            sin,
+            cos,
         };
-        AnalyticEstimate::new(mask, config_candidates, candidates)
+        let bounds = || BoxBounds::new(&self.wrench_box(s));
+        match &self.tables {
+            Tables::Words(t) => AnalyticEstimate::of(t.answer(&sample, want, bounds)),
+            Tables::Sets(t) => AnalyticEstimate::of(t.answer(&sample, want, bounds)),
+        }
     }
 
     /// The full analytical answer for a sample whose values are finite.
     pub fn estimate_detailed(&self, s: &SensedSample) -> Result<AnalyticEstimate, EstimateError> {
         s.check_finite()?;
-        Ok(match &self.compact {
-            Some(c) => AnalyticEstimate::of(self.compact_answer(c, s, Want::Candidates)),
-            None => self.general_detailed(s, Want::Candidates),
-        })
+        Ok(self.answer(s, Want::Candidates))
     }
 
     /// The answers of `samples`, one at a time to `emit` with the sample's
@@ -179,11 +187,7 @@ impl AnalyticEstimator {
         mut emit: impl FnMut(usize, Result<AnalyticEstimate, EstimateError>),
     ) {
         for (i, s) in samples.iter().enumerate() {
-            let r = s.check_finite().map(|()| match &self.compact {
-                Some(c) => AnalyticEstimate::of(self.compact_answer(c, s, want)),
-                None => self.general_detailed(s, want),
-            });
-            emit(i, r);
+            emit(i, s.check_finite().map(|()| self.answer(s, want)));
         }
     }
 
@@ -191,15 +195,11 @@ impl AnalyticEstimator {
     /// realization), ignoring the configuration: the force test alone.
     pub fn force_compatible(&self, k: StateIndex, s: &SensedSample) -> bool {
         let (sin, cos) = s.phi.sin_cos();
-        let cones = general::cones_at(&self.force, None, sin, cos);
-        general::force_state(
-            self.isa,
-            &self.force,
-            &self.states[k.0],
-            |_| true,
-            &self.bounds(s),
-            &cones,
-        )
+        let b = self.wrench_box(s);
+        self.states[k.0].iter().any(|r| {
+            let contacts: Vec<&ContactForce> = r.contacts.iter().map(|&i| &self.force[i]).collect();
+            compatible(self.isa, &contacts, &b, sin, cos)
+        })
     }
 }
 
@@ -216,8 +216,8 @@ impl AnalyticEstimate {
         }
     }
 
-    fn of(a: Answer) -> Self {
-        Self::new(bitset_of(a.contacts), a.config, a.candidates)
+    fn of<B: Bits>(a: Answer<B>) -> Self {
+        Self::new(a.contacts.to_set(), a.config, a.candidates)
     }
 }
 
@@ -246,10 +246,9 @@ impl Estimator for AnalyticEstimator {
         });
     }
 
-    /// The decisions alone: through the compiled tables, the force stage
-    /// of a sample stops at the second state that holds the box (the
-    /// sample is then undecided whatever the other states' tests say); the
-    /// set-based path answers in full.
+    /// The decisions alone: the force stage of a sample stops at the
+    /// second state that holds the box (the sample is then undecided
+    /// whatever the other states' tests say).
     fn decision_batch(
         &self,
         samples: &[SensedSample],
@@ -263,9 +262,9 @@ impl Estimator for AnalyticEstimator {
 
     /// The configuration stage alone (no force test).
     fn config_candidates(&self, s: &SensedSample) -> Option<Result<StateSet, EstimateError>> {
-        Some(s.check_finite().map(|()| match &self.compact {
-            Some(c) => self.compact_answer(c, s, Want::Config).config,
-            None => self.general_detailed(s, Want::Config).config_candidates,
-        }))
+        Some(
+            s.check_finite()
+                .map(|()| self.answer(s, Want::Config).config_candidates),
+        )
     }
 }

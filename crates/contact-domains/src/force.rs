@@ -54,7 +54,7 @@ use nalgebra::Vector2;
 mod gather;
 mod vertices;
 
-pub use gather::{STACK_CONTACTS, compatible, compatible_cones, compatible_listed};
+pub use gather::{AsRegion, compatible, compatible_listed};
 
 /// Relative numerical slack of the force test.
 pub const FORCE_SLACK: f64 = 1e-9;

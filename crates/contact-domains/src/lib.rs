@@ -13,13 +13,11 @@
 //! means the data contradicts the model.
 //!
 //! **On-line cost.** The test runs on tables compiled off-line
-//! ([`compact`]: bit masks of contacts, windows and realizations; the
-//! configuration domains as straight-line arithmetic, [`config_flat`]);
-//! many samples at once go through the protocol's batch calls
-//! (`Estimator::estimate_batch`, `decision_batch`,
-//! `estimate_with_config_batch`: SIMD across samples in the
-//! configuration stage). The answers are the same bits as the
-//! set-based reference ([`general`], [`AnalyticEstimator::general`]).
+//! ([`bit_tables`]: the contacts, windows and realizations as bits, in a
+//! machine word for tasks of at most 64 of each, every shipped one, else
+//! in sets of any size, [`bits`]; the same answers either way,
+//! [`AnalyticEstimator::general`] is the second). The realizations come
+//! from [`realizations`].
 //!
 //! **Soundness.** Every approximation is an outer one (documented in each
 //! module), so on data drawn from the same uncertainty model the true state
@@ -40,12 +38,13 @@
 // every `unsafe` block states why it is sound, in a `// SAFETY:` comment
 #![deny(clippy::undocumented_unsafe_blocks)]
 
-pub mod compact;
+pub mod bit_tables;
+pub mod bits;
 pub mod config;
 pub mod estimator;
 pub mod figure;
 pub mod force;
-pub mod general;
+pub mod realizations;
 pub mod regions;
 pub mod windows;
 
