@@ -23,9 +23,9 @@ use nalgebra::Vector2;
 /// Rotations `R(s)` of a fixed vector `c` for `s` in `[-b, b]`, `b < pi/2`.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Arc {
-    pub(crate) c: Vector2<f64>,
-    pub(crate) cos_b: f64,
-    pub(crate) sin_b: f64,
+    c: Vector2<f64>,
+    cos_b: f64,
+    sin_b: f64,
 }
 
 impl Arc {
@@ -89,11 +89,11 @@ fn box_support(half: &Vector2<f64>, u: &Vector2<f64>) -> f64 {
 /// to its nominal place (the set `W` above).
 #[derive(Clone, Copy, Debug)]
 pub struct SensedVertexRegion {
-    pub(crate) arc: Arc,
-    pub(crate) c: Vector2<f64>,
-    pub(crate) disc: f64,
-    pub(crate) half: Vector2<f64>,
-    pub(crate) box_turn_slack: f64,
+    arc: Arc,
+    c: Vector2<f64>,
+    disc: f64,
+    half: Vector2<f64>,
+    box_turn_slack: f64,
     radius: f64,
 }
 
