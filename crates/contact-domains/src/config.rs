@@ -244,21 +244,24 @@ impl VertexEdge {
         let world = Vector2::new(x, y) + rv;
         let yv = world - self.origin;
         // extrema over the edge turn of the gap n_psi . y + s_0
-        let m_hi = self.turned_normal.max_dot(&yv) + self.pivot_gap;
-        let m_lo = -self.turned_normal.max_dot(&-yv) + self.pivot_gap;
+        let (up, down) = self.turned_normal.max_dot_both(&yv);
+        let (m_hi, m_lo) = (up + self.pivot_gap, -down + self.pivot_gap);
         // the edge normal seen from the sensed part frame: R(phi)^T n
-        let u = to_part(&self.normal, sin_phi, cos_phi);
-        let h_plus = self.region.support(&u) + self.slack;
-        let h_minus = self.region.support(&-u) + self.slack;
+        let (h_plus, h_minus) = self
+            .region
+            .support_both(&to_part(&self.normal, sin_phi, cos_phi));
+        let (h_plus, h_minus) = (h_plus + self.slack, h_minus + self.slack);
         if !(m_lo <= self.offset + h_minus && m_hi >= -self.offset - h_plus) {
             return false;
         }
         // the contact point projected on the nominal edge direction lies in
         // the actual segment's projection
-        let ta = to_part(&self.along, sin_phi, cos_phi);
+        let (ahead, behind) = self
+            .region
+            .support_both(&to_part(&self.along, sin_phi, cos_phi));
         let t0 = self.along.dot(&world);
-        t0 + self.region.support(&ta) + CONFIG_SLACK >= self.along_range.0
-            && t0 - self.region.support(&-ta) - CONFIG_SLACK <= self.along_range.1
+        t0 + ahead + CONFIG_SLACK >= self.along_range.0
+            && t0 - behind - CONFIG_SLACK <= self.along_range.1
     }
 }
 

@@ -125,6 +125,21 @@ impl SensedVertexRegion {
             + self.box_turn_slack * n
     }
 
+    /// `(support(u), support(-u))`, sharing their work: the same bits as
+    /// two calls (at `-u` the dot with `c` is negated, exactly).
+    #[inline]
+    pub fn support_both(&self, u: &Vector2<f64>) -> (f64, f64) {
+        let n = u.norm();
+        let (plus, minus) = self.arc.max_dot_both(u);
+        let a = u.dot(&self.c);
+        let (disc, bx, turn) = (
+            self.disc * n,
+            box_support(&self.half, u),
+            self.box_turn_slack * n,
+        );
+        (plus - a + disc + bx + turn, minus + a + disc + bx + turn)
+    }
+
     /// An upper bound of `max |w|`: the Lipschitz constant of the support.
     pub fn radius(&self) -> f64 {
         self.radius
@@ -207,7 +222,14 @@ mod tests {
             let u = Vector2::new(m * ua.cos(), m * ua.sin());
             let (plus, minus) = r.support_both(&u);
             prop_assert_eq!(plus.to_bits(), r.support(&u).to_bits());
-            prop_assert_eq!(minus, r.support(&-u));
+            prop_assert_eq!(minus.to_bits(), r.support(&-u).to_bits());
+            let r = SensedVertexRegion::new(Vector2::new(cx, cy), 0.1, b, Vector2::new(0.3, 0.3), 0.002);
+            let (plus, minus) = r.support_both(&u);
+            prop_assert_eq!(plus.to_bits(), r.support(&u).to_bits());
+            prop_assert_eq!(minus.to_bits(), r.support(&-u).to_bits());
+            let (plus, minus) = r.arc.max_dot_both(&u);
+            prop_assert_eq!(plus.to_bits(), r.arc.max_dot(&u).to_bits());
+            prop_assert_eq!(minus.to_bits(), r.arc.max_dot(&-u).to_bits());
         }
 
         #[test]
