@@ -23,9 +23,9 @@ use nalgebra::Vector2;
 /// Rotations `R(s)` of a fixed vector `c` for `s` in `[-b, b]`, `b < pi/2`.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Arc {
-    pub(crate) c: Vector2<f64>,
-    pub(crate) cos_b: f64,
-    pub(crate) sin_b: f64,
+    c: Vector2<f64>,
+    cos_b: f64,
+    sin_b: f64,
 }
 
 impl Arc {
@@ -89,11 +89,11 @@ fn box_support(half: &Vector2<f64>, u: &Vector2<f64>) -> f64 {
 /// to its nominal place (the set `W` above).
 #[derive(Clone, Copy, Debug)]
 pub struct SensedVertexRegion {
-    pub(crate) arc: Arc,
-    pub(crate) c: Vector2<f64>,
-    pub(crate) disc: f64,
-    pub(crate) half: Vector2<f64>,
-    pub(crate) box_turn_slack: f64,
+    arc: Arc,
+    c: Vector2<f64>,
+    disc: f64,
+    half: Vector2<f64>,
+    box_turn_slack: f64,
     radius: f64,
 }
 
@@ -123,6 +123,21 @@ impl SensedVertexRegion {
             + self.disc * n
             + box_support(&self.half, u)
             + self.box_turn_slack * n
+    }
+
+    /// `(support(u), support(-u))`, sharing their work: the same bits as
+    /// two calls (at `-u` the dot with `c` is negated, exactly).
+    #[inline]
+    pub fn support_both(&self, u: &Vector2<f64>) -> (f64, f64) {
+        let n = u.norm();
+        let (plus, minus) = self.arc.max_dot_both(u);
+        let a = u.dot(&self.c);
+        let (disc, bx, turn) = (
+            self.disc * n,
+            box_support(&self.half, u),
+            self.box_turn_slack * n,
+        );
+        (plus - a + disc + bx + turn, minus + a + disc + bx + turn)
     }
 
     /// An upper bound of `max |w|`: the Lipschitz constant of the support.
@@ -207,7 +222,14 @@ mod tests {
             let u = Vector2::new(m * ua.cos(), m * ua.sin());
             let (plus, minus) = r.support_both(&u);
             prop_assert_eq!(plus.to_bits(), r.support(&u).to_bits());
-            prop_assert_eq!(minus, r.support(&-u));
+            prop_assert_eq!(minus.to_bits(), r.support(&-u).to_bits());
+            let r = SensedVertexRegion::new(Vector2::new(cx, cy), 0.1, b, Vector2::new(0.3, 0.3), 0.002);
+            let (plus, minus) = r.support_both(&u);
+            prop_assert_eq!(plus.to_bits(), r.support(&u).to_bits());
+            prop_assert_eq!(minus.to_bits(), r.support(&-u).to_bits());
+            let (plus, minus) = r.arc.max_dot_both(&u);
+            prop_assert_eq!(plus.to_bits(), r.arc.max_dot(&u).to_bits());
+            prop_assert_eq!(minus.to_bits(), r.arc.max_dot(&-u).to_bits());
         }
 
         #[test]
