@@ -203,11 +203,9 @@ impl ConfigDomain {
                 let reach = vertex_reach(task, env_vertex) + u.penetration;
                 let dirs = [m0, -m0, m1, -m1];
                 let bounds = dirs.map(|u| u.dot(&v) + region.support(&u) + reach + CONFIG_SLACK);
-                let point = env.vertices()[env_vertex].point;
-                Kind::EdgeVertex(EdgeVertexFlat {
-                    px: point.x,
-                    py: point.y,
-                    dirs: dirs.map(|u| [u.x, u.y]),
+                Kind::EdgeVertex(EdgeVertex {
+                    point: env.vertices()[env_vertex].point,
+                    dirs,
                     bounds,
                 })
             }
