@@ -283,16 +283,7 @@ pub fn drive_with(
         // sensing: reaction = -coupling, in the actual gripper frame
         let fr = to_g * (-coupling.0);
         let tr = -coupling.1;
-        let sensed = sense(
-            rng,
-            u,
-            sensor,
-            robot,
-            &grasp,
-            (flange_p, flange_th),
-            fr,
-            tr,
-        );
+        let sensed = sense(rng, u, sensor, robot, &grasp, (flange_p, flange_th), fr, tr);
         // the wrench the contacts do not balance (inertia, wrist damping):
         // beyond the labels' bounds the step is not quasi-static
         let dynamic = (fr.x - fcg.x).abs() > rules.dynamic_force
