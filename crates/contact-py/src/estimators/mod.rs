@@ -1,0 +1,27 @@
+//! The three contact-state estimators of a task: analytical, net, hybrid.
+//!
+//! All three take sensed samples as rows of an `(n, width)` array (six
+//! columns for a planar task: `x, y, phi, fx, fy, tau`) and answer
+//! with state numbers (`predict`, [`UNDECIDED`] where there is no single
+//! answer) and candidate sets as `(n, n_states)` bool arrays whose columns
+//! are the task's states in index order (`Task.state_numbers`): the same
+//! answers as `contact estimate` line by line.
+//!
+//! * [`batch`]: what the classes share (rows in, batches answered in
+//!   parallel, the shared methods' macro).
+//! * [`analytic`], [`net`], [`hybrid`]: one class each.
+
+mod analytic;
+mod batch;
+mod hybrid;
+mod net;
+
+pub use analytic::PyAnalytic;
+pub(crate) use analytic::analytic_of;
+pub(crate) use batch::{numbers, one_sample};
+pub use hybrid::PyHybrid;
+pub use net::PyNet;
+
+/// The decision of an estimate without a single answer (the analytical
+/// method with several or no candidates, the hybrid with none).
+pub const UNDECIDED: i64 = -1;
