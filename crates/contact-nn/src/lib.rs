@@ -80,7 +80,7 @@
 //!
 //! # Speed
 //!
-//! The training kernel (`train::kernel`, `train::dots`, `train::blocks`)
+//! The training kernel (`train::kernel`, `train::backward_dots`, `train::full_batch_pass`)
 //! tiles its loops by 16 samples, computes its dot products with
 //! hand-written AVX2 or AVX-512 and gathers the training set into blocks
 //! of 128 once per run (on rayon's pool from 4096 samples on); the batch

@@ -437,7 +437,7 @@ mod tests {
         let data = toy(4200, 5);
         assert!(
             data.len().div_ceil(super::super::kernel::BLOCK)
-                >= super::super::blocks::PAR_MIN_BLOCKS
+                >= super::super::full_batch_pass::PAR_MIN_BLOCKS
         );
         let run = |threads: usize| {
             let pool = rayon::ThreadPoolBuilder::new()

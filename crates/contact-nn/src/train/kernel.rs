@@ -21,13 +21,13 @@
 //! output all `n_hidden`, and one pass over a hidden neuron's samples
 //! computes the dot products of several outputs (or inputs) at once. The
 //! full-batch trainer ([`super::gdx`]) gathers its training set into
-//! blocks once ([`super::blocks::Blocks`]) and runs them on two threads
+//! blocks once ([`super::full_batch_pass::Blocks`]) and runs them on two threads
 //! or on rayon's pool; each block's sums are kept apart and added in
 //! block order afterwards, so the thread count changes nothing.
 
 #[cfg(target_arch = "x86_64")]
-use super::dots::{Avx2Dots, Avx512Dots};
-use super::dots::{Dots, PlainDots, add_dots};
+use super::backward_dots::{Avx2Dots, Avx512Dots};
+use super::backward_dots::{Dots, PlainDots, add_dots};
 use super::{Dataset, Loss, Totals};
 use crate::mlp::{ACC, Mlp, sum};
 pub(crate) use crate::simd::Isa;
@@ -337,7 +337,7 @@ mod tests {
     use crate::init::{InitConfig, init_net};
     use crate::mlp::Shape;
     use crate::train::CostMatrix;
-    use crate::train::blocks::Blocks;
+    use crate::train::full_batch_pass::Blocks;
     use crate::train::kernel_reference::{self as reference, RefWorkspace};
     use crate::train::tests::toy;
     use rand::{RngExt, SeedableRng};

@@ -7,342 +7,43 @@
 //! pass of [`gdx`] runs its blocks of samples in parallel on rayon's pool
 //! and adds their sums in block order. So a seed fixes the result bit for
 //! bit whatever the number of threads and the instruction set.
+//!
+//! * [`Dataset`], [`Sets`] (`dataset`): the data of a run, checked once.
+//! * [`TrainError`] (`error`): what makes a data set or a run unusable.
+//! * [`History`] (`history`): what a run records per epoch.
+//! * `kernel`: the forward and backward pass over a block of samples, with
+//!   `backward_dots` (several dot products of the backward pass at once)
+//!   and `full_batch_pass` (the training set in blocks, run in parallel).
 
 pub mod adam;
-mod blocks;
-mod dots;
+mod backward_dots;
+mod dataset;
+mod error;
+mod full_batch_pass;
 pub mod gdx;
+mod history;
 mod kernel;
 #[cfg(test)]
 mod kernel_reference;
 mod loss;
 
 pub use adam::AdamConfig;
+pub use dataset::{Dataset, Sets};
+pub use error::TrainError;
+pub(crate) use error::require;
 pub use gdx::GdxConfig;
+pub(crate) use history::Totals;
+pub use history::{EpochRecord, History, StopReason};
 pub use loss::{CostMatrix, Loss};
 
-pub(crate) use blocks::Blocks;
+pub(crate) use full_batch_pass::Blocks;
 pub(crate) use kernel::{Workspace, accumulate_gradient, evaluate};
 
 use crate::init::{InitConfig, init_net};
-use crate::mlp::{Mlp, MlpError, Shape};
+use crate::mlp::{Mlp, Shape};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
-
-/// Inputs (already scaled) and class labels, row-major.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Dataset {
-    n_in: usize,
-    n_classes: usize,
-    x: Vec<f64>,
-    y: Vec<usize>,
-}
-
-/// A data set or training run that cannot be used.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum TrainError {
-    /// The training set has no rows.
-    #[error("the {0} set is empty")]
-    Empty(&'static str),
-    /// Inputs and labels disagree in count or width.
-    #[error("{rows} labels for {values} input values of width {n_in}")]
-    Ragged {
-        /// Labels.
-        rows: usize,
-        /// Input values.
-        values: usize,
-        /// Inputs per row.
-        n_in: usize,
-    },
-    /// A label is not a class of the net.
-    #[error("row {row} has label {label}, but there are only {n_classes} classes")]
-    Label {
-        /// Row.
-        row: usize,
-        /// Its label.
-        label: usize,
-        /// Classes.
-        n_classes: usize,
-    },
-    /// An input is NaN or infinite.
-    #[error("input {input} of row {row} is not finite ({value})")]
-    NotFinite {
-        /// Row.
-        row: usize,
-        /// Input index.
-        input: usize,
-        /// The value.
-        value: f64,
-    },
-    /// A set does not fit the net (`what` names it).
-    #[error(
-        "the {what} set has {got_in} inputs and {got_classes} classes; the net has {n_in} and {n_out}"
-    )]
-    Mismatch {
-        /// Which set.
-        what: &'static str,
-        /// Its inputs.
-        got_in: usize,
-        /// Its classes.
-        got_classes: usize,
-        /// Net inputs.
-        n_in: usize,
-        /// Net outputs.
-        n_out: usize,
-    },
-    /// A cost matrix of the wrong size or with a bad entry.
-    #[error("cost matrix: {0}")]
-    Cost(String),
-    /// A hyper-parameter out of range.
-    #[error("`{name}` = {value} is out of range: {allowed}")]
-    Param {
-        /// Parameter name.
-        name: &'static str,
-        /// Its value.
-        value: f64,
-        /// What is allowed.
-        allowed: &'static str,
-    },
-    /// The net's shape or parameters.
-    #[error(transparent)]
-    Net(#[from] MlpError),
-}
-
-/// A hyper-parameter check: `Ok` when `ok`, else the error naming the
-/// parameter, its value and what is allowed.
-pub(crate) fn require(
-    name: &'static str,
-    value: f64,
-    ok: bool,
-    allowed: &'static str,
-) -> Result<(), TrainError> {
-    if ok {
-        Ok(())
-    } else {
-        Err(TrainError::Param {
-            name,
-            value,
-            allowed,
-        })
-    }
-}
-
-impl Dataset {
-    /// A data set from row-major inputs `x` (`y.len()` rows of `n_in`) and
-    /// labels `y` in `0..n_classes`. Checks sizes, labels and finiteness.
-    pub fn new(
-        x: Vec<f64>,
-        y: Vec<usize>,
-        n_in: usize,
-        n_classes: usize,
-    ) -> Result<Dataset, TrainError> {
-        if n_in == 0 || x.len() != y.len() * n_in {
-            return Err(TrainError::Ragged {
-                rows: y.len(),
-                values: x.len(),
-                n_in,
-            });
-        }
-        if let Some((row, &label)) = y.iter().enumerate().find(|(_, l)| **l >= n_classes) {
-            return Err(TrainError::Label {
-                row,
-                label,
-                n_classes,
-            });
-        }
-        if let Some((k, &value)) = x.iter().enumerate().find(|(_, v)| !v.is_finite()) {
-            return Err(TrainError::NotFinite {
-                row: k / n_in,
-                input: k % n_in,
-                value,
-            });
-        }
-        Ok(Dataset {
-            n_in,
-            n_classes,
-            x,
-            y,
-        })
-    }
-
-    /// Number of rows.
-    pub fn len(&self) -> usize {
-        self.y.len()
-    }
-
-    /// Whether there are no rows.
-    pub fn is_empty(&self) -> bool {
-        self.y.is_empty()
-    }
-
-    /// Inputs per row.
-    pub fn n_in(&self) -> usize {
-        self.n_in
-    }
-
-    /// Number of classes.
-    pub fn n_classes(&self) -> usize {
-        self.n_classes
-    }
-
-    /// Row `i`'s inputs.
-    #[inline]
-    pub fn row(&self, i: usize) -> &[f64] {
-        &self.x[i * self.n_in..(i + 1) * self.n_in]
-    }
-
-    /// Row `i`'s label.
-    #[inline]
-    pub fn label(&self, i: usize) -> usize {
-        self.y[i]
-    }
-
-    /// All inputs, row-major.
-    pub fn inputs(&self) -> &[f64] {
-        &self.x
-    }
-
-    /// All labels.
-    pub fn labels(&self) -> &[usize] {
-        &self.y
-    }
-
-    fn check_fits(&self, what: &'static str, net: &Mlp) -> Result<(), TrainError> {
-        let s = net.shape();
-        if self.n_in != s.n_in || self.n_classes != s.n_out {
-            return Err(TrainError::Mismatch {
-                what,
-                got_in: self.n_in,
-                got_classes: self.n_classes,
-                n_in: s.n_in,
-                n_out: s.n_out,
-            });
-        }
-        Ok(())
-    }
-}
-
-/// The three sets a training run sees. The test set never influences
-/// training: it is only measured, for the history (Figure 4).
-#[derive(Clone, Copy, Debug)]
-pub struct Sets<'a> {
-    /// Training set.
-    pub train: &'a Dataset,
-    /// Validation set for early stopping (optional).
-    pub validation: Option<&'a Dataset>,
-    /// Independent test set, measured every epoch (optional).
-    pub test: Option<&'a Dataset>,
-}
-
-impl Sets<'_> {
-    fn check(&self, net: &Mlp) -> Result<(), TrainError> {
-        if self.train.is_empty() {
-            return Err(TrainError::Empty("training"));
-        }
-        self.train.check_fits("training", net)?;
-        if let Some(v) = self.validation {
-            if v.is_empty() {
-                return Err(TrainError::Empty("validation"));
-            }
-            v.check_fits("validation", net)?;
-        }
-        if let Some(t) = self.test {
-            t.check_fits("test", net)?;
-        }
-        Ok(())
-    }
-}
-
-/// Why training stopped.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub enum StopReason {
-    /// The epoch limit was reached.
-    Epochs,
-    /// The training error reached the goal.
-    Goal,
-    /// The gradient norm fell under the minimum.
-    MinGradient,
-    /// The validation error did not improve for `max_fail` epochs.
-    Validation,
-}
-
-/// One epoch of a training run: the data for Figure 4.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct EpochRecord {
-    /// Epoch number (0 = the initial weights).
-    pub epoch: usize,
-    /// Training error, in the loss's own measure (see [`Loss`]).
-    pub train_error: f64,
-    /// Fraction of training rows misclassified (0..1).
-    pub train_misclass: f64,
-    /// Validation error, if there is a validation set.
-    pub validation_error: Option<f64>,
-    /// Fraction of test rows misclassified, if there is a test set.
-    pub test_misclass: Option<f64>,
-    /// Learning rate in force after the epoch.
-    pub learning_rate: f64,
-}
-
-/// The record of a training run.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct History {
-    /// One record per epoch, from epoch 0.
-    pub epochs: Vec<EpochRecord>,
-    /// Why training stopped.
-    pub stop: StopReason,
-    /// The epoch whose weights were returned (the best validation epoch when
-    /// there is a validation set, else the last).
-    pub best_epoch: usize,
-}
-
-impl History {
-    /// The end of a training run: put the best validation weights `best`
-    /// (error, parameters, epoch) back into `net`, if there were any, and
-    /// record which epoch's weights it holds.
-    pub(crate) fn finish(
-        net: &mut crate::mlp::Mlp,
-        best: Option<(f64, Vec<f64>, usize)>,
-        epochs: Vec<EpochRecord>,
-        stop: StopReason,
-    ) -> History {
-        let best_epoch = match best {
-            Some((_, params, epoch)) => {
-                net.params_mut().copy_from_slice(&params);
-                epoch
-            }
-            None => epochs.last().map_or(0, |r| r.epoch),
-        };
-        History {
-            epochs,
-            stop,
-            best_epoch,
-        }
-    }
-
-    /// The record of the returned weights.
-    pub fn best(&self) -> Option<&EpochRecord> {
-        self.epochs.iter().find(|r| r.epoch == self.best_epoch)
-    }
-}
-
-/// Sum of the loss and count of misclassified rows over some rows.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub(crate) struct Totals {
-    pub loss: f64,
-    pub wrong: usize,
-    pub rows: usize,
-}
-
-impl Totals {
-    pub(crate) fn misclass(&self) -> f64 {
-        if self.rows == 0 {
-            0.0
-        } else {
-            self.wrong as f64 / self.rows as f64
-        }
-    }
-}
 
 /// The optimizer and its parameters.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
