@@ -16,7 +16,7 @@
 //! as the seated block) every configuration try under one draw of the
 //! deviations lands on the same pose, so each realization is checked once
 //! and the outcome of the tries is drawn from its exact law: the same
-//! distribution, without the repeated work (see `draw.rs`).
+//! distribution, without the repeated work (see `sampler.rs`).
 //!
 //! Every random process takes a seed: [`Simulator::balanced`] gives the
 //! same samples for the same task, seed and count on any thread count.
@@ -37,9 +37,9 @@
 //! ```
 
 pub mod codec;
-mod draw;
 pub mod format;
 mod sample;
+mod sampler;
 
 pub use sample::{ContactTruth, Sample, Truth};
 
@@ -105,7 +105,7 @@ impl<'a> Simulator<'a> {
             task,
             config_tries: 200,
             deviation_tries: 5000,
-            fixed: draw::fixed_cells(task),
+            fixed: sampler::fixed_cells(task),
             drawn: task
                 .states()
                 .iter()

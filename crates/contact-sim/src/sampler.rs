@@ -1,4 +1,5 @@
-//! Drawing one sample: deviations, configuration, forces, sensed values.
+//! The sampler: one sample drawn (deviations, configuration, forces,
+//! sensed values).
 //!
 //! This is the hot loop of the simulator. It follows the procedure written
 //! in the crate docs step by step; the only shortcut is for cells without a
