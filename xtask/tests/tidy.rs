@@ -1,5 +1,6 @@
-//! Housekeeping that stays done (issue 21): no large file is committed, and
-//! every `[workspace.dependencies]` entry is used by some member.
+//! Housekeeping that stays done (issue 21): no large file is committed,
+//! every `[workspace.dependencies]` entry is used by some member, and no
+//! Rust source file of a crate or of xtask grows past [`MAX_SOURCE_LINES`].
 //!
 //! Each check is a plain function over what it reads (the sizes of the
 //! tracked files, the manifests' text), so the last test can plant a
@@ -15,6 +16,18 @@ use common::{read, root, workspace};
 /// The largest file git may track, in bytes (500 kB). Build outputs
 /// (wheels, binaries, data sets) belong in `target/` or are generated.
 const MAX_TRACKED_BYTES: u64 = 500_000;
+
+/// The most lines a Rust source file under `crates/*/src` or `xtask/src`
+/// may have: a file past it holds more than one idea and wants splitting
+/// (the style's bound is about 600; this leaves a margin for growth).
+const MAX_SOURCE_LINES: usize = 650;
+
+/// The files allowed past [`MAX_SOURCE_LINES`] for now, each with why.
+/// Shrink this list; do not grow it.
+const LONG_FILES_ALLOWED: &[(&str, &str)] = &[(
+    "crates/contact-model/src/cspace.rs",
+    "the configuration-space geometry (782 lines): the lead splits it",
+)];
 
 /// Every tracked file (path relative to the root) with its size in bytes,
 /// or `None` when git or a checkout is not at hand. Files tracked but
@@ -48,6 +61,40 @@ fn too_large(files: &[(String, u64)], max: u64) -> Vec<String> {
         .filter(|(_, size)| *size > max)
         .map(|(path, size)| format!("{path}: {size} bytes"))
         .collect()
+}
+
+/// The lines of a source text, counted as `wc -l` counts them (newlines,
+/// plus a last line without one).
+fn line_count(text: &str) -> usize {
+    text.lines().count()
+}
+
+/// The Rust sources past `max` lines, each as "path: lines", but for the
+/// paths of `allowed`; `sources` are (path relative to the root, text).
+fn too_long(sources: &[(String, String)], max: usize, allowed: &[(&str, &str)]) -> Vec<String> {
+    sources
+        .iter()
+        .filter(|(path, _)| !allowed.iter().any(|(a, _)| a == path))
+        .map(|(path, text)| (path, line_count(text)))
+        .filter(|(_, n)| *n > max)
+        .map(|(path, n)| format!("{path}: {n} lines"))
+        .collect()
+}
+
+/// Every `.rs` file under `dir` (recursively), with its text.
+fn rust_sources(dir: &Path, out: &mut Vec<(String, String)>) {
+    let mut entries: Vec<_> = std::fs::read_dir(dir)
+        .unwrap_or_else(|e| panic!("{} does not list: {e}", dir.display()))
+        .map(|e| e.expect("a directory entry reads").path())
+        .collect();
+    entries.sort();
+    for path in entries {
+        if path.is_dir() {
+            rust_sources(&path, out);
+        } else if path.extension().is_some_and(|x| x == "rs") {
+            out.push((common::rel(&path), read(&path)));
+        }
+    }
 }
 
 /// The keys of `[workspace.dependencies]` that no member manifest names
@@ -125,6 +172,41 @@ fn every_workspace_dependency_is_used() {
     );
 }
 
+#[test]
+fn no_rust_source_is_over_650_lines() {
+    let root = root();
+    let mut sources = Vec::new();
+    let crates = std::fs::read_dir(root.join("crates")).expect("crates/ lists");
+    let mut dirs: Vec<_> = crates
+        .map(|e| e.expect("a directory entry reads").path().join("src"))
+        .filter(|p| p.is_dir())
+        .collect();
+    dirs.push(root.join("xtask/src"));
+    dirs.sort();
+    for dir in &dirs {
+        rust_sources(dir, &mut sources);
+    }
+    assert!(
+        sources
+            .iter()
+            .any(|(p, _)| p == "crates/contact-model/src/lib.rs"),
+        "crates/contact-model/src/lib.rs not among the sources: is the root right?"
+    );
+    for (path, _) in LONG_FILES_ALLOWED {
+        assert!(
+            sources.iter().any(|(p, _)| p == path),
+            "{path} is in LONG_FILES_ALLOWED but is no source file: remove it from the list"
+        );
+    }
+    let long = too_long(&sources, MAX_SOURCE_LINES, LONG_FILES_ALLOWED);
+    assert!(
+        long.is_empty(),
+        "Rust sources over {MAX_SOURCE_LINES} lines (a module is one idea: split them into \
+         modules of one idea each, re-exporting what their public paths named):\n  {}",
+        long.join("\n  ")
+    );
+}
+
 /// The checks catch a planted violation: a file one byte over the bound and
 /// a declared dependency that only a non-workspace entry names.
 #[test]
@@ -160,4 +242,25 @@ fn the_checks_see_a_planted_violation() {
         ),
     ];
     assert_eq!(unused_workspace_deps(ws, &members), ["rand_distr"]);
+}
+
+/// The line count is `wc -l`'s, and the length check flags a file one line
+/// over the bound unless the allowed list names it.
+#[test]
+fn the_length_check_sees_a_planted_long_file() {
+    assert_eq!(line_count(""), 0);
+    assert_eq!(line_count("a\nb\n"), 2);
+    assert_eq!(line_count("a\nb"), 2);
+    let lines = |n: usize| "x\n".repeat(n);
+    let sources = [
+        ("src/short.rs".to_string(), lines(MAX_SOURCE_LINES)),
+        ("src/long.rs".to_string(), lines(MAX_SOURCE_LINES + 1)),
+        ("src/known.rs".to_string(), lines(2 * MAX_SOURCE_LINES)),
+    ];
+    let allowed = [("src/known.rs", "planted")];
+    assert_eq!(
+        too_long(&sources, MAX_SOURCE_LINES, &allowed),
+        ["src/long.rs: 651 lines"]
+    );
+    assert_eq!(too_long(&sources, MAX_SOURCE_LINES, &[]).len(), 2);
 }
