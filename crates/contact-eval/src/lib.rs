@@ -13,6 +13,9 @@
 //!   large simulated sample.
 //! * [`timing`]: median on-line time of one estimate.
 //! * [`transfer`]: the estimators on engine motions.
+//! * [`engine_soundness`]: the analytical method on engine steps, as the
+//!   quasi-static model, with the unbalanced-wrench bound and with the
+//!   labels' threshold.
 //! * [`filter`]: the hidden-Markov filter as `contact track` builds it.
 //! * [`robustness`]: the filter on motions it was not trained on (held-out
 //!   strategies, a changed engine, training seeds).
@@ -66,6 +69,7 @@
 
 pub mod bayes;
 pub mod closed_loop;
+pub mod engine_soundness;
 pub mod error;
 pub mod filter;
 pub mod hybrid;

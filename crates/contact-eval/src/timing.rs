@@ -9,10 +9,40 @@
 //! the results that is not reproducible from the seed.
 
 use crate::error::EvalError;
-use contact_model::{Estimator, Labelled};
+use contact_model::{Estimator, Labelled, Sensed};
 use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
 use std::hint::black_box;
 use std::time::Instant;
+
+/// A method to time by name: an estimator of samples `S`, through the
+/// protocol alone.
+pub type Timed<'a, S> = (&'a str, &'a (dyn Estimator<Sample = S> + Sync));
+
+/// Time each of `methods` on `samples` in batches of `batch`, in `rounds`
+/// rounds that interleave the methods (so a change of machine load hits
+/// all alike); each method keeps its least median (the least disturbed
+/// round). By method name.
+pub fn time_interleaved<S: Sensed>(
+    methods: &[Timed<'_, S>],
+    samples: &[Labelled<S>],
+    rounds: usize,
+    batch: usize,
+) -> Result<BTreeMap<String, Timing>, EvalError> {
+    let mut details: BTreeMap<String, Timing> = BTreeMap::new();
+    for _ in 0..rounds {
+        for &(name, e) in methods {
+            let t = time_estimator(e, samples, batch)?;
+            let keep = details
+                .get(name)
+                .is_none_or(|old| t.median_ns < old.median_ns);
+            if keep {
+                details.insert(name.to_string(), t);
+            }
+        }
+    }
+    Ok(details)
+}
 
 /// A timing measurement.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]

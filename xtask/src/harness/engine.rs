@@ -12,9 +12,10 @@ use super::{HarnessError, Plan, Sets};
 use crate::seeds::{self, derive_seed};
 use contact_domains::AnalyticEstimator;
 use contact_eval::HybridEstimator;
+use contact_eval::engine_soundness::{AnalyticModels, ModelRun, engine_analytic};
 use contact_eval::metrics::evaluate_par;
 use contact_eval::results::{EngineAnalytic, EngineResults, EpisodeTrace, TrainingVariant};
-use contact_eval::transfer::{EngineSet, transfer};
+use contact_eval::transfer::{EngineSet, TransferRow, transfer};
 use contact_model::{Estimator, LabelledSample, SensedSample, Task};
 use contact_nn::{NetEstimator, Preset};
 use contact_physics::{Episode, MotionStats, Motions, simulate};
@@ -74,6 +75,219 @@ pub struct Artifacts {
     pub motions: Motions,
 }
 
+/// The engine's motions of one run: training, validation and held-out
+/// test motions, and the seconds the test motions took on one thread.
+struct EngineMotions {
+    train: Vec<Episode>,
+    validation: Vec<Episode>,
+    test: Vec<Episode>,
+    test_secs: f64,
+}
+
+/// Simulate the `counts` motions of the three sets with the seeds
+/// `s(0)`, `s(1)`, `s(2)`; the test motions on one thread, timed (the
+/// simulation rate).
+fn simulate_motions(
+    task: &Task,
+    motions: &Motions,
+    counts: [usize; 3],
+    s: impl Fn(u64) -> u64,
+) -> Result<EngineMotions, HarnessError> {
+    let train = run_motions(task, motions, counts[0], s(0))?;
+    let validation = run_motions(task, motions, counts[1], s(1))?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .map_err(|e| HarnessError::Engine(e.to_string()))?;
+    let test_seed = s(2);
+    let t_sim = Instant::now();
+    let test = pool.install(|| run_motions(task, motions, counts[2], test_seed))?;
+    let test_secs = t_sim.elapsed().as_secs_f64();
+    Ok(EngineMotions {
+        train,
+        validation,
+        test,
+        test_secs,
+    })
+}
+
+/// The analytical estimators of the engine section: of the task as it is,
+/// with the unbalanced-wrench bound (`bounded`) and with the labels'
+/// threshold as that bound (`threshold`).
+struct AnalyticOnEngine {
+    plain: AnalyticEstimator,
+    bounded: AnalyticEstimator,
+    threshold: AnalyticEstimator,
+}
+
+/// The analytical method on the labelled `test` steps and on snapshots of
+/// each model (`plan.side_test_per_state` per state, seed `snapshot_seed`),
+/// with the three estimators.
+fn analytic_on_engine(
+    task: &Task,
+    file: &str,
+    motions: &Motions,
+    test: &EngineSet,
+    plan: &Plan,
+    snapshot_seed: u64,
+) -> Result<(EngineAnalytic, AnalyticOnEngine), HarnessError> {
+    let bounded_task = contact_physics::engine_task(task, motions)
+        .map_err(|e| HarnessError::Engine(format!("{file}: {e}")))?;
+    let threshold_task = contact_physics::quasi_static_task(task, motions)?;
+    let est = AnalyticOnEngine {
+        plain: AnalyticEstimator::new(task),
+        bounded: AnalyticEstimator::new(&bounded_task),
+        threshold: AnalyticEstimator::new(&threshold_task),
+    };
+    // single answers on snapshots drawn from each model
+    let per_state = plan.side_test_per_state;
+    let threshold_snapshots = super::simulate(&threshold_task, per_state, snapshot_seed)?;
+    let bounded_snapshots = super::simulate(&bounded_task, per_state, snapshot_seed)?;
+    let plain_snapshots = super::simulate(task, per_state, snapshot_seed)?;
+    let models = AnalyticModels {
+        plain: ModelRun {
+            estimator: &est.plain,
+            snapshots: &plain_snapshots,
+        },
+        bounded: ModelRun {
+            estimator: &est.bounded,
+            snapshots: &bounded_snapshots,
+        },
+        threshold: ModelRun {
+            estimator: &est.threshold,
+            snapshots: &threshold_snapshots,
+        },
+    };
+    let row = engine_analytic(
+        test,
+        &models,
+        bounded_task.uncertainty(),
+        &motions.labels,
+        task.states().len(),
+    )?;
+    Ok((row, est))
+}
+
+/// The test misclassification of `e` on the large snapshot test set.
+fn snapshot_misclassification(
+    e: &(dyn Estimator<Sample = SensedSample> + Sync),
+    sets: &Sets,
+    n: usize,
+) -> Result<f64, HarnessError> {
+    Ok(evaluate_par(e, &sets.large, n)?
+        .decision
+        .misclassification())
+}
+
+/// The snapshot-trained nets and the modern hybrid on the engine's `test`
+/// steps: one transfer row each.
+fn transfer_rows(
+    analytic: &AnalyticEstimator,
+    nets: &Trained,
+    test: &EngineSet,
+    sets: &Sets,
+    n: usize,
+) -> Result<Vec<TransferRow>, HarnessError> {
+    let hybrid = HybridEstimator::new(analytic.clone(), nets.modern.clone(), n)?;
+    let mut rows = Vec::new();
+    for (name, e) in [
+        (
+            "net (paper)",
+            nets.paper as &(dyn Estimator<Sample = SensedSample> + Sync),
+        ),
+        ("net (modern)", nets.modern),
+        ("hybrid (modern)", &hybrid),
+    ] {
+        rows.push(transfer(name, e, test, snapshot_misclassification(e, sets, n)?, n)?.0);
+    }
+    Ok(rows)
+}
+
+/// Snapshots at the engine's poses: the model's forces and sensing at the
+/// poses and contact sets that every [`TRAIN_EVERY`]-th labelled step of
+/// `eps` visits (the motion's deviations, with fresh positioning and
+/// sensor errors), seeded by `seed`.
+fn snapshots_at_poses(task: &Task, eps: &[Episode], seed: u64) -> Vec<LabelledSample> {
+    let sim = contact_sim::Simulator::new(task);
+    let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(seed);
+    let u = task.uncertainty();
+    let mut out = Vec::new();
+    for e in eps {
+        for st in e.steps.iter().step_by(TRAIN_EVERY) {
+            let Some(state) = st.state else { continue };
+            let fresh =
+                contact_model::Deviations::draw(u, task.part().len(), task.environment(), &mut rng);
+            let mut dev = e.deviations.clone();
+            dev.position = fresh.position;
+            dev.position_turn = fresh.position_turn;
+            dev.sensor = fresh.sensor;
+            out.push(
+                sim.sample_at(state, &st.contacts, &st.pose, &dev, &mut rng)
+                    .labelled(),
+            );
+        }
+    }
+    out
+}
+
+/// The modern net trained on other data than snapshots (engine motions,
+/// snapshots and engine motions mixed, snapshots at the engine's poses),
+/// each on the `test` steps after the snapshot-trained one (`snapshot_row`);
+/// with the net trained on the mix, which the tracking section reuses.
+fn training_variants(
+    task: &Task,
+    sets: &Sets,
+    runs: &EngineMotions,
+    test: &EngineSet,
+    snapshot_row: &TransferRow,
+    s: impl Fn(u64) -> u64,
+) -> Result<(Vec<TrainingVariant>, NetEstimator<SensedSample>), HarnessError> {
+    let n = task.states().len();
+    let engine_train = EngineSet::of(task, &runs.train, TRAIN_EVERY).samples;
+    let engine_val = EngineSet::of(task, &runs.validation, TRAIN_EVERY).samples;
+    let mix = |a: &[LabelledSample], b: &[LabelledSample]| -> Vec<LabelledSample> {
+        a.iter().chain(b).copied().collect()
+    };
+    let mut training = vec![TrainingVariant::of(
+        "snapshots",
+        sets.train.len(),
+        snapshot_row,
+    )];
+    let variants: [(&str, Vec<LabelledSample>, Vec<LabelledSample>); 3] = [
+        ("engine motions", engine_train.clone(), engine_val.clone()),
+        (
+            MIXED,
+            mix(&sets.train, &engine_train),
+            mix(&sets.validation, &engine_val),
+        ),
+        (
+            "snapshots at the engine's poses",
+            snapshots_at_poses(task, &runs.train, s(20)),
+            snapshots_at_poses(task, &runs.validation, s(21)),
+        ),
+    ];
+    let mut mixed_net = None;
+    for (k, (data, train, val)) in variants.into_iter().enumerate() {
+        let net = train_on(
+            task,
+            Preset::Modern,
+            &train,
+            Some(&val),
+            None,
+            s(10 + k as u64),
+        )?;
+        let est = &net.net.estimator;
+        let snapshot = snapshot_misclassification(est, sets, n)?;
+        let (row, _) = transfer(data, est, test, snapshot, n)?;
+        training.push(TrainingVariant::of(data, train.len(), &row));
+        if data == MIXED {
+            mixed_net = Some(net.net.estimator);
+        }
+    }
+    let mixed_net = mixed_net.ok_or_else(|| HarnessError::Engine("no mixed net".into()))?;
+    Ok((training, mixed_net))
+}
+
 /// The engine section for `task` with its motions file `file`.
 pub fn engine(
     task: &Task,
@@ -88,205 +302,39 @@ pub fn engine(
     let n = task.states().len();
     let s = |j: u64| derive_seed(seed, seeds::ENGINE + j);
     let counts = episodes(plan);
-    let train_eps = run_motions(task, motions, counts[0], s(0))?;
-    let val_eps = run_motions(task, motions, counts[1], s(1))?;
-    // the simulation rate: the test motions on one thread
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(1)
-        .build()
-        .map_err(|e| HarnessError::Engine(e.to_string()))?;
-    let t_sim = Instant::now();
-    let test_eps = pool.install(|| run_motions(task, motions, counts[2], s(2)))?;
-    let sim_secs = t_sim.elapsed().as_secs_f64();
-    let stats = MotionStats::of(task, &motions.goal, &test_eps);
-
-    let test = EngineSet::of(task, &test_eps, 1);
-    let quasi = test.quasi_static();
-    let analytic = AnalyticEstimator::new(task);
-    let a_all = evaluate_par(&analytic, &test.samples, n)?;
-    let a_qs = evaluate_par(&analytic, &quasi, n)?;
-    let bounded_task = contact_physics::engine_task(task, motions)
-        .map_err(|e| HarnessError::Engine(format!("{file}: {e}")))?;
-    let bounded = AnalyticEstimator::new(&bounded_task);
-    let b_all = evaluate_par(&bounded, &test.samples, n)?;
-    let b_qs = evaluate_par(&bounded, &quasi, n)?;
-    let b_fr = b_qs.candidates.overall().fractions();
-    // single answers on snapshots drawn from each model
-    let threshold_task = contact_physics::quasi_static_task(task, motions)?;
-    let threshold = AnalyticEstimator::new(&threshold_task);
-    let t_all = evaluate_par(&threshold, &test.samples, n)?;
-    let t_qs = evaluate_par(&threshold, &quasi, n)?;
-    let threshold_snapshots = super::simulate(&threshold_task, plan.side_test_per_state, s(3))?;
-    let bounded_snapshots = super::simulate(&bounded_task, plan.side_test_per_state, s(3))?;
-    let plain_snapshots = super::simulate(task, plan.side_test_per_state, s(3))?;
-    let unamb = |e: &AnalyticEstimator, set: &[LabelledSample]| -> Result<f64, HarnessError> {
-        Ok(evaluate_par(e, set, n)?
-            .candidates
-            .overall()
-            .fractions()
-            .correct_unambiguous)
-    };
-    let analytic_row = EngineAnalytic {
-        steps: test.samples.len() as u64,
-        quasi_static_steps: quasi.len() as u64,
-        unbalanced_force: bounded_task.uncertainty().unbalanced_force.x,
-        unbalanced_torque: bounded_task.uncertainty().unbalanced_torque,
-        dynamic_threshold: [motions.labels.dynamic_force, motions.labels.dynamic_torque],
-        penetration: bounded_task.uncertainty().penetration,
-        violations: a_all.candidates.soundness_violations(),
-        quasi_static_violations: a_qs.candidates.soundness_violations(),
-        unambiguous: a_qs.candidates.overall().fractions().correct_unambiguous,
-        bounded_violations: b_qs.candidates.soundness_violations(),
-        bounded_violations_all: b_all.candidates.soundness_violations(),
-        bounded_unambiguous: b_fr.correct_unambiguous,
-        bounded_mean_set_size: b_fr.mean_set_size,
-        snapshot_unambiguous: [
-            unamb(&analytic, &plain_snapshots)?,
-            unamb(&bounded, &bounded_snapshots)?,
-        ],
-        threshold_violations: t_qs.candidates.soundness_violations(),
-        threshold_violations_all: t_all.candidates.soundness_violations(),
-        threshold_unambiguous: t_qs.candidates.overall().fractions().correct_unambiguous,
-        threshold_snapshot_unambiguous: unamb(&threshold, &threshold_snapshots)?,
-    };
-
-    let snapshot =
-        |e: &(dyn Estimator<Sample = SensedSample> + Sync)| -> Result<f64, HarnessError> {
-            Ok(evaluate_par(e, &sets.large, n)?
-                .decision
-                .misclassification())
-        };
-    let hybrid = HybridEstimator::new(analytic.clone(), nets.modern.clone(), n)?;
-    let mut rows = Vec::new();
-    for (name, e) in [
-        (
-            "net (paper)",
-            nets.paper as &(dyn Estimator<Sample = SensedSample> + Sync),
-        ),
-        ("net (modern)", nets.modern),
-        ("hybrid (modern)", &hybrid),
-    ] {
-        rows.push(transfer(name, e, &test, snapshot(e)?, n)?.0);
-    }
-
-    // the modern net trained on engine motions, and on a mix
-    let engine_train = EngineSet::of(task, &train_eps, TRAIN_EVERY).samples;
-    let engine_val = EngineSet::of(task, &val_eps, TRAIN_EVERY).samples;
-    let mix = |a: &[LabelledSample], b: &[LabelledSample]| -> Vec<LabelledSample> {
-        a.iter().chain(b).copied().collect()
-    };
-    let mut training = vec![TrainingVariant {
-        data: "snapshots".into(),
-        train_samples: sets.train.len(),
-        snapshot_misclassification: rows[1].snapshot_misclassification,
-        engine_misclassification: rows[1].engine_misclassification,
-    }];
-    // snapshots at the engine's poses: the model's forces and sensing at
-    // the poses and contact sets the engine visits
-    let at_poses = |eps: &[Episode], seed: u64| -> Vec<LabelledSample> {
-        let sim = contact_sim::Simulator::new(task);
-        let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(seed);
-        let u = task.uncertainty();
-        let mut out = Vec::new();
-        for e in eps {
-            for st in e.steps.iter().step_by(TRAIN_EVERY) {
-                let Some(state) = st.state else { continue };
-                let fresh = contact_model::Deviations::draw(
-                    u,
-                    task.part().len(),
-                    task.environment(),
-                    &mut rng,
-                );
-                let mut dev = e.deviations.clone();
-                dev.position = fresh.position;
-                dev.position_turn = fresh.position_turn;
-                dev.sensor = fresh.sensor;
-                out.push(
-                    sim.sample_at(state, &st.contacts, &st.pose, &dev, &mut rng)
-                        .labelled(),
-                );
-            }
-        }
-        out
-    };
-    let variants: [(&str, Vec<LabelledSample>, Vec<LabelledSample>); 3] = [
-        ("engine motions", engine_train.clone(), engine_val.clone()),
-        (
-            MIXED,
-            mix(&sets.train, &engine_train),
-            mix(&sets.validation, &engine_val),
-        ),
-        (
-            "snapshots at the engine's poses",
-            at_poses(&train_eps, s(20)),
-            at_poses(&val_eps, s(21)),
-        ),
-    ];
-    let mut mixed_net = None;
-    for (k, (data, train, val)) in variants.into_iter().enumerate() {
-        let net = train_on(
-            task,
-            Preset::Modern,
-            &train,
-            Some(&val),
-            None,
-            s(10 + k as u64),
-        )?;
-        let est = &net.net.estimator;
-        let (row, _) = transfer(data, est, &test, snapshot(est)?, n)?;
-        training.push(TrainingVariant {
-            data: data.into(),
-            train_samples: train.len(),
-            snapshot_misclassification: row.snapshot_misclassification,
-            engine_misclassification: row.engine_misclassification,
-        });
-        if data == MIXED {
-            mixed_net = Some(net.net.estimator);
-        }
-    }
-
-    let example = test_eps
+    let runs = simulate_motions(task, motions, counts, s)?;
+    let stats = MotionStats::of(task, &motions.goal, &runs.test);
+    let test = EngineSet::of(task, &runs.test, 1);
+    let (analytic_row, analytic) = analytic_on_engine(task, file, motions, &test, plan, s(3))?;
+    let rows = transfer_rows(&analytic.plain, &nets, &test, sets, n)?;
+    let (training, mixed_net) = training_variants(task, sets, &runs, &test, &rows[1], s)?;
+    let example = runs
+        .test
         .first()
-        .map(|e| {
-            let mut tr = EpisodeTrace {
-                strategy: motions.strategies[e.strategy].name.clone(),
-                ..Default::default()
-            };
-            for st in e.steps.iter().step_by(5) {
-                tr.t.push(st.t);
-                tr.state.push(st.state.map(|i| task.states().get(i).number));
-                tr.x.push(st.pose.translation.vector.x);
-                tr.y.push(st.pose.translation.vector.y);
-                tr.fx.push(st.sensed.fx);
-                tr.fy.push(st.sensed.fy);
-                tr.tau.push(st.sensed.tau);
-            }
-            tr
-        })
+        .map(|e| EpisodeTrace::of(task, motions, e, 5))
         .unwrap_or_default();
     let results = EngineResults {
         example,
         motions_file: file.to_string(),
         strategies: motions.strategies.iter().map(|s| s.name.clone()).collect(),
         episodes: counts,
-        sim_rate_steps_per_s: stats.steps as f64 / sim_secs.max(1e-9),
+        sim_rate_steps_per_s: stats.steps as f64 / runs.test_secs.max(1e-9),
         test: stats,
         elapsed_s: t0.elapsed().as_secs_f64(),
         analytic: analytic_row,
         transfer: rows,
         training,
     };
-    let mixed_net = mixed_net.ok_or_else(|| HarnessError::Engine("no mixed net".into()))?;
     Ok((
         results,
         Artifacts {
-            train: train_eps,
-            validation: val_eps,
-            test: test_eps,
+            train: runs.train,
+            validation: runs.validation,
+            test: runs.test,
             test_seed: s(2),
             mixed_net,
-            bounded,
-            quasi_static: threshold,
+            bounded: analytic.bounded,
+            quasi_static: analytic.threshold,
             motions: motions.clone(),
         },
     ))

@@ -9,16 +9,18 @@
 //! on any thread count (wall-clock timings aside).
 
 mod engine;
-mod extras;
+mod model_selection;
 mod nets;
 mod progress;
 mod robustness;
+mod task_change;
 mod tasks;
 mod tracking;
+mod uncertainty_scaling;
 
-#[cfg(test)]
-pub use extras::load_task;
 pub use progress::Progress;
+#[cfg(test)]
+pub use task_change::load_task;
 
 use crate::seeds::{self, derive_seed};
 use contact_domains::AnalyticEstimator;
@@ -26,7 +28,7 @@ use contact_eval::bayes::{KnnConfig, knn_bayes_samples};
 use contact_eval::metrics::evaluate_par;
 use contact_eval::paper;
 use contact_eval::results::*;
-use contact_eval::timing::time_estimator;
+use contact_eval::timing::{Timed, time_interleaved};
 use contact_eval::{EvalError, HybridEstimator};
 use contact_model::{
     Estimate, EstimateError, Estimator, LabelledSample, SensedSample, StateIndex, StateSet, Task,
@@ -35,7 +37,6 @@ use contact_nn::NetError;
 use contact_report::figures::{Figure3Config, fig3::Figure3File, figure3};
 use contact_sim::{SimError, Simulator};
 use rayon::prelude::*;
-use std::collections::BTreeMap;
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -239,37 +240,150 @@ fn analytic_sets(
     Ok(r?.into_iter().map(|e| e.candidates).collect())
 }
 
-fn task_info(task: &Task) -> Result<TaskInfo, HarnessError> {
-    let st = task.states();
-    let contiguity = st.contiguity_matrix();
-    let paper = paper::figure6()?.contiguity_bool();
-    let numbers: Vec<u32> = st.iter().map(|(_, s)| s.number).collect();
-    let mut differences = Vec::new();
-    let same_shape = paper.len() == contiguity.len();
-    if same_shape {
-        for a in 0..contiguity.len() {
-            for b in a + 1..contiguity.len() {
-                if contiguity[a][b] != paper[a][b] {
-                    differences.push((numbers[a], numbers[b]));
-                }
-            }
-        }
-    }
-    Ok(TaskInfo {
-        name: task.name().to_string(),
-        fingerprint: task.fingerprint().to_string(),
-        states: st
-            .iter()
-            .map(|(_, s)| StateInfo {
-                number: s.number,
-                contacts: s.name.clone(),
-                cell: s.kind.to_string(),
-            })
-            .collect(),
-        contiguity,
-        contiguity_matches_paper: same_shape && differences.is_empty(),
-        contiguity_differences: differences,
+/// The analytical method on the large test set: its estimator, its row
+/// (with the median time of building its domains) and its candidate sets,
+/// which the nets' results compare with.
+fn analytic_method(
+    task: &Task,
+    sets: &Sets,
+) -> Result<(AnalyticEstimator, AnalyticResult, Vec<StateSet>), HarnessError> {
+    let domains_time_s = median_secs(21, || AnalyticEstimator::new(task));
+    let analytic = AnalyticEstimator::new(task);
+    let evaluation = evaluate_par(&analytic, &sets.large, task.states().len())?;
+    let summary = evaluation.summary("analytic", task.states())?;
+    let allowed = analytic_sets(&analytic, &sets.large)?;
+    let result = AnalyticResult::from_summary(summary, domains_time_s);
+    Ok((analytic, result, allowed))
+}
+
+/// Both presets trained on the sets, with their results (the seed
+/// spreads included).
+struct TrainedNets {
+    paper: nets::Trained,
+    modern: nets::Trained,
+    paper_result: NetResult,
+    modern_result: NetResult,
+}
+
+/// Train the paper and the modern preset (seeds `NET_PAPER`,
+/// `NET_MODERN`), measure them against the analytical candidate sets
+/// `allowed`, then over more training seeds.
+fn train_nets(
+    task: &Task,
+    sets: &Sets,
+    allowed: &[StateSet],
+    seed: u64,
+    progress: &Progress,
+) -> Result<TrainedNets, HarnessError> {
+    let paper_seed = derive_seed(seed, seeds::NET_PAPER);
+    let modern_seed = derive_seed(seed, seeds::NET_MODERN);
+    progress.step("training the paper-preset net (15 tanh hidden, traingdx)");
+    let paper = nets::train(task, nets::Which::Paper, sets, paper_seed)?;
+    progress.step("training the modern-preset net");
+    let modern = nets::train(task, nets::Which::Modern, sets, modern_seed)?;
+    let mut paper_result = nets::result(task, &paper, sets, allowed)?;
+    let mut modern_result = nets::result(task, &modern, sets, allowed)?;
+    progress.step("both presets over more training seeds");
+    paper_result.seeds = Some(nets::spread(
+        task,
+        nets::Which::Paper,
+        sets,
+        paper_seed,
+        &paper,
+    )?);
+    modern_result.seeds = Some(nets::spread(
+        task,
+        nets::Which::Modern,
+        sets,
+        modern_seed,
+        &modern,
+    )?);
+    Ok(TrainedNets {
+        paper,
+        modern,
+        paper_result,
+        modern_result,
     })
+}
+
+/// The on-line time of the five methods on the first
+/// `plan.timing_samples` samples of the large test set.
+fn online_timing(
+    methods: &[Timed<'_, SensedSample>],
+    sets: &Sets,
+    plan: &Plan,
+) -> Result<TimingNs, HarnessError> {
+    let timed = &sets.large[..plan.timing_samples.min(sets.large.len())];
+    let details = time_interleaved(methods, timed, TIMING_ROUNDS, 500)?;
+    Ok(TimingNs::from_details(details))
+}
+
+/// The shipped task files of `spec`, each named by its file name.
+fn load_shipped_tasks(spec: &RunSpec) -> Result<Vec<(String, Task)>, HarnessError> {
+    spec.shipped_tasks
+        .iter()
+        .map(|p| {
+            let name = p.file_name().map_or_else(
+                || p.display().to_string(),
+                |f| f.to_string_lossy().into_owned(),
+            );
+            task_change::load_task(p).map(|t| (name, t))
+        })
+        .collect()
+}
+
+/// The motions file at `path` (`shown` in messages and results), checked
+/// against `task`.
+fn load_motions(
+    task: &Task,
+    path: &std::path::Path,
+) -> Result<contact_physics::Motions, HarnessError> {
+    let text = std::fs::read_to_string(path).map_err(|source| HarnessError::Read {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let name = path.display().to_string();
+    let motions = contact_physics::Motions::from_toml_str(&text, &name)
+        .map_err(|e| HarnessError::Engine(e.to_string()))?;
+    contact_physics::check_task(task, &motions, &name)
+        .map_err(|e| HarnessError::Engine(e.to_string()))?;
+    Ok(motions)
+}
+
+/// The engine and tracking sections, when `spec` names a motions file.
+fn engine_sections(
+    task: &Task,
+    sets: &Sets,
+    spec: &RunSpec,
+    trained: &TrainedNets,
+    progress: &Progress,
+) -> Result<(Option<EngineResults>, Option<TrackingResults>), HarnessError> {
+    let Some((shown, path)) = &spec.motions else {
+        return Ok((None, None));
+    };
+    progress.step("motions in the physics engine");
+    let motions = load_motions(task, path)?;
+    let (results, artifacts) = engine::engine(
+        task,
+        shown,
+        &motions,
+        sets,
+        engine::Trained {
+            paper: &trained.paper.net.estimator,
+            modern: &trained.modern.net.estimator,
+        },
+        &spec.plan,
+        spec.seed,
+    )?;
+    progress.step("estimation along the engine's motions");
+    let tracked = tracking::tracking(
+        task,
+        &artifacts,
+        &trained.paper.net.estimator,
+        derive_seed(spec.seed, seeds::ENGINE + 20),
+        spec.plan.quick,
+    )?;
+    Ok((Some(results), Some(tracked)))
 }
 
 /// Run the whole harness on the simulated `sets` of `task`.
@@ -281,98 +395,31 @@ pub fn run(
 ) -> Result<(Results, Vec<Figure3File>), HarnessError> {
     let plan = &spec.plan;
     let n = task.states().len();
-    let states = task.states();
 
     progress.step("analytical domains and estimates");
-    let domains_time_s = median_secs(21, || AnalyticEstimator::new(task));
-    let analytic = AnalyticEstimator::new(task);
-    let a_eval = evaluate_par(&analytic, &sets.large, n)?;
-    let a_sum = a_eval.summary("analytic", states)?;
-    let allowed = analytic_sets(&analytic, &sets.large)?;
-    let analytic_result = AnalyticResult {
-        samples: a_sum.samples,
-        soundness_violations: a_sum.candidates.soundness_violations,
-        unambiguous_fraction: a_sum.candidates.overall.correct_unambiguous,
-        ambiguous_fraction: a_sum.candidates.overall.ambiguous_with_truth,
-        empty_fraction: a_sum.candidates.overall.empty,
-        mean_set_size: a_sum.candidates.overall.mean_set_size,
-        config_only: a_sum.config_candidates.overall,
-        per_state: a_sum.candidates.per_state.clone(),
-        config_per_state: a_sum.config_candidates.per_state.clone(),
-        domains_time_s,
-        evaluation: a_sum,
-    };
+    let (analytic, analytic_result, allowed) = analytic_method(task, sets)?;
 
-    progress.step("training the paper-preset net (15 tanh hidden, traingdx)");
-    let paper_net = nets::train(
-        task,
-        nets::Which::Paper,
-        sets,
-        derive_seed(spec.seed, seeds::NET_PAPER),
-    )?;
-    progress.step("training the modern-preset net");
-    let modern_net = nets::train(
-        task,
-        nets::Which::Modern,
-        sets,
-        derive_seed(spec.seed, seeds::NET_MODERN),
-    )?;
-    let mut net_paper = nets::result(task, &paper_net, sets, &allowed)?;
-    let mut net_modern = nets::result(task, &modern_net, sets, &allowed)?;
-    progress.step("both presets over more training seeds");
-    net_paper.seeds = Some(nets::spread(
-        task,
-        nets::Which::Paper,
-        sets,
-        derive_seed(spec.seed, seeds::NET_PAPER),
-        &paper_net,
-    )?);
-    net_modern.seeds = Some(nets::spread(
-        task,
-        nets::Which::Modern,
-        sets,
-        derive_seed(spec.seed, seeds::NET_MODERN),
-        &modern_net,
-    )?);
+    let trained = train_nets(task, sets, &allowed, spec.seed, progress)?;
+    let (paper_net, modern_net) = (&trained.paper.net.estimator, &trained.modern.net.estimator);
 
     progress.step("hybrid estimators");
-    let hybrid_est = HybridEstimator::new(analytic.clone(), paper_net.net.estimator.clone(), n)?;
-    let hybrid_modern_est =
-        HybridEstimator::new(analytic.clone(), modern_net.net.estimator.clone(), n)?;
+    let hybrid_est = HybridEstimator::new(analytic.clone(), paper_net.clone(), n)?;
+    let hybrid_modern_est = HybridEstimator::new(analytic.clone(), modern_net.clone(), n)?;
     let hybrid = nets::hybrid_result(&hybrid_est, task, sets)?;
     let hybrid_modern = nets::hybrid_result(&hybrid_modern_est, task, sets)?;
 
     progress.step("on-line timing");
-    let timed = &sets.large[..plan.timing_samples.min(sets.large.len())];
-    let methods: [(&str, &(dyn Estimator<Sample = SensedSample> + Sync)); 5] = [
-        ("analytic", &analytic),
-        ("net", &paper_net.net.estimator),
-        ("net_modern", &modern_net.net.estimator),
-        ("hybrid", &hybrid_est),
-        ("hybrid_modern", &hybrid_modern_est),
-    ];
-    // rounds interleave the methods, so a change of machine load hits all
-    // alike; each method keeps its least median (the least disturbed round)
-    let mut details: BTreeMap<String, contact_eval::timing::Timing> = BTreeMap::new();
-    for _ in 0..TIMING_ROUNDS {
-        for (name, e) in methods {
-            let t = time_estimator(e, timed, 500)?;
-            let keep = details
-                .get(name)
-                .is_none_or(|old| t.median_ns < old.median_ns);
-            if keep {
-                details.insert(name.to_string(), t);
-            }
-        }
-    }
-    let median = |name: &str| details.get(name).map_or(f64::NAN, |t| t.median_ns);
-    let timing_ns = TimingNs {
-        analytic: median("analytic"),
-        net: median("net"),
-        net_modern: median("net_modern"),
-        hybrid: median("hybrid"),
-        details: details.clone(),
-    };
+    let timing_ns = online_timing(
+        &[
+            ("analytic", &analytic),
+            ("net", paper_net),
+            ("net_modern", modern_net),
+            ("hybrid", &hybrid_est),
+            ("hybrid_modern", &hybrid_modern_est),
+        ],
+        sets,
+        plan,
+    )?;
 
     progress.step("Bayes limit (k-NN on a large sample)");
     let bayes_set = simulate(
@@ -383,70 +430,19 @@ pub fn run(
     let bayes_limit = knn_bayes_samples(&bayes_set, n, &KnnConfig::default())?;
 
     progress.step("sweeps: hidden neurons and training-set size");
-    let sweeps = extras::sweeps(task, sets, plan, spec.seed)?;
+    let sweeps = model_selection::sweeps(task, sets, plan, spec.seed)?;
 
     progress.step("changing the task");
-    let task_change = extras::task_change(
-        task,
-        &spec.second_task,
-        &paper_net.net.estimator,
-        plan,
-        spec.seed,
-    )?;
+    let task_change =
+        task_change::task_change(task, &spec.second_task, paper_net, plan, spec.seed)?;
 
     progress.step("uncertainty scaling");
-    let uncertainty_scaling = extras::scaling(task, plan, spec.seed)?;
+    let uncertainty_scaling = uncertainty_scaling::scaling(task, plan, spec.seed)?;
 
     progress.step("every shipped task in brief");
-    let loaded: Vec<(String, Task)> = spec
-        .shipped_tasks
-        .iter()
-        .map(|p| {
-            let name = p.file_name().map_or_else(
-                || p.display().to_string(),
-                |f| f.to_string_lossy().into_owned(),
-            );
-            extras::load_task(p).map(|t| (name, t))
-        })
-        .collect::<Result<_, _>>()?;
-    let shipped_tasks = tasks::shipped_tasks(&loaded, plan, spec.seed)?;
+    let shipped_tasks = tasks::shipped_tasks(&load_shipped_tasks(spec)?, plan, spec.seed)?;
 
-    let (engine, tracking) = match &spec.motions {
-        Some((shown, path)) => {
-            progress.step("motions in the physics engine");
-            let text = std::fs::read_to_string(path).map_err(|source| HarnessError::Read {
-                path: path.clone(),
-                source,
-            })?;
-            let name = path.display().to_string();
-            let motions = contact_physics::Motions::from_toml_str(&text, &name)
-                .map_err(|e| HarnessError::Engine(e.to_string()))?;
-            contact_physics::check_task(task, &motions, &name)
-                .map_err(|e| HarnessError::Engine(e.to_string()))?;
-            let (results, artifacts) = engine::engine(
-                task,
-                shown,
-                &motions,
-                sets,
-                engine::Trained {
-                    paper: &paper_net.net.estimator,
-                    modern: &modern_net.net.estimator,
-                },
-                plan,
-                spec.seed,
-            )?;
-            progress.step("estimation along the engine's motions");
-            let tracked = tracking::tracking(
-                task,
-                &artifacts,
-                &paper_net.net.estimator,
-                derive_seed(spec.seed, seeds::ENGINE + 20),
-                plan.quick,
-            )?;
-            (Some(results), Some(tracked))
-        }
-        None => (None, None),
-    };
+    let (engine, tracking) = engine_sections(task, sets, spec, &trained, progress)?;
 
     progress.step("Figure 3");
     let fig3 = figure3(
@@ -465,7 +461,7 @@ pub fn run(
             quick: plan.quick,
             task_file: spec.task_file.clone(),
         },
-        task: task_info(task)?,
+        task: TaskInfo::of(task)?,
         datasets: Datasets {
             train: sets.train.len(),
             validation: sets.validation.len(),
@@ -475,8 +471,8 @@ pub fn run(
             bayes: bayes_set.len(),
         },
         paper: paper::figure6()?.numbers(),
-        net_paper,
-        net_modern,
+        net_paper: trained.paper_result,
+        net_modern: trained.modern_result,
         analytic: analytic_result,
         hybrid,
         hybrid_modern,

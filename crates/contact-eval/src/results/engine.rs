@@ -2,6 +2,9 @@
 //! as the quasi-static model, with the derived unbalanced-wrench bound and
 //! with the labels' threshold; the nets trained on each kind of data.
 
+use crate::transfer::TransferRow;
+use contact_model::Task;
+use contact_physics::{Episode, Motions};
 use serde::{Deserialize, Serialize};
 
 /// The estimators on motions in the rapier engine (the task's motions
@@ -128,4 +131,38 @@ pub struct TrainingVariant {
     pub snapshot_misclassification: f64,
     /// Misclassification on the held-out engine steps.
     pub engine_misclassification: f64,
+}
+
+impl EpisodeTrace {
+    /// The motion `episode` of `motions` on `task`, every `every`-th
+    /// recorded step.
+    pub fn of(task: &Task, motions: &Motions, episode: &Episode, every: usize) -> EpisodeTrace {
+        let mut tr = EpisodeTrace {
+            strategy: motions.strategies[episode.strategy].name.clone(),
+            ..Default::default()
+        };
+        for st in episode.steps.iter().step_by(every) {
+            tr.t.push(st.t);
+            tr.state.push(st.state.map(|i| task.states().get(i).number));
+            tr.x.push(st.pose.translation.vector.x);
+            tr.y.push(st.pose.translation.vector.y);
+            tr.fx.push(st.sensed.fx);
+            tr.fy.push(st.sensed.fy);
+            tr.tau.push(st.sensed.tau);
+        }
+        tr
+    }
+}
+
+impl TrainingVariant {
+    /// The net trained on `data` (`train_samples` samples), with its
+    /// transfer `row`'s snapshot and engine misclassification.
+    pub fn of(data: &str, train_samples: usize, row: &TransferRow) -> TrainingVariant {
+        TrainingVariant {
+            data: data.into(),
+            train_samples,
+            snapshot_misclassification: row.snapshot_misclassification,
+            engine_misclassification: row.engine_misclassification,
+        }
+    }
 }

@@ -124,3 +124,39 @@ pub struct TimingNs {
     /// Each measurement in full, by method name.
     pub details: BTreeMap<String, Timing>,
 }
+
+impl AnalyticResult {
+    /// The analytical method's row from its evaluation `summary` on the
+    /// large test set and the median time of building its domains, s.
+    pub fn from_summary(summary: EvaluationSummary, domains_time_s: f64) -> AnalyticResult {
+        AnalyticResult {
+            samples: summary.samples,
+            soundness_violations: summary.candidates.soundness_violations,
+            unambiguous_fraction: summary.candidates.overall.correct_unambiguous,
+            ambiguous_fraction: summary.candidates.overall.ambiguous_with_truth,
+            empty_fraction: summary.candidates.overall.empty,
+            mean_set_size: summary.candidates.overall.mean_set_size,
+            config_only: summary.config_candidates.overall,
+            per_state: summary.candidates.per_state.clone(),
+            config_per_state: summary.config_candidates.per_state.clone(),
+            domains_time_s,
+            evaluation: summary,
+        }
+    }
+}
+
+impl TimingNs {
+    /// The medians of the methods named `analytic`, `net`, `net_modern`
+    /// and `hybrid` in `details` (NaN for one not timed), with every
+    /// measurement in full.
+    pub fn from_details(details: BTreeMap<String, Timing>) -> TimingNs {
+        let median = |name: &str| details.get(name).map_or(f64::NAN, |t| t.median_ns);
+        TimingNs {
+            analytic: median("analytic"),
+            net: median("net"),
+            net_modern: median("net_modern"),
+            hybrid: median("hybrid"),
+            details,
+        }
+    }
+}

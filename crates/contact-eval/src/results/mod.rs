@@ -26,7 +26,9 @@ pub use tasks::{TaskChange, TaskRow};
 pub use tracking::{TrackRow, TrackTrace, TrackingResults};
 
 use crate::bayes::BayesEstimate;
-use crate::paper::PaperNumbers;
+use crate::error::EvalError;
+use crate::paper::{self, PaperNumbers};
+use contact_model::Task;
 use serde::{Deserialize, Serialize};
 
 /// Version of the `results.json` layout.
@@ -130,4 +132,42 @@ pub struct Datasets {
     pub large_test: usize,
     /// Samples of the Bayes-error estimate.
     pub bayes: usize,
+}
+
+impl TaskInfo {
+    /// The task's name, fingerprint and derived states, with its
+    /// contiguity matrix compared with the paper's Figure 6 (the pairs that
+    /// differ, when the two have the same number of states).
+    pub fn of(task: &Task) -> Result<TaskInfo, EvalError> {
+        let st = task.states();
+        let contiguity = st.contiguity_matrix();
+        let paper = paper::figure6()?.contiguity_bool();
+        let numbers: Vec<u32> = st.iter().map(|(_, s)| s.number).collect();
+        let mut differences = Vec::new();
+        let same_shape = paper.len() == contiguity.len();
+        if same_shape {
+            for a in 0..contiguity.len() {
+                for b in a + 1..contiguity.len() {
+                    if contiguity[a][b] != paper[a][b] {
+                        differences.push((numbers[a], numbers[b]));
+                    }
+                }
+            }
+        }
+        Ok(TaskInfo {
+            name: task.name().to_string(),
+            fingerprint: task.fingerprint().to_string(),
+            states: st
+                .iter()
+                .map(|(_, s)| StateInfo {
+                    number: s.number,
+                    contacts: s.name.clone(),
+                    cell: s.kind.to_string(),
+                })
+                .collect(),
+            contiguity,
+            contiguity_matches_paper: same_shape && differences.is_empty(),
+            contiguity_differences: differences,
+        })
+    }
 }
