@@ -23,11 +23,8 @@ const MAX_TRACKED_BYTES: u64 = 500_000;
 const MAX_SOURCE_LINES: usize = 650;
 
 /// The files allowed past [`MAX_SOURCE_LINES`] for now, each with why.
-/// Shrink this list; do not grow it.
-const LONG_FILES_ALLOWED: &[(&str, &str)] = &[(
-    "crates/contact-model/src/cspace.rs",
-    "the configuration-space geometry (782 lines): the lead splits it",
-)];
+/// Keep it empty; a file that must grow past the bound says why here.
+const LONG_FILES_ALLOWED: &[(&str, &str)] = &[];
 
 /// Every tracked file (path relative to the root) with its size in bytes,
 /// or `None` when git or a checkout is not at hand. Files tracked but

@@ -294,16 +294,14 @@ fn true_state_always_compatible_on_a_million_samples_of_each_shipped_task() {
             .par_iter()
             .map(|&k| {
                 let st = task.states().get(k);
-                let samples = match patient.of_state(k, 12, seed ^ k.0 as u64) {
-                    Ok(v) => v,
-                    // too rare for uniform draws: at the derivation's
-                    // extreme deviations instead
-                    Err(SimError::Unreachable { .. })
-                        if st.occurrence == contact_model::Occurrence::AtExtremes =>
-                    {
-                        at_extremes(&task, &patient, k, 12, seed ^ k.0 as u64)
-                    }
-                    Err(e) => panic!("{file}: marginal state {}: {e}", st.number),
+                // found only at the extremes: too rare for uniform draws
+                // (some not reached in 4e7 tries), drawn there instead
+                let samples = if st.occurrence == contact_model::Occurrence::AtExtremes {
+                    at_extremes(&task, &patient, k, 12, seed ^ k.0 as u64)
+                } else {
+                    patient
+                        .of_state(k, 12, seed ^ k.0 as u64)
+                        .unwrap_or_else(|e| panic!("{file}: marginal state {}: {e}", st.number))
                 };
                 assert!(
                     !samples.is_empty(),
@@ -322,10 +320,11 @@ fn true_state_always_compatible_on_a_million_samples_of_each_shipped_task() {
 }
 
 /// Up to `n` samples of `state` (found by the derivation only at the
-/// extremes of the bounds) under the derivation's kind of extreme draws
-/// (every part vertex on its disc's rim, every edge at its full turn and
-/// offset, random signs; no other error), each placed on a grid of its
-/// realizations' cells: what uniform draws reach too rarely to test.
+/// extremes of the bounds) with the geometry at the derivation's kind of
+/// extreme draws (every part vertex on its disc's rim, every edge at its
+/// full turn and offset, random signs) and every other error drawn
+/// uniformly, each placed on a grid of its realizations' cells: what
+/// uniform draws reach too rarely to test.
 fn at_extremes(
     task: &Task,
     sim: &Simulator,
@@ -341,12 +340,14 @@ fn at_extremes(
     let st = task.states().get(state);
     let mut out = Vec::new();
     for _ in 0..20_000 {
-        let dev = Deviations::draw_extreme(
-            task.uncertainty(),
-            task.n_vertices(),
-            task.environment(),
-            &mut rng,
-        );
+        let u = task.uncertainty();
+        let extreme = Deviations::draw_extreme(u, task.n_vertices(), task.environment(), &mut rng);
+        let dev = Deviations {
+            vertex: extreme.vertex,
+            edge_turn: extreme.edge_turn,
+            edge_offset: extreme.edge_offset,
+            ..Deviations::draw(u, task.n_vertices(), task.environment(), &mut rng)
+        };
         let geom = Geometry::actual(task.part(), task.environment(), &dev);
         for set in &st.realizations {
             for i in 0..61 {
