@@ -257,7 +257,7 @@ fn check_pinned(per_state: usize, pinned: &Pins) {
 /// the same estimator code, when their sampling regions' floors moved
 /// 0.5 mm down (new inputs, not new answers to the old ones), and again
 /// when the model gained its third contact kind, a part vertex on a convex
-/// corner (new states: 29 to 38 on the peg, 15 to 19 on the step, so new
+/// corner (new states: 30 to 38 on the peg, 15 to 19 on the step, so new
 /// samples; the blocks' tasks have no convex corner and kept their pins).
 #[test]
 fn every_answer_on_every_shipped_task_is_the_pinned_one() {
