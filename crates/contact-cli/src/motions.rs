@@ -107,7 +107,7 @@ pub fn run(a: &Args) -> Result<ExitCode, CliError> {
     let st = MotionStats::of(&task, &motions.goal, &episodes);
     let visited = st.per_state.iter().filter(|&&n| n > 0).count();
     common::print_line(&format!(
-        "wrote {} motions ({} steps: {} in contact, {} dynamic, {} free, {} unmapped, {} outside the sampling region; {visited} of {} states visited; {} reached the goal) of task {} with seed {} to {}; deepest penetration {:.4} mm, {} flickers, {} jumps between non-contiguous states ({} more across a corner within one step)",
+        "wrote {} motions ({} steps: {} in contact, {} dynamic, {} free, {} unmapped, {} outside the sampling region; {visited} of {} states visited; {} reached the goal) of task {} with seed {} to {}; deepest penetration {:.4} mm, {} flickers, {} jumps between non-contiguous states ({} more through a state between them within one step){}",
         st.episodes,
         st.steps,
         st.marks[0],
@@ -124,6 +124,7 @@ pub fn run(a: &Args) -> Result<ExitCode, CliError> {
         st.flickers,
         st.noncontiguous_jumps,
         st.corner_crossings,
+        jump_examples(&st.jumps),
     ))?;
     if let (false, Some(limit)) = (steps.fixed, steps.limit) {
         common::print_line(&format!(
@@ -134,4 +135,23 @@ pub fn run(a: &Args) -> Result<ExitCode, CliError> {
         ))?;
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// `"; e.g. motion 3 at 0.311 s: 22 -> 4, ..."` for the first three
+/// unexplained jumps, or nothing.
+fn jump_examples(jumps: &[contact_physics::stats::Jump]) -> String {
+    if jumps.is_empty() {
+        return String::new();
+    }
+    let shown: Vec<String> = jumps
+        .iter()
+        .take(3)
+        .map(|j| {
+            format!(
+                "motion {} at {:.3} s: {} -> {}",
+                j.episode, j.t, j.from, j.to
+            )
+        })
+        .collect();
+    format!("; e.g. {}", shown.join(", "))
 }

@@ -267,6 +267,21 @@ impl States {
                 || y.is_proper_subset_of(&self.closures[a.0]))
     }
 
+    /// A state the part passes through going from `a` to `b` when the two
+    /// are not contiguous: one whose contacts, each vertex-on-vertex
+    /// contact counted with the contacts that meet at it, hold both `a`'s
+    /// and `b`'s. Its configuration lies between theirs (a corner: convex,
+    /// the part vertex on it, between the vertex on either edge; concave,
+    /// the vertex on both edges, between the vertex on one and on the
+    /// other), so a motion sampled in steps can cross it within one step.
+    /// The first such state in numbering order, or `None`.
+    pub fn between(&self, a: StateIndex, b: StateIndex) -> Option<StateIndex> {
+        let both = self.states[a.0].contacts.union(&self.states[b.0].contacts);
+        (0..self.len())
+            .map(StateIndex)
+            .find(|&k| k != a && k != b && both.is_subset_of(&self.closures[k.0]))
+    }
+
     /// The contiguity matrix, `m[a][b] = contiguous(a, b)`.
     pub fn contiguity_matrix(&self) -> Vec<Vec<bool>> {
         (0..self.len())

@@ -284,3 +284,35 @@ fn a_part_vertex_on_a_convex_corner_is_a_state_of_its_own_contiguous_with_the_co
     );
     assert_eq!(b.states().len(), 9);
 }
+
+#[test]
+fn a_state_between_two_non_contiguous_ones_holds_both_their_contacts() {
+    let text = std::fs::read_to_string(repo("data/tasks/peg-in-hole.toml")).unwrap();
+    let t = Task::from_toml_str(&text, "peg-in-hole.toml").unwrap();
+    let states = t.states();
+    let number = |name: &str| {
+        states
+            .iter()
+            .find(|(_, s)| s.name == name)
+            .map(|(i, _)| i)
+            .unwrap_or_else(|| panic!("no state {name}"))
+    };
+    let name = |i| states.get(i).name.clone();
+    // a convex corner crossed: chamfer to wall through the vertex on the lip
+    let (chamfer, wall) = (number("BL-chamfer_l"), number("BL-wall_l"));
+    assert!(!states.contiguous(chamfer, wall));
+    assert_eq!(
+        states.between(chamfer, wall).map(name),
+        Some("BL-lip_l".into())
+    );
+    // a concave corner crossed: wall to bottom through a state holding the
+    // vertex on both (the seated peg flush on the left wall)
+    let bottom = number("BL-bottom");
+    let k = states.between(wall, bottom).expect("a state between");
+    for c in [&states.get(wall).contacts, &states.get(bottom).contacts] {
+        assert!(c.is_subset_of(&states.get(k).contacts), "{}", name(k));
+    }
+    // the peg's corners on the tops either side of the hole: the peg is
+    // narrower than the hole's mouth, nothing holds both
+    assert_eq!(states.between(number("BL-top_l"), number("BR-top_r")), None);
+}

@@ -54,9 +54,10 @@ pub(super) fn write_engine(o: &mut String, r: &Results) -> std::fmt::Result {
          departs from the contacts' by more than {} N or {} N mm), {} in free space, {} unmapped, {} in a state \
          but outside the task's sampling region (where the states and domains are defined); every state \
          visited ({}); deepest penetration {:.4} mm (mean {:.4} mm in contact); {} changes of the contact set, \
-         {} of them flickers (undone within 10 ms), {} jumps between non-contiguous states that no corner \
-         explains (and {} across a corner within one step: both states contiguous with a part vertex on that \
-         corner); {} of {} motions end in the goal state.\n",
+         {} of them flickers (undone within 10 ms), {} jumps between non-contiguous labelled steps that \
+         nothing explains (and {} through a state between them within one step: one whose contacts hold both \
+         sets, a corner crossed; steps in free space between two states break the chain); {} of {} motions \
+         end in the goal state.\n",
         t.marks[0],
         t.marks[1],
         a.dynamic_threshold[0],
