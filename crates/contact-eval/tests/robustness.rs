@@ -27,6 +27,7 @@ fn the_table_has_a_row_per_strategy_and_setting_and_the_seeds_spread() {
     let recipe = FilterRecipe {
         hidden: 4,
         candidates: 1,
+        every: 1,
     };
     let t: Vec<_> = train.iter().collect();
     let v: Vec<_> = validation.iter().collect();
@@ -109,6 +110,7 @@ fn test_motions_of_another_seed_are_refused() {
     let recipe = FilterRecipe {
         hidden: 3,
         candidates: 1,
+        every: 1,
     };
     let t: Vec<_> = train.iter().collect();
     let learned = learn_filter(&task, &t, &t, &recipe, 1).unwrap();

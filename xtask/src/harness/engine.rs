@@ -36,12 +36,14 @@ pub struct Trained<'a> {
     pub modern: &'a NetEstimator<SensedSample>,
 }
 
-/// Motions per set `[train, validation, test]`.
+/// Motions per set `[train, validation, test]`. The full run's 480
+/// training motions are thinned for the filter's net
+/// ([`super::tracking::recipe`]).
 fn episodes(plan: &Plan) -> [usize; 3] {
     if plan.quick {
         [24, 8, 24]
     } else {
-        [120, 24, 72]
+        [480, 24, 72]
     }
 }
 

@@ -41,7 +41,7 @@ pub fn run(
         test_seed: art.test_seed,
     };
     let spec = RobustnessSpec {
-        recipe: super::tracking::recipe(),
+        recipe: super::tracking::recipe(quick),
         seed,
         seeds: sizes(quick).0,
         held_out: sizes(quick).1,

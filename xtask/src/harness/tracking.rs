@@ -34,18 +34,22 @@ use contact_eval::filter::{LEARN_BACKOFF as BACKOFF, LEARN_DWELL_PRIOR as DWELL_
 const NET_SEEDS: u64 = 3;
 
 /// How the filter's net is trained (here and in the robustness
-/// experiment).
-pub fn recipe() -> FilterRecipe {
+/// experiment). The full run trains on four times the motions of its
+/// first sizes, every fourth labelled step of each: the samples of 120
+/// motions, the geometries of 480 (docs/tracking.md: the peg's filter 9.3%
+/// -> 7.0% per step); the quick run on every step of its few motions.
+pub fn recipe(quick: bool) -> FilterRecipe {
     FilterRecipe {
         hidden: super::nets::HIDDEN,
         candidates: NET_SEEDS,
+        every: if quick { 1 } else { 4 },
     }
 }
 
 /// The plan's own motions `[train, validation, test]` (oracle insertions),
 /// quick and full runs.
 fn plan_counts(quick: bool) -> [usize; 3] {
-    if quick { [12, 4, 12] } else { [120, 24, 72] }
+    if quick { [12, 4, 12] } else { [480, 24, 72] }
 }
 
 /// Insertions per decider in the closed loop, quick and full runs.
@@ -86,7 +90,7 @@ pub fn tracking(
     // training on these correlated steps varies much from seed to seed
     // (0.5% to 8% per step, measured): keep the best of a few seeds on the
     // validation motions
-    let learned = learn_filter(task, &train_eps, &val_eps, &recipe(), seed)?;
+    let learned = learn_filter(task, &train_eps, &val_eps, &recipe(quick), seed)?;
     let data = TrackingData {
         task,
         motions: &art.motions,

@@ -22,6 +22,12 @@ pub struct FilterRecipe {
     /// on the validation steps is kept (training on correlated steps
     /// varies much from seed to seed). At least 1.
     pub candidates: u64,
+    /// Every this many labelled steps of each training motion is a
+    /// training sample (1 or 0: all). Consecutive steps of a motion are
+    /// nearly the same sample while each motion draws its own geometry,
+    /// so more motions thinned to the same number of steps teach more
+    /// (docs/tracking.md, "What limits the peg's per-step error").
+    pub every: usize,
 }
 
 /// The learned pieces of the filter.
@@ -39,14 +45,27 @@ pub struct LearnedFilter {
 
 /// Every step with a derived state of `episodes`, in order.
 pub fn labelled_steps<'a>(episodes: impl IntoIterator<Item = &'a Episode>) -> Vec<LabelledSample> {
+    labelled_steps_every(episodes, 1)
+}
+
+/// Every `every`-th step with a derived state of each of `episodes` (its
+/// first among them), in order; `every` of 0 or 1: all.
+pub fn labelled_steps_every<'a>(
+    episodes: impl IntoIterator<Item = &'a Episode>,
+    every: usize,
+) -> Vec<LabelledSample> {
     episodes
         .into_iter()
-        .flat_map(|e| e.steps.iter())
-        .filter_map(|s| {
-            s.state.map(|state| LabelledSample {
-                state,
-                sensed: s.sensed,
-            })
+        .flat_map(|e| {
+            e.steps
+                .iter()
+                .filter_map(|s| {
+                    s.state.map(|state| LabelledSample {
+                        state,
+                        sensed: s.sensed,
+                    })
+                })
+                .step_by(every.max(1))
         })
         .collect()
 }
@@ -62,7 +81,7 @@ pub fn learn_filter(
     seed: u64,
 ) -> Result<LearnedFilter, EvalError> {
     let n = task.states().len();
-    let train_s = labelled_steps(train.iter().copied());
+    let train_s = labelled_steps_every(train.iter().copied(), recipe.every);
     let val_s = labelled_steps(validation.iter().copied());
     let preset = Preset::Modern;
     let cfg = preset.config(task, recipe.hidden)?;
