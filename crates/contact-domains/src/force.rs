@@ -18,7 +18,12 @@
 //!   the part edge's, pointing into the part, fixed in the gripper frame up
 //!   to the slip's turn and the edge's own turn by its vertices'
 //!   deviations: half-angle `atan(mu_max) + slip_turn + asin(2 r_v / L)`.
-//!   A sector spanned by two generators.
+//!   For a part vertex on a convex environment vertex (a corner): the
+//!   sector between the corner's two edge normals, each widened as for a
+//!   vertex on that edge, and where the hull with it is narrower than a
+//!   half-turn also the part vertex's, between its edges' inward normals
+//!   each widened as for that edge on a vertex (a compliant contact pushes
+//!   along either feature's normal). A sector spanned by two generators.
 //! * *contact-point condition*: the line of force meets the region `U`
 //!   where the contact point can be, i.e. `tau = P x f = P . J f` for some
 //!   `P` in `U`, with `J f = (fy, -fx)`: `tau` in
@@ -127,6 +132,10 @@ pub struct ContactForce {
     /// gripper frame.
     generators: [Vector2<f64>; 2],
     world: bool,
+    /// For a part vertex on a corner: the part vertex's cone, gripper
+    /// frame (clockwise end first), whose hull with the world cone is the
+    /// contact's cone where that hull is pointed ([`ContactForce::generators_at`]).
+    part_cone: Option<[Vector2<f64>; 2]>,
     /// Where the contact point can be, gripper frame.
     pub region: PointRegion,
     /// The enlarged half-angle of the cone, rad.
@@ -145,6 +154,47 @@ fn vertex_region(task: &Task, v: usize, extra: f64) -> GripperVertexRegion {
     )
 }
 
+/// How far part edge `edge`'s normal turns when its two vertices move
+/// within their discs: `asin(2 r_v / L)`, at most a right angle.
+fn part_edge_turn(task: &Task, edge: usize) -> f64 {
+    let ratio = 2.0 * task.uncertainty().vertex_radius / task.part().edge_length(edge);
+    if ratio < 1.0 {
+        ratio.asin()
+    } else {
+        std::f64::consts::FRAC_PI_2
+    }
+}
+
+/// `(lo, hi)`: `a` and `b` ordered so that `lo` turns counter-clockwise to
+/// `hi` by less than a half-turn.
+fn clockwise_first(a: Vector2<f64>, b: Vector2<f64>) -> (Vector2<f64>, Vector2<f64>) {
+    if contact_model::geometry::cross(&a, &b) >= 0.0 {
+        (a, b)
+    } else {
+        (b, a)
+    }
+}
+
+/// The least sector holding sectors `a` and `b` (each clockwise end first,
+/// narrower than a half-turn, the two meeting or nearly), or `None` when
+/// it spans a half-turn or more (no longer a pointed cone).
+fn sector_hull(a: &[Vector2<f64>; 2], b: &[Vector2<f64>; 2]) -> Option<[Vector2<f64>; 2]> {
+    use contact_model::geometry::cross;
+    // angles counter-clockwise from a's clockwise end
+    let from_a0 = |v: &Vector2<f64>| cross(&a[0], v).atan2(a[0].dot(v));
+    let a1 = from_a0(&a[1]);
+    let b0 = from_a0(&b[0]);
+    let b1 = b0 + cross(&b[0], &b[1]).atan2(b[0].dot(&b[1]));
+    let (lo, hi) = (b0.min(0.0), a1.max(b1));
+    let n = a[0].norm();
+    (hi - lo < std::f64::consts::PI - HULL_MARGIN)
+        .then(|| [rotate(&a[0], lo) / n, rotate(&a[0], hi) / n])
+}
+
+/// How much narrower than a half-turn a corner contact's hull must be to
+/// be taken (rad): a wider one is not a pointed cone for the exact test.
+const HULL_MARGIN: f64 = 1e-3;
+
 impl ContactForce {
     /// Force model of contact `id` in `task`.
     pub fn new(task: &Task, id: ContactId) -> Self {
@@ -158,6 +208,7 @@ impl ContactForce {
                     contact: id,
                     generators: [rotate(&n, -half), rotate(&n, half)],
                     world: true,
+                    part_cone: None,
                     // an overlapping contact's force acts in the overlap,
                     // within the penetration of the vertex
                     region: PointRegion::new(vertex_region(task, vertex, u.penetration), None),
@@ -165,13 +216,7 @@ impl ContactForce {
                 }
             }
             BasicContact::EdgeVertex { edge, .. } => {
-                let ratio = 2.0 * u.vertex_radius / task.part().edge_length(edge);
-                let edge_turn = if ratio < 1.0 {
-                    ratio.asin()
-                } else {
-                    std::f64::consts::FRAC_PI_2
-                };
-                let half = mu + u.slip_turn + edge_turn;
+                let half = mu + u.slip_turn + part_edge_turn(task, edge);
                 // the force on the part points into it, against the edge's
                 // outward normal; part and gripper axes are parallel
                 let n = -task.part().normal(edge).into_inner();
@@ -180,6 +225,7 @@ impl ContactForce {
                     contact: id,
                     generators: [rotate(&n, -half), rotate(&n, half)],
                     world: false,
+                    part_cone: None,
                     // an overlapping contact puts the environment vertex up
                     // to the penetration inside the edge
                     region: PointRegion::new(
@@ -192,24 +238,34 @@ impl ContactForce {
             BasicContact::VertexVertex { vertex, env_vertex } => {
                 // any normal the corner admits, between its edges' normals
                 // (an outer bound of those the part vertex admits too),
-                // each with the vertex-on-edge cone's enlargement
+                // each with the vertex-on-edge cone's enlargement; and the
+                // part vertex's own, between its edges' inward normals,
+                // each with the edge-on-vertex cone's: a compliant contact
+                // (the engine's) pushes along either feature's normal
                 let half = mu + u.edge_turn + u.position_turn;
                 let env = task.environment();
                 let corner = &env.vertices()[env_vertex];
-                let (a, b) = (
+                let (lo, hi) = clockwise_first(
                     env.edges()[corner.prev].normal.into_inner(),
                     env.edges()[corner.next].normal.into_inner(),
                 );
-                // clockwise end first
-                let (lo, hi) = if contact_model::geometry::cross(&a, &b) >= 0.0 {
-                    (a, b)
+                let part = task.part();
+                let (prev, next) = ((vertex + part.len() - 1) % part.len(), vertex);
+                let (p, q) = (
+                    -part.normal(prev).into_inner(),
+                    -part.normal(next).into_inner(),
+                );
+                let turn = |e: usize| mu + u.slip_turn + part_edge_turn(task, e);
+                let part_cone = if contact_model::geometry::cross(&p, &q) >= 0.0 {
+                    [rotate(&p, -turn(prev)), rotate(&q, turn(next))]
                 } else {
-                    (b, a)
+                    [rotate(&q, -turn(next)), rotate(&p, turn(prev))]
                 };
                 ContactForce {
                     contact: id,
                     generators: [rotate(&lo, -half), rotate(&hi, half)],
                     world: true,
+                    part_cone: Some(part_cone),
                     region: PointRegion::new(vertex_region(task, vertex, u.penetration), None),
                     half_angle: half
                         + 0.5 * contact_model::geometry::cross(&lo, &hi).atan2(lo.dot(&hi)),
@@ -221,6 +277,11 @@ impl ContactForce {
     /// The two generators of the cone in the gripper frame at sensed
     /// orientation `phi` (given as `sin`, `cos`).
     #[inline]
+    ///
+    /// A part vertex on a corner takes the hull of the corner's cone (at
+    /// `phi`) and the part vertex's where that hull is narrower than a
+    /// half-turn, else the corner's alone (docs/physics.md: where the two
+    /// corners face each other at right angles, as on block-step's nose).
     pub fn generators_at(&self, sin_phi: f64, cos_phi: f64) -> [Vector2<f64>; 2] {
         if !self.world {
             return self.generators;
@@ -231,7 +292,11 @@ impl ContactForce {
                 -sin_phi * g.x + cos_phi * g.y,
             )
         };
-        [r(&self.generators[0]), r(&self.generators[1])]
+        let world = [r(&self.generators[0]), r(&self.generators[1])];
+        match &self.part_cone {
+            Some(part) => sector_hull(&world, part).unwrap_or(world),
+            None => world,
+        }
     }
 }
 
@@ -319,5 +384,64 @@ impl BoxBounds {
             t_hi: b.torque + b.torque_err,
             t_eps: FORCE_SLACK * (b.torque.abs() + b.torque_err + 1.0),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use contact_model::geometry::cross;
+
+    fn task(name: &str) -> Task {
+        let path = format!(
+            "{}/../../data/tasks/{name}.toml",
+            env!("CARGO_MANIFEST_DIR")
+        );
+        Task::from_toml_str(&std::fs::read_to_string(&path).unwrap(), &path).unwrap()
+    }
+
+    /// Whether `v` lies in the sector `g` (clockwise end first).
+    fn inside(g: &[Vector2<f64>; 2], v: &Vector2<f64>) -> bool {
+        cross(&g[0], v) >= 0.0 && cross(v, &g[1]) >= 0.0 && cross(&g[0], &g[1]) > 0.0
+    }
+
+    #[test]
+    fn a_corner_contact_takes_the_part_vertexs_normals_where_the_hull_is_pointed() {
+        // the peg's corner perched on the lip's corner, the peg upright: the
+        // engine pushes up the peg's axis (the tip edge's inward normal),
+        // outside the lip's cone (between the chamfer's and the wall's
+        // normals), inside the peg corner's
+        let t = task("peg-in-hole");
+        let id = t.contacts().parse("BL-lip_l").unwrap();
+        let f = ContactForce::new(&t, id);
+        let up = Vector2::new(0.0, 1.0);
+        let [g0, g1] = f.generators_at(0.0, 1.0);
+        assert!(inside(&[g0, g1], &up), "{g0:?} {g1:?}");
+        // and the lip's own normals too
+        let chamfer = Vector2::new(1.0, 1.0).normalize();
+        assert!(inside(&[g0, g1], &chamfer) && inside(&[g0, g1], &Vector2::new(1.0, 0.0)));
+        // on block-step's nose the block's corner A (between up and right)
+        // and the nose (between up and left) span more than a half-turn:
+        // the nose's cone alone, which holds straight up but not right
+        let t = task("block-step");
+        let id = t.contacts().parse("A-nose").unwrap();
+        let [g0, g1] = ContactForce::new(&t, id).generators_at(0.0, 1.0);
+        assert!(cross(&g0, &g1) > 0.0);
+        assert!(inside(&[g0, g1], &up));
+        assert!(!inside(&[g0, g1], &Vector2::new(1.0, 0.0)));
+    }
+
+    #[test]
+    fn the_hull_of_two_sectors_holds_both_or_is_refused() {
+        let at = |deg: f64| Vector2::new(deg.to_radians().cos(), deg.to_radians().sin());
+        let h = sector_hull(&[at(0.0), at(45.0)], &[at(30.0), at(100.0)]).unwrap();
+        for d in [0.0, 20.0, 45.0, 70.0, 100.0] {
+            assert!(inside(&h, &(at(d) * 0.999 + at(50.0) * 0.001)), "{d}");
+        }
+        assert!(!inside(&h, &at(-5.0)) && !inside(&h, &at(105.0)));
+        // the order does not matter, nor does one sector hold the other
+        let g = sector_hull(&[at(30.0), at(100.0)], &[at(0.0), at(45.0)]).unwrap();
+        assert!((g[0] - h[0]).norm() < 1e-12 && (g[1] - h[1]).norm() < 1e-12);
+        assert!(sector_hull(&[at(-10.0), at(90.0)], &[at(80.0), at(185.0)]).is_none());
     }
 }

@@ -279,13 +279,13 @@ fn every_answer_on_every_shipped_task_is_the_pinned_one() {
             (
                 "block-step.toml",
                 0x265a7b8e928bb5b8,
-                0xad6c00c9d6f2d012,
+                0xe9a4d80e435ccacb,
                 15964,
             ),
             (
                 "peg-in-hole.toml",
                 0x52c18227af2cae62,
-                0xbf39269edd6d03d2,
+                0xd61e77a77bdbceac,
                 26044,
             ),
         ],
@@ -315,13 +315,13 @@ fn every_answer_on_many_samples_of_every_shipped_task_is_the_pinned_one() {
             (
                 "block-step.toml",
                 0x0ccee652225c6b7f,
-                0x6241b9c026e4ee0f,
+                0xfd238af96f77b071,
                 798004,
             ),
             (
                 "peg-in-hole.toml",
                 0x8c846d814efc09d1,
-                0x0e178ff0a173b3d2,
+                0x24349cf7693f2a1d,
                 1302004,
             ),
         ],
