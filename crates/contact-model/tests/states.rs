@@ -9,6 +9,15 @@ fn repo(path: &str) -> String {
     format!("{}/../../{path}", env!("CARGO_MANIFEST_DIR"))
 }
 
+/// The index of the state called `name` (its contacts, e.g. `BL-lip_l`).
+fn named(states: &contact_model::States, name: &str) -> StateIndex {
+    states
+        .iter()
+        .find(|(_, s)| s.name == name)
+        .map(|(i, _)| i)
+        .unwrap_or_else(|| panic!("no state {name}"))
+}
+
 fn default_task() -> Task {
     let text = std::fs::read_to_string(repo("data/tasks/block-corner.toml")).unwrap();
     Task::from_toml_str(&text, "block-corner.toml").unwrap()
@@ -232,13 +241,7 @@ fn a_part_vertex_on_a_convex_corner_is_a_state_of_its_own_contiguous_with_the_co
     let text = std::fs::read_to_string(repo("data/tasks/peg-in-hole.toml")).unwrap();
     let t = Task::from_toml_str(&text, "peg-in-hole.toml").unwrap();
     let states = t.states();
-    let number = |name: &str| {
-        states
-            .iter()
-            .find(|(_, s)| s.name == name)
-            .map(|(i, _)| i)
-            .unwrap_or_else(|| panic!("no state {name}"))
-    };
+    let number = |name: &str| named(states, name);
     // the corner BL perched on the lip's corner: one contact, a cell of one
     // free coordinate (the orientation), numbered after every state of the
     // first two kinds
@@ -290,13 +293,7 @@ fn a_state_between_two_non_contiguous_ones_holds_both_their_contacts() {
     let text = std::fs::read_to_string(repo("data/tasks/peg-in-hole.toml")).unwrap();
     let t = Task::from_toml_str(&text, "peg-in-hole.toml").unwrap();
     let states = t.states();
-    let number = |name: &str| {
-        states
-            .iter()
-            .find(|(_, s)| s.name == name)
-            .map(|(i, _)| i)
-            .unwrap_or_else(|| panic!("no state {name}"))
-    };
+    let number = |name: &str| named(states, name);
     let name = |i| states.get(i).name.clone();
     // a convex corner crossed: chamfer to wall through the vertex on the lip
     let (chamfer, wall) = (number("BL-chamfer_l"), number("BL-wall_l"));
