@@ -5,7 +5,7 @@
 use contact_domains::AnalyticEstimator;
 use contact_eval::robustness::{
     FilterRecipe, RobustnessData, RobustnessSpec, RobustnessTable, Setting, issue_settings,
-    learn_filter, robustness,
+    labelled_steps, labelled_steps_every, learn_filter, robustness,
 };
 use contact_model::Task;
 use contact_physics::{Motions, Perturbation, simulate};
@@ -136,4 +136,24 @@ fn test_motions_of_another_seed_are_refused() {
         test_seed: 6,
     };
     assert!(robustness(&d, &learned, &mask, None, &spec).is_err());
+}
+
+#[test]
+fn thinned_training_steps_are_every_kth_labelled_step_of_each_motion() {
+    let task = Task::from_toml_str(&data("tasks/block-corner.toml"), "block-corner.toml").unwrap();
+    let motions =
+        Motions::from_toml_str(&data("motions/block-corner.toml"), "block-corner.toml").unwrap();
+    let eps = simulate(&task, &motions, 2, 1).unwrap();
+    let all = labelled_steps(&eps);
+    assert_eq!(labelled_steps_every(&eps, 1), all);
+    assert_eq!(labelled_steps_every(&eps, 0), all);
+    // each motion starts its own count: its first labelled step, then every 4th
+    let mut want = Vec::new();
+    for e in &eps {
+        let own = labelled_steps(std::slice::from_ref(e));
+        want.extend(own.into_iter().step_by(4));
+    }
+    let thin = labelled_steps_every(&eps, 4);
+    assert_eq!(thin, want);
+    assert!(thin.len() * 4 >= all.len() && thin.len() * 4 < all.len() + 8);
 }

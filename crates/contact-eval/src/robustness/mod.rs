@@ -20,7 +20,7 @@
 
 mod learn;
 
-pub use learn::{FilterRecipe, LearnedFilter, labelled_steps, learn_filter};
+pub use learn::{FilterRecipe, LearnedFilter, labelled_steps, labelled_steps_every, learn_filter};
 
 use crate::EvalError;
 use contact_model::{Estimator, SensedSample, StateIndex, Task};
