@@ -186,9 +186,17 @@ pub(super) fn build(spec: &SpatialTaskSpec, file: &str) -> Result<Valid, Spatial
     })
     .map_err(|e| c.shape("part", e))?;
     let grasp = point(&p.grasp);
+    if !grasp.coords.iter().all(|x| x.is_finite()) {
+        return Err(c.err(
+            "part.grasp",
+            format!(
+                "is {:?}; finite coordinates are required (part frame, mm)",
+                p.grasp
+            ),
+        ));
+    }
     let (outside, face) = part.plane_distance(&grasp);
-    // written so that NaN fails too
-    if !(outside <= part.tolerance()) {
+    if !outside.is_finite() || outside > part.tolerance() {
         return Err(c.shape(
             "part",
             ShapeError {
