@@ -332,7 +332,8 @@ pub fn motions_file(root: &Path, name: &str) -> Option<PathBuf> {
 }
 
 /// `path` relative to the workspace root when inside it.
-/// The task files of `data/tasks/`, sorted by name.
+/// The planar task files of `data/tasks/`, sorted by name (spatial ones,
+/// `kind = "spatial"`, are `contact-spatial`'s: no planar harness runs them).
 pub fn shipped_task_files(root: &Path) -> Result<Vec<PathBuf>, Error> {
     let dir = root.join("data/tasks");
     let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
@@ -342,9 +343,19 @@ pub fn shipped_task_files(root: &Path) -> Result<Vec<PathBuf>, Error> {
         })?
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .filter(|p| !is_spatial(p))
         .collect();
     files.sort();
     Ok(files)
+}
+
+/// Whether the task file at `path` says `kind = "spatial"` (a file that
+/// does not read or parse is left to the planar loader to report).
+fn is_spatial(path: &Path) -> bool {
+    std::fs::read_to_string(path)
+        .ok()
+        .and_then(|t| t.parse::<toml::Table>().ok())
+        .is_some_and(|t| t.get("kind").and_then(toml::Value::as_str) == Some("spatial"))
 }
 
 fn display_relative(path: &Path, root: &Path) -> String {

@@ -29,7 +29,22 @@ const SEGMENT: &str = "<segment>";
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Kind {
     Task,
+    /// A spatial task file (`kind = "spatial"`, `contact-spatial`).
+    SpatialTask,
     Motions,
+}
+
+/// The kind of a file of `data/tasks/`: spatial when it says so.
+fn task_kind(text: &str) -> Kind {
+    let spatial = text
+        .parse::<toml::Table>()
+        .ok()
+        .is_some_and(|t| t.get("kind").and_then(toml::Value::as_str) == Some("spatial"));
+    if spatial {
+        Kind::SpatialTask
+    } else {
+        Kind::Task
+    }
 }
 
 /// The keys the reference documents for `kind`: every backquoted key in
@@ -41,6 +56,7 @@ fn documented(reference: &str, kind: Kind) -> BTreeSet<String> {
         if let Some(h) = line.strip_prefix("## ") {
             current = match h.trim() {
                 "Task files" => Some(Kind::Task),
+                "Spatial task files" => Some(Kind::SpatialTask),
                 "Motions files" => Some(Kind::Motions),
                 _ => None,
             };
@@ -156,6 +172,11 @@ fn every_key_of_every_shipped_task_and_motions_file_is_in_the_reference() {
         assert!(!found.is_empty(), "no .toml file in {dir}");
         for (name, text) in &found {
             files += 1;
+            let kind = if kind == Kind::Task {
+                task_kind(text)
+            } else {
+                kind
+            };
             missing.extend(undocumented(name, text, kind, &reference));
         }
     }
@@ -215,6 +236,21 @@ fn the_check_sees_an_undocumented_key_and_a_dropped_row() {
     // a task-file key is not documented by the motions part, nor back
     assert!(!undocumented("m", &task, Kind::Motions, &reference).is_empty());
     assert!(!undocumented("t", &motions, Kind::Task, &reference).is_empty());
+    // a spatial file is checked against its own part, and only there
+    let spatial = read("data/tasks/cube-corner.toml");
+    assert_eq!(task_kind(&spatial), Kind::SpatialTask);
+    assert_eq!(task_kind(&task), Kind::Task);
+    assert!(undocumented("s", &spatial, Kind::SpatialTask, &reference).is_empty());
+    assert!(!undocumented("s", &spatial, Kind::Task, &reference).is_empty());
+    assert_eq!(
+        undocumented(
+            "s",
+            &spatial.replacen("tilt_deg = 5.0", "tilt_deg = 5.0\nyaw_deg = 1.0", 1),
+            Kind::SpatialTask,
+            &reference
+        ),
+        ["s: `sampling.yaw_deg`"]
+    );
 
     // dropped: the rows of `uncertainty.slip`, `obstacle[].turn_about` and
     // the segments' `comply`
