@@ -54,6 +54,7 @@ pub mod estimate;
 pub mod record;
 pub mod state;
 pub mod task;
+pub mod toml_key;
 pub mod toy;
 
 pub use estimate::{Estimate, EstimateError, Estimator, Scorer};

@@ -4,10 +4,9 @@
 
 mod diagnose;
 mod spec;
-mod toml_key;
 mod validate;
 
-pub use toml_key::dotted_key;
+pub use contact_core::toml_key::dotted_key;
 
 pub use spec::{LabelSpec, ObstacleSpec, PartSpec, SamplingSpec, Side, TaskSpec, UncertaintySpec};
 

@@ -3,11 +3,10 @@
 //! downstream takes `&SpatialTask` and never re-validates.
 
 mod spec;
-mod toml_key;
 mod validate;
 
+pub use contact_core::toml_key::dotted_key;
 pub use spec::{ObstacleSpec, PartSpec, SamplingSpec, SpatialTaskSpec, TaskKind, UncertaintySpec};
-pub use toml_key::dotted_key;
 
 use crate::contacts::SpatialContactTable;
 use crate::environment::Environment;

@@ -1,4 +1,5 @@
-//! The dotted key (`uncertainty.sensor_torque`, `labels[2].state`) a TOML
+//! Shared by the task parsers of every geometry crate (planar and
+//! spatial): the dotted key (`uncertainty.sensor_torque`, `labels[2].state`) a TOML
 //! error is about, found from the error's span in the document: the
 //! deepest key or value whose span overlaps it, plus the field a "missing
 //! field" message names.
