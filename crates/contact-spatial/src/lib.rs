@@ -47,14 +47,19 @@
 //! assert_eq!(contacts.name(0), "A-floor");
 //! ```
 
+pub mod clip;
 pub mod contacts;
 pub mod environment;
 pub mod error;
+pub mod formations;
+pub mod gap;
 pub mod ids;
 mod mesh;
 pub mod plane;
 pub mod polyhedron;
 pub mod pose;
+pub mod project;
+pub mod scene;
 pub mod surface;
 pub mod task;
 pub mod uncertainty;
@@ -62,6 +67,7 @@ pub mod uncertainty;
 pub use contacts::{SpatialContact, SpatialContactTable};
 pub use environment::Environment;
 pub use error::{ShapeError, ShapeFault};
+pub use formations::{Formation, Formations, Search};
 pub use ids::{EdgeId, EnvEdgeId, EnvFaceId, EnvVertexId, FaceId, VertexId};
 pub use polyhedron::{PartEdge, PartFace, Polyhedron, PolyhedronInput};
 pub use pose::{Configuration, SAMPLE_COLUMNS};

@@ -1,0 +1,236 @@
+//! The contact formations a spatial task's part can be in, nominally,
+//! found by placing the part (the spatial counterpart of the planar
+//! model's derivation; deviations within the bounds are not searched yet).
+//!
+//! From a fixed spread of poses over the sampling region, the part is
+//! moved onto each basic contact ([`crate::project::project`]); then, from
+//! each formation's placements, onto its contacts plus one more within
+//! [`REACH`]. Every placement inside the region without penetration
+//! records the set of contacts it touches, which may hold more than it
+//! was placed on: three vertices of a face on a plane put the fourth there
+//! too, a formation that over-constrains the part. A contact the placement
+//! pushes into the environment is held just off ([`LIFT`]) and the
+//! placement tried again, so that thin cells, where one contact must stay
+//! clear, are found too.
+//!
+//! This is a search: an inner approximation of the formations. Its
+//! completeness is checked by the symmetry of the cube in the corner (the
+//! mirror image of every formation found is found) and by more starts
+//! finding few more (measured in the tests).
+
+use crate::project::project;
+use crate::scene::Scene;
+use crate::task::SpatialTask;
+use nalgebra::Isometry3;
+use std::collections::{BTreeMap, BTreeSet, VecDeque};
+
+/// A contact touches within this gap, mm.
+pub const TOUCH: f64 = 1e-6;
+/// Contacts a placement pushed into the environment are held this far
+/// apart on the next try, mm (well above [`TOUCH`]).
+pub const LIFT: f64 = 1e-4;
+/// A contact is tried from a placement when its gap there is within this,
+/// mm.
+pub const REACH: f64 = 10.0;
+
+/// How hard the search looks.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Search {
+    /// Starts per basic contact.
+    pub starts: usize,
+    /// Placements kept per formation, as starts of its neighbours.
+    pub witnesses: usize,
+}
+
+impl Default for Search {
+    fn default() -> Search {
+        Search {
+            starts: 64,
+            witnesses: 24,
+        }
+    }
+}
+
+/// One formation: its basic contacts (indices into the task's
+/// [`crate::SpatialContactTable`], ascending) and a placement realizing it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Formation {
+    /// Its contacts.
+    pub contacts: Vec<usize>,
+    /// A pose of the part (part frame to world) where exactly these
+    /// contacts touch, inside the region, without penetration.
+    pub witness: Isometry3<f64>,
+}
+
+/// A task's formations, numbered by contact count then contact ids (the
+/// planar model's order), and which pairs are contiguous (one reached from
+/// the other by adding contacts).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Formations {
+    /// The formations, formation `k` numbered `k + 1`.
+    pub list: Vec<Formation>,
+    /// Contiguous pairs `(a, b)`, `a < b`, indices into `list`.
+    pub contiguous: BTreeSet<(usize, usize)>,
+}
+
+impl Formations {
+    /// Derive the formations of `task` nominally, with `search`.
+    pub fn derive(task: &SpatialTask, search: Search) -> Formations {
+        let scene = Scene::new(task);
+        let found = search_formations(&scene, search);
+        let mut sets: Vec<&Vec<usize>> = found.keys().collect();
+        sets.sort_by(|a, b| a.len().cmp(&b.len()).then_with(|| a.cmp(b)));
+        let index: BTreeMap<&Vec<usize>, usize> =
+            sets.iter().enumerate().map(|(k, s)| (*s, k)).collect();
+        let mut contiguous = BTreeSet::new();
+        for (set, f) in &found {
+            for t in &f.next {
+                let (a, b) = (index[set], index[t]);
+                if a != b {
+                    contiguous.insert((a.min(b), a.max(b)));
+                }
+            }
+        }
+        Formations {
+            list: sets
+                .iter()
+                .map(|s| Formation {
+                    contacts: (*s).clone(),
+                    witness: found[*s].witnesses[0],
+                })
+                .collect(),
+            contiguous,
+        }
+    }
+
+    /// How many formations have each contact count, ascending.
+    pub fn by_count(&self) -> BTreeMap<usize, usize> {
+        let mut m = BTreeMap::new();
+        for f in &self.list {
+            *m.entry(f.contacts.len()).or_insert(0) += 1;
+        }
+        m
+    }
+}
+
+/// What the search keeps of a formation.
+struct Found {
+    witnesses: Vec<Isometry3<f64>>,
+    next: Vec<Vec<usize>>,
+}
+
+/// The contacts touching at `pose`.
+fn touching(scene: &Scene, pose: &Isometry3<f64>) -> Vec<usize> {
+    (0..scene.len())
+        .filter(|&c| {
+            scene
+                .gap(c, pose, -TOUCH)
+                .is_some_and(|g| g.on_features && g.distance.abs() <= TOUCH)
+        })
+        .collect()
+}
+
+/// Place the part on `set` from `start`: the set it then touches and the
+/// pose, if the placement is valid (in the region, no penetration, every
+/// contact of `set` on its features).
+fn place(
+    scene: &Scene,
+    set: &[usize],
+    start: &Isometry3<f64>,
+) -> Option<(Vec<usize>, Isometry3<f64>)> {
+    let mut lifted: Vec<usize> = Vec::new();
+    let mut from = *start;
+    for _ in 0..4 {
+        let pose = project(&from, &scene.grasp(), scene.radius(), TOUCH * 0.1, |p| {
+            set.iter()
+                .map(|&c| scene.gap(c, p, -TOUCH).map(|g| g.distance))
+                .chain(
+                    lifted
+                        .iter()
+                        .map(|&c| scene.gap(c, p, -TOUCH).map(|g| g.distance - LIFT)),
+                )
+                .collect()
+        })?;
+        let pushed: Vec<usize> = (0..scene.len())
+            .filter(|c| !set.contains(c) && !lifted.contains(c))
+            .filter(|&c| {
+                scene
+                    .gap(c, &pose, -TOUCH)
+                    .is_some_and(|g| g.on_features && g.distance < -TOUCH)
+            })
+            .collect();
+        if pushed.is_empty() {
+            if !scene.in_region(&pose) || scene.penetrates(&pose, TOUCH) {
+                return None;
+            }
+            let t = touching(scene, &pose);
+            return set.iter().all(|c| t.contains(c)).then_some((t, pose));
+        }
+        lifted.extend(pushed);
+        from = pose;
+    }
+    None
+}
+
+/// Keep placement `pose` of the formation `t` (queued when new).
+fn record(
+    found: &mut BTreeMap<Vec<usize>, Found>,
+    queue: &mut VecDeque<Vec<usize>>,
+    t: Vec<usize>,
+    pose: Isometry3<f64>,
+    keep: usize,
+) {
+    let f = found.entry(t.clone()).or_insert_with(|| {
+        queue.push_back(t);
+        Found {
+            witnesses: Vec::new(),
+            next: Vec::new(),
+        }
+    });
+    if f.witnesses.len() < keep {
+        f.witnesses.push(pose);
+    }
+}
+
+/// Every formation the search finds, by contact set.
+fn search_formations(scene: &Scene, search: Search) -> BTreeMap<Vec<usize>, Found> {
+    let mut found: BTreeMap<Vec<usize>, Found> = BTreeMap::new();
+    let mut queue = VecDeque::new();
+    let keep = search.witnesses;
+    for c in 0..scene.len() {
+        for k in 0..search.starts {
+            let start = scene.region_pose(c * search.starts + k);
+            if let Some((t, pose)) = place(scene, &[c], &start) {
+                record(&mut found, &mut queue, t, pose, keep);
+            }
+        }
+    }
+    while let Some(set) = queue.pop_front() {
+        let starts = found[&set].witnesses.clone();
+        let mut next: Vec<Vec<usize>> = Vec::new();
+        for c in (0..scene.len()).filter(|c| !set.contains(c)) {
+            let mut bigger = set.clone();
+            bigger.push(c);
+            bigger.sort_unstable();
+            for s in &starts {
+                // only contacts within reach of the placement
+                let near = scene
+                    .gap(c, s, -TOUCH)
+                    .is_some_and(|g| g.distance.abs() <= REACH);
+                if !near {
+                    continue;
+                }
+                if let Some((t, pose)) = place(scene, &bigger, s) {
+                    if !next.contains(&t) {
+                        next.push(t.clone());
+                    }
+                    record(&mut found, &mut queue, t, pose, keep);
+                }
+            }
+        }
+        if let Some(f) = found.get_mut(&set) {
+            f.next = next;
+        }
+    }
+    found
+}

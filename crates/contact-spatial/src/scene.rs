@@ -1,0 +1,244 @@
+//! A spatial task's nominal geometry, laid out for placing the part: every
+//! basic contact's gap at a pose, the penetration test, the sampling
+//! region and a fixed spread of poses over it.
+
+use crate::clip::reaches_into;
+use crate::contacts::SpatialContact;
+use crate::gap::{Gap, edge_edge, face_vertex, vertex_face};
+use crate::plane::Plane;
+use crate::task::SpatialTask;
+use crate::uncertainty::SamplingRegion;
+use nalgebra::{Isometry3, Point3, Unit, UnitQuaternion, Vector3};
+
+/// One basic contact's features, nominal, in their own frames.
+#[derive(Clone, Debug)]
+enum Features {
+    /// A part vertex (part frame) on face `face` of [`Scene::faces`].
+    VertexFace { vertex: Point3<f64>, face: usize },
+    /// A part edge (part frame) across an environment edge (world frame)
+    /// with its faces' normals.
+    EdgeEdge {
+        part: [Point3<f64>; 2],
+        env: [Point3<f64>; 2],
+        normals: [Unit<Vector3<f64>>; 2],
+    },
+    /// An environment vertex (world) on a part face (part frame).
+    FaceVertex {
+        polygon: Vec<Point3<f64>>,
+        normal: Unit<Vector3<f64>>,
+        vertex: Point3<f64>,
+    },
+}
+
+/// An environment face: its polygons (world frame) and unit normal into
+/// free space.
+#[derive(Clone, Debug)]
+struct Face {
+    polygons: Vec<Vec<Point3<f64>>>,
+    normal: Unit<Vector3<f64>>,
+}
+
+/// The nominal geometry of a task, for placing the part.
+#[derive(Clone, Debug)]
+pub struct Scene {
+    contacts: Vec<Features>,
+    faces: Vec<Face>,
+    /// Every polygon of the environment (world frame).
+    polygons: Vec<Vec<Point3<f64>>>,
+    /// The part's face planes (part frame, normals out).
+    part_planes: Vec<Plane>,
+    region: SamplingRegion,
+    grasp: Point3<f64>,
+    radius: f64,
+}
+
+/// The `k`-th point of the Halton sequence in dimension `d` (bases 2, 3,
+/// 5, 7, 11, 13), in (0, 1).
+fn halton(k: usize, d: usize) -> f64 {
+    let b = [2u64, 3, 5, 7, 11, 13][d] as f64;
+    let (mut i, mut f, mut r) = (k as f64 + 1.0, 1.0, 0.0);
+    while i > 0.0 {
+        f /= b;
+        r += f * (i % b);
+        i = (i / b).floor();
+    }
+    r
+}
+
+impl Scene {
+    /// The nominal scene of `task`.
+    pub fn new(task: &SpatialTask) -> Scene {
+        let part = task.part();
+        let env = task.environment();
+        let mut faces = Vec::new();
+        let mut face_index = std::collections::HashMap::new();
+        let mut polygons = Vec::new();
+        for (o, s) in env.surfaces().iter().enumerate() {
+            for p in 0..s.polygons().len() {
+                polygons.push(s.polygon_points(p));
+            }
+            for (f, face) in s.faces().iter().enumerate() {
+                face_index.insert((o, f), faces.len());
+                faces.push(Face {
+                    polygons: face.polygons.iter().map(|&p| s.polygon_points(p)).collect(),
+                    normal: face.plane.normal,
+                });
+            }
+        }
+        let contacts = task
+            .contacts()
+            .contacts()
+            .iter()
+            .map(|c| match *c {
+                SpatialContact::VertexFace { vertex, face } => Features::VertexFace {
+                    vertex: part.vertex(vertex),
+                    face: face_index[&(face.obstacle, face.index)],
+                },
+                SpatialContact::EdgeEdge { edge, env_edge } => {
+                    let pe = &part.edges()[edge.0];
+                    let ee = env.edge(env_edge);
+                    let s = &env.surfaces()[env_edge.obstacle];
+                    let normal = |k: usize| {
+                        let f = ee.faces[k].expect("a convex edge has two faces");
+                        s.faces()[f].plane.normal
+                    };
+                    Features::EdgeEdge {
+                        part: [part.vertex(pe.vertices[0]), part.vertex(pe.vertices[1])],
+                        env: [
+                            s.vertices()[ee.vertices[0]].position,
+                            s.vertices()[ee.vertices[1]].position,
+                        ],
+                        normals: [normal(0), normal(1)],
+                    }
+                }
+                SpatialContact::FaceVertex { face, env_vertex } => {
+                    let pf = &part.faces()[face.0];
+                    Features::FaceVertex {
+                        polygon: pf.vertices.iter().map(|&v| part.vertex(v)).collect(),
+                        normal: pf.plane.normal,
+                        vertex: env.vertex(env_vertex).position,
+                    }
+                }
+            })
+            .collect();
+        let grasp = task.grasp();
+        let radius = part
+            .vertices()
+            .iter()
+            .map(|v| (v - grasp).norm())
+            .fold(0.0, f64::max);
+        Scene {
+            contacts,
+            faces,
+            polygons,
+            part_planes: part.faces().iter().map(|f| f.plane).collect(),
+            region: task.sampling().clone(),
+            grasp,
+            radius,
+        }
+    }
+
+    /// Number of basic contacts.
+    pub fn len(&self) -> usize {
+        self.contacts.len()
+    }
+
+    /// True when the task has no basic contact.
+    pub fn is_empty(&self) -> bool {
+        self.contacts.is_empty()
+    }
+
+    /// The gap of contact `c` at `pose` (`None` where the contact cannot
+    /// be: parallel edges), with `margin` (mm) on the features' extents.
+    pub fn gap(&self, c: usize, pose: &Isometry3<f64>, margin: f64) -> Option<Gap> {
+        match &self.contacts[c] {
+            Features::VertexFace { vertex, face } => {
+                let f = &self.faces[*face];
+                let p = pose * vertex;
+                let mut g = vertex_face(&p, &f.polygons[0], &f.normal, margin);
+                g.on_features = f
+                    .polygons
+                    .iter()
+                    .any(|poly| vertex_face(&p, poly, &f.normal, margin).on_features);
+                Some(g)
+            }
+            Features::EdgeEdge { part, env, normals } => edge_edge(
+                &(pose * part[0]),
+                &(pose * part[1]),
+                &env[0],
+                &env[1],
+                &normals[0],
+                &normals[1],
+                margin,
+            ),
+            Features::FaceVertex {
+                polygon,
+                normal,
+                vertex,
+            } => {
+                let posed: Vec<Point3<f64>> = polygon.iter().map(|p| pose * p).collect();
+                Some(face_vertex(
+                    vertex,
+                    &posed,
+                    &(pose.rotation * *normal),
+                    margin,
+                ))
+            }
+        }
+    }
+
+    /// True when the part at `pose` overlaps the environment by more than
+    /// `depth` mm: some polygon of the environment reaches that deep into
+    /// the part.
+    pub fn penetrates(&self, pose: &Isometry3<f64>, depth: f64) -> bool {
+        let planes: Vec<Plane> = self
+            .part_planes
+            .iter()
+            .map(|pl| {
+                let normal = pose.rotation * pl.normal;
+                let on = pose * Point3::from(pl.normal.into_inner() * pl.offset);
+                Plane {
+                    normal,
+                    offset: normal.dot(&on.coords),
+                }
+            })
+            .collect();
+        self.polygons
+            .iter()
+            .any(|p| reaches_into(p, &planes, depth))
+    }
+
+    /// True when `pose` is inside the sampling region.
+    pub fn in_region(&self, pose: &Isometry3<f64>) -> bool {
+        self.region.contains(&(pose * self.grasp), &pose.rotation)
+    }
+
+    /// The `k`-th of a fixed spread of poses over the region (a Halton
+    /// sequence: the grasp point in the box, the rotation vector in the
+    /// ball of the tilt bound).
+    pub fn region_pose(&self, k: usize) -> Isometry3<f64> {
+        let (lo, hi) = (self.region.lo, self.region.hi);
+        let g = Point3::from(Vector3::from_fn(|i, _| {
+            lo[i] + (hi[i] - lo[i]) * halton(k, i)
+        }));
+        let dir = Vector3::from_fn(|i, _| 2.0 * halton(k, 3 + i) - 1.0);
+        let w = if dir.norm() > 1.0 {
+            dir / dir.norm()
+        } else {
+            dir
+        } * self.region.tilt;
+        let r = UnitQuaternion::from_scaled_axis(w);
+        Isometry3::from_parts((g.coords - r * self.grasp.coords).into(), r)
+    }
+
+    /// The point the part turns about while being placed: the grasp, part
+    /// frame.
+    pub fn grasp(&self) -> Point3<f64> {
+        self.grasp
+    }
+
+    /// The part's largest distance from the grasp, mm.
+    pub fn radius(&self) -> f64 {
+        self.radius
+    }
+}

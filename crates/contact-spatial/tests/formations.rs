@@ -1,0 +1,108 @@
+//! The formations derived by placing the part, on the shipped tasks.
+
+use contact_spatial::formations::TOUCH;
+use contact_spatial::scene::Scene;
+use contact_spatial::{Formations, Search, SpatialContact, SpatialTask};
+
+fn task(name: &str) -> SpatialTask {
+    let path = format!(
+        "{}/../../data/tasks/{name}.toml",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    SpatialTask::from_toml_str(&std::fs::read_to_string(&path).unwrap(), &path).unwrap()
+}
+
+/// The contact `c` seen in the mirror `x <-> y` (part and world frames).
+fn mirrored(task: &SpatialTask, c: usize) -> usize {
+    let part = task.part();
+    let env = task.environment();
+    let swap = |p: nalgebra::Point3<f64>| nalgebra::Point3::new(p.y, p.x, p.z);
+    match task.contacts().contacts()[c] {
+        SpatialContact::VertexFace { vertex, face } => {
+            let v = swap(part.vertex(vertex));
+            let n = env.face(face).plane.normal;
+            let n = nalgebra::Vector3::new(n.y, n.x, n.z);
+            (0..task.contacts().len())
+                .find(|&k| match task.contacts().contacts()[k] {
+                    SpatialContact::VertexFace { vertex, face } => {
+                        (part.vertex(vertex) - v).norm() < 1e-9
+                            && (env.face(face).plane.normal.into_inner() - n).norm() < 1e-9
+                    }
+                    _ => false,
+                })
+                .expect("the mirror image of a contact")
+        }
+        _ => unreachable!("the corner has vertex-face contacts only"),
+    }
+}
+
+#[test]
+fn every_formation_of_the_cube_in_the_corner_has_its_mirror_image() {
+    let t = task("cube-corner");
+    let f = Formations::derive(&t, Search::default());
+    let sets: std::collections::BTreeSet<&Vec<usize>> =
+        f.list.iter().map(|x| &x.contacts).collect();
+    let missing: Vec<Vec<&str>> = f
+        .list
+        .iter()
+        .filter_map(|x| {
+            let mut m: Vec<usize> = x.contacts.iter().map(|&c| mirrored(&t, c)).collect();
+            m.sort_unstable();
+            (!sets.contains(&m)).then(|| m.iter().map(|&c| t.contacts().name(c)).collect())
+        })
+        .collect();
+    println!(
+        "cube-corner: {} formations {:?} (contacts: formations), {} contiguous pairs",
+        f.list.len(),
+        f.by_count(),
+        f.contiguous.len()
+    );
+    assert!(missing.is_empty(), "mirror images not found: {missing:?}");
+    // the seated cube: three faces flush, 12 vertex-face contacts
+    assert_eq!(f.list.last().map(|x| x.contacts.len()), Some(12));
+    // every vertex of the three faces near the planes touches alone
+    assert_eq!(f.by_count().get(&1), Some(&12));
+}
+
+/// Each formation's witness, checked again from the gaps: inside the
+/// region, no penetration, exactly its contacts touching.
+fn witnesses_touch_exactly_their_formations(name: &str, search: Search) {
+    {
+        let t = task(name);
+        let scene = Scene::new(&t);
+        let f = Formations::derive(&t, search);
+        assert!(!f.list.is_empty(), "{name}: no formation");
+        for x in &f.list {
+            let w = &x.witness;
+            assert!(scene.in_region(w), "{name}: outside the region");
+            assert!(!scene.penetrates(w, 1e-5), "{name}: penetrates");
+            let touching: Vec<usize> = (0..scene.len())
+                .filter(|&c| {
+                    scene
+                        .gap(c, w, -TOUCH)
+                        .is_some_and(|g| g.on_features && g.distance.abs() <= TOUCH)
+                })
+                .collect();
+            assert_eq!(touching, x.contacts, "{name}");
+        }
+        println!("{name}: {} formations {:?}", f.list.len(), f.by_count());
+    }
+}
+
+#[test]
+fn every_witness_of_the_cube_touches_exactly_its_formation_inside_the_region() {
+    witnesses_touch_exactly_their_formations("cube-corner", Search::default());
+}
+
+/// About a minute: the square hole has 176 basic contacts.
+#[test]
+#[ignore]
+fn every_witness_of_the_square_peg_touches_exactly_its_formation_inside_the_region() {
+    witnesses_touch_exactly_their_formations(
+        "square-peg",
+        Search {
+            starts: 16,
+            witnesses: 8,
+        },
+    );
+}
