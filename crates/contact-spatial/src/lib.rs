@@ -1,8 +1,10 @@
 //! The spatial (6-DOF) contact task's geometry: task files
 //! (`kind = "spatial"`), the part as a convex polyhedron, the environment
 //! as the obstacles' boundary surfaces, their contact features and the
-//! candidate basic contacts. Contact states, the simulator and the
-//! estimators of spatial tasks are not here yet.
+//! candidate basic contacts, and the contact formations found nominally by
+//! placing the part ([`formations`]). The formations under the bounds'
+//! deviations, the simulator and the estimators of spatial tasks are not
+//! here yet.
 //!
 //! It does no I/O beyond parsing the text it is handed.
 //!
