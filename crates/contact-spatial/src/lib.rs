@@ -51,6 +51,7 @@
 
 pub mod clip;
 pub mod contacts;
+pub mod deviation;
 pub mod environment;
 pub mod error;
 pub mod formations;
@@ -61,6 +62,7 @@ pub mod plane;
 pub mod polyhedron;
 pub mod pose;
 pub mod project;
+pub mod sample;
 pub mod scene;
 pub mod surface;
 pub mod task;
@@ -73,6 +75,7 @@ pub use formations::{Formation, Formations, Search};
 pub use ids::{EdgeId, EnvEdgeId, EnvFaceId, EnvVertexId, FaceId, VertexId};
 pub use polyhedron::{PartEdge, PartFace, Polyhedron, PolyhedronInput};
 pub use pose::{Configuration, SAMPLE_COLUMNS};
+pub use sample::{LabelledSpatialSample, SpatialSample};
 pub use surface::{EdgeKind, Surface, SurfaceEdge, SurfaceFace, SurfaceInput, SurfaceVertex};
 pub use task::{SpatialTask, SpatialTaskError, SpatialTaskSpec};
 pub use uncertainty::{SamplingRegion, Uncertainty};

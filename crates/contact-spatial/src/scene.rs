@@ -4,11 +4,12 @@
 
 use crate::clip::reaches_into;
 use crate::contacts::SpatialContact;
+use crate::deviation::Deviations;
 use crate::gap::{Gap, edge_edge, face_vertex, vertex_face};
-use crate::plane::Plane;
+use crate::plane::{Plane, centroid, newell};
 use crate::task::SpatialTask;
 use crate::uncertainty::SamplingRegion;
-use nalgebra::{Isometry3, Point3, Unit, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Matrix3, Point3, Unit, UnitQuaternion, Vector3};
 
 /// One basic contact's features, nominal, in their own frames.
 #[derive(Clone, Debug)]
@@ -65,24 +66,88 @@ fn halton(k: usize, d: usize) -> f64 {
     r
 }
 
+/// `p` moved with face `k` of `dev`: turned about the face's centre `c`
+/// by its tilt, then shifted along its normal `n` by its offset.
+fn move_with_face(
+    p: &Point3<f64>,
+    c: &Point3<f64>,
+    n: &Vector3<f64>,
+    dev: &Deviations,
+    k: usize,
+) -> Point3<f64> {
+    let r = UnitQuaternion::from_scaled_axis(dev.face_tilt[k]);
+    c + r * (p - c) + n * dev.face_offset[k]
+}
+
+/// The least-squares point of the planes `(n, offset)`, nearest `near`
+/// along the directions they leave free.
+fn meet(planes: &[(Vector3<f64>, f64)], near: &Point3<f64>) -> Point3<f64> {
+    let eps = 1e-9;
+    let mut a = Matrix3::identity() * eps;
+    let mut b = near.coords * eps;
+    for (n, d) in planes {
+        a += n * n.transpose();
+        b += n * *d;
+    }
+    a.lu().solve(&b).map_or(*near, Point3::from)
+}
+
 impl Scene {
     /// The nominal scene of `task`.
     pub fn new(task: &SpatialTask) -> Scene {
+        let n_faces = task.environment().face_ids().count();
+        let zero = Deviations::zero(
+            task.part().vertices().len(),
+            n_faces,
+            task.uncertainty().friction.0,
+        );
+        Scene::deviated(task, &zero)
+    }
+
+    /// The scene of `task` under the geometric deviations of `dev` (the
+    /// part's vertices moved, each environment face turned and shifted;
+    /// a convex edge is where its two moved faces meet, between its
+    /// nominal ends' projections; a convex vertex where its moved faces
+    /// meet, in the least-squares sense). The robot's and sensor's errors
+    /// of `dev` are not part of the scene.
+    pub fn deviated(task: &SpatialTask, dev: &Deviations) -> Scene {
         let part = task.part();
         let env = task.environment();
-        let mut faces = Vec::new();
+        let vertex = |v: crate::VertexId| part.vertex(v) + dev.vertex[v.0];
+        // every face: its index in the flat list, centre, normal and plane
         let mut face_index = std::collections::HashMap::new();
+        let mut faces = Vec::new();
+        let mut moved_planes = Vec::new();
         let mut polygons = Vec::new();
         for (o, s) in env.surfaces().iter().enumerate() {
-            for p in 0..s.polygons().len() {
-                polygons.push(s.polygon_points(p));
-            }
             for (f, face) in s.faces().iter().enumerate() {
-                face_index.insert((o, f), faces.len());
+                let k = faces.len();
+                face_index.insert((o, f), k);
+                let n = face.plane.normal.into_inner();
+                let normal =
+                    Unit::new_normalize(UnitQuaternion::from_scaled_axis(dev.face_tilt[k]) * n);
+                let moved = |p: &Point3<f64>| move_with_face(p, &face.centre, &n, dev, k);
+                let on = moved(&face.centre);
+                moved_planes.push((normal.into_inner(), normal.dot(&on.coords)));
                 faces.push(Face {
-                    polygons: face.polygons.iter().map(|&p| s.polygon_points(p)).collect(),
-                    normal: face.plane.normal,
+                    polygons: face
+                        .polygons
+                        .iter()
+                        .map(|&p| s.polygon_points(p).iter().map(moved).collect())
+                        .collect(),
+                    normal,
                 });
+            }
+            for (p, poly) in s.polygons().iter().enumerate() {
+                let k = face_index[&(o, poly.face)];
+                let face = &s.faces()[poly.face];
+                let n = face.plane.normal.into_inner();
+                polygons.push(
+                    s.polygon_points(p)
+                        .iter()
+                        .map(|q| move_with_face(q, &face.centre, &n, dev, k))
+                        .collect(),
+                );
             }
         }
         let contacts = task
@@ -90,33 +155,52 @@ impl Scene {
             .contacts()
             .iter()
             .map(|c| match *c {
-                SpatialContact::VertexFace { vertex, face } => Features::VertexFace {
-                    vertex: part.vertex(vertex),
+                SpatialContact::VertexFace { vertex: v, face } => Features::VertexFace {
+                    vertex: vertex(v),
                     face: face_index[&(face.obstacle, face.index)],
                 },
                 SpatialContact::EdgeEdge { edge, env_edge } => {
                     let pe = &part.edges()[edge.0];
                     let ee = env.edge(env_edge);
                     let s = &env.surfaces()[env_edge.obstacle];
-                    let normal = |k: usize| {
-                        let f = ee.faces[k].expect("a convex edge has two faces");
-                        s.faces()[f].plane.normal
+                    let k = |i: usize| {
+                        face_index[&(
+                            env_edge.obstacle,
+                            ee.faces[i].expect("a convex edge has two faces"),
+                        )]
                     };
+                    let (p1, p2) = (moved_planes[k(0)], moved_planes[k(1)]);
+                    let ends = [
+                        s.vertices()[ee.vertices[0]].position,
+                        s.vertices()[ee.vertices[1]].position,
+                    ];
+                    // the moved faces' line, through the point nearest the
+                    // nominal middle; the ends projected onto it
+                    let dir = p1.0.cross(&p2.0).normalize();
+                    let mid = nalgebra::center(&ends[0], &ends[1]);
+                    let on = meet(&[p1, p2, (dir, dir.dot(&mid.coords))], &mid);
+                    let project = |e: &Point3<f64>| on + dir * dir.dot(&(e - on));
                     Features::EdgeEdge {
-                        part: [part.vertex(pe.vertices[0]), part.vertex(pe.vertices[1])],
-                        env: [
-                            s.vertices()[ee.vertices[0]].position,
-                            s.vertices()[ee.vertices[1]].position,
-                        ],
-                        normals: [normal(0), normal(1)],
+                        part: [vertex(pe.vertices[0]), vertex(pe.vertices[1])],
+                        env: [project(&ends[0]), project(&ends[1])],
+                        normals: [Unit::new_normalize(p1.0), Unit::new_normalize(p2.0)],
                     }
                 }
                 SpatialContact::FaceVertex { face, env_vertex } => {
                     let pf = &part.faces()[face.0];
+                    let polygon: Vec<Point3<f64>> =
+                        pf.vertices.iter().map(|&v| vertex(v)).collect();
+                    let s = &env.surfaces()[env_vertex.obstacle];
+                    let planes: Vec<(Vector3<f64>, f64)> = s
+                        .polygons()
+                        .iter()
+                        .filter(|p| p.vertices.contains(&env_vertex.index))
+                        .map(|p| moved_planes[face_index[&(env_vertex.obstacle, p.face)]])
+                        .collect();
                     Features::FaceVertex {
-                        polygon: pf.vertices.iter().map(|&v| part.vertex(v)).collect(),
-                        normal: pf.plane.normal,
-                        vertex: env.vertex(env_vertex).position,
+                        normal: Unit::new_normalize(newell(&polygon)),
+                        polygon,
+                        vertex: meet(&planes, &env.vertex(env_vertex).position),
                     }
                 }
             })
@@ -127,11 +211,23 @@ impl Scene {
             .iter()
             .map(|v| (v - grasp).norm())
             .fold(0.0, f64::max);
+        let part_planes = part
+            .faces()
+            .iter()
+            .map(|f| {
+                let pts: Vec<Point3<f64>> = f.vertices.iter().map(|&v| vertex(v)).collect();
+                let normal = Unit::new_normalize(newell(&pts));
+                Plane {
+                    normal,
+                    offset: normal.dot(&centroid(&pts).coords),
+                }
+            })
+            .collect();
         Scene {
             contacts,
             faces,
             polygons,
-            part_planes: part.faces().iter().map(|f| f.plane).collect(),
+            part_planes,
             region: task.sampling().clone(),
             grasp,
             radius,
