@@ -1,0 +1,236 @@
+//! The analytical contact-state estimator of spatial (6-DOF) tasks: for a
+//! sensed pose and wrench, every formation the task's bounds cannot rule
+//! out (the paper's method, in 6-D; sound: the true formation is never
+//! excluded on data of the model).
+//!
+//! 1. **Configuration** ([`SpatialAnalytic::config_candidates`]): a
+//!    formation is kept when each of its contacts' two features, placed at
+//!    the sensed pose with nominal geometry, are within that contact's
+//!    reach: the largest distance the bounds can open between two features
+//!    that touch ([`contacts`] derives it; the Euclidean distances of
+//!    [`distance`] are 1-Lipschitz in the features, so the test is an
+//!    outer one).
+//! 2. **Wrench** ([`wrench`]): a kept formation stays when its contacts,
+//!    each pushing within its friction cone widened by the bounds, can
+//!    give the sensed wrench within the sensor's error: a second-order
+//!    cone program (Clarabel), exact for circular cones.
+//!
+//! The answer's decision is the single compatible formation, if there is
+//! one.
+
+pub mod contacts;
+pub mod distance;
+pub mod wrench;
+
+use contact_core::{Estimate, EstimateError, Estimator, Record, StateIndex, StateSet};
+use contact_spatial::{Formations, SpatialSample, SpatialTask};
+use contacts::{Contact, EnvFeature, PartFeature};
+use nalgebra::{Isometry3, Point3};
+use wrench::{Generator, LAMBDA_TOLERANCE};
+
+/// The configuration test's slack beyond each reach, mm: the touch
+/// tolerance of the derivation and the simulator (`contact_spatial::formations::TOUCH`)
+/// and rounding.
+pub const REACH_SLACK: f64 = 1e-5;
+
+/// Crossing angles whose sine is below this leave an edge-edge contact's
+/// force unconstrained (its normal is then ill-defined).
+pub const PARALLEL_SINE: f64 = 1e-3;
+
+/// The analytical estimator of a spatial task over its formations.
+#[derive(Clone, Debug)]
+pub struct SpatialAnalytic {
+    contacts: Vec<Contact>,
+    formations: Vec<Vec<usize>>,
+    grasp: Point3<f64>,
+    friction_angle: f64,
+    sensor: [f64; 6],
+    vertex_radius: f64,
+    face_tilt: f64,
+    turn_bound: f64,
+}
+
+impl SpatialAnalytic {
+    /// The estimator of `task` over `formations` (state `k` is formation
+    /// `k`).
+    pub fn new(task: &SpatialTask, formations: &Formations) -> SpatialAnalytic {
+        let u = task.uncertainty();
+        SpatialAnalytic {
+            contacts: contacts::contacts(task),
+            formations: formations.list.iter().map(|f| f.contacts.clone()).collect(),
+            grasp: task.grasp(),
+            friction_angle: u.friction.1.atan(),
+            sensor: [
+                u.sensor_force.x,
+                u.sensor_force.y,
+                u.sensor_force.z,
+                u.sensor_torque.x,
+                u.sensor_torque.y,
+                u.sensor_torque.z,
+            ],
+            vertex_radius: u.vertex_radius,
+            face_tilt: u.face_tilt,
+            turn_bound: contacts::sensing_bounds(task).1,
+        }
+    }
+
+    /// Number of formations.
+    pub fn len(&self) -> usize {
+        self.formations.len()
+    }
+
+    /// True without formations.
+    pub fn is_empty(&self) -> bool {
+        self.formations.is_empty()
+    }
+
+    /// Whether contact `c`'s features, placed at the sensed `pose`, are
+    /// within its reach.
+    fn within_reach(&self, c: usize, pose: &Isometry3<f64>) -> bool {
+        let k = &self.contacts[c];
+        let mut reach = k.reach;
+        let d = match (&k.part, &k.env) {
+            (PartFeature::Vertex(p), EnvFeature::Face(polys, _)) => {
+                let q = pose * p;
+                reach = k.reach_at(&q);
+                polys
+                    .iter()
+                    .map(|poly| distance::point_polygon(&q, poly))
+                    .fold(f64::INFINITY, f64::min)
+            }
+            (PartFeature::Edge(e), EnvFeature::Edge(f, _)) => {
+                distance::segment_segment(&(pose * e[0]), &(pose * e[1]), &f[0], &f[1])
+            }
+            (PartFeature::Face(poly), EnvFeature::Vertex(w)) => {
+                let posed: Vec<Point3<f64>> = poly.iter().map(|p| pose * p).collect();
+                distance::point_polygon(w, &posed)
+            }
+            _ => unreachable!("contacts pair these features only"),
+        };
+        d <= reach + REACH_SLACK
+    }
+
+    /// The formations whose contacts are all within reach at the sensed
+    /// pose `pose`.
+    pub fn config_candidates(&self, pose: &Isometry3<f64>) -> StateSet {
+        let near: Vec<bool> = (0..self.contacts.len())
+            .map(|c| self.within_reach(c, pose))
+            .collect();
+        self.formations
+            .iter()
+            .enumerate()
+            .filter(|(_, f)| f.iter().all(|&c| near[c]))
+            .map(|(k, _)| StateIndex(k))
+            .collect()
+    }
+
+    /// The forces formation `k`'s contacts can exert, at the sensed `pose`.
+    pub fn generators(&self, k: usize, pose: &Isometry3<f64>) -> Vec<Generator> {
+        let r = pose.rotation;
+        let g = self.grasp;
+        let mut out = Vec::new();
+        for &c in &self.formations[k] {
+            let k = &self.contacts[c];
+            let half = self.friction_angle + k.turn;
+            match (&k.part, &k.env) {
+                (PartFeature::Vertex(p), EnvFeature::Face(_, n)) => out.push(Generator {
+                    point: p - g,
+                    cone: Some((r.inverse() * n, half)),
+                    slack: k.point_slack,
+                }),
+                (PartFeature::Edge(e), EnvFeature::Edge(f, [n1, n2])) => {
+                    let u = e[1] - e[0];
+                    let v = r.inverse() * (f[1] - f[0]);
+                    let c = u.cross(&v);
+                    let sine = c.norm() / (u.norm() * v.norm());
+                    let cone = (sine >= PARALLEL_SINE).then(|| {
+                        let mut m = c.normalize();
+                        if m.dot(&(r.inverse() * (n1 + n2))) < 0.0 {
+                            m = -m;
+                        }
+                        // the common normal turns with both edges'
+                        // directions, by their turns over the crossing's sine
+                        let a =
+                            self.turn_bound + (2.0 * self.vertex_radius / u.norm()).min(1.0).asin();
+                        let phi = n1.cross(n2).norm();
+                        let b = if phi > 1e-9 {
+                            2.0 * self.face_tilt / phi
+                        } else {
+                            std::f64::consts::PI
+                        };
+                        (m, half + (a + b) / sine)
+                    });
+                    for end in e {
+                        out.push(Generator {
+                            point: end - g,
+                            cone,
+                            slack: k.point_slack,
+                        });
+                    }
+                }
+                (PartFeature::Face(poly), EnvFeature::Vertex(w)) => {
+                    let n = contact_spatial::plane::newell(poly).normalize();
+                    out.push(Generator {
+                        point: pose.inverse_transform_point(w) - g,
+                        cone: Some((-n, half)),
+                        slack: k.point_slack,
+                    });
+                }
+                _ => unreachable!("contacts pair these features only"),
+            }
+        }
+        out
+    }
+
+    /// Whether formation `k` can give the sensed wrench of `s` at its
+    /// sensed pose (a solver failure keeps it: the sound side).
+    pub fn wrench_compatible(&self, k: usize, s: &SpatialSample) -> bool {
+        let pose = s.pose(&self.grasp);
+        wrench::lambda(
+            &self.generators(k, &pose),
+            &s.force(),
+            &s.torque(),
+            &self.sensor,
+        )
+        .is_none_or(|l| l <= 1.0 + LAMBDA_TOLERANCE)
+    }
+}
+
+impl Estimator for SpatialAnalytic {
+    type Sample = SpatialSample;
+
+    fn name(&self) -> &str {
+        "analytic"
+    }
+
+    fn estimate(&self, s: &SpatialSample) -> Result<Estimate, EstimateError> {
+        s.check_finite()?;
+        let pose = s.pose(&self.grasp);
+        // A formation's generators include those of each of its subsets,
+        // so a subset that can give the wrench makes it compatible, and
+        // one that cannot makes its subsets incompatible: the largest are
+        // solved first and the answers passed down and up.
+        let mut open: Vec<usize> = self.config_candidates(&pose).iter().map(|k| k.0).collect();
+        open.sort_by_key(|&k| std::cmp::Reverse(self.formations[k].len()));
+        let (mut yes, mut no): (Vec<usize>, Vec<usize>) = (Vec::new(), Vec::new());
+        for k in open {
+            let f = &self.formations[k];
+            let within = |a: &[usize], b: &[usize]| a.iter().all(|c| b.contains(c));
+            if no.iter().any(|&n| within(f, &self.formations[n])) {
+                no.push(k);
+            } else if yes.iter().any(|&y| within(&self.formations[y], f))
+                || self.wrench_compatible(k, s)
+            {
+                yes.push(k);
+            } else {
+                no.push(k);
+            }
+        }
+        let candidates: StateSet = yes.into_iter().map(StateIndex).collect();
+        let decision = candidates.single_state();
+        Ok(Estimate {
+            candidates,
+            decision,
+        })
+    }
+}
