@@ -21,6 +21,7 @@
 use crate::project::project;
 use crate::scene::Scene;
 use crate::task::SpatialTask;
+use contact_core::{StateGraph, StateIndex};
 use nalgebra::Isometry3;
 use std::collections::{BTreeMap, BTreeSet, VecDeque};
 
@@ -52,14 +53,24 @@ impl Default for Search {
 }
 
 /// One formation: its basic contacts (indices into the task's
-/// [`crate::SpatialContactTable`], ascending) and a placement realizing it.
+/// [`crate::SpatialContactTable`], ascending) and the placements realizing
+/// it that the search kept.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Formation {
     /// Its contacts.
     pub contacts: Vec<usize>,
-    /// A pose of the part (part frame to world) where exactly these
-    /// contacts touch, inside the region, without penetration.
-    pub witness: Isometry3<f64>,
+    /// Poses of the part (part frame to world) where exactly these
+    /// contacts touch, inside the region, without penetration: every
+    /// placement the search kept ([`Search::witnesses`] at most), in the
+    /// order found; never empty.
+    pub witnesses: Vec<Isometry3<f64>>,
+}
+
+impl Formation {
+    /// The first placement found (the one the search reached it by).
+    pub fn witness(&self) -> &Isometry3<f64> {
+        &self.witnesses[0]
+    }
 }
 
 /// A task's formations, numbered by contact count then contact ids (the
@@ -96,11 +107,22 @@ impl Formations {
                 .iter()
                 .map(|s| Formation {
                     contacts: (*s).clone(),
-                    witness: found[*s].witnesses[0],
+                    witnesses: found[*s].witnesses.clone(),
                 })
                 .collect(),
             contiguous,
         }
+    }
+
+    /// The name of formation `k`: its contacts' names joined by `+`
+    /// (`A-floor+B-floor`).
+    pub fn name(&self, task: &SpatialTask, k: usize) -> String {
+        self.list[k]
+            .contacts
+            .iter()
+            .map(|&c| task.contacts().name(c))
+            .collect::<Vec<_>>()
+            .join("+")
     }
 
     /// How many formations have each contact count, ascending.
@@ -113,14 +135,31 @@ impl Formations {
     }
 }
 
+/// The formations as states: formation `k` is state `k`, numbered `k + 1`
+/// in files, contiguous as [`Formations::contiguous`] says.
+impl StateGraph for Formations {
+    fn n_states(&self) -> usize {
+        self.list.len()
+    }
+
+    fn number(&self, s: StateIndex) -> u32 {
+        u32::try_from(s.0 + 1).unwrap_or(u32::MAX)
+    }
+
+    fn contiguous(&self, a: StateIndex, b: StateIndex) -> bool {
+        self.contiguous.contains(&(a.0.min(b.0), a.0.max(b.0)))
+    }
+}
+
 /// What the search keeps of a formation.
 struct Found {
     witnesses: Vec<Isometry3<f64>>,
     next: Vec<Vec<usize>>,
 }
 
-/// The contacts touching at `pose`.
-fn touching(scene: &Scene, pose: &Isometry3<f64>) -> Vec<usize> {
+/// The contacts touching at `pose`: gap within [`TOUCH`], closest points
+/// on both features.
+pub fn touching(scene: &Scene, pose: &Isometry3<f64>) -> Vec<usize> {
     (0..scene.len())
         .filter(|&c| {
             scene
@@ -132,8 +171,11 @@ fn touching(scene: &Scene, pose: &Isometry3<f64>) -> Vec<usize> {
 
 /// Place the part on `set` from `start`: the set it then touches and the
 /// pose, if the placement is valid (in the region, no penetration, every
-/// contact of `set` on its features).
-fn place(
+/// contact of `set` on its features). A contact the placement pushes into
+/// the environment is held [`LIFT`] off and the placement retried, up to
+/// four times. The simulator places the part this way too, in the
+/// deviated scene.
+pub fn place(
     scene: &Scene,
     set: &[usize],
     start: &Isometry3<f64>,

@@ -92,6 +92,48 @@ fn meet(planes: &[(Vector3<f64>, f64)], near: &Point3<f64>) -> Point3<f64> {
     a.lu().solve(&b).map_or(*near, Point3::from)
 }
 
+/// The planes of the part's convex hull along one of its faces, whose
+/// (moved) vertices are `face`, among all the part's (moved) vertices
+/// `all`, normals out. A flat face (every vertex within 1e-9 of the
+/// part's size off its mean plane) is one plane; a face whose vertices
+/// the deviations moved off one plane is the hull's facets there: every
+/// plane through three of its vertices with the whole part on its inner
+/// side (a quadrilateral folds along its convex diagonal). The solid they
+/// bound is the convex hull of the moved vertices, not larger, so a
+/// vertex touching a face is no penetration.
+fn hull_planes(face: &[Point3<f64>], all: &[Point3<f64>], size: f64) -> Vec<Plane> {
+    let normal = Unit::new_normalize(newell(face));
+    let mean = Plane {
+        normal,
+        offset: normal.dot(&centroid(face).coords),
+    };
+    let eps = 1e-9 * size.max(1.0);
+    if face.iter().all(|p| mean.distance(p).abs() <= eps) {
+        return vec![mean];
+    }
+    let mut planes = Vec::new();
+    let k = face.len();
+    for a in 0..k {
+        for b in a + 1..k {
+            for c in b + 1..k {
+                let n = (face[b] - face[a]).cross(&(face[c] - face[a]));
+                if n.norm() <= eps * eps {
+                    continue;
+                }
+                let n = Unit::new_normalize(if n.dot(&normal) < 0.0 { -n } else { n });
+                let plane = Plane {
+                    normal: n,
+                    offset: n.dot(&face[a].coords),
+                };
+                if all.iter().all(|p| plane.distance(p) <= eps) {
+                    planes.push(plane);
+                }
+            }
+        }
+    }
+    if planes.is_empty() { vec![mean] } else { planes }
+}
+
 impl Scene {
     /// The nominal scene of `task`.
     pub fn new(task: &SpatialTask) -> Scene {
@@ -211,16 +253,15 @@ impl Scene {
             .iter()
             .map(|v| (v - grasp).norm())
             .fold(0.0, f64::max);
+        let moved_vertices: Vec<Point3<f64>> = (0..part.vertices().len())
+            .map(|v| vertex(crate::VertexId(v)))
+            .collect();
         let part_planes = part
             .faces()
             .iter()
-            .map(|f| {
+            .flat_map(|f| {
                 let pts: Vec<Point3<f64>> = f.vertices.iter().map(|&v| vertex(v)).collect();
-                let normal = Unit::new_normalize(newell(&pts));
-                Plane {
-                    normal,
-                    offset: normal.dot(&centroid(&pts).coords),
-                }
+                hull_planes(&pts, &moved_vertices, radius)
             })
             .collect();
         Scene {
@@ -336,5 +377,42 @@ impl Scene {
     /// The part's largest distance from the grasp, mm.
     pub fn radius(&self) -> f64 {
         self.radius
+    }
+
+    /// Where contact `c` touches at `pose` and the unit normal along which
+    /// the environment pushes the part there (world frame): a vertex on a
+    /// face, the posed vertex and the face's normal into free space; an
+    /// edge across an edge, the part edge's point closest to the
+    /// environment edge's line and the lines' common normal oriented into
+    /// free space (as [`edge_edge`] orients it); an environment vertex on
+    /// a part face, the vertex and minus the posed face's outward normal.
+    /// `None` for parallel edges (no edge-edge contact).
+    pub fn contact_frame(
+        &self,
+        c: usize,
+        pose: &Isometry3<f64>,
+    ) -> Option<(Point3<f64>, Unit<Vector3<f64>>)> {
+        match &self.contacts[c] {
+            Features::VertexFace { vertex, face } => Some((pose * vertex, self.faces[*face].normal)),
+            Features::EdgeEdge { part, env, normals } => {
+                let (a0, a1) = (pose * part[0], pose * part[1]);
+                let (u, v) = (a1 - a0, env[1] - env[0]);
+                let m = u.cross(&v);
+                if m.norm() <= 1e-9 * u.norm() * v.norm() {
+                    return None;
+                }
+                let mut m = Unit::new_normalize(m);
+                if m.dot(&(normals[0].into_inner() + normals[1].into_inner())) < 0.0 {
+                    m = -m;
+                }
+                let w0 = a0 - env[0];
+                let (uu, uv, vv) = (u.dot(&u), u.dot(&v), v.dot(&v));
+                let s = (uv * v.dot(&w0) - vv * u.dot(&w0)) / (uu * vv - uv * uv);
+                Some((a0 + u * s, m))
+            }
+            Features::FaceVertex { normal, vertex, .. } => {
+                Some((*vertex, -(pose.rotation * *normal)))
+            }
+        }
     }
 }

@@ -64,8 +64,8 @@ fn every_formation_of_the_cube_in_the_corner_has_its_mirror_image() {
     assert_eq!(f.by_count().get(&1), Some(&12));
 }
 
-/// Each formation's witness, checked again from the gaps: inside the
-/// region, no penetration, exactly its contacts touching.
+/// Each formation's witnesses, every one checked again from the gaps:
+/// inside the region, no penetration, exactly its contacts touching.
 fn witnesses_touch_exactly_their_formations(name: &str, search: Search) {
     {
         let t = task(name);
@@ -73,17 +73,20 @@ fn witnesses_touch_exactly_their_formations(name: &str, search: Search) {
         let f = Formations::derive(&t, search);
         assert!(!f.list.is_empty(), "{name}: no formation");
         for x in &f.list {
-            let w = &x.witness;
-            assert!(scene.in_region(w), "{name}: outside the region");
-            assert!(!scene.penetrates(w, 1e-5), "{name}: penetrates");
-            let touching: Vec<usize> = (0..scene.len())
-                .filter(|&c| {
-                    scene
-                        .gap(c, w, -TOUCH)
-                        .is_some_and(|g| g.on_features && g.distance.abs() <= TOUCH)
-                })
-                .collect();
-            assert_eq!(touching, x.contacts, "{name}");
+            assert!(!x.witnesses.is_empty() && x.witnesses.len() <= search.witnesses);
+            for w in &x.witnesses {
+                assert!(scene.in_region(w), "{name}: outside the region");
+                assert!(!scene.penetrates(w, 1e-5), "{name}: penetrates");
+                let touching: Vec<usize> = (0..scene.len())
+                    .filter(|&c| {
+                        scene
+                            .gap(c, w, -TOUCH)
+                            .is_some_and(|g| g.on_features && g.distance.abs() <= TOUCH)
+                    })
+                    .collect();
+                assert_eq!(touching, x.contacts, "{name}");
+            }
+            assert_eq!(x.witness(), &x.witnesses[0]);
         }
         println!("{name}: {} formations {:?}", f.list.len(), f.by_count());
     }
