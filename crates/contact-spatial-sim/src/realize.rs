@@ -1,0 +1,129 @@
+//! Which contact sets realize a formation under deviations.
+//!
+//! A formation whose contacts constrain the part independently (the
+//! Jacobian of their gaps at its witness has full row rank) is realized by
+//! itself: under any small deviation the part can still be placed with
+//! exactly those contacts touching. A formation that over-constrains the
+//! part (the cube flush on the floor: four vertex-face contacts, three
+//! coordinates fixed) cannot hold exactly once the vertices are moved
+//! apart: as the planar model's seated state, it is realized by its
+//! subsets that fix as much (three of the four vertices), the others then
+//! just clear. Those subsets are its realizations here: every subset of
+//! the formation's rank whose contacts are independent and which is not
+//! a formation of its own (nominally it puts the part where the whole
+//! formation touches). Smaller subsets that hold only under some
+//! deviations (the cube rocking on a diagonal of its bottom face) are
+//! not searched for: an inner approximation.
+
+use contact_spatial::formations::{Formation, Formations, TOUCH};
+use contact_spatial::project::moved;
+use contact_spatial::scene::Scene;
+use nalgebra::{DMatrix, Isometry3, Vector6};
+use std::collections::BTreeSet;
+
+/// Central-difference step of the gaps' Jacobian, mm (or rad times the
+/// part's radius).
+const H: f64 = 1e-5;
+/// A singular value of the Jacobian counts when it is at least this
+/// fraction of the largest (its columns are mm per mm, or per mm of arc
+/// at the part's radius, so the entries are at most about 1).
+const RANK_TOL: f64 = 1e-6;
+/// Most subsets of one formation tried as realizations.
+const MAX_SUBSETS: usize = 50_000;
+
+/// The Jacobian of the gaps of `set` at `pose` in `scene`: one row per
+/// contact; columns a shift (mm) and a turn about the posed grasp
+/// weighed as the arc it moves a point at the part's radius (as
+/// [`contact_spatial::project::project`] weighs it). `None` where a gap is
+/// undefined.
+pub fn jacobian(scene: &Scene, set: &[usize], pose: &Isometry3<f64>) -> Option<DMatrix<f64>> {
+    let c = pose * scene.grasp();
+    let mut j = DMatrix::zeros(set.len(), 6);
+    for col in 0..6 {
+        let mut d = Vector6::zeros();
+        d[col] = if col < 3 { H } else { H / scene.radius() };
+        let plus = moved(pose, &d, &c);
+        let minus = moved(pose, &(-d), &c);
+        for (row, &k) in set.iter().enumerate() {
+            let gp = scene.gap(k, &plus, -TOUCH)?.distance;
+            let gm = scene.gap(k, &minus, -TOUCH)?.distance;
+            j[(row, col)] = (gp - gm) / (2.0 * H);
+        }
+    }
+    Some(j)
+}
+
+/// The rank of `j` (singular values from [`RANK_TOL`] of the largest).
+pub fn rank(j: &DMatrix<f64>) -> usize {
+    if j.nrows() == 0 {
+        return 0;
+    }
+    let s = j.singular_values();
+    let top = s.max();
+    s.iter().filter(|&&v| v > RANK_TOL * top).count()
+}
+
+/// Every `k`-subset of `items`, in lexicographic order, at most `cap`.
+fn subsets(items: &[usize], k: usize, cap: usize) -> Vec<Vec<usize>> {
+    let mut out = Vec::new();
+    let mut idx: Vec<usize> = (0..k).collect();
+    if k > items.len() {
+        return out;
+    }
+    loop {
+        out.push(idx.iter().map(|&i| items[i]).collect());
+        if out.len() >= cap {
+            return out;
+        }
+        // the last index that can still move right
+        let Some(i) = (0..k).rev().find(|&i| idx[i] < items.len() - k + i) else {
+            return out;
+        };
+        idx[i] += 1;
+        for j in i + 1..k {
+            idx[j] = idx[j - 1] + 1;
+        }
+    }
+}
+
+/// The realizations of formation `f` (see the module docs), each
+/// ascending; the formation itself when it is independent. Empty when
+/// its gaps are undefined at its witness or no subset qualifies.
+pub fn realizations(scene: &Scene, formations: &Formations, f: &Formation) -> Vec<Vec<usize>> {
+    let Some(j) = jacobian(scene, &f.contacts, f.witness()) else {
+        return Vec::new();
+    };
+    let r = rank(&j);
+    if r == f.contacts.len() {
+        return vec![f.contacts.clone()];
+    }
+    let others: BTreeSet<&Vec<usize>> = formations.list.iter().map(|x| &x.contacts).collect();
+    subsets(&f.contacts, r, MAX_SUBSETS)
+        .into_iter()
+        .filter(|s| !others.contains(s))
+        .filter(|s| {
+            let rows: Vec<usize> = s
+                .iter()
+                .map(|c| f.contacts.iter().position(|x| x == c).unwrap_or(0))
+                .collect();
+            rank(&j.select_rows(rows.iter())) == r
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn subsets_are_every_combination_in_order() {
+        let s = subsets(&[3, 5, 7, 9], 2, 100);
+        assert_eq!(
+            s,
+            [[3, 5], [3, 7], [3, 9], [5, 7], [5, 9], [7, 9]].map(|x| x.to_vec())
+        );
+        assert_eq!(subsets(&[1, 2, 3], 3, 100), vec![vec![1, 2, 3]]);
+        assert_eq!(subsets(&[1, 2, 3], 2, 2).len(), 2);
+        assert!(subsets(&[1, 2], 3, 100).is_empty());
+    }
+}

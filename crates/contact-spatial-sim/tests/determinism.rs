@@ -1,0 +1,39 @@
+//! Same task, seed and count: the same bytes, whatever the thread count.
+
+mod common;
+
+use contact_spatial_sim::{Sampler, format};
+
+fn csv_bytes(threads: usize, per_formation: usize, seed: u64) -> Vec<u8> {
+    let (task, f) = common::cube();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .expect("a thread pool");
+    let samples = pool.install(|| {
+        Sampler::new(task, f)
+            .balanced(per_formation, seed)
+            .expect("simulates")
+    });
+    format::write_samples(Vec::new(), f, &samples).expect("writes")
+}
+
+#[test]
+fn same_seed_gives_the_same_bytes_on_one_and_two_threads() {
+    // 2 * 206 samples, each on its own stream, shared by the threads
+    let one = csv_bytes(1, 2, 42);
+    let two = csv_bytes(2, 2, 42);
+    assert!(one == two, "1 and 2 threads differ");
+    assert!(two == csv_bytes(2, 2, 42), "two runs differ");
+    assert_ne!(one, csv_bytes(2, 2, 43), "another seed gives other samples");
+}
+
+#[test]
+fn a_smaller_set_is_a_prefix_of_a_larger_one_with_the_same_seed() {
+    // sample i is on stream i: it does not depend on how many follow
+    let (task, f) = common::cube();
+    let s = Sampler::new(task, f);
+    let small = s.balanced(1, 3).expect("simulates");
+    let large = s.balanced(2, 3).expect("simulates");
+    assert_eq!(small[..], large[..small.len()]);
+}
