@@ -33,6 +33,15 @@ fn the_set_is_balanced_and_labelled_by_formation_index() {
     for (i, x) in s.iter().enumerate() {
         assert_eq!(x.formation, StateIndex(i % f.list.len()));
     }
+    let (task, _) = common::cube();
+    let sampler = Sampler::new(task, f);
+    let over = (0..f.list.len())
+        .filter(|&k| sampler.realizations(StateIndex(k)) != [f.list[k].contacts.clone()])
+        .count();
+    println!(
+        "cube-corner: {over} of {} formations over-constrain the part",
+        f.list.len()
+    );
     let a = acceptance(s, f.list.len());
     let draws: u64 = a.iter().map(|a| a.draws).sum();
     println!(

@@ -131,7 +131,11 @@ fn hull_planes(face: &[Point3<f64>], all: &[Point3<f64>], size: f64) -> Vec<Plan
             }
         }
     }
-    if planes.is_empty() { vec![mean] } else { planes }
+    if planes.is_empty() {
+        vec![mean]
+    } else {
+        planes
+    }
 }
 
 impl Scene {
@@ -393,7 +397,9 @@ impl Scene {
         pose: &Isometry3<f64>,
     ) -> Option<(Point3<f64>, Unit<Vector3<f64>>)> {
         match &self.contacts[c] {
-            Features::VertexFace { vertex, face } => Some((pose * vertex, self.faces[*face].normal)),
+            Features::VertexFace { vertex, face } => {
+                Some((pose * vertex, self.faces[*face].normal))
+            }
             Features::EdgeEdge { part, env, normals } => {
                 let (a0, a1) = (pose * part[0], pose * part[1]);
                 let (u, v) = (a1 - a0, env[1] - env[0]);
