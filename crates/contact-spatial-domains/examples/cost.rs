@@ -13,7 +13,7 @@ fn main() {
     let est = SpatialAnalytic::new(&t, &f);
     let g = t.grasp();
     let x = f.list.last().unwrap();
-    let s = SpatialSample::new(&x.witness, &g, [1.0, 2.0, -10.0, 20.0, -30.0, 5.0]);
+    let s = SpatialSample::new(x.witness(), &g, [1.0, 2.0, -10.0, 20.0, -30.0, 5.0]);
     let pose = s.pose(&g);
     let c = est.config_candidates(&pose);
     let t0 = std::time::Instant::now();

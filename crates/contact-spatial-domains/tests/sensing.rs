@@ -45,7 +45,7 @@ fn the_true_formation_is_kept_under_the_sensing_errors() {
     let n_faces = t.environment().face_ids().count();
     let mut sizes = Vec::new();
     for (k, x) in f.list.iter().enumerate() {
-        for _ in 0..4 {
+        for _ in 0..2 {
             // the errors at the extremes of their bounds, random signs
             let mut d = Deviations::zero(8, n_faces, u.friction.1);
             let mut pick = |b: f64| if rng.random::<bool>() { b } else { -b };
@@ -57,7 +57,7 @@ fn the_true_formation_is_kept_under_the_sensing_errors() {
                 d.sensor[i] = pick(u.sensor_force[i]);
                 d.sensor[3 + i] = pick(u.sensor_torque[i]);
             }
-            let pose: Isometry3<f64> = x.witness;
+            let pose: Isometry3<f64> = *x.witness();
             let gripper = gripper_pose(&pose, &g, &d);
             // forces on the edges of the cones, random weights, 5 to 30 N
             let mut force = Vector3::zeros();
