@@ -41,6 +41,12 @@ pub enum CliError {
     /// The simulator failed.
     #[error("{0}")]
     Sim(#[from] contact_sim::SimError),
+    /// The spatial task file is invalid.
+    #[error("{0}")]
+    SpatialTask(#[from] contact_spatial::SpatialTaskError),
+    /// The spatial simulator failed.
+    #[error("{0}")]
+    SpatialSim(#[from] contact_spatial_sim::SimError),
     /// An estimation method could not be set up.
     #[error("{0}")]
     Method(String),

@@ -13,6 +13,7 @@ mod estimate;
 mod init;
 mod motions;
 mod simulate;
+mod spatial;
 mod track;
 mod train;
 

@@ -31,6 +31,10 @@ fx, fy (N), tau (N mm): the sensed wrench in the gripper frame. With --truth: tr
 true_phi (actual block pose), true_fx, true_fy, true_tau (noise-free wrench), friction, \
 contacts (realized contacts joined by '+').
 
+A spatial task file (kind = \"spatial\") gives the columns state (the formation number), x, y, z \
+(mm), rx, ry, rz (rad, a rotation vector), fx, fy, fz (N), tx, ty, tz (N mm), CSV only, no truth \
+columns.
+
 The same task, seed and count give the same bytes on any number of threads. An existing \
 output file is never replaced unless --force is given; the file is written under a \
 temporary name in the same folder and renamed when complete.")]
@@ -70,6 +74,9 @@ fn progress_bar(total: usize) -> ProgressBar {
 
 /// Run `contact simulate`.
 pub fn run(a: &Args) -> Result<ExitCode, CliError> {
+    if let Some(text) = crate::spatial::spatial_text(&a.task)? {
+        return crate::spatial::simulate(a, &text);
+    }
     let task = load_task(&a.task)?;
     common::refuse_existing(&a.out, a.force)?;
     let per_state = usize::try_from(a.per_state).map_err(|_| {

@@ -99,6 +99,14 @@ pub struct SpatialTask {
     spec: SpatialTaskSpec,
 }
 
+/// Whether the TOML text `text` declares a spatial task (`kind =
+/// "spatial"` at its top level): how a door tells a spatial task file
+/// from a planar one before parsing it as either.
+pub fn declares_spatial(text: &str) -> bool {
+    text.parse::<toml::Table>()
+        .is_ok_and(|doc| doc.get("kind").and_then(|k| k.as_str()) == Some("spatial"))
+}
+
 impl SpatialTask {
     /// Parse and validate TOML text. `file` names the source in messages.
     pub fn from_toml_str(text: &str, file: &str) -> Result<SpatialTask, SpatialTaskError> {

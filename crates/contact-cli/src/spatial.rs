@@ -1,0 +1,51 @@
+//! The doors for spatial (6-DOF) task files (`kind = "spatial"`): the
+//! commands that take them so far dispatch here.
+
+use crate::common::{self, CliError};
+use crate::simulate::{Args, OutFormat};
+use contact_formats::files;
+use contact_spatial::{Search, SpatialStates, SpatialTask};
+use std::path::Path;
+use std::process::ExitCode;
+
+/// The text of the task file at `path` when it declares a spatial task.
+pub fn spatial_text(path: &Path) -> Result<Option<String>, CliError> {
+    let text = std::fs::read_to_string(path).map_err(|source| CliError::Read {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    Ok(contact_spatial::task::declares_spatial(&text).then_some(text))
+}
+
+/// `contact simulate` of a spatial task: its formations derived, a
+/// balanced set drawn by `contact-spatial-sim`, written as CSV
+/// (`state,x,y,z,rx,ry,rz,fx,fy,fz,tx,ty,tz`).
+pub fn simulate(a: &Args, text: &str) -> Result<ExitCode, CliError> {
+    let task = SpatialTask::from_toml_str(text, &a.task.display().to_string())?;
+    if a.format != OutFormat::Csv || a.truth {
+        return Err(CliError::Method(format!(
+            "{}: a spatial task's samples are written as CSV without truth columns for now (drop --format and --truth)",
+            a.task.display()
+        )));
+    }
+    common::refuse_existing(&a.out, a.force)?;
+    let per = usize::try_from(a.per_state)
+        .map_err(|_| CliError::Method(format!("--per-state {} is too large", a.per_state)))?;
+    let states = SpatialStates::derive(&task, Search::default());
+    let formations = states.formations();
+    let samples = contact_spatial_sim::simulate(&task, formations, per, a.seed)?;
+    files::write_atomic_with(&a.out, a.force, |w| {
+        contact_spatial_sim::format::write_samples(w, formations, &samples)
+            .map(|_| ())
+            .map_err(std::io::Error::other)
+    })?;
+    common::print_line(&format!(
+        "wrote {} samples ({per} per formation, {} formations) of spatial task {} with seed {} to {}: CSV",
+        samples.len(),
+        formations.list.len(),
+        task.name(),
+        a.seed,
+        a.out.display()
+    ))?;
+    Ok(ExitCode::SUCCESS)
+}
