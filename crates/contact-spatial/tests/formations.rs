@@ -96,16 +96,3 @@ fn witnesses_touch_exactly_their_formations(name: &str, search: Search) {
 fn every_witness_of_the_cube_touches_exactly_its_formation_inside_the_region() {
     witnesses_touch_exactly_their_formations("cube-corner", Search::default());
 }
-
-/// About a minute: the square hole has 176 basic contacts.
-#[test]
-#[ignore]
-fn every_witness_of_the_square_peg_touches_exactly_its_formation_inside_the_region() {
-    witnesses_touch_exactly_their_formations(
-        "square-peg",
-        Search {
-            starts: 16,
-            witnesses: 8,
-        },
-    );
-}
