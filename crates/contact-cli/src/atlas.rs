@@ -16,7 +16,8 @@ Writes atlas.svg (the part in every derived state, labelled, with its contact po
 contiguity.svg (states in rows by their number of contacts, joined where one's contacts are \
 a proper subset of the other's), and prints one line per state: number, cell kind, contacts, \
 where the derivation found it, and the contact sets that realize it. Existing files are kept \
-unless --force is given.")]
+unless --force is given. A spatial task file (kind = \"spatial\") is listed only (number, \
+contact count, contacts, how its samples realize it), not drawn yet.")]
 pub struct Args {
     /// Task file (TOML).
     #[arg(long, value_name = "FILE")]
@@ -31,6 +32,9 @@ pub struct Args {
 
 /// Run `contact atlas`.
 pub fn run(a: &Args) -> Result<ExitCode, CliError> {
+    if let Some(text) = crate::spatial::spatial_text(&a.task)? {
+        return crate::spatial::atlas(&a.task, &text);
+    }
     let task = load_task(&a.task)?;
     let method = |e: contact_report::ReportError| CliError::Method(e.to_string());
     let outputs = [

@@ -49,3 +49,38 @@ pub fn simulate(a: &Args, text: &str) -> Result<ExitCode, CliError> {
     ))?;
     Ok(ExitCode::SUCCESS)
 }
+
+/// `contact atlas` of a spatial task: its formations listed (number,
+/// contact count, contacts, how the simulator realizes it) and their
+/// count; no drawing yet.
+pub fn atlas(task_path: &Path, text: &str) -> Result<ExitCode, CliError> {
+    let task = SpatialTask::from_toml_str(text, &task_path.display().to_string())?;
+    let states = SpatialStates::derive(&task, Search::default());
+    let formations = states.formations();
+    let sampler = contact_spatial_sim::Sampler::new(&task, formations);
+    for (k, f) in formations.list.iter().enumerate() {
+        let realized = sampler.realizations(contact_model::StateIndex(k));
+        let how = match realized {
+            [one] if *one == f.contacts => "itself".to_string(),
+            sets => format!(
+                "{} sets of {}",
+                sets.len(),
+                sets.first().map_or(0, Vec::len)
+            ),
+        };
+        let n = f.contacts.len();
+        common::print_line(&format!(
+            "{:>4}  {n:>2} contact{}  {:<60}  nominal  {how}",
+            k + 1,
+            if n == 1 { " " } else { "s" },
+            formations.name(&task, k),
+        ))?;
+    }
+    common::note(&format!(
+        "{}: {} formations, {} contiguous pairs; spatial tasks are listed, not drawn yet",
+        task.name(),
+        formations.list.len(),
+        formations.contiguous.len()
+    ));
+    Ok(ExitCode::SUCCESS)
+}

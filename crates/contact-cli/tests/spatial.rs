@@ -58,3 +58,34 @@ fn a_bad_spatial_task_is_refused_naming_its_field_and_writes_nothing() {
     assert!(err.contains("vertex_radius"), "{err}");
     assert!(!out.exists());
 }
+
+/// `contact atlas` lists a spatial task's formations; the cube's listing
+/// is the one `docs/tasks.md` shows.
+#[test]
+fn atlas_lists_the_cube_formations_that_docs_tasks_shows() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let doc = std::fs::read_to_string(root.join("docs/tasks.md")).expect("docs/tasks.md");
+    let d = tempfile::tempdir().expect("temp dir");
+    let o = contact(&[
+        "atlas",
+        "--task",
+        cube().to_str().expect("utf-8 path"),
+        "--out",
+        d.path().to_str().expect("utf-8 path"),
+    ]);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let listing = text(&o.stdout);
+    assert_eq!(listing.lines().count(), 206);
+    assert!(text(&o.stderr).contains("206 formations"));
+    let section = "## `cube-corner`\n\n```\n";
+    let start = doc
+        .find(section)
+        .expect("docs/tasks.md has a section for cube-corner")
+        + section.len();
+    let end = start + doc[start..].find("```").expect("closed block");
+    assert_eq!(
+        &doc[start..end],
+        listing,
+        "docs/tasks.md is stale for cube-corner: regenerate it with contact atlas"
+    );
+}

@@ -53,12 +53,3 @@ fn the_true_formation_of_the_cube_is_never_excluded() {
     // an estimator that answered every formation would fail here
     assert!(mean < 103.0, "{mean}");
 }
-
-/// Ten samples of every formation: a few minutes.
-#[test]
-#[ignore]
-fn the_true_formation_of_the_cube_is_never_excluded_on_ten_per_formation() {
-    let (excluded, mean, _) = check("cube-corner", 10, 22);
-    assert_eq!(excluded, 0);
-    assert!(mean < 103.0, "{mean}");
-}

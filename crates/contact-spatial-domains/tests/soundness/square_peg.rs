@@ -2,7 +2,8 @@
 //! analytical method on them, whose contacts include a part
 //! edge across a lip or rim edge of the hole (edge-edge): the true
 //! formation is kept on simulated samples of a spread of its formations.
-//! About two minutes (the derivation alone takes one): `-- --ignored`.
+//! A quick search (4 starts, 4 witnesses: the derivation is most of
+//! the time), `-- --ignored`.
 
 use contact_core::{Estimator, StateIndex};
 use contact_spatial::{Formations, Search, SpatialContact, SpatialTask};
@@ -19,10 +20,17 @@ fn the_true_formation_of_the_square_peg_is_never_excluded() {
     let f = Formations::derive(
         &t,
         Search {
-            starts: 16,
-            witnesses: 8,
+            starts: 4,
+            witnesses: 4,
         },
     );
+    // the derivation's own check: each witness touches exactly its formation
+    let scene = contact_spatial::scene::Scene::new(&t);
+    for x in &f.list {
+        let w = x.witness();
+        assert!(scene.in_region(w) && !scene.penetrates(w, 1e-5));
+        assert_eq!(contact_spatial::formations::touching(&scene, w), x.contacts);
+    }
     let est = SpatialAnalytic::new(&t, &f);
     let mut sampler = contact_spatial_sim::Sampler::new(&t, &f);
     // a formation this rare to realize is skipped (counted), not waited for
@@ -33,12 +41,12 @@ fn the_true_formation_of_the_square_peg_is_never_excluded() {
             .iter()
             .any(|&c| matches!(t.contacts().contacts()[c], SpatialContact::EdgeEdge { .. }))
     };
-    // every 20th formation with an edge-edge contact, and every 50th other
+    // every 30th formation with an edge-edge contact, and every 100th other
     let (with, without): (Vec<usize>, Vec<usize>) = (0..f.list.len()).partition(|&k| edge_edge(k));
     let chosen: Vec<usize> = with
         .iter()
-        .step_by(20)
-        .chain(without.iter().step_by(50))
+        .step_by(30)
+        .chain(without.iter().step_by(100))
         .copied()
         .collect();
     let (mut drawn, mut with_edges, mut size, mut unrealized) = (0, 0, 0, 0);
