@@ -4,7 +4,9 @@
 //! (Hausdorff) changes the distance by at most `a + b`, which is what
 //! makes the configuration test sound.
 
-use nalgebra::{Point3, Vector3};
+use contact_spatial::gap::inside_polygon;
+use contact_spatial::plane::newell;
+use nalgebra::{Point3, Unit};
 
 /// Distance from `p` to the segment `a b`, mm.
 pub fn point_segment(p: &Point3<f64>, a: &Point3<f64>, b: &Point3<f64>) -> f64 {
@@ -46,19 +48,9 @@ pub fn segment_segment(
 /// Distance from `p` to the convex polygon `poly` (planar, in order), mm.
 pub fn point_polygon(p: &Point3<f64>, poly: &[Point3<f64>]) -> f64 {
     let n = poly.len();
-    let normal: Vector3<f64> = (1..n.saturating_sub(1))
-        .map(|i| (poly[i] - poly[0]).cross(&(poly[i + 1] - poly[0])))
-        .sum();
-    let len = normal.norm();
-    if len > 0.0 {
-        let nrm = normal / len;
+    if let Some(nrm) = Unit::try_new(newell(poly), 0.0) {
         let h = nrm.dot(&(p - poly[0]));
-        let q = p - nrm * h;
-        let inside = (0..n).all(|i| {
-            let (a, b) = (poly[i], poly[(i + 1) % n]);
-            nrm.cross(&(b - a)).dot(&(q - a)) >= 0.0
-        });
-        if inside {
+        if inside_polygon(&(p - nrm.into_inner() * h), poly, &nrm, 0.0) {
             return h.abs();
         }
     }
