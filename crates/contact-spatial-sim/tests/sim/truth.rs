@@ -2,7 +2,7 @@
 //! the errors, and the sample file's round trip, on the cube in the
 //! corner.
 
-mod common;
+use crate::common;
 
 use contact_core::StateIndex;
 use contact_spatial::deviation::gripper_pose;

@@ -4,13 +4,7 @@ use contact_spatial::formations::TOUCH;
 use contact_spatial::scene::Scene;
 use contact_spatial::{Formations, Search, SpatialContact, SpatialTask};
 
-fn task(name: &str) -> SpatialTask {
-    let path = format!(
-        "{}/../../data/tasks/{name}.toml",
-        env!("CARGO_MANIFEST_DIR")
-    );
-    SpatialTask::from_toml_str(&std::fs::read_to_string(&path).unwrap(), &path).unwrap()
-}
+use crate::common;
 
 /// The contact `c` seen in the mirror `x <-> y` (part and world frames).
 fn mirrored(task: &SpatialTask, c: usize) -> usize {
@@ -38,15 +32,14 @@ fn mirrored(task: &SpatialTask, c: usize) -> usize {
 
 #[test]
 fn every_formation_of_the_cube_in_the_corner_has_its_mirror_image() {
-    let t = task("cube-corner");
-    let f = Formations::derive(&t, Search::default());
+    let (t, f) = common::cube();
     let sets: std::collections::BTreeSet<&Vec<usize>> =
         f.list.iter().map(|x| &x.contacts).collect();
     let missing: Vec<Vec<&str>> = f
         .list
         .iter()
         .filter_map(|x| {
-            let mut m: Vec<usize> = x.contacts.iter().map(|&c| mirrored(&t, c)).collect();
+            let mut m: Vec<usize> = x.contacts.iter().map(|&c| mirrored(t, c)).collect();
             m.sort_unstable();
             (!sets.contains(&m)).then(|| m.iter().map(|&c| t.contacts().name(c)).collect())
         })
@@ -66,33 +59,35 @@ fn every_formation_of_the_cube_in_the_corner_has_its_mirror_image() {
 
 /// Each formation's witnesses, every one checked again from the gaps:
 /// inside the region, no penetration, exactly its contacts touching.
-fn witnesses_touch_exactly_their_formations(name: &str, search: Search) {
-    {
-        let t = task(name);
-        let scene = Scene::new(&t);
-        let f = Formations::derive(&t, search);
-        assert!(!f.list.is_empty(), "{name}: no formation");
-        for x in &f.list {
-            assert!(!x.witnesses.is_empty() && x.witnesses.len() <= search.witnesses);
-            for w in &x.witnesses {
-                assert!(scene.in_region(w), "{name}: outside the region");
-                assert!(!scene.penetrates(w, 1e-5), "{name}: penetrates");
-                let touching: Vec<usize> = (0..scene.len())
-                    .filter(|&c| {
-                        scene
-                            .gap(c, w, -TOUCH)
-                            .is_some_and(|g| g.on_features && g.distance.abs() <= TOUCH)
-                    })
-                    .collect();
-                assert_eq!(touching, x.contacts, "{name}");
-            }
-            assert_eq!(x.witness(), &x.witnesses[0]);
+fn witnesses_touch_exactly_their_formations(
+    name: &str,
+    t: &SpatialTask,
+    f: &Formations,
+    search: Search,
+) {
+    let scene = Scene::new(t);
+    assert!(!f.list.is_empty(), "{name}: no formation");
+    for x in &f.list {
+        assert!(!x.witnesses.is_empty() && x.witnesses.len() <= search.witnesses);
+        for w in &x.witnesses {
+            assert!(scene.in_region(w), "{name}: outside the region");
+            assert!(!scene.penetrates(w, 1e-5), "{name}: penetrates");
+            let touching: Vec<usize> = (0..scene.len())
+                .filter(|&c| {
+                    scene
+                        .gap(c, w, -TOUCH)
+                        .is_some_and(|g| g.on_features && g.distance.abs() <= TOUCH)
+                })
+                .collect();
+            assert_eq!(touching, x.contacts, "{name}");
         }
-        println!("{name}: {} formations {:?}", f.list.len(), f.by_count());
+        assert_eq!(x.witness(), &x.witnesses[0]);
     }
+    println!("{name}: {} formations {:?}", f.list.len(), f.by_count());
 }
 
 #[test]
 fn every_witness_of_the_cube_touches_exactly_its_formation_inside_the_region() {
-    witnesses_touch_exactly_their_formations("cube-corner", Search::default());
+    let (t, f) = common::cube();
+    witnesses_touch_exactly_their_formations("cube-corner", t, f, Search::default());
 }

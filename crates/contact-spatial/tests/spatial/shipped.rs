@@ -1,7 +1,7 @@
 //! The shipped spatial tasks load, and their features and basic contacts
 //! are the ones their geometry has (counts pinned, printed).
 
-mod common;
+use crate::common;
 
 use contact_spatial::{EdgeKind, SpatialContact, SpatialTask};
 

@@ -1,9 +1,7 @@
 //! Bad spatial task files are refused, each with a message that names the
 //! file, the field and what is allowed.
 
-mod common;
-
-use common::{edited, refused, text};
+use crate::common::{edited, refused, text};
 use contact_spatial::{ShapeFault, SpatialTaskError};
 
 fn cube() -> String {

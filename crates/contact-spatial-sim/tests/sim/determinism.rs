@@ -1,6 +1,6 @@
 //! Same task, seed and count: the same bytes, whatever the thread count.
 
-mod common;
+use crate::common;
 
 use contact_spatial_sim::{Sampler, format};
 

@@ -2,7 +2,7 @@
 //! always validate, with every vertex inside every face's plane; any
 //! other winding of one face always fails; mutated task files never panic.
 
-mod common;
+use crate::common;
 
 use contact_spatial::{Polyhedron, PolyhedronInput, SpatialTask};
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};

@@ -1,9 +1,10 @@
-//! What the integration tests share: the shipped spatial tasks' text and
-//! loading a variant of it.
+//! What the integration tests share: the shipped spatial tasks' text,
+//! loading a variant of it, and the cube's formations, derived once.
 
 #![allow(dead_code)]
 
-use contact_spatial::{SpatialTask, SpatialTaskError};
+use contact_spatial::{Formations, Search, SpatialTask, SpatialTaskError};
+use std::sync::OnceLock;
 
 /// The text of a task file of `data/tasks/`.
 pub fn text(file: &str) -> String {
@@ -28,4 +29,15 @@ pub fn refused(text: &str) -> SpatialTaskError {
         Ok(_) => panic!("the file was accepted"),
         Err(e) => e,
     }
+}
+
+/// The cube in the corner and its formations (the default search),
+/// derived once for the whole binary.
+pub fn cube() -> &'static (SpatialTask, Formations) {
+    static CUBE: OnceLock<(SpatialTask, Formations)> = OnceLock::new();
+    CUBE.get_or_init(|| {
+        let t = task("cube-corner.toml");
+        let f = Formations::derive(&t, Search::default());
+        (t, f)
+    })
 }

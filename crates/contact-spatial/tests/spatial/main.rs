@@ -1,0 +1,8 @@
+//! The integration tests of `contact-spatial`, in one binary (one link,
+//! and the cube's formations derived once for all of them).
+
+mod bad_files;
+mod common;
+mod formations;
+mod props;
+mod shipped;
