@@ -19,7 +19,7 @@ use rand::{Rng, RngExt};
 /// what the deviations move the cell (under a millimetre); small enough
 /// that the least-norm placement mostly stays in the witness's cell (a
 /// few per cent of the cube's 50 mm: on cube-corner 21% of all draws are
-/// accepted, `tests/truth.rs` prints the rates).
+/// accepted, `tests/sim/truth.rs` prints the rates).
 pub const START_SHIFT: f64 = 3.0;
 /// Largest turn of a start from its witness, rad (3 degrees), about the
 /// grasp: comparable to the region's 5-degree tilt bound, so the turns a
