@@ -4,7 +4,7 @@
 //! of wall-clock (a full harness run): `#[ignore]`d, run by hand with
 //! `cargo test --profile ci -p xtask -- --ignored the_quick_report_on_peg`.
 //! The markdown writers are tested fast on synthetic results in
-//! `crates/contact-report/tests/any_task.rs`.
+//! `crates/contact-report/tests/report/any_task.rs`.
 
 use crate::harness::Progress;
 use crate::reproduce::{Args, reproduce, workspace_root};

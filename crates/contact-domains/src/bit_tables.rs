@@ -23,7 +23,7 @@
 //!    may push with zero force), untested.
 //!
 //! Both kinds of sets run the same steps on the same floating-point values:
-//! the same answers bit for bit (`tests/golden.rs` pins them, and compares
+//! the same answers bit for bit (`tests/domains/golden.rs` pins them, and compares
 //! the word tables with the sets of [`crate::AnalyticEstimator::general`]).
 
 use crate::bits::Bits;

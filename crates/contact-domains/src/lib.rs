@@ -21,7 +21,7 @@
 //!
 //! **Soundness.** Every approximation is an outer one (documented in each
 //! module), so on data drawn from the same uncertainty model the true state
-//! is never excluded. `tests/soundness.rs` checks it on simulated samples.
+//! is never excluded. `tests/domains/soundness.rs` checks it on simulated samples.
 //!
 //! ```
 //! use contact_model::{Estimator, SensedSample, Task};

@@ -36,7 +36,7 @@
 //! **Architecture invariants.** The crate knows no dimension: it depends
 //! on `contact-core` (states, the sensed record, the task schema), not on
 //! a geometry crate, and its tests train and read back a net of the
-//! two-column toy task (`tests/toy.rs`) as of the planar ones. `tanh`,
+//! two-column toy task (`tests/nn/toy.rs`) as of the planar ones. `tanh`,
 //! `mlp`, `packed`, `simd`, `scaling`, `init` and `train` know nothing
 //! about contacts at all (no `contact_core` import). No
 //! module does I/O: model files are bytes in and bytes out. Every random

@@ -46,7 +46,7 @@
 //! wrist's force no longer balanced). Not covered: the solver's push-out
 //! of an overlap (rapier's soft contacts add velocity to undo a
 //! penetration) and a part moving faster than the flange after a release;
-//! the engine-soundness test (`tests/soundness.rs`) checks the bound on
+//! the engine-soundness test (`tests/physics/soundness.rs`) checks the bound on
 //! every labelled step of the shipped files.
 
 use crate::motions::Motions;

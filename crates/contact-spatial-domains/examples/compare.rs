@@ -3,7 +3,7 @@
 //! simulator's samples (one answer), on the same held-out samples.
 //! About a minute: `cargo run --profile ci -p contact-spatial-domains
 //! --example compare`. A measurement, not a check (the soundness tests
-//! are `tests/soundness.rs`); it still fails on an exclusion.
+//! are `tests/soundness/`); it still fails on an exclusion.
 
 use contact_core::{Estimator, Labelled, Scorer, StateGraph};
 use contact_nn::{Preset, train_net};

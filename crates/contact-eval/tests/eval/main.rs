@@ -1,0 +1,9 @@
+//! The integration tests of `contact-eval`, in one binary (one link for all).
+
+mod bayes_toy;
+mod closed_loop;
+mod closed_loop_blowup;
+mod common;
+mod filter;
+mod metrics_task;
+mod robustness;
