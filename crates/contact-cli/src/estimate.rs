@@ -5,10 +5,10 @@
 //! which method is decided in one place, [`build_estimator`].
 
 use crate::common::{CliError, EXIT_SOME_FAILED, load_task};
+use contact_core::{Sensed, StateGraph, StateIndex, TaskSchema};
 use contact_formats::numbers;
-use contact_formats::sample_csv::{FormatError, SampleLine};
+use contact_formats::sample_csv::{FormatError, SampleLine, SampleReader};
 use contact_model::{Estimate, EstimateError, Estimator, SensedSample, StateSet, Task};
-use contact_sim::format::sample_reader;
 use std::io::{BufReader, BufWriter, Read, Write};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -26,7 +26,7 @@ pub enum Method {
 }
 
 impl Method {
-    fn name(self) -> &'static str {
+    pub(crate) fn name(self) -> &'static str {
         match self {
             Method::Analytic => "analytic",
             Method::Net => "net",
@@ -42,7 +42,9 @@ pub const HEADER: [&str; 5] = ["row", "state", "candidates", "config_candidates"
 #[derive(clap::Args, Debug)]
 #[command(after_help = "\
 Input: sample CSV with the columns x, y (mm), phi (rad), fx, fy (N), tau (N mm) in any order; \
-a state column and any other columns are allowed and ignored. Read from --input or, without \
+a state column and any other columns are allowed and ignored. For a spatial task file (kind = \
+\"spatial\") the columns are x, y, z (mm), rx, ry, rz (rad, a rotation vector), fx, fy, fz (N), \
+tx, ty, tz (N mm), and the states are its formations as `contact atlas` numbers them. Read from --input or, without \
 it (or with --input -), from standard input, line by line.
 
 Output (standard output), CSV with the header row,state,candidates,config_candidates,error:
@@ -93,12 +95,13 @@ pub struct Args {
 // Dispatch: the one place that knows which crate implements which method.
 // ---------------------------------------------------------------------------
 
-/// The net of the model file at `model`, checked against `task`.
-pub(crate) fn load_net(
+/// The net of the model file at `model`, checked against `task` (a
+/// planar task or a spatial task's formations).
+pub(crate) fn load_net<T: TaskSchema>(
     method: Method,
-    task: &Task,
+    task: &T,
     model: Option<&Path>,
-) -> Result<contact_nn::NetEstimator<SensedSample>, CliError> {
+) -> Result<contact_nn::NetEstimator<T::Sample>, CliError> {
     let path = model.ok_or_else(|| {
         CliError::Method(format!(
             "method `{}` needs --model FILE, a model file trained for this task",
@@ -185,26 +188,28 @@ const CHUNK: usize = 512;
 /// Records go through [`Estimator::estimate_batch`] a chunk at a time (the
 /// same answers as one at a time); rows are written as bytes, the same
 /// bytes as the `csv` crate's writer wrote before.
-pub fn estimate_stream<R: Read, W: Write>(
+pub fn estimate_stream<S: Sensed, R: Read, W: Write>(
     input: R,
     output: W,
-    task: &Task,
-    estimator: &dyn Estimator<Sample = SensedSample>,
+    states: &dyn StateGraph,
+    estimator: &dyn Estimator<Sample = S>,
     strict: bool,
     input_name: &str,
 ) -> Result<Summary, CliError> {
-    let mut records = sample_reader(input, task).map_err(|source| CliError::Format {
-        context: input_name.to_string(),
-        source,
-    })?;
+    let mut records =
+        SampleReader::<R, S>::with_states(input, states).map_err(|source| CliError::Format {
+            context: input_name.to_string(),
+            source,
+        })?;
     let mut out = output;
-    let states = task.states();
-    let numbers: Vec<String> = states.iter().map(|(_, s)| s.number.to_string()).collect();
+    let numbers: Vec<String> = (0..states.n_states())
+        .map(|k| states.number(StateIndex(k)).to_string())
+        .collect();
     let mut text: Vec<u8> = Vec::with_capacity(32 * CHUNK);
     text.extend_from_slice(HEADER.join(",").as_bytes());
     text.push(b'\n');
-    let mut chunk: Vec<Result<SampleLine<SensedSample>, FormatError>> = Vec::with_capacity(CHUNK);
-    let mut samples: Vec<SensedSample> = Vec::with_capacity(CHUNK);
+    let mut chunk: Vec<Result<SampleLine<S>, FormatError>> = Vec::with_capacity(CHUNK);
+    let mut samples: Vec<S> = Vec::with_capacity(CHUNK);
     let mut estimates: Vec<Result<(Estimate, Option<StateSet>), EstimateError>> =
         Vec::with_capacity(CHUNK);
     let mut summary = Summary::default();
@@ -328,6 +333,9 @@ fn push_csv_field(text: &mut Vec<u8>, field: &str) {
 
 /// Run `contact estimate`.
 pub fn run(a: &Args) -> Result<ExitCode, CliError> {
+    if let Some(text) = crate::spatial::spatial_text(&a.task)? {
+        return crate::spatial::estimate(a, &text);
+    }
     let task = load_task(&a.task)?;
     let bounded = a
         .motions
@@ -335,6 +343,16 @@ pub fn run(a: &Args) -> Result<ExitCode, CliError> {
         .map(|m| crate::motions::bounded_task(&task, m))
         .transpose()?;
     let estimator = build_estimator(a.method, &task, a.model.as_deref(), bounded.as_ref())?;
+    stream_and_report(a, task.states(), estimator.as_ref())
+}
+
+/// Run `estimator` over the input of `a` (a file or standard input) for
+/// a task whose states are `states`, and say how it went.
+pub fn stream_and_report<S: Sensed>(
+    a: &Args,
+    states: &dyn StateGraph,
+    estimator: &dyn Estimator<Sample = S>,
+) -> Result<ExitCode, CliError> {
     let stdout = std::io::stdout();
     let output = BufWriter::new(stdout.lock());
     let summary = match a.input.as_deref() {
@@ -347,8 +365,8 @@ pub fn run(a: &Args) -> Result<ExitCode, CliError> {
             estimate_stream(
                 BufReader::new(file),
                 output,
-                &task,
-                estimator.as_ref(),
+                states,
+                estimator,
                 a.strict,
                 &name,
             )?
@@ -358,8 +376,8 @@ pub fn run(a: &Args) -> Result<ExitCode, CliError> {
             estimate_stream(
                 stdin.lock(),
                 output,
-                &task,
-                estimator.as_ref(),
+                states,
+                estimator,
                 a.strict,
                 "standard input",
             )?
@@ -427,8 +445,15 @@ mod tests {
     fn run(input: &str, strict: bool) -> (Summary, String) {
         let t = task();
         let mut out = Vec::new();
-        let s =
-            estimate_stream(input.as_bytes(), &mut out, &t, &Fake, strict, "test").expect("runs");
+        let s = estimate_stream(
+            input.as_bytes(),
+            &mut out,
+            t.states(),
+            &Fake,
+            strict,
+            "test",
+        )
+        .expect("runs");
         (s, String::from_utf8(out).expect("utf-8"))
     }
 

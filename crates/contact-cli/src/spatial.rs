@@ -1,7 +1,9 @@
 //! The doors for spatial (6-DOF) task files (`kind = "spatial"`): the
-//! commands that take them so far dispatch here.
+//! commands that take them dispatch here, and build the spatial crates'
+//! types where the planar commands build the planar ones.
 
 use crate::common::{self, CliError};
+use crate::estimate::{self, Method};
 use crate::simulate::{Args, OutFormat};
 use contact_formats::files;
 use contact_spatial::{Search, SpatialStates, SpatialTask};
@@ -83,4 +85,49 @@ pub fn atlas(task_path: &Path, text: &str) -> Result<ExitCode, CliError> {
         formations.contiguous.len()
     ));
     Ok(ExitCode::SUCCESS)
+}
+
+/// `contact estimate` of a spatial task: the analytical method over its
+/// formations, the net of a model file trained on its samples, or the
+/// hybrid of both, on a sample file of its 12 columns.
+pub fn estimate(a: &estimate::Args, text: &str) -> Result<ExitCode, CliError> {
+    let task = SpatialTask::from_toml_str(text, &a.task.display().to_string())?;
+    if let Some(m) = &a.motions {
+        return Err(CliError::Method(format!(
+            "--motions {} is a planar motions file; spatial tasks have no engine motions yet",
+            m.display()
+        )));
+    }
+    let states = SpatialStates::derive(&task, Search::default());
+    let analytic = || contact_spatial_domains::SpatialAnalytic::new(&task, states.formations());
+    let model = a.model.as_deref();
+    match a.method {
+        Method::Analytic => {
+            if let Some(m) = model {
+                return Err(CliError::Method(format!(
+                    "method `analytic` takes no model file (got --model {})",
+                    m.display()
+                )));
+            }
+            estimate::stream_and_report(a, &states, &analytic())
+        }
+        Method::Net => {
+            let net = estimate::load_net(a.method, &states, model)?;
+            estimate::stream_and_report(a, &states, &net)
+        }
+        Method::Hybrid => {
+            let net = estimate::load_net(a.method, &states, model)?;
+            let hybrid =
+                contact_eval::HybridEstimator::new(analytic(), net, states.formations().list.len())
+                    .map_err(|e| CliError::Method(e.to_string()))?;
+            estimate::stream_and_report(a, &states, &hybrid)
+        }
+    }
+}
+
+/// `contact train` of a spatial task: the net learns its formations from
+/// sample files of its 12 columns (`contact simulate` writes them).
+pub fn train(a: &crate::train::Args, text: &str) -> Result<ExitCode, CliError> {
+    let task = SpatialTask::from_toml_str(text, &a.task.display().to_string())?;
+    crate::train::train_for(a, &SpatialStates::derive(&task, Search::default()))
 }

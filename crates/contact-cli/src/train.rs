@@ -2,10 +2,9 @@
 //! write its model file.
 
 use crate::common::{self, CliError, load_task};
-use contact_formats::files;
-use contact_model::{LabelledSample, Task};
+use contact_core::{Labelled, Record, TaskSchema};
+use contact_formats::{files, sample_csv};
 use contact_nn::{ConfusionMatrix, Preset, TrainOptions, model_file, train_net_with};
-use contact_sim::format::{read_labelled, read_labelled_skipping};
 use std::io::{BufReader, Write};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -29,7 +28,8 @@ pub enum PresetArg {
 #[derive(clap::Args, Debug)]
 #[command(after_help = "\
 Inputs: labelled sample CSV files (columns state, x, y (mm), phi (rad), fx, fy (N), tau (N mm), \
-as `contact simulate` writes them). The test set, if given, is only measured (every --curve-every \
+as `contact simulate` writes them; for a spatial task file (kind = \"spatial\") its 12 columns and \
+its formations as the states, a 12-N-F net). The test set, if given, is only measured (every --curve-every \
 epochs, for the learning curve shown while training), never trained on; the reported training \
 time leaves out the time spent measuring it. The validation set, if given, stops the modern \
 preset early and picks its weights (without one it trains for its full epoch budget); the \
@@ -81,7 +81,11 @@ pub struct Args {
     pub force: bool,
 }
 
-fn read(path: &Path, task: &Task, skip: bool) -> Result<Vec<LabelledSample>, CliError> {
+fn read<T: TaskSchema>(
+    path: &Path,
+    task: &T,
+    skip: bool,
+) -> Result<Vec<Labelled<T::Sample>>, CliError> {
     let file = std::fs::File::open(path).map_err(|source| CliError::Read {
         path: path.to_path_buf(),
         source,
@@ -91,7 +95,8 @@ fn read(path: &Path, task: &Task, skip: bool) -> Result<Vec<LabelledSample>, Cli
         source,
     };
     if skip {
-        let (samples, skipped) = read_labelled_skipping(BufReader::new(file), task).map_err(err)?;
+        let (samples, skipped) =
+            sample_csv::read_labelled_skipping(BufReader::new(file), task).map_err(err)?;
         if skipped > 0 {
             crate::common::note(&format!(
                 "contact train: {}: skipped {skipped} lines without a state",
@@ -100,32 +105,36 @@ fn read(path: &Path, task: &Task, skip: bool) -> Result<Vec<LabelledSample>, Cli
         }
         Ok(samples)
     } else {
-        read_labelled(BufReader::new(file), task).map_err(err)
+        sample_csv::read_labelled(BufReader::new(file), task).map_err(err)
     }
 }
 
 /// Run `contact train`.
 pub fn run(a: &Args) -> Result<ExitCode, CliError> {
-    let task = load_task(&a.task)?;
+    if let Some(text) = crate::spatial::spatial_text(&a.task)? {
+        return crate::spatial::train(a, &text);
+    }
+    train_for(a, &load_task(&a.task)?)
+}
+
+/// `contact train` for `task`, a planar task or a spatial task's
+/// formations: the same training, model file and report.
+pub fn train_for<T: TaskSchema>(a: &Args, task: &T) -> Result<ExitCode, CliError> {
     common::refuse_existing(&a.out, a.force)?;
     let skip = a.skip_unlabelled;
-    let train = read(&a.data, &task, skip)?;
-    let test = a
-        .test
-        .as_deref()
-        .map(|p| read(p, &task, skip))
-        .transpose()?;
+    let train = read(&a.data, task, skip)?;
+    let test = a.test.as_deref().map(|p| read(p, task, skip)).transpose()?;
     let validation = a
         .validation
         .as_deref()
-        .map(|p| read(p, &task, skip))
+        .map(|p| read(p, task, skip))
         .transpose()?;
     let preset = match a.preset {
         PresetArg::Paper => Preset::Paper,
         PresetArg::Modern => Preset::Modern,
     };
     let cfg = preset
-        .config(&task, a.hidden as usize)
+        .config(task, a.hidden as usize)
         .map_err(|e| CliError::Method(e.to_string()))?;
     let epochs = match &cfg.algorithm {
         contact_nn::train::Algorithm::Gdx(g) => g.epochs,
@@ -142,7 +151,7 @@ pub fn run(a: &Args) -> Result<ExitCode, CliError> {
     };
     let start = Instant::now();
     let trained = train_net_with(
-        &task,
+        task,
         sets,
         &cfg,
         preset.name(),
@@ -170,10 +179,11 @@ pub fn run(a: &Args) -> Result<ExitCode, CliError> {
     let mut report: Vec<String> = Vec::new();
     let train_c = ConfusionMatrix::of(&trained.estimator, &train);
     report.push(format!(
-        "trained {} preset, 6-{}-{} net, on {} samples in {:.3} s: {} epochs ({:?}), weights of epoch {}",
+        "trained {} preset, {}-{}-{} net, on {} samples in {:.3} s: {} epochs ({:?}), weights of epoch {}",
         preset.name(),
+        T::Sample::width(),
         a.hidden,
-        task.states().len(),
+        task.n_states(),
         train.len(),
         seconds,
         last,
@@ -203,7 +213,7 @@ pub fn run(a: &Args) -> Result<ExitCode, CliError> {
                 "test misclassification: {:.2}% ({} samples), non-contiguous confusions: {:.2}%",
                 100.0 * test_c.misclassification(),
                 test.len(),
-                100.0 * test_c.noncontiguous_rate(&task)
+                100.0 * test_c.noncontiguous_rate(task)
             ));
         }
         None => report.push("no test set (--test): none measured".to_string()),

@@ -1,6 +1,7 @@
-//! `contact simulate` on a spatial task file, run as a user runs it.
+//! `contact simulate`, `train`, `estimate` and `atlas` on a spatial task
+//! file, run as a user runs them.
 
-use crate::common::{contact, text};
+use crate::common::{contact, text, utf8};
 use std::path::{Path, PathBuf};
 
 fn cube() -> PathBuf {
@@ -86,5 +87,114 @@ fn atlas_lists_the_cube_formations_that_docs_tasks_shows() {
         &doc[start..end],
         listing,
         "docs/tasks.md is stale for cube-corner: regenerate it with contact atlas"
+    );
+}
+
+/// The rows of a CSV file as maps from column to field.
+fn rows(csv: &str) -> Vec<std::collections::HashMap<String, String>> {
+    let mut lines = csv.lines();
+    let head: Vec<&str> = lines.next().expect("a header").split(',').collect();
+    lines
+        .map(|l| {
+            head.iter()
+                .zip(l.split(','))
+                .map(|(h, v)| (h.to_string(), v.to_string()))
+                .collect()
+        })
+        .collect()
+}
+
+/// The simulated cube samples through `contact train` and the three
+/// methods of `contact estimate`: the analytical sets keep every sample's
+/// formation and are far from all 206, the net decides one formation per
+/// row, the hybrid decides within the analytical set.
+#[test]
+fn a_spatial_task_trains_a_net_and_estimates_with_every_method() {
+    let d = tempfile::tempdir().expect("temp dir");
+    let samples = d.path().join("samples.csv");
+    assert!(simulate(&cube(), &samples).status.success());
+    let model = d.path().join("net.bin");
+    let cube = cube();
+    let task = utf8(&cube);
+    let r = contact(&[
+        "train",
+        "--task",
+        task,
+        "--data",
+        utf8(&samples),
+        "--preset",
+        "modern",
+        "--hidden",
+        "8",
+        "--out",
+        utf8(&model),
+    ]);
+    assert!(r.status.success(), "{}", text(&r.stderr));
+    assert!(
+        text(&r.stdout).contains("12-8-206 net"),
+        "{}",
+        text(&r.stdout)
+    );
+    let truth: Vec<String> = rows(&std::fs::read_to_string(&samples).expect("written"))
+        .into_iter()
+        .map(|r| r["state"].clone())
+        .collect();
+    let estimate = |method: &str| {
+        let mut args = vec!["estimate", "--task", task, "--method", method];
+        args.extend(["--input", utf8(&samples)]);
+        if method != "analytic" {
+            args.extend(["--model", utf8(&model)]);
+        }
+        let r = contact(&args);
+        assert!(r.status.success(), "{method}: {}", text(&r.stderr));
+        let out = rows(&text(&r.stdout));
+        assert_eq!(out.len(), truth.len(), "{method}: one row per sample");
+        out
+    };
+    let analytic = estimate("analytic");
+    let mut sizes = 0;
+    for (t, r) in truth.iter().zip(&analytic) {
+        let set: Vec<&str> = r["candidates"].split('|').collect();
+        assert!(set.contains(&t.as_str()), "formation {t} excluded: {:?}", r);
+        assert_eq!(r["state"].is_empty(), set.len() > 1);
+        sizes += set.len();
+    }
+    let mean = sizes as f64 / truth.len() as f64;
+    assert!(
+        mean < 60.0,
+        "the analytical sets are near everything: {mean:.1} of 206"
+    );
+    for r in estimate("net") {
+        assert!(
+            !r["state"].is_empty() && r["candidates"] == r["state"],
+            "{r:?}"
+        );
+    }
+    for (h, a) in estimate("hybrid").iter().zip(&analytic) {
+        assert_eq!(h["candidates"], a["candidates"]);
+        assert!(h["candidates"].split('|').any(|c| c == h["state"]), "{h:?}");
+    }
+}
+
+#[test]
+fn a_planar_motions_file_is_refused_for_a_spatial_task() {
+    let task = cube();
+    let motions = crate::common::data("motions/block-corner.toml");
+    let r = contact(&[
+        "estimate",
+        "--task",
+        utf8(&task),
+        "--method",
+        "analytic",
+        "--motions",
+        utf8(&motions),
+        "--input",
+        "-",
+    ]);
+    assert_eq!(r.status.code(), Some(2));
+    assert!(
+        text(&r.stderr).contains("spatial tasks have no engine motions"),
+        "{}",
+        text(&r.stderr)
     );
 }
