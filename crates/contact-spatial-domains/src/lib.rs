@@ -18,10 +18,12 @@
 //! The answer's decision is the single compatible formation, if there is
 //! one.
 
+pub mod certify;
 pub mod contacts;
 pub mod distance;
 pub mod wrench;
 
+use certify::Verdict;
 use contact_core::{Estimate, EstimateError, Estimator, Record, StateIndex, StateSet};
 use contact_spatial::{Formations, SpatialSample, SpatialTask};
 use contacts::{Contact, EnvFeature, PartFeature};
@@ -183,16 +185,87 @@ impl SpatialAnalytic {
     }
 
     /// Whether formation `k` can give the sensed wrench of `s` at its
-    /// sensed pose (a solver failure keeps it: the sound side).
+    /// sensed pose: a certificate ([`certify`]) when one decides, else the
+    /// cone program ([`wrench`]; a solver failure keeps it: the sound side).
     pub fn wrench_compatible(&self, k: usize, s: &SpatialSample) -> bool {
+        self.wrench_test(k, s, &mut Tally::default())
+    }
+
+    fn wrench_test(&self, k: usize, s: &SpatialSample, tally: &mut Tally) -> bool {
         let pose = s.pose(&self.grasp);
-        wrench::lambda(
-            &self.generators(k, &pose),
-            &s.force(),
-            &s.torque(),
-            &self.sensor,
-        )
-        .is_none_or(|l| l <= 1.0 + LAMBDA_TOLERANCE)
+        let generators = self.generators(k, &pose);
+        let bound = [self.sensor[0], self.sensor[1], self.sensor[2]];
+        match certify::certify(&generators, &s.force(), &bound) {
+            Verdict::Compatible => {
+                tally.compatible += 1;
+                return true;
+            }
+            Verdict::Incompatible => {
+                tally.incompatible += 1;
+                return false;
+            }
+            Verdict::Undecided => tally.program += 1,
+        }
+        wrench::lambda(&generators, &s.force(), &s.torque(), &self.sensor)
+            .is_none_or(|l| l <= 1.0 + LAMBDA_TOLERANCE)
+    }
+
+    /// How the wrench stage decides the formations within reach of `s`.
+    pub fn tally(&self, s: &SpatialSample) -> Result<Tally, EstimateError> {
+        let mut tally = Tally::default();
+        self.candidates(s, &mut tally)?;
+        Ok(tally)
+    }
+
+    fn candidates(&self, s: &SpatialSample, tally: &mut Tally) -> Result<StateSet, EstimateError> {
+        s.check_finite()?;
+        let pose = s.pose(&self.grasp);
+        // A formation's generators include those of each of its subsets,
+        // so a subset that can give the wrench makes it compatible, and
+        // one that cannot makes its subsets incompatible. The smallest
+        // are tested first. On the bench's 206 cube-corner samples: 4,500
+        // tests against 7,706 without the rule.
+        let mut open: Vec<usize> = self.config_candidates(&pose).iter().map(|k| k.0).collect();
+        open.sort_by_key(|&k| self.formations[k].len());
+        let (mut yes, mut no): (Vec<usize>, Vec<usize>) = (Vec::new(), Vec::new());
+        for k in open {
+            let f = &self.formations[k];
+            let within = |a: &[usize], b: &[usize]| a.iter().all(|c| b.contains(c));
+            if no.iter().any(|&n| within(f, &self.formations[n])) {
+                tally.subset += 1;
+                no.push(k);
+            } else if yes.iter().any(|&y| within(&self.formations[y], f)) {
+                tally.subset += 1;
+                yes.push(k);
+            } else if self.wrench_test(k, s, tally) {
+                yes.push(k);
+            } else {
+                no.push(k);
+            }
+        }
+        Ok(yes.into_iter().map(StateIndex).collect())
+    }
+}
+
+/// How an estimate's wrench stage decided the formations within reach.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Tally {
+    /// By the subset rule (a subset's yes, a superset's no).
+    pub subset: usize,
+    /// By a feasible point ([`certify`]).
+    pub compatible: usize,
+    /// By a separating direction ([`certify`]).
+    pub incompatible: usize,
+    /// By the cone program (no certificate decided).
+    pub program: usize,
+}
+
+impl std::ops::AddAssign for Tally {
+    fn add_assign(&mut self, o: Tally) {
+        self.subset += o.subset;
+        self.compatible += o.compatible;
+        self.incompatible += o.incompatible;
+        self.program += o.program;
     }
 }
 
@@ -204,30 +277,7 @@ impl Estimator for SpatialAnalytic {
     }
 
     fn estimate(&self, s: &SpatialSample) -> Result<Estimate, EstimateError> {
-        s.check_finite()?;
-        let pose = s.pose(&self.grasp);
-        // A formation's generators include those of each of its subsets,
-        // so a subset that can give the wrench makes it compatible, and
-        // one that cannot makes its subsets incompatible. The smallest
-        // are solved first. On cube-corner's 206 test samples: 4,251
-        // programs against 7,279 without the rule (4,346 largest first).
-        let mut open: Vec<usize> = self.config_candidates(&pose).iter().map(|k| k.0).collect();
-        open.sort_by_key(|&k| self.formations[k].len());
-        let (mut yes, mut no): (Vec<usize>, Vec<usize>) = (Vec::new(), Vec::new());
-        for k in open {
-            let f = &self.formations[k];
-            let within = |a: &[usize], b: &[usize]| a.iter().all(|c| b.contains(c));
-            if no.iter().any(|&n| within(f, &self.formations[n])) {
-                no.push(k);
-            } else if yes.iter().any(|&y| within(&self.formations[y], f))
-                || self.wrench_compatible(k, s)
-            {
-                yes.push(k);
-            } else {
-                no.push(k);
-            }
-        }
-        let candidates: StateSet = yes.into_iter().map(StateIndex).collect();
+        let candidates = self.candidates(s, &mut Tally::default())?;
         let decision = candidates.single_state();
         Ok(Estimate {
             candidates,

@@ -1,0 +1,358 @@
+//! Cheap certificates for the wrench test of [`crate::wrench`]: an
+//! explicit feasible point (compatible) or a separating direction
+//! (incompatible), each checked exactly; [`Verdict::Undecided`] leaves the
+//! formation to the cone program.
+//!
+//! # What the program decides
+//!
+//! In [`crate::wrench::lambda`] the torque slack of generator `j` is
+//! `|t_j| <= delta_j s_j` with `s_j >= |f_j|` and `s_j` bounded from
+//! below only, so `t_j` is in effect free: the torque rows close with
+//! `e_t = 0` for any `f` (there is at least one generator), and
+//!
+//! ```text
+//! lambda* = min over f_j in K_j of  max_i |w_i - (sum_j f_j)_i| / b_i,  i = fx, fy, fz,
+//! ```
+//!
+//! the scaled box distance from the sensed force `w` to the cone
+//! `C = K_1 + ... + K_k` (a free generator, no cone, makes `C` all of
+//! space and `lambda* = 0`). The formation is compatible when
+//! `lambda* <= 1`: when the box `X = {x : |x_i - w_i| <= b_i}` meets `C`.
+//! (That the torque plays no part is the program's behaviour, tested in
+//! this module: `the_program_ignores_the_torque`.)
+//!
+//! # The certificates
+//!
+//! - **Compatible**: forces `f_j` in the cones (each projected onto its
+//!   exact cone) whose sum lies in `X`: then `lambda* <= 1`.
+//! - **Incompatible**: a direction `d != 0` in the polar of every cone,
+//!   `d . f <= 0` for each `f` in `K_j`. For a circular cone with unit
+//!   axis `n_j` and half-angle `alpha_j`, the largest `d . f` over unit
+//!   `f` in it is `|d| cos(max(0, theta_j - alpha_j))`, `theta_j` the
+//!   angle of `d` to `n_j`; it is `<= 0` iff `theta_j >= pi/2 + alpha_j`,
+//!   i.e. `d . n_j <= -|d| sin(alpha_j)` (checked with a margin of
+//!   `1e-9 |d|`). Then for any feasible point, dotting the balance with
+//!   `d`: `w . d = sum_j f_j . d + e . d <= e . d <= lambda sum_i b_i |d_i|`,
+//!   so `lambda* >= w . d / sum_i b_i |d_i|`; the formation is excluded
+//!   when that bound exceeds `1 + 1e-4` (above the program's own
+//!   `1 + 1e-6`, and far above the rounding of the sums).
+//!
+//! # Finding them
+//!
+//! Both come from the nearest pair of `X` and `C`: minimise
+//! `|x - sum_j f_j|^2` over `x` in `X` and `f_j` in `K_j`, by block
+//! coordinate descent (each block's step a closed-form projection: onto a
+//! box, onto a circular cone). If the sets meet the sum ends in `X` (the
+//! first certificate). If not, at the optimum `d = x - sum_j f_j` is in
+//! each cone's polar and `min over X of d . y = w . d - sum_i b_i |d_i| =
+//! |d|^2 > 0` (the second). The descent runs on cones widened by
+//! `WIDEN`, so that a nearly converged `d` is strictly inside the true
+//! polars; the primal point is put back into the true cones before it is
+//! checked.
+
+use crate::wrench::{FREE_ANGLE, Generator};
+use nalgebra::Vector3;
+
+/// What the certificates found.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Verdict {
+    /// A feasible point with `lambda <= 1` was found.
+    Compatible,
+    /// A separating direction proves `lambda* > 1 + 1e-4`.
+    Incompatible,
+    /// Neither within the sweeps: ask the cone program.
+    Undecided,
+}
+
+/// The cones' widening for the descent, rad.
+pub const WIDEN: f64 = 1e-6;
+
+/// The polar test's margin, relative to `|d|`.
+pub const POLAR_MARGIN: f64 = 1e-9;
+
+/// The exclusion's margin: `lambda*` proven above `1 + EXCLUDE_MARGIN`.
+pub const EXCLUDE_MARGIN: f64 = 1e-4;
+
+/// The descent's box is the sensor's shrunk by this share.
+pub const SHRINK: f64 = 1e-3;
+
+/// The descent's sweeps before giving up.
+pub const SWEEPS: usize = 500;
+
+/// A circular cone: unit axis, `cos` and `sin` of its half-angle.
+#[derive(Clone, Copy, Debug)]
+struct Cone {
+    axis: Vector3<f64>,
+    cos: f64,
+    sin: f64,
+}
+
+impl Cone {
+    fn new(axis: Vector3<f64>, half: f64) -> Cone {
+        Cone {
+            axis,
+            cos: half.cos(),
+            sin: half.sin(),
+        }
+    }
+
+    /// The Euclidean projection of `v` onto the cone.
+    fn project(&self, v: &Vector3<f64>) -> Vector3<f64> {
+        let a = v.dot(&self.axis);
+        let perp = v - self.axis * a;
+        let r = perp.norm();
+        // inside: r <= a tan; in the polar: a <= -r tan(pi/2 - half)
+        if r * self.cos <= a * self.sin {
+            return *v;
+        }
+        if a * self.cos <= -r * self.sin {
+            return Vector3::zeros();
+        }
+        // onto the boundary ray u = cos n + sin perp / r
+        let along = a * self.cos + r * self.sin;
+        self.axis * (along * self.cos) + perp * (along * self.sin / r)
+    }
+
+    /// Whether `d` is in the cone's polar with the margin.
+    fn polar_contains(&self, d: &Vector3<f64>) -> bool {
+        let norm = d.norm();
+        d.dot(&self.axis) <= -norm * (self.sin + POLAR_MARGIN)
+    }
+}
+
+/// The distinct cones of `generators` (axis normalised); `None` when one
+/// has no cone (its force is free, so every force is given).
+fn cones(generators: &[Generator], widen: f64) -> Option<Vec<(Cone, Cone)>> {
+    let mut out: Vec<(Vector3<f64>, f64)> = Vec::new();
+    for g in generators {
+        let (axis, half) = g.cone.filter(|c| c.1 < FREE_ANGLE)?;
+        if !out.iter().any(|&(a, h)| a == axis && h == half) {
+            out.push((axis, half));
+        }
+    }
+    let mut cones = Vec::with_capacity(out.len());
+    for (axis, half) in out {
+        let norm = axis.norm();
+        if !(norm > 0.0 && norm.is_finite() && half.is_finite() && half >= 0.0) {
+            // not a cone this module can reason about: leave it undecided
+            return Some(Vec::new());
+        }
+        let n = axis / norm;
+        cones.push((Cone::new(n, half), Cone::new(n, half + widen)));
+    }
+    Some(cones)
+}
+
+/// The verdict of the certificates on the generators' test for the sensed
+/// force `force` (N) and the sensor's force bounds `bound` (N, per axis).
+pub fn certify(generators: &[Generator], force: &Vector3<f64>, bound: &[f64; 3]) -> Verdict {
+    if generators.is_empty() || !force.iter().chain(bound).all(|v| v.is_finite()) {
+        return Verdict::Undecided;
+    }
+    let Some(cones) = cones(generators, WIDEN) else {
+        return Verdict::Compatible;
+    };
+    if cones.is_empty() {
+        return Verdict::Undecided;
+    }
+    let b = Vector3::new(bound[0], bound[1], bound[2]);
+    let in_box = |c: &Vector3<f64>| (0..3).all(|i| (c[i] - force[i]).abs() <= b[i]);
+    // the descent's box, shrunk so that a sum converging to it from
+    // outside enters the true one
+    let (lo, hi) = (force - b * (1.0 - SHRINK), force + b * (1.0 - SHRINK));
+    let mut f: Vec<Vector3<f64>> = vec![Vector3::zeros(); cones.len()];
+    let mut sum = Vector3::zeros();
+    let mut x = *force;
+    for _ in 0..SWEEPS {
+        for (fj, (_, wide)) in f.iter_mut().zip(&cones) {
+            let rest = sum - *fj;
+            *fj = wide.project(&(x - rest));
+            sum = rest + *fj;
+        }
+        x = sum.sup(&lo).inf(&hi);
+        // compatible: the forces put back into the true cones, summed
+        let exact: Vector3<f64> = f
+            .iter()
+            .zip(&cones)
+            .map(|(fj, (cone, _))| cone.project(fj))
+            .sum();
+        if in_box(&exact) {
+            return Verdict::Compatible;
+        }
+        // incompatible: the gap, if in every true polar and separating
+        let d = x - sum;
+        if d != Vector3::zeros() && cones.iter().all(|(cone, _)| cone.polar_contains(&d)) {
+            let support = b.dot(&d.abs());
+            if force.dot(&d) > (1.0 + EXCLUDE_MARGIN) * support {
+                return Verdict::Incompatible;
+            }
+        }
+    }
+    Verdict::Undecided
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::wrench::{LAMBDA_TOLERANCE, lambda};
+
+    fn up(half: f64) -> Generator {
+        Generator {
+            point: Vector3::new(0.0, 0.0, -50.0),
+            cone: Some((Vector3::z(), half)),
+            slack: 1.0,
+        }
+    }
+
+    #[test]
+    fn projection_onto_a_cone_is_the_nearest_point() {
+        let c = Cone::new(Vector3::z(), 0.3);
+        let inside = Vector3::new(0.1, 0.0, 1.0);
+        assert_eq!(c.project(&inside), inside);
+        assert_eq!(c.project(&Vector3::new(0.0, 0.1, -1.0)), Vector3::zeros());
+        let v = Vector3::new(2.0, 0.0, 1.0);
+        let p = c.project(&v);
+        // on the boundary and the residual orthogonal to it
+        approx::assert_relative_eq!(p.x / p.z, 0.3f64.tan(), epsilon = 1e-12);
+        approx::assert_relative_eq!((v - p).dot(&p), 0.0, epsilon = 1e-12);
+    }
+
+    #[test]
+    fn a_push_inside_the_cone_is_compatible_and_one_far_outside_is_not() {
+        let g = [up(0.2f64.atan())];
+        let b = [0.5; 3];
+        let v = certify(&g, &Vector3::new(1.0, 0.0, 10.0), &b);
+        assert_eq!(v, Verdict::Compatible);
+        // 3 N sideways on 10 N up: 1 N outside the cone, twice the error
+        let v = certify(&g, &Vector3::new(3.0, 0.0, 10.0), &b);
+        assert_eq!(v, Verdict::Incompatible);
+        // 2.3 N: within the error of the cone's edge (2 N plus 0.5)
+        let v = certify(&g, &Vector3::new(2.3, 0.0, 10.0), &b);
+        assert_eq!(v, Verdict::Compatible);
+        // a pull: its opposite is in the cone, far beyond the error
+        let v = certify(&g, &Vector3::new(0.0, 0.0, -5.0), &b);
+        assert_eq!(v, Verdict::Incompatible);
+    }
+
+    #[test]
+    fn two_cones_give_their_sum_and_not_beyond() {
+        let x = Generator {
+            cone: Some((Vector3::x(), 0.2)),
+            ..up(0.2)
+        };
+        let g = [up(0.2), x];
+        let b = [0.5; 3];
+        // between the two axes: neither cone alone, their sum does
+        assert_eq!(
+            certify(&g, &Vector3::new(10.0, 0.0, 10.0), &b),
+            Verdict::Compatible
+        );
+        assert_eq!(
+            certify(&g[..1], &Vector3::new(10.0, 0.0, 10.0), &b),
+            Verdict::Incompatible
+        );
+        // along y: neither gives it
+        assert_eq!(
+            certify(&g, &Vector3::new(3.0, 10.0, 10.0), &b),
+            Verdict::Incompatible
+        );
+    }
+
+    #[test]
+    fn a_free_force_gives_everything_and_no_generator_is_left_undecided() {
+        let free = Generator {
+            cone: None,
+            ..up(0.2)
+        };
+        let far = Vector3::new(0.0, 0.0, -50.0);
+        assert_eq!(
+            certify(&[up(0.2), free], &far, &[0.5; 3]),
+            Verdict::Compatible
+        );
+        assert_eq!(certify(&[], &far, &[0.5; 3]), Verdict::Undecided);
+        let nan = Vector3::new(f64::NAN, 0.0, 1.0);
+        assert_eq!(certify(&[up(0.2)], &nan, &[0.5; 3]), Verdict::Undecided);
+    }
+
+    #[test]
+    fn the_program_ignores_the_torque() {
+        // a point 1 mm uncertain cannot give 10^4 N mm of torque with
+        // 10 N, yet the program accepts it: its t is free (module docs);
+        // if the program changes, so must this module
+        let g = [up(0.2)];
+        let f = Vector3::new(0.0, 0.0, 10.0);
+        let l = lambda(
+            &g,
+            &f,
+            &Vector3::new(1e4, -3e4, 2e4),
+            &[0.5, 0.5, 0.5, 15.0, 15.0, 15.0],
+        );
+        assert!(l.is_some_and(|l| l <= LAMBDA_TOLERANCE), "{l:?}");
+    }
+
+    #[test]
+    fn a_case_at_the_edge_is_left_to_the_program() {
+        // the box's corner (2.1, 10.5) on the cone's edge x = 0.2 z, moved
+        // 1e-9 N off it: lambda* just above 1, within the program's
+        // tolerance, so it keeps the formation; no certificate decides
+        let g = [up(0.2f64.atan())];
+        let (f, b) = (Vector3::new(2.6 + 1e-9, 0.0, 10.0), [0.5; 3]);
+        assert_eq!(certify(&g, &f, &b), Verdict::Undecided);
+        let bound = [0.5, 0.5, 0.5, 15.0, 15.0, 15.0];
+        let l = lambda(&g, &f, &Vector3::zeros(), &bound).unwrap();
+        assert!(l > 1.0 - 1e-6 && l <= 1.0 + LAMBDA_TOLERANCE, "{l}");
+    }
+
+    #[test]
+    fn on_random_cones_a_certificate_agrees_with_the_program() {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        let unit = |rng: &mut rand_chacha::ChaCha8Rng| {
+            let v = Vector3::new(
+                rng.random_range(-1.0..1.0),
+                rng.random_range(-1.0..1.0),
+                rng.random_range(-1.0..1.0),
+            );
+            v.normalize()
+        };
+        let (mut decided, mut both) = (0, [0, 0]);
+        for _ in 0..400 {
+            let k = rng.random_range(1..=4);
+            let gens: Vec<Generator> = (0..k)
+                .map(|_| Generator {
+                    point: Vector3::zeros(),
+                    cone: Some((unit(&mut rng), rng.random_range(0.05..0.8))),
+                    slack: 1.0,
+                })
+                .collect();
+            let f = unit(&mut rng) * rng.random_range(0.5..30.0);
+            let b = [
+                rng.random_range(0.1..3.0),
+                rng.random_range(0.1..3.0),
+                rng.random_range(0.1..3.0),
+            ];
+            let v = certify(&gens, &f, &b);
+            if v == Verdict::Undecided {
+                continue;
+            }
+            let l = lambda(
+                &gens,
+                &f,
+                &Vector3::zeros(),
+                &[b[0], b[1], b[2], 1.0, 1.0, 1.0],
+            );
+            let program = l.is_none_or(|l| l <= 1.0 + LAMBDA_TOLERANCE);
+            assert_eq!(
+                program,
+                v == Verdict::Compatible,
+                "{gens:?} {f} {b:?} {l:?}"
+            );
+            decided += 1;
+            both[usize::from(program)] += 1;
+        }
+        assert!(
+            decided > 380 && both[0] > 50 && both[1] > 50,
+            "{decided} {both:?}"
+        );
+    }
+}
