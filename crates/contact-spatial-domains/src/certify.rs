@@ -120,41 +120,71 @@ impl Cone {
     }
 }
 
-/// The distinct cones of `generators` (axis normalised); `None` when one
-/// has no cone (its force is free, so every force is given).
-fn cones(generators: &[Generator], widen: f64) -> Option<Vec<(Cone, Cone)>> {
-    let mut out: Vec<(Vector3<f64>, f64)> = Vec::new();
-    for g in generators {
-        let (axis, half) = g.cone.filter(|c| c.1 < FREE_ANGLE)?;
-        if !out.iter().any(|&(a, h)| a == axis && h == half) {
-            out.push((axis, half));
+/// The generators' distinct force cones (axis and half-angle as given,
+/// sorted), all the certificates depend on: formations with the same set
+/// share their verdict. `None` inside: one force is free.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ConeSet(Option<Vec<(Vector3<f64>, f64)>>);
+
+impl ConeSet {
+    /// The cone set of `generators`.
+    pub fn of(generators: &[Generator]) -> ConeSet {
+        let mut out: Vec<(Vector3<f64>, f64)> = Vec::new();
+        for g in generators {
+            let Some((axis, half)) = g.cone.filter(|c| c.1 < FREE_ANGLE) else {
+                return ConeSet(None);
+            };
+            if !out.iter().any(|&(a, h)| a == axis && h == half) {
+                out.push((axis, half));
+            }
         }
+        let key = |c: &(Vector3<f64>, f64)| [c.0.x, c.0.y, c.0.z, c.1];
+        out.sort_by(|a, b| {
+            key(a)
+                .iter()
+                .zip(&key(b))
+                .map(|(x, y)| x.total_cmp(y))
+                .find(|o| o.is_ne())
+                .unwrap_or(std::cmp::Ordering::Equal)
+        });
+        ConeSet(Some(out))
     }
-    let mut cones = Vec::with_capacity(out.len());
-    for (axis, half) in out {
-        let norm = axis.norm();
-        if !(norm > 0.0 && norm.is_finite() && half.is_finite() && half >= 0.0) {
-            // not a cone this module can reason about: leave it undecided
-            return Some(Vec::new());
+
+    /// The certificates' verdict for the sensed force `force` (N) and the
+    /// sensor's force bounds `bound` (N, per axis).
+    pub fn certify(&self, force: &Vector3<f64>, bound: &[f64; 3]) -> Verdict {
+        if !force.iter().chain(bound).all(|v| v.is_finite()) {
+            return Verdict::Undecided;
         }
-        let n = axis / norm;
-        cones.push((Cone::new(n, half), Cone::new(n, half + widen)));
+        let Some(set) = &self.0 else {
+            return Verdict::Compatible;
+        };
+        let mut cones = Vec::with_capacity(set.len());
+        for &(axis, half) in set {
+            let norm = axis.norm();
+            if !(norm > 0.0 && norm.is_finite() && half.is_finite() && half >= 0.0) {
+                // not a cone this module can reason about
+                return Verdict::Undecided;
+            }
+            let n = axis / norm;
+            cones.push((Cone::new(n, half), Cone::new(n, half + WIDEN)));
+        }
+        if cones.is_empty() {
+            return Verdict::Undecided;
+        }
+        descend(&cones, force, bound)
     }
-    Some(cones)
 }
 
 /// The verdict of the certificates on the generators' test for the sensed
 /// force `force` (N) and the sensor's force bounds `bound` (N, per axis).
 pub fn certify(generators: &[Generator], force: &Vector3<f64>, bound: &[f64; 3]) -> Verdict {
-    if generators.is_empty() || !force.iter().chain(bound).all(|v| v.is_finite()) {
-        return Verdict::Undecided;
-    }
-    let Some(cones) = cones(generators, WIDEN) else {
-        return Verdict::Compatible;
-    };
-    if cones.is_empty() {
-        return Verdict::Undecided;
-    }
+    ConeSet::of(generators).certify(force, bound)
+}
+
+/// The descent on the nearest pair of the box and the cones (each true
+/// and widened), checking both certificates after each sweep.
+fn descend(cones: &[(Cone, Cone)], force: &Vector3<f64>, bound: &[f64; 3]) -> Verdict {
     let b = Vector3::new(bound[0], bound[1], bound[2]);
     let in_box = |c: &Vector3<f64>| (0..3).all(|i| (c[i] - force[i]).abs() <= b[i]);
     // the descent's box, shrunk so that a sum converging to it from
@@ -164,7 +194,7 @@ pub fn certify(generators: &[Generator], force: &Vector3<f64>, bound: &[f64; 3])
     let mut sum = Vector3::zeros();
     let mut x = *force;
     for _ in 0..SWEEPS {
-        for (fj, (_, wide)) in f.iter_mut().zip(&cones) {
+        for (fj, (_, wide)) in f.iter_mut().zip(cones) {
             let rest = sum - *fj;
             *fj = wide.project(&(x - rest));
             sum = rest + *fj;
@@ -173,7 +203,7 @@ pub fn certify(generators: &[Generator], force: &Vector3<f64>, bound: &[f64; 3])
         // compatible: the forces put back into the true cones, summed
         let exact: Vector3<f64> = f
             .iter()
-            .zip(&cones)
+            .zip(cones)
             .map(|(fj, (cone, _))| cone.project(fj))
             .sum();
         if in_box(&exact) {
@@ -354,5 +384,23 @@ mod tests {
             decided > 380 && both[0] > 50 && both[1] > 50,
             "{decided} {both:?}"
         );
+    }
+
+    #[test]
+    fn a_cone_set_ignores_the_points_and_the_order_but_not_the_cones() {
+        let x = Generator {
+            cone: Some((Vector3::x(), 0.2)),
+            ..up(0.2)
+        };
+        let moved = Generator {
+            point: Vector3::new(9.0, 1.0, 2.0),
+            ..up(0.2)
+        };
+        assert_eq!(
+            ConeSet::of(&[up(0.2), x, up(0.2)]),
+            ConeSet::of(&[x, moved])
+        );
+        assert_ne!(ConeSet::of(&[up(0.2), x]), ConeSet::of(&[up(0.21), x]));
+        assert_ne!(ConeSet::of(&[up(0.2), x]), ConeSet::of(&[up(0.2)]));
     }
 }

@@ -23,7 +23,7 @@ pub mod contacts;
 pub mod distance;
 pub mod wrench;
 
-use certify::Verdict;
+use certify::{ConeSet, Verdict};
 use contact_core::{Estimate, EstimateError, Estimator, Record, StateIndex, StateSet};
 use contact_spatial::{Formations, SpatialSample, SpatialTask};
 use contacts::{Contact, EnvFeature, PartFeature};
@@ -188,14 +188,31 @@ impl SpatialAnalytic {
     /// sensed pose: a certificate ([`certify`]) when one decides, else the
     /// cone program ([`wrench`]; a solver failure keeps it: the sound side).
     pub fn wrench_compatible(&self, k: usize, s: &SpatialSample) -> bool {
-        self.wrench_test(k, s, &mut Tally::default())
+        self.wrench_test(k, s, &mut Vec::new(), &mut Tally::default())
     }
 
-    fn wrench_test(&self, k: usize, s: &SpatialSample, tally: &mut Tally) -> bool {
+    /// [`SpatialAnalytic::wrench_compatible`], the certificates' verdicts
+    /// kept in `memo` by cone set (on the cube, formations share seven).
+    fn wrench_test(
+        &self,
+        k: usize,
+        s: &SpatialSample,
+        memo: &mut Vec<(ConeSet, Verdict)>,
+        tally: &mut Tally,
+    ) -> bool {
         let pose = s.pose(&self.grasp);
         let generators = self.generators(k, &pose);
-        let bound = [self.sensor[0], self.sensor[1], self.sensor[2]];
-        match certify::certify(&generators, &s.force(), &bound) {
+        let cones = ConeSet::of(&generators);
+        let verdict = match memo.iter().find(|m| m.0 == cones) {
+            Some(m) => m.1,
+            None => {
+                let bound = [self.sensor[0], self.sensor[1], self.sensor[2]];
+                let v = cones.certify(&s.force(), &bound);
+                memo.push((cones, v));
+                v
+            }
+        };
+        match verdict {
             Verdict::Compatible => {
                 tally.compatible += 1;
                 return true;
@@ -228,6 +245,7 @@ impl SpatialAnalytic {
         let mut open: Vec<usize> = self.config_candidates(&pose).iter().map(|k| k.0).collect();
         open.sort_by_key(|&k| self.formations[k].len());
         let (mut yes, mut no): (Vec<usize>, Vec<usize>) = (Vec::new(), Vec::new());
+        let mut memo = Vec::new();
         for k in open {
             let f = &self.formations[k];
             let within = |a: &[usize], b: &[usize]| a.iter().all(|c| b.contains(c));
@@ -237,7 +255,7 @@ impl SpatialAnalytic {
             } else if yes.iter().any(|&y| within(&self.formations[y], f)) {
                 tally.subset += 1;
                 yes.push(k);
-            } else if self.wrench_test(k, s, tally) {
+            } else if self.wrench_test(k, s, &mut memo, tally) {
                 yes.push(k);
             } else {
                 no.push(k);
