@@ -42,13 +42,20 @@
 //! Both come from the nearest pair of `X` and `C`: minimise
 //! `|x - sum_j f_j|^2` over `x` in `X` and `f_j` in `K_j`, by block
 //! coordinate descent (each block's step a closed-form projection: onto a
-//! box, onto a circular cone). If the sets meet the sum ends in `X` (the
-//! first certificate). If not, at the optimum `d = x - sum_j f_j` is in
-//! each cone's polar and `min over X of d . y = w . d - sum_i b_i |d_i| =
-//! |d|^2 > 0` (the second). The descent runs on cones widened by
-//! `WIDEN`, so that a nearly converged `d` is strictly inside the true
-//! polars; the primal point is put back into the true cones before it is
-//! checked.
+//! box, onto a circular cone), each sweep's forces extrapolated by the
+//! last step times `(k - 1) / (k + 2)` (Nesterov's weights, restarted at
+//! `k = 1` when the gap grows: plain descent zigzags between the blocks
+//! near the boundary, a hundred sweeps or more, and extrapolation takes a
+//! few). If the sets meet the sum ends in `X` (the first certificate). If
+//! not, at the optimum `d = x - sum_j f_j` is in each cone's polar and
+//! `min over X of d . y = w . d - sum_i b_i |d_i| = |d|^2 > 0` (the
+//! second). The descent runs on cones widened by `WIDEN`, so that a
+//! nearly converged `d` is strictly inside the true polars, and towards
+//! the box shrunk by `SHRINK`, so that a sum converging to it from
+//! outside enters the true box; the primal point is put back into the
+//! true cones before it is checked. Neither the convergence nor the
+//! descent's rounding matters to soundness: each certificate is checked
+//! as it stands.
 
 use crate::wrench::{FREE_ANGLE, Generator};
 use nalgebra::Vector3;
@@ -183,7 +190,8 @@ pub fn certify(generators: &[Generator], force: &Vector3<f64>, bound: &[f64; 3])
 }
 
 /// The descent on the nearest pair of the box and the cones (each true
-/// and widened), checking both certificates after each sweep.
+/// and widened), extrapolated, checking both certificates after each
+/// sweep (module docs).
 fn descend(cones: &[(Cone, Cone)], force: &Vector3<f64>, bound: &[f64; 3]) -> Verdict {
     let b = Vector3::new(bound[0], bound[1], bound[2]);
     let in_box = |c: &Vector3<f64>| (0..3).all(|i| (c[i] - force[i]).abs() <= b[i]);
@@ -193,6 +201,8 @@ fn descend(cones: &[(Cone, Cone)], force: &Vector3<f64>, bound: &[f64; 3]) -> Ve
     let mut f: Vec<Vector3<f64>> = vec![Vector3::zeros(); cones.len()];
     let mut sum = Vector3::zeros();
     let mut x = *force;
+    let mut prev = f.clone();
+    let (mut k, mut gap) = (1.0, f64::INFINITY);
     for _ in 0..SWEEPS {
         for (fj, (_, wide)) in f.iter_mut().zip(cones) {
             let rest = sum - *fj;
@@ -200,6 +210,21 @@ fn descend(cones: &[(Cone, Cone)], force: &Vector3<f64>, bound: &[f64; 3]) -> Ve
             sum = rest + *fj;
         }
         x = sum.sup(&lo).inf(&hi);
+        // the extrapolation, restarted when the gap grows
+        let now = (x - sum).norm_squared();
+        if now > gap {
+            k = 1.0;
+        }
+        gap = now;
+        let beta = (k - 1.0) / (k + 2.0);
+        k += 1.0;
+        let extrapolated: Vec<Vector3<f64>> = f
+            .iter()
+            .zip(&prev)
+            .zip(cones)
+            .map(|((fj, pj), (_, wide))| wide.project(&(fj + (fj - pj) * beta)))
+            .collect();
+        prev.clone_from(&f);
         // compatible: the forces put back into the true cones, summed
         let exact: Vector3<f64> = f
             .iter()
@@ -217,6 +242,8 @@ fn descend(cones: &[(Cone, Cone)], force: &Vector3<f64>, bound: &[f64; 3]) -> Ve
                 return Verdict::Incompatible;
             }
         }
+        f = extrapolated;
+        sum = f.iter().sum();
     }
     Verdict::Undecided
 }
@@ -380,8 +407,9 @@ mod tests {
             decided += 1;
             both[usize::from(program)] += 1;
         }
+        println!("random cones: {decided} of 400 decided, {both:?}");
         assert!(
-            decided > 380 && both[0] > 50 && both[1] > 50,
+            decided > 390 && both[0] > 50 && both[1] > 50,
             "{decided} {both:?}"
         );
     }
