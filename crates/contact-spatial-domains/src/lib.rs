@@ -13,7 +13,9 @@
 //! 2. **Wrench** ([`wrench`]): a kept formation stays when its contacts,
 //!    each pushing within its friction cone widened by the bounds, can
 //!    give the sensed wrench within the sensor's error: a second-order
-//!    cone program (Clarabel), exact for circular cones.
+//!    cone program (Clarabel), exact for circular cones, asked only when
+//!    neither of [`certify`]'s certificates (a feasible point, a
+//!    separating direction, each checked exactly) decides.
 //!
 //! The answer's decision is the single compatible formation, if there is
 //! one.
