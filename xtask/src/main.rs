@@ -3,6 +3,7 @@
 //! Each task is a module that calls the library crates directly (never
 //! the `contact` binary). Run `cargo xtask --help` for the list.
 
+mod claim;
 mod harness;
 mod readme_table;
 mod regression;

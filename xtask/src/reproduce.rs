@@ -42,6 +42,8 @@ pub struct Args {
     #[arg(long)]
     pub quick: bool,
     /// Task file [default: data/tasks/block-corner.toml in the workspace].
+    /// A spatial task file (`kind = "spatial"`) gives the paper's closing
+    /// claim measured instead: the spatial task beside block-corner.
     #[arg(long, value_name = "FILE")]
     pub task: Option<PathBuf>,
     /// Motions file for the engine, tracking and closed-loop sections; its
@@ -174,6 +176,15 @@ pub fn workspace_root() -> PathBuf {
 
 /// Run `cargo xtask reproduce-paper`.
 pub fn run(a: &Args) -> Result<(), Error> {
+    if let Some(path) = &a.task {
+        let text = std::fs::read_to_string(path).map_err(|source| Error::Read {
+            path: path.clone(),
+            source,
+        })?;
+        if contact_spatial::task::declares_spatial(&text) {
+            return crate::claim::run(a, path, &text, &workspace_root());
+        }
+    }
     let progress = Progress::new(STEPS);
     let (results, out) = reproduce(a, &progress)?;
     let secs = progress.finish();

@@ -12,6 +12,8 @@
 //! * [`bayes`]: the best error any classifier could reach, by k-NN on a
 //!   large simulated sample.
 //! * [`timing`]: median on-line time of one estimate.
+//! * [`claim`]: the paper's closing claim measured on any task, planar or
+//!   spatial (analytical method, nets, hybrid, Bayes limit, learning curve).
 //! * [`transfer`]: the estimators on engine motions.
 //! * [`engine_soundness`]: the analytical method on engine steps, as the
 //!   quasi-static model, with the unbalanced-wrench bound and with the
@@ -68,6 +70,7 @@
 //! ```
 
 pub mod bayes;
+pub mod claim;
 pub mod closed_loop;
 pub mod engine_soundness;
 pub mod error;

@@ -32,7 +32,7 @@ mod kdtree;
 pub use kdtree::{KdTree, Neighbour};
 
 use crate::error::EvalError;
-use contact_model::LabelledSample;
+use contact_model::{Labelled, LabelledSample, Sensed, SensedSample};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -296,20 +296,37 @@ pub fn knn_bayes_samples(
     n_states: usize,
     config: &KnnConfig,
 ) -> Result<BayesEstimate, EvalError> {
+    knn_bayes_labelled::<SensedSample, 6>(samples, n_states, config)
+}
+
+/// [`knn_bayes_samples`] for samples of any task whose sensed sample has
+/// `D` values (6 planar, 12 spatial).
+pub fn knn_bayes_labelled<S: Sensed, const D: usize>(
+    samples: &[Labelled<S>],
+    n_states: usize,
+    config: &KnnConfig,
+) -> Result<BayesEstimate, EvalError> {
+    if S::width() != D {
+        return Err(EvalError::Input(format!(
+            "the samples have {} sensed values, not {D}",
+            S::width()
+        )));
+    }
     if !(config.reference_fraction > 0.0 && config.reference_fraction < 1.0) {
         return Err(EvalError::Input(format!(
             "reference_fraction must lie strictly between 0 and 1, not {}",
             config.reference_fraction
         )));
     }
+    let point = |s: &S| -> [f64; D] { std::array::from_fn(|i| s.value(i)) };
     let n_ref = (samples.len() as f64 * config.reference_fraction).round() as usize;
     let (r, q) = samples.split_at(n_ref.min(samples.len()));
-    let raw: Vec<[f64; 6]> = r.iter().map(|s| s.sensed.to_array()).collect();
+    let raw: Vec<[f64; D]> = r.iter().map(|s| point(&s.sensed)).collect();
     let (mean, sd) = standardization(&raw);
-    let reference: Vec<[f64; 6]> = raw.iter().map(|p| apply(p, &mean, &sd)).collect();
-    let queries: Vec<[f64; 6]> = q
+    let reference: Vec<[f64; D]> = raw.iter().map(|p| apply(p, &mean, &sd)).collect();
+    let queries: Vec<[f64; D]> = q
         .iter()
-        .map(|s| apply(&s.sensed.to_array(), &mean, &sd))
+        .map(|s| apply(&point(&s.sensed), &mean, &sd))
         .collect();
     let rl: Vec<usize> = r.iter().map(|s| s.state.0).collect();
     let ql: Vec<usize> = q.iter().map(|s| s.state.0).collect();

@@ -1,9 +1,11 @@
 //! `report.md`: each section puts the paper's figure or number beside ours
 //! and says what agrees and what does not, by a rule stated in the text.
 
+mod claim;
 mod sections;
 
 use crate::files;
+pub use claim::claim_md;
 use contact_eval::results::Results;
 mod engine;
 mod robustness;
