@@ -18,6 +18,7 @@ use crate::seeds::derive_seed;
 use contact_eval::claim::{self, ClaimFigures, ClaimPlan};
 use contact_formats::files;
 use contact_model::Task;
+use contact_nn::Preset;
 use contact_spatial::{Search, SpatialStates, SpatialTask};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -30,7 +31,7 @@ fn plans(quick: bool, seed: u64) -> (ClaimPlan, ClaimPlan) {
         test_per_state: if quick { 100 } else { 1000 },
         bayes_per_state: if quick { 500 } else { 2000 },
         curve_per_state: vec![7, 14, 28, 56, 112],
-        hidden: (15, 15),
+        nets: vec![(Preset::Paper, 15), (Preset::Modern, 15)],
         seed: derive_seed(seed, 100),
     };
     let spatial = ClaimPlan {
@@ -43,15 +44,59 @@ fn plans(quick: bool, seed: u64) -> (ClaimPlan, ClaimPlan) {
         } else {
             vec![5, 10, 20, 40, 60]
         },
-        hidden: (15, 30),
+        nets: vec![(Preset::Paper, 15), (Preset::Modern, 30)],
         seed: derive_seed(seed, 200),
     };
     (planar, spatial)
 }
 
-/// Measure both tasks and write the report; `text` is the spatial task
-/// file's text, read from `path`.
-pub fn run(a: &Args, path: &Path, text: &str, root: &Path) -> Result<(), Error> {
+/// The small plan `cargo xtask regression` measures a spatial task with
+/// (data/regression.toml's `spatial_task`): the analytical method and the
+/// modern net, no Bayes limit or learning curve.
+pub fn regression_plan(seed: u64) -> ClaimPlan {
+    ClaimPlan {
+        train_per_state: 12,
+        validation_per_state: 4,
+        test_per_state: 5,
+        bayes_per_state: 0,
+        curve_per_state: Vec::new(),
+        nets: vec![(Preset::Modern, 30)],
+        seed: derive_seed(seed, 200),
+    }
+}
+
+/// The claim's figures of the spatial task file at `path` under `plan`.
+pub fn measure_spatial(path: &Path, plan: &ClaimPlan) -> Result<ClaimFigures, Error> {
+    let text = std::fs::read_to_string(path).map_err(|source| Error::Read {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let spatial = SpatialTask::from_toml_str(&text, &path.display().to_string())
+        .map_err(|e| Error::Option(e.to_string()))?;
+    let started = Instant::now();
+    let states = SpatialStates::derive(&spatial, Search::default());
+    let spatial_derive = started.elapsed().as_secs_f64();
+    eprintln!(
+        "measuring {} (spatial, {} formations derived in {spatial_derive:.1} s) ...",
+        spatial.name(),
+        states.formations().list.len()
+    );
+    claim::measure(
+        &states,
+        spatial_derive,
+        || contact_spatial_domains::SpatialAnalytic::new(&spatial, states.formations()),
+        |per, seed| {
+            contact_spatial_sim::simulate(&spatial, states.formations(), per, seed)
+                .map(|v| v.iter().map(|s| s.labelled()).collect::<Vec<_>>())
+        },
+        plan,
+    )
+    .map_err(|e| Error::Option(e.to_string()))
+}
+
+/// Measure both tasks (the spatial task file at `path`) and write the
+/// report.
+pub fn run(a: &Args, path: &Path, root: &Path) -> Result<(), Error> {
     let out = a
         .out
         .clone()
@@ -81,27 +126,7 @@ pub fn run(a: &Args, path: &Path, text: &str, root: &Path) -> Result<(), Error> 
     )
     .map_err(|e| Error::Option(e.to_string()))?;
 
-    let spatial = SpatialTask::from_toml_str(text, &path.display().to_string())
-        .map_err(|e| Error::Option(e.to_string()))?;
-    let started = Instant::now();
-    let states = SpatialStates::derive(&spatial, Search::default());
-    let spatial_derive = started.elapsed().as_secs_f64();
-    eprintln!(
-        "measuring {} (spatial, {} formations derived in {spatial_derive:.1} s) ...",
-        spatial.name(),
-        states.formations().list.len()
-    );
-    let q = claim::measure(
-        &states,
-        spatial_derive,
-        || contact_spatial_domains::SpatialAnalytic::new(&spatial, states.formations()),
-        |per, seed| {
-            contact_spatial_sim::simulate(&spatial, states.formations(), per, seed)
-                .map(|v| v.iter().map(|s| s.labelled()).collect::<Vec<_>>())
-        },
-        &spatial_plan,
-    )
-    .map_err(|e| Error::Option(e.to_string()))?;
+    let q = measure_spatial(path, &spatial_plan)?;
     write(&out, &[p, q], a)
 }
 

@@ -77,6 +77,11 @@ pub struct Bounds {
     /// Rates that must not fall.
     #[serde(default)]
     pub floor: Vec<FloorBound>,
+    /// A spatial task file (relative to the workspace) whose claim figures
+    /// (`contact_eval::claim`, the regression's small plan) are checked
+    /// under the key `spatial` too.
+    #[serde(default)]
+    pub spatial_task: Option<PathBuf>,
 }
 
 /// The outcome of one check.
@@ -214,7 +219,13 @@ pub fn run(a: &Args) -> Result<(), String> {
     let progress = Progress::new(14);
     let (results, out) = reproduce::reproduce(&args, &progress).map_err(|e| e.to_string())?;
     progress.finish();
-    let json = serde_json::to_value(&results).map_err(|e| e.to_string())?;
+    let mut json = serde_json::to_value(&results).map_err(|e| e.to_string())?;
+    if let Some(task) = &bounds.spatial_task {
+        let path = root.join(task);
+        let plan = crate::claim::regression_plan(bounds.seed);
+        let figures = crate::claim::measure_spatial(&path, &plan).map_err(|e| e.to_string())?;
+        json["spatial"] = serde_json::to_value(&figures).map_err(|e| e.to_string())?;
+    }
     let checks = check(&json, &bounds);
     println!(
         "regression: quick reproduction at seed {} ({})",

@@ -182,7 +182,7 @@ pub fn run(a: &Args) -> Result<(), Error> {
             source,
         })?;
         if contact_spatial::task::declares_spatial(&text) {
-            return crate::claim::run(a, path, &text, &workspace_root());
+            return crate::claim::run(a, path, &workspace_root());
         }
     }
     let progress = Progress::new(STEPS);

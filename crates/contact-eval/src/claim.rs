@@ -16,12 +16,13 @@
 //!   paper's trained to its epoch limit), their misclassification and
 //!   non-contiguous confusions on the test set, training time, the median
 //!   time of one estimate;
-//! * **the hybrid** (the analytical candidates ranked by the modern net);
+//! * **the hybrid** (the analytical candidates ranked by the last net of
+//!   the plan, the modern one in the report);
 //! * **the Bayes limit**, by k nearest neighbours on the large set
 //!   ([`crate::bayes`]), the error no classifier of the sensed values can
 //!   beat (an estimate: in 12 dimensions and with hundreds of classes it
 //!   is biased upwards, as the report says);
-//! * **the learning curve**: the modern net trained on the first `n` samples
+//! * **the learning curve**: the last net trained on the first `n` samples
 //!   of each state of the training set, for each `n` of the plan; the
 //!   samples needed are the fewest whose error is within one percentage
 //!   point of the largest set's (the plateau, if the curve has flattened:
@@ -54,8 +55,9 @@ pub struct ClaimPlan {
     /// The learning curve's training sizes, per state (each at most
     /// `train_per_state`).
     pub curve_per_state: Vec<usize>,
-    /// Hidden neurons of the paper's net and of the modern one.
-    pub hidden: (usize, usize),
+    /// The nets, each a preset and its hidden neurons; the last one is the
+    /// hybrid's and the learning curve's.
+    pub nets: Vec<(Preset, usize)>,
     /// Base seed.
     pub seed: u64,
 }
@@ -85,7 +87,7 @@ pub struct CurvePoint {
     pub per_state: usize,
     /// Training samples in all.
     pub samples: usize,
-    /// The modern net's test misclassification, fraction.
+    /// The last net's test misclassification, fraction.
     pub misclassification: f64,
 }
 
@@ -204,11 +206,8 @@ where
     let analytic_timing = timing::time_estimator(&analytic, &test, 8)?;
 
     let mut nets = Vec::new();
-    let mut modern = None;
-    for (preset, hidden) in [
-        (Preset::Paper, plan.hidden.0),
-        (Preset::Modern, plan.hidden.1),
-    ] {
+    let mut last = None;
+    for &(preset, hidden) in &plan.nets {
         let (net, seconds) = train_one(schema, preset, hidden, &train, &validation, plan.seed)?;
         let c = ConfusionMatrix::of(&net, &test);
         nets.push(NetFigures {
@@ -219,10 +218,10 @@ where
             train_seconds: seconds,
             estimate_ns: timing::time_estimator(&net, &test, 64)?.median_ns,
         });
-        modern = Some(net);
+        last = Some(net);
     }
-    let modern = modern.ok_or_else(|| EvalError::Input("no net was trained".into()))?;
-    let hybrid = HybridEstimator::new(build(), modern, n)?;
+    let last = last.ok_or_else(|| EvalError::Input("the plan has no net".into()))?;
+    let hybrid = HybridEstimator::new(build(), last, n)?;
     let hybrid_misclassification = metrics::evaluate_par(&hybrid, &test, n)?
         .decision
         .misclassification();
@@ -246,14 +245,8 @@ where
     let mut curve = Vec::new();
     for &per in &plan.curve_per_state {
         let part = first_per_state(&train, per, n);
-        let (net, _) = train_one(
-            schema,
-            Preset::Modern,
-            plan.hidden.1,
-            &part,
-            &validation,
-            plan.seed,
-        )?;
+        let (preset, hidden) = plan.nets[plan.nets.len() - 1];
+        let (net, _) = train_one(schema, preset, hidden, &part, &validation, plan.seed)?;
         curve.push(CurvePoint {
             per_state: per,
             samples: part.len(),

@@ -5,6 +5,7 @@
 use crate::common::task as default_task;
 use contact_eval::claim::{self, ClaimPlan};
 use contact_model::{Estimate, EstimateError, Estimator, SensedSample, StateIndex, StateSet};
+use contact_nn::Preset;
 
 fn plan() -> ClaimPlan {
     ClaimPlan {
@@ -13,7 +14,7 @@ fn plan() -> ClaimPlan {
         test_per_state: 20,
         bayes_per_state: 30,
         curve_per_state: vec![5, 10, 20],
-        hidden: (6, 6),
+        nets: vec![(Preset::Paper, 6), (Preset::Modern, 6)],
         seed: 4,
     }
 }
