@@ -49,6 +49,7 @@ mod estimators;
 mod filter;
 mod input;
 mod simulate;
+mod spatial;
 mod task;
 
 use pyo3::prelude::*;
@@ -65,7 +66,10 @@ mod _native {
     use crate::simulate::simulate;
 
     #[pymodule_export]
-    use crate::estimators::{PyAnalytic, PyHybrid, PyNet};
+    use crate::estimators::{PyAnalytic, PyHybrid, PyNet, PySpatialAnalytic};
+
+    #[pymodule_export]
+    use crate::spatial::{PySpatialTask, simulate_spatial};
 
     #[pymodule_export]
     use crate::engine::motions;
@@ -90,6 +94,12 @@ mod _native {
     /// (rad), fx, fy (N), tau (N mm).
     #[pymodule_export]
     const FIELDS: [&str; 6] = contact_model::sample::FIELDS;
+
+    /// The names of a spatial task's twelve sensed columns, in order: x,
+    /// y, z (mm), rx, ry, rz (rad, a rotation vector), fx, fy, fz (N), tx,
+    /// ty, tz (N mm).
+    #[pymodule_export]
+    const SPATIAL_FIELDS: [&str; 12] = contact_spatial::pose::SAMPLE_COLUMNS;
 
     #[pymodule_init]
     fn init(m: &Bound<'_, PyModule>) -> PyResult<()> {

@@ -12,6 +12,15 @@ column order of the sample files (``FIELDS``): the configuration ``x, y``
 (mm) and ``phi`` (rad), and the wrench ``fx, fy`` (N) and ``tau`` (N mm)
 in the gripper frame. Estimators take ``X`` of shape ``(n, 6)``.
 
+Spatial tasks. A ``kind = "spatial"`` task file loads as
+:class:`SpatialTask` (its states are its contact formations);
+:func:`simulate_spatial` draws ``(X, y)`` with ``X`` of shape ``(n, 12)``
+in the columns ``SPATIAL_FIELDS`` (``x, y, z`` mm, ``rx, ry, rz`` rad, a
+rotation vector, ``fx, fy, fz`` N, ``tx, ty, tz`` N mm);
+:class:`SpatialAnalyticEstimator` is the analytical estimator over the
+formations, and :class:`NetClassifier` learns ``(n, 12)`` as it learns
+``(n, 6)``.
+
 States. Labels are the task's state numbers (``Task.state_numbers``);
 candidate sets are ``(n, n_states)`` bool arrays whose column ``j`` is the
 state of index ``j``. A ``predict`` that names no single state answers
@@ -39,14 +48,18 @@ import numpy as np
 from . import _native
 from ._native import (
     FIELDS,
+    SPATIAL_FIELDS,
     UNDECIDED,
     AnalyticEstimator,
     Filter,
     HybridEstimator,
     NetCore,
     NetEstimator,
+    SpatialAnalyticEstimator,
+    SpatialTask,
     State,
     Task,
+    simulate_spatial,
 )
 from ._sklearn import NetClassifier
 
@@ -54,6 +67,7 @@ __version__ = _native.__version__
 
 __all__ = [
     "FIELDS",
+    "SPATIAL_FIELDS",
     "UNDECIDED",
     "AnalyticEstimator",
     "EngineTruth",
@@ -63,6 +77,8 @@ __all__ = [
     "NetCore",
     "NetEstimator",
     "Samples",
+    "SpatialAnalyticEstimator",
+    "SpatialTask",
     "State",
     "Task",
     "Trajectories",
@@ -70,6 +86,7 @@ __all__ = [
     "load_task",
     "motions",
     "simulate",
+    "simulate_spatial",
 ]
 
 

@@ -21,6 +21,10 @@ MAX_HIDDEN: int
 FIELDS: Sequence[str]
 """``("x", "y", "phi", "fx", "fy", "tau")``: the columns of ``X``."""
 
+SPATIAL_FIELDS: Sequence[str]
+"""The twelve columns of a spatial task's ``X``: ``x, y, z, rx, ry, rz, fx,
+fy, fz, tx, ty, tz``."""
+
 _Path = Union[str, os.PathLike[str]]
 _Rows = npt.ArrayLike
 """``(n, 6)`` sensed samples (float64 read in place; others converted)."""
@@ -274,3 +278,33 @@ class NetCore:
 
 def netcore_from_state(state: tuple[Any, ...]) -> NetCore:
     """Unpickling of ``NetCore``."""
+
+class SpatialTask:
+    """A validated spatial task and its derived contact formations."""
+
+    @staticmethod
+    def from_toml(text: str, origin: str = "<string>") -> SpatialTask: ...
+    @staticmethod
+    def from_file(path: _Path) -> SpatialTask: ...
+    @property
+    def name(self) -> str: ...
+    @property
+    def fingerprint(self) -> str: ...
+    @property
+    def n_states(self) -> int: ...
+    def __len__(self) -> int: ...
+    @property
+    def state_numbers(self) -> npt.NDArray[np.int64]: ...
+    @property
+    def state_names(self) -> list[str]: ...
+
+def simulate_spatial(
+    task: SpatialTask, per_state: int, seed: int
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.int64]]:
+    """``(X, y)``: ``per_state`` samples of every formation, ``X`` ``(n, 12)``."""
+
+class SpatialAnalyticEstimator(_Estimator):
+    """The analytical estimator over a spatial task's formations: never
+    excludes the true formation of a sample of the task's model."""
+
+    def __init__(self, task: SpatialTask) -> None: ...

@@ -228,12 +228,17 @@ pub(super) fn estimate_rows<'py, C: Batch>(
 /// `#[pymethods]`): `predict`, `predict_one`, `candidates`, `estimate`.
 macro_rules! estimator_methods {
     ($ty:ty, $core:ident, $has_config:expr, { $($extra:tt)* }) => {
+        estimator_methods!($ty, $core, $has_config, PyTask, { $($extra)* });
+    };
+    ($ty:ty, $core:ident, $has_config:expr, $task:ty, { $($extra:tt)* }) => {
         #[pymethods]
         impl $ty {
             $($extra)*
 
-            /// The decided state number of each row of ``X`` (``(n, 6)``:
-            /// ``x, y`` mm, ``phi`` rad, ``fx, fy`` N, ``tau`` N mm), int64;
+            /// The decided state number of each row of ``X`` (``(n, 6)``
+            /// for a planar task: ``x, y`` mm, ``phi`` rad, ``fx, fy`` N,
+            /// ``tau`` N mm; ``(n, 12)`` for a spatial one,
+            /// ``SPATIAL_FIELDS``), int64;
             /// ``UNDECIDED`` (-1) where the estimator names no single state.
             /// A NaN or infinite value raises ``ValueError`` naming the row
             /// and the field. The GIL is released for large batches.
@@ -245,8 +250,9 @@ macro_rules! estimator_methods {
                 predict_rows(py, self.$core(), &self.numbers, x)
             }
 
-            /// The decided state number of one sample (6 numbers in the
-            /// column order of ``predict``), or ``UNDECIDED`` (-1).
+            /// The decided state number of one sample (its task's 6 or 12
+            /// numbers in the column order of ``predict``), or
+            /// ``UNDECIDED`` (-1).
             fn predict_one(&self, sample: &Bound<'_, PyAny>) -> PyResult<i64> {
                 predict_one(self.$core(), &self.numbers, sample)
             }
@@ -291,7 +297,7 @@ macro_rules! estimator_methods {
 
             /// The task.
             #[getter]
-            fn task(&self, py: Python<'_>) -> Py<PyTask> {
+            fn task(&self, py: Python<'_>) -> Py<$task> {
                 self.task.clone_ref(py)
             }
 

@@ -9,18 +9,21 @@
 //!
 //! * [`batch`]: what the classes share (rows in, batches answered in
 //!   parallel, the shared methods' macro).
-//! * [`analytic`], [`net`], [`hybrid`]: one class each.
+//! * [`analytic`], [`net`], [`hybrid`]: one class each; [`spatial`], the
+//!   analytical estimator of spatial tasks (rows of 12).
 
 mod analytic;
 mod batch;
 mod hybrid;
 mod net;
+mod spatial;
 
 pub use analytic::PyAnalytic;
 pub(crate) use analytic::analytic_of;
 pub(crate) use batch::{numbers, one_sample};
 pub use hybrid::PyHybrid;
 pub use net::PyNet;
+pub use spatial::PySpatialAnalytic;
 
 /// The decision of an estimate without a single answer (the analytical
 /// method with several or no candidates, the hybrid with none).
