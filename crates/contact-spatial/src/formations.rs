@@ -162,9 +162,10 @@ struct Found {
 pub fn touching(scene: &Scene, pose: &Isometry3<f64>) -> Vec<usize> {
     (0..scene.len())
         .filter(|&c| {
-            scene
-                .gap(c, pose, -TOUCH)
-                .is_some_and(|g| g.on_features && g.distance.abs() <= TOUCH)
+            scene.distance(c, pose).is_some_and(|d| d.abs() <= TOUCH)
+                && scene
+                    .gap(c, pose, -TOUCH)
+                    .is_some_and(|g| g.on_features && g.distance.abs() <= TOUCH)
         })
         .collect()
 }
@@ -183,22 +184,29 @@ pub fn place(
     let mut lifted: Vec<usize> = Vec::new();
     let mut from = *start;
     for _ in 0..4 {
-        let pose = project(&from, &scene.grasp(), scene.radius(), TOUCH * 0.1, |p| {
-            set.iter()
-                .map(|&c| scene.gap(c, p, -TOUCH).map(|g| g.distance))
-                .chain(
-                    lifted
-                        .iter()
-                        .map(|&c| scene.gap(c, p, -TOUCH).map(|g| g.distance - LIFT)),
-                )
-                .collect()
-        })?;
+        let pose = project(
+            &from,
+            &scene.grasp(),
+            scene.radius(),
+            TOUCH * 0.1,
+            |p, c, out| {
+                for &k in set {
+                    out.push(scene.distance_gradient(k, p, c)?);
+                }
+                for &k in &lifted {
+                    let (g, d) = scene.distance_gradient(k, p, c)?;
+                    out.push((g - LIFT, d));
+                }
+                Some(())
+            },
+        )?;
         let pushed: Vec<usize> = (0..scene.len())
             .filter(|c| !set.contains(c) && !lifted.contains(c))
             .filter(|&c| {
-                scene
-                    .gap(c, &pose, -TOUCH)
-                    .is_some_and(|g| g.on_features && g.distance < -TOUCH)
+                scene.distance(c, &pose).is_some_and(|d| d < -TOUCH)
+                    && scene
+                        .gap(c, &pose, -TOUCH)
+                        .is_some_and(|g| g.on_features && g.distance < -TOUCH)
             })
             .collect();
         if pushed.is_empty() {
@@ -256,9 +264,7 @@ fn search_formations(scene: &Scene, search: Search) -> BTreeMap<Vec<usize>, Foun
             bigger.sort_unstable();
             for s in &starts {
                 // only contacts within reach of the placement
-                let near = scene
-                    .gap(c, s, -TOUCH)
-                    .is_some_and(|g| g.distance.abs() <= REACH);
+                let near = scene.distance(c, s).is_some_and(|d| d.abs() <= REACH);
                 if !near {
                     continue;
                 }

@@ -3,8 +3,29 @@
 //! two features are the ones that touch (the closest points inside both).
 //!
 //! Every function takes world-frame geometry (the part already posed).
+//!
+//! # Gradients
+//!
+//! The placement ([`crate::project::project`]) moves the part by a small
+//! rigid motion `(s, w)`: a shift `s` (mm) and a turn by the rotation
+//! vector `w` (rad) about a world point `c`, which moves a posed part
+//! point `x` by `s + w x (x - c)` to first order. Each `*_gradient`
+//! function gives a gap's derivative along that motion as
+//! `[dg/ds; dg/dw]`:
+//!
+//! * a part vertex `p` on a face of normal `n`, `g = n . (p - q0)`:
+//!   `[n; (p - c) x n]`;
+//! * a part edge across an environment edge, `g = m . (a0 - b0)` with `m`
+//!   the lines' unit common normal: with `q` the part line's point closest
+//!   to the other line, `[m; (q - c) x m]` (the distance of two lines
+//!   changes as the closest point moves along `m`: writing
+//!   `a0 - b0 = g m - s u + t v`, `dm . v = 0` and `dm . u = -m . du`, so
+//!   `dg = m . (da0 + s du)`);
+//! * an environment vertex `w` on a part face of outward normal `N`
+//!   through the posed `p0`, `g = N . (w - p0)`, with `dN = w x N` and
+//!   `dp0 = s + w x (p0 - c)`: `[-N; N x (w - c)]`.
 
-use nalgebra::{Point3, Unit, Vector3};
+use nalgebra::{Point3, Unit, Vector3, Vector6};
 
 /// Where a feature pair's closest points lie, beside the gap.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -113,6 +134,58 @@ pub fn edge_edge(
         distance: m.dot(&w0),
         on_features: within && in_cone,
     })
+}
+
+/// The gradient of [`vertex_face`]'s distance for the posed vertex `p`
+/// on a face of unit `normal`, turning about `c` (module docs).
+pub fn vertex_face_gradient(
+    p: &Point3<f64>,
+    normal: &Unit<Vector3<f64>>,
+    c: &Point3<f64>,
+) -> Vector6<f64> {
+    let n = normal.into_inner();
+    let r = (p - c).cross(&n);
+    Vector6::new(n.x, n.y, n.z, r.x, r.y, r.z)
+}
+
+/// The gradient of [`face_vertex`]'s distance for the environment vertex
+/// `w` on a part face of posed unit outward `normal`, turning about `c`
+/// (module docs).
+pub fn face_vertex_gradient(
+    w: &Point3<f64>,
+    normal: &Unit<Vector3<f64>>,
+    c: &Point3<f64>,
+) -> Vector6<f64> {
+    let n = normal.into_inner();
+    let r = n.cross(&(w - c));
+    Vector6::new(-n.x, -n.y, -n.z, r.x, r.y, r.z)
+}
+
+/// [`edge_edge`]'s distance and its gradient turning about `c` (module
+/// docs); `None` where [`edge_edge`] is.
+pub fn edge_edge_gradient(
+    a: [&Point3<f64>; 2],
+    b: [&Point3<f64>; 2],
+    n1: &Unit<Vector3<f64>>,
+    n2: &Unit<Vector3<f64>>,
+    c: &Point3<f64>,
+) -> Option<(f64, Vector6<f64>)> {
+    let (u, v) = (a[1] - a[0], b[1] - b[0]);
+    let cr = u.cross(&v);
+    let sine = cr.norm() / (u.norm() * v.norm());
+    if sine.is_nan() || sine <= 1e-9 {
+        return None;
+    }
+    let mut m = cr / cr.norm();
+    if m.dot(&(n1.into_inner() + n2.into_inner())) < 0.0 {
+        m = -m;
+    }
+    let w0 = a[0] - b[0];
+    let (uu, uv, vv) = (u.dot(&u), u.dot(&v), v.dot(&v));
+    let s = (uv * v.dot(&w0) - vv * u.dot(&w0)) / (uu * vv - uv * uv);
+    let q = a[0] + u * s;
+    let r = (q - c).cross(&m);
+    Some((m.dot(&w0), Vector6::new(m.x, m.y, m.z, r.x, r.y, r.z)))
 }
 
 #[cfg(test)]

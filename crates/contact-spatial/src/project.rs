@@ -1,64 +1,74 @@
 //! Placing the part on a contact set: the pose nearest a start that
 //! zeroes every contact's gap, by Gauss-Newton steps of least norm.
 
-use nalgebra::{
-    DMatrix, DVector, Isometry3, Point3, Translation3, UnitQuaternion, Vector3, Vector6,
-};
+use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3, Vector6};
 
 /// `pose` moved by `delta`: a turn by the rotation vector `delta[3..]`
 /// (world frame, rad) about the posed point `centre`, then a translation by
-/// `delta[..3]` (world frame, mm).
+/// `delta[..3]` (world frame, mm): with `T` the turn, the part point `x`
+/// goes from `R x + t` to `T (R x + t - c) + c + s`.
 pub fn moved(pose: &Isometry3<f64>, delta: &Vector6<f64>, centre: &Point3<f64>) -> Isometry3<f64> {
-    let c = Translation3::from(centre.coords);
     let turn = UnitQuaternion::from_scaled_axis(Vector3::new(delta[3], delta[4], delta[5]));
-    let shift = Translation3::new(delta[0], delta[1], delta[2]);
-    Isometry3::from_parts(shift, UnitQuaternion::identity())
-        * Isometry3::from_parts(c, UnitQuaternion::identity())
-        * Isometry3::from_parts(Translation3::identity(), turn)
-        * Isometry3::from_parts(c.inverse(), UnitQuaternion::identity())
-        * pose
+    let shift = Vector3::new(delta[0], delta[1], delta[2]);
+    let t = turn * (pose.translation.vector - centre.coords) + centre.coords + shift;
+    Isometry3::from_parts(Translation3::from(t), turn * pose.rotation)
 }
 
+/// A step this short (mm, a turn as its arc at the radius) with gaps left
+/// above the tolerance: the gaps' least-squares point, where they cannot
+/// all close.
+const STALL: f64 = 1e-10;
 /// Largest step of one iteration: mm, rad.
 const MAX_STEP: (f64, f64) = (2.0, 0.02);
-/// Finite-difference step of the Jacobian (mm or rad).
-const H: f64 = 1e-6;
+/// Singular values of the weighed Jacobian at most this are taken as zero
+/// (its entries are mm per mm, about 1).
+const SINGULAR: f64 = 1e-9;
+/// Rows [`least_norm`] keeps on the stack.
+const STACK_ROWS: usize = 16;
 
-/// The pose near `start` where `residual` (one gap per contact, mm) is
-/// zero within `tol` mm, turning about the part-frame point `centre`;
-/// `None` when 40 steps do not get there. A turn is weighed as the arc it
-/// moves a point at `radius` mm from the centre (the part's size), so that
-/// the least-norm step moves the part as little as it can, neither
-/// preferring a turn nor a shift.
+/// One contact's row of a placement: its gap (mm) and the gap's gradient
+/// along a small rigid motion turning about the posed centre
+/// (`[dg/ds; dg/dw]`, [`crate::gap`]'s module docs).
+pub type Row = (f64, Vector6<f64>);
+
+/// The pose near `start` where `rows` (per contact, its gap, mm, and
+/// gradient, for the pose and the posed `centre` given, written into the
+/// buffer after clearing it) are zero within `tol` mm, turning about the
+/// part-frame point `centre`; `None` when 40 steps do not get there or
+/// `rows` gives `None`.
+///
+/// Each step is Gauss-Newton's of least norm, `d = -J^+ r`, with `r` the
+/// gaps and `J` their gradients, a turn weighed as the arc it moves a
+/// point at `radius` mm from the centre (the part's size), so that the
+/// step moves the part as little as it can, neither preferring a turn nor
+/// a shift; the step is scaled down to at most [`MAX_STEP`]. A step
+/// shorter than [`STALL`] while gaps stay open ends the search: the gaps'
+/// least-squares point, where they cannot all close (the next steps would
+/// not move the part either). `J` may be
+/// rank deficient (a flush face's four contacts fix three coordinates):
+/// the pseudo-inverse drops singular values up to [`SINGULAR`].
 pub fn project(
     start: &Isometry3<f64>,
     centre: &Point3<f64>,
     radius: f64,
     tol: f64,
-    residual: impl Fn(&Isometry3<f64>) -> Option<Vec<f64>>,
+    mut rows: impl FnMut(&Isometry3<f64>, &Point3<f64>, &mut Vec<Row>) -> Option<()>,
 ) -> Option<Isometry3<f64>> {
     let mut pose = *start;
+    let mut buf: Vec<Row> = Vec::with_capacity(8);
+    let weigh = Vector6::new(1.0, 1.0, 1.0, 1.0 / radius, 1.0 / radius, 1.0 / radius);
     for _ in 0..40 {
-        let r = DVector::from_vec(residual(&pose)?);
-        if r.amax() <= tol {
+        let c = pose * centre;
+        buf.clear();
+        rows(&pose, &c, &mut buf)?;
+        if buf.iter().all(|(g, _)| g.abs() <= tol) {
             return Some(pose);
         }
-        let c = pose * centre;
-        let k = r.len();
-        let mut j = DMatrix::zeros(k, 6);
-        let unit = |col: usize| if col < 3 { 1.0 } else { 1.0 / radius };
-        for col in 0..6 {
-            let mut d = Vector6::zeros();
-            d[col] = H * unit(col);
-            let rp = residual(&moved(&pose, &d, &c))?;
-            for row in 0..k {
-                j[(row, col)] = (rp[row] - r[row]) / H;
-            }
+        let step = least_norm(&buf, &weigh);
+        let mut d = step.component_mul(&weigh);
+        if step.norm() <= STALL {
+            return None;
         }
-        // the least-norm least-squares step, -J^+ r (J may be rank
-        // deficient: a flush face's four contacts fix three coordinates)
-        let step = j.pseudo_inverse(1e-9).ok()? * (-&r);
-        let mut d = Vector6::from_iterator(step.iter().enumerate().map(|(k, v)| v * unit(k)));
         let (t, w) = (d.fixed_rows::<3>(0).norm(), d.fixed_rows::<3>(3).norm());
         let scale = (MAX_STEP.0 / t.max(1e-300))
             .min(MAX_STEP.1 / w.max(1e-300))
@@ -67,6 +77,69 @@ pub fn project(
         pose = moved(&pose, &d, &c);
     }
     None
+}
+
+/// `-J^+ r` for the rows `(r_i, J_i)`, `J`'s columns multiplied by
+/// `weigh`, by one-sided Jacobi (Hestenes) on `J^T`, on the stack for up
+/// to [`STACK_ROWS`] rows.
+///
+/// Plane rotations `V` (`k x k`, orthogonal) applied to the columns of
+/// `J^T` (6 x k) until they are mutually orthogonal give
+/// `W = J^T V = U S`, the columns `w_i = s_i u_i`; so `J = V S U^T` and
+/// `J^+ = U S^+ V^T`, and with `r' = V^T r` (the same rotations applied to
+/// `r`), `-J^+ r = -sum_i r'_i w_i / s_i^2` over the `s_i` above
+/// [`SINGULAR`]: the pseudo-inverse of the SVD, without forming it.
+fn least_norm(rows: &[Row], weigh: &Vector6<f64>) -> Vector6<f64> {
+    let k = rows.len();
+    let mut w_stack = [Vector6::zeros(); STACK_ROWS];
+    let mut r_stack = [0.0; STACK_ROWS];
+    let (mut w_heap, mut r_heap);
+    let (w, r): (&mut [Vector6<f64>], &mut [f64]) = if k <= STACK_ROWS {
+        (&mut w_stack[..k], &mut r_stack[..k])
+    } else {
+        w_heap = vec![Vector6::zeros(); k];
+        r_heap = vec![0.0; k];
+        (&mut w_heap[..], &mut r_heap[..])
+    };
+    for (i, (g, grad)) in rows.iter().enumerate() {
+        w[i] = grad.component_mul(weigh);
+        r[i] = *g;
+    }
+    // a column this short is a dependent row's remainder: left alone
+    let zero = (SINGULAR * 1e-3).powi(2);
+    for _ in 0..60 {
+        let mut turned = false;
+        for i in 0..k {
+            for j in i + 1..k {
+                let (a, b, c) = (w[i].norm_squared(), w[j].norm_squared(), w[i].dot(&w[j]));
+                if a <= zero || b <= zero || c.abs() <= 1e-15 * (a * b).sqrt() {
+                    continue;
+                }
+                turned = true;
+                let zeta = (b - a) / (2.0 * c);
+                let t = zeta.signum() / (zeta.abs() + (1.0 + zeta * zeta).sqrt());
+                let cs = 1.0 / (1.0 + t * t).sqrt();
+                let sn = cs * t;
+                let (wi, wj) = (w[i], w[j]);
+                w[i] = wi * cs - wj * sn;
+                w[j] = wi * sn + wj * cs;
+                let (ri, rj) = (r[i], r[j]);
+                r[i] = ri * cs - rj * sn;
+                r[j] = ri * sn + rj * cs;
+            }
+        }
+        if !turned {
+            break;
+        }
+    }
+    let mut d = Vector6::zeros();
+    for (wi, ri) in w.iter().zip(r.iter()) {
+        let s2 = wi.norm_squared();
+        if s2 > SINGULAR * SINGULAR {
+            d -= wi * (ri / s2);
+        }
+    }
+    d
 }
 
 #[cfg(test)]
@@ -84,6 +157,31 @@ mod tests {
     }
 
     #[test]
+    fn the_least_norm_step_is_the_pseudo_inverses_even_rank_deficient() {
+        // four rows of rank three (a flush face), and three rows of rank 3
+        let rows: Vec<Row> = [
+            (0.3, [0.0, 0.0, 1.0, 0.5, -0.5, 0.0]),
+            (0.1, [0.0, 0.0, 1.0, 0.5, 0.5, 0.0]),
+            (-0.2, [0.0, 0.0, 1.0, -0.5, 0.5, 0.0]),
+            (0.0, [0.0, 0.0, 1.0, -0.5, -0.5, 0.0]),
+            (0.4, [1.0, 0.0, 0.0, 0.0, 0.3, 0.2]),
+        ]
+        .iter()
+        .map(|(g, j)| (*g, Vector6::from_row_slice(j)))
+        .collect();
+        let weigh = Vector6::new(1.0, 1.0, 1.0, 0.5, 0.5, 0.5);
+        for k in [1, 3, 4, 5] {
+            let j = nalgebra::DMatrix::from_fn(k, 6, |r, c| rows[r].1[c] * weigh[c]);
+            let r = nalgebra::DVector::from_iterator(k, rows[..k].iter().map(|x| -x.0));
+            let want = j.pseudo_inverse(SINGULAR).unwrap() * r;
+            let got = least_norm(&rows[..k], &weigh);
+            for i in 0..6 {
+                assert_relative_eq!(got[i], want[i], epsilon = 1e-12);
+            }
+        }
+    }
+
+    #[test]
     fn three_vertices_of_a_tilted_cube_land_on_the_floor() {
         // a 50 mm cube's bottom corners, tilted 3 degrees, lifted 2 mm
         let corners = [
@@ -94,7 +192,14 @@ mod tests {
         ];
         let start = Isometry3::new(Vector3::new(0.0, 0.0, 2.0), Vector3::new(0.05, 0.02, 0.0));
         let grasp = Point3::new(25.0, 25.0, 50.0);
-        let res = |p: &Isometry3<f64>| Some(corners[..3].iter().map(|v| (p * v).z).collect());
+        let res = |p: &Isometry3<f64>, c: &Point3<f64>, out: &mut Vec<Row>| {
+            let up = Vector3::z_axis();
+            for v in &corners[..3] {
+                let q = p * v;
+                out.push((q.z, crate::gap::vertex_face_gradient(&q, &up, c)));
+            }
+            Some(())
+        };
         let placed = project(&start, &grasp, 50.0, 1e-9, res).unwrap();
         // three on the floor put the fourth there too: the face is flush
         for v in &corners {

@@ -5,11 +5,13 @@
 use crate::clip::reaches_into;
 use crate::contacts::SpatialContact;
 use crate::deviation::Deviations;
-use crate::gap::{Gap, edge_edge, face_vertex, vertex_face};
+use crate::gap::{
+    Gap, edge_edge, edge_edge_gradient, face_vertex, face_vertex_gradient, vertex_face_gradient,
+};
 use crate::plane::{Plane, centroid, newell};
 use crate::task::SpatialTask;
 use crate::uncertainty::SamplingRegion;
-use nalgebra::{Isometry3, Matrix3, Point3, Unit, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Matrix3, Point3, Unit, UnitQuaternion, Vector3, Vector6};
 
 /// One basic contact's features, nominal, in their own frames.
 #[derive(Clone, Debug)]
@@ -31,12 +33,63 @@ enum Features {
     },
 }
 
-/// An environment face: its polygons (world frame) and unit normal into
-/// free space.
+/// An environment face: its unit normal into free space, the plane's
+/// offset along it (through its first polygon's first vertex), and each
+/// of its polygons' (world frame) edges
+/// as inward unit normals in the plane with their offsets (a point is
+/// inside polygon `k` by `margin` when `e . p - o >= margin` for every
+/// `(e, o)` of `inside[k]`: [`crate::gap::inside_polygon`], the edges'
+/// normals computed once).
 #[derive(Clone, Debug)]
 struct Face {
-    polygons: Vec<Vec<Point3<f64>>>,
     normal: Unit<Vector3<f64>>,
+    offset: f64,
+    inside: Vec<Vec<(Vector3<f64>, f64)>>,
+}
+
+impl Face {
+    fn new(polygons: &[Vec<Point3<f64>>], normal: Unit<Vector3<f64>>) -> Face {
+        let inside = polygons
+            .iter()
+            .map(|poly| {
+                let n = poly.len();
+                (0..n)
+                    .map(|i| {
+                        let (a, b) = (poly[i], poly[(i + 1) % n]);
+                        let inward = normal.cross(&(b - a));
+                        let len = inward.norm();
+                        if len > 0.0 {
+                            let e = inward / len;
+                            (e, e.dot(&a.coords))
+                        } else {
+                            // a degenerate edge: nothing is inside
+                            (Vector3::zeros(), f64::INFINITY)
+                        }
+                    })
+                    .collect()
+            })
+            .collect();
+        Face {
+            offset: polygons
+                .first()
+                .and_then(|p| p.first())
+                .map_or(0.0, |q| normal.dot(&q.coords)),
+            normal,
+            inside,
+        }
+    }
+
+    /// The signed distance of the world point `p` from the face's plane.
+    fn distance(&self, p: &Point3<f64>) -> f64 {
+        self.normal.dot(&p.coords) - self.offset
+    }
+
+    /// True when `p` projects into one of the face's polygons by `margin`.
+    fn contains(&self, p: &Point3<f64>, margin: f64) -> bool {
+        self.inside
+            .iter()
+            .any(|edges| edges.iter().all(|(e, o)| e.dot(&p.coords) - o >= margin))
+    }
 }
 
 /// The nominal geometry of a task, for placing the part.
@@ -175,14 +228,12 @@ impl Scene {
                 let moved = |p: &Point3<f64>| move_with_face(p, &face.centre, &n, dev, k);
                 let on = moved(&face.centre);
                 moved_planes.push((normal.into_inner(), normal.dot(&on.coords)));
-                faces.push(Face {
-                    polygons: face
-                        .polygons
-                        .iter()
-                        .map(|&p| s.polygon_points(p).iter().map(moved).collect())
-                        .collect(),
-                    normal,
-                });
+                let polys: Vec<Vec<Point3<f64>>> = face
+                    .polygons
+                    .iter()
+                    .map(|&p| s.polygon_points(p).iter().map(moved).collect())
+                    .collect();
+                faces.push(Face::new(&polys, normal));
             }
             for (p, poly) in s.polygons().iter().enumerate() {
                 let k = face_index[&(o, poly.face)];
@@ -296,12 +347,10 @@ impl Scene {
             Features::VertexFace { vertex, face } => {
                 let f = &self.faces[*face];
                 let p = pose * vertex;
-                let mut g = vertex_face(&p, &f.polygons[0], &f.normal, margin);
-                g.on_features = f
-                    .polygons
-                    .iter()
-                    .any(|poly| vertex_face(&p, poly, &f.normal, margin).on_features);
-                Some(g)
+                Some(Gap {
+                    distance: f.distance(&p),
+                    on_features: f.contains(&p, margin),
+                })
             }
             Features::EdgeEdge { part, env, normals } => edge_edge(
                 &(pose * part[0]),
@@ -323,6 +372,63 @@ impl Scene {
                     &posed,
                     &(pose.rotation * *normal),
                     margin,
+                ))
+            }
+        }
+    }
+
+    /// The distance of [`Scene::gap`] alone, without the test that the
+    /// closest points lie on the features.
+    pub fn distance(&self, c: usize, pose: &Isometry3<f64>) -> Option<f64> {
+        match &self.contacts[c] {
+            Features::VertexFace { vertex, face } => {
+                Some(self.faces[*face].distance(&(pose * vertex)))
+            }
+            Features::EdgeEdge { .. } => self.gap(c, pose, 0.0).map(|g| g.distance),
+            Features::FaceVertex {
+                polygon,
+                normal,
+                vertex,
+            } => {
+                let n = pose.rotation * *normal;
+                Some(n.dot(&(vertex - pose * polygon[0])))
+            }
+        }
+    }
+
+    /// The distance of [`Scene::gap`] and its gradient along a small
+    /// rigid motion of the part turning about the world point `centre`
+    /// (`[dg/ds; dg/dw]`, the shift `s` in mm and the rotation vector `w`
+    /// in rad, world frame: [`crate::gap`]'s module docs); `None` where the
+    /// gap is.
+    pub fn distance_gradient(
+        &self,
+        c: usize,
+        pose: &Isometry3<f64>,
+        centre: &Point3<f64>,
+    ) -> Option<(f64, Vector6<f64>)> {
+        match &self.contacts[c] {
+            Features::VertexFace { vertex, face } => {
+                let f = &self.faces[*face];
+                let p = pose * vertex;
+                Some((f.distance(&p), vertex_face_gradient(&p, &f.normal, centre)))
+            }
+            Features::EdgeEdge { part, env, normals } => edge_edge_gradient(
+                [&(pose * part[0]), &(pose * part[1])],
+                [&env[0], &env[1]],
+                &normals[0],
+                &normals[1],
+                centre,
+            ),
+            Features::FaceVertex {
+                polygon,
+                normal,
+                vertex,
+            } => {
+                let n = pose.rotation * *normal;
+                Some((
+                    n.dot(&(vertex - pose * polygon[0])),
+                    face_vertex_gradient(vertex, &n, centre),
                 ))
             }
         }

@@ -91,3 +91,46 @@ fn every_witness_of_the_cube_touches_exactly_its_formation_inside_the_region() {
     let (t, f) = common::cube();
     witnesses_touch_exactly_their_formations("cube-corner", t, f, Search::default());
 }
+
+/// The placement's analytic gradients (`Scene::distance_gradient`) are
+/// the derivatives of the gaps along `project::moved`, by central
+/// differences, for every contact of the cube and of the square peg (all
+/// three kinds) at a spread of poses.
+#[test]
+fn the_gaps_gradients_are_their_derivatives_along_a_rigid_motion() {
+    use contact_spatial::project::moved;
+    use nalgebra::Vector6;
+    for file in ["cube-corner.toml", "square-peg.toml"] {
+        let t = common::task(file);
+        let scene = Scene::new(&t);
+        let mut checked = 0;
+        for k in 0..8 {
+            let pose = scene.region_pose(k);
+            let c = pose * scene.grasp();
+            for contact in 0..scene.len() {
+                let Some((g, grad)) = scene.distance_gradient(contact, &pose, &c) else {
+                    continue;
+                };
+                assert_eq!(Some(g), scene.distance(contact, &pose));
+                for col in 0..6 {
+                    let h = 1e-6;
+                    let mut d = Vector6::zeros();
+                    d[col] = h;
+                    let plus = scene.distance(contact, &moved(&pose, &d, &c));
+                    let minus = scene.distance(contact, &moved(&pose, &(-d), &c));
+                    let (Some(p), Some(m)) = (plus, minus) else {
+                        continue;
+                    };
+                    let fd = (p - m) / (2.0 * h);
+                    let tol = 1e-5 * (1.0 + scene.radius());
+                    assert!(
+                        (fd - grad[col]).abs() <= tol,
+                        "{file} {contact} {col}: {fd} {grad}"
+                    );
+                    checked += 1;
+                }
+            }
+        }
+        assert!(checked > 0, "{file}");
+    }
+}
