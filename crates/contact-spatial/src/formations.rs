@@ -181,6 +181,21 @@ pub fn place(
     set: &[usize],
     start: &Isometry3<f64>,
 ) -> Option<(Vec<usize>, Isometry3<f64>)> {
+    place_rows(scene, set, start, usize::MAX)
+}
+
+/// [`place`], retrying with lifted contacts only while `set` and the
+/// lifted contacts are at most `max_rows`: in a deviated scene, where a
+/// realization's contacts are independent, more than six gaps cannot all
+/// be held but by coincidence (measure zero), so the simulator passes 6
+/// and a placement that pushes a contact in with no coordinate left free
+/// is rejected at once instead of after a failing retry.
+pub fn place_rows(
+    scene: &Scene,
+    set: &[usize],
+    start: &Isometry3<f64>,
+    max_rows: usize,
+) -> Option<(Vec<usize>, Isometry3<f64>)> {
     let mut lifted: Vec<usize> = Vec::new();
     let mut from = *start;
     for _ in 0..4 {
@@ -217,6 +232,9 @@ pub fn place(
             return set.iter().all(|c| t.contains(c)).then_some((t, pose));
         }
         lifted.extend(pushed);
+        if set.len() + lifted.len() > max_rows {
+            return None;
+        }
         from = pose;
     }
     None
