@@ -23,6 +23,11 @@ const MAX_STEP: (f64, f64) = (2.0, 0.02);
 /// Singular values of the weighed Jacobian at most this are taken as zero
 /// (its entries are mm per mm, about 1).
 const SINGULAR: f64 = 1e-9;
+/// Smallest pivot of the Gram matrix's Cholesky factorization, as a
+/// fraction of its largest diagonal entry, for the normal-equation path
+/// of [`least_norm`] (the rows' singular values within a factor 1e4 of
+/// each other, so the squared condition costs at most 8 of 16 digits).
+const PIVOT: f64 = 1e-8;
 /// Rows [`least_norm`] keeps on the stack.
 const STACK_ROWS: usize = 16;
 
@@ -80,8 +85,9 @@ pub fn project(
 }
 
 /// `-J^+ r` for the rows `(r_i, J_i)`, `J`'s columns multiplied by
-/// `weigh`, by one-sided Jacobi (Hestenes) on `J^T`, on the stack for up
-/// to [`STACK_ROWS`] rows.
+/// `weigh`: from the normal equations of the rows when they are well
+/// independent ([`least_norm_cholesky`]), otherwise by one-sided Jacobi
+/// (Hestenes) on `J^T`, on the stack for up to [`STACK_ROWS`] rows:
 ///
 /// Plane rotations `V` (`k x k`, orthogonal) applied to the columns of
 /// `J^T` (6 x k) until they are mutually orthogonal give
@@ -90,6 +96,72 @@ pub fn project(
 /// `r`), `-J^+ r = -sum_i r'_i w_i / s_i^2` over the `s_i` above
 /// [`SINGULAR`]: the pseudo-inverse of the SVD, without forming it.
 fn least_norm(rows: &[Row], weigh: &Vector6<f64>) -> Vector6<f64> {
+    least_norm_cholesky(rows, weigh).unwrap_or_else(|| least_norm_jacobi(rows, weigh))
+}
+
+/// `-J^+ r = -J^T (J J^T)^-1 r` by Cholesky of the Gram matrix `J J^T`
+/// (up to six rows), when `J`'s rows are well independent: every pivot
+/// at least [`PIVOT`] of the largest diagonal entry (a condition number of
+/// `J` under `1 / sqrt(PIVOT)`); otherwise `None` and the Jacobi path.
+fn least_norm_cholesky(rows: &[Row], weigh: &Vector6<f64>) -> Option<Vector6<f64>> {
+    let k = rows.len();
+    if k > 6 {
+        return None;
+    }
+    let mut j = [Vector6::zeros(); 6];
+    for (i, (_, grad)) in rows.iter().enumerate() {
+        j[i] = grad.component_mul(weigh);
+    }
+    // the lower triangle of G = J J^T, factored in place: G = L L^T
+    let mut l = [[0.0; 6]; 6];
+    let mut top: f64 = 0.0;
+    for i in 0..k {
+        for c in 0..=i {
+            l[i][c] = j[i].dot(&j[c]);
+        }
+        top = top.max(l[i][i]);
+    }
+    for i in 0..k {
+        for c in 0..=i {
+            let mut v = l[i][c];
+            for m in 0..c {
+                v -= l[i][m] * l[c][m];
+            }
+            if c == i {
+                if !(v > PIVOT * top) {
+                    return None;
+                }
+                l[i][i] = v.sqrt();
+            } else {
+                l[i][c] = v / l[c][c];
+            }
+        }
+    }
+    // L L^T y = r, then d = -J^T y
+    let mut y = [0.0; 6];
+    for i in 0..k {
+        let mut v = rows[i].0;
+        for m in 0..i {
+            v -= l[i][m] * y[m];
+        }
+        y[i] = v / l[i][i];
+    }
+    for i in (0..k).rev() {
+        let mut v = y[i];
+        for m in i + 1..k {
+            v -= l[m][i] * y[m];
+        }
+        y[i] = v / l[i][i];
+    }
+    let mut d = Vector6::zeros();
+    for i in 0..k {
+        d -= j[i] * y[i];
+    }
+    Some(d)
+}
+
+/// `-J^+ r` by one-sided Jacobi, for any rows (see [`least_norm`]).
+fn least_norm_jacobi(rows: &[Row], weigh: &Vector6<f64>) -> Vector6<f64> {
     let k = rows.len();
     let mut w_stack = [Vector6::zeros(); STACK_ROWS];
     let mut r_stack = [0.0; STACK_ROWS];
@@ -170,13 +242,18 @@ mod tests {
         .map(|(g, j)| (*g, Vector6::from_row_slice(j)))
         .collect();
         let weigh = Vector6::new(1.0, 1.0, 1.0, 0.5, 0.5, 0.5);
+        // 1 and 3 rows take the normal equations, 4 and 5 (rank 3, 4) Jacobi
+        assert!(least_norm_cholesky(&rows[..3], &weigh).is_some());
+        assert!(least_norm_cholesky(&rows[..4], &weigh).is_none());
         for k in [1, 3, 4, 5] {
             let j = nalgebra::DMatrix::from_fn(k, 6, |r, c| rows[r].1[c] * weigh[c]);
             let r = nalgebra::DVector::from_iterator(k, rows[..k].iter().map(|x| -x.0));
             let want = j.pseudo_inverse(SINGULAR).unwrap() * r;
             let got = least_norm(&rows[..k], &weigh);
+            let jacobi = least_norm_jacobi(&rows[..k], &weigh);
             for i in 0..6 {
                 assert_relative_eq!(got[i], want[i], epsilon = 1e-12);
+                assert_relative_eq!(jacobi[i], want[i], epsilon = 1e-12);
             }
         }
     }
