@@ -13,7 +13,7 @@
 //!    rigid motion about the grasp (a shift uniform in a ball of
 //!    [`sampler::START_SHIFT`], a rotation vector uniform in a ball of
 //!    [`sampler::START_TURN`]); place the part on the realization's
-//!    contacts in the deviated scene ([`formations::place`]: least-norm
+//!    contacts in the deviated scene ([`formations::place_deviated`]: least-norm
 //!    Gauss-Newton, a contact pushed in held [`formations::LIFT`] off and
 //!    the placement retried).
 //! 3. Accept only a placement inside the region, without penetration,
@@ -45,7 +45,7 @@
 //! [`Deviations::draw`]: contact_spatial::deviation::Deviations::draw
 //! [`Scene::deviated`]: contact_spatial::scene::Scene::deviated
 //! [`Scene::contact_frame`]: contact_spatial::scene::Scene::contact_frame
-//! [`formations::place`]: contact_spatial::formations::place
+//! [`formations::place_deviated`]: contact_spatial::formations::place_deviated
 //! [`formations::LIFT`]: contact_spatial::formations::LIFT
 //! [`formations::TOUCH`]: contact_spatial::formations::TOUCH
 //! [`gripper_pose`]: contact_spatial::deviation::gripper_pose

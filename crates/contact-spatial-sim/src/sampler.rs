@@ -6,7 +6,7 @@ use crate::realize::realizations;
 use crate::sample::{ContactTruth, Sample, Truth};
 use contact_core::StateIndex;
 use contact_spatial::deviation::{Deviations, gripper_pose, sensed_pose};
-use contact_spatial::formations::{Formations, place_rows};
+use contact_spatial::formations::{Formations, place_deviated};
 use contact_spatial::project::moved;
 use contact_spatial::scene::Scene;
 use contact_spatial::{SpatialSample, SpatialTask};
@@ -122,7 +122,7 @@ impl<'a> Sampler<'a> {
                 let (t, w) = (in_ball(START_SHIFT, rng), in_ball(START_TURN, rng));
                 let delta = Vector6::new(t.x, t.y, t.z, w.x, w.y, w.z);
                 let start = moved(witness, &delta, &(witness * grasp));
-                let Some((touching, pose)) = place_rows(&scene, set, &start, 6) else {
+                let Some((touching, pose)) = place_deviated(&scene, set, &start) else {
                     continue;
                 };
                 if touching != *set {

@@ -18,7 +18,7 @@
 //! mirror image of every formation found is found) and by more starts
 //! finding few more (measured in the tests).
 
-use crate::project::project;
+use crate::project::project_with;
 use crate::scene::Scene;
 use crate::task::SpatialTask;
 use contact_core::{StateGraph, StateIndex};
@@ -181,29 +181,40 @@ pub fn place(
     set: &[usize],
     start: &Isometry3<f64>,
 ) -> Option<(Vec<usize>, Isometry3<f64>)> {
-    place_rows(scene, set, start, usize::MAX)
+    place_with(scene, set, start, false)
 }
 
-/// [`place`], retrying with lifted contacts only while `set` and the
-/// lifted contacts are at most `max_rows`: in a deviated scene, where a
-/// realization's contacts are independent, more than six gaps cannot all
-/// be held but by coincidence (measure zero), so the simulator passes 6
-/// and a placement that pushes a contact in with no coordinate left free
-/// is rejected at once instead of after a failing retry.
-pub fn place_rows(
+/// [`place`] in a deviated scene, on a set of independent contacts (a
+/// realization): there, gaps whose rows are dependent cannot all be held
+/// but by coincidence (measure zero: four vertices of a part face, no
+/// longer coplanar, on one plane), nor more than six, so a placement
+/// whose set and lifted contacts are more than six or dependent fails at
+/// once ([`crate::project::project_with`]) instead of after a
+/// Gauss-Newton run that cannot converge. The simulator places this way.
+pub fn place_deviated(
     scene: &Scene,
     set: &[usize],
     start: &Isometry3<f64>,
-    max_rows: usize,
 ) -> Option<(Vec<usize>, Isometry3<f64>)> {
+    place_with(scene, set, start, true)
+}
+
+fn place_with(
+    scene: &Scene,
+    set: &[usize],
+    start: &Isometry3<f64>,
+    deviated: bool,
+) -> Option<(Vec<usize>, Isometry3<f64>)> {
+    let max_rows = if deviated { 6 } else { usize::MAX };
     let mut lifted: Vec<usize> = Vec::new();
     let mut from = *start;
     for _ in 0..4 {
-        let pose = project(
+        let pose = project_with(
             &from,
             &scene.grasp(),
             scene.radius(),
             TOUCH * 0.1,
+            deviated,
             |p, c, out| {
                 for &k in set {
                     out.push(scene.distance_gradient(k, p, c)?);

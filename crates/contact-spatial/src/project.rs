@@ -57,6 +57,22 @@ pub fn project(
     centre: &Point3<f64>,
     radius: f64,
     tol: f64,
+    rows: impl FnMut(&Isometry3<f64>, &Point3<f64>, &mut Vec<Row>) -> Option<()>,
+) -> Option<Isometry3<f64>> {
+    project_with(start, centre, radius, tol, false, rows)
+}
+
+/// [`project`]; with `independent`, `None` as soon as the rows are
+/// dependent (`J`'s rank below their number): gaps that generic geometry
+/// cannot all close (in a deviated scene, four vertices of a part face
+/// on one plane: their rows have rank three, the vertices are no longer
+/// coplanar), which [`project`] would chase for up to 40 steps.
+pub fn project_with(
+    start: &Isometry3<f64>,
+    centre: &Point3<f64>,
+    radius: f64,
+    tol: f64,
+    independent: bool,
     mut rows: impl FnMut(&Isometry3<f64>, &Point3<f64>, &mut Vec<Row>) -> Option<()>,
 ) -> Option<Isometry3<f64>> {
     let mut pose = *start;
@@ -69,7 +85,10 @@ pub fn project(
         if buf.iter().all(|(g, _)| g.abs() <= tol) {
             return Some(pose);
         }
-        let step = least_norm(&buf, &weigh);
+        let (step, rank) = least_norm(&buf, &weigh);
+        if independent && rank < buf.len() {
+            return None;
+        }
         let mut d = step.component_mul(&weigh);
         if step.norm() <= STALL {
             return None;
@@ -95,8 +114,12 @@ pub fn project(
 /// `J^+ = U S^+ V^T`, and with `r' = V^T r` (the same rotations applied to
 /// `r`), `-J^+ r = -sum_i r'_i w_i / s_i^2` over the `s_i` above
 /// [`SINGULAR`]: the pseudo-inverse of the SVD, without forming it.
-fn least_norm(rows: &[Row], weigh: &Vector6<f64>) -> Vector6<f64> {
-    least_norm_cholesky(rows, weigh).unwrap_or_else(|| least_norm_jacobi(rows, weigh))
+/// With the step, `J`'s rank (the singular values kept).
+fn least_norm(rows: &[Row], weigh: &Vector6<f64>) -> (Vector6<f64>, usize) {
+    match least_norm_cholesky(rows, weigh) {
+        Some(d) => (d, rows.len()),
+        None => least_norm_jacobi(rows, weigh),
+    }
 }
 
 /// `-J^+ r = -J^T (J J^T)^-1 r` by Cholesky of the Gram matrix `J J^T`
@@ -161,7 +184,7 @@ fn least_norm_cholesky(rows: &[Row], weigh: &Vector6<f64>) -> Option<Vector6<f64
 }
 
 /// `-J^+ r` by one-sided Jacobi, for any rows (see [`least_norm`]).
-fn least_norm_jacobi(rows: &[Row], weigh: &Vector6<f64>) -> Vector6<f64> {
+fn least_norm_jacobi(rows: &[Row], weigh: &Vector6<f64>) -> (Vector6<f64>, usize) {
     let k = rows.len();
     let mut w_stack = [Vector6::zeros(); STACK_ROWS];
     let mut r_stack = [0.0; STACK_ROWS];
@@ -205,13 +228,15 @@ fn least_norm_jacobi(rows: &[Row], weigh: &Vector6<f64>) -> Vector6<f64> {
         }
     }
     let mut d = Vector6::zeros();
+    let mut rank = 0;
     for (wi, ri) in w.iter().zip(r.iter()) {
         let s2 = wi.norm_squared();
         if s2 > SINGULAR * SINGULAR {
             d -= wi * (ri / s2);
+            rank += 1;
         }
     }
-    d
+    (d, rank)
 }
 
 #[cfg(test)]
@@ -249,8 +274,9 @@ mod tests {
             let j = nalgebra::DMatrix::from_fn(k, 6, |r, c| rows[r].1[c] * weigh[c]);
             let r = nalgebra::DVector::from_iterator(k, rows[..k].iter().map(|x| -x.0));
             let want = j.pseudo_inverse(SINGULAR).unwrap() * r;
-            let got = least_norm(&rows[..k], &weigh);
-            let jacobi = least_norm_jacobi(&rows[..k], &weigh);
+            let (got, rank) = least_norm(&rows[..k], &weigh);
+            assert_eq!(rank, k.min(3) + usize::from(k == 5));
+            let (jacobi, _) = least_norm_jacobi(&rows[..k], &weigh);
             for i in 0..6 {
                 assert_relative_eq!(got[i], want[i], epsilon = 1e-12);
                 assert_relative_eq!(jacobi[i], want[i], epsilon = 1e-12);
