@@ -48,7 +48,7 @@ struct Face {
 }
 
 impl Face {
-    fn new(polygons: &[Vec<Point3<f64>>], normal: Unit<Vector3<f64>>) -> Face {
+    fn new(polygons: &[&[Point3<f64>]], normal: Unit<Vector3<f64>>) -> Face {
         let inside = polygons
             .iter()
             .map(|poly| {
@@ -119,17 +119,16 @@ fn halton(k: usize, d: usize) -> f64 {
     r
 }
 
-/// `p` moved with face `k` of `dev`: turned about the face's centre `c`
-/// by its tilt, then shifted along its normal `n` by its offset.
+/// `p` moved with its face: turned about the face's centre `c` by `r`
+/// (the face's tilt), then shifted along its normal `n` by `offset`.
 fn move_with_face(
     p: &Point3<f64>,
     c: &Point3<f64>,
     n: &Vector3<f64>,
-    dev: &Deviations,
-    k: usize,
+    r: &UnitQuaternion<f64>,
+    offset: f64,
 ) -> Point3<f64> {
-    let r = UnitQuaternion::from_scaled_axis(dev.face_tilt[k]);
-    c + r * (p - c) + n * dev.face_offset[k]
+    c + r * (p - c) + n * offset
 }
 
 /// The least-squares point of the planes `(n, offset)`, nearest `near`
@@ -213,40 +212,54 @@ impl Scene {
         let part = task.part();
         let env = task.environment();
         let vertex = |v: crate::VertexId| part.vertex(v) + dev.vertex[v.0];
-        // every face: its index in the flat list, centre, normal and plane
-        let mut face_index = std::collections::HashMap::new();
+        // every face: its index in the flat list (`base[o] + f`), turn,
+        // normal and plane; every polygon moved with its face, once
+        let mut base = Vec::with_capacity(env.surfaces().len());
         let mut faces = Vec::new();
         let mut moved_planes = Vec::new();
-        let mut polygons = Vec::new();
-        for (o, s) in env.surfaces().iter().enumerate() {
-            for (f, face) in s.faces().iter().enumerate() {
-                let k = faces.len();
-                face_index.insert((o, f), k);
+        let mut polygons: Vec<Vec<Point3<f64>>> = Vec::new();
+        for s in env.surfaces() {
+            let first = moved_planes.len();
+            base.push(first);
+            let turns: Vec<UnitQuaternion<f64>> = (0..s.faces().len())
+                .map(|f| UnitQuaternion::from_scaled_axis(dev.face_tilt[first + f]))
+                .collect();
+            let from = polygons.len();
+            for poly in s.polygons() {
+                let (face, k) = (&s.faces()[poly.face], first + poly.face);
                 let n = face.plane.normal.into_inner();
-                let normal =
-                    Unit::new_normalize(UnitQuaternion::from_scaled_axis(dev.face_tilt[k]) * n);
-                let moved = |p: &Point3<f64>| move_with_face(p, &face.centre, &n, dev, k);
-                let on = moved(&face.centre);
-                moved_planes.push((normal.into_inner(), normal.dot(&on.coords)));
-                let polys: Vec<Vec<Point3<f64>>> = face
-                    .polygons
-                    .iter()
-                    .map(|&p| s.polygon_points(p).iter().map(moved).collect())
-                    .collect();
-                faces.push(Face::new(&polys, normal));
-            }
-            for (p, poly) in s.polygons().iter().enumerate() {
-                let k = face_index[&(o, poly.face)];
-                let face = &s.faces()[poly.face];
-                let n = face.plane.normal.into_inner();
+                let r = &turns[poly.face];
                 polygons.push(
-                    s.polygon_points(p)
+                    poly.vertices
                         .iter()
-                        .map(|q| move_with_face(q, &face.centre, &n, dev, k))
+                        .map(|&i| {
+                            let q = s.vertices()[i].position;
+                            move_with_face(&q, &face.centre, &n, r, dev.face_offset[k])
+                        })
                         .collect(),
                 );
             }
+            for (f, face) in s.faces().iter().enumerate() {
+                let k = first + f;
+                let n = face.plane.normal.into_inner();
+                let normal = Unit::new_normalize(turns[f] * n);
+                let on = move_with_face(
+                    &face.centre,
+                    &face.centre,
+                    &n,
+                    &turns[f],
+                    dev.face_offset[k],
+                );
+                moved_planes.push((normal.into_inner(), normal.dot(&on.coords)));
+                let polys: Vec<&[Point3<f64>]> = face
+                    .polygons
+                    .iter()
+                    .map(|&p| polygons[from + p].as_slice())
+                    .collect();
+                faces.push(Face::new(&polys, normal));
+            }
         }
+        let face_index = |o: usize, f: usize| base[o] + f;
         let contacts = task
             .contacts()
             .contacts()
@@ -254,17 +267,17 @@ impl Scene {
             .map(|c| match *c {
                 SpatialContact::VertexFace { vertex: v, face } => Features::VertexFace {
                     vertex: vertex(v),
-                    face: face_index[&(face.obstacle, face.index)],
+                    face: face_index(face.obstacle, face.index),
                 },
                 SpatialContact::EdgeEdge { edge, env_edge } => {
                     let pe = &part.edges()[edge.0];
                     let ee = env.edge(env_edge);
                     let s = &env.surfaces()[env_edge.obstacle];
                     let k = |i: usize| {
-                        face_index[&(
+                        face_index(
                             env_edge.obstacle,
                             ee.faces[i].expect("a convex edge has two faces"),
-                        )]
+                        )
                     };
                     let (p1, p2) = (moved_planes[k(0)], moved_planes[k(1)]);
                     let ends = [
@@ -292,7 +305,7 @@ impl Scene {
                         .polygons()
                         .iter()
                         .filter(|p| p.vertices.contains(&env_vertex.index))
-                        .map(|p| moved_planes[face_index[&(env_vertex.obstacle, p.face)]])
+                        .map(|p| moved_planes[face_index(env_vertex.obstacle, p.face)])
                         .collect();
                     Features::FaceVertex {
                         normal: Unit::new_normalize(newell(&polygon)),
