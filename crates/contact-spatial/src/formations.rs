@@ -199,6 +199,34 @@ pub fn place_deviated(
     place_with(scene, set, start, true)
 }
 
+/// Forward-difference step of the search's gap gradients, mm (a turn:
+/// this arc at the part's radius).
+const H: f64 = 1e-6;
+
+/// Contact `k`'s gap at `pose` and its gradient along a rigid motion about
+/// the posed centre `c` by forward differences (step [`H`]), as the search
+/// has always placed the part. The analytic gradient
+/// ([`Scene::distance_gradient`], which the simulator uses) is the limit
+/// of this one, but the search with it finds fewer of the square peg's
+/// formations (315 instead of 337 with 4 starts and 4 witnesses; the cube's
+/// 206 either way): not traced yet, so the search keeps its differences.
+fn forward_difference(
+    scene: &Scene,
+    k: usize,
+    pose: &Isometry3<f64>,
+    c: &nalgebra::Point3<f64>,
+) -> Option<crate::project::Row> {
+    let g = scene.distance(k, pose)?;
+    let mut grad = nalgebra::Vector6::zeros();
+    for col in 0..6 {
+        let step = if col < 3 { H } else { H / scene.radius() };
+        let mut d = nalgebra::Vector6::zeros();
+        d[col] = step;
+        grad[col] = (scene.distance(k, &crate::project::moved(pose, &d, c))? - g) / step;
+    }
+    Some((g, grad))
+}
+
 fn place_with(
     scene: &Scene,
     set: &[usize],
@@ -216,11 +244,18 @@ fn place_with(
             TOUCH * 0.1,
             deviated,
             |p, c, out| {
+                let row = |k: usize| {
+                    if deviated {
+                        scene.distance_gradient(k, p, c)
+                    } else {
+                        forward_difference(scene, k, p, c)
+                    }
+                };
                 for &k in set {
-                    out.push(scene.distance_gradient(k, p, c)?);
+                    out.push(row(k)?);
                 }
                 for &k in &lifted {
-                    let (g, d) = scene.distance_gradient(k, p, c)?;
+                    let (g, d) = row(k)?;
                     out.push((g - LIFT, d));
                 }
                 Some(())

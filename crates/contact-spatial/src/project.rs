@@ -126,6 +126,7 @@ fn least_norm(rows: &[Row], weigh: &Vector6<f64>) -> (Vector6<f64>, usize) {
 /// (up to six rows), when `J`'s rows are well independent: every pivot
 /// at least [`PIVOT`] of the largest diagonal entry (a condition number of
 /// `J` under `1 / sqrt(PIVOT)`); otherwise `None` and the Jacobi path.
+#[allow(clippy::needless_range_loop)] // triangular algebra reads best indexed
 fn least_norm_cholesky(rows: &[Row], weigh: &Vector6<f64>) -> Option<Vector6<f64>> {
     let k = rows.len();
     if k > 6 {
@@ -151,7 +152,7 @@ fn least_norm_cholesky(rows: &[Row], weigh: &Vector6<f64>) -> Option<Vector6<f64
                 v -= l[i][m] * l[c][m];
             }
             if c == i {
-                if !(v > PIVOT * top) {
+                if v.is_nan() || v <= PIVOT * top {
                     return None;
                 }
                 l[i][i] = v.sqrt();
