@@ -105,8 +105,9 @@ pub fn project_with(
 
 /// `-J^+ r` for the rows `(r_i, J_i)`, `J`'s columns multiplied by
 /// `weigh`: from the normal equations of the rows when they are well
-/// independent ([`least_norm_cholesky`]), otherwise by one-sided Jacobi
-/// (Hestenes) on `J^T`, on the stack for up to [`STACK_ROWS`] rows:
+/// independent ([`least_norm_cholesky`]), more than six by SVD
+/// ([`least_norm_svd`]), otherwise by one-sided Jacobi (Hestenes) on
+/// `J^T`, on the stack for up to [`STACK_ROWS`] rows:
 ///
 /// Plane rotations `V` (`k x k`, orthogonal) applied to the columns of
 /// `J^T` (6 x k) until they are mutually orthogonal give
@@ -116,9 +117,29 @@ pub fn project_with(
 /// [`SINGULAR`]: the pseudo-inverse of the SVD, without forming it.
 /// With the step, `J`'s rank (the singular values kept).
 fn least_norm(rows: &[Row], weigh: &Vector6<f64>) -> (Vector6<f64>, usize) {
+    if rows.len() > 6 {
+        return least_norm_svd(rows, weigh);
+    }
     match least_norm_cholesky(rows, weigh) {
         Some(d) => (d, rows.len()),
         None => least_norm_jacobi(rows, weigh),
+    }
+}
+
+/// `-J^+ r` by nalgebra's SVD of `J` (more than six rows: Jacobi on
+/// `J^T` would turn every pair of its many columns), with `J`'s rank.
+fn least_norm_svd(rows: &[Row], weigh: &Vector6<f64>) -> (Vector6<f64>, usize) {
+    let j = nalgebra::DMatrix::from_fn(rows.len(), 6, |k, col| rows[k].1[col] * weigh[col]);
+    let r = nalgebra::DVector::from_iterator(rows.len(), rows.iter().map(|(g, _)| -g));
+    let svd = j.svd(true, true);
+    let rank = svd
+        .singular_values
+        .iter()
+        .filter(|&&s| s > SINGULAR)
+        .count();
+    match svd.pseudo_inverse(SINGULAR) {
+        Ok(p) => (Vector6::from_iterator((p * r).iter().copied()), rank),
+        Err(_) => (Vector6::zeros(), 0),
     }
 }
 
