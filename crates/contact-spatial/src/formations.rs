@@ -18,7 +18,7 @@
 //! mirror image of every formation found is found) and by more starts
 //! finding few more (measured in the tests).
 
-use crate::project::project;
+use crate::project::project_with;
 use crate::scene::Scene;
 use crate::task::SpatialTask;
 use contact_core::{StateGraph, StateIndex};
@@ -162,9 +162,10 @@ struct Found {
 pub fn touching(scene: &Scene, pose: &Isometry3<f64>) -> Vec<usize> {
     (0..scene.len())
         .filter(|&c| {
-            scene
-                .gap(c, pose, -TOUCH)
-                .is_some_and(|g| g.on_features && g.distance.abs() <= TOUCH)
+            scene.distance(c, pose).is_some_and(|d| d.abs() <= TOUCH)
+                && scene
+                    .gap(c, pose, -TOUCH)
+                    .is_some_and(|g| g.on_features && g.distance.abs() <= TOUCH)
         })
         .collect()
 }
@@ -180,25 +181,93 @@ pub fn place(
     set: &[usize],
     start: &Isometry3<f64>,
 ) -> Option<(Vec<usize>, Isometry3<f64>)> {
+    place_with(scene, set, start, false)
+}
+
+/// [`place`] in a deviated scene, on a set of independent contacts (a
+/// realization): there, gaps whose rows are dependent cannot all be held
+/// but by coincidence (measure zero: four vertices of a part face, no
+/// longer coplanar, on one plane), nor more than six, so a placement
+/// whose set and lifted contacts are more than six or dependent fails at
+/// once ([`crate::project::project_with`]) instead of after a
+/// Gauss-Newton run that cannot converge. The simulator places this way.
+pub fn place_deviated(
+    scene: &Scene,
+    set: &[usize],
+    start: &Isometry3<f64>,
+) -> Option<(Vec<usize>, Isometry3<f64>)> {
+    place_with(scene, set, start, true)
+}
+
+/// Forward-difference step of the search's gap gradients, mm (a turn:
+/// this arc at the part's radius).
+const H: f64 = 1e-6;
+
+/// Contact `k`'s gap at `pose` and its gradient along a rigid motion about
+/// the posed centre `c` by forward differences (step [`H`]), as the search
+/// has always placed the part. The analytic gradient
+/// ([`Scene::distance_gradient`], which the simulator uses) is the limit
+/// of this one, but the search with it finds fewer of the square peg's
+/// formations (315 instead of 337 with 4 starts and 4 witnesses; the cube's
+/// 206 either way): not traced yet, so the search keeps its differences.
+fn forward_difference(
+    scene: &Scene,
+    k: usize,
+    pose: &Isometry3<f64>,
+    c: &nalgebra::Point3<f64>,
+) -> Option<crate::project::Row> {
+    let g = scene.distance(k, pose)?;
+    let mut grad = nalgebra::Vector6::zeros();
+    for col in 0..6 {
+        let step = if col < 3 { H } else { H / scene.radius() };
+        let mut d = nalgebra::Vector6::zeros();
+        d[col] = step;
+        grad[col] = (scene.distance(k, &crate::project::moved(pose, &d, c))? - g) / step;
+    }
+    Some((g, grad))
+}
+
+fn place_with(
+    scene: &Scene,
+    set: &[usize],
+    start: &Isometry3<f64>,
+    deviated: bool,
+) -> Option<(Vec<usize>, Isometry3<f64>)> {
+    let max_rows = if deviated { 6 } else { usize::MAX };
     let mut lifted: Vec<usize> = Vec::new();
     let mut from = *start;
     for _ in 0..4 {
-        let pose = project(&from, &scene.grasp(), scene.radius(), TOUCH * 0.1, |p| {
-            set.iter()
-                .map(|&c| scene.gap(c, p, -TOUCH).map(|g| g.distance))
-                .chain(
-                    lifted
-                        .iter()
-                        .map(|&c| scene.gap(c, p, -TOUCH).map(|g| g.distance - LIFT)),
-                )
-                .collect()
-        })?;
+        let pose = project_with(
+            &from,
+            &scene.grasp(),
+            scene.radius(),
+            TOUCH * 0.1,
+            deviated,
+            |p, c, out| {
+                let row = |k: usize| {
+                    if deviated {
+                        scene.distance_gradient(k, p, c)
+                    } else {
+                        forward_difference(scene, k, p, c)
+                    }
+                };
+                for &k in set {
+                    out.push(row(k)?);
+                }
+                for &k in &lifted {
+                    let (g, d) = row(k)?;
+                    out.push((g - LIFT, d));
+                }
+                Some(())
+            },
+        )?;
         let pushed: Vec<usize> = (0..scene.len())
             .filter(|c| !set.contains(c) && !lifted.contains(c))
             .filter(|&c| {
-                scene
-                    .gap(c, &pose, -TOUCH)
-                    .is_some_and(|g| g.on_features && g.distance < -TOUCH)
+                scene.distance(c, &pose).is_some_and(|d| d < -TOUCH)
+                    && scene
+                        .gap(c, &pose, -TOUCH)
+                        .is_some_and(|g| g.on_features && g.distance < -TOUCH)
             })
             .collect();
         if pushed.is_empty() {
@@ -209,6 +278,9 @@ pub fn place(
             return set.iter().all(|c| t.contains(c)).then_some((t, pose));
         }
         lifted.extend(pushed);
+        if set.len() + lifted.len() > max_rows {
+            return None;
+        }
         from = pose;
     }
     None
@@ -256,9 +328,7 @@ fn search_formations(scene: &Scene, search: Search) -> BTreeMap<Vec<usize>, Foun
             bigger.sort_unstable();
             for s in &starts {
                 // only contacts within reach of the placement
-                let near = scene
-                    .gap(c, s, -TOUCH)
-                    .is_some_and(|g| g.distance.abs() <= REACH);
+                let near = scene.distance(c, s).is_some_and(|d| d.abs() <= REACH);
                 if !near {
                     continue;
                 }

@@ -5,11 +5,13 @@
 use crate::clip::reaches_into;
 use crate::contacts::SpatialContact;
 use crate::deviation::Deviations;
-use crate::gap::{Gap, edge_edge, face_vertex, vertex_face};
+use crate::gap::{
+    Gap, edge_edge, edge_edge_gradient, face_vertex, face_vertex_gradient, vertex_face_gradient,
+};
 use crate::plane::{Plane, centroid, newell};
 use crate::task::SpatialTask;
 use crate::uncertainty::SamplingRegion;
-use nalgebra::{Isometry3, Matrix3, Point3, Unit, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Matrix3, Point3, Unit, UnitQuaternion, Vector3, Vector6};
 
 /// One basic contact's features, nominal, in their own frames.
 #[derive(Clone, Debug)]
@@ -31,12 +33,63 @@ enum Features {
     },
 }
 
-/// An environment face: its polygons (world frame) and unit normal into
-/// free space.
+/// An environment face: its unit normal into free space, the plane's
+/// offset along it (through its first polygon's first vertex), and each
+/// of its polygons' (world frame) edges
+/// as inward unit normals in the plane with their offsets (a point is
+/// inside polygon `k` by `margin` when `e . p - o >= margin` for every
+/// `(e, o)` of `inside[k]`: [`crate::gap::inside_polygon`], the edges'
+/// normals computed once).
 #[derive(Clone, Debug)]
 struct Face {
-    polygons: Vec<Vec<Point3<f64>>>,
     normal: Unit<Vector3<f64>>,
+    offset: f64,
+    inside: Vec<Vec<(Vector3<f64>, f64)>>,
+}
+
+impl Face {
+    fn new(polygons: &[&[Point3<f64>]], normal: Unit<Vector3<f64>>) -> Face {
+        let inside = polygons
+            .iter()
+            .map(|poly| {
+                let n = poly.len();
+                (0..n)
+                    .map(|i| {
+                        let (a, b) = (poly[i], poly[(i + 1) % n]);
+                        let inward = normal.cross(&(b - a));
+                        let len = inward.norm();
+                        if len > 0.0 {
+                            let e = inward / len;
+                            (e, e.dot(&a.coords))
+                        } else {
+                            // a degenerate edge: nothing is inside
+                            (Vector3::zeros(), f64::INFINITY)
+                        }
+                    })
+                    .collect()
+            })
+            .collect();
+        Face {
+            offset: polygons
+                .first()
+                .and_then(|p| p.first())
+                .map_or(0.0, |q| normal.dot(&q.coords)),
+            normal,
+            inside,
+        }
+    }
+
+    /// The signed distance of the world point `p` from the face's plane.
+    fn distance(&self, p: &Point3<f64>) -> f64 {
+        self.normal.dot(&p.coords) - self.offset
+    }
+
+    /// True when `p` projects into one of the face's polygons by `margin`.
+    fn contains(&self, p: &Point3<f64>, margin: f64) -> bool {
+        self.inside
+            .iter()
+            .any(|edges| edges.iter().all(|(e, o)| e.dot(&p.coords) - o >= margin))
+    }
 }
 
 /// The nominal geometry of a task, for placing the part.
@@ -66,17 +119,16 @@ fn halton(k: usize, d: usize) -> f64 {
     r
 }
 
-/// `p` moved with face `k` of `dev`: turned about the face's centre `c`
-/// by its tilt, then shifted along its normal `n` by its offset.
+/// `p` moved with its face: turned about the face's centre `c` by `r`
+/// (the face's tilt), then shifted along its normal `n` by `offset`.
 fn move_with_face(
     p: &Point3<f64>,
     c: &Point3<f64>,
     n: &Vector3<f64>,
-    dev: &Deviations,
-    k: usize,
+    r: &UnitQuaternion<f64>,
+    offset: f64,
 ) -> Point3<f64> {
-    let r = UnitQuaternion::from_scaled_axis(dev.face_tilt[k]);
-    c + r * (p - c) + n * dev.face_offset[k]
+    c + r * (p - c) + n * offset
 }
 
 /// The least-squares point of the planes `(n, offset)`, nearest `near`
@@ -160,42 +212,54 @@ impl Scene {
         let part = task.part();
         let env = task.environment();
         let vertex = |v: crate::VertexId| part.vertex(v) + dev.vertex[v.0];
-        // every face: its index in the flat list, centre, normal and plane
-        let mut face_index = std::collections::HashMap::new();
+        // every face: its index in the flat list (`base[o] + f`), turn,
+        // normal and plane; every polygon moved with its face, once
+        let mut base = Vec::with_capacity(env.surfaces().len());
         let mut faces = Vec::new();
         let mut moved_planes = Vec::new();
-        let mut polygons = Vec::new();
-        for (o, s) in env.surfaces().iter().enumerate() {
-            for (f, face) in s.faces().iter().enumerate() {
-                let k = faces.len();
-                face_index.insert((o, f), k);
+        let mut polygons: Vec<Vec<Point3<f64>>> = Vec::new();
+        for s in env.surfaces() {
+            let first = moved_planes.len();
+            base.push(first);
+            let turns: Vec<UnitQuaternion<f64>> = (0..s.faces().len())
+                .map(|f| UnitQuaternion::from_scaled_axis(dev.face_tilt[first + f]))
+                .collect();
+            let from = polygons.len();
+            for poly in s.polygons() {
+                let (face, k) = (&s.faces()[poly.face], first + poly.face);
                 let n = face.plane.normal.into_inner();
-                let normal =
-                    Unit::new_normalize(UnitQuaternion::from_scaled_axis(dev.face_tilt[k]) * n);
-                let moved = |p: &Point3<f64>| move_with_face(p, &face.centre, &n, dev, k);
-                let on = moved(&face.centre);
-                moved_planes.push((normal.into_inner(), normal.dot(&on.coords)));
-                faces.push(Face {
-                    polygons: face
-                        .polygons
-                        .iter()
-                        .map(|&p| s.polygon_points(p).iter().map(moved).collect())
-                        .collect(),
-                    normal,
-                });
-            }
-            for (p, poly) in s.polygons().iter().enumerate() {
-                let k = face_index[&(o, poly.face)];
-                let face = &s.faces()[poly.face];
-                let n = face.plane.normal.into_inner();
+                let r = &turns[poly.face];
                 polygons.push(
-                    s.polygon_points(p)
+                    poly.vertices
                         .iter()
-                        .map(|q| move_with_face(q, &face.centre, &n, dev, k))
+                        .map(|&i| {
+                            let q = s.vertices()[i].position;
+                            move_with_face(&q, &face.centre, &n, r, dev.face_offset[k])
+                        })
                         .collect(),
                 );
             }
+            for (f, face) in s.faces().iter().enumerate() {
+                let k = first + f;
+                let n = face.plane.normal.into_inner();
+                let normal = Unit::new_normalize(turns[f] * n);
+                let on = move_with_face(
+                    &face.centre,
+                    &face.centre,
+                    &n,
+                    &turns[f],
+                    dev.face_offset[k],
+                );
+                moved_planes.push((normal.into_inner(), normal.dot(&on.coords)));
+                let polys: Vec<&[Point3<f64>]> = face
+                    .polygons
+                    .iter()
+                    .map(|&p| polygons[from + p].as_slice())
+                    .collect();
+                faces.push(Face::new(&polys, normal));
+            }
         }
+        let face_index = |o: usize, f: usize| base[o] + f;
         let contacts = task
             .contacts()
             .contacts()
@@ -203,17 +267,17 @@ impl Scene {
             .map(|c| match *c {
                 SpatialContact::VertexFace { vertex: v, face } => Features::VertexFace {
                     vertex: vertex(v),
-                    face: face_index[&(face.obstacle, face.index)],
+                    face: face_index(face.obstacle, face.index),
                 },
                 SpatialContact::EdgeEdge { edge, env_edge } => {
                     let pe = &part.edges()[edge.0];
                     let ee = env.edge(env_edge);
                     let s = &env.surfaces()[env_edge.obstacle];
                     let k = |i: usize| {
-                        face_index[&(
+                        face_index(
                             env_edge.obstacle,
                             ee.faces[i].expect("a convex edge has two faces"),
-                        )]
+                        )
                     };
                     let (p1, p2) = (moved_planes[k(0)], moved_planes[k(1)]);
                     let ends = [
@@ -241,7 +305,7 @@ impl Scene {
                         .polygons()
                         .iter()
                         .filter(|p| p.vertices.contains(&env_vertex.index))
-                        .map(|p| moved_planes[face_index[&(env_vertex.obstacle, p.face)]])
+                        .map(|p| moved_planes[face_index(env_vertex.obstacle, p.face)])
                         .collect();
                     Features::FaceVertex {
                         normal: Unit::new_normalize(newell(&polygon)),
@@ -296,12 +360,10 @@ impl Scene {
             Features::VertexFace { vertex, face } => {
                 let f = &self.faces[*face];
                 let p = pose * vertex;
-                let mut g = vertex_face(&p, &f.polygons[0], &f.normal, margin);
-                g.on_features = f
-                    .polygons
-                    .iter()
-                    .any(|poly| vertex_face(&p, poly, &f.normal, margin).on_features);
-                Some(g)
+                Some(Gap {
+                    distance: f.distance(&p),
+                    on_features: f.contains(&p, margin),
+                })
             }
             Features::EdgeEdge { part, env, normals } => edge_edge(
                 &(pose * part[0]),
@@ -323,6 +385,63 @@ impl Scene {
                     &posed,
                     &(pose.rotation * *normal),
                     margin,
+                ))
+            }
+        }
+    }
+
+    /// The distance of [`Scene::gap`] alone, without the test that the
+    /// closest points lie on the features.
+    pub fn distance(&self, c: usize, pose: &Isometry3<f64>) -> Option<f64> {
+        match &self.contacts[c] {
+            Features::VertexFace { vertex, face } => {
+                Some(self.faces[*face].distance(&(pose * vertex)))
+            }
+            Features::EdgeEdge { .. } => self.gap(c, pose, 0.0).map(|g| g.distance),
+            Features::FaceVertex {
+                polygon,
+                normal,
+                vertex,
+            } => {
+                let n = pose.rotation * *normal;
+                Some(n.dot(&(vertex - pose * polygon[0])))
+            }
+        }
+    }
+
+    /// The distance of [`Scene::gap`] and its gradient along a small
+    /// rigid motion of the part turning about the world point `centre`
+    /// (`[dg/ds; dg/dw]`, the shift `s` in mm and the rotation vector `w`
+    /// in rad, world frame: [`crate::gap`]'s module docs); `None` where the
+    /// gap is.
+    pub fn distance_gradient(
+        &self,
+        c: usize,
+        pose: &Isometry3<f64>,
+        centre: &Point3<f64>,
+    ) -> Option<(f64, Vector6<f64>)> {
+        match &self.contacts[c] {
+            Features::VertexFace { vertex, face } => {
+                let f = &self.faces[*face];
+                let p = pose * vertex;
+                Some((f.distance(&p), vertex_face_gradient(&p, &f.normal, centre)))
+            }
+            Features::EdgeEdge { part, env, normals } => edge_edge_gradient(
+                [&(pose * part[0]), &(pose * part[1])],
+                [&env[0], &env[1]],
+                &normals[0],
+                &normals[1],
+                centre,
+            ),
+            Features::FaceVertex {
+                polygon,
+                normal,
+                vertex,
+            } => {
+                let n = pose.rotation * *normal;
+                Some((
+                    n.dot(&(vertex - pose * polygon[0])),
+                    face_vertex_gradient(vertex, &n, centre),
                 ))
             }
         }
