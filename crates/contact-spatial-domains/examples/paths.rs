@@ -25,11 +25,12 @@ fn main() {
             total += tally;
         }
         println!(
-            "{} samples (seed {seed}): {} by the subset rule, {} compatible and {} incompatible by a certificate, {} by the program ({slow} estimates need it)",
+            "{} samples (seed {seed}): {} by the subset rule, {} compatible by a feasible wrench, {} incompatible by the force rows and {} by the wrench, {} by the program ({slow} estimates need it)",
             samples.len(),
             total.subset,
             total.compatible,
             total.incompatible,
+            total.by_torque,
             total.program
         );
     }

@@ -1,30 +1,30 @@
-//! Cheap certificates for the wrench test of [`crate::wrench`]: an
-//! explicit feasible point (compatible) or a separating direction
-//! (incompatible), each checked exactly; [`Verdict::Undecided`] leaves the
-//! formation to the cone program.
+//! Cheap certificates for the force rows of the wrench test of
+//! [`crate::wrench`]: an explicit point where the forces balance, or a
+//! separating direction (the force cannot be balanced: incompatible),
+//! each checked exactly; [`Verdict::Undecided`] when neither is found.
+//! The torque is [`crate::certify_wrench`]'s.
 //!
-//! # What the program decides
+//! # What the force rows decide
 //!
-//! In [`crate::wrench::lambda`] the torque slack of generator `j` is
-//! `|t_j| <= delta_j s_j` with `s_j >= |f_j|` and `s_j` bounded from
-//! below only, so `t_j` is in effect free: the torque rows close with
-//! `e_t = 0` for any `f` (there is at least one generator), and
+//! Dropping the torque rows of [`crate::wrench::lambda`] relaxes it: its
+//! optimum is at least
 //!
 //! ```text
-//! lambda* = min over f_j in K_j of  max_i |w_i - (sum_j f_j)_i| / b_i,  i = fx, fy, fz,
+//! lambda_F* = min over f_j in K_j of  max_i |w_i - (sum_j f_j)_i| / b_i,  i = fx, fy, fz,
 //! ```
 //!
 //! the scaled box distance from the sensed force `w` to the cone
 //! `C = K_1 + ... + K_k` (a free generator, no cone, makes `C` all of
-//! space and `lambda* = 0`). The formation is compatible when
-//! `lambda* <= 1`: when the box `X = {x : |x_i - w_i| <= b_i}` meets `C`.
-//! (That the torque plays no part is the program's behaviour, tested in
-//! this module: `the_program_ignores_the_torque`.)
+//! space and `lambda_F* = 0`). So a formation with `lambda_F* > 1`, the
+//! box `X = {x : |x_i - w_i| <= b_i}` apart from `C`, is incompatible;
+//! one whose box meets `C` balances the force rows only, and its torque
+//! is still to be tested ([`Verdict::Compatible`] here means that alone).
 //!
 //! # The certificates
 //!
-//! - **Compatible**: forces `f_j` in the cones (each projected onto its
-//!   exact cone) whose sum lies in `X`: then `lambda* <= 1`.
+//! - **Compatible** (the force rows): forces `f_j` in the cones (each
+//!   projected onto its exact cone) whose sum lies in `X`: then
+//!   `lambda_F* <= 1`.
 //! - **Incompatible**: a direction `d != 0` in the polar of every cone,
 //!   `d . f <= 0` for each `f` in `K_j`. For a circular cone with unit
 //!   axis `n_j` and half-angle `alpha_j`, the largest `d . f` over unit
@@ -33,7 +33,7 @@
 //!   i.e. `d . n_j <= -|d| sin(alpha_j)` (checked with a margin of
 //!   `1e-9 |d|`). Then for any feasible point, dotting the balance with
 //!   `d`: `w . d = sum_j f_j . d + e . d <= e . d <= lambda sum_i b_i |d_i|`,
-//!   so `lambda* >= w . d / sum_i b_i |d_i|`; the formation is excluded
+//!   so `lambda* >= lambda_F* >= w . d / sum_i b_i |d_i|`; the formation is excluded
 //!   when that bound exceeds `1 + 1e-4` (above the program's own
 //!   `1 + 1e-6`, and far above the rounding of the sums).
 //!
@@ -63,7 +63,8 @@ use nalgebra::Vector3;
 /// What the certificates found.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Verdict {
-    /// A feasible point with `lambda <= 1` was found.
+    /// A feasible point with `lambda <= 1` was found (here: of the force
+    /// rows alone; in [`crate::certify_wrench`]: of the whole program).
     Compatible,
     /// A separating direction proves `lambda* > 1 + 1e-4`.
     Incompatible,
@@ -128,8 +129,9 @@ impl Cone {
 }
 
 /// The generators' distinct force cones (axis and half-angle as given,
-/// sorted), all the certificates depend on: formations with the same set
-/// share their verdict. `None` inside: one force is free.
+/// sorted), all the force rows' certificates depend on (not the points:
+/// those matter to the torque only): formations with the same set share
+/// this module's verdict. `None` inside: one force is free.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ConeSet(Option<Vec<(Vector3<f64>, f64)>>);
 
@@ -252,6 +254,8 @@ fn descend(cones: &[(Cone, Cone)], force: &Vector3<f64>, bound: &[f64; 3]) -> Ve
 mod tests {
     use super::*;
     use crate::wrench::{LAMBDA_TOLERANCE, lambda};
+    // the program's torque rows close at zero torque with points at the
+    // grasp, so it decides the force rows alone in these tests
 
     fn up(half: f64) -> Generator {
         Generator {
@@ -332,27 +336,15 @@ mod tests {
     }
 
     #[test]
-    fn the_program_ignores_the_torque() {
-        // a point 1 mm uncertain cannot give 10^4 N mm of torque with
-        // 10 N, yet the program accepts it: its t is free (module docs);
-        // if the program changes, so must this module
-        let g = [up(0.2)];
-        let f = Vector3::new(0.0, 0.0, 10.0);
-        let l = lambda(
-            &g,
-            &f,
-            &Vector3::new(1e4, -3e4, 2e4),
-            &[0.5, 0.5, 0.5, 15.0, 15.0, 15.0],
-        );
-        assert!(l.is_some_and(|l| l <= LAMBDA_TOLERANCE), "{l:?}");
-    }
-
-    #[test]
     fn a_case_at_the_edge_is_left_to_the_program() {
         // the box's corner (2.1, 10.5) on the cone's edge x = 0.2 z, moved
         // 1e-9 N off it: lambda* just above 1, within the program's
         // tolerance, so it keeps the formation; no certificate decides
-        let g = [up(0.2f64.atan())];
+        // at the grasp: the torque rows close with t = 0
+        let g = [Generator {
+            point: Vector3::zeros(),
+            ..up(0.2f64.atan())
+        }];
         let (f, b) = (Vector3::new(2.6 + 1e-9, 0.0, 10.0), [0.5; 3]);
         assert_eq!(certify(&g, &f, &b), Verdict::Undecided);
         let bound = [0.5, 0.5, 0.5, 15.0, 15.0, 15.0];

@@ -13,14 +13,18 @@
 //! 2. **Wrench** ([`wrench`]): a kept formation stays when its contacts,
 //!    each pushing within its friction cone widened by the bounds, can
 //!    give the sensed wrench within the sensor's error: a second-order
-//!    cone program (Clarabel), exact for circular cones, asked only when
-//!    neither of [`certify`]'s certificates (a feasible point, a
-//!    separating direction, each checked exactly) decides.
+//!    cone program (Clarabel), exact for circular cones, with each
+//!    contact's torque bounded by its force (sound: the program's set
+//!    contains every true combination), asked only when no certificate
+//!    decides: a separating direction of the force rows alone
+//!    ([`certify`]), else a feasible point or a separating direction of
+//!    the whole wrench ([`certify_wrench`]), each checked exactly.
 //!
 //! The answer's decision is the single compatible formation, if there is
 //! one.
 
 pub mod certify;
+pub mod certify_wrench;
 pub mod contacts;
 pub mod distance;
 pub mod wrench;
@@ -193,8 +197,10 @@ impl SpatialAnalytic {
         self.wrench_test(k, s, &mut Vec::new(), &mut Tally::default())
     }
 
-    /// [`SpatialAnalytic::wrench_compatible`], the certificates' verdicts
-    /// kept in `memo` by cone set (on the cube, formations share seven).
+    /// [`SpatialAnalytic::wrench_compatible`], the force rows' verdicts
+    /// kept in `memo` by cone set (on the cube, formations share seven;
+    /// the force rows' verdict depends on the cones only, the wrench's on
+    /// the points too, so only the former is kept).
     fn wrench_test(
         &self,
         k: usize,
@@ -205,7 +211,7 @@ impl SpatialAnalytic {
         let pose = s.pose(&self.grasp);
         let generators = self.generators(k, &pose);
         let cones = ConeSet::of(&generators);
-        let verdict = match memo.iter().find(|m| m.0 == cones) {
+        let force_rows = match memo.iter().find(|m| m.0 == cones) {
             Some(m) => m.1,
             None => {
                 let bound = [self.sensor[0], self.sensor[1], self.sensor[2]];
@@ -214,13 +220,17 @@ impl SpatialAnalytic {
                 v
             }
         };
-        match verdict {
+        if force_rows == Verdict::Incompatible {
+            tally.incompatible += 1;
+            return false;
+        }
+        match certify_wrench::certify_wrench(&generators, &s.force(), &s.torque(), &self.sensor) {
             Verdict::Compatible => {
                 tally.compatible += 1;
                 return true;
             }
             Verdict::Incompatible => {
-                tally.incompatible += 1;
+                tally.by_torque += 1;
                 return false;
             }
             Verdict::Undecided => tally.program += 1,
@@ -272,10 +282,13 @@ impl SpatialAnalytic {
 pub struct Tally {
     /// By the subset rule (a subset's yes, a superset's no).
     pub subset: usize,
-    /// By a feasible point ([`certify`]).
+    /// By a feasible point of the wrench ([`certify_wrench`]).
     pub compatible: usize,
-    /// By a separating direction ([`certify`]).
+    /// By a separating direction of the force rows ([`certify`]).
     pub incompatible: usize,
+    /// By a separating direction of the wrench ([`certify_wrench`]), the
+    /// force rows undecided or balanced.
+    pub by_torque: usize,
     /// By the cone program (no certificate decided).
     pub program: usize,
 }
@@ -285,6 +298,7 @@ impl std::ops::AddAssign for Tally {
         self.subset += o.subset;
         self.compatible += o.compatible;
         self.incompatible += o.incompatible;
+        self.by_torque += o.by_torque;
         self.program += o.program;
     }
 }

@@ -9,21 +9,40 @@
 //! normal `n_j` and a point `p_j` relative to the grasp, both in the
 //! sensed part frame, and a half-angle `alpha_j = atan(mu_max) + turn`.
 //! Its force `f_j` lies in the circular cone
-//! `|f_j - (n_j . f_j) n_j| <= tan(alpha_j) (n_j . f_j)` (no cone at all
-//! when `alpha_j` reaches 89 degrees); its torque is `p_j x f_j + t_j` with
-//! `|t_j| <= delta_j |f_j|`, `delta_j` the point's slack: the true point is
-//! within `delta_j` of `p_j`, so `t_j` covers the arm's error, the frame's
-//! turn and the reference point's shift. With `e` the sensor's error and
-//! `b` its per-axis bound, the program
+//! `K_j = {f : |f - (n_j . f) n_j| <= tan(alpha_j) (n_j . f)}` (no cone at
+//! all when `alpha_j` reaches 89 degrees: a free generator); its torque is
+//! `p_j x f_j + t_j` with `|t_j| <= delta_j |f_j|`, `delta_j` the point's
+//! slack: the true point is within `delta_j` of `p_j`, so `t_j` covers the
+//! arm's error, the frame's turn and the reference point's shift.
+//!
+//! `|t_j| <= delta_j |f_j|` is not convex (it bounds `t_j` by a norm from
+//! below), so the program relaxes it, soundly: for `f` in `K_j`,
+//! `|f| <= (n_j . f) / cos(alpha_j)` (the angle of `f` to `n_j` is at most
+//! `alpha_j`), so every true `(f_j, t_j)` satisfies
+//!
+//! ```text
+//! |t_j| <= k_j (n_j . f_j),   k_j = delta_j / cos(alpha_j),
+//! ```
+//!
+//! a second-order cone, and the relaxed set contains the true one (it is
+//! exact along the cone's edge). A free generator keeps `t_j` free: the
+//! convex hull of `{(f, t) : |t| <= delta |f|}` is all of space (its force
+//! and torque are then unconstrained, and the formation is compatible with
+//! every wrench). With `e` the sensor's error and `b` its per-axis bound,
+//! the program
 //!
 //! ```text
 //! minimise lambda  subject to  sum_j (f_j, p_j x f_j + t_j) + e = w,
+//!                              f_j in K_j, |t_j| <= k_j (n_j . f_j),
 //!                              |e_i| <= lambda b_i,  lambda >= 0
 //! ```
 //!
-//! is always feasible; the formation is compatible with `w` when its
-//! optimum `lambda* <= 1` (within the solver's tolerance, on the sound
-//! side). Solved with Clarabel (interior point, exact circular cones).
+//! is always feasible (all forces zero); the formation is compatible with
+//! `w` when its optimum `lambda* <= 1` (within the solver's tolerance, on
+//! the sound side). Since the feasible set contains every true
+//! combination of contact forces, the true formation's `lambda*` is at
+//! most the true sensor error's scale, `<= 1`. Solved with Clarabel
+//! (interior point, exact circular cones).
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
@@ -59,6 +78,13 @@ fn tangents(n: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
     };
     let t1 = n.cross(&a).normalize();
     (t1, n.cross(&t1))
+}
+
+/// The torque slack's gain `k = delta / cos(alpha)` of a coned generator
+/// of point slack `slack` and half-angle `half` (below [`FREE_ANGLE`]):
+/// `|t| <= k (n . f)` (module docs).
+pub fn torque_gain(slack: f64, half: f64) -> f64 {
+    slack / half.cos()
 }
 
 /// A sparse matrix built from triplets.
@@ -99,10 +125,10 @@ pub fn lambda(
     torque: &Vector3<f64>,
     bound: &[f64; 6],
 ) -> Option<f64> {
-    // variables: per generator f (3), t (3), s (1); then e (6), lambda
+    // variables: per generator f (3), t (3); then e (6), lambda
     let k = generators.len();
-    let n = 7 * k + 7;
-    let (ie, il) = (7 * k, 7 * k + 6);
+    let n = 6 * k + 7;
+    let (ie, il) = (6 * k, 6 * k + 6);
     let mut a = Triplets {
         rows: 0,
         entries: Vec::new(),
@@ -112,7 +138,7 @@ pub fn lambda(
     // the wrench balance (6 rows)
     for i in 0..3 {
         for j in 0..k {
-            a.push(i, 7 * j + i, 1.0);
+            a.push(i, 6 * j + i, 1.0);
         }
         a.push(i, ie + i, 1.0);
         b.push(force[i]);
@@ -123,9 +149,9 @@ pub fn lambda(
         let skew = [[0.0, -p.z, p.y], [p.z, 0.0, -p.x], [-p.y, p.x, 0.0]];
         for (i, skew_row) in skew.iter().enumerate() {
             for (c, v) in skew_row.iter().enumerate() {
-                a.push(3 + i, 7 * j + c, *v);
+                a.push(3 + i, 6 * j + c, *v);
             }
-            a.push(3 + i, 7 * j + 3 + i, 1.0);
+            a.push(3 + i, 6 * j + 3 + i, 1.0);
         }
     }
     for i in 0..3 {
@@ -148,30 +174,25 @@ pub fn lambda(
     row += 1;
     cones.push(SupportedConeT::NonnegativeConeT(13));
     for (j, g) in generators.iter().enumerate() {
-        let (f, t, s) = (7 * j, 7 * j + 3, 7 * j + 6);
-        if let Some((axis, half)) = g.cone.filter(|c| c.1 < FREE_ANGLE) {
-            // tan(alpha) (n . f) >= |(t1 . f, t2 . f)|
-            let (t1, t2) = tangents(&axis);
-            for c in 0..3 {
-                a.push(row, f + c, -half.tan() * axis[c]);
-                a.push(row + 1, f + c, -t1[c]);
-                a.push(row + 2, f + c, -t2[c]);
-            }
-            b.extend([0.0; 3]);
-            row += 3;
-            cones.push(SupportedConeT::SecondOrderConeT(3));
-        }
-        // s >= |f|
-        a.push(row, s, -1.0);
+        let (f, t) = (6 * j, 6 * j + 3);
+        // a free generator: f and t unconstrained (module docs)
+        let Some((axis, half)) = g.cone.filter(|c| c.1 < FREE_ANGLE) else {
+            continue;
+        };
+        // tan(alpha) (n . f) >= |(t1 . f, t2 . f)|
+        let (t1, t2) = tangents(&axis);
         for c in 0..3 {
-            a.push(row + 1 + c, f + c, -1.0);
+            a.push(row, f + c, -half.tan() * axis[c]);
+            a.push(row + 1, f + c, -t1[c]);
+            a.push(row + 2, f + c, -t2[c]);
         }
-        b.extend([0.0; 4]);
-        row += 4;
-        cones.push(SupportedConeT::SecondOrderConeT(4));
-        // delta s >= |t|
-        a.push(row, s, -g.slack);
+        b.extend([0.0; 3]);
+        row += 3;
+        cones.push(SupportedConeT::SecondOrderConeT(3));
+        // k (n . f) >= |t|, k = delta / cos(alpha)
+        let kj = torque_gain(g.slack, half);
         for c in 0..3 {
+            a.push(row, f + c, -kj * axis[c]);
             a.push(row + 1 + c, t + c, -1.0);
         }
         b.extend([0.0; 4]);
@@ -248,5 +269,63 @@ mod tests {
             ..tight[0]
         }];
         assert!(lambda(&slack, &f, &tau, &bound).unwrap() <= LAMBDA_TOLERANCE);
+    }
+
+    #[test]
+    fn a_torque_no_contact_force_can_give_excludes_the_formation() {
+        // a push of 10 N, its point 1 mm uncertain: at most about 10 N mm
+        // of torque beyond p x f, so 10^4 N mm is far out of reach (the
+        // program once left the torque free and accepted it)
+        let g = [Generator {
+            slack: 1.0,
+            ..up(Vector3::new(0.0, 0.0, -50.0), 0.2)
+        }];
+        let bound = [0.5, 0.5, 0.5, 15.0, 15.0, 15.0];
+        let f = Vector3::new(0.0, 0.0, 10.0);
+        let l = lambda(&g, &f, &Vector3::new(1e4, -3e4, 2e4), &bound).unwrap();
+        assert!(l > 100.0, "{l}");
+        // about z no force at the point has a moment: 40 N mm is 25 beyond
+        // the sensor's 15, more than the slack gives (1 mm times at most
+        // 10.5 N / cos 0.2, 10.7 N mm); 20 N mm is within it
+        let l = lambda(&g, &f, &Vector3::new(0.0, 0.0, 40.0), &bound).unwrap();
+        assert!(l > 1.0 + 1e-3, "{l}");
+        let l = lambda(&g, &f, &Vector3::new(0.0, 0.0, 20.0), &bound).unwrap();
+        assert!(l <= 1.0, "{l}");
+    }
+
+    #[test]
+    fn every_combination_the_contacts_can_give_is_kept() {
+        // sound: forces on and inside the cones' edges, each with a torque
+        // slack of the largest length |t| = delta |f| in a random
+        // direction, summed with no sensor error, fit with lambda* near 0
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        let mut r = |lo: f64, hi: f64| rng.random_range(lo..hi);
+        for _ in 0..100 {
+            let gens: Vec<Generator> = (0..3)
+                .map(|_| Generator {
+                    point: Vector3::new(r(-60.0, 60.0), r(-60.0, 60.0), r(-60.0, 60.0)),
+                    cone: Some((
+                        Vector3::new(r(-1.0, 1.0), r(-1.0, 1.0), r(0.2, 1.0)).normalize(),
+                        r(0.05, 0.6),
+                    )),
+                    slack: r(0.0, 4.0),
+                })
+                .collect();
+            let (mut force, mut torque) = (Vector3::zeros(), Vector3::zeros());
+            for g in &gens {
+                let (n, half) = g.cone.unwrap();
+                let (t1, t2) = tangents(&n);
+                let (beta, az) = (half * r(0.0, 1.0).sqrt(), r(0.0, 6.3));
+                let dir = n * beta.cos() + (t1 * az.cos() + t2 * az.sin()) * beta.sin();
+                let f = dir * r(0.0, 20.0);
+                let t = Vector3::new(r(-1.0, 1.0), r(-1.0, 1.0), r(-1.0, 1.0)).normalize()
+                    * (g.slack * f.norm());
+                force += f;
+                torque += g.point.cross(&f) + t;
+            }
+            let l = lambda(&gens, &force, &torque, &[0.5, 0.5, 0.5, 15.0, 15.0, 15.0]);
+            assert!(l.is_none_or(|l| l <= 1e-3), "{l:?} {gens:?}");
+        }
     }
 }

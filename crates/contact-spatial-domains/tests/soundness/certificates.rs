@@ -5,7 +5,8 @@
 //! estimate falls back to the program and is slow).
 
 use contact_spatial::{Formations, Search, SpatialTask};
-use contact_spatial_domains::certify::{Verdict, certify};
+use contact_spatial_domains::certify::Verdict;
+use contact_spatial_domains::certify_wrench::certify;
 use contact_spatial_domains::{SpatialAnalytic, wrench};
 
 #[test]
@@ -34,7 +35,7 @@ fn a_certificate_agrees_with_the_cone_program_whenever_it_decides() {
         let pose = s.sensed.pose(&g);
         for k in est.config_candidates(&pose).iter() {
             let gens = est.generators(k.0, &pose);
-            let v = certify(&gens, &s.sensed.force(), &[b[0], b[1], b[2]]);
+            let v = certify(&gens, &s.sensed.force(), &s.sensed.torque(), &b);
             if v == Verdict::Undecided {
                 undecided += 1;
                 continue;

@@ -50,6 +50,7 @@ fn check(name: &str, per: usize, seed: u64) -> (usize, f64, f64) {
 fn the_true_formation_of_the_cube_is_never_excluded() {
     let (excluded, mean, _) = check("cube-corner", 1, 21);
     assert_eq!(excluded, 0);
-    // an estimator that answered every formation would fail here
-    assert!(mean < 103.0, "{mean}");
+    // an estimator that answered every formation would fail here, and so
+    // would one that ignored the torque (19.27 with the force rows alone)
+    assert!(mean < 10.0, "{mean}");
 }

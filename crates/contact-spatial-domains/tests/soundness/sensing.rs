@@ -115,6 +115,7 @@ fn the_true_formation_is_kept_under_the_sensing_errors() {
         f.list.len(),
         100.0 * single
     );
-    // an estimator that answered every formation would fail here
-    assert!(mean < 0.5 * f.list.len() as f64);
+    // an estimator that answered every formation would fail here, and so
+    // would one that ignored the torque (30.29 with the force rows alone)
+    assert!(mean < 15.0, "{mean}");
 }
