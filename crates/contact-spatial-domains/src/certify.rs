@@ -162,26 +162,63 @@ impl ConeSet {
     /// The certificates' verdict for the sensed force `force` (N) and the
     /// sensor's force bounds `bound` (N, per axis).
     pub fn certify(&self, force: &Vector3<f64>, bound: &[f64; 3]) -> Verdict {
+        self.certify_with_forces(force, bound).0
+    }
+
+    /// [`ConeSet::certify`] with the descent's last forces, one per cone
+    /// of the set (a start for the wrench's descent; none when it did not
+    /// run).
+    pub fn certify_with_forces(
+        &self,
+        force: &Vector3<f64>,
+        bound: &[f64; 3],
+    ) -> (Verdict, Vec<Vector3<f64>>) {
         if !force.iter().chain(bound).all(|v| v.is_finite()) {
-            return Verdict::Undecided;
+            return (Verdict::Undecided, Vec::new());
         }
         let Some(set) = &self.0 else {
-            return Verdict::Compatible;
+            return (Verdict::Compatible, Vec::new());
         };
         let mut cones = Vec::with_capacity(set.len());
         for &(axis, half) in set {
             let norm = axis.norm();
             if !(norm > 0.0 && norm.is_finite() && half.is_finite() && half >= 0.0) {
                 // not a cone this module can reason about
-                return Verdict::Undecided;
+                return (Verdict::Undecided, Vec::new());
             }
             let n = axis / norm;
             cones.push((Cone::new(n, half), Cone::new(n, half + WIDEN)));
         }
         if cones.is_empty() {
-            return Verdict::Undecided;
+            return (Verdict::Undecided, Vec::new());
         }
         descend(&cones, force, bound)
+    }
+
+    /// Each generator's share of `forces` (one per cone of the set, as
+    /// [`ConeSet::certify_with_forces`] gives them): its cone's force over
+    /// the generators with that cone; `None` when they do not fit.
+    pub fn share(
+        &self,
+        generators: &[Generator],
+        forces: &[Vector3<f64>],
+    ) -> Option<Vec<Vector3<f64>>> {
+        let set = self.0.as_ref()?;
+        if forces.len() != set.len() {
+            return None;
+        }
+        let index = |g: &Generator| {
+            let (axis, half) = g.cone?;
+            set.iter().position(|&(a, h)| a == axis && h == half)
+        };
+        let mut count = vec![0usize; set.len()];
+        for g in generators {
+            count[index(g)?] += 1;
+        }
+        generators
+            .iter()
+            .map(|g| index(g).map(|c| forces[c] / count[c] as f64))
+            .collect()
     }
 }
 
@@ -191,10 +228,29 @@ pub fn certify(generators: &[Generator], force: &Vector3<f64>, bound: &[f64; 3])
     ConeSet::of(generators).certify(force, bound)
 }
 
+/// The verdict and the forces to return: each put into its true cone.
+fn with_forces(
+    v: Verdict,
+    f: &[Vector3<f64>],
+    cones: &[(Cone, Cone)],
+) -> (Verdict, Vec<Vector3<f64>>) {
+    (
+        v,
+        f.iter()
+            .zip(cones)
+            .map(|(fj, (c, _))| c.project(fj))
+            .collect(),
+    )
+}
+
 /// The descent on the nearest pair of the box and the cones (each true
 /// and widened), extrapolated, checking both certificates after each
 /// sweep (module docs).
-fn descend(cones: &[(Cone, Cone)], force: &Vector3<f64>, bound: &[f64; 3]) -> Verdict {
+fn descend(
+    cones: &[(Cone, Cone)],
+    force: &Vector3<f64>,
+    bound: &[f64; 3],
+) -> (Verdict, Vec<Vector3<f64>>) {
     let b = Vector3::new(bound[0], bound[1], bound[2]);
     let in_box = |c: &Vector3<f64>| (0..3).all(|i| (c[i] - force[i]).abs() <= b[i]);
     // the descent's box, shrunk so that a sum converging to it from
@@ -234,20 +290,20 @@ fn descend(cones: &[(Cone, Cone)], force: &Vector3<f64>, bound: &[f64; 3]) -> Ve
             .map(|(fj, (cone, _))| cone.project(fj))
             .sum();
         if in_box(&exact) {
-            return Verdict::Compatible;
+            return with_forces(Verdict::Compatible, &prev, cones);
         }
         // incompatible: the gap, if in every true polar and separating
         let d = x - sum;
         if d != Vector3::zeros() && cones.iter().all(|(cone, _)| cone.polar_contains(&d)) {
             let support = b.dot(&d.abs());
             if force.dot(&d) > (1.0 + EXCLUDE_MARGIN) * support {
-                return Verdict::Incompatible;
+                return (Verdict::Incompatible, Vec::new());
             }
         }
         f = extrapolated;
         sum = f.iter().sum();
     }
-    Verdict::Undecided
+    with_forces(Verdict::Undecided, &f, cones)
 }
 
 #[cfg(test)]

@@ -40,8 +40,10 @@
 //! Both come from the nearest pair of `X` and `sum_j W_j`: minimise
 //! `|x - sum_j A_j u_j|^2 / 2` over `x` in `X` and `u_j = (f_j, t_j)` in
 //! `S_j`, `A_j u = (f, p_j x f + t)`, in coordinates scaled to the box
-//! (row `i` divided by `b_i`, the torques `t_j = rho tau_j` with `rho` a
-//! length balancing the columns), by accelerated projected gradient
+//! (row `i` divided by `b_i`, the torques `t_j = rho tau_j` with `rho`
+//! half the ratio of the torque bounds to the force bounds), started from
+//! the force rows' forces of [`crate::certify`] (each cone's force shared
+//! by its generators, `t = 0`), by accelerated projected gradient
 //! (FISTA, step `1 / L` with `L` the largest eigenvalue of `M M^T` by a
 //! few power steps, capped by Gershgorin's bound; restarted when the gap
 //! grows) on the `u_j`, `x` the box's nearest point, towards the box
@@ -175,19 +177,25 @@ pub fn certify(
     bound: &[f64; 6],
 ) -> Verdict {
     let force_bound = [bound[0], bound[1], bound[2]];
-    match certify::certify(generators, force, &force_bound) {
-        Verdict::Incompatible => Verdict::Incompatible,
-        _ => certify_wrench(generators, force, torque, bound),
+    let cones = certify::ConeSet::of(generators);
+    match cones.certify_with_forces(force, &force_bound) {
+        (Verdict::Incompatible, _) => Verdict::Incompatible,
+        (_, forces) => {
+            let start = cones.share(generators, &forces);
+            certify_wrench(generators, force, torque, bound, start.as_deref())
+        }
     }
 }
 
-/// The wrench-space certificates alone (module docs): the force-only
-/// exclusion is [`certify`]'s.
+/// The wrench-space certificates alone (module docs), the descent started
+/// from the forces `start` (one per generator; zero without): the
+/// force-only exclusion is [`certify`]'s.
 pub fn certify_wrench(
     generators: &[Generator],
     force: &Vector3<f64>,
     torque: &Vector3<f64>,
     bound: &[f64; 6],
+    start: Option<&[Vector3<f64>]>,
 ) -> Verdict {
     let finite = |v: &Vector3<f64>| v.iter().all(|x| x.is_finite());
     if !(finite(force) && finite(torque) && bound.iter().all(|b| b.is_finite() && *b > 0.0)) {
@@ -230,7 +238,8 @@ pub fn certify_wrench(
     }
     let q = (q.iter().all(|v| v.is_finite()) && blocks.iter().all(|b| b.depth > REPAIR_DEPTH))
         .then_some(q);
-    descend(&blocks, q, force, torque, bound)
+    let start = start.filter(|f| f.len() == blocks.len() && f.iter().all(finite));
+    descend(&blocks, q, start, force, torque, bound)
 }
 
 /// The sums of the forces `u_j` (each `(f_j, tau_j)`, `t_j = rho tau_j`):
@@ -331,17 +340,19 @@ fn repair(blocks: &[Block], q: &Vector3<f64>, d: [f64; 6]) -> [f64; 6] {
 fn descend(
     blocks: &[Block],
     q: Option<Vector3<f64>>,
+    start: Option<&[Vector3<f64>]>,
     force: &Vector3<f64>,
     torque: &Vector3<f64>,
     bound: &[f64; 6],
 ) -> Verdict {
     let w = [force.x, force.y, force.z, torque.x, torque.y, torque.z];
     let s: [f64; 6] = std::array::from_fn(|i| 1.0 / bound[i]);
-    let k = blocks.len() as f64;
-    // rho: the torque columns' scale that of the force columns'
-    let arm2 = blocks.iter().map(|b| b.point.norm_squared()).sum::<f64>() / k;
+    // rho: half the ratio of the torque bounds to the force bounds (15 mm
+    // on the cube; 2 and 0.5 times it take 10% and 37% more iterations
+    // on the bench's samples, half of the original balance of the columns
+    // 40% more)
     let ratio = (bound[3] + bound[4] + bound[5]) / (bound[0] + bound[1] + bound[2]);
-    let rho = (ratio * ratio + arm2).sqrt();
+    let rho = 0.5 * ratio;
     let lipschitz = lipschitz(blocks, &s, rho);
     if !(lipschitz.is_finite() && lipschitz > 0.0) {
         return Verdict::Undecided;
@@ -357,12 +368,15 @@ fn descend(
         });
         (r, r.iter().map(|v| v * v).sum::<f64>())
     };
-    let zero = (Vector3::zeros(), Vector3::zeros());
-    let mut u = vec![zero; blocks.len()];
+    let mut u: Vec<(Vector3<f64>, Vector3<f64>)> = match start {
+        Some(f) => f.iter().map(|fj| (*fj, Vector3::zeros())).collect(),
+        None => vec![(Vector3::zeros(), Vector3::zeros()); blocks.len()],
+    };
     let mut prev = u.clone();
     let mut y = u.clone();
     // the sums of u and of prev (those of y follow, being linear)
-    let mut now_sums = (Vector3::zeros(), Vector3::zeros());
+    let (fu, mu, tu, _) = sums(blocks, &u, rho);
+    let mut now_sums = (fu, mu + tu);
     let mut y_sums = now_sums;
     let (mut m, mut value) = (1.0, f64::INFINITY);
     for _ in 0..ITERATIONS {

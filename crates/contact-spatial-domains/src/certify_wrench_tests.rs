@@ -63,7 +63,10 @@ fn a_torque_beyond_the_slack_is_excluded_and_one_within_it_kept() {
     assert_eq!(v, Verdict::Compatible);
     // no sensor data to reason about
     let nan = Vector3::new(f64::NAN, 0.0, 0.0);
-    assert_eq!(certify_wrench(&g, &f, &nan, &BOUND), Verdict::Undecided);
+    assert_eq!(
+        certify_wrench(&g, &f, &nan, &BOUND, None),
+        Verdict::Undecided
+    );
 }
 
 #[test]

@@ -205,26 +205,30 @@ impl SpatialAnalytic {
         &self,
         k: usize,
         s: &SpatialSample,
-        memo: &mut Vec<(ConeSet, Verdict)>,
+        memo: &mut Vec<(ConeSet, Verdict, Vec<nalgebra::Vector3<f64>>)>,
         tally: &mut Tally,
     ) -> bool {
         let pose = s.pose(&self.grasp);
         let generators = self.generators(k, &pose);
         let cones = ConeSet::of(&generators);
-        let force_rows = match memo.iter().find(|m| m.0 == cones) {
-            Some(m) => m.1,
+        let at = match memo.iter().position(|m| m.0 == cones) {
+            Some(i) => i,
             None => {
                 let bound = [self.sensor[0], self.sensor[1], self.sensor[2]];
-                let v = cones.certify(&s.force(), &bound);
-                memo.push((cones, v));
-                v
+                let (v, forces) = cones.certify_with_forces(&s.force(), &bound);
+                memo.push((cones, v, forces));
+                memo.len() - 1
             }
         };
-        if force_rows == Verdict::Incompatible {
+        let (cones, force_rows, forces) = &memo[at];
+        if *force_rows == Verdict::Incompatible {
             tally.incompatible += 1;
             return false;
         }
-        match certify_wrench::certify_wrench(&generators, &s.force(), &s.torque(), &self.sensor) {
+        // the wrench's descent starts from the force rows' forces
+        let start = cones.share(&generators, forces);
+        let (f, t) = (s.force(), s.torque());
+        match certify_wrench::certify_wrench(&generators, &f, &t, &self.sensor, start.as_deref()) {
             Verdict::Compatible => {
                 tally.compatible += 1;
                 return true;
