@@ -256,8 +256,9 @@ impl SpatialAnalytic {
         // A formation's generators include those of each of its subsets,
         // so a subset that can give the wrench makes it compatible, and
         // one that cannot makes its subsets incompatible. The smallest
-        // are tested first. On the bench's 206 cube-corner samples: 4,500
-        // tests against 7,706 without the rule.
+        // are tested first. On the bench's 206 cube-corner samples: 6,807
+        // tests against 7,706 without the rule (4,500 when the torque was
+        // left free: more formations passed, and answered their supersets).
         let mut open: Vec<usize> = self.config_candidates(&pose).iter().map(|k| k.0).collect();
         open.sort_by_key(|&k| self.formations[k].len());
         let (mut yes, mut no): (Vec<usize>, Vec<usize>) = (Vec::new(), Vec::new());
