@@ -1,30 +1,30 @@
-//! Cheap certificates for the wrench test of [`crate::wrench`]: an
-//! explicit feasible point (compatible) or a separating direction
-//! (incompatible), each checked exactly; [`Verdict::Undecided`] leaves the
-//! formation to the cone program.
+//! Cheap certificates for the force rows of the wrench test of
+//! [`crate::wrench`]: an explicit point where the forces balance, or a
+//! separating direction (the force cannot be balanced: incompatible),
+//! each checked exactly; [`Verdict::Undecided`] when neither is found.
+//! The torque is [`crate::certify_wrench`]'s.
 //!
-//! # What the program decides
+//! # What the force rows decide
 //!
-//! In [`crate::wrench::lambda`] the torque slack of generator `j` is
-//! `|t_j| <= delta_j s_j` with `s_j >= |f_j|` and `s_j` bounded from
-//! below only, so `t_j` is in effect free: the torque rows close with
-//! `e_t = 0` for any `f` (there is at least one generator), and
+//! Dropping the torque rows of [`crate::wrench::lambda`] relaxes it: its
+//! optimum is at least
 //!
 //! ```text
-//! lambda* = min over f_j in K_j of  max_i |w_i - (sum_j f_j)_i| / b_i,  i = fx, fy, fz,
+//! lambda_F* = min over f_j in K_j of  max_i |w_i - (sum_j f_j)_i| / b_i,  i = fx, fy, fz,
 //! ```
 //!
 //! the scaled box distance from the sensed force `w` to the cone
 //! `C = K_1 + ... + K_k` (a free generator, no cone, makes `C` all of
-//! space and `lambda* = 0`). The formation is compatible when
-//! `lambda* <= 1`: when the box `X = {x : |x_i - w_i| <= b_i}` meets `C`.
-//! (That the torque plays no part is the program's behaviour, tested in
-//! this module: `the_program_ignores_the_torque`.)
+//! space and `lambda_F* = 0`). So a formation with `lambda_F* > 1`, the
+//! box `X = {x : |x_i - w_i| <= b_i}` apart from `C`, is incompatible;
+//! one whose box meets `C` balances the force rows only, and its torque
+//! is still to be tested ([`Verdict::Compatible`] here means that alone).
 //!
 //! # The certificates
 //!
-//! - **Compatible**: forces `f_j` in the cones (each projected onto its
-//!   exact cone) whose sum lies in `X`: then `lambda* <= 1`.
+//! - **Compatible** (the force rows): forces `f_j` in the cones (each
+//!   projected onto its exact cone) whose sum lies in `X`: then
+//!   `lambda_F* <= 1`.
 //! - **Incompatible**: a direction `d != 0` in the polar of every cone,
 //!   `d . f <= 0` for each `f` in `K_j`. For a circular cone with unit
 //!   axis `n_j` and half-angle `alpha_j`, the largest `d . f` over unit
@@ -33,7 +33,7 @@
 //!   i.e. `d . n_j <= -|d| sin(alpha_j)` (checked with a margin of
 //!   `1e-9 |d|`). Then for any feasible point, dotting the balance with
 //!   `d`: `w . d = sum_j f_j . d + e . d <= e . d <= lambda sum_i b_i |d_i|`,
-//!   so `lambda* >= w . d / sum_i b_i |d_i|`; the formation is excluded
+//!   so `lambda* >= lambda_F* >= w . d / sum_i b_i |d_i|`; the formation is excluded
 //!   when that bound exceeds `1 + 1e-4` (above the program's own
 //!   `1 + 1e-6`, and far above the rounding of the sums).
 //!
@@ -63,7 +63,8 @@ use nalgebra::Vector3;
 /// What the certificates found.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Verdict {
-    /// A feasible point with `lambda <= 1` was found.
+    /// A feasible point with `lambda <= 1` was found (here: of the force
+    /// rows alone; in [`crate::certify_wrench`]: of the whole program).
     Compatible,
     /// A separating direction proves `lambda* > 1 + 1e-4`.
     Incompatible,
@@ -128,8 +129,9 @@ impl Cone {
 }
 
 /// The generators' distinct force cones (axis and half-angle as given,
-/// sorted), all the certificates depend on: formations with the same set
-/// share their verdict. `None` inside: one force is free.
+/// sorted), all the force rows' certificates depend on (not the points:
+/// those matter to the torque only): formations with the same set share
+/// this module's verdict. `None` inside: one force is free.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ConeSet(Option<Vec<(Vector3<f64>, f64)>>);
 
@@ -160,26 +162,63 @@ impl ConeSet {
     /// The certificates' verdict for the sensed force `force` (N) and the
     /// sensor's force bounds `bound` (N, per axis).
     pub fn certify(&self, force: &Vector3<f64>, bound: &[f64; 3]) -> Verdict {
+        self.certify_with_forces(force, bound).0
+    }
+
+    /// [`ConeSet::certify`] with the descent's last forces, one per cone
+    /// of the set (a start for the wrench's descent; none when it did not
+    /// run).
+    pub fn certify_with_forces(
+        &self,
+        force: &Vector3<f64>,
+        bound: &[f64; 3],
+    ) -> (Verdict, Vec<Vector3<f64>>) {
         if !force.iter().chain(bound).all(|v| v.is_finite()) {
-            return Verdict::Undecided;
+            return (Verdict::Undecided, Vec::new());
         }
         let Some(set) = &self.0 else {
-            return Verdict::Compatible;
+            return (Verdict::Compatible, Vec::new());
         };
         let mut cones = Vec::with_capacity(set.len());
         for &(axis, half) in set {
             let norm = axis.norm();
             if !(norm > 0.0 && norm.is_finite() && half.is_finite() && half >= 0.0) {
                 // not a cone this module can reason about
-                return Verdict::Undecided;
+                return (Verdict::Undecided, Vec::new());
             }
             let n = axis / norm;
             cones.push((Cone::new(n, half), Cone::new(n, half + WIDEN)));
         }
         if cones.is_empty() {
-            return Verdict::Undecided;
+            return (Verdict::Undecided, Vec::new());
         }
         descend(&cones, force, bound)
+    }
+
+    /// Each generator's share of `forces` (one per cone of the set, as
+    /// [`ConeSet::certify_with_forces`] gives them): its cone's force over
+    /// the generators with that cone; `None` when they do not fit.
+    pub fn share(
+        &self,
+        generators: &[Generator],
+        forces: &[Vector3<f64>],
+    ) -> Option<Vec<Vector3<f64>>> {
+        let set = self.0.as_ref()?;
+        if forces.len() != set.len() {
+            return None;
+        }
+        let index = |g: &Generator| {
+            let (axis, half) = g.cone?;
+            set.iter().position(|&(a, h)| a == axis && h == half)
+        };
+        let mut count = vec![0usize; set.len()];
+        for g in generators {
+            count[index(g)?] += 1;
+        }
+        generators
+            .iter()
+            .map(|g| index(g).map(|c| forces[c] / count[c] as f64))
+            .collect()
     }
 }
 
@@ -189,10 +228,29 @@ pub fn certify(generators: &[Generator], force: &Vector3<f64>, bound: &[f64; 3])
     ConeSet::of(generators).certify(force, bound)
 }
 
+/// The verdict and the forces to return: each put into its true cone.
+fn with_forces(
+    v: Verdict,
+    f: &[Vector3<f64>],
+    cones: &[(Cone, Cone)],
+) -> (Verdict, Vec<Vector3<f64>>) {
+    (
+        v,
+        f.iter()
+            .zip(cones)
+            .map(|(fj, (c, _))| c.project(fj))
+            .collect(),
+    )
+}
+
 /// The descent on the nearest pair of the box and the cones (each true
 /// and widened), extrapolated, checking both certificates after each
 /// sweep (module docs).
-fn descend(cones: &[(Cone, Cone)], force: &Vector3<f64>, bound: &[f64; 3]) -> Verdict {
+fn descend(
+    cones: &[(Cone, Cone)],
+    force: &Vector3<f64>,
+    bound: &[f64; 3],
+) -> (Verdict, Vec<Vector3<f64>>) {
     let b = Vector3::new(bound[0], bound[1], bound[2]);
     let in_box = |c: &Vector3<f64>| (0..3).all(|i| (c[i] - force[i]).abs() <= b[i]);
     // the descent's box, shrunk so that a sum converging to it from
@@ -232,26 +290,28 @@ fn descend(cones: &[(Cone, Cone)], force: &Vector3<f64>, bound: &[f64; 3]) -> Ve
             .map(|(fj, (cone, _))| cone.project(fj))
             .sum();
         if in_box(&exact) {
-            return Verdict::Compatible;
+            return with_forces(Verdict::Compatible, &prev, cones);
         }
         // incompatible: the gap, if in every true polar and separating
         let d = x - sum;
         if d != Vector3::zeros() && cones.iter().all(|(cone, _)| cone.polar_contains(&d)) {
             let support = b.dot(&d.abs());
             if force.dot(&d) > (1.0 + EXCLUDE_MARGIN) * support {
-                return Verdict::Incompatible;
+                return (Verdict::Incompatible, Vec::new());
             }
         }
         f = extrapolated;
         sum = f.iter().sum();
     }
-    Verdict::Undecided
+    with_forces(Verdict::Undecided, &f, cones)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::wrench::{LAMBDA_TOLERANCE, lambda};
+    // the program's torque rows close at zero torque with points at the
+    // grasp, so it decides the force rows alone in these tests
 
     fn up(half: f64) -> Generator {
         Generator {
@@ -332,27 +392,15 @@ mod tests {
     }
 
     #[test]
-    fn the_program_ignores_the_torque() {
-        // a point 1 mm uncertain cannot give 10^4 N mm of torque with
-        // 10 N, yet the program accepts it: its t is free (module docs);
-        // if the program changes, so must this module
-        let g = [up(0.2)];
-        let f = Vector3::new(0.0, 0.0, 10.0);
-        let l = lambda(
-            &g,
-            &f,
-            &Vector3::new(1e4, -3e4, 2e4),
-            &[0.5, 0.5, 0.5, 15.0, 15.0, 15.0],
-        );
-        assert!(l.is_some_and(|l| l <= LAMBDA_TOLERANCE), "{l:?}");
-    }
-
-    #[test]
     fn a_case_at_the_edge_is_left_to_the_program() {
         // the box's corner (2.1, 10.5) on the cone's edge x = 0.2 z, moved
         // 1e-9 N off it: lambda* just above 1, within the program's
         // tolerance, so it keeps the formation; no certificate decides
-        let g = [up(0.2f64.atan())];
+        // at the grasp: the torque rows close with t = 0
+        let g = [Generator {
+            point: Vector3::zeros(),
+            ..up(0.2f64.atan())
+        }];
         let (f, b) = (Vector3::new(2.6 + 1e-9, 0.0, 10.0), [0.5; 3]);
         assert_eq!(certify(&g, &f, &b), Verdict::Undecided);
         let bound = [0.5, 0.5, 0.5, 15.0, 15.0, 15.0];

@@ -13,14 +13,18 @@
 //! 2. **Wrench** ([`wrench`]): a kept formation stays when its contacts,
 //!    each pushing within its friction cone widened by the bounds, can
 //!    give the sensed wrench within the sensor's error: a second-order
-//!    cone program (Clarabel), exact for circular cones, asked only when
-//!    neither of [`certify`]'s certificates (a feasible point, a
-//!    separating direction, each checked exactly) decides.
+//!    cone program (Clarabel), exact for circular cones, with each
+//!    contact's torque bounded by its force (sound: the program's set
+//!    contains every true combination), asked only when no certificate
+//!    decides: a separating direction of the force rows alone
+//!    ([`certify`]), else a feasible point or a separating direction of
+//!    the whole wrench ([`certify_wrench`]), each checked exactly.
 //!
 //! The answer's decision is the single compatible formation, if there is
 //! one.
 
 pub mod certify;
+pub mod certify_wrench;
 pub mod contacts;
 pub mod distance;
 pub mod wrench;
@@ -193,34 +197,44 @@ impl SpatialAnalytic {
         self.wrench_test(k, s, &mut Vec::new(), &mut Tally::default())
     }
 
-    /// [`SpatialAnalytic::wrench_compatible`], the certificates' verdicts
-    /// kept in `memo` by cone set (on the cube, formations share seven).
+    /// [`SpatialAnalytic::wrench_compatible`], the force rows' verdicts
+    /// kept in `memo` by cone set (on the cube, formations share seven;
+    /// the force rows' verdict depends on the cones only, the wrench's on
+    /// the points too, so only the former is kept).
     fn wrench_test(
         &self,
         k: usize,
         s: &SpatialSample,
-        memo: &mut Vec<(ConeSet, Verdict)>,
+        memo: &mut Vec<(ConeSet, Verdict, Vec<nalgebra::Vector3<f64>>)>,
         tally: &mut Tally,
     ) -> bool {
         let pose = s.pose(&self.grasp);
         let generators = self.generators(k, &pose);
         let cones = ConeSet::of(&generators);
-        let verdict = match memo.iter().find(|m| m.0 == cones) {
-            Some(m) => m.1,
+        let at = match memo.iter().position(|m| m.0 == cones) {
+            Some(i) => i,
             None => {
                 let bound = [self.sensor[0], self.sensor[1], self.sensor[2]];
-                let v = cones.certify(&s.force(), &bound);
-                memo.push((cones, v));
-                v
+                let (v, forces) = cones.certify_with_forces(&s.force(), &bound);
+                memo.push((cones, v, forces));
+                memo.len() - 1
             }
         };
-        match verdict {
+        let (cones, force_rows, forces) = &memo[at];
+        if *force_rows == Verdict::Incompatible {
+            tally.incompatible += 1;
+            return false;
+        }
+        // the wrench's descent starts from the force rows' forces
+        let start = cones.share(&generators, forces);
+        let (f, t) = (s.force(), s.torque());
+        match certify_wrench::certify_wrench(&generators, &f, &t, &self.sensor, start.as_deref()) {
             Verdict::Compatible => {
                 tally.compatible += 1;
                 return true;
             }
             Verdict::Incompatible => {
-                tally.incompatible += 1;
+                tally.by_torque += 1;
                 return false;
             }
             Verdict::Undecided => tally.program += 1,
@@ -242,8 +256,9 @@ impl SpatialAnalytic {
         // A formation's generators include those of each of its subsets,
         // so a subset that can give the wrench makes it compatible, and
         // one that cannot makes its subsets incompatible. The smallest
-        // are tested first. On the bench's 206 cube-corner samples: 4,500
-        // tests against 7,706 without the rule.
+        // are tested first. On the bench's 206 cube-corner samples: 6,807
+        // tests against 7,706 without the rule (4,500 when the torque was
+        // left free: more formations passed, and answered their supersets).
         let mut open: Vec<usize> = self.config_candidates(&pose).iter().map(|k| k.0).collect();
         open.sort_by_key(|&k| self.formations[k].len());
         let (mut yes, mut no): (Vec<usize>, Vec<usize>) = (Vec::new(), Vec::new());
@@ -272,10 +287,13 @@ impl SpatialAnalytic {
 pub struct Tally {
     /// By the subset rule (a subset's yes, a superset's no).
     pub subset: usize,
-    /// By a feasible point ([`certify`]).
+    /// By a feasible point of the wrench ([`certify_wrench`]).
     pub compatible: usize,
-    /// By a separating direction ([`certify`]).
+    /// By a separating direction of the force rows ([`certify`]).
     pub incompatible: usize,
+    /// By a separating direction of the wrench ([`certify_wrench`]), the
+    /// force rows undecided or balanced.
+    pub by_torque: usize,
     /// By the cone program (no certificate decided).
     pub program: usize,
 }
@@ -285,6 +303,7 @@ impl std::ops::AddAssign for Tally {
         self.subset += o.subset;
         self.compatible += o.compatible;
         self.incompatible += o.incompatible;
+        self.by_torque += o.by_torque;
         self.program += o.program;
     }
 }
