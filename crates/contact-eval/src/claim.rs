@@ -123,7 +123,8 @@ pub struct ClaimFigures {
     /// The learning curve, smallest set first.
     pub curve: Vec<CurvePoint>,
     /// The fewest training samples (in all) within one percentage point of
-    /// the largest set's error.
+    /// the largest set's error; `None` when only the largest set is (the
+    /// curve has not flattened).
     pub samples_needed: Option<usize>,
 }
 
@@ -253,12 +254,7 @@ where
             misclassification: ConfusionMatrix::of(&net, &test).misclassification(),
         });
     }
-    let samples_needed = curve.last().and_then(|plateau| {
-        curve
-            .iter()
-            .find(|p| p.misclassification <= plateau.misclassification + 0.01)
-            .map(|p| p.samples)
-    });
+    let samples_needed = samples_needed(&curve);
 
     Ok(ClaimFigures {
         task: schema.name().to_string(),
@@ -277,6 +273,17 @@ where
         curve,
         samples_needed,
     })
+}
+
+/// The fewest training samples of `curve` whose error is within one
+/// percentage point of the largest set's; `None` when only the largest set
+/// is (the error still falls: no plateau shown) or the curve is empty.
+pub fn samples_needed(curve: &[CurvePoint]) -> Option<usize> {
+    let plateau = curve.last()?;
+    let k = curve
+        .iter()
+        .position(|p| p.misclassification <= plateau.misclassification + 0.01)?;
+    (k + 1 < curve.len()).then(|| curve[k].samples)
 }
 
 /// A net of `preset` trained on `train` (the modern preset stopped on
@@ -313,5 +320,23 @@ mod tests {
             .map(|x| x.state.0)
             .collect();
         assert_eq!(got, vec![0, 1, 0, 1, 2]);
+    }
+
+    #[test]
+    fn samples_are_needed_only_where_the_curve_has_flattened() {
+        let curve = |errors: &[f64]| -> Vec<CurvePoint> {
+            errors
+                .iter()
+                .enumerate()
+                .map(|(k, &e)| CurvePoint {
+                    per_state: k + 1,
+                    samples: 10 * (k + 1),
+                    misclassification: e,
+                })
+                .collect()
+        };
+        assert_eq!(samples_needed(&curve(&[0.3, 0.105, 0.1, 0.1])), Some(20));
+        assert_eq!(samples_needed(&curve(&[0.6, 0.5, 0.4])), None);
+        assert_eq!(samples_needed(&[]), None);
     }
 }

@@ -63,7 +63,7 @@ fn the_claim_is_measured_on_a_planar_task_and_an_uninformative_method_shows() {
     assert!(f.nets.iter().all(|x| x.misclassification < 0.5), "{f:?}");
     let sizes: Vec<usize> = f.curve.iter().map(|p| p.samples).collect();
     assert_eq!(sizes, vec![5 * n, 10 * n, 20 * n]);
-    assert!(f.samples_needed.is_some_and(|s| sizes.contains(&s)));
+    assert!(f.samples_needed.is_none_or(|s| sizes[..2].contains(&s)));
     assert!(f.bayes.is_some_and(|b| b.samples == 30 * n));
 
     let all = claim::measure(&task, 0.0, || Everything(n), draw, &plan()).expect("measured");

@@ -107,9 +107,14 @@ pub fn claim_md(tasks: &[ClaimFigures]) -> String {
             .collect::<Vec<_>>()
             .join(", ")
     });
-    row("training samples within 1 pp of the largest set", &|t| {
-        t.samples_needed.map_or("-".into(), |n| n.to_string())
-    });
+    row(
+        "training samples within 1 pp of the largest set",
+        &|t| match (t.samples_needed, t.curve.last()) {
+            (Some(n), _) => n.to_string(),
+            (None, Some(p)) => format!("not reached: the error still falls at {}", p.samples),
+            (None, None) => "-".into(),
+        },
+    );
     s.push_str(
         "\nThe k-NN figure estimates the Bayes limit from above: it nears the limit only on \
          large sets, and where a net beats it the set was too small to show the limit.\n\n",
