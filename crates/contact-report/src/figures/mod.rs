@@ -14,12 +14,16 @@
 //!   closed loop's outcomes per decider.
 //! * [`atlas`]: the state atlas (the part in every derived state) and the
 //!   contiguity graph, for any task.
+//! * [`spatial`]: a spatial task's formation atlas (small multiples of the
+//!   part in each formation, in an axonometric view) and its contiguity
+//!   matrix.
 
 pub mod atlas;
 pub mod episode;
 pub mod fig3;
 pub mod heatmap;
 pub mod lines;
+pub mod spatial;
 pub mod tracking;
 
 pub use atlas::{contiguity_graph, state_atlas};
@@ -27,6 +31,7 @@ pub use episode::episode_figure;
 pub use fig3::{Figure3Config, figure3};
 pub use heatmap::{confusion_one, confusion_pair, contiguity_heatmap, figure6};
 pub use lines::{Legend, LineChart, LineStyle, Series, line_chart};
+pub use spatial::{formation_atlas, formation_contiguity};
 pub use tracking::{closed_loop_chart, tracking_figure};
 
 use crate::error::ReportError;
