@@ -16,8 +16,12 @@ Writes atlas.svg (the part in every derived state, labelled, with its contact po
 contiguity.svg (states in rows by their number of contacts, joined where one's contacts are \
 a proper subset of the other's), and prints one line per state: number, cell kind, contacts, \
 where the derivation found it, and the contact sets that realize it. Existing files are kept \
-unless --force is given. A spatial task file (kind = \"spatial\") is listed only (number, \
-contact count, contacts, how its samples realize it), not drawn yet.")]
+unless --force is given. For a spatial task file (kind = \"spatial\") it writes atlas-1.svg, \
+atlas-2.svg, ... (48 formations a page, each the part at a pose of the formation in an \
+axonometric view, its touching features marked in the colour of the environment feature they \
+touch) and contiguity.svg (the contiguity matrix: a cell per contiguous pair, banded by contact \
+count), and prints one line per formation: number, contact count, contacts, where it was found, \
+how its samples realize it.")]
 pub struct Args {
     /// Task file (TOML).
     #[arg(long, value_name = "FILE")]
@@ -33,7 +37,7 @@ pub struct Args {
 /// Run `contact atlas`.
 pub fn run(a: &Args) -> Result<ExitCode, CliError> {
     if let Some(text) = crate::spatial::spatial_text(&a.task)? {
-        return crate::spatial::atlas(&a.task, &text);
+        return crate::spatial::atlas(a, &text);
     }
     let task = load_task(&a.task)?;
     let method = |e: contact_report::ReportError| CliError::Method(e.to_string());

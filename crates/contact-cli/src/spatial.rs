@@ -6,6 +6,7 @@ use crate::common::{self, CliError};
 use crate::estimate::{self, Method};
 use crate::simulate::{Args, OutFormat};
 use contact_formats::files;
+use contact_report::figures;
 use contact_spatial::{Search, SpatialStates, SpatialTask};
 use std::path::Path;
 use std::process::ExitCode;
@@ -52,13 +53,36 @@ pub fn simulate(a: &Args, text: &str) -> Result<ExitCode, CliError> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// `contact atlas` of a spatial task: its formations listed (number,
-/// contact count, contacts, how the simulator realizes it) and their
-/// count; no drawing yet.
-pub fn atlas(task_path: &Path, text: &str) -> Result<ExitCode, CliError> {
+/// `contact atlas` of a spatial task: its formations drawn
+/// (`atlas-1.svg`, ... [`contact_report::figures::spatial::PER_PAGE`]
+/// panels a page, and `contiguity.svg`, the contiguity matrix) into
+/// `out`, and listed on standard output (number, contact count, contacts,
+/// how the simulator realizes it). Existing files are refused without
+/// `force`, before anything is listed or written.
+pub fn atlas(a: &crate::atlas::Args, text: &str) -> Result<ExitCode, CliError> {
+    let task_path = &a.task;
     let task = SpatialTask::from_toml_str(text, &task_path.display().to_string())?;
     let states = SpatialStates::derive(&task, Search::default());
     let formations = states.formations();
+    let method = |e: contact_report::ReportError| CliError::Method(e.to_string());
+    let pages = figures::formation_atlas(&task, formations).map_err(method)?;
+    let width = pages.len().to_string().len();
+    let mut outputs: Vec<(String, String)> = pages
+        .into_iter()
+        .enumerate()
+        .map(|(i, svg)| (format!("atlas-{:0width$}.svg", i + 1), svg))
+        .collect();
+    outputs.push((
+        "contiguity.svg".to_string(),
+        figures::formation_contiguity(&task, formations).map_err(method)?,
+    ));
+    std::fs::create_dir_all(&a.out).map_err(|source| CliError::Read {
+        path: a.out.clone(),
+        source,
+    })?;
+    for (name, _) in &outputs {
+        common::refuse_existing(&a.out.join(name), a.force)?;
+    }
     let sampler = contact_spatial_sim::Sampler::new(&task, formations);
     for (k, f) in formations.list.iter().enumerate() {
         let realized = sampler.realizations(contact_model::StateIndex(k));
@@ -78,11 +102,17 @@ pub fn atlas(task_path: &Path, text: &str) -> Result<ExitCode, CliError> {
             formations.name(&task, k),
         ))?;
     }
+    for (name, svg) in &outputs {
+        let path = a.out.join(name);
+        files::write_atomic(&path, a.force, svg.as_bytes())?;
+        common::note(&format!("wrote {}", path.display()));
+    }
     common::note(&format!(
-        "{}: {} formations, {} contiguous pairs; spatial tasks are listed, not drawn yet",
+        "{}: {} formations, {} contiguous pairs, drawn on {} atlas pages",
         task.name(),
         formations.list.len(),
-        formations.contiguous.len()
+        formations.contiguous.len(),
+        outputs.len() - 1
     ));
     Ok(ExitCode::SUCCESS)
 }

@@ -59,8 +59,8 @@ fn a_bad_spatial_task_is_refused_naming_its_field_and_writes_nothing() {
     assert!(!out.exists());
 }
 
-/// `contact atlas` lists a spatial task's formations; the cube's listing
-/// is the one `docs/tasks.md` shows.
+/// `contact atlas` lists a spatial task's formations, and draws them; the
+/// cube's listing is the one `docs/tasks.md` shows.
 #[test]
 fn atlas_lists_the_cube_formations_that_docs_tasks_shows() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
@@ -77,6 +77,29 @@ fn atlas_lists_the_cube_formations_that_docs_tasks_shows() {
     let listing = text(&o.stdout);
     assert_eq!(listing.lines().count(), 206);
     assert!(text(&o.stderr).contains("206 formations"));
+    let mut written: Vec<String> = std::fs::read_dir(d.path())
+        .expect("lists")
+        .map(|e| {
+            e.expect("an entry")
+                .file_name()
+                .to_string_lossy()
+                .into_owned()
+        })
+        .collect();
+    written.sort();
+    assert_eq!(
+        written,
+        [
+            "atlas-1.svg",
+            "atlas-2.svg",
+            "atlas-3.svg",
+            "atlas-4.svg",
+            "atlas-5.svg",
+            "contiguity.svg"
+        ]
+    );
+    let page = std::fs::read_to_string(d.path().join("atlas-5.svg")).expect("reads");
+    assert!(page.contains("193 to 206 of 206") && page.contains("id=\"formation-206\""));
     let section = "## `cube-corner`\n\n```\n";
     let start = doc
         .find(section)
@@ -88,6 +111,46 @@ fn atlas_lists_the_cube_formations_that_docs_tasks_shows() {
         listing,
         "docs/tasks.md is stale for cube-corner: regenerate it with contact atlas"
     );
+}
+
+/// `contact atlas` of a spatial task keeps an existing file unless
+/// --force: it then writes nothing, lists nothing and names the file.
+#[test]
+fn atlas_of_a_spatial_task_refuses_to_overwrite_without_force() {
+    let d = tempfile::tempdir().expect("temp dir");
+    let kept = d.path().join("contiguity.svg");
+    std::fs::write(&kept, "precious\n").expect("writes");
+    let task = cube();
+    let run = |extra: &[&str]| {
+        let mut args = vec![
+            "atlas",
+            "--task",
+            task.to_str().expect("utf-8 path"),
+            "--out",
+            d.path().to_str().expect("utf-8 path"),
+        ];
+        args.extend_from_slice(extra);
+        contact(&args)
+    };
+    let r = run(&[]);
+    assert!(!r.status.success());
+    let err = text(&r.stderr);
+    assert!(
+        err.contains("contiguity.svg") && err.contains("--force"),
+        "{err}"
+    );
+    assert!(text(&r.stdout).is_empty(), "nothing listed");
+    assert_eq!(std::fs::read_to_string(&kept).expect("reads"), "precious\n");
+    assert_eq!(
+        std::fs::read_dir(d.path()).expect("lists").count(),
+        1,
+        "nothing else written"
+    );
+    let r = run(&["--force"]);
+    assert!(r.status.success(), "{}", text(&r.stderr));
+    let matrix = std::fs::read_to_string(&kept).expect("reads");
+    assert!(matrix.starts_with("<svg") && matrix.contains("846 contiguous pairs"));
+    assert!(d.path().join("atlas-1.svg").exists());
 }
 
 /// The rows of a CSV file as maps from column to field.
