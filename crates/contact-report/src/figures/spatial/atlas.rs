@@ -8,8 +8,8 @@
 //! opaque, its hidden edges dashed. The touching features are marked in
 //! the colour of the environment feature they touch (the page's key): an
 //! environment face touched is tinted, a convex edge drawn thick, a convex
-//! vertex dotted; a part vertex touching gets a dot with one ring per face
-//! it is on, a part edge is drawn thick, a part face tinted. Features behind
+//! vertex dotted; a part vertex touching gets a dot cut in one slice per face
+//! it is on (clockwise from the top, in the key's order), a part edge is drawn thick, a part face tinted. Features behind
 //! the part are drawn faded with a dashed outline. The caption gives the
 //! formation's number and its contacts grouped by environment feature
 //! (`floor: A B C D`); the panel's hover title its full name.
@@ -43,6 +43,8 @@ const HEADER: f64 = 92.0;
 const PART: RGBColor = RGBColor(236, 228, 212);
 /// The colour of the environment's faces, before shading.
 const ENV: RGBColor = RGBColor(214, 214, 214);
+/// The radius of a touching vertex's dot, px.
+const DOT: f64 = 6.5;
 /// Outlines.
 const INK: RGBColor = RGBColor(40, 40, 40);
 
@@ -336,35 +338,37 @@ impl<'a> Stage<'a> {
                 }
                 s.line(self.at(&a), self.at(&b), &paint);
             }
-            // vertices: one ring per environment feature, outermost first
-            let mut rings: BTreeMap<usize, Vec<&Touch>> = BTreeMap::new();
+            // vertices: a dot cut in one slice per environment feature
+            let mut dots: BTreeMap<usize, Vec<&Touch>> = BTreeMap::new();
             for t in touch {
                 if let PartFeature::Vertex(v) = t.part {
-                    rings.entry(v.0).or_default().push(t);
+                    dots.entry(v.0).or_default().push(t);
                 }
             }
-            for (v, mut ts) in rings {
+            for (v, mut ts) in dots {
                 if vertex_seen(v) == hidden {
                     continue;
                 }
                 ts.sort_by_key(|t| self.key.index(&t.env));
                 let c = self.at(&world[v]);
+                let slice = std::f64::consts::TAU / ts.len() as f64;
                 for (i, t) in ts.iter().enumerate() {
-                    let r = (7.0 - 2.2 * i as f64).max(1.5);
                     let color = self.key.color(&t.env);
-                    let mut paint = Paint::fill(color)
-                        .with("stroke", "#ffffff")
-                        .with("stroke-width", "0.8")
-                        .with("data-contact", &t.name);
-                    if hidden {
-                        paint = Paint::fill(lighten(color, 0.55))
-                            .with("stroke", &hex(color))
-                            .with("stroke-width", "1")
-                            .with("stroke-dasharray", "2 1.5")
-                            .with("data-contact", &t.name);
-                    }
-                    s.circle(c, r, &paint);
+                    let fill = if hidden { lighten(color, 0.55) } else { color };
+                    let paint = Paint::fill(fill).with("data-contact", &t.name);
+                    let paint = if hidden {
+                        paint.with("stroke-dasharray", "2 1.5")
+                    } else {
+                        paint
+                    };
+                    s.slice(c, DOT, i as f64 * slice, (i + 1) as f64 * slice, &paint);
                 }
+                let rim = if hidden {
+                    Paint::stroke(RGBColor(90, 90, 90), 1.0).with("stroke-dasharray", "2 1.5")
+                } else {
+                    Paint::stroke(RGBColor(255, 255, 255), 1.0)
+                };
+                s.circle(c, DOT, &rim);
             }
         }
     }
@@ -380,7 +384,7 @@ impl<'a> Stage<'a> {
                 super::view::ELEVATION_DEG
             ),
             "Touching features in the colour of the environment feature they touch: part vertices \
-             dotted (one ring per face, outermost first in the key), edges thick, faces tinted; \
+             dotted (a slice per face, clockwise from the top in the key's order), edges thick, faces tinted; \
              dashed and faded: behind the part."
                 .to_string(),
         ];

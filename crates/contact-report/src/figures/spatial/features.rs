@@ -75,8 +75,8 @@ impl Key {
         let mut names = Vec::new();
         for c in task.contacts().contacts() {
             let (_, e) = features(c);
-            if !order.contains_key(&e) {
-                order.insert(e, names.len());
+            if let std::collections::btree_map::Entry::Vacant(slot) = order.entry(e) {
+                slot.insert(names.len());
                 names.push(match e {
                     EnvFeature::Face(f) => env.face(f).name.clone(),
                     EnvFeature::Edge(x) => env.edge(x).name.clone(),

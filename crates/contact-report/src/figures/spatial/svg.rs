@@ -148,6 +148,30 @@ impl Svg {
         );
     }
 
+    /// A slice of the disc of centre `c` and radius `r`, from angle `a0`
+    /// to `a1` (rad, clockwise on the page from straight up); the whole
+    /// disc when they are a turn apart.
+    pub fn slice(&mut self, c: (f64, f64), r: f64, a0: f64, a1: f64, paint: &Paint) {
+        if a1 - a0 >= std::f64::consts::TAU - 1e-9 {
+            self.circle(c, r, paint);
+            return;
+        }
+        let at = |a: f64| (c.0 + r * a.sin(), c.1 - r * a.cos());
+        let (p, q) = (at(a0), at(a1));
+        let large = u8::from(a1 - a0 > std::f64::consts::PI);
+        let _ = writeln!(
+            self.out,
+            "<path d=\"M{:.2},{:.2} L{:.2},{:.2} A{r:.2},{r:.2} 0 {large} 1 {:.2},{:.2} Z\"{}/>",
+            c.0,
+            c.1,
+            p.0,
+            p.1,
+            q.0,
+            q.1,
+            paint.attrs()
+        );
+    }
+
     /// A rectangle.
     pub fn rect(&mut self, x: f64, y: f64, w: f64, h: f64, paint: &Paint) {
         let _ = writeln!(
