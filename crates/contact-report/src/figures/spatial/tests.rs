@@ -10,12 +10,9 @@ use std::sync::OnceLock;
 fn cube() -> &'static (SpatialTask, Formations) {
     static CUBE: OnceLock<(SpatialTask, Formations)> = OnceLock::new();
     CUBE.get_or_init(|| {
-        let path = concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../../data/tasks/cube-corner.toml"
-        );
-        let text = std::fs::read_to_string(path).expect("the task file");
-        let task = SpatialTask::from_toml_str(&text, path).expect("a valid task");
+        // compiled in: this crate opens no file, not even in its tests
+        let text = include_str!("../../../../../data/tasks/cube-corner.toml");
+        let task = SpatialTask::from_toml_str(text, "cube-corner.toml").expect("a valid task");
         let formations = Formations::derive(&task, Search::default());
         (task, formations)
     })
