@@ -7,9 +7,12 @@
 //! fixed axonometric view of [`super::view`]: its seen faces painted
 //! opaque, its hidden edges dashed. The touching features are marked in
 //! the colour of the environment feature they touch (the page's key): an
-//! environment face touched is tinted, a convex edge drawn thick, a convex
-//! vertex dotted; a part vertex touching gets a dot cut in one slice per face
-//! it is on (clockwise from the top, in the key's order), a part edge is drawn thick, a part face tinted. Features behind
+//! environment face touched is tinted (outlined, dashed, when it looks
+//! away), a convex edge drawn thick, a convex vertex dotted (both drawn
+//! again over the part, dashed, so that they show through it); a part vertex
+//! touching gets a dot cut in one slice per face it is on (clockwise from
+//! the top, in the key's order), a part edge is drawn thick, a part face
+//! tinted (outlined, dashed, when hidden). Features behind
 //! the part are drawn faded with a dashed outline. The caption gives the
 //! formation's number and its contacts grouped by environment feature
 //! (`floor: A B C D`); the panel's hover title its full name.
@@ -37,7 +40,7 @@ const DRAW_H: f64 = 180.0;
 const PAD: f64 = 8.0;
 /// A caption line's height, px.
 const LINE: f64 = 13.0;
-/// The page's header height, px.
+/// The page's header height, px, with a key of one line.
 const HEADER: f64 = 92.0;
 /// The colour of the part's faces (a warm light grey), before shading.
 const PART: RGBColor = RGBColor(236, 228, 212);
@@ -175,6 +178,7 @@ impl<'a> Stage<'a> {
         let touched_env: Vec<EnvFeature> = touch.iter().map(|t| t.env).collect();
         self.environment(s, &touched_env);
         self.part(s, touch, pose);
+        self.env_marks_over(s, &touched_env);
         s.close();
         // the caption: number, then the contacts grouped by environment feature
         let mut groups: BTreeMap<usize, (EnvFeature, Vec<String>)> = BTreeMap::new();
@@ -232,6 +236,18 @@ impl<'a> Stage<'a> {
             }
             s.polygon(&pts, &paint);
         }
+        // a touched face that looks away: its outline, dashed
+        for e in self
+            .env
+            .iter()
+            .filter(|e| !e.seen && touched.contains(&e.face))
+        {
+            let pts: Vec<(f64, f64)> = e.pts.iter().map(|p| self.at(p)).collect();
+            let paint = Paint::stroke(self.key.color(&e.face), 1.5)
+                .with("stroke-dasharray", "4 2")
+                .with("data-feature", self.key.name(&e.face));
+            s.polygon(&pts, &paint);
+        }
         for f in touched {
             let color = self.key.color(f);
             let tag = |p: Paint| p.with("data-feature", self.key.name(f));
@@ -248,6 +264,32 @@ impl<'a> Stage<'a> {
                 EnvFeature::Vertex(id) => {
                     let p = envr.vertex(id).position;
                     s.circle(self.at(&p), 4.5, &tag(Paint::fill(color)));
+                }
+            }
+        }
+    }
+
+    /// The environment's touched edges and vertices once more, over the
+    /// part, faded and dashed: seen through it where it hides them.
+    fn env_marks_over(&self, s: &mut Svg, touched: &[EnvFeature]) {
+        let envr = self.task.environment();
+        for f in touched {
+            let paint = Paint::stroke(self.key.color(f), 1.5)
+                .with("stroke-dasharray", "3 2")
+                .with("stroke-opacity", "0.8");
+            match *f {
+                EnvFeature::Face(_) => {}
+                EnvFeature::Edge(id) => {
+                    let edge = envr.edge(id);
+                    let v = envr.surfaces()[id.obstacle].vertices();
+                    let seg = [v[edge.vertices[0]].position, v[edge.vertices[1]].position];
+                    if let Some((a, b)) = self.window.clip_segment(&seg) {
+                        s.line(self.at(&a), self.at(&b), &paint);
+                    }
+                }
+                EnvFeature::Vertex(id) => {
+                    let p = envr.vertex(id).position;
+                    s.circle(self.at(&p), 4.5, &paint);
                 }
             }
         }
@@ -310,7 +352,7 @@ impl<'a> Stage<'a> {
         };
         for hidden in [true, false] {
             for (f, t) in &touched_faces {
-                if seen[*f] != hidden {
+                if seen[*f] == hidden {
                     continue;
                 }
                 if hidden {
@@ -391,17 +433,33 @@ impl<'a> Stage<'a> {
         for (i, l) in lines.iter().enumerate() {
             s.text(12.0, 42.0 + 14.0 * i as f64, 11.0, l, &Paint::default());
         }
-        let (mut x, y) = (12.0, 78.0);
-        for e in self.key.features() {
+        for (e, x, y) in self.key_places(width) {
             let name = self.key.name(&e).to_string();
-            let w = 20.0 + 6.5 * name.chars().count() as f64;
-            if x + w > width - 12.0 {
-                break;
-            }
             s.rect(x, y - 9.0, 10.0, 10.0, &Paint::fill(self.key.color(&e)));
             s.text(x + 14.0, y, 11.0, &name, &Paint::default());
+        }
+    }
+
+    /// Where each entry of the key goes on a page `width` wide (its
+    /// baseline), wrapping onto more lines as needed.
+    fn key_places(&self, width: f64) -> Vec<(EnvFeature, f64, f64)> {
+        let (mut x, mut y) = (12.0, 78.0);
+        let mut out = Vec::new();
+        for e in self.key.features() {
+            let w = 20.0 + 6.5 * self.key.name(&e).chars().count() as f64;
+            if x + w > width - 12.0 && x > 12.0 {
+                (x, y) = (12.0, y + 16.0);
+            }
+            out.push((e, x, y));
             x += w + 10.0;
         }
+        out
+    }
+
+    /// The height of the page's header, px: the title, the note and the key.
+    fn header_height(&self, width: f64) -> f64 {
+        let last = self.key_places(width).last().map_or(78.0, |p| p.2);
+        HEADER + (last - 78.0)
     }
 }
 
@@ -457,7 +515,8 @@ pub fn formation_atlas(
         let panel_h = DRAW_H + LINE * (lines as f64 + 1.0) + 10.0;
         let rows = range.len().div_ceil(COLUMNS);
         let width = COLUMNS as f64 * PANEL_W + 24.0;
-        let height = HEADER + rows as f64 * panel_h + 10.0;
+        let header = stage.header_height(width);
+        let height = header + rows as f64 * panel_h + 10.0;
         let mut s = Svg::new(width, height);
         let title = format!(
             "Contact formations of {}: {} to {} of {} (page {} of {})",
@@ -472,7 +531,7 @@ pub fn formation_atlas(
         for (i, k) in range.enumerate() {
             let at = (
                 12.0 + (i % COLUMNS) as f64 * PANEL_W,
-                HEADER + (i / COLUMNS) as f64 * panel_h,
+                header + (i / COLUMNS) as f64 * panel_h,
             );
             stage.panel(&mut s, k, &touch[k], &poses[k], at);
         }

@@ -87,10 +87,16 @@ pub fn formation_contiguity(
         24.0,
         18.0,
         &format!(
-            "Contiguity of {}: {} formations, {} contiguous pairs",
+            "Contiguity of {}: {} formation{}, {} contiguous pair{}",
             task.name(),
             n,
-            formations.contiguous.len()
+            if n == 1 { "" } else { "s" },
+            formations.contiguous.len(),
+            if formations.contiguous.len() == 1 {
+                ""
+            } else {
+                "s"
+            }
         ),
         &Paint::default(),
     );

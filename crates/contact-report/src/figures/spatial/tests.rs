@@ -160,3 +160,68 @@ fn bad_formations_are_errors() {
     pair.contiguous.insert((0, 5));
     assert!(formation_contiguity(task, &pair).is_err());
 }
+
+/// The cube over a pyramid's apex (a convex vertex: face-on-vertex
+/// contacts) and the square peg (edge-on-edge contacts at the hole's
+/// lips): a part edge on a lip is drawn as a thick line, a part face on
+/// the apex as a tinted polygon, and the lip and the apex are marked too.
+#[test]
+fn every_kind_of_contact_is_marked() {
+    let corner = include_str!("../../../../../data/tasks/cube-corner.toml");
+    let start = corner.find("[[obstacle]]").expect("an obstacle");
+    let end = corner.find("[uncertainty]").expect("the bounds");
+    let pyramid = "[[obstacle]]\nname = \"pyramid\"\n\
+        vertices = [[25.0, 25.0, -2.0], [5.0, 5.0, -22.0], [45.0, 5.0, -22.0], [45.0, 45.0, -22.0], [5.0, 45.0, -22.0]]\n\
+        names = [\"apex\", \"p1\", \"p2\", \"p3\", \"p4\"]\n\
+        faces = [[0, 1, 2], [0, 2, 3], [0, 3, 4], [0, 4, 1]]\n\
+        face_names = [\"s1\", \"s2\", \"s3\", \"s4\"]\n\n";
+    let over_apex = format!("{}{pyramid}{}", &corner[..start], &corner[end..]);
+    let peg = include_str!("../../../../../data/tasks/square-peg.toml");
+    for (text, file) in [(over_apex.as_str(), "over-apex"), (peg, "square-peg")] {
+        let task = SpatialTask::from_toml_str(text, file).expect("a valid task");
+        let table = task.contacts();
+        let (vf, ee, fv) = table.counts();
+        // a formation of each kind the task has, drawn at the pose with the
+        // grasp point at the region's centre (the figure draws what it is given)
+        let c = task.sampling().centre() - task.grasp();
+        let pose = Isometry3::translation(c.x, c.y, c.z);
+        let picks: Vec<usize> = [(0, vf), (vf, ee), (vf + ee, fv)]
+            .iter()
+            .filter(|(_, n)| *n > 0)
+            .map(|(first, _)| *first)
+            .collect();
+        let formations = Formations {
+            list: picks
+                .iter()
+                .map(|&c| Formation {
+                    contacts: vec![c],
+                    witnesses: vec![pose],
+                })
+                .collect(),
+            contiguous: BTreeSet::from([(0, 1)]),
+        };
+        let pages = formation_atlas(&task, &formations).expect("the atlas");
+        let doc = Document::parse(&pages[0]).expect("valid SVG");
+        let features = values(doc.root_element(), "data-feature");
+        for &c in &picks {
+            let name = table.name(c);
+            let marks: Vec<Node> = doc
+                .descendants()
+                .filter(|n| n.attribute("data-contact") == Some(name))
+                .collect();
+            assert!(!marks.is_empty(), "{file}: {name} not marked");
+            let tag = if c < vf {
+                "circle"
+            } else if c < vf + ee {
+                "line"
+            } else {
+                "polygon"
+            };
+            assert!(marks.iter().all(|n| n.has_tag_name(tag)), "{file}: {name}");
+            let env = name.split_once('-').map(|(_, e)| e).expect("part-env");
+            assert!(features.contains(env), "{file}: {env} not marked");
+        }
+        let matrix = formation_contiguity(&task, &formations).expect("the matrix");
+        assert!(matrix.contains("1 contiguous pair"), "{file}");
+    }
+}
