@@ -45,13 +45,7 @@ pub fn run(a: &Args) -> Result<ExitCode, CliError> {
         ("atlas.svg", state_atlas(&task).map_err(method)?),
         ("contiguity.svg", contiguity_graph(&task).map_err(method)?),
     ];
-    std::fs::create_dir_all(&a.out).map_err(|source| CliError::Read {
-        path: a.out.clone(),
-        source,
-    })?;
-    for (name, _) in &outputs {
-        common::refuse_existing(&a.out.join(name), a.force)?;
-    }
+    common::prepare_folder(&a.out, outputs.iter().map(|o| o.0), a.force)?;
     let table = task.contacts();
     for (_, s) in task.states().iter() {
         let found = match s.occurrence {

@@ -131,3 +131,21 @@ pub fn refuse_existing(out: &Path, force: bool) -> Result<(), CliError> {
     }
     Ok(())
 }
+
+/// Make the output folder `dir` and refuse, before any is written, every
+/// file of `names` in it that exists unless `force`: a refusal leaves no
+/// mix of old and new files.
+pub fn prepare_folder<'a>(
+    dir: &Path,
+    names: impl IntoIterator<Item = &'a str>,
+    force: bool,
+) -> Result<(), CliError> {
+    std::fs::create_dir_all(dir).map_err(|source| CliError::Read {
+        path: dir.to_path_buf(),
+        source,
+    })?;
+    for name in names {
+        refuse_existing(&dir.join(name), force)?;
+    }
+    Ok(())
+}

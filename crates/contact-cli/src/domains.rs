@@ -53,14 +53,7 @@ pub fn run(a: &Args) -> Result<ExitCode, CliError> {
     let build = t.elapsed();
     let cfg = Figure3Config::at(a.phi_deg, a.phi_pair_deg);
     let panels = figure3(&task, &est, &cfg).map_err(|e| CliError::Method(e.to_string()))?;
-    std::fs::create_dir_all(&a.out).map_err(|source| CliError::Read {
-        path: a.out.clone(),
-        source,
-    })?;
-    // refuse before writing any panel, so that a refusal leaves no mix
-    for (name, _, _) in &panels {
-        common::refuse_existing(&a.out.join(name), a.force)?;
-    }
+    common::prepare_folder(&a.out, panels.iter().map(|p| p.0.as_ref()), a.force)?;
     for (name, caption, svg) in &panels {
         let path = a.out.join(name);
         files::write_atomic(&path, a.force, svg.as_bytes())?;

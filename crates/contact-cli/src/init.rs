@@ -126,15 +126,8 @@ pub fn next_commands(dir: &Path) -> Vec<String> {
 /// Run `contact init`.
 pub fn run(a: &Args) -> Result<ExitCode, CliError> {
     let t = a.template.template();
-    std::fs::create_dir_all(&a.out).map_err(|source| CliError::Read {
-        path: a.out.clone(),
-        source,
-    })?;
     let outputs = [(TASK_FILE, t.task), (MOTIONS_FILE, t.motions)];
-    // refuse before writing either, so that a refusal leaves no half
-    for (name, _) in &outputs {
-        common::refuse_existing(&a.out.join(name), a.force)?;
-    }
+    common::prepare_folder(&a.out, outputs.iter().map(|o| o.0), a.force)?;
     for (name, text) in &outputs {
         files::write_atomic(&a.out.join(name), a.force, text.as_bytes())?;
     }

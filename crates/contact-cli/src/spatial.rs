@@ -76,13 +76,7 @@ pub fn atlas(a: &crate::atlas::Args, text: &str) -> Result<ExitCode, CliError> {
         "contiguity.svg".to_string(),
         figures::formation_contiguity(&task, formations).map_err(method)?,
     ));
-    std::fs::create_dir_all(&a.out).map_err(|source| CliError::Read {
-        path: a.out.clone(),
-        source,
-    })?;
-    for (name, _) in &outputs {
-        common::refuse_existing(&a.out.join(name), a.force)?;
-    }
+    common::prepare_folder(&a.out, outputs.iter().map(|o| o.0.as_str()), a.force)?;
     let sampler = contact_spatial_sim::Sampler::new(&task, formations);
     for (k, f) in formations.list.iter().enumerate() {
         let realized = sampler.realizations(contact_model::StateIndex(k));
