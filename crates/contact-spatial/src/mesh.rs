@@ -4,6 +4,8 @@
 //! and the obstacles (surfaces that may be open at their boundary).
 
 use crate::error::{ShapeError, ShapeFault};
+use crate::plane::MAX_COORDINATE;
+use nalgebra::Point3;
 use std::collections::BTreeMap;
 
 /// An edge of a surface: the unordered pair of consecutive vertices of
@@ -19,6 +21,49 @@ pub struct MeshEdge {
     pub forward: Option<usize>,
     /// The face running from `b` to `a`, if any.
     pub backward: Option<usize>,
+}
+
+/// Check that every vertex is finite and within [`MAX_COORDINATE`] mm.
+pub fn check_coordinates(vertices: &[Point3<f64>]) -> Result<(), ShapeError> {
+    match vertices.iter().position(|p| {
+        !p.coords
+            .iter()
+            .all(|c| c.is_finite() && c.abs() <= MAX_COORDINATE)
+    }) {
+        Some(i) => Err(ShapeError::new(
+            format!("vertices[{i}]"),
+            ShapeFault::NotFinite,
+            format!(
+                "is {:?}; allowed: finite coordinates within +-{MAX_COORDINATE} mm",
+                vertices[i].coords.as_slice()
+            ),
+        )),
+        None => Ok(()),
+    }
+}
+
+/// Check that no two vertices are within `tolerance` mm (1e-6 of the
+/// diameter of `whose`, "the part's" or "the obstacle's").
+pub fn check_distinct(
+    vertices: &[Point3<f64>],
+    tolerance: f64,
+    whose: &str,
+) -> Result<(), ShapeError> {
+    for (j, q) in vertices.iter().enumerate() {
+        if let Some(i) = vertices[..j]
+            .iter()
+            .position(|p| (q - p).norm() <= tolerance)
+        {
+            return Err(ShapeError::new(
+                format!("vertices[{j}]"),
+                ShapeFault::Degenerate,
+                format!(
+                    "coincides with vertices[{i}] (within {tolerance:.1e} mm, 1e-6 of {whose} diameter); vertices must be distinct"
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// Check every face's indices: at least three, in range, distinct; every

@@ -5,7 +5,7 @@
 use crate::error::{ShapeError, ShapeFault};
 use crate::ids::{EdgeId, FaceId, VertexId};
 use crate::mesh;
-use crate::plane::{self, MAX_COORDINATE, Plane, PolygonFault, RELATIVE_TOLERANCE};
+use crate::plane::{self, Plane, PolygonFault, RELATIVE_TOLERANCE};
 use nalgebra::{Point3, Vector3};
 
 /// Most part vertices: a bound on the cost of what is derived from the
@@ -87,20 +87,7 @@ impl Polyhedron {
                 ),
             ));
         }
-        if let Some(i) = vertices.iter().position(|p| {
-            !p.coords
-                .iter()
-                .all(|c| c.is_finite() && c.abs() <= MAX_COORDINATE)
-        }) {
-            return Err(err(
-                format!("vertices[{i}]"),
-                ShapeFault::NotFinite,
-                format!(
-                    "is {:?}; allowed: finite coordinates within +-{MAX_COORDINATE} mm",
-                    vertices[i].coords.as_slice()
-                ),
-            ));
-        }
+        mesh::check_coordinates(&vertices)?;
         if faces.len() < 4 {
             return Err(err(
                 "faces",
@@ -121,19 +108,7 @@ impl Polyhedron {
         mesh::check_indices(&faces, n)?;
         let diameter = plane::diameter(&vertices);
         let tolerance = RELATIVE_TOLERANCE * diameter;
-        for i in 0..n {
-            for j in i + 1..n {
-                if (vertices[j] - vertices[i]).norm() <= tolerance {
-                    return Err(err(
-                        format!("vertices[{j}]"),
-                        ShapeFault::Degenerate,
-                        format!(
-                            "coincides with vertices[{i}] (within {tolerance:.1e} mm, 1e-6 of the part's diameter); vertices must be distinct"
-                        ),
-                    ));
-                }
-            }
-        }
+        mesh::check_distinct(&vertices, tolerance, "the part's")?;
         let centroid = plane::centroid(&vertices);
         let mut out_faces = Vec::with_capacity(faces.len());
         for (f, face) in faces.iter().enumerate() {

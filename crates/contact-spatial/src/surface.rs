@@ -8,7 +8,7 @@
 
 use crate::error::{ShapeError, ShapeFault};
 use crate::mesh;
-use crate::plane::{self, MAX_COORDINATE, Plane, RELATIVE_TOLERANCE};
+use crate::plane::{self, Plane, RELATIVE_TOLERANCE};
 use crate::polyhedron::polygon_error;
 use nalgebra::{Matrix3, Point3, Vector3};
 
@@ -131,20 +131,7 @@ impl Surface {
                 ),
             ));
         }
-        if let Some(i) = vertices.iter().position(|p| {
-            !p.coords
-                .iter()
-                .all(|c| c.is_finite() && c.abs() <= MAX_COORDINATE)
-        }) {
-            return Err(err(
-                format!("vertices[{i}]"),
-                ShapeFault::NotFinite,
-                format!(
-                    "is {:?}; allowed: finite coordinates within +-{MAX_COORDINATE} mm",
-                    vertices[i].coords.as_slice()
-                ),
-            ));
-        }
+        mesh::check_coordinates(&vertices)?;
         if faces.is_empty() {
             return Err(err(
                 "faces",
@@ -156,19 +143,7 @@ impl Surface {
         mesh::check_names("face_names", &face_names, faces.len(), "face", taken, true)?;
         mesh::check_indices(&faces, n)?;
         let tolerance = RELATIVE_TOLERANCE * plane::diameter(&vertices);
-        for i in 0..n {
-            for j in i + 1..n {
-                if (vertices[j] - vertices[i]).norm() <= tolerance {
-                    return Err(err(
-                        format!("vertices[{j}]"),
-                        ShapeFault::Degenerate,
-                        format!(
-                            "coincides with vertices[{i}]; vertices must be distinct (more than {tolerance:.1e} mm apart, 1e-6 of the obstacle's diameter)"
-                        ),
-                    ));
-                }
-            }
-        }
+        mesh::check_distinct(&vertices, tolerance, "the obstacle's")?;
         let points =
             |face: &[usize]| -> Vec<Point3<f64>> { face.iter().map(|&i| vertices[i]).collect() };
         let mut planes = Vec::with_capacity(faces.len());
