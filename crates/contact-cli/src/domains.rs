@@ -1,5 +1,6 @@
 //! `contact domains`: the analytical domains of a task drawn as the paper's
-//! Figure 3 (SVG files in a folder).
+//! Figure 3 (SVG files in a folder); a spatial task's written as CSV files
+//! (`crate::spatial_domains`).
 
 use crate::common::{self, CliError, load_task};
 use contact_domains::AnalyticEstimator;
@@ -18,7 +19,16 @@ direction conditions), figure3e.svg (two single contacts at one orientation) and
 figure3f.svg (their two-contact state). The states are the task's own: for 3d its first \
 state of one basic contact, for 3e-3f its first state of two basic contacts that are each \
 a state (preferring two on different obstacle features); a task without such a state \
-gets no such panel. Existing files are kept unless --force is given.")]
+gets no such panel. Existing files are kept unless --force is given.
+
+For a spatial task file (kind = \"spatial\") it writes, as CSV, the domains its analytical \
+estimator tests: bounds.csv (the bounds as the estimator uses them: friction range and angle, \
+force magnitude, sensor errors, the sensing bounds T and E, the tolerances), contacts.csv (per \
+basic contact its features, its configuration domain, the reach, and its force cone's \
+half-angle, axis and point slack), formations.csv (per formation, numbered as contact atlas \
+lists them, its contacts and the configuration of the placement the atlas draws, in the sample \
+files' columns) and generators.csv (per formation the force generators of its wrench test at \
+that configuration, gripper frame). docs/analytic.md gives every column.")]
 pub struct Args {
     /// Task file (TOML).
     #[arg(long, value_name = "FILE")]
@@ -40,6 +50,9 @@ pub struct Args {
 
 /// Run `contact domains`.
 pub fn run(a: &Args) -> Result<ExitCode, CliError> {
+    if let Some(text) = crate::spatial::spatial_text(&a.task)? {
+        return crate::spatial_domains::run(a, &text);
+    }
     for (flag, v) in [("--phi-deg", a.phi_deg), ("--phi-pair-deg", a.phi_pair_deg)] {
         if let Some(v) = v.filter(|v| !v.is_finite() || v.abs() > 80.0) {
             return Err(CliError::Method(format!(

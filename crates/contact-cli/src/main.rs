@@ -14,6 +14,7 @@ mod init;
 mod motions;
 mod simulate;
 mod spatial;
+mod spatial_domains;
 mod track;
 mod train;
 
@@ -38,7 +39,8 @@ enum Command {
     /// Train the neural estimator on labelled sample files and write its
     /// model file.
     Train(train::Args),
-    /// Draw the analytical domains of a task (the paper's Figure 3) as SVG.
+    /// Draw the analytical domains of a task (the paper's Figure 3) as SVG;
+    /// write a spatial task's as CSV files.
     Domains(domains::Args),
     /// List a task's derived states and draw them (the state atlas) and
     /// their contiguity graph as SVG.

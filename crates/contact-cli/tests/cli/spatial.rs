@@ -1,4 +1,4 @@
-//! `contact simulate`, `train`, `estimate` and `atlas` on a spatial task
+//! `contact simulate`, `train`, `estimate`, `atlas` and `domains` on a spatial task
 //! file, run as a user runs them.
 
 use crate::common::{contact, text, utf8};
@@ -260,4 +260,211 @@ fn a_planar_motions_file_is_refused_for_a_spatial_task() {
         "{}",
         text(&r.stderr)
     );
+}
+
+/// `v` turned by the rotation vector `r` (Rodrigues' formula).
+fn rotate(v: [f64; 3], r: [f64; 3]) -> [f64; 3] {
+    let angle = (r[0] * r[0] + r[1] * r[1] + r[2] * r[2]).sqrt();
+    if angle == 0.0 {
+        return v;
+    }
+    let k = [r[0] / angle, r[1] / angle, r[2] / angle];
+    let dot = k[0] * v[0] + k[1] * v[1] + k[2] * v[2];
+    let cross = [
+        k[1] * v[2] - k[2] * v[1],
+        k[2] * v[0] - k[0] * v[2],
+        k[0] * v[1] - k[1] * v[0],
+    ];
+    let (s, c) = angle.sin_cos();
+    std::array::from_fn(|i| v[i] * c + cross[i] * s + k[i] * dot * (1.0 - c))
+}
+
+/// `contact domains` of the cube writes its four CSV files: as many
+/// formations as `contact atlas` lists, with the same contacts; each
+/// contact's reach and cone as docs/analytic.md derives them from the task
+/// file's bounds; each formation's generators at its witness; and the
+/// witness configurations, with no wrench, are kept by `contact estimate`.
+#[test]
+fn domains_of_a_spatial_task_writes_the_estimators_domains_as_csv() {
+    let d = tempfile::tempdir().expect("temp dir");
+    let out = d.path().join("domains");
+    let cube = cube();
+    let r = contact(&["domains", "--task", utf8(&cube), "--out", utf8(&out)]);
+    assert!(r.status.success(), "{}", text(&r.stderr));
+    let said = text(&r.stdout);
+    assert_eq!(said.lines().count(), 4, "{said}");
+    assert!(said.contains("206 formations") && said.contains("24 basic contacts"));
+    let read = |name: &str| rows(&std::fs::read_to_string(out.join(name)).expect("written"));
+    let (bounds, contacts) = (read("bounds.csv"), read("contacts.csv"));
+    let (formations, generators) = (read("formations.csv"), read("generators.csv"));
+
+    // the formations are the atlas's, in its order
+    let atlas = contact(&[
+        "atlas",
+        "--task",
+        utf8(&cube),
+        "--out",
+        utf8(&d.path().join("atlas")),
+    ]);
+    assert!(atlas.status.success(), "{}", text(&atlas.stderr));
+    let listed: Vec<Vec<String>> = text(&atlas.stdout)
+        .lines()
+        .map(|l| l.split_whitespace().map(str::to_string).collect())
+        .collect();
+    assert_eq!(formations.len(), listed.len());
+    for (f, l) in formations.iter().zip(&listed) {
+        assert_eq!((&f["state"], &f["n_contacts"]), (&l[0], &l[1]));
+        assert_eq!(f["contacts"], l[3], "formation {}", f["state"]);
+        assert_eq!(
+            f["contacts"].split('+').count().to_string(),
+            f["n_contacts"]
+        );
+        // the cube's contacts are all vertex-face: one generator each
+        assert_eq!(f["generators"], f["n_contacts"]);
+    }
+
+    // each basic contact's reach and cone from the task file's bounds
+    let value = |q: &str| -> f64 {
+        let row = bounds.iter().find(|r| r["quantity"] == q).expect(q);
+        row["value"].parse().expect("a number")
+    };
+    let deg = std::f64::consts::PI / 180.0;
+    let t = 3f64.sqrt() * (0.1 + 0.2); // |position| + |slip|, mm
+    let e = 3f64.sqrt() * (0.1 + 0.2) * deg; // |orientation| + |slip_turn|, rad
+    let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * b.abs().max(1.0);
+    assert!(close(value("sensing_translation"), t) && close(value("sensing_turn"), e));
+    assert!(close(value("friction_angle"), 0.25f64.atan()));
+    assert_eq!((value("sensor_fz"), value("sensor_tx")), (0.5, 15.0));
+    let vertex = |name: &str| -> [f64; 3] {
+        let i = "ABCDEFGH".find(name).expect("a cube vertex");
+        let bottom = [[0.0, 0.0], [50.0, 0.0], [50.0, 50.0], [0.0, 50.0]][i % 4];
+        [bottom[0], bottom[1], if i < 4 { 0.0 } else { 50.0 }]
+    };
+    let grasp = [25.0, 25.0, 50.0];
+    let normal = |face: &str| match face {
+        "floor" => [0.0, 0.0, 1.0],
+        "wall_x" => [1.0, 0.0, 0.0],
+        "wall_y" => [0.0, 1.0, 0.0],
+        f => panic!("no face {f}"),
+    };
+    assert_eq!(contacts.len(), 24);
+    for c in &contacts {
+        let (v, face) = c["contact"].split_once('-').expect("vertex-face");
+        assert_eq!(c["kind"], "vertex-face");
+        assert_eq!(
+            (c["part_feature"].as_str(), c["env_feature"].as_str()),
+            (
+                format!("vertex {v}").as_str(),
+                format!("face {face}").as_str()
+            )
+        );
+        let q = vertex(v);
+        let arm = (0..3)
+            .map(|i| (q[i] - grasp[i]).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        let reach: f64 = c["reach_mm"].parse().expect("a number");
+        assert!(
+            close(reach, 0.1 + t + e * arm + 0.1),
+            "{}: reach {reach}",
+            c["contact"]
+        );
+        let half: f64 = c["half_angle_rad"].parse().expect("a number");
+        assert!(close(half, 0.25f64.atan() + 0.1 * deg + e), "{half}");
+        let n = normal(face);
+        for (axis, want) in ["normal_x", "normal_y", "normal_z"].iter().zip(n) {
+            assert_eq!(c[*axis].parse::<f64>().expect("a number"), want);
+        }
+        let uses = formations
+            .iter()
+            .filter(|f| f["contacts"].split('+').any(|x| x == c["contact"]))
+            .count();
+        assert_eq!(c["formations"], uses.to_string(), "{}", c["contact"]);
+    }
+
+    // the generators at each witness: the vertex relative to the grasp,
+    // the face's normal seen from the turned part frame
+    assert_eq!(
+        generators.len(),
+        formations
+            .iter()
+            .map(|f| f["generators"].parse::<usize>().expect("a count"))
+            .sum::<usize>()
+    );
+    for g in &generators {
+        let f = &formations[g["state"].parse::<usize>().expect("a number") - 1];
+        assert!(f["contacts"].split('+').any(|x| x == g["contact"]), "{g:?}");
+        let (v, face) = g["contact"].split_once('-').expect("vertex-face");
+        let num = |k: &str| -> f64 { g[k].parse().expect("a number") };
+        let q = vertex(v);
+        for (i, k) in ["px", "py", "pz"].iter().enumerate() {
+            assert!(close(num(k), q[i] - grasp[i]), "{g:?}");
+        }
+        let r = ["rx", "ry", "rz"].map(|k| -f[k].parse::<f64>().expect("a number"));
+        let want = rotate(normal(face), r);
+        for (i, k) in ["nx", "ny", "nz"].iter().enumerate() {
+            assert!((num(k) - want[i]).abs() < 1e-12, "{g:?} against {want:?}");
+        }
+        let slack = num("point_slack_mm");
+        assert!(close(
+            num("torque_gain_mm"),
+            slack / num("half_angle_rad").cos()
+        ));
+    }
+
+    // the witnesses, sensed without a wrench, keep their formations
+    let mut samples = String::from("state,x,y,z,rx,ry,rz,fx,fy,fz,tx,ty,tz\n");
+    for f in &formations {
+        let pose = ["x", "y", "z", "rx", "ry", "rz"].map(|k| f[k].as_str());
+        samples.push_str(&format!("{},{},0,0,0,0,0,0\n", f["state"], pose.join(",")));
+    }
+    let input = d.path().join("witnesses.csv");
+    std::fs::write(&input, samples).expect("written");
+    let r = contact(&[
+        "estimate",
+        "--task",
+        utf8(&cube),
+        "--method",
+        "analytic",
+        "--input",
+        utf8(&input),
+    ]);
+    assert!(r.status.success(), "{}", text(&r.stderr));
+    let answers = rows(&text(&r.stdout));
+    assert_eq!(answers.len(), formations.len());
+    for (a, f) in answers.iter().zip(&formations) {
+        assert!(
+            a["candidates"].split('|').any(|c| c == f["state"]),
+            "formation {} not kept at its own witness: {a:?}",
+            f["state"]
+        );
+    }
+
+    // an existing file is refused before anything is written
+    std::fs::remove_file(out.join("bounds.csv")).expect("removed");
+    std::fs::write(out.join("generators.csv"), "mine").expect("written");
+    let r = contact(&["domains", "--task", utf8(&cube), "--out", utf8(&out)]);
+    assert_eq!(r.status.code(), Some(2));
+    let err = text(&r.stderr);
+    assert!(
+        err.contains("contacts.csv") && err.contains("--force"),
+        "{err}"
+    );
+    assert!(
+        !out.join("bounds.csv").exists(),
+        "written before the refusal"
+    );
+    let kept = std::fs::read_to_string(out.join("generators.csv")).expect("reads");
+    assert_eq!(kept, "mine");
+    let r = contact(&[
+        "domains",
+        "--task",
+        utf8(&cube),
+        "--phi-deg",
+        "2",
+        "--out",
+        utf8(&d.path().join("x")),
+    ]);
+    assert_eq!(r.status.code(), Some(2));
+    assert!(text(&r.stderr).contains("--phi-deg"), "{}", text(&r.stderr));
 }
