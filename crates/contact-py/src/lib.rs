@@ -17,7 +17,9 @@
 //! * `task`: `Task` and `State`.
 //! * `simulate`: `simulate`, the sample set of `contact simulate`.
 //! * `estimators`: `AnalyticEstimator`, `NetEstimator` (a trained net for
-//!   a task; model files as `contact train` writes them), `HybridEstimator`.
+//!   a task; model files as `contact train` writes them), `HybridEstimator`;
+//!   for spatial tasks `SpatialAnalyticEstimator`, `SpatialNetEstimator`,
+//!   `SpatialHybridEstimator`.
 //! * `engine`: `motions`, the trajectories of `contact motions`; the
 //!   engine bounds of a motions file for the analytical method
 //!   (`motions_file=`).
@@ -66,7 +68,9 @@ mod _native {
     use crate::simulate::simulate;
 
     #[pymodule_export]
-    use crate::estimators::{PyAnalytic, PyHybrid, PyNet, PySpatialAnalytic};
+    use crate::estimators::{
+        PyAnalytic, PyHybrid, PyNet, PySpatialAnalytic, PySpatialHybrid, PySpatialNet,
+    };
 
     #[pymodule_export]
     use crate::spatial::{PySpatialTask, simulate_spatial};

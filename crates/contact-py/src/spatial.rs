@@ -1,8 +1,9 @@
 //! The spatial (6-DOF) door: `SpatialTask` (a `kind = "spatial"` task file
 //! and its derived formations) and `simulate_spatial` (labelled `(n, 12)`
-//! samples); `SpatialAnalyticEstimator` is in `estimators::spatial`. The
-//! net needs no class of its own here: `NetClassifier` takes any width,
-//! `(n, 12)` included.
+//! samples); `SpatialAnalyticEstimator` is in `estimators::spatial`,
+//! `SpatialNetEstimator` and `SpatialHybridEstimator` in
+//! `estimators::spatial_net` (and `NetClassifier` takes any width, `(n,
+//! 12)` included).
 
 use crate::errors::value_error;
 use crate::input;
@@ -31,6 +32,22 @@ impl PySpatialTask {
         (0..self.states.n_states())
             .map(|k| i64::from(self.states.number(StateIndex(k))))
             .collect()
+    }
+
+    /// The index of the formation numbered `number`; `ValueError` naming
+    /// `what` otherwise.
+    pub fn index_of(&self, number: i64, what: &dyn Fn() -> String) -> PyResult<StateIndex> {
+        u32::try_from(number)
+            .ok()
+            .and_then(|n| self.states.index_of_number(n))
+            .ok_or_else(|| {
+                PyValueError::new_err(format!(
+                    "{} is {number}, which is not a formation number of task `{}` (its formations are numbered 1 to {})",
+                    what(),
+                    self.task.name(),
+                    self.states.n_states()
+                ))
+            })
     }
 }
 
@@ -102,6 +119,14 @@ impl PySpatialTask {
         (0..self.states.n_states())
             .map(|k| self.states.state_name(StateIndex(k)).to_string())
             .collect()
+    }
+
+    /// The index of a formation number (its column in candidate sets and
+    /// scores).
+    fn state_index(&self, number: i64) -> PyResult<usize> {
+        Ok(self
+            .index_of(number, &|| "the formation number".to_string())?
+            .0)
     }
 
     fn __repr__(&self) -> String {

@@ -17,9 +17,11 @@ Spatial tasks. A ``kind = "spatial"`` task file loads as
 :func:`simulate_spatial` draws ``(X, y)`` with ``X`` of shape ``(n, 12)``
 in the columns ``SPATIAL_FIELDS`` (``x, y, z`` mm, ``rx, ry, rz`` rad, a
 rotation vector, ``fx, fy, fz`` N, ``tx, ty, tz`` N mm);
-:class:`SpatialAnalyticEstimator` is the analytical estimator over the
-formations, and :class:`NetClassifier` learns ``(n, 12)`` as it learns
-``(n, 6)``.
+:class:`SpatialAnalyticEstimator`, :class:`SpatialNetEstimator` and
+:class:`SpatialHybridEstimator` are the three estimators over the
+formations, with the methods of the planar ones (the answers of ``contact
+estimate --method analytic|net|hybrid`` on a spatial task, row by row), and
+:class:`NetClassifier` learns ``(n, 12)`` as it learns ``(n, 6)``.
 
 States. Labels are the task's state numbers (``Task.state_numbers``);
 candidate sets are ``(n, n_states)`` bool arrays whose column ``j`` is the
@@ -56,6 +58,8 @@ from ._native import (
     NetCore,
     NetEstimator,
     SpatialAnalyticEstimator,
+    SpatialHybridEstimator,
+    SpatialNetEstimator,
     SpatialTask,
     State,
     Task,
@@ -78,6 +82,8 @@ __all__ = [
     "NetEstimator",
     "Samples",
     "SpatialAnalyticEstimator",
+    "SpatialHybridEstimator",
+    "SpatialNetEstimator",
     "SpatialTask",
     "State",
     "Task",

@@ -27,9 +27,10 @@ fy, fz, tx, ty, tz``."""
 
 _Path = Union[str, os.PathLike[str]]
 _Rows = npt.ArrayLike
-"""``(n, 6)`` sensed samples (float64 read in place; others converted)."""
+"""``(n, 6)`` sensed samples, ``(n, 12)`` for a spatial task (float64 read
+in place; others converted)."""
 _Sample = Union[Sequence[float], npt.NDArray[np.float64]]
-"""One sensed sample: 6 numbers."""
+"""One sensed sample: 6 numbers (12 for a spatial task)."""
 
 class State:
     """One derived contact state of a task."""
@@ -297,14 +298,69 @@ class SpatialTask:
     def state_numbers(self) -> npt.NDArray[np.int64]: ...
     @property
     def state_names(self) -> list[str]: ...
+    def state_index(self, number: int) -> int:
+        """The index of a formation number (its column in candidate sets)."""
 
 def simulate_spatial(
     task: SpatialTask, per_state: int, seed: int
 ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.int64]]:
     """``(X, y)``: ``per_state`` samples of every formation, ``X`` ``(n, 12)``."""
 
-class SpatialAnalyticEstimator(_Estimator):
+class _SpatialEstimator(_Estimator):
+    """What the three estimators of a spatial task share: ``X`` is
+    ``(n, 12)`` (``SPATIAL_FIELDS``), a sample 12 numbers, states are
+    formations, and ``config_candidates`` of ``estimate`` is ``None``
+    (``contact estimate`` leaves the column empty for a spatial task)."""
+
+    @property
+    def task(self) -> SpatialTask: ...  # type: ignore[override]
+
+class SpatialAnalyticEstimator(_SpatialEstimator):
     """The analytical estimator over a spatial task's formations: never
     excludes the true formation of a sample of the task's model."""
 
     def __init__(self, task: SpatialTask) -> None: ...
+
+class SpatialNetEstimator(_SpatialEstimator):
+    """A 12-H-F net trained for a spatial task's F formations, as ``contact
+    train --task SPATIAL`` writes it: the methods of ``NetEstimator``."""
+
+    @staticmethod
+    def train(
+        task: SpatialTask,
+        X: _Rows,
+        y: npt.ArrayLike,
+        *,
+        preset: str = "paper",
+        hidden: int = 15,
+        seed: int = 1,
+        validation: Optional[tuple[_Rows, npt.ArrayLike]] = None,
+    ) -> SpatialNetEstimator:
+        """Train as ``contact train --preset P --hidden H --seed S`` on the
+        same samples: the same model, bit for bit. ``y``: formation numbers."""
+    @staticmethod
+    def load(task: SpatialTask, path: _Path) -> SpatialNetEstimator:
+        """Read a model file for ``task``."""
+    @staticmethod
+    def from_bytes(task: SpatialTask, data: bytes) -> SpatialNetEstimator: ...
+    def to_bytes(self) -> bytes:
+        """The model file's bytes."""
+    def save(self, path: _Path, *, overwrite: bool = False) -> None:
+        """Write the model file atomically; ``FileExistsError`` unless
+        ``overwrite``."""
+    def scores(self, X: _Rows) -> npt.NDArray[np.float64]:
+        """``(n, n_states)``: linear outputs (paper) or softmax
+        probabilities (modern)."""
+    @property
+    def preset(self) -> str: ...
+    @property
+    def hidden(self) -> int: ...
+    @property
+    def history(self) -> Optional[dict[str, Any]]:
+        """The training record of a net trained here, else ``None``."""
+
+class SpatialHybridEstimator(_SpatialEstimator):
+    """``SpatialAnalyticEstimator``'s candidates ranked by the net's scores;
+    ``UNDECIDED`` only when no formation is compatible."""
+
+    def __init__(self, net: SpatialNetEstimator) -> None: ...

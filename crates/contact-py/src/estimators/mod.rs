@@ -10,13 +10,16 @@
 //! * [`batch`]: what the classes share (rows in, batches answered in
 //!   parallel, the shared methods' macro).
 //! * [`analytic`], [`net`], [`hybrid`]: one class each; [`spatial`], the
-//!   analytical estimator of spatial tasks (rows of 12).
+//!   analytical estimator of spatial tasks (rows of 12), and
+//!   [`spatial_net`], their net and hybrid (the planar classes' helpers
+//!   over the formations).
 
 mod analytic;
 mod batch;
 mod hybrid;
 mod net;
 mod spatial;
+mod spatial_net;
 
 pub use analytic::PyAnalytic;
 pub(crate) use analytic::analytic_of;
@@ -24,6 +27,7 @@ pub(crate) use batch::{numbers, one_sample};
 pub use hybrid::PyHybrid;
 pub use net::PyNet;
 pub use spatial::PySpatialAnalytic;
+pub use spatial_net::{PySpatialHybrid, PySpatialNet};
 
 /// The decision of an estimate without a single answer (the analytical
 /// method with several or no candidates, the hybrid with none).

@@ -5,7 +5,8 @@ use super::batch::*;
 use crate::errors::{file_error, value_error};
 use crate::input::{self, Rows};
 use crate::task::PyTask;
-use contact_model::{LabelledSample, Scorer, SensedSample, Task};
+use contact_core::{Labelled, Scorer, Sensed, StateIndex, TaskSchema};
+use contact_model::{SensedSample, Task};
 use contact_nn::{History, NetEstimator, Preset, model_file, train_net};
 use numpy::ndarray::Array2;
 use numpy::{PyArray1, PyArray2};
@@ -37,16 +38,17 @@ impl PyNet {
     }
 }
 
-/// Labelled samples from rows and state numbers.
-fn labelled(
-    task: &PyTask,
+/// Labelled samples of type `S` from rows and state numbers; `index_of`
+/// is the task's (a number to its state, or the task's own error).
+pub(super) fn labelled<S: Sensed>(
+    index_of: &dyn Fn(i64, &dyn Fn() -> String) -> PyResult<StateIndex>,
     x: &Bound<'_, PyAny>,
     y: &Bound<'_, PyAny>,
     what: &str,
-) -> PyResult<Vec<LabelledSample>> {
+) -> PyResult<Vec<Labelled<S>>> {
     let (xn, yn) = (format!("{what} X"), format!("{what} y"));
     let arr = input::float_rows(x, &xn)?;
-    let rows = Rows::sensed::<SensedSample>(arr.as_array(), &xn)?;
+    let rows = Rows::sensed::<S>(arr.as_array(), &xn)?;
     let labels = input::int_labels(y, &yn)?;
     let labels = labels.as_array();
     if labels.len() != rows.len() {
@@ -58,8 +60,8 @@ fn labelled(
     }
     let mut out = Vec::with_capacity(rows.len());
     for (i, &number) in labels.iter().enumerate() {
-        let state = task.index_of(number, &|| format!("{yn}[{i}]"))?;
-        out.push(LabelledSample {
+        let state = index_of(number, &|| format!("{yn}[{i}]"))?;
+        out.push(Labelled {
             state,
             sensed: rows.record(i),
         });
@@ -67,7 +69,81 @@ fn labelled(
     Ok(out)
 }
 
-fn history_dict<'py>(py: Python<'py>, h: &History) -> PyResult<Bound<'py, PyDict>> {
+/// A net trained for `task` as `contact train` trains it (`preset` by
+/// name, `hidden` and `seed` checked here), the GIL released meanwhile.
+#[allow(clippy::too_many_arguments)]
+pub(super) fn train_for<T: TaskSchema + Sync>(
+    py: Python<'_>,
+    task: &T,
+    x: &Bound<'_, PyAny>,
+    y: &Bound<'_, PyAny>,
+    index_of: &dyn Fn(i64, &dyn Fn() -> String) -> PyResult<StateIndex>,
+    preset: &str,
+    hidden: i128,
+    seed: i128,
+    validation: Option<(Bound<'_, PyAny>, Bound<'_, PyAny>)>,
+) -> PyResult<(NetEstimator<T::Sample>, History)>
+where
+    T::Sample: Send + Sync,
+{
+    let preset = Preset::from_name(preset).ok_or_else(|| {
+        PyValueError::new_err(format!(
+            "preset {preset:?} is unknown; the presets are \"paper\" and \"modern\""
+        ))
+    })?;
+    let hidden = input::count(hidden, "hidden", 1, MAX_HIDDEN)?;
+    let seed = input::seed(seed, "seed")?;
+    let train = labelled::<T::Sample>(index_of, x, y, "training")?;
+    let val = validation
+        .map(|(vx, vy)| labelled::<T::Sample>(index_of, &vx, &vy, "validation"))
+        .transpose()?;
+    let trained = py
+        .detach(|| {
+            let cfg = preset.config(task, hidden)?;
+            let sets = preset.sample_sets(&train, val.as_deref(), None);
+            train_net(task, sets, &cfg, preset.name(), seed, &mut |_| {})
+        })
+        .map_err(value_error)?;
+    Ok((trained.estimator, trained.history))
+}
+
+/// The net's outputs per state for each row of `x`: `(n, n_states)`.
+pub(super) fn scores_rows<'py, S: Sensed + Sync>(
+    py: Python<'py>,
+    net: &NetEstimator<S>,
+    n_states: usize,
+    x: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let arr = input::float_rows(x, "X")?;
+    let rows = Rows::sensed::<S>(arr.as_array(), "X")?;
+    rows.check_finite::<S>("X")?;
+    let (n, k) = (rows.len(), n_states);
+    let mut out = vec![0.0; n * k];
+    let errors = FirstError::new();
+    input::for_rows(py, n, k, &mut out, |start, o| {
+        for (j, o) in o.chunks_mut(k).enumerate() {
+            if let Err(e) = net.scores(&rows.record::<S>(start + j), o) {
+                errors.note(start + j, e);
+            }
+        }
+    });
+    errors.check("X")?;
+    let a = Array2::from_shape_vec((n, k), out).map_err(value_error)?;
+    Ok(PyArray2::from_owned_array(py, a))
+}
+
+/// Write a model file's bytes to `path` (atomically; an existing file
+/// only with `overwrite`).
+pub(super) fn save_model<S: Sensed>(
+    net: &NetEstimator<S>,
+    path: &std::path::Path,
+    overwrite: bool,
+) -> PyResult<()> {
+    let bytes = model_file::to_bytes(net.model()).map_err(value_error)?;
+    contact_formats::files::write_atomic(path, overwrite, &bytes).map_err(file_error)
+}
+
+pub(super) fn history_dict<'py>(py: Python<'py>, h: &History) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("epochs", h.epochs.last().map_or(0, |r| r.epoch))?;
     d.set_item("best_epoch", h.best_epoch)?;
@@ -84,7 +160,11 @@ fn history_dict<'py>(py: Python<'py>, h: &History) -> PyResult<Bound<'py, PyDict
 
 /// A model's net checked against `task` (both the model file's and the
 /// estimator's checks), with `context` before the message.
-fn net_for(task: &Task, bytes: &[u8], context: &str) -> PyResult<NetEstimator<SensedSample>> {
+pub(super) fn net_for<T: TaskSchema>(
+    task: &T,
+    bytes: &[u8],
+    context: &str,
+) -> PyResult<NetEstimator<T::Sample>> {
     let model = model_file::from_bytes(bytes, task)
         .map_err(|e| PyValueError::new_err(format!("{context}{e}")))?;
     NetEstimator::new(model, task).map_err(|e| PyValueError::new_err(format!("{context}{e}")))
@@ -113,30 +193,16 @@ estimator_methods!(PyNet, core, false, {
         validation: Option<(Bound<'_, PyAny>, Bound<'_, PyAny>)>,
     ) -> PyResult<PyNet> {
         let t = task.get();
-        let preset = Preset::from_name(preset).ok_or_else(|| {
-            PyValueError::new_err(format!(
-                "preset {preset:?} is unknown; the presets are \"paper\" and \"modern\""
-            ))
-        })?;
-        let hidden = input::count(hidden, "hidden", 1, MAX_HIDDEN)?;
-        let seed = input::seed(seed, "seed")?;
-        let train = labelled(t, x, y, "training")?;
-        let val = validation
-            .map(|(vx, vy)| labelled(t, &vx, &vy, "validation"))
-            .transpose()?;
+        let index_of = |n: i64, what: &dyn Fn() -> String| t.index_of(n, what);
         let task_ref: &Task = &t.task;
-        let trained = py
-            .detach(|| {
-                let cfg = preset.config(task_ref, hidden)?;
-                let sets = preset.sample_sets(&train, val.as_deref(), None);
-                train_net(task_ref, sets, &cfg, preset.name(), seed, &mut |_| {})
-            })
-            .map_err(value_error)?;
+        let (net, history) = train_for(
+            py, task_ref, x, y, &index_of, preset, hidden, seed, validation,
+        )?;
         Ok(PyNet {
             numbers: t.numbers(),
             task: task.unbind(),
-            net: trained.estimator,
-            history: Some(trained.history),
+            net,
+            history: Some(history),
         })
     }
 
@@ -147,7 +213,7 @@ estimator_methods!(PyNet, core, false, {
     fn load(py: Python<'_>, task: Bound<'_, PyTask>, path: &Bound<'_, PyAny>) -> PyResult<PyNet> {
         let (name, bytes) = crate::input::read_path(py, path)?;
         let t = task.get();
-        let net = net_for(&t.task, &bytes, &format!("{name}: "))?;
+        let net = net_for(&*t.task, &bytes, &format!("{name}: "))?;
         Ok(PyNet {
             numbers: t.numbers(),
             task: task.unbind(),
@@ -160,7 +226,7 @@ estimator_methods!(PyNet, core, false, {
     #[staticmethod]
     fn from_bytes(task: Bound<'_, PyTask>, data: &[u8]) -> PyResult<PyNet> {
         let t = task.get();
-        let net = net_for(&t.task, data, "")?;
+        let net = net_for(&*t.task, data, "")?;
         Ok(PyNet {
             numbers: t.numbers(),
             task: task.unbind(),
@@ -180,8 +246,7 @@ estimator_methods!(PyNet, core, false, {
     /// ``FileExistsError`` unless ``overwrite`` is true.
     #[pyo3(signature = (path, *, overwrite = false))]
     fn save(&self, path: PathBuf, overwrite: bool) -> PyResult<()> {
-        let bytes = model_file::to_bytes(self.net.model()).map_err(value_error)?;
-        contact_formats::files::write_atomic(&path, overwrite, &bytes).map_err(file_error)
+        save_model(&self.net, &path, overwrite)
     }
 
     /// The net's outputs per state for each row: ``(n, n_states)``
@@ -192,22 +257,7 @@ estimator_methods!(PyNet, core, false, {
         py: Python<'py>,
         x: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let arr = input::float_rows(x, "X")?;
-        let rows = Rows::sensed::<SensedSample>(arr.as_array(), "X")?;
-        rows.check_finite::<SensedSample>("X")?;
-        let (n, k) = (rows.len(), self.numbers.len());
-        let mut out = vec![0.0; n * k];
-        let errors = FirstError::new();
-        input::for_rows(py, n, k, &mut out, |start, o| {
-            for (j, o) in o.chunks_mut(k).enumerate() {
-                if let Err(e) = self.net.scores(&rows.record(start + j), o) {
-                    errors.note(start + j, e);
-                }
-            }
-        });
-        errors.check("X")?;
-        let a = Array2::from_shape_vec((n, k), out).map_err(value_error)?;
-        Ok(PyArray2::from_owned_array(py, a))
+        scores_rows(py, &self.net, self.numbers.len(), x)
     }
 
     /// The preset it was trained with (``"paper"``, ``"modern"``, or
