@@ -38,10 +38,14 @@ impl PyNet {
     }
 }
 
+/// A task's state of a number, or the task's own error naming `what`
+/// (`PyTask::index_of`, `PySpatialTask::index_of`).
+pub(super) type IndexOf<'a> = dyn Fn(i64, &dyn Fn() -> String) -> PyResult<StateIndex> + 'a;
+
 /// Labelled samples of type `S` from rows and state numbers; `index_of`
 /// is the task's (a number to its state, or the task's own error).
 pub(super) fn labelled<S: Sensed>(
-    index_of: &dyn Fn(i64, &dyn Fn() -> String) -> PyResult<StateIndex>,
+    index_of: &IndexOf<'_>,
     x: &Bound<'_, PyAny>,
     y: &Bound<'_, PyAny>,
     what: &str,
@@ -77,7 +81,7 @@ pub(super) fn train_for<T: TaskSchema + Sync>(
     task: &T,
     x: &Bound<'_, PyAny>,
     y: &Bound<'_, PyAny>,
-    index_of: &dyn Fn(i64, &dyn Fn() -> String) -> PyResult<StateIndex>,
+    index_of: &IndexOf<'_>,
     preset: &str,
     hidden: i128,
     seed: i128,
