@@ -88,16 +88,26 @@ def spatial_rows(cols) -> np.ndarray:
     ).T.copy()
 
 
+def write_samples(path, X, y) -> None:
+    """A spatial sample CSV of ``(X, y)``, every value exactly (``repr``
+    round-trips a float64 and the reader parses it exactly)."""
+    lines = ["state," + ",".join(ce.SPATIAL_FIELDS)]
+    lines += [f"{s}," + ",".join(repr(float(v)) for v in row) for s, row in zip(y, X)]
+    path.write_text("\n".join(lines) + "\n")
+
+
 @pytest.fixture(scope="module")
-def cube_cli(contact_bin, tmp_path_factory):
-    """Cube samples of `contact simulate` (train: 2 per formation, seed 11;
-    test: 1 per formation, seed 12) and a modern 12-8-206 net that
-    `contact train` trained on the first (seed 5)."""
+def cube_cli(cube, contact_bin, tmp_path_factory):
+    """Cube samples (train: 2 per formation, seed 11; test: 1 per
+    formation, seed 12; `simulate_spatial`'s, which are `contact
+    simulate`'s, bit for bit) as CSV files, and a modern 12-8-206 net that
+    `contact train` trained on the first (seed 5). Every `contact` run
+    derives the formations again (seconds), so the samples are drawn
+    here."""
     d = tmp_path_factory.mktemp("cube")
     paths = {"train": d / "train.csv", "test": d / "test.csv", "model": d / "net.model"}
     for name, per_state, seed in (("train", 2, 11), ("test", 1, 12)):
-        run(contact_bin, "simulate", "--task", CUBE, "--per-state", per_state,
-            "--seed", seed, "--out", paths[name])
+        write_samples(paths[name], *ce.simulate_spatial(cube, per_state, seed))
     run(contact_bin, "train", "--task", CUBE, "--data", paths["train"], "--preset",
         "modern", "--hidden", 8, "--seed", 5, "--out", paths["model"])
     return paths
