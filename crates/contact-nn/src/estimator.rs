@@ -20,9 +20,10 @@ pub use preset::{COST_WEIGHT, NONCONTIGUOUS_COST, PAPER_EPOCHS, Preset, Stopping
 /// a planar task, twelve for a spatial pose and wrench), in the sample's
 /// column order ([`Record::COLUMNS`]).
 pub const MAX_INPUTS: usize = crate::packed::MAX_IN;
-/// Most states of the packed (stack, SIMD) forward pass; a net for a task
-/// with more states runs the plain forward pass of [`Mlp`] instead, with
-/// the same decisions up to the order of additions. No limit of any type.
+/// Most states of the packed (SIMD) forward pass; a net for a task with
+/// more states, or with more hidden neurons than
+/// [`crate::packed::MAX_HIDDEN`], runs the plain forward pass of [`Mlp`]
+/// instead, with the same bits. No limit of any type.
 pub const MAX_STATES: usize = crate::packed::MAX_OUT;
 
 /// A state as the model file records it.
@@ -267,7 +268,8 @@ pub fn train_net_with<T: TaskSchema>(
 #[derive(Clone, Debug)]
 pub struct NetEstimator<S: Sensed> {
     model: NetModel,
-    /// The packed net, for up to [`MAX_STATES`] outputs; `None` beyond.
+    /// The packed net, for up to [`MAX_STATES`] outputs and
+    /// [`crate::packed::MAX_HIDDEN`] hidden neurons; `None` beyond.
     packed: Option<PackedMlp>,
     /// The scaling's coefficients as fixed arrays (see `Scaling::apply`),
     /// the first `S::width()` of each used.
@@ -338,11 +340,7 @@ impl<S: Sensed> NetEstimator<S> {
                 )));
             }
         }
-        let packed = if s.n_out <= MAX_STATES {
-            Some(PackedMlp::new(&model.net).map_err(|e| NetError::Shape(e.to_string()))?)
-        } else {
-            None
-        };
+        let packed = PackedMlp::new(&model.net).ok();
         let (mut lo, mut gain, mut one) = ([0.0; MAX_INPUTS], [0.0; MAX_INPUTS], [0.0; MAX_INPUTS]);
         let (l, g, o) = model.scaling.coefficients();
         lo[..width].copy_from_slice(l);
@@ -449,9 +447,10 @@ impl<S: Sensed> Scorer for NetEstimator<S> {
         let n = self.model.net.shape().n_out;
         let k = n.min(out.len());
         match &self.packed {
+            Some(p) if k == n => p.forward(&u, &mut out[..n]),
             Some(p) => {
-                let mut z = [0.0; MAX_STATES];
-                p.forward(&u, &mut z[..n]);
+                let mut z = vec![0.0; n];
+                p.forward(&u, &mut z);
                 out[..k].copy_from_slice(&z[..k]);
             }
             None => {

@@ -13,7 +13,7 @@
 //! is applied by the pass as it loads the columns.
 
 use super::{MAX_INPUTS, NetEstimator};
-use crate::packed::{BLOCK_ROWS, Decisions, InputMap};
+use crate::packed::{BATCH_MAX_OUT, BLOCK_ROWS, Decisions, InputMap};
 use contact_core::{EstimateError, Sensed};
 
 /// A block of samples laid out for the batch pass
@@ -77,7 +77,12 @@ impl<S: Sensed> NetEstimator<S> {
         ok: impl Fn(usize) -> T,
     ) {
         assert_eq!(samples.len(), out.len(), "one output per sample");
-        let Some(p) = &self.packed else {
+        let packed = self
+            .packed
+            .as_ref()
+            .filter(|p| p.shape().n_out <= BATCH_MAX_OUT);
+        let Some(p) = packed else {
+            // the one-sample pass, which holds any number of outputs
             for (s, o) in samples.iter().zip(out.iter_mut()) {
                 *o = self.decide(s).map(|k| ok(k.0));
             }

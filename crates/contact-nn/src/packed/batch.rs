@@ -28,7 +28,7 @@
 //! about 1000 vector operations per group of lanes, which the AVX-512
 //! processor issues two a cycle.
 
-use super::{LANES_H, MAX_OUT, PackedMlp};
+use super::{LANES_H, PackedMlp};
 #[cfg(target_arch = "x86_64")]
 use crate::simd::{Avx2, Avx512};
 use crate::simd::{Isa, IsaKind, Portable, Vector};
@@ -39,6 +39,14 @@ pub const MAX_IN: usize = 16;
 /// Most hidden neurons the pass keeps at once; wider nets go through it
 /// in slices of this many (the output sums continue in order).
 const BATCH_H: usize = 64;
+/// Most outputs of the batch pass (it keeps them all on the stack, a
+/// vector each). Wider nets go sample by sample, through the one-sample
+/// pass, which keeps none and is the faster there: a 12-30-206 net's
+/// batch pass took 2.44 us a sample, the one-sample pass 2.03 us, side by
+/// side at load 9 (`cargo bench --profile ci -p contact-nn --bench wide`,
+/// 2026-12-24); at 64 outputs and below the batch pass is the one
+/// measured faster (`benches/estimate.rs`).
+pub const BATCH_MAX_OUT: usize = 64;
 /// Rows per block of columns; a multiple of every vector's lanes.
 pub const BLOCK_ROWS: usize = 256;
 
@@ -90,7 +98,7 @@ impl Sink for Decisions<'_> {
         let mut idx = [0.0; 8];
         best.store(&mut idx);
         for (o, &k) in self.0[r0..r0 + nl].iter_mut().zip(&idx) {
-            // an index below MAX_OUT, exact in f64
+            // an index below BATCH_MAX_OUT, exact in f64
             *o = k as usize;
         }
     }
@@ -119,8 +127,8 @@ impl Sink for Logits<'_> {
 /// ([`PackedMlp::isa`]), or any of [`Isa::available`] in the tests.
 ///
 /// # Panics
-/// If the net has more than [`MAX_IN`] inputs, or `cols` or `map` are too
-/// short (programming errors).
+/// If the net has more than [`MAX_IN`] inputs or [`BATCH_MAX_OUT`]
+/// outputs, or `cols` or `map` are too short (programming errors).
 pub(crate) fn run<S: Sink>(
     isa: Isa,
     net: &PackedMlp,
@@ -134,6 +142,10 @@ pub(crate) fn run<S: Sink>(
     assert!(
         n_in <= MAX_IN,
         "the batch pass takes at most {MAX_IN} inputs"
+    );
+    assert!(
+        net.shape.n_out <= BATCH_MAX_OUT,
+        "the batch pass takes at most {BATCH_MAX_OUT} outputs"
     );
     assert!(
         ld.is_multiple_of(8) && ld >= rows && cols.len() >= n_in * ld,
@@ -220,7 +232,7 @@ fn pass_n<V: Vector, S: Sink, const NI: usize>(
     let zero = V::splat(0.0);
     let mut u = [zero; MAX_IN];
     let mut h = [zero; BATCH_H];
-    let mut z = [zero; MAX_OUT];
+    let mut z = [zero; BATCH_MAX_OUT];
     let mut r0 = 0;
     while r0 < rows {
         let u = &mut u[..n_in];
@@ -294,7 +306,8 @@ impl PackedMlp {
     /// (the same layout). The same bits as [`PackedMlp::logits`] row by
     /// row; several rows go through the net together, one SIMD lane each
     /// (AVX-512 or AVX2 where the processor has it; see the module docs).
-    /// Nets of more than [`MAX_IN`] inputs go row by row. Allocation-free.
+    /// Nets of more than [`MAX_IN`] inputs or [`BATCH_MAX_OUT`] outputs go
+    /// row by row. Allocation-free.
     ///
     /// # Panics
     /// If `x.len()` is not a multiple of `n_in` or `out.len()` is not
@@ -305,7 +318,7 @@ impl PackedMlp {
             x.len().is_multiple_of(n_in) && out.len() == x.len() / n_in * n_out,
             "batch input/output length mismatch"
         );
-        if n_in > MAX_IN {
+        if n_in > MAX_IN || n_out > BATCH_MAX_OUT {
             for (xr, o) in x.chunks_exact(n_in).zip(out.chunks_exact_mut(n_out)) {
                 self.logits(xr, o);
             }
@@ -338,7 +351,7 @@ impl PackedMlp {
             x.len() == out.len() * n_in,
             "batch input/output length mismatch"
         );
-        if n_in > MAX_IN {
+        if n_in > MAX_IN || self.shape.n_out > BATCH_MAX_OUT {
             for (xr, o) in x.chunks_exact(n_in).zip(out.iter_mut()) {
                 *o = self.argmax(xr);
             }
@@ -431,6 +444,8 @@ mod tests {
             (20, 5, 3),
             (16, 17, 5),
             (6, 64, 64),
+            (12, 30, 206),
+            (12, 30, 300),
         ] {
             let net = random_net(n_in, n_hidden, n_out, &mut rng);
             let packed = PackedMlp::new(&net).unwrap();
@@ -469,7 +484,7 @@ mod tests {
                 let mut idx = vec![usize::MAX; rows];
                 packed.argmax_batch(&x, &mut idx);
                 assert_eq!(idx, want_idx, "{what}");
-                if n_in > MAX_IN {
+                if n_in > MAX_IN || n_out > BATCH_MAX_OUT {
                     continue;
                 }
                 // every compiled variant, not only the one dispatched to

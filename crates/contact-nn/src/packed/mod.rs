@@ -6,16 +6,19 @@
 //! [`LANES_O`], with the weights stored in the order the loops read them,
 //! so every inner loop has a fixed trip count and compiles to a few vector
 //! registers: per block, `n_in` broadcast multiply-adds into the hidden
-//! accumulators, one vectorized `tanh` over them, and per output chunk one
-//! multiply-add per hidden neuron. AVX2 code runs where the processor has
-//! it (detected once, by [`PackedMlp::new`], and kept with the net). The
-//! sums run in the same order as [`Mlp::logits`] and the training
-//! kernel (bias first, then terms in index order; no fused multiply-add),
-//! so all three give the same bits.
+//! accumulators and one vectorized `tanh` over them; then per group of
+//! up to [`GROUP`] output chunks (independent sums, so that the additions
+//! do not wait on each other) one multiply-add per hidden neuron and
+//! chunk. No buffer of outputs is needed: the competitive layer takes
+//! each group's outputs as they are done. AVX2 code runs where the
+//! processor has it (detected once, by [`PackedMlp::new`], and kept with
+//! the net). The sums run in the same order as [`Mlp::logits`] and the
+//! training kernel (bias first, then terms in index order; no fused
+//! multiply-add), so all three give the same bits.
 
 mod batch;
 
-pub use batch::{BLOCK_ROWS, InputMap, MAX_IN};
+pub use batch::{BATCH_MAX_OUT, BLOCK_ROWS, InputMap, MAX_IN};
 pub(crate) use batch::{Decisions, run};
 
 use crate::mlp::{Mlp, OutputKind, Shape, softmax_in_place};
@@ -26,8 +29,16 @@ use crate::tanh::tanh;
 pub const LANES_H: usize = 16;
 /// Outputs per chunk.
 pub const LANES_O: usize = 4;
-/// Most outputs a packed net may have.
-pub const MAX_OUT: usize = 64;
+/// Output chunks whose sums one pass over the hidden outputs advances
+/// (the last groups of a net may be smaller: 4, 2, 1).
+pub const GROUP: usize = 8;
+/// Most outputs a packed net may have (the most states of a task:
+/// [`crate::confusion::MAX_STATES`]).
+pub const MAX_OUT: usize = 4096;
+/// Most hidden neurons a packed net may have (they are kept on the stack).
+pub const MAX_PACKED_HIDDEN: usize = 128;
+/// Most hidden blocks.
+const MAX_HB: usize = MAX_PACKED_HIDDEN / LANES_H;
 
 /// A net packed for fast one-sample evaluation (see the module docs).
 #[derive(Clone, Debug, PartialEq)]
@@ -42,7 +53,8 @@ pub struct PackedMlp {
     w1: Vec<[f64; LANES_H]>,
     /// `[block]`.
     b1: Vec<[f64; LANES_H]>,
-    /// `[chunk][block * LANES_H + lane]`.
+    /// Per group of output chunks (the groups of [`group_of`], in
+    /// order), `[block * LANES_H + lane][chunk of the group]`.
     w2: Vec<[f64; LANES_O]>,
     /// `[chunk]`.
     b2: Vec<[f64; LANES_O]>,
@@ -52,18 +64,69 @@ pub struct PackedMlp {
     isa: Isa,
 }
 
-/// A net too wide in its outputs to pack.
+/// A net too large to pack.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("a packed net has at most {MAX_OUT} outputs, this one has {0}")]
-pub struct TooManyOutputs(pub usize);
+pub enum TooLarge {
+    /// More outputs than [`MAX_OUT`].
+    #[error("a packed net has at most {MAX_OUT} outputs, this one has {0}")]
+    Outputs(usize),
+    /// More hidden neurons than [`MAX_PACKED_HIDDEN`].
+    #[error("a packed net has at most {MAX_PACKED_HIDDEN} hidden neurons, this one has {0}")]
+    Hidden(usize),
+}
+
+/// Where the one-sample pass puts a group of output chunks.
+trait ChunkSink {
+    /// The outputs of chunks `c0..c0 + a.len()` (outputs
+    /// `LANES_O * c0 ..`; those at or past `n_out` are padding).
+    fn put(&mut self, c0: usize, a: &[[f64; LANES_O]]);
+}
+
+/// The outputs into a slice (the first `n_out`).
+struct Outputs<'a>(&'a mut [f64]);
+
+impl ChunkSink for Outputs<'_> {
+    #[inline(always)]
+    fn put(&mut self, c0: usize, a: &[[f64; LANES_O]]) {
+        let k0 = c0 * LANES_O;
+        let n = self.0.len();
+        for (k, &v) in (k0..n).zip(a.as_flattened()) {
+            self.0[k] = v;
+        }
+    }
+}
+
+/// The competitive layer: the first largest of the first `n` outputs, NaN
+/// never winning (as [`crate::mlp::argmax`]).
+struct Best {
+    n: usize,
+    best: usize,
+    best_v: f64,
+}
+
+impl ChunkSink for Best {
+    #[inline(always)]
+    fn put(&mut self, c0: usize, a: &[[f64; LANES_O]]) {
+        let k0 = c0 * LANES_O;
+        for (k, &v) in (k0..self.n).zip(a.as_flattened()) {
+            if v > self.best_v {
+                self.best = k;
+                self.best_v = v;
+            }
+        }
+    }
+}
 
 impl PackedMlp {
     /// Pack `net`, for the widest instruction set the processor has
     /// (detected here, once).
-    pub fn new(net: &Mlp) -> Result<PackedMlp, TooManyOutputs> {
+    pub fn new(net: &Mlp) -> Result<PackedMlp, TooLarge> {
         let s = net.shape();
         if s.n_out > MAX_OUT {
-            return Err(TooManyOutputs(s.n_out));
+            return Err(TooLarge::Outputs(s.n_out));
+        }
+        if s.n_hidden > MAX_PACKED_HIDDEN {
+            return Err(TooLarge::Hidden(s.n_hidden));
         }
         let p = net.params();
         let hb = s.n_hidden.div_ceil(LANES_H);
@@ -79,10 +142,15 @@ impl PackedMlp {
             }
             b1[blk][lane] = p[s.b1_at() + j];
         }
+        let nj = hb * LANES_H;
         for k in 0..s.n_out {
             let (c, q) = (k / LANES_O, k % LANES_O);
+            // chunk `c` is chunk `g` of the group from `c0` of `size`
+            // chunks, whose weights run `[hidden][chunk of the group]`
+            let (c0, size) = group_of(ob, c);
+            let g = c - c0;
             for j in 0..s.n_hidden {
-                w2[c * hb * LANES_H + j][q] = p[s.w2_at() + k * s.n_hidden + j];
+                w2[c0 * nj + j * size + g][q] = p[s.w2_at() + k * s.n_hidden + j];
             }
             b2[c][q] = p[s.b2_at() + k];
         }
@@ -120,21 +188,13 @@ impl PackedMlp {
     #[inline]
     pub fn logits(&self, x: &[f64], out: &mut [f64]) {
         assert!(out.len() >= self.shape.n_out, "output length mismatch");
-        let mut z = [[0.0f64; LANES_O]; MAX_OUT / LANES_O];
-        self.chunks(x, &mut z);
-        for (k, o) in out[..self.shape.n_out].iter_mut().enumerate() {
-            *o = z[k / LANES_O][k % LANES_O];
-        }
-    }
-
-    /// The logits in output chunks (those past `n_out` are zero).
-    ///
-    /// # Panics
-    /// If `x` is too short (a programming error).
-    #[inline(always)]
-    fn chunks(&self, x: &[f64], z: &mut [[f64; LANES_O]; MAX_OUT / LANES_O]) {
         assert!(x.len() >= self.shape.n_in, "input length mismatch");
-        logits_on(self.isa, self, x, z);
+        logits_on(
+            self.isa,
+            self,
+            x,
+            &mut Outputs(&mut out[..self.shape.n_out]),
+        );
     }
 
     /// The outputs (softmaxed for [`OutputKind::Softmax`]) into `out`.
@@ -148,49 +208,48 @@ impl PackedMlp {
 
     /// Index of the largest output (the competitive layer; as
     /// [`crate::mlp::argmax`], the first largest, and NaN never wins).
+    /// Allocation-free, and no output is stored.
+    ///
+    /// # Panics
+    /// If `x` is too short (a programming error).
     #[inline]
     pub fn argmax(&self, x: &[f64]) -> usize {
-        let mut z = [[0.0f64; LANES_O]; MAX_OUT / LANES_O];
-        self.chunks(x, &mut z);
-        let mut best = 0;
-        let mut best_v = f64::NEG_INFINITY;
-        for k in 0..self.shape.n_out {
-            let v = z[k / LANES_O][k % LANES_O];
-            if v > best_v {
-                best = k;
-                best_v = v;
-            }
-        }
-        best
+        assert!(x.len() >= self.shape.n_in, "input length mismatch");
+        let mut best = Best {
+            n: self.shape.n_out,
+            best: 0,
+            best_v: f64::NEG_INFINITY,
+        };
+        logits_on(self.isa, self, x, &mut best);
+        best.best
     }
 }
 
 /// The one-sample pass, in AVX2 where `isa` has it (the same bits).
 #[inline(always)]
-fn logits_on(isa: Isa, net: &PackedMlp, x: &[f64], z: &mut [[f64; LANES_O]; MAX_OUT / LANES_O]) {
+fn logits_on<K: ChunkSink>(isa: Isa, net: &PackedMlp, x: &[f64], sink: &mut K) {
     #[cfg(target_arch = "x86_64")]
     if isa.has_avx2() {
         // SAFETY: an `Isa` that has AVX2 exists only where the processor
         // runs it (`contact_simd`'s contract).
-        unsafe { logits_avx2(net, x, z) };
+        unsafe { logits_avx2(net, x, sink) };
         return;
     }
-    logits_impl(net, x, z);
+    logits_impl(net, x, sink);
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn logits_avx2(net: &PackedMlp, x: &[f64], z: &mut [[f64; LANES_O]; MAX_OUT / LANES_O]) {
-    logits_impl(net, x, z);
+fn logits_avx2<K: ChunkSink>(net: &PackedMlp, x: &[f64], sink: &mut K) {
+    logits_impl(net, x, sink);
 }
 
 #[inline(always)]
-fn logits_impl(net: &PackedMlp, x: &[f64], z: &mut [[f64; LANES_O]; MAX_OUT / LANES_O]) {
+fn logits_impl<K: ChunkSink>(net: &PackedMlp, x: &[f64], sink: &mut K) {
     let n_in = net.shape.n_in;
     let x = &x[..n_in];
-    z[..net.ob].copy_from_slice(&net.b2);
-    let zs = &mut z[..net.ob];
-    for blk in 0..net.hb {
+    let mut hs = [[0.0f64; LANES_H]; MAX_HB];
+    for (blk, hb) in hs[..net.hb].iter_mut().enumerate() {
         let mut h = net.b1[blk];
         for (w, &xi) in net.w1[blk * n_in..(blk + 1) * n_in].iter().zip(x) {
             for l in 0..LANES_H {
@@ -200,18 +259,60 @@ fn logits_impl(net: &PackedMlp, x: &[f64], z: &mut [[f64; LANES_O]; MAX_OUT / LA
         for v in h.iter_mut() {
             *v = tanh(*v);
         }
-        for (c, zc) in zs.iter_mut().enumerate() {
-            let base = (c * net.hb + blk) * LANES_H;
-            let w = &net.w2[base..base + LANES_H];
-            let mut a = *zc;
-            for l in 0..LANES_H {
-                for q in 0..LANES_O {
-                    a[q] += w[l][q] * h[l];
-                }
+        *hb = h;
+    }
+    let h = hs[..net.hb].as_flattened();
+    let c = groups::<GROUP, K>(net, h, 0, sink);
+    let c = groups::<4, K>(net, h, c, sink);
+    let c = groups::<2, K>(net, h, c, sink);
+    groups::<1, K>(net, h, c, sink);
+}
+
+/// The group of output chunks that chunk `c` of `ob` belongs to: its
+/// first chunk and size. The chunks go in groups of [`GROUP`] while that
+/// many are left, then at most one group each of 4, 2 and 1 (the order
+/// [`logits_impl`] runs them in).
+fn group_of(ob: usize, c: usize) -> (usize, usize) {
+    let full = ob / GROUP * GROUP;
+    if c < full {
+        return (c / GROUP * GROUP, GROUP);
+    }
+    let mut c0 = full;
+    for size in [4, 2, 1] {
+        if c0 + size <= ob {
+            if c < c0 + size {
+                return (c0, size);
             }
-            *zc = a;
+            c0 += size;
         }
     }
+    (c, 1)
+}
+
+/// The output chunks from `c`, `G` at a time, into `sink`, while `G` of
+/// them are left; returns the first chunk not done.
+#[inline(always)]
+fn groups<const G: usize, K: ChunkSink>(
+    net: &PackedMlp,
+    h: &[f64],
+    mut c: usize,
+    sink: &mut K,
+) -> usize {
+    let nj = h.len();
+    while c + G <= net.ob {
+        let mut a: [[f64; LANES_O]; G] = std::array::from_fn(|g| net.b2[c + g]);
+        let (w, _) = net.w2[c * nj..(c + G) * nj].as_chunks::<G>();
+        for (wj, &hj) in w.iter().zip(h) {
+            for g in 0..G {
+                for q in 0..LANES_O {
+                    a[g][q] += wj[g][q] * hj;
+                }
+            }
+        }
+        sink.put(c, &a);
+        c += G;
+    }
+    c
 }
 
 #[cfg(test)]
@@ -254,6 +355,10 @@ mod tests {
             (3, 40, 13),
             (1, 1, 1),
             (6, 3, 32),
+            (12, 30, 206),
+            (12, 30, 1404),
+            (12, 128, 37),
+            (3, 5, 65),
         ] {
             let net = random_net(n_in, n_hidden, n_out, &mut rng);
             let packed = PackedMlp::new(&net).unwrap();
@@ -290,11 +395,11 @@ mod tests {
         let packed = PackedMlp::new(&net).unwrap();
         for _ in 0..500 {
             let x: Vec<f64> = (0..6).map(|_| 4.0 * rng.random::<f64>() - 2.0).collect();
-            let mut a = [[0.0; LANES_O]; MAX_OUT / LANES_O];
-            logits_impl(&packed, &x, &mut a);
+            let mut a = [0.0; 9];
+            logits_impl(&packed, &x, &mut Outputs(&mut a));
             for isa in Isa::available() {
-                let mut b = [[0.0; LANES_O]; MAX_OUT / LANES_O];
-                logits_on(isa, &packed, &x, &mut b);
+                let mut b = [0.0; 9];
+                logits_on(isa, &packed, &x, &mut Outputs(&mut b));
                 assert_eq!(a, b, "{isa:?}");
             }
         }
@@ -319,14 +424,46 @@ mod tests {
         );
     }
 
+    /// The groups cover every chunk once, in order, as the pass runs them.
     #[test]
-    fn too_many_outputs_are_refused() {
+    fn groups_tile_the_chunks_in_the_pass_order() {
+        for ob in 0..40 {
+            let mut c = 0;
+            let mut sizes = Vec::new();
+            while c < ob {
+                let (c0, size) = group_of(ob, c);
+                assert_eq!(c0, c, "{ob} chunks");
+                for k in c..c + size {
+                    assert_eq!(group_of(ob, k), (c0, size));
+                }
+                sizes.push(size);
+                c += size;
+            }
+            let want: Vec<usize> = std::iter::repeat_n(GROUP, ob / GROUP)
+                .chain([4, 2, 1].into_iter().filter(|&s| (ob % GROUP) & s != 0))
+                .collect();
+            assert_eq!(sizes, want, "{ob} chunks");
+        }
+    }
+
+    #[test]
+    fn too_large_nets_are_refused() {
         let shape = Shape {
             n_in: 1,
             n_hidden: 1,
             n_out: MAX_OUT + 1,
         };
         let net = Mlp::zeros(shape, OutputKind::Linear).unwrap();
-        assert_eq!(PackedMlp::new(&net), Err(TooManyOutputs(MAX_OUT + 1)));
+        assert_eq!(PackedMlp::new(&net), Err(TooLarge::Outputs(MAX_OUT + 1)));
+        let shape = Shape {
+            n_in: 1,
+            n_hidden: MAX_PACKED_HIDDEN + 1,
+            n_out: 2,
+        };
+        let net = Mlp::zeros(shape, OutputKind::Linear).unwrap();
+        assert_eq!(
+            PackedMlp::new(&net),
+            Err(TooLarge::Hidden(MAX_PACKED_HIDDEN + 1))
+        );
     }
 }

@@ -1,0 +1,120 @@
+//! One estimate of a wide net, the modern 12-30-206 net of the
+//! cube-corner task's 206 formations (12 inputs: the spatial pose and
+//! wrench), side by side: the plain pass of `Mlp` that the estimator ran
+//! for nets of more than 64 outputs until 2026-12-24 (a scratch vector
+//! allocated per estimate, outputs one dot product each: `old`), and the
+//! packed pass that runs them now (`new`), on the same net and the same
+//! inputs; then the batch form per sample (criterion's elements/s), and
+//! the probabilities (softmax) of one sample.
+//!
+//! The weights are Nguyen-Widrow's (as training starts) and the inputs
+//! uniform in [-1, 1] (the scaled range): the pass costs the same for any
+//! values (no branch depends on them but `tanh`'s, the same for both).
+//!
+//! `cargo bench --profile ci -p contact-nn --bench wide`
+
+use contact_nn::init::{InitConfig, init_net};
+use contact_nn::packed::PackedMlp;
+use contact_nn::{Mlp, OutputKind, Shape};
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use std::hint::black_box;
+
+/// The cube-corner net: 12 inputs, 30 hidden, 206 outputs.
+const SHAPE: Shape = Shape {
+    n_in: 12,
+    n_hidden: 30,
+    n_out: 206,
+};
+/// Inputs per iteration of the one-sample benches (cycled through).
+const INPUTS: usize = 64;
+/// Rows of the batch bench.
+const ROWS: usize = 10_000;
+
+fn net(output: OutputKind) -> Mlp {
+    let mut rng = ChaCha8Rng::seed_from_u64(1);
+    init_net(
+        SHAPE,
+        output,
+        &[true; 12],
+        &InitConfig { output_range: 1.0 },
+        &mut rng,
+    )
+    .expect("a net")
+}
+
+fn inputs(rows: usize) -> Vec<f64> {
+    let mut rng = ChaCha8Rng::seed_from_u64(2);
+    (0..rows * SHAPE.n_in)
+        .map(|_| 2.0 * rng.random::<f64>() - 1.0)
+        .collect()
+}
+
+/// The decision as the estimator made it for this net before: a scratch
+/// vector of the outputs per estimate and the plain pass.
+fn old_decide(net: &Mlp, x: &[f64]) -> usize {
+    let mut z = vec![0.0; net.shape().n_out];
+    net.argmax(x, &mut z)
+}
+
+fn bench(c: &mut Criterion) {
+    let plain = net(OutputKind::Softmax);
+    let packed = PackedMlp::new(&plain).expect("packs");
+    let xs = inputs(INPUTS);
+    let row = |k: usize| &xs[k * SHAPE.n_in..(k + 1) * SHAPE.n_in];
+    // the same decisions, or the comparison means nothing
+    for k in 0..INPUTS {
+        assert_eq!(old_decide(&plain, row(k)), packed.argmax(row(k)));
+    }
+    let mut g = c.benchmark_group("net_12_30_206_one");
+    let mut k = 0;
+    g.bench_function("old", |b| {
+        b.iter(|| {
+            k = (k + 1) % INPUTS;
+            black_box(old_decide(&plain, black_box(row(k))))
+        })
+    });
+    g.bench_function("new", |b| {
+        b.iter(|| {
+            k = (k + 1) % INPUTS;
+            black_box(packed.argmax(black_box(row(k))))
+        })
+    });
+    let mut z = vec![0.0; SHAPE.n_out];
+    g.bench_function("probabilities_new", |b| {
+        b.iter(|| {
+            k = (k + 1) % INPUTS;
+            packed.forward(black_box(row(k)), &mut z);
+            black_box(&z);
+        })
+    });
+    g.finish();
+
+    let big = inputs(ROWS);
+    let mut idx = vec![0usize; ROWS];
+    let mut g = c.benchmark_group("net_12_30_206_batch");
+    g.throughput(Throughput::Elements(ROWS as u64));
+    g.bench_function("old_one_at_a_time", |b| {
+        b.iter(|| {
+            for (x, o) in big.chunks_exact(SHAPE.n_in).zip(idx.iter_mut()) {
+                *o = old_decide(&plain, black_box(x));
+            }
+            black_box(&idx);
+        })
+    });
+    g.bench_function("new_argmax_batch", |b| {
+        b.iter(|| {
+            packed.argmax_batch(black_box(&big), &mut idx);
+            black_box(&idx);
+        })
+    });
+    g.finish();
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().measurement_time(std::time::Duration::from_secs(4));
+    targets = bench
+}
+criterion_main!(benches);
