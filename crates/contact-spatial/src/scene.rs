@@ -13,6 +13,9 @@ use crate::task::SpatialTask;
 use crate::uncertainty::SamplingRegion;
 use nalgebra::{Isometry3, Matrix3, Point3, Unit, UnitQuaternion, Vector3, Vector6};
 
+/// A moved environment edge: its ends and its two faces' normals.
+type EnvEdge = ([Point3<f64>; 2], [Unit<Vector3<f64>>; 2]);
+
 /// One basic contact's features, nominal, in their own frames.
 #[derive(Clone, Debug)]
 enum Features {
@@ -99,8 +102,17 @@ pub struct Scene {
     faces: Vec<Face>,
     /// Every polygon of the environment (world frame).
     polygons: Vec<Vec<Point3<f64>>>,
-    /// The part's face planes (part frame, normals out).
-    part_planes: Vec<Plane>,
+    /// The part's face planes (part frame, normals out), computed from
+    /// the moved vertices on the first penetration test
+    /// ([`Scene::part_planes`]): most placements of the simulator are
+    /// rejected before one.
+    part_planes: std::sync::OnceLock<Vec<Plane>>,
+    /// The part's vertices, moved by the deviations (part frame).
+    moved_vertices: Vec<Point3<f64>>,
+    /// The part's faces' vertex indices, one face after the other, and
+    /// where each face's end in it.
+    face_vertices: Vec<usize>,
+    face_ends: Vec<usize>,
     region: SamplingRegion,
     grasp: Point3<f64>,
     radius: f64,
@@ -260,6 +272,7 @@ impl Scene {
             }
         }
         let face_index = |o: usize, f: usize| base[o] + f;
+        let mut env_edges: Vec<(crate::ids::EnvEdgeId, EnvEdge)> = Vec::new();
         let contacts = task
             .contacts()
             .contacts()
@@ -271,6 +284,14 @@ impl Scene {
                 },
                 SpatialContact::EdgeEdge { edge, env_edge } => {
                     let pe = &part.edges()[edge.0];
+                    let part = [vertex(pe.vertices[0]), vertex(pe.vertices[1])];
+                    // every part edge meets the same moved environment
+                    // edge: computed once per edge
+                    if let Some(&(_, (env, normals))) =
+                        env_edges.iter().find(|(id, _)| *id == env_edge)
+                    {
+                        return Features::EdgeEdge { part, env, normals };
+                    }
                     let ee = env.edge(env_edge);
                     let s = &env.surfaces()[env_edge.obstacle];
                     let k = |i: usize| {
@@ -290,11 +311,10 @@ impl Scene {
                     let mid = nalgebra::center(&ends[0], &ends[1]);
                     let on = meet(&[p1, p2, (dir, dir.dot(&mid.coords))], &mid);
                     let project = |e: &Point3<f64>| on + dir * dir.dot(&(e - on));
-                    Features::EdgeEdge {
-                        part: [vertex(pe.vertices[0]), vertex(pe.vertices[1])],
-                        env: [project(&ends[0]), project(&ends[1])],
-                        normals: [Unit::new_normalize(p1.0), Unit::new_normalize(p2.0)],
-                    }
+                    let env = [project(&ends[0]), project(&ends[1])];
+                    let normals = [Unit::new_normalize(p1.0), Unit::new_normalize(p2.0)];
+                    env_edges.push((env_edge, (env, normals)));
+                    Features::EdgeEdge { part, env, normals }
                 }
                 SpatialContact::FaceVertex { face, env_vertex } => {
                     let pf = &part.faces()[face.0];
@@ -324,19 +344,20 @@ impl Scene {
         let moved_vertices: Vec<Point3<f64>> = (0..part.vertices().len())
             .map(|v| vertex(crate::VertexId(v)))
             .collect();
-        let part_planes = part
-            .faces()
-            .iter()
-            .flat_map(|f| {
-                let pts: Vec<Point3<f64>> = f.vertices.iter().map(|&v| vertex(v)).collect();
-                hull_planes(&pts, &moved_vertices, radius)
-            })
-            .collect();
+        let mut face_vertices = Vec::new();
+        let mut face_ends = Vec::with_capacity(part.faces().len());
+        for f in part.faces() {
+            face_vertices.extend(f.vertices.iter().map(|v| v.0));
+            face_ends.push(face_vertices.len());
+        }
         Scene {
             contacts,
             faces,
             polygons,
-            part_planes,
+            part_planes: std::sync::OnceLock::new(),
+            moved_vertices,
+            face_vertices,
+            face_ends,
             region: task.sampling().clone(),
             grasp,
             radius,
@@ -452,7 +473,7 @@ impl Scene {
     /// the part.
     pub fn penetrates(&self, pose: &Isometry3<f64>, depth: f64) -> bool {
         let planes: Vec<Plane> = self
-            .part_planes
+            .part_planes()
             .iter()
             .map(|pl| {
                 let normal = pose.rotation * pl.normal;
@@ -466,6 +487,25 @@ impl Scene {
         self.polygons
             .iter()
             .any(|p| reaches_into(p, &planes, depth))
+    }
+
+    /// The part's face planes (part frame, normals out): each face's
+    /// plane, or where the deviations bent it, its vertices' supporting
+    /// planes ([`hull_planes`]); computed once, on the first call.
+    fn part_planes(&self) -> &[Plane] {
+        self.part_planes.get_or_init(|| {
+            let mut start = 0;
+            let mut planes = Vec::new();
+            for &end in &self.face_ends {
+                let pts: Vec<Point3<f64>> = self.face_vertices[start..end]
+                    .iter()
+                    .map(|&v| self.moved_vertices[v])
+                    .collect();
+                planes.extend(hull_planes(&pts, &self.moved_vertices, self.radius));
+                start = end;
+            }
+            planes
+        })
     }
 
     /// True when `pose` is inside the sampling region.
