@@ -6,8 +6,6 @@
 //! single formations beside it: one vertex on the floor (formation 1,
 //! three free coordinates of five) and the seated cube (formation 206,
 //! twelve contacts realized by 500 sets of six, the rarest to accept).
-//! Each with the sampler's screen (`/new`, the default) and without it
-//! (`/old`), side by side under the same load.
 
 use contact_core::StateIndex;
 use contact_spatial::{Formations, Search, SpatialTask};
@@ -26,37 +24,30 @@ fn simulate(c: &mut Criterion) {
         .build()
         .expect("a one-thread pool");
     let per = 2;
-    // each case with the screen (`new`, the default) and without it
-    // (`old`, the sampler before 2026-12-24), side by side
-    let mut old = sampler.clone();
-    old.screen = false;
-    let both = [("new", &sampler), ("old", &old)];
     let mut g = c.benchmark_group("spatial_simulate");
     g.throughput(Throughput::Elements((per * formations.list.len()) as u64));
-    for (name, s) in both {
-        g.bench_function(
-            format!("cube_balanced_2_per_formation_1_thread/{name}"),
-            |b| {
-                b.iter(|| {
-                    pool.install(|| s.balanced(black_box(per), black_box(7)).expect("simulates"))
-                })
-            },
-        );
-    }
+    g.bench_function("cube_balanced_2_per_formation_1_thread", |b| {
+        b.iter(|| {
+            pool.install(|| {
+                sampler
+                    .balanced(black_box(per), black_box(7))
+                    .expect("simulates")
+            })
+        })
+    });
     for (k, n) in [(0, 200), (formations.list.len() - 1, 10)] {
         g.throughput(Throughput::Elements(n as u64));
-        for (name, s) in both {
-            g.bench_function(format!("cube_formation_{}_sequential/{name}", k + 1), |b| {
-                b.iter(|| {
-                    (0..n)
-                        .map(|i| {
-                            s.sample(StateIndex(k), &mut stream(black_box(3), i))
-                                .expect("simulates")
-                        })
-                        .collect::<Vec<_>>()
-                })
-            });
-        }
+        g.bench_function(format!("cube_formation_{}_sequential", k + 1), |b| {
+            b.iter(|| {
+                (0..n)
+                    .map(|i| {
+                        sampler
+                            .sample(StateIndex(k), &mut stream(black_box(3), i))
+                            .expect("simulates")
+                    })
+                    .collect::<Vec<_>>()
+            })
+        });
     }
     g.finish();
 }

@@ -22,13 +22,7 @@
 //!    redraw the deviations and the start, up to [`Sampler::max_draws`]
 //!    times, then report the formation as a typed error
 //!    ([`SimError::Unrealized`]). Each sample keeps how many draws it
-//!    took ([`Truth::draws`]), so [`acceptance`] gives the rate. A draw
-//!    of a formation of more than six contacts by a realization of six
-//!    (no free coordinate: one placement whatever the start; the seated
-//!    cube) is first placed from its witness and dropped at once when
-//!    that placement is rejected ([`Sampler::screen`]): the same samples,
-//!    bit for bit, for fewer placements from the start (the tests check
-//!    the samples with and without it).
+//!    took ([`Truth::draws`]), so [`acceptance`] gives the rate.
 //! 4. Forces: per contact a unit direction uniform over the solid angle of
 //!    the circular Coulomb cone of half-angle `atan(friction)` about the
 //!    contact normal ([`force::in_cone`]; the normal and the point from

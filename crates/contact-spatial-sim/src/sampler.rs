@@ -44,28 +44,6 @@ pub struct Sampler<'a> {
     /// the samples, only how rare a formation may be before it is an
     /// error.
     pub max_draws: u32,
-    /// Whether a draw of a formation of more than six contacts, by a
-    /// realization of six (no coordinate left free: one placement,
-    /// whatever the start), is first placed from its witness, and dropped
-    /// at once when that placement is rejected (as most are: the seated
-    /// cube takes about 100 draws a sample); only a draw that passes is
-    /// placed from its start, as without the screen. Six independent
-    /// gaps have one zero near the witness, which the placement reaches
-    /// from the witness (a fraction of a millimetre away, under the
-    /// deviations) as from the start (up to [`START_SHIFT`] and
-    /// [`START_TURN`] away, more steps): so the screen should drop only
-    /// draws the placement from the start rejects too, and keep the
-    /// samples bit for bit. That is an argument, not a proof (a
-    /// placement from afar could end elsewhere); `tests/sim/screen.rs`
-    /// checks it, the samples with and without the screen equal. On by
-    /// default; the bench compares the two.
-    pub screen: bool,
-}
-
-/// Whether the part placed on `set` from `from` in `scene` touches
-/// exactly `set` (what the sampler accepts of a placement).
-fn placed_exactly(scene: &Scene, set: &[usize], from: &Isometry3<f64>) -> bool {
-    matches!(place_deviated(scene, set, from), Some((t, _)) if t == set)
 }
 
 /// A unit vector uniform on the sphere times a length uniform in volume
@@ -97,7 +75,6 @@ impl<'a> Sampler<'a> {
                 .map(|f| env.face(f).plane.normal.into_inner())
                 .collect(),
             max_draws: 5000,
-            screen: true,
         }
     }
 
@@ -144,13 +121,6 @@ impl<'a> Sampler<'a> {
                 let witness = &formation.witnesses[pick(formation.witnesses.len(), rng)];
                 let (t, w) = (in_ball(START_SHIFT, rng), in_ball(START_TURN, rng));
                 let delta = Vector6::new(t.x, t.y, t.z, w.x, w.y, w.z);
-                if self.screen
-                    && set.len() == 6
-                    && formation.contacts.len() > 6
-                    && !placed_exactly(&scene, set, witness)
-                {
-                    continue;
-                }
                 let start = moved(witness, &delta, &(witness * grasp));
                 let Some((touching, pose)) = place_deviated(&scene, set, &start) else {
                     continue;
