@@ -10,15 +10,27 @@
 //! subsets that fix as much (three of the four vertices), the others then
 //! just clear. Those subsets are its realizations here: every subset of
 //! the formation's rank whose contacts are independent and which is not
-//! a formation of its own (nominally it puts the part where the whole
-//! formation touches). Smaller subsets that hold only under some
+//! a formation of its own, and nominally puts the part where the whole
+//! formation touches: of [`CHECKS`] placements on it in the nominal
+//! scene, from the sampler's kind of starts about the formation's
+//! witnesses, none may leave a contact of the formation open. (A subset
+//! that passes the rank test can still leave the formation's cell: on a
+//! random hole, a peg vertex on the lip edge, `V1-chamfer + V1-wall +
+//! V1V5-lip + V3-wall`, is not held there by `V1-wall + V1V5-lip +
+//! V3-wall`, whose placements slide the peg down the wall, the vertex
+//! 2.3 mm off the chamfer; a search that missed that subset as a
+//! formation of its own took it for a realization, and the samples,
+//! labelled with the whole formation, were out of its reach.) Smaller subsets that hold only under some
 //! deviations (the cube rocking on a diagonal of its bottom face) are
 //! not searched for: an inner approximation.
 
-use contact_spatial::formations::{Formation, Formations, TOUCH};
+use crate::sampler::{START_SHIFT, START_TURN, in_ball};
+use contact_spatial::formations::{Formation, Formations, TOUCH, place_deviated};
 use contact_spatial::project::moved;
 use contact_spatial::scene::Scene;
 use nalgebra::{DMatrix, Isometry3, Vector6};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
 use std::collections::BTreeSet;
 
 /// Central-difference step of the gaps' Jacobian, mm (or rad times the
@@ -30,6 +42,28 @@ const H: f64 = 1e-5;
 const RANK_TOL: f64 = 1e-6;
 /// Most subsets of one formation tried as realizations.
 const MAX_SUBSETS: usize = 50_000;
+/// Nominal placements on a subset that must all keep the whole formation
+/// touching for the subset to realize it (from a fixed stream: the
+/// realizations do not depend on any seed).
+pub const CHECKS: usize = 8;
+
+/// Whether every one of [`CHECKS`] nominal placements on `set`, from
+/// starts about `f`'s witnesses moved as the sampler moves them, touches
+/// all of `f`'s contacts (a placement that fails is not counted against).
+fn holds_formation(scene: &Scene, f: &Formation, set: &[usize]) -> bool {
+    let mut rng = ChaCha8Rng::seed_from_u64(0);
+    (0..CHECKS).all(|i| {
+        let witness = &f.witnesses[i % f.witnesses.len()];
+        let (t, w) = (
+            in_ball(START_SHIFT, &mut rng),
+            in_ball(START_TURN, &mut rng),
+        );
+        let delta = Vector6::new(t.x, t.y, t.z, w.x, w.y, w.z);
+        let start = moved(witness, &delta, &(witness * scene.grasp()));
+        place_deviated(scene, set, &start)
+            .is_none_or(|(touching, _)| f.contacts.iter().all(|c| touching.contains(c)))
+    })
+}
 
 /// The Jacobian of the gaps of `set` at `pose` in `scene`: one row per
 /// contact; columns a shift (mm) and a turn about the posed grasp
@@ -108,6 +142,7 @@ pub fn realizations(scene: &Scene, formations: &Formations, f: &Formation) -> Ve
                 .collect();
             rank(&j.select_rows(rows.iter())) == r
         })
+        .filter(|s| holds_formation(scene, f, s))
         .collect()
 }
 

@@ -48,7 +48,7 @@ pub struct Sampler<'a> {
 
 /// A unit vector uniform on the sphere times a length uniform in volume
 /// in the ball of radius `r`.
-fn in_ball<R: Rng + ?Sized>(r: f64, rng: &mut R) -> Vector3<f64> {
+pub(crate) fn in_ball<R: Rng + ?Sized>(r: f64, rng: &mut R) -> Vector3<f64> {
     loop {
         let v = Vector3::from_fn(|_, _| 2.0 * rng.random::<f64>() - 1.0);
         if v.norm_squared() <= 1.0 {

@@ -38,8 +38,11 @@ fn the_set_is_balanced_and_labelled_by_formation_index() {
     let over = (0..f.list.len())
         .filter(|&k| sampler.realizations(StateIndex(k)) != [f.list[k].contacts.clone()])
         .count();
+    let sets: usize = (0..f.list.len())
+        .map(|k| sampler.realizations(StateIndex(k)).len())
+        .sum();
     println!(
-        "cube-corner: {over} of {} formations over-constrain the part",
+        "cube-corner: {over} of {} formations over-constrain the part; {sets} realizations in all",
         f.list.len()
     );
     let a = acceptance(s, f.list.len());
