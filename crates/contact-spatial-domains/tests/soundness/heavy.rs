@@ -4,7 +4,7 @@
 //! exclusion of the true formation. Prints (stderr) the single-answer
 //! fraction and the mean answer size. 10^6 samples of the cube (about
 //! 150 CPU-s); 10^4 of the square peg (about 150 CPU-s too: a sample
-//! costs 15 ms there, mostly the sampler's rejected draws), which finds
+//! costs 15 ms of CPU there), which finds
 //! exclusions (the simulator's labels, not the estimator: docs/analytic.md)
 //! and is skipped in CI (`.ci/run`) until they are fixed.
 //! `SOUNDNESS_SAMPLES` sets another count (to measure; CI uses the
