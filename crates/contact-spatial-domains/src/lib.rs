@@ -4,12 +4,16 @@
 //! excluded on data of the model).
 //!
 //! 1. **Configuration** ([`SpatialAnalytic::config_candidates`]): a
-//!    formation is kept when each of its contacts' two features, placed at
-//!    the sensed pose with nominal geometry, are within that contact's
+//!    formation is kept when, for one of its realizations (itself, or for
+//!    a formation that over-constrains the part the subsets that hold
+//!    under deviations, [`contact_spatial::realize`]: the sets the
+//!    simulator places the part on), each contact's two features, placed
+//!    at the sensed pose with nominal geometry, are within that contact's
 //!    reach: the largest distance the bounds can open between two features
 //!    that touch ([`contacts`] derives it; the Euclidean distances of
 //!    [`distance`] are 1-Lipschitz in the features, so the test is an
-//!    outer one).
+//!    outer one). The contacts a realization leaves out may be open by
+//!    any amount: nothing is assumed of them.
 //! 2. **Wrench** ([`wrench`]): a kept formation stays when its contacts,
 //!    each pushing within its friction cone widened by the bounds, can
 //!    give the sensed wrench within the sensor's error: a second-order
@@ -31,6 +35,8 @@ pub mod wrench;
 
 use certify::{ConeSet, Verdict};
 use contact_core::{Estimate, EstimateError, Estimator, Record, StateIndex, StateSet};
+use contact_spatial::realize::realizations;
+use contact_spatial::scene::Scene;
 use contact_spatial::{Formations, SpatialSample, SpatialTask};
 use contacts::{Contact, EnvFeature, PartFeature};
 use nalgebra::{Isometry3, Point3};
@@ -50,6 +56,9 @@ pub const PARALLEL_SINE: f64 = 1e-3;
 pub struct SpatialAnalytic {
     contacts: Vec<Contact>,
     formations: Vec<Vec<usize>>,
+    /// Per formation, its realizations (never empty: the formation itself
+    /// where none is found).
+    realizations: Vec<Vec<Vec<usize>>>,
     grasp: Point3<f64>,
     friction_angle: f64,
     sensor: [f64; 6],
@@ -60,12 +69,22 @@ pub struct SpatialAnalytic {
 
 impl SpatialAnalytic {
     /// The estimator of `task` over `formations` (state `k` is formation
-    /// `k`).
+    /// `k`), each realized as [`contact_spatial::realize::realizations`]
+    /// says.
     pub fn new(task: &SpatialTask, formations: &Formations) -> SpatialAnalytic {
         let u = task.uncertainty();
+        let scene = Scene::new(task);
         SpatialAnalytic {
             contacts: contacts::contacts(task),
             formations: formations.list.iter().map(|f| f.contacts.clone()).collect(),
+            realizations: formations
+                .list
+                .iter()
+                .map(|f| match realizations(&scene, formations, f) {
+                    r if r.is_empty() => vec![f.contacts.clone()],
+                    r => r,
+                })
+                .collect(),
             grasp: task.grasp(),
             friction_angle: u.friction.1.atan(),
             sensor: [
@@ -118,16 +137,16 @@ impl SpatialAnalytic {
         d <= reach + REACH_SLACK
     }
 
-    /// The formations whose contacts are all within reach at the sensed
-    /// pose `pose`.
+    /// The formations one of whose realizations has all its contacts
+    /// within reach at the sensed pose `pose`.
     pub fn config_candidates(&self, pose: &Isometry3<f64>) -> StateSet {
         let near: Vec<bool> = (0..self.contacts.len())
             .map(|c| self.within_reach(c, pose))
             .collect();
-        self.formations
+        self.realizations
             .iter()
             .enumerate()
-            .filter(|(_, f)| f.iter().all(|&c| near[c]))
+            .filter(|(_, rs)| rs.iter().any(|r| r.iter().all(|&c| near[c])))
             .map(|(k, _)| StateIndex(k))
             .collect()
     }

@@ -8,11 +8,11 @@
 //!    scene ([`Scene::deviated`]).
 //! 2. Pick one of the formation's realizations uniformly (the formation
 //!    itself, or for one that over-constrains the part, such as a face
-//!    flush on a plane, one of its subsets that fix as much: [`realize`])
+//!    flush on a plane, one of its subsets that fix as much: [`contact_spatial::realize`])
 //!    and one of its witnesses uniformly; move the witness by a random
 //!    rigid motion about the grasp (a shift uniform in a ball of
-//!    [`sampler::START_SHIFT`], a rotation vector uniform in a ball of
-//!    [`sampler::START_TURN`]); place the part on the realization's
+//!    [`contact_spatial::realize::START_SHIFT`], a rotation vector uniform in a ball of
+//!    [`contact_spatial::realize::START_TURN`]); place the part on the realization's
 //!    contacts in the deviated scene ([`formations::place_deviated`]: least-norm
 //!    Gauss-Newton, a contact pushed in held [`formations::LIFT`] off and
 //!    the placement retried).
@@ -67,7 +67,6 @@
 
 pub mod force;
 pub mod format;
-pub mod realize;
 mod sample;
 pub mod sampler;
 

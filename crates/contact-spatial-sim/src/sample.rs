@@ -28,7 +28,7 @@ pub struct Truth {
     pub gripper: Isometry3<f64>,
     /// The contacts that touch, ascending: the formation's own, or for a
     /// formation that over-constrains the part, one of its realizations
-    /// (a subset that fixes as much; [`crate::realize`]).
+    /// (a subset that fixes as much; [`contact_spatial::realize`]).
     pub realization: Vec<usize>,
     /// Each touching contact's point and force.
     pub contacts: Vec<ContactTruth>,

@@ -2,38 +2,23 @@
 
 use crate::SimError;
 use crate::force::{in_cone, weigh, wrench_in_gripper};
-use crate::realize::realizations;
 use crate::sample::{ContactTruth, Sample, Truth};
 use contact_core::StateIndex;
 use contact_spatial::deviation::{Deviations, gripper_pose, sensed_pose};
 use contact_spatial::formations::{Formations, place_deviated};
 use contact_spatial::project::moved;
+use contact_spatial::realize::{START_SHIFT, START_TURN, in_ball, realizations};
 use contact_spatial::scene::Scene;
 use contact_spatial::{SpatialSample, SpatialTask};
 use nalgebra::{Isometry3, Vector3, Vector6};
 use rand::{Rng, RngExt};
-
-/// Largest shift of a start from its witness, mm: a ball this size about
-/// the grasp. Large enough to spread the samples over the free
-/// coordinates of a formation's cell around each witness, well beyond
-/// what the deviations move the cell (under a millimetre); small enough
-/// that the least-norm placement mostly stays in the witness's cell (a
-/// few per cent of the cube's 50 mm: on cube-corner 21% of all draws are
-/// accepted, `tests/sim/truth.rs` prints the rates).
-pub const START_SHIFT: f64 = 3.0;
-/// Largest turn of a start from its witness, rad (3 degrees), about the
-/// grasp: comparable to the region's 5-degree tilt bound, so the turns a
-/// formation leaves free are spread over much of it, for the same
-/// reasons as [`START_SHIFT`] (3 degrees at the cube's 43 mm radius move
-/// a vertex about 2.3 mm, as much as the shift).
-pub const START_TURN: f64 = 3.0 * std::f64::consts::PI / 180.0;
 
 /// Draws a formation's samples; see the crate docs.
 #[derive(Clone, Debug)]
 pub struct Sampler<'a> {
     task: &'a SpatialTask,
     formations: &'a Formations,
-    /// Per formation, the contact sets that realize it ([`crate::realize`]).
+    /// Per formation, the contact sets that realize it ([`contact_spatial::realize`]).
     realizations: Vec<Vec<Vec<usize>>>,
     /// The environment faces' unit normals, in `Environment::face_ids`
     /// order (what [`Deviations::draw`] tilts them across).
@@ -44,17 +29,6 @@ pub struct Sampler<'a> {
     /// the samples, only how rare a formation may be before it is an
     /// error.
     pub max_draws: u32,
-}
-
-/// A unit vector uniform on the sphere times a length uniform in volume
-/// in the ball of radius `r`.
-pub(crate) fn in_ball<R: Rng + ?Sized>(r: f64, rng: &mut R) -> Vector3<f64> {
-    loop {
-        let v = Vector3::from_fn(|_, _| 2.0 * rng.random::<f64>() - 1.0);
-        if v.norm_squared() <= 1.0 {
-            return v * r;
-        }
-    }
 }
 
 impl<'a> Sampler<'a> {

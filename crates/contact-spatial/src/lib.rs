@@ -62,6 +62,7 @@ pub mod plane;
 pub mod polyhedron;
 pub mod pose;
 pub mod project;
+pub mod realize;
 pub mod sample;
 pub mod scene;
 pub mod schema;

@@ -24,14 +24,39 @@
 //! deviations (the cube rocking on a diagonal of its bottom face) are
 //! not searched for: an inner approximation.
 
-use crate::sampler::{START_SHIFT, START_TURN, in_ball};
-use contact_spatial::formations::{Formation, Formations, TOUCH, place_deviated};
-use contact_spatial::project::moved;
-use contact_spatial::scene::Scene;
-use nalgebra::{DMatrix, Isometry3, Vector6};
-use rand::SeedableRng;
+use crate::formations::{Formation, Formations, TOUCH, place_deviated};
+use crate::project::moved;
+use crate::scene::Scene;
+use nalgebra::{DMatrix, Isometry3, Vector3, Vector6};
+use rand::{Rng, RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::collections::BTreeSet;
+
+/// Largest shift of a start from its witness, mm: a ball this size about
+/// the grasp. Large enough to spread the samples over the free
+/// coordinates of a formation's cell around each witness, well beyond
+/// what the deviations move the cell (under a millimetre); small enough
+/// that the least-norm placement mostly stays in the witness's cell (a
+/// few per cent of the cube's 50 mm: on cube-corner 21% of all draws are
+/// accepted, `contact-spatial-sim`'s `tests/sim/truth.rs` prints the rates).
+pub const START_SHIFT: f64 = 3.0;
+/// Largest turn of a start from its witness, rad (3 degrees), about the
+/// grasp: comparable to the region's 5-degree tilt bound, so the turns a
+/// formation leaves free are spread over much of it, for the same
+/// reasons as [`START_SHIFT`] (3 degrees at the cube's 43 mm radius move
+/// a vertex about 2.3 mm, as much as the shift).
+pub const START_TURN: f64 = 3.0 * std::f64::consts::PI / 180.0;
+
+/// A unit vector uniform on the sphere times a length uniform in volume
+/// in the ball of radius `r`.
+pub fn in_ball<R: Rng + ?Sized>(r: f64, rng: &mut R) -> Vector3<f64> {
+    loop {
+        let v = Vector3::from_fn(|_, _| 2.0 * rng.random::<f64>() - 1.0);
+        if v.norm_squared() <= 1.0 {
+            return v * r;
+        }
+    }
+}
 
 /// Central-difference step of the gaps' Jacobian, mm (or rad times the
 /// part's radius).
