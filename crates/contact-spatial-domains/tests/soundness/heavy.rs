@@ -4,11 +4,10 @@
 //! exclusion of the true formation. Prints (stderr) the single-answer
 //! fraction and the mean answer size. 10^6 samples of the cube (about
 //! 150 CPU-s); 10^4 of the square peg (about 150 CPU-s too: a sample
-//! costs 15 ms of CPU there), which finds
-//! exclusions (the simulator's labels, not the estimator: docs/analytic.md)
-//! and is skipped in CI (`.ci/run`) until they are fixed.
-//! `SOUNDNESS_SAMPLES` sets another count (to measure; CI uses the
-//! defaults). Figures and cost: docs/analytic.md, "Spatial tasks",
+//! costs 15 ms of CPU there), 0 exclusions since the configuration test
+//! takes each formation's realizations, skipped in CI (`.ci/run`) for its
+//! time. `SOUNDNESS_SAMPLES` sets another count (CI runs the cube on
+//! 10^5). Figures and cost: docs/analytic.md, "Spatial tasks",
 //! "Measured".
 
 use crate::run::check;
