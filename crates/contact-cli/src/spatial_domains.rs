@@ -13,8 +13,12 @@
 //!   pose-independent part of its force domain (the cone's half-angle and
 //!   axis, the contact point's slack).
 //! * `formations.csv`: per formation (numbered as `contact atlas` lists
-//!   them) its contacts and the configuration of its first witness (the
-//!   placement `contact atlas` draws), in the sample files' columns.
+//!   them) its contacts, its realizations (the contact sets the
+//!   configuration test takes, one of which must be within reach: the
+//!   formation itself, or for one that over-constrains the part its
+//!   subsets that hold under deviations; `+` within a set, `|` between
+//!   sets) and the configuration of its first witness (the placement
+//!   `contact atlas` draws), in the sample files' columns.
 //! * `generators.csv`: per formation the force generators of its wrench
 //!   test at that configuration (a sensed pose equal to the witness):
 //!   point, cone axis and half-angle, slack, torque gain, gripper frame.
@@ -288,6 +292,7 @@ fn formations(task: &SpatialTask, states: &SpatialStates) -> Result<[Vec<u8>; 2]
         "state",
         "contacts",
         "n_contacts",
+        "realizations",
         "generators",
         "x",
         "y",
@@ -331,6 +336,16 @@ fn formations(task: &SpatialTask, states: &SpatialStates) -> Result<[Vec<u8>; 2]
                 state.clone(),
                 f.name(task, k),
                 formation.contacts.len().to_string(),
+                est.realizations(k)
+                    .iter()
+                    .map(|r| {
+                        r.iter()
+                            .map(|&i| table.name(i))
+                            .collect::<Vec<_>>()
+                            .join("+")
+                    })
+                    .collect::<Vec<_>>()
+                    .join("|"),
                 generators.len().to_string(),
             ]
             .into_iter()

@@ -101,6 +101,13 @@ impl SpatialAnalytic {
         }
     }
 
+    /// The realizations formation `k`'s configuration test takes (contact
+    /// ids; the formation itself where it does not over-constrain the
+    /// part); empty for no such formation.
+    pub fn realizations(&self, k: usize) -> &[Vec<usize>] {
+        self.realizations.get(k).map_or(&[], Vec::as_slice)
+    }
+
     /// Number of formations.
     pub fn len(&self) -> usize {
         self.formations.len()

@@ -321,6 +321,21 @@ fn domains_of_a_spatial_task_writes_the_estimators_domains_as_csv() {
         );
         // the cube's contacts are all vertex-face: one generator each
         assert_eq!(f["generators"], f["n_contacts"]);
+        // each realization is a set of the formation's own contacts
+        let own: Vec<&str> = f["contacts"].split('+').collect();
+        for r in f["realizations"].split('|') {
+            assert!(
+                r.split('+').all(|c| own.contains(&c)),
+                "formation {}: realization {r} of {}",
+                f["state"],
+                f["contacts"]
+            );
+            // more than six contacts over-constrain the part: a
+            // realization is a proper subset
+            if own.len() > 6 {
+                assert!(r.split('+').count() <= 6, "formation {}: {r}", f["state"]);
+            }
+        }
     }
 
     // each basic contact's reach and cone from the task file's bounds
