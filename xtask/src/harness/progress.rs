@@ -1,13 +1,18 @@
-//! Progress on a terminal: one bar of harness steps (indicatif hides it
-//! when standard error is not a terminal, e.g. in CI).
+//! Progress on a terminal: one bar of harness steps. Where standard
+//! error is no terminal (CI, a log file) indicatif hides the bar, and each
+//! step's wall-clock time is printed there instead when it ends, so that a
+//! log says where a reproduction's time went.
 
 use indicatif::{ProgressBar, ProgressStyle};
+use std::sync::Mutex;
 use std::time::Instant;
 
 /// The harness's steps, shown as a bar with the current step's name.
 pub struct Progress {
     bar: ProgressBar,
     start: Instant,
+    /// The running step's name and start.
+    current: Mutex<Option<(String, Instant)>>,
 }
 
 impl Progress {
@@ -23,7 +28,21 @@ impl Progress {
         Progress {
             bar,
             start: Instant::now(),
+            current: Mutex::new(None),
         }
+    }
+
+    /// Ends the running step (its time printed where the bar is hidden)
+    /// and starts `next`.
+    fn end_step(&self, next: Option<&str>) {
+        let now = Instant::now();
+        let mut current = self.current.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some((name, t0)) = current.take()
+            && self.bar.is_hidden()
+        {
+            eprintln!("  {:7.1} s  {name}", (now - t0).as_secs_f64());
+        }
+        *current = next.map(|n| (n.to_string(), now));
     }
 
     /// Start the next step.
@@ -32,11 +51,13 @@ impl Progress {
             self.bar.inc(1);
         }
         self.bar.set_message(name.to_string());
+        self.end_step(Some(name));
     }
 
     /// Finish; returns the elapsed seconds.
     pub fn finish(&self) -> f64 {
         self.bar.inc(1);
+        self.end_step(None);
         self.bar.finish_and_clear();
         self.start.elapsed().as_secs_f64()
     }
