@@ -174,7 +174,76 @@ pub(super) fn net_for<T: TaskSchema>(
     NetEstimator::new(model, task).map_err(|e| PyValueError::new_err(format!("{context}{e}")))
 }
 
-estimator_methods!(PyNet, core, false, {
+/// The methods both net classes (`NetEstimator`, `SpatialNetEstimator`)
+/// have beside their own `{ extra }` (training, loading, `__repr__`) and
+/// the estimator protocol ([`estimator_methods`]): the model file's bytes,
+/// `save`, the outputs per state, the preset, the hidden size and the
+/// training history. The class holds `net` (a `NetEstimator`), `numbers`
+/// and `history`.
+macro_rules! net_methods {
+    ($ty:ty, $task:ty, { $($extra:tt)* }) => {
+        estimator_methods!($ty, core, false, $task, {
+            $($extra)*
+
+            /// The bytes of the model file (what ``save`` writes).
+            fn to_bytes<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyBytes>> {
+                let bytes = model_file::to_bytes(self.net.model()).map_err(value_error)?;
+                Ok(PyBytes::new(py, &bytes))
+            }
+
+            /// Write the model file to ``path`` (under a temporary name in its
+            /// folder, renamed when complete). An existing file raises
+            /// ``FileExistsError`` unless ``overwrite`` is true.
+            #[pyo3(signature = (path, *, overwrite = false))]
+            fn save(&self, path: PathBuf, overwrite: bool) -> PyResult<()> {
+                save_model(&self.net, &path, overwrite)
+            }
+
+            /// The net's outputs per state (formation, for a spatial task)
+            /// for each row: ``(n, n_states)`` float64; linear outputs for
+            /// the paper preset, softmax probabilities for the modern one.
+            /// The decision is the largest.
+            fn scores<'py>(
+                &self,
+                py: Python<'py>,
+                x: &Bound<'py, PyAny>,
+            ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+                scores_rows(py, &self.net, self.numbers.len(), x)
+            }
+
+            /// The preset it was trained with (``"paper"``, ``"modern"``, or
+            /// ``"custom"``).
+            #[getter]
+            fn preset(&self) -> &str {
+                &self.net.model().preset
+            }
+
+            /// Hidden (tanh) neurons.
+            #[getter]
+            fn hidden(&self) -> usize {
+                self.net.model().net.shape().n_hidden
+            }
+
+            /// The training history of a net trained here (``None`` for a
+            /// loaded one): ``epochs`` run, ``best_epoch`` (whose weights it
+            /// holds), ``stop`` (``"epochs"``, ``"goal"``, ``"mingradient"``,
+            /// ``"validation"``), and per epoch from 0 ``train_error`` (the
+            /// loss's own measure), ``train_misclass`` (0..1) and
+            /// ``validation_error`` (``None`` without a validation set).
+            #[getter]
+            fn history<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
+                self.history
+                    .as_ref()
+                    .map(|h| history_dict(py, h))
+                    .transpose()
+            }
+        });
+    };
+}
+
+pub(super) use net_methods;
+
+net_methods!(PyNet, PyTask, {
     /// Train a net for ``task`` as ``contact train`` does: the same
     /// preset, hidden size, seed and samples give the same model, bit for
     /// bit. ``X`` is ``(n, 6)`` (``x, y`` mm, ``phi`` rad, ``fx, fy`` N,
@@ -237,58 +306,6 @@ estimator_methods!(PyNet, core, false, {
             net,
             history: None,
         })
-    }
-
-    /// The bytes of the model file (what ``save`` writes).
-    fn to_bytes<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyBytes>> {
-        let bytes = model_file::to_bytes(self.net.model()).map_err(value_error)?;
-        Ok(PyBytes::new(py, &bytes))
-    }
-
-    /// Write the model file to ``path`` (under a temporary name in its
-    /// folder, renamed when complete). An existing file raises
-    /// ``FileExistsError`` unless ``overwrite`` is true.
-    #[pyo3(signature = (path, *, overwrite = false))]
-    fn save(&self, path: PathBuf, overwrite: bool) -> PyResult<()> {
-        save_model(&self.net, &path, overwrite)
-    }
-
-    /// The net's outputs per state for each row: ``(n, n_states)``
-    /// float64; linear outputs for the paper preset, softmax probabilities
-    /// for the modern one. The decision is the largest.
-    fn scores<'py>(
-        &self,
-        py: Python<'py>,
-        x: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        scores_rows(py, &self.net, self.numbers.len(), x)
-    }
-
-    /// The preset it was trained with (``"paper"``, ``"modern"``, or
-    /// ``"custom"``).
-    #[getter]
-    fn preset(&self) -> &str {
-        &self.net.model().preset
-    }
-
-    /// Hidden (tanh) neurons.
-    #[getter]
-    fn hidden(&self) -> usize {
-        self.net.model().net.shape().n_hidden
-    }
-
-    /// The training history of a net trained here (``None`` for a loaded
-    /// one): ``epochs`` run, ``best_epoch`` (whose weights it holds),
-    /// ``stop`` (``"epochs"``, ``"goal"``, ``"mingradient"``,
-    /// ``"validation"``), and per epoch from 0 ``train_error`` (the loss's
-    /// own measure), ``train_misclass`` (0..1) and ``validation_error``
-    /// (``None`` without a validation set).
-    #[getter]
-    fn history<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
-        self.history
-            .as_ref()
-            .map(|h| history_dict(py, h))
-            .transpose()
     }
 
     fn __repr__(&self) -> String {

@@ -4,7 +4,7 @@
 //! net and hybrid estimators of a spatial task answer side by side.
 
 use super::batch::*;
-use super::net::{history_dict, net_for, save_model, scores_rows, train_for};
+use super::net::{history_dict, net_for, net_methods, save_model, scores_rows, train_for};
 use crate::errors::value_error;
 use crate::spatial::PySpatialTask;
 use contact_eval::HybridEstimator;
@@ -50,7 +50,7 @@ impl PySpatialNet {
     }
 }
 
-estimator_methods!(PySpatialNet, core, false, PySpatialTask, {
+net_methods!(PySpatialNet, PySpatialTask, {
     /// Train a net for ``task`` as ``contact train`` does: the same
     /// preset, hidden size, seed and samples give the same model, bit for
     /// bit. ``X`` is ``(n, 12)`` (``SPATIAL_FIELDS``), ``y`` the formation
@@ -107,54 +107,6 @@ estimator_methods!(PySpatialNet, core, false, PySpatialTask, {
     fn from_bytes(task: Bound<'_, PySpatialTask>, data: &[u8]) -> PyResult<PySpatialNet> {
         let net = net_for(task.get().states.as_ref(), data, "")?;
         Ok(PySpatialNet::of(task, net))
-    }
-
-    /// The bytes of the model file (what ``save`` writes).
-    fn to_bytes<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyBytes>> {
-        let bytes = model_file::to_bytes(self.net.model()).map_err(value_error)?;
-        Ok(PyBytes::new(py, &bytes))
-    }
-
-    /// Write the model file to ``path`` (under a temporary name in its
-    /// folder, renamed when complete). An existing file raises
-    /// ``FileExistsError`` unless ``overwrite`` is true.
-    #[pyo3(signature = (path, *, overwrite = false))]
-    fn save(&self, path: PathBuf, overwrite: bool) -> PyResult<()> {
-        save_model(&self.net, &path, overwrite)
-    }
-
-    /// The net's outputs per formation for each row: ``(n, n_states)``
-    /// float64; linear outputs for the paper preset, softmax probabilities
-    /// for the modern one. The decision is the largest.
-    fn scores<'py>(
-        &self,
-        py: Python<'py>,
-        x: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        scores_rows(py, &self.net, self.numbers.len(), x)
-    }
-
-    /// The preset it was trained with (``"paper"``, ``"modern"``, or
-    /// ``"custom"``).
-    #[getter]
-    fn preset(&self) -> &str {
-        &self.net.model().preset
-    }
-
-    /// Hidden (tanh) neurons.
-    #[getter]
-    fn hidden(&self) -> usize {
-        self.net.model().net.shape().n_hidden
-    }
-
-    /// The training history of a net trained here (``None`` for a loaded
-    /// one), as ``NetEstimator.history``.
-    #[getter]
-    fn history<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
-        self.history
-            .as_ref()
-            .map(|h| history_dict(py, h))
-            .transpose()
     }
 
     fn __repr__(&self) -> String {
