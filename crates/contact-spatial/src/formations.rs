@@ -18,7 +18,6 @@
 //! mirror image of every formation found is found) and by more starts
 //! finding few more (measured in the tests).
 
-use crate::project::project_with;
 use crate::scene::Scene;
 use crate::task::SpatialTask;
 use contact_core::{StateGraph, StateIndex};
@@ -233,11 +232,42 @@ fn place_with(
     start: &Isometry3<f64>,
     deviated: bool,
 ) -> Option<(Vec<usize>, Isometry3<f64>)> {
+    place_why(scene, set, start, deviated).ok()
+}
+
+/// Why [`place`] or [`place_deviated`] found no valid placement.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Unplaced {
+    /// The Gauss-Newton placement on the set and the lifted contacts
+    /// failed.
+    Project(crate::project::Unprojected),
+    /// The set and the contacts pushed in are more than six (deviated
+    /// placements only).
+    TooMany,
+    /// Contacts still pushed in after four tries.
+    StillPushed,
+    /// The placement is outside the sampling region.
+    OutsideRegion,
+    /// The part penetrates the environment there.
+    Penetrates,
+    /// A contact of the set (this one, the first) has its gap closed but
+    /// its closest points off its features.
+    OffFeatures(usize),
+}
+
+/// [`place`] (`deviated` false) or [`place_deviated`], saying why a
+/// placement failed.
+pub fn place_why(
+    scene: &Scene,
+    set: &[usize],
+    start: &Isometry3<f64>,
+    deviated: bool,
+) -> Result<(Vec<usize>, Isometry3<f64>), Unplaced> {
     let max_rows = if deviated { 6 } else { usize::MAX };
     let mut lifted: Vec<usize> = Vec::new();
     let mut from = *start;
     for _ in 0..4 {
-        let pose = project_with(
+        let pose = crate::project::project_why(
             &from,
             &scene.grasp(),
             scene.radius(),
@@ -260,7 +290,8 @@ fn place_with(
                 }
                 Some(())
             },
-        )?;
+        )
+        .map_err(Unplaced::Project)?;
         let pushed: Vec<usize> = (0..scene.len())
             .filter(|c| !set.contains(c) && !lifted.contains(c))
             .filter(|&c| {
@@ -271,19 +302,25 @@ fn place_with(
             })
             .collect();
         if pushed.is_empty() {
-            if !scene.in_region(&pose) || scene.penetrates(&pose, TOUCH) {
-                return None;
+            if !scene.in_region(&pose) {
+                return Err(Unplaced::OutsideRegion);
+            }
+            if scene.penetrates(&pose, TOUCH) {
+                return Err(Unplaced::Penetrates);
             }
             let t = touching(scene, &pose);
-            return set.iter().all(|c| t.contains(c)).then_some((t, pose));
+            return match set.iter().find(|c| !t.contains(c)) {
+                None => Ok((t, pose)),
+                Some(&c) => Err(Unplaced::OffFeatures(c)),
+            };
         }
         lifted.extend(pushed);
         if set.len() + lifted.len() > max_rows {
-            return None;
+            return Err(Unplaced::TooMany);
         }
         from = pose;
     }
-    None
+    Err(Unplaced::StillPushed)
 }
 
 /// Keep placement `pose` of the formation `t` (queued when new).

@@ -73,25 +73,50 @@ pub fn project_with(
     radius: f64,
     tol: f64,
     independent: bool,
-    mut rows: impl FnMut(&Isometry3<f64>, &Point3<f64>, &mut Vec<Row>) -> Option<()>,
+    rows: impl FnMut(&Isometry3<f64>, &Point3<f64>, &mut Vec<Row>) -> Option<()>,
 ) -> Option<Isometry3<f64>> {
+    project_why(start, centre, radius, tol, independent, rows).ok()
+}
+
+/// Why [`project_with`] found no pose.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Unprojected {
+    /// `rows` gave `None` (a gap undefined: parallel edges).
+    Undefined,
+    /// The rows were dependent (with `independent` only).
+    Dependent,
+    /// A step shorter than [`STALL`] with gaps open: they cannot all close.
+    Stalled,
+    /// 40 steps did not close the gaps.
+    Steps,
+}
+
+/// [`project_with`], saying why it failed.
+pub fn project_why(
+    start: &Isometry3<f64>,
+    centre: &Point3<f64>,
+    radius: f64,
+    tol: f64,
+    independent: bool,
+    mut rows: impl FnMut(&Isometry3<f64>, &Point3<f64>, &mut Vec<Row>) -> Option<()>,
+) -> Result<Isometry3<f64>, Unprojected> {
     let mut pose = *start;
     let mut buf: Vec<Row> = Vec::with_capacity(8);
     let weigh = Vector6::new(1.0, 1.0, 1.0, 1.0 / radius, 1.0 / radius, 1.0 / radius);
     for _ in 0..40 {
         let c = pose * centre;
         buf.clear();
-        rows(&pose, &c, &mut buf)?;
+        rows(&pose, &c, &mut buf).ok_or(Unprojected::Undefined)?;
         if buf.iter().all(|(g, _)| g.abs() <= tol) {
-            return Some(pose);
+            return Ok(pose);
         }
         let (step, rank) = least_norm(&buf, &weigh);
         if independent && rank < buf.len() {
-            return None;
+            return Err(Unprojected::Dependent);
         }
         let mut d = step.component_mul(&weigh);
         if step.norm() <= STALL {
-            return None;
+            return Err(Unprojected::Stalled);
         }
         let (t, w) = (d.fixed_rows::<3>(0).norm(), d.fixed_rows::<3>(3).norm());
         let scale = (MAX_STEP.0 / t.max(1e-300))
@@ -100,7 +125,7 @@ pub fn project_with(
         d *= scale;
         pose = moved(&pose, &d, &c);
     }
-    None
+    Err(Unprojected::Steps)
 }
 
 /// `-J^+ r` for the rows `(r_i, J_i)`, `J`'s columns multiplied by

@@ -37,3 +37,24 @@ fn a_smaller_set_is_a_prefix_of_a_larger_one_with_the_same_seed() {
     let large = s.balanced(2, 3).expect("simulates");
     assert_eq!(small[..], large[..small.len()]);
 }
+
+/// The cube's samples, 5 of each formation at seed 2026, as a fingerprint
+/// of the sampler's law there (`-- --ignored fingerprint --nocapture`):
+/// the bytes' hash and the draws they took, to compare two versions.
+#[test]
+#[ignore]
+fn fingerprint_of_the_cubes_samples() {
+    use std::hash::{Hash, Hasher};
+    let (task, f) = common::cube();
+    let samples = Sampler::new(task, f).balanced(5, 2026).expect("simulates");
+    let bytes = format::write_samples(Vec::new(), f, &samples).expect("writes");
+    let mut h = std::collections::hash_map::DefaultHasher::new();
+    bytes.hash(&mut h);
+    let draws: u64 = samples.iter().map(|s| u64::from(s.truth.draws)).sum();
+    println!(
+        "cube-corner fingerprint: {} samples, {} bytes, hash {:016x}, {draws} draws",
+        samples.len(),
+        bytes.len(),
+        h.finish()
+    );
+}

@@ -1,0 +1,267 @@
+//! Why the sampler's draws of a formation are rejected, per reason, on
+//! the square peg's quick search (`-- --ignored diagnose --nocapture`):
+//! the sampler's loop re-run with the placement's reason for failing
+//! ([`place_why`]) under four start laws, printed, not asserted.
+
+use crate::common;
+
+use contact_core::StateIndex;
+use contact_spatial::deviation::Deviations;
+use contact_spatial::formations::{Unplaced, place_why};
+use contact_spatial::project::moved;
+use contact_spatial::realize::{START_SHIFT, START_TURN, in_ball, jacobian, rank};
+use contact_spatial::scene::Scene;
+use contact_spatial::{Formations, Search, SpatialTask};
+use contact_spatial_sim::{Sampler, stream};
+use nalgebra::{Vector3, Vector6};
+use rand::RngExt;
+use rayon::prelude::*;
+use std::collections::BTreeMap;
+
+/// What became of one draw.
+#[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+enum Outcome {
+    Accepted,
+    Unplaced(Unplaced),
+    /// More contacts touch than the realization: the extra ones, in the
+    /// formation (a realization that does not keep the rest clear) or not.
+    Extra {
+        in_formation: bool,
+    },
+    /// Every contact of the formation touches (more than the realization).
+    WholeFormation,
+    /// A contact without a frame (parallel edges).
+    NoFrame,
+}
+
+/// A start law: deviated scene or nominal, shift (mm) and turn (rad).
+#[derive(Clone, Copy)]
+struct Law {
+    name: &'static str,
+    deviated: bool,
+    shift: f64,
+    turn: f64,
+}
+
+const LAWS: [Law; 5] = [
+    Law {
+        name: "sampler (deviated, 3 mm, 3 deg)",
+        deviated: true,
+        shift: START_SHIFT,
+        turn: START_TURN,
+    },
+    Law {
+        name: "deviated, start at the witness",
+        deviated: true,
+        shift: 0.0,
+        turn: 0.0,
+    },
+    Law {
+        name: "deviated, 0.1 mm, 0.1 deg",
+        deviated: true,
+        shift: 0.1,
+        turn: 0.1 * std::f64::consts::PI / 180.0,
+    },
+    Law {
+        name: "nominal, 3 mm, 3 deg",
+        deviated: false,
+        shift: START_SHIFT,
+        turn: START_TURN,
+    },
+    Law {
+        name: "nominal, start at the witness",
+        deviated: false,
+        shift: 0.0,
+        turn: 0.0,
+    },
+];
+
+fn draw_once(
+    task: &SpatialTask,
+    f: &Formations,
+    sampler: &Sampler,
+    normals: &[Vector3<f64>],
+    k: usize,
+    law: Law,
+    rng: &mut rand_chacha::ChaCha8Rng,
+    extras: &mut BTreeMap<String, usize>,
+) -> Outcome {
+    let formation = &f.list[k];
+    let real = sampler.realizations(StateIndex(k));
+    let scene = if law.deviated {
+        let dev = Deviations::draw(
+            task.uncertainty(),
+            task.part().vertices().len(),
+            normals,
+            rng,
+        );
+        Scene::deviated(task, &dev)
+    } else {
+        Scene::new(task)
+    };
+    let set = &real[rng.random_range(0..real.len())];
+    let witness = &formation.witnesses[rng.random_range(0..formation.witnesses.len())];
+    let (t, w) = (in_ball(1.0, rng) * law.shift, in_ball(1.0, rng) * law.turn);
+    let delta = Vector6::new(t.x, t.y, t.z, w.x, w.y, w.z);
+    let start = moved(witness, &delta, &(witness * task.grasp()));
+    match place_why(&scene, set, &start, true) {
+        Err(Unplaced::OffFeatures(c)) => {
+            *extras
+                .entry(format!("off: {}", task.contacts().name(c)))
+                .or_insert(0) += 1;
+            Outcome::Unplaced(Unplaced::OffFeatures(0))
+        }
+        Err(u) => Outcome::Unplaced(u),
+        Ok((touching, pose)) => {
+            if touching != *set {
+                let extra: Vec<usize> = touching
+                    .iter()
+                    .copied()
+                    .filter(|c| !set.contains(c))
+                    .collect();
+                for &c in &extra {
+                    *extras
+                        .entry(task.contacts().name(c).to_string())
+                        .or_insert(0) += 1;
+                }
+                if touching == formation.contacts {
+                    Outcome::WholeFormation
+                } else {
+                    Outcome::Extra {
+                        in_formation: extra.iter().all(|c| formation.contacts.contains(c)),
+                    }
+                }
+            } else if set.iter().any(|&c| scene.contact_frame(c, &pose).is_none()) {
+                Outcome::NoFrame
+            } else {
+                Outcome::Accepted
+            }
+        }
+    }
+}
+
+/// Draws per formation and law.
+const DRAWS: usize = 400;
+
+#[test]
+#[ignore]
+fn diagnose_the_square_pegs_unrealized_formations() {
+    let task = common::task("square-peg");
+    let f = Formations::derive(
+        &task,
+        Search {
+            starts: 4,
+            witnesses: 4,
+        },
+    );
+    let sampler = Sampler::new(&task, &f);
+    let env = task.environment();
+    let normals: Vec<Vector3<f64>> = env
+        .face_ids()
+        .map(|x| env.face(x).plane.normal.into_inner())
+        .collect();
+    let nominal = Scene::new(&task);
+    let n = f.list.len();
+    // per formation, per law: outcome counts; extra contacts under the sampler's law
+    type Row = (Vec<BTreeMap<Outcome, usize>>, BTreeMap<String, usize>);
+    let rows: Vec<Row> = (0..n)
+        .into_par_iter()
+        .map(|k| {
+            let mut extras = BTreeMap::new();
+            if sampler.realizations(StateIndex(k)).is_empty() {
+                return (vec![BTreeMap::new(); LAWS.len()], extras);
+            }
+            let per_law = LAWS
+                .iter()
+                .enumerate()
+                .map(|(l, &law)| {
+                    let mut rng = stream(77 + l as u64, k);
+                    let mut counts = BTreeMap::new();
+                    let mut scratch = BTreeMap::new();
+                    for _ in 0..DRAWS {
+                        let e = if l == 0 { &mut extras } else { &mut scratch };
+                        let o = draw_once(&task, &f, &sampler, &normals, k, law, &mut rng, e);
+                        *counts.entry(o).or_insert(0) += 1;
+                    }
+                    counts
+                })
+                .collect();
+            (per_law, extras)
+        })
+        .collect();
+    let accepted = |k: usize, l: usize| rows[k].0[l].get(&Outcome::Accepted).copied().unwrap_or(0);
+    let unrealized: Vec<usize> = (0..n).filter(|&k| accepted(k, 0) == 0).collect();
+    println!(
+        "square-peg quick search: {n} formations; {} with no accepted draw of {DRAWS} under the sampler's law ({} without realizations)",
+        unrealized.len(),
+        (0..n)
+            .filter(|&k| sampler.realizations(StateIndex(k)).is_empty())
+            .count()
+    );
+    for (l, law) in LAWS.iter().enumerate() {
+        let mut total: BTreeMap<Outcome, usize> = BTreeMap::new();
+        for &k in &unrealized {
+            for (o, c) in &rows[k].0[l] {
+                *total.entry(o.clone()).or_insert(0) += c;
+            }
+        }
+        let realized_all = (0..n).filter(|&k| accepted(k, l) > 0).count();
+        let acc_all: usize = (0..n).map(|k| accepted(k, l)).sum();
+        println!(
+            "law {law}: formations with an accepted draw {realized_all} of {n}, acceptance over all {:.4}; over the sampler-unrealized ones, draws by outcome:",
+            acc_all as f64 / (n * DRAWS) as f64,
+            law = law.name
+        );
+        for (o, c) in &total {
+            println!("  {o:?}: {c}");
+        }
+    }
+    let mut extras: BTreeMap<String, usize> = BTreeMap::new();
+    for &k in &unrealized {
+        for (name, c) in &rows[k].1 {
+            *extras.entry(name.clone()).or_insert(0) += c;
+        }
+    }
+    let mut extras: Vec<(String, usize)> = extras.into_iter().collect();
+    extras.sort_by(|a, b| b.1.cmp(&a.1));
+    println!(
+        "extra touching contacts (and off: contacts of the set off their features) under the sampler's law, most frequent: {:?}",
+        &extras[..extras.len().min(40)]
+    );
+    // per formation: contacts, rank, realizations, acceptance per law
+    let mut by_shape: BTreeMap<(usize, usize, usize), (usize, usize)> = BTreeMap::new();
+    for k in 0..n {
+        let x = &f.list[k];
+        let r = jacobian(&nominal, &x.contacts, x.witness()).map_or(0, |j| rank(&j));
+        let reals = sampler.realizations(StateIndex(k)).len();
+        let e = by_shape
+            .entry((x.contacts.len(), r, reals.min(99)))
+            .or_insert((0, 0));
+        e.0 += 1;
+        if accepted(k, 0) == 0 {
+            e.1 += 1;
+        }
+    }
+    println!("(contacts, rank, realizations) -> (formations, of them unrealized):");
+    for (s, c) in &by_shape {
+        println!("  {s:?} -> {c:?}");
+    }
+    println!("unrealized formations: number name | contacts rank realizations | accepted per law");
+    for &k in &unrealized {
+        let x = &f.list[k];
+        let r = jacobian(&nominal, &x.contacts, x.witness()).map_or(0, |j| rank(&j));
+        let acc: Vec<usize> = (0..LAWS.len()).map(|l| accepted(k, l)).collect();
+        let top = rows[k].0[0]
+            .iter()
+            .max_by_key(|(_, c)| **c)
+            .map(|(o, c)| format!("{o:?} {c}"))
+            .unwrap_or_default();
+        println!(
+            "  {} {} | {} {r} {} | {acc:?} | {top}",
+            k + 1,
+            f.name(&task, k),
+            x.contacts.len(),
+            sampler.realizations(StateIndex(k)).len(),
+        );
+    }
+}
