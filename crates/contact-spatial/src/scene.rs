@@ -156,6 +156,16 @@ fn meet(planes: &[(Vector3<f64>, f64)], near: &Point3<f64>) -> Point3<f64> {
     a.lu().solve(&b).map_or(*near, Point3::from)
 }
 
+/// The face across the convex edge from vertex `a` to vertex `b` of
+/// surface `s` from face `own`, if that edge is convex.
+fn convex_neighbour(s: &crate::surface::Surface, own: usize, a: usize, b: usize) -> Option<usize> {
+    let key = [a.min(b), a.max(b)];
+    s.edges()
+        .iter()
+        .find(|e| e.vertices == key && e.kind == crate::surface::EdgeKind::Convex)
+        .and_then(|e| e.faces.iter().flatten().copied().find(|&f| f != own))
+}
+
 /// The planes of the part's convex hull along one of its faces, whose
 /// (moved) vertices are `face`, among all the part's (moved) vertices
 /// `all`, normals out. A flat face (every vertex within 1e-9 of the
@@ -217,7 +227,9 @@ impl Scene {
     /// The scene of `task` under the geometric deviations of `dev` (the
     /// part's vertices moved, each environment face turned and shifted;
     /// a convex edge is where its two moved faces meet, between its
-    /// nominal ends' projections; a convex vertex where its moved faces
+    /// nominal ends' projections, and each polygon's vertex at a convex
+    /// edge is moved onto that line too, so that the polygons do not
+    /// overhang the edge; a convex vertex where its moved faces
     /// meet, in the least-squares sense). The robot's and sensor's errors
     /// of `dev` are not part of the scene.
     pub fn deviated(task: &SpatialTask, dev: &Deviations) -> Scene {
@@ -229,6 +241,7 @@ impl Scene {
         let mut base = Vec::with_capacity(env.surfaces().len());
         let mut faces = Vec::new();
         let mut moved_planes = Vec::new();
+        let mut normals = Vec::new();
         let mut polygons: Vec<Vec<Point3<f64>>> = Vec::new();
         for s in env.surfaces() {
             let first = moved_planes.len();
@@ -236,21 +249,6 @@ impl Scene {
             let turns: Vec<UnitQuaternion<f64>> = (0..s.faces().len())
                 .map(|f| UnitQuaternion::from_scaled_axis(dev.face_tilt[first + f]))
                 .collect();
-            let from = polygons.len();
-            for poly in s.polygons() {
-                let (face, k) = (&s.faces()[poly.face], first + poly.face);
-                let n = face.plane.normal.into_inner();
-                let r = &turns[poly.face];
-                polygons.push(
-                    poly.vertices
-                        .iter()
-                        .map(|&i| {
-                            let q = s.vertices()[i].position;
-                            move_with_face(&q, &face.centre, &n, r, dev.face_offset[k])
-                        })
-                        .collect(),
-                );
-            }
             for (f, face) in s.faces().iter().enumerate() {
                 let k = first + f;
                 let n = face.plane.normal.into_inner();
@@ -263,6 +261,41 @@ impl Scene {
                     dev.face_offset[k],
                 );
                 moved_planes.push((normal.into_inner(), normal.dot(&on.coords)));
+                normals.push(normal);
+            }
+            let from = polygons.len();
+            for poly in s.polygons() {
+                let (face, k) = (&s.faces()[poly.face], first + poly.face);
+                let n = face.plane.normal.into_inner();
+                let r = &turns[poly.face];
+                let m = poly.vertices.len();
+                polygons.push(
+                    (0..m)
+                        .map(|j| {
+                            let i = poly.vertices[j];
+                            let q = s.vertices()[i].position;
+                            let q = move_with_face(&q, &face.centre, &n, r, dev.face_offset[k]);
+                            // at a convex edge, the polygon ends where
+                            // the edge is: on its two moved faces' line
+                            let across: Vec<(Vector3<f64>, f64)> =
+                                [poly.vertices[(j + m - 1) % m], poly.vertices[(j + 1) % m]]
+                                    .iter()
+                                    .filter_map(|&o| convex_neighbour(s, poly.face, i, o))
+                                    .map(|g| moved_planes[first + g])
+                                    .collect();
+                            if across.is_empty() {
+                                q
+                            } else {
+                                let mut planes = vec![moved_planes[k]];
+                                planes.extend(across);
+                                meet(&planes, &q)
+                            }
+                        })
+                        .collect(),
+                );
+            }
+            for (f, face) in s.faces().iter().enumerate() {
+                let normal = normals[first + f];
                 let polys: Vec<&[Point3<f64>]> = face
                     .polygons
                     .iter()
