@@ -156,6 +156,11 @@ fn meet(planes: &[(Vector3<f64>, f64)], near: &Point3<f64>) -> Point3<f64> {
     a.lu().solve(&b).map_or(*near, Point3::from)
 }
 
+/// A polygon's vertex within this of the moved plane across a convex
+/// edge at it is left where its face put it, mm (the nominal scene: its
+/// vertices are on both planes but for rounding).
+const ON_LINE: f64 = 1e-9;
+
 /// The face across the convex edge from vertex `a` to vertex `b` of
 /// surface `s` from face `own`, if that edge is convex.
 fn convex_neighbour(s: &crate::surface::Surface, own: usize, a: usize, b: usize) -> Option<usize> {
@@ -283,7 +288,12 @@ impl Scene {
                                     .filter_map(|&o| convex_neighbour(s, poly.face, i, o))
                                     .map(|g| moved_planes[first + g])
                                     .collect();
-                            if across.is_empty() {
+                            // (only where it is off the line: the nominal
+                            // scene stays as given, bit for bit)
+                            let on_line = across
+                                .iter()
+                                .all(|(n, d)| (n.dot(&q.coords) - d).abs() <= ON_LINE);
+                            if on_line {
                                 q
                             } else {
                                 let mut planes = vec![moved_planes[k]];
