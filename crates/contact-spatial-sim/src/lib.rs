@@ -17,8 +17,12 @@
 //!    Gauss-Newton, a contact pushed in held [`formations::LIFT`] off and
 //!    the placement retried).
 //! 3. Accept only a placement inside the region, without penetration,
-//!    where exactly the realization's contacts touch (gap within
-//!    [`formations::TOUCH`], closest points on their features); otherwise
+//!    where the realization's contacts touch (gap within
+//!    [`formations::TOUCH`], closest points on their features) and every
+//!    other contact touching is the formation's: exactly the realization,
+//!    the whole formation, or a part of it that is no formation of its
+//!    own (contacts the realization implies, a vertex on a convex edge:
+//!    [`Sampler`]'s `accepts`); otherwise
 //!    redraw the deviations and the start, up to [`Sampler::max_draws`]
 //!    times, then report the formation as a typed error
 //!    ([`SimError::Unrealized`]). Each sample keeps how many draws it

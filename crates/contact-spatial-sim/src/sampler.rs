@@ -29,6 +29,8 @@ pub struct Sampler<'a> {
     /// the samples, only how rare a formation may be before it is an
     /// error.
     pub max_draws: u32,
+    /// Every formation's contacts ([`Sampler::accepts`]).
+    sets: std::collections::BTreeSet<Vec<usize>>,
 }
 
 impl<'a> Sampler<'a> {
@@ -49,6 +51,7 @@ impl<'a> Sampler<'a> {
                 .map(|f| env.face(f).plane.normal.into_inner())
                 .collect(),
             max_draws: 5000,
+            sets: formations.list.iter().map(|f| f.contacts.clone()).collect(),
         }
     }
 
@@ -99,7 +102,7 @@ impl<'a> Sampler<'a> {
                 let Some((touching, pose)) = place_deviated(&scene, set, &start) else {
                     continue;
                 };
-                if touching != *set {
+                if !self.accepts(&formation.contacts, set, &touching) {
                     continue;
                 }
                 if let Some(s) = self.finish(k, &scene, set, pose, dev, draw, rng) {
@@ -112,6 +115,19 @@ impl<'a> Sampler<'a> {
             name: self.formations.name(task, k.0),
             draws: self.max_draws,
         })
+    }
+
+    /// Whether a placement on realization `set` of the formation of
+    /// `contacts` that touches `touching` (a superset of `set`) is a
+    /// sample of it: exactly `set` touches, or more of the formation's
+    /// contacts, all of them or a set that is no formation of its own
+    /// (contacts the realization implies: a part vertex placed on a convex
+    /// edge by two of its contacts touches the edge's faces and the
+    /// part's edges at the vertex cross it, whatever the deviations).
+    fn accepts(&self, contacts: &[usize], set: &[usize], touching: &[usize]) -> bool {
+        touching == set
+            || touching == contacts
+            || (touching.iter().all(|c| contacts.contains(c)) && !self.sets.contains(touching))
     }
 
     /// The forces and the sensed values of the part placed at `pose` on

@@ -38,6 +38,9 @@ pub struct Outcome {
     pub single: usize,
     /// The answers' sizes, summed.
     pub size: u64,
+    /// The sampler's draws of the samples estimated, summed
+    /// (`Truth::draws`).
+    pub draws: u64,
 }
 
 impl Outcome {
@@ -54,7 +57,7 @@ impl Outcome {
     /// One line for the test's output.
     pub fn line(&self, name: &str) -> String {
         format!(
-            "{name}: {} samples ({} missed) of {} formations ({} unrealized {:?}): {} exclusions{}; single answers {:.2}%; mean answer {:.3} formations",
+            "{name}: {} samples ({} missed) of {} formations ({} unrealized {:?}): {} exclusions{}; single answers {:.2}%; mean answer {:.3} formations; {:.2} draws a sample",
             self.samples,
             self.missed,
             self.formations - self.unrealized.len(),
@@ -70,7 +73,8 @@ impl Outcome {
                 )
             },
             100.0 * self.single_fraction(),
-            self.mean_size()
+            self.mean_size(),
+            self.draws as f64 / self.samples.max(1) as f64
         )
     }
 
@@ -80,6 +84,7 @@ impl Outcome {
         self.excluded.extend(o.excluded);
         self.single += o.single;
         self.size += o.size;
+        self.draws += o.draws;
         self
     }
 }
@@ -126,6 +131,7 @@ pub fn check(
                     return o;
                 };
                 o.samples = 1;
+                o.draws = u64::from(s.truth.draws);
                 match estimator.estimate(&s.sensed) {
                     Ok(e) => {
                         if !e.candidates.contains(s.formation) {

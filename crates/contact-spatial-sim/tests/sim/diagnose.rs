@@ -1,7 +1,8 @@
 //! Why the sampler's draws of a formation are rejected, per reason, on
 //! the square peg's quick search (`-- --ignored diagnose --nocapture`):
 //! the sampler's loop re-run with the placement's reason for failing
-//! ([`place_why`]) under four start laws, printed, not asserted.
+//! ([`place_why`]) under five start laws, printed, not asserted (23 s wall, 33 CPU-s
+//! on the shared 2-core machine).
 
 use crate::common;
 
@@ -28,8 +29,12 @@ enum Outcome {
     Extra {
         in_formation: bool,
     },
-    /// Every contact of the formation touches (more than the realization).
+    /// Every contact of the formation touches (more than the
+    /// realization): accepted since the realization implies them.
     WholeFormation,
+    /// More than the realization touches, within the formation and no
+    /// formation of its own: accepted as well.
+    Implied,
     /// A contact without a frame (parallel edges).
     NoFrame,
 }
@@ -124,12 +129,13 @@ fn draw_once(
                         .entry(task.contacts().name(c).to_string())
                         .or_insert(0) += 1;
                 }
+                let in_formation = extra.iter().all(|c| formation.contacts.contains(c));
                 if touching == formation.contacts {
                     Outcome::WholeFormation
+                } else if in_formation && !f.list.iter().any(|x| x.contacts == touching) {
+                    Outcome::Implied
                 } else {
-                    Outcome::Extra {
-                        in_formation: extra.iter().all(|c| formation.contacts.contains(c)),
-                    }
+                    Outcome::Extra { in_formation }
                 }
             } else if set.iter().any(|&c| scene.contact_frame(c, &pose).is_none()) {
                 Outcome::NoFrame
@@ -162,6 +168,21 @@ fn diagnose_the_square_pegs_unrealized_formations() {
         .collect();
     let nominal = Scene::new(&task);
     let n = f.list.len();
+    {
+        use std::hash::{Hash, Hasher};
+        let mut h = std::collections::hash_map::DefaultHasher::new();
+        for (k, x) in f.list.iter().enumerate() {
+            x.contacts.hash(&mut h);
+            sampler.realizations(StateIndex(k)).hash(&mut h);
+        }
+        println!(
+            "formations and realizations: hash {:016x}, {} realizations",
+            h.finish(),
+            (0..n)
+                .map(|k| sampler.realizations(StateIndex(k)).len())
+                .sum::<usize>()
+        );
+    }
     // per formation, per law: outcome counts; extra contacts under the sampler's law
     type Row = (Vec<BTreeMap<Outcome, usize>>, BTreeMap<String, usize>);
     let rows: Vec<Row> = (0..n)
@@ -189,7 +210,13 @@ fn diagnose_the_square_pegs_unrealized_formations() {
             (per_law, extras)
         })
         .collect();
-    let accepted = |k: usize, l: usize| rows[k].0[l].get(&Outcome::Accepted).copied().unwrap_or(0);
+    // the sampler's rule: exactly the realization, or more of the formation
+    let accepted = |k: usize, l: usize| {
+        [Outcome::Accepted, Outcome::WholeFormation, Outcome::Implied]
+            .iter()
+            .map(|o| rows[k].0[l].get(o).copied().unwrap_or(0))
+            .sum::<usize>()
+    };
     let unrealized: Vec<usize> = (0..n).filter(|&k| accepted(k, 0) == 0).collect();
     println!(
         "square-peg quick search: {n} formations; {} with no accepted draw of {DRAWS} under the sampler's law ({} without realizations)",
@@ -205,6 +232,13 @@ fn diagnose_the_square_pegs_unrealized_formations() {
                 *total.entry(o.clone()).or_insert(0) += c;
             }
         }
+        let exact = |k: usize| rows[k].0[l].get(&Outcome::Accepted).copied().unwrap_or(0);
+        println!(
+            "law {}, the old rule (exactly the realization touches): formations with an accepted draw {} of {n}, acceptance over all {:.4}",
+            law.name,
+            (0..n).filter(|&k| exact(k) > 0).count(),
+            (0..n).map(exact).sum::<usize>() as f64 / (n * DRAWS) as f64
+        );
         let realized_all = (0..n).filter(|&k| accepted(k, l) > 0).count();
         let acc_all: usize = (0..n).map(|k| accepted(k, l)).sum();
         println!(
