@@ -3,5 +3,4 @@
 
 mod common;
 mod determinism;
-mod diagnose;
 mod truth;

@@ -1,10 +1,10 @@
 //! Why the sampler's draws of a formation are rejected, per reason, on
-//! the square peg's quick search (`-- --ignored diagnose --nocapture`):
-//! the sampler's loop re-run with the placement's reason for failing
-//! ([`place_why`]) under five start laws, printed, not asserted (23 s wall, 33 CPU-s
-//! on the shared 2-core machine).
-
-use crate::common;
+//! the square peg's quick search: the sampler's loop re-run with the
+//! placement's reason for failing ([`place_why`]) under five start laws,
+//! printed. `cargo run --profile ci -p contact-spatial-sim --example
+//! diagnose` (400 draws a formation and law: about 30 CPU-s, so an
+//! example, out of CI's ignored tests; `DIAGNOSE_DRAWS=N` sets another
+//! count).
 
 use contact_core::StateIndex;
 use contact_spatial::deviation::Deviations;
@@ -146,13 +146,20 @@ fn draw_once(
     }
 }
 
-/// Draws per formation and law.
+/// Draws per formation and law, unless `DIAGNOSE_DRAWS` says.
 const DRAWS: usize = 400;
 
-#[test]
-#[ignore]
-fn diagnose_the_square_pegs_unrealized_formations() {
-    let task = common::task("square-peg");
+fn main() {
+    let draws: usize = std::env::var("DIAGNOSE_DRAWS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(DRAWS);
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../data/tasks/square-peg.toml"
+    );
+    let text = std::fs::read_to_string(path).expect("the shipped square peg");
+    let task = SpatialTask::from_toml_str(&text, path).expect("a valid task");
     let f = Formations::derive(
         &task,
         Search {
@@ -199,7 +206,7 @@ fn diagnose_the_square_pegs_unrealized_formations() {
                     let mut rng = stream(77 + l as u64, k);
                     let mut counts = BTreeMap::new();
                     let mut scratch = BTreeMap::new();
-                    for _ in 0..DRAWS {
+                    for _ in 0..draws {
                         let e = if l == 0 { &mut extras } else { &mut scratch };
                         let o = draw_once(&task, &f, &sampler, &normals, k, law, &mut rng, e);
                         *counts.entry(o).or_insert(0) += 1;
@@ -219,7 +226,7 @@ fn diagnose_the_square_pegs_unrealized_formations() {
     };
     let unrealized: Vec<usize> = (0..n).filter(|&k| accepted(k, 0) == 0).collect();
     println!(
-        "square-peg quick search: {n} formations; {} with no accepted draw of {DRAWS} under the sampler's law ({} without realizations)",
+        "square-peg quick search: {n} formations; {} with no accepted draw of {draws} under the sampler's law ({} without realizations)",
         unrealized.len(),
         (0..n)
             .filter(|&k| sampler.realizations(StateIndex(k)).is_empty())
@@ -237,13 +244,13 @@ fn diagnose_the_square_pegs_unrealized_formations() {
             "law {}, the old rule (exactly the realization touches): formations with an accepted draw {} of {n}, acceptance over all {:.4}",
             law.name,
             (0..n).filter(|&k| exact(k) > 0).count(),
-            (0..n).map(exact).sum::<usize>() as f64 / (n * DRAWS) as f64
+            (0..n).map(exact).sum::<usize>() as f64 / (n * draws) as f64
         );
         let realized_all = (0..n).filter(|&k| accepted(k, l) > 0).count();
         let acc_all: usize = (0..n).map(|k| accepted(k, l)).sum();
         println!(
             "law {law}: formations with an accepted draw {realized_all} of {n}, acceptance over all {:.4}; over the sampler-unrealized ones, draws by outcome:",
-            acc_all as f64 / (n * DRAWS) as f64,
+            acc_all as f64 / (n * draws) as f64,
             law = law.name
         );
         for (o, c) in &total {
