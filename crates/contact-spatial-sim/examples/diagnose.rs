@@ -1,6 +1,6 @@
 //! Why the sampler's draws of a formation are rejected, per reason, on
 //! the square peg's quick search: the sampler's loop re-run with the
-//! placement's reason for failing ([`place_why`]) under five start laws,
+//! placement's reason for failing ([`place_why`]) under six start laws,
 //! printed. `cargo run --profile ci -p contact-spatial-sim --example
 //! diagnose` (400 draws a formation and law: about 30 CPU-s, so an
 //! example, out of CI's ignored tests; `DIAGNOSE_DRAWS=N` sets another
@@ -10,7 +10,7 @@ use contact_core::StateIndex;
 use contact_spatial::deviation::Deviations;
 use contact_spatial::formations::{Unplaced, place_why};
 use contact_spatial::project::moved;
-use contact_spatial::realize::{START_SHIFT, START_TURN, in_ball, jacobian, rank};
+use contact_spatial::realize::{START_SHIFT, START_TURN, coincidence, in_ball, jacobian, rank};
 use contact_spatial::scene::Scene;
 use contact_spatial::{Formations, Search, SpatialTask};
 use contact_spatial_sim::{Sampler, stream};
@@ -44,43 +44,58 @@ enum Outcome {
 struct Law {
     name: &'static str,
     deviated: bool,
+    /// The part's vertices deviated too (else only the rest).
+    vertices: bool,
     shift: f64,
     turn: f64,
 }
 
-const LAWS: [Law; 5] = [
+const LAWS: [Law; 6] = [
     Law {
         name: "sampler (deviated, 3 mm, 3 deg)",
         deviated: true,
+        vertices: true,
         shift: START_SHIFT,
         turn: START_TURN,
     },
     Law {
         name: "deviated, start at the witness",
         deviated: true,
+        vertices: true,
         shift: 0.0,
         turn: 0.0,
     },
     Law {
         name: "deviated, 0.1 mm, 0.1 deg",
         deviated: true,
+        vertices: true,
         shift: 0.1,
         turn: 0.1 * std::f64::consts::PI / 180.0,
     },
     Law {
+        name: "deviated but the part's vertices, 3 mm, 3 deg",
+        deviated: true,
+        vertices: false,
+        shift: START_SHIFT,
+        turn: START_TURN,
+    },
+    Law {
         name: "nominal, 3 mm, 3 deg",
         deviated: false,
+        vertices: false,
         shift: START_SHIFT,
         turn: START_TURN,
     },
     Law {
         name: "nominal, start at the witness",
         deviated: false,
+        vertices: false,
         shift: 0.0,
         turn: 0.0,
     },
 ];
 
+#[allow(clippy::too_many_arguments)] // one draw of the sampler's loop, every input explicit
 fn draw_once(
     task: &SpatialTask,
     f: &Formations,
@@ -94,12 +109,15 @@ fn draw_once(
     let formation = &f.list[k];
     let real = sampler.realizations(StateIndex(k));
     let scene = if law.deviated {
-        let dev = Deviations::draw(
+        let mut dev = Deviations::draw(
             task.uncertainty(),
             task.part().vertices().len(),
             normals,
             rng,
         );
+        if !law.vertices {
+            dev.vertex.iter_mut().for_each(|v| *v = Vector3::zeros());
+        }
         Scene::deviated(task, &dev)
     } else {
         Scene::new(task)
@@ -264,7 +282,7 @@ fn main() {
         }
     }
     let mut extras: Vec<(String, usize)> = extras.into_iter().collect();
-    extras.sort_by(|a, b| b.1.cmp(&a.1));
+    extras.sort_by_key(|b| std::cmp::Reverse(b.1));
     println!(
         "extra touching contacts (and off: contacts of the set off their features) under the sampler's law, most frequent: {:?}",
         &extras[..extras.len().min(40)]
@@ -283,6 +301,30 @@ fn main() {
             e.1 += 1;
         }
     }
+    // nominal coincidences (contact_spatial::realize::coincidence)
+    let class = |k: usize| -> String {
+        let c = coincidence(&task, &f.list[k]);
+        if sampler.realizations(StateIndex(k)).is_empty() {
+            format!("no realization ({c:?})")
+        } else {
+            format!("{c:?}")
+        }
+    };
+    let mut classes: BTreeMap<String, (usize, usize, usize)> = BTreeMap::new();
+    for k in 0..n {
+        let e = classes.entry(class(k)).or_insert((0, 0, 0));
+        e.0 += 1;
+        if accepted(k, 0) == 0 {
+            e.1 += 1;
+        }
+        e.2 += accepted(k, 0);
+    }
+    println!(
+        "class -> (formations, of them unrealized, accepted draws of {draws} each under the sampler's law):"
+    );
+    for (c, v) in &classes {
+        println!("  {c} -> {v:?}");
+    }
     println!("(contacts, rank, realizations) -> (formations, of them unrealized):");
     for (s, c) in &by_shape {
         println!("  {s:?} -> {c:?}");
@@ -298,11 +340,12 @@ fn main() {
             .map(|(o, c)| format!("{o:?} {c}"))
             .unwrap_or_default();
         println!(
-            "  {} {} | {} {r} {} | {acc:?} | {top}",
+            "  {} {} | {} {r} {} | {acc:?} | {top} | {}",
             k + 1,
             f.name(&task, k),
             x.contacts.len(),
             sampler.realizations(StateIndex(k)).len(),
+            class(k)
         );
     }
 }

@@ -3,8 +3,8 @@
 //! every deviation of the bounds, seed 2026), every one estimated; no
 //! exclusion of the true formation. Prints (stderr) the single-answer
 //! fraction and the mean answer size. 10^6 samples of the cube (about
-//! 150 CPU-s); 10^4 of the square peg (about 150 CPU-s too: a sample
-//! costs 15 ms of CPU there), 0 exclusions since the configuration test
+//! 150 CPU-s); 10^4 of the square peg (65 CPU-s: 14 of them the
+//! derivation and the probe, 5 ms of CPU a sample), 0 exclusions since the configuration test
 //! takes each formation's realizations, skipped in CI (`.ci/run`) for its
 //! time. `SOUNDNESS_SAMPLES` sets another count (CI runs the cube on
 //! 10^5). Figures and cost: docs/analytic.md, "Spatial tasks",
@@ -35,6 +35,13 @@ fn heavy(name: &str, search: Search, max_draws: u32, samples: usize) {
     let est = SpatialAnalytic::new(&t, &f);
     let o = check(&t, &f, &est, samples, SEED, max_draws);
     eprintln!("{}", o.line(name));
+    // the unrealized formations the deviations undo
+    let mut kinds = std::collections::BTreeMap::new();
+    for &k in &o.unrealized {
+        let c = contact_spatial::realize::coincidence(&t, &f.list[k - 1]);
+        *kinds.entry(format!("{c:?}")).or_insert(0) += 1;
+    }
+    eprintln!("{name}: unrealized formations by nominal coincidence: {kinds:?}");
     assert!(o.excluded.is_empty(), "{}", o.line(name));
     // the set is not thin: most draws were realized and estimated
     assert!(o.samples * 10 >= samples * 8, "{}", o.line(name));
@@ -48,7 +55,10 @@ fn a_million_samples_of_the_cube_and_no_exclusion() {
 
 /// The quick search of `square_peg` (333 formations; the default search
 /// costs minutes), the sampler's draws capped at 1000 a sample (the rare
-/// formations are counted as unrealized, not waited for; 176 of them).
+/// formations are counted as unrealized, not waited for; 32 of them, 176
+/// before the deviated scene's convex edges and the sampler's implied
+/// contacts; most of the 32 a part face across an environment edge,
+/// which the deviations undo: `contact_spatial::realize::coincidence`).
 #[test]
 #[ignore]
 fn ten_thousand_samples_of_the_square_peg_and_no_exclusion() {
