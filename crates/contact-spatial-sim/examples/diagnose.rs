@@ -1,19 +1,20 @@
 //! Why the sampler's draws of a formation are rejected, per reason, on
 //! the square peg's quick search: the sampler's loop re-run with the
-//! placement's reason for failing ([`place_why`]) under six start laws,
-//! printed. `cargo run --profile ci -p contact-spatial-sim --example
+//! placement's reason for failing ([`place_why`]) under six laws of
+//! the scene and the start, printed. `cargo run --profile ci -p contact-spatial-sim --example
 //! diagnose` (400 draws a formation and law: about 30 CPU-s, so an
 //! example, out of CI's ignored tests; `DIAGNOSE_DRAWS=N` sets another
 //! count).
 
-use contact_core::StateIndex;
 use contact_spatial::deviation::Deviations;
 use contact_spatial::formations::{Unplaced, place_why};
 use contact_spatial::project::moved;
-use contact_spatial::realize::{START_SHIFT, START_TURN, coincidence, in_ball, jacobian, rank};
+use contact_spatial::realize::{
+    START_SHIFT, START_TURN, face_across_edge, in_ball, jacobian, rank, realizations,
+};
 use contact_spatial::scene::Scene;
 use contact_spatial::{Formations, Search, SpatialTask};
-use contact_spatial_sim::{Sampler, stream};
+use contact_spatial_sim::stream;
 use nalgebra::{Vector3, Vector6};
 use rand::RngExt;
 use rayon::prelude::*;
@@ -99,15 +100,15 @@ const LAWS: [Law; 6] = [
 fn draw_once(
     task: &SpatialTask,
     f: &Formations,
-    sampler: &Sampler,
+    reals: &[Vec<Vec<usize>>],
     normals: &[Vector3<f64>],
     k: usize,
     law: Law,
     rng: &mut rand_chacha::ChaCha8Rng,
     extras: &mut BTreeMap<String, usize>,
-) -> Outcome {
+) -> (Outcome, bool) {
     let formation = &f.list[k];
-    let real = sampler.realizations(StateIndex(k));
+    let real = &reals[k];
     let scene = if law.deviated {
         let mut dev = Deviations::draw(
             task.uncertainty(),
@@ -123,11 +124,12 @@ fn draw_once(
         Scene::new(task)
     };
     let set = &real[rng.random_range(0..real.len())];
+    let across = face_across_edge(task, set);
     let witness = &formation.witnesses[rng.random_range(0..formation.witnesses.len())];
     let (t, w) = (in_ball(1.0, rng) * law.shift, in_ball(1.0, rng) * law.turn);
     let delta = Vector6::new(t.x, t.y, t.z, w.x, w.y, w.z);
     let start = moved(witness, &delta, &(witness * task.grasp()));
-    match place_why(&scene, set, &start, true) {
+    let o = match place_why(&scene, set, &start, true) {
         Err(Unplaced::OffFeatures(c)) => {
             *extras
                 .entry(format!("off: {}", task.contacts().name(c)))
@@ -161,7 +163,8 @@ fn draw_once(
                 Outcome::Accepted
             }
         }
-    }
+    };
+    (o, across)
 }
 
 /// Draws per formation and law, unless `DIAGNOSE_DRAWS` says.
@@ -185,38 +188,52 @@ fn main() {
             witnesses: 4,
         },
     );
-    let sampler = Sampler::new(&task, &f);
+    let nominal = Scene::new(&task);
+    // the realizations as the sampler took them before it dropped the
+    // faces across an edge
+    let reals: Vec<Vec<Vec<usize>>> = f
+        .list
+        .iter()
+        .map(|x| realizations(&nominal, &f, x))
+        .collect();
     let env = task.environment();
     let normals: Vec<Vector3<f64>> = env
         .face_ids()
         .map(|x| env.face(x).plane.normal.into_inner())
         .collect();
-    let nominal = Scene::new(&task);
     let n = f.list.len();
     {
         use std::hash::{Hash, Hasher};
         let mut h = std::collections::hash_map::DefaultHasher::new();
         for (k, x) in f.list.iter().enumerate() {
             x.contacts.hash(&mut h);
-            sampler.realizations(StateIndex(k)).hash(&mut h);
+            reals[k].hash(&mut h);
         }
         println!(
             "formations and realizations: hash {:016x}, {} realizations",
             h.finish(),
-            (0..n)
-                .map(|k| sampler.realizations(StateIndex(k)).len())
-                .sum::<usize>()
+            (0..n).map(|k| reals[k].len()).sum::<usize>()
         );
     }
     // per formation, per law: outcome counts; extra contacts under the sampler's law
-    type Row = (Vec<BTreeMap<Outcome, usize>>, BTreeMap<String, usize>);
+    // and per law the draws on a face across an edge, and of them accepted
+    type Row = (
+        Vec<BTreeMap<Outcome, usize>>,
+        BTreeMap<String, usize>,
+        Vec<(usize, usize)>,
+    );
     let rows: Vec<Row> = (0..n)
         .into_par_iter()
         .map(|k| {
             let mut extras = BTreeMap::new();
-            if sampler.realizations(StateIndex(k)).is_empty() {
-                return (vec![BTreeMap::new(); LAWS.len()], extras);
+            if reals[k].is_empty() {
+                return (
+                    vec![BTreeMap::new(); LAWS.len()],
+                    extras,
+                    vec![(0, 0); LAWS.len()],
+                );
             }
+            let mut across = vec![(0, 0); LAWS.len()];
             let per_law = LAWS
                 .iter()
                 .enumerate()
@@ -226,13 +243,21 @@ fn main() {
                     let mut scratch = BTreeMap::new();
                     for _ in 0..draws {
                         let e = if l == 0 { &mut extras } else { &mut scratch };
-                        let o = draw_once(&task, &f, &sampler, &normals, k, law, &mut rng, e);
+                        let (o, a) = draw_once(&task, &f, &reals, &normals, k, law, &mut rng, e);
+                        if a {
+                            across[l].0 += 1;
+                            let ok = matches!(
+                                o,
+                                Outcome::Accepted | Outcome::WholeFormation | Outcome::Implied
+                            );
+                            across[l].1 += usize::from(ok);
+                        }
                         *counts.entry(o).or_insert(0) += 1;
                     }
                     counts
                 })
                 .collect();
-            (per_law, extras)
+            (per_law, extras, across)
         })
         .collect();
     // the sampler's rule: exactly the realization, or more of the formation
@@ -246,9 +271,7 @@ fn main() {
     println!(
         "square-peg quick search: {n} formations; {} with no accepted draw of {draws} under the sampler's law ({} without realizations)",
         unrealized.len(),
-        (0..n)
-            .filter(|&k| sampler.realizations(StateIndex(k)).is_empty())
-            .count()
+        (0..n).filter(|&k| reals[k].is_empty()).count()
     );
     for (l, law) in LAWS.iter().enumerate() {
         let mut total: BTreeMap<Outcome, usize> = BTreeMap::new();
@@ -289,27 +312,51 @@ fn main() {
     );
     // per formation: contacts, rank, realizations, acceptance per law
     let mut by_shape: BTreeMap<(usize, usize, usize), (usize, usize)> = BTreeMap::new();
-    for k in 0..n {
-        let x = &f.list[k];
+    for (k, x) in f.list.iter().enumerate() {
         let r = jacobian(&nominal, &x.contacts, x.witness()).map_or(0, |j| rank(&j));
-        let reals = sampler.realizations(StateIndex(k)).len();
+        let n_reals = reals[k].len();
         let e = by_shape
-            .entry((x.contacts.len(), r, reals.min(99)))
+            .entry((x.contacts.len(), r, n_reals.min(99)))
             .or_insert((0, 0));
         e.0 += 1;
         if accepted(k, 0) == 0 {
             e.1 += 1;
         }
     }
-    // nominal coincidences (contact_spatial::realize::coincidence)
+    // realizations that put a part face across an environment edge
+    // (contact_spatial::realize::face_across_edge)
+    let n_across = |k: usize| {
+        reals[k]
+            .iter()
+            .filter(|r| face_across_edge(&task, r))
+            .count()
+    };
     let class = |k: usize| -> String {
-        let c = coincidence(&task, &f.list[k]);
-        if sampler.realizations(StateIndex(k)).is_empty() {
-            format!("no realization ({c:?})")
+        let a = n_across(k);
+        if reals[k].is_empty() {
+            "no realization".to_string()
+        } else if a == reals[k].len() {
+            "every realization a face across an edge".to_string()
+        } else if a > 0 {
+            "some realizations a face across an edge".to_string()
         } else {
-            format!("{c:?}")
+            "no face across an edge".to_string()
         }
     };
+    println!(
+        "realizations that put a face across an edge: {} of {}",
+        (0..n).map(n_across).sum::<usize>(),
+        reals.iter().map(Vec::len).sum::<usize>()
+    );
+    for (l, law) in LAWS.iter().enumerate() {
+        let (d, a) = rows
+            .iter()
+            .fold((0, 0), |(d, a), r| (d + r.2[l].0, a + r.2[l].1));
+        println!(
+            "law {}: draws on a face across an edge {d}, accepted {a}",
+            law.name
+        );
+    }
     let mut classes: BTreeMap<String, (usize, usize, usize)> = BTreeMap::new();
     for k in 0..n {
         let e = classes.entry(class(k)).or_insert((0, 0, 0));
@@ -344,7 +391,7 @@ fn main() {
             k + 1,
             f.name(&task, k),
             x.contacts.len(),
-            sampler.realizations(StateIndex(k)).len(),
+            reals[k].len(),
             class(k)
         );
     }

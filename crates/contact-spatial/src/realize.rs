@@ -171,48 +171,41 @@ pub fn realizations(scene: &Scene, formations: &Formations, f: &Formation) -> Ve
         .collect()
 }
 
-/// A formation the nominal geometry holds only by a coincidence the
-/// deviations undo (see [`coincidence`]).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub enum Coincidence {
-    /// Two parallel edges of one part face across one environment edge
-    /// (the peg's tip lying across the rim): once the part's vertices are
-    /// moved the face folds along a diagonal (the part is the hull of its
-    /// moved vertices), and a line meeting both edges passes inside the
-    /// hull, so both cannot touch without penetration.
-    FaceAcrossEdge,
-    /// A part edge within a degree of parallel to the environment edge it
-    /// touches at the witness (an edge lying along an edge): its gap is
-    /// undefined at parallel and the placement runs into it.
-    EdgeAlongEdge,
-}
-
-/// Whether formation `f` of `task` is one the deviations can undo (the
-/// first that applies of [`Coincidence`]'s, in its order), or `None`.
+/// Whether the contact set `set` of `task` puts two parallel edges of one
+/// part face across one environment edge (the peg's tip lying across the
+/// rim), a coincidence of the nominal geometry that the part's vertex
+/// deviations mostly undo: with its vertices moved, the face folds along
+/// a diagonal (the part is the convex hull of its moved vertices), and a
+/// line meeting both edges passes inside the hull but near the fold's
+/// ends or where the fold is slight. False when the task's
+/// `vertex_radius` is zero (the faces stay flat).
+///
 /// Measured on the square peg's quick search (`cargo run --profile ci
 /// -p contact-spatial-sim --example diagnose`, 400 draws a formation):
-/// of its 333 formations 116 have a face across an edge, 28 an edge along
-/// an edge (and no face across); of them 28 and 3 had no accepted draw,
-/// against 6 of the 189 others (3 of those have no realization). 21 of
-/// the 28 faces across an edge are realized when the part's vertices are
-/// not deviated (every other deviation drawn): the fold is the cause.
-pub fn coincidence(task: &crate::SpatialTask, f: &Formation) -> Option<Coincidence> {
+/// 744 of its 3707 realizations are such sets; 1.4% of the sampler's
+/// draws on them are accepted (297 of 21,237), 13.1% when every deviation
+/// but the part's vertices is drawn (2,799 of 21,360), 45.6% in the
+/// nominal scene from the same starts. Of the 333 formations, 15 have only
+/// such realizations, none of them with an accepted draw of 400: rare
+/// under the deviations, not impossible; 98 have some.
+pub fn face_across_edge(task: &crate::SpatialTask, set: &[usize]) -> bool {
     use crate::SpatialContact;
+    if task.uncertainty().vertex_radius <= 0.0 {
+        return false;
+    }
     let part = task.part();
-    let env = task.environment();
     let dir = |e: usize| {
         let [a, b] = part.edges()[e].vertices;
         (part.vertex(b) - part.vertex(a)).normalize()
     };
-    let ee: Vec<(usize, crate::EnvEdgeId)> = f
-        .contacts
+    let ee: Vec<(usize, crate::EnvEdgeId)> = set
         .iter()
         .filter_map(|&c| match task.contacts().contacts().get(c) {
             Some(SpatialContact::EdgeEdge { edge, env_edge }) => Some((edge.0, *env_edge)),
             _ => None,
         })
         .collect();
-    let across = ee.iter().enumerate().any(|(i, a)| {
+    ee.iter().enumerate().any(|(i, a)| {
         ee[i + 1..].iter().any(|b| {
             a.1 == b.1
                 && dir(a.0).cross(&dir(b.0)).norm() < 1e-9
@@ -221,17 +214,7 @@ pub fn coincidence(task: &crate::SpatialTask, f: &Formation) -> Option<Coinciden
                     .iter()
                     .any(|g| part.edges()[b.0].faces.contains(g))
         })
-    });
-    if across {
-        return Some(Coincidence::FaceAcrossEdge);
-    }
-    let along = ee.iter().any(|&(e, id)| {
-        let s = &env.surfaces()[id.obstacle];
-        let [a, b] = env.edge(id).vertices;
-        let d = (s.vertices()[b].position - s.vertices()[a].position).normalize();
-        (f.witness().rotation * dir(e)).cross(&d).norm() < 1f64.to_radians().sin()
-    });
-    along.then_some(Coincidence::EdgeAlongEdge)
+    })
 }
 
 #[cfg(test)]

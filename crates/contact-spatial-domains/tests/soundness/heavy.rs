@@ -35,13 +35,25 @@ fn heavy(name: &str, search: Search, max_draws: u32, samples: usize) {
     let est = SpatialAnalytic::new(&t, &f);
     let o = check(&t, &f, &est, samples, SEED, max_draws);
     eprintln!("{}", o.line(name));
-    // the unrealized formations the deviations undo
-    let mut kinds = std::collections::BTreeMap::new();
+    // the unrealized formations whose realizations put a part face across
+    // an environment edge, which the vertex deviations make rare
+    let scene = contact_spatial::scene::Scene::new(&t);
+    let (mut every, mut some, mut none) = (0, 0, 0);
     for &k in &o.unrealized {
-        let c = contact_spatial::realize::coincidence(&t, &f.list[k - 1]);
-        *kinds.entry(format!("{c:?}")).or_insert(0) += 1;
+        let reals = contact_spatial::realize::realizations(&scene, &f, &f.list[k - 1]);
+        let across = reals
+            .iter()
+            .filter(|r| contact_spatial::realize::face_across_edge(&t, r))
+            .count();
+        match across {
+            0 => none += 1,
+            a if a == reals.len() => every += 1,
+            _ => some += 1,
+        }
     }
-    eprintln!("{name}: unrealized formations by nominal coincidence: {kinds:?}");
+    eprintln!(
+        "{name}: of the unrealized formations, {every} have every realization a part face across an environment edge, {some} some, {none} none (or no realization)"
+    );
     assert!(o.excluded.is_empty(), "{}", o.line(name));
     // the set is not thin: most draws were realized and estimated
     assert!(o.samples * 10 >= samples * 8, "{}", o.line(name));
@@ -57,8 +69,9 @@ fn a_million_samples_of_the_cube_and_no_exclusion() {
 /// costs minutes), the sampler's draws capped at 1000 a sample (the rare
 /// formations are counted as unrealized, not waited for; 32 of them, 176
 /// before the deviated scene's convex edges and the sampler's implied
-/// contacts; most of the 32 a part face across an environment edge,
-/// which the deviations undo: `contact_spatial::realize::coincidence`).
+/// contacts; most of the 32 have realizations that put a part face across
+/// an environment edge, which the vertex deviations make rare:
+/// `contact_spatial::realize::face_across_edge`).
 #[test]
 #[ignore]
 fn ten_thousand_samples_of_the_square_peg_and_no_exclusion() {
