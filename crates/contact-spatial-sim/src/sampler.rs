@@ -118,16 +118,9 @@ impl<'a> Sampler<'a> {
     }
 
     /// Whether a placement on realization `set` of the formation of
-    /// `contacts` that touches `touching` (a superset of `set`) is a
-    /// sample of it: exactly `set` touches, or more of the formation's
-    /// contacts, all of them or a set that is no formation of its own
-    /// (contacts the realization implies: a part vertex placed on a convex
-    /// edge by two of its contacts touches the edge's faces and the
-    /// part's edges at the vertex cross it, whatever the deviations).
+    /// `contacts` that touches `touching` is a sample of it ([`accepts`]).
     fn accepts(&self, contacts: &[usize], set: &[usize], touching: &[usize]) -> bool {
-        touching == set
-            || touching == contacts
-            || (touching.iter().all(|c| contacts.contains(c)) && !self.sets.contains(touching))
+        accepts(&self.sets, contacts, set, touching)
     }
 
     /// The forces and the sensed values of the part placed at `pose` on
@@ -184,7 +177,45 @@ impl<'a> Sampler<'a> {
     }
 }
 
+/// Whether a placement on realization `set` of the formation of
+/// `contacts` that touches `touching` (a superset of `set`) is a sample of
+/// it, `sets` every formation's contacts: exactly `set` touches, or more
+/// of the formation's contacts, all of them or a set that is no formation
+/// of its own (contacts the realization implies: a part vertex placed on
+/// a convex edge by two of its contacts touches the edge's faces and the
+/// part's edges at the vertex cross it, whatever the deviations).
+fn accepts(
+    sets: &std::collections::BTreeSet<Vec<usize>>,
+    contacts: &[usize],
+    set: &[usize],
+    touching: &[usize],
+) -> bool {
+    touching == set
+        || touching == contacts
+        || (touching.iter().all(|c| contacts.contains(c)) && !sets.contains(touching))
+}
+
 /// An index uniform in `0..n` (`n >= 1`); no draw when `n == 1`.
 fn pick<R: Rng + ?Sized>(n: usize, rng: &mut R) -> usize {
     if n <= 1 { 0 } else { rng.random_range(0..n) }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::accepts;
+    use std::collections::BTreeSet;
+
+    #[test]
+    fn a_placement_is_accepted_when_what_touches_beyond_the_realization_is_the_formations() {
+        // formations {1, 2}, {1, 2, 3, 4}; formation {1, 2, 3, 4} realized by {1, 3}
+        let sets: BTreeSet<Vec<usize>> = [vec![1, 2], vec![1, 2, 3, 4]].into();
+        let (f, r) = (vec![1, 2, 3, 4], vec![1, 3]);
+        assert!(accepts(&sets, &f, &r, &[1, 3]), "exactly the realization");
+        assert!(accepts(&sets, &f, &r, &[1, 2, 3, 4]), "the whole formation");
+        assert!(accepts(&sets, &f, &r, &[1, 3, 4]), "implied, no formation");
+        assert!(!accepts(&sets, &f, &r, &[1, 3, 5]), "a contact outside it");
+        // a touching set that is another formation is that formation's sample
+        let sets: BTreeSet<Vec<usize>> = [vec![1, 3, 4], vec![1, 2, 3, 4]].into();
+        assert!(!accepts(&sets, &f, &r, &[1, 3, 4]), "another formation");
+    }
 }
