@@ -171,6 +171,52 @@ pub fn realizations(scene: &Scene, formations: &Formations, f: &Formation) -> Ve
         .collect()
 }
 
+/// Whether the contact set `set` of `task` puts two parallel edges of one
+/// part face across one environment edge (the peg's tip lying across the
+/// rim), a coincidence of the nominal geometry that the part's vertex
+/// deviations mostly undo: with its vertices moved, the face folds along
+/// a diagonal (the part is the convex hull of its moved vertices), and a
+/// line meeting both edges passes inside the hull but near the fold's
+/// ends or where the fold is slight. False when the task's
+/// `vertex_radius` is zero (the faces stay flat).
+///
+/// Measured on the square peg's quick search (`cargo run --profile ci
+/// -p contact-spatial-sim --example diagnose`, 400 draws a formation):
+/// 744 of its 3707 realizations are such sets; 1.4% of the sampler's
+/// draws on them are accepted (297 of 21,237), 13.1% when every deviation
+/// but the part's vertices is drawn (2,799 of 21,360), 45.6% in the
+/// nominal scene from the same starts. Of the 333 formations, 15 have only
+/// such realizations, none of them with an accepted draw of 400: rare
+/// under the deviations, not impossible; 98 have some.
+pub fn face_across_edge(task: &crate::SpatialTask, set: &[usize]) -> bool {
+    use crate::SpatialContact;
+    if task.uncertainty().vertex_radius <= 0.0 {
+        return false;
+    }
+    let part = task.part();
+    let dir = |e: usize| {
+        let [a, b] = part.edges()[e].vertices;
+        (part.vertex(b) - part.vertex(a)).normalize()
+    };
+    let ee: Vec<(usize, crate::EnvEdgeId)> = set
+        .iter()
+        .filter_map(|&c| match task.contacts().contacts().get(c) {
+            Some(SpatialContact::EdgeEdge { edge, env_edge }) => Some((edge.0, *env_edge)),
+            _ => None,
+        })
+        .collect();
+    ee.iter().enumerate().any(|(i, a)| {
+        ee[i + 1..].iter().any(|b| {
+            a.1 == b.1
+                && dir(a.0).cross(&dir(b.0)).norm() < 1e-9
+                && part.edges()[a.0]
+                    .faces
+                    .iter()
+                    .any(|g| part.edges()[b.0].faces.contains(g))
+        })
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
