@@ -4,11 +4,11 @@
 //! exclusion of the true formation. Prints (stderr) the single-answer
 //! fraction and the mean answer size. 10^6 samples of the cube (about
 //! 150 CPU-s); 10^4 of the square peg (65 CPU-s: 14 of them the
-//! derivation and the probe, 5 ms of CPU a sample), 0 exclusions since the configuration test
-//! takes each formation's realizations, skipped in CI (`.ci/run`) for its
-//! time. `SOUNDNESS_SAMPLES` sets another count (CI runs the cube on
-//! 10^5). Figures and cost: docs/analytic.md, "Spatial tasks",
-//! "Measured".
+//! derivation and the probe, 5 ms of CPU a sample), 0 exclusions since
+//! the configuration test takes each formation's realizations.
+//! `SOUNDNESS_SAMPLES` sets the cube's count (CI runs it on 10^5),
+//! `SOUNDNESS_SAMPLES_SQUARE_PEG` the peg's (CI runs its 10^4). Figures
+//! and cost: docs/analytic.md, "Spatial tasks", "Measured".
 
 use crate::run::check;
 use contact_spatial::{Formations, Search, SpatialTask};
@@ -17,9 +17,9 @@ use contact_spatial_domains::SpatialAnalytic;
 /// The seed of the heavy checks.
 const SEED: u64 = 2026;
 
-/// `SOUNDNESS_SAMPLES`, else `default`.
-fn samples(default: usize) -> usize {
-    std::env::var("SOUNDNESS_SAMPLES")
+/// The environment variable `var` as a count, else `default`.
+fn samples(var: &str, default: usize) -> usize {
+    std::env::var(var)
         .ok()
         .and_then(|s| s.parse().ok())
         .unwrap_or(default)
@@ -62,7 +62,7 @@ fn heavy(name: &str, search: Search, max_draws: u32, samples: usize) {
 #[test]
 #[ignore]
 fn a_million_samples_of_the_cube_and_no_exclusion() {
-    heavy("cube-corner", Search::default(), 5000, samples(1_000_000));
+    heavy("cube-corner", Search::default(), 5000, samples("SOUNDNESS_SAMPLES", 1_000_000));
 }
 
 /// The quick search of `square_peg` (333 formations; the default search
@@ -82,6 +82,6 @@ fn ten_thousand_samples_of_the_square_peg_and_no_exclusion() {
             witnesses: 4,
         },
         1000,
-        samples(10_000),
+        samples("SOUNDNESS_SAMPLES_SQUARE_PEG", 10_000),
     );
 }
