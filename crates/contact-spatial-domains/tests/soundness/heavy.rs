@@ -62,7 +62,12 @@ fn heavy(name: &str, search: Search, max_draws: u32, samples: usize) {
 #[test]
 #[ignore]
 fn a_million_samples_of_the_cube_and_no_exclusion() {
-    heavy("cube-corner", Search::default(), 5000, samples("SOUNDNESS_SAMPLES", 1_000_000));
+    heavy(
+        "cube-corner",
+        Search::default(),
+        5000,
+        samples("SOUNDNESS_SAMPLES", 1_000_000),
+    );
 }
 
 /// The quick search of `square_peg` (333 formations; the default search
