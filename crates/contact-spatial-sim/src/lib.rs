@@ -59,7 +59,7 @@
 //! use contact_spatial_sim::simulate;
 //! let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/tasks/cube-corner.toml");
 //! let task = SpatialTask::from_toml_str(&std::fs::read_to_string(path).unwrap(), path).unwrap();
-//! let formations = Formations::derive(&task, Search { starts: 8, witnesses: 4 });
+//! let formations = Formations::derive(&task, Search::nominal(8, 4));
 //! let samples = simulate(&task, &formations, 1, 7).unwrap(); // one per formation, seed 7
 //! assert_eq!(samples.len(), formations.list.len());
 //! assert_eq!(samples, simulate(&task, &formations, 1, 7).unwrap()); // same seed, same samples

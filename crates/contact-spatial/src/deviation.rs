@@ -132,6 +132,44 @@ impl Deviations {
     }
 }
 
+impl Deviations {
+    /// A draw of the geometric deviations at the extremes of their bounds,
+    /// for the search for formations that only some deviations allow (the
+    /// planar model's extreme draws, in 3-D): each vertex on its ball's
+    /// surface (a direction uniform on the sphere, the full radius), each
+    /// face shifted by its full offset bound with a random sign and tilted
+    /// by its full tilt bound about an axis uniform in its plane. The
+    /// robot's and sensor's errors and the slip, which are not part of the
+    /// scene, are zero; friction is its least. The order of the draws:
+    /// each vertex's direction, then each face's sign and axis.
+    pub fn draw_extreme<R: Rng + ?Sized>(
+        u: &Uncertainty,
+        n_vertices: usize,
+        normals: &[Vector3<f64>],
+        rng: &mut R,
+    ) -> Deviations {
+        let mut d = Deviations::zero(n_vertices, normals.len(), u.friction.0);
+        for v in &mut d.vertex {
+            *v = direction(rng) * u.vertex_radius;
+        }
+        for (k, n) in normals.iter().enumerate() {
+            d.face_offset[k] = if rng.random::<bool>() {
+                u.face_offset
+            } else {
+                -u.face_offset
+            };
+            let a = n.cross(&direction(rng));
+            let axis = if a.norm() > 1e-9 {
+                a.normalize()
+            } else {
+                n.cross(&Vector3::x()).normalize()
+            };
+            d.face_tilt[k] = axis * u.face_tilt;
+        }
+        d
+    }
+}
+
 fn isometry(t: &Vector3<f64>, r: &Vector3<f64>) -> Isometry3<f64> {
     Isometry3::from_parts(Translation3::from(*t), UnitQuaternion::from_scaled_axis(*r))
 }

@@ -1,6 +1,7 @@
-//! The contact formations a spatial task's part can be in, nominally,
-//! found by placing the part (the spatial counterpart of the planar
-//! model's derivation; deviations within the bounds are not searched yet).
+//! The contact formations a spatial task's part can be in, found by
+//! placing the part (the spatial counterpart of the planar model's
+//! derivation): nominally here, then under deviations within the bounds
+//! ([`crate::marginal`], when [`Search::deviations`] asks for it).
 //!
 //! From a fixed spread of poses over the sampling region, the part is
 //! moved onto each basic contact ([`crate::project::project`]); then, from
@@ -41,6 +42,10 @@ pub struct Search {
     pub starts: usize,
     /// Placements kept per formation, as starts of its neighbours.
     pub witnesses: usize,
+    /// Deviated scenes the search for formations only under deviations
+    /// places the part in ([`crate::marginal`]: half at the extremes of
+    /// the bounds, half uniform); 0 searches the nominal scene alone.
+    pub deviations: usize,
 }
 
 impl Default for Search {
@@ -48,8 +53,36 @@ impl Default for Search {
         Search {
             starts: 64,
             witnesses: 24,
+            deviations: crate::marginal::DEVIATION_DRAWS,
         }
     }
+}
+
+impl Search {
+    /// The nominal search alone, with `starts` and `witnesses`.
+    pub fn nominal(starts: usize, witnesses: usize) -> Search {
+        Search {
+            starts,
+            witnesses,
+            deviations: 0,
+        }
+    }
+}
+
+/// Where the derivation found a formation (the planar model's
+/// `Occurrence`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Occurrence {
+    /// In the nominal scene.
+    #[default]
+    Nominal,
+    /// Only under deviations, one of them drawn uniformly within the
+    /// bounds: a formation the simulator can draw.
+    UnderDeviations,
+    /// Only under deviations at the extremes of the bounds: the
+    /// analytical method allows it, the simulator's balanced sets leave it
+    /// out (too rare to draw).
+    AtExtremes,
 }
 
 /// One formation: its basic contacts (indices into the task's
@@ -62,8 +95,23 @@ pub struct Formation {
     /// Poses of the part (part frame to world) where exactly these
     /// contacts touch, inside the region, without penetration: every
     /// placement the search kept ([`Search::witnesses`] at most), in the
-    /// order found; never empty.
+    /// order found; never empty. For a marginal formation, poses in the
+    /// deviated scenes [`Formation::draws`] names instead.
     pub witnesses: Vec<Isometry3<f64>>,
+    /// Where it was found: nominally, or (a *marginal* formation) only
+    /// under deviations.
+    pub occurrence: Occurrence,
+    /// For a marginal formation, per witness, the deviated scene it holds
+    /// in: an index into [`crate::marginal::deviation_draws`]`(task,
+    /// search.deviations)`; empty for a nominal one.
+    pub draws: Vec<usize>,
+    /// For a nominal formation that over-constrains the part, the contact
+    /// sets found only under deviations whose smallest over-constraining
+    /// formation containing them is this one alone (the cube rocking on a
+    /// diagonal of its flush bottom face), each with where it was found,
+    /// by contact count then ids. They are recorded, not yet taken by
+    /// [`crate::realize::realizations`].
+    pub deviated_realizations: Vec<(Vec<usize>, Occurrence)>,
 }
 
 impl Formation {
@@ -71,11 +119,29 @@ impl Formation {
     pub fn witness(&self) -> &Isometry3<f64> {
         &self.witnesses[0]
     }
+
+    /// A nominal formation with these contacts and witnesses.
+    pub fn nominal(contacts: Vec<usize>, witnesses: Vec<Isometry3<f64>>) -> Formation {
+        Formation {
+            contacts,
+            witnesses,
+            occurrence: Occurrence::Nominal,
+            draws: Vec::new(),
+            deviated_realizations: Vec::new(),
+        }
+    }
+
+    /// Found only under deviations.
+    pub fn marginal(&self) -> bool {
+        self.occurrence != Occurrence::Nominal
+    }
 }
 
 /// A task's formations, numbered by contact count then contact ids (the
-/// planar model's order), and which pairs are contiguous (one reached from
-/// the other by adding contacts).
+/// planar model's order), the marginal ones (found only under deviations)
+/// after all nominal ones, and which pairs are contiguous (one reached
+/// from the other by adding contacts, or a marginal one from the nominal
+/// formation whose witness it was placed from).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Formations {
     /// The formations, formation `k` numbered `k + 1`.
@@ -85,7 +151,8 @@ pub struct Formations {
 }
 
 impl Formations {
-    /// Derive the formations of `task` nominally, with `search`.
+    /// Derive the formations of `task` with `search`: nominally, then
+    /// under [`Search::deviations`] deviated scenes ([`crate::marginal`]).
     pub fn derive(task: &SpatialTask, search: Search) -> Formations {
         let scene = Scene::new(task);
         let found = search_formations(&scene, search);
@@ -102,16 +169,22 @@ impl Formations {
                 }
             }
         }
-        Formations {
+        let mut formations = Formations {
             list: sets
                 .iter()
-                .map(|s| Formation {
-                    contacts: (*s).clone(),
-                    witnesses: found[*s].witnesses.clone(),
-                })
+                .map(|s| Formation::nominal((*s).clone(), found[*s].witnesses.clone()))
                 .collect(),
             contiguous,
+        };
+        if search.deviations > 0 {
+            crate::marginal::extend(task, &scene, &mut formations, search);
         }
+        formations
+    }
+
+    /// How many formations are marginal (found only under deviations).
+    pub fn marginal_count(&self) -> usize {
+        self.list.iter().filter(|f| f.marginal()).count()
     }
 
     /// The name of formation `k`: its contacts' names joined by `+`

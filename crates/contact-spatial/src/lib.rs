@@ -1,10 +1,11 @@
 //! The spatial (6-DOF) contact task's geometry: task files
 //! (`kind = "spatial"`), the part as a convex polyhedron, the environment
 //! as the obstacles' boundary surfaces, their contact features and the
-//! candidate basic contacts, and the contact formations found nominally by
-//! placing the part ([`formations`]). The formations under the bounds'
-//! deviations, the simulator and the estimators of spatial tasks are not
-//! here yet.
+//! candidate basic contacts, and the contact formations found by placing
+//! the part ([`formations`]), nominally and in a fixed list of deviated
+//! scenes ([`marginal`]: the formations only the bounds' deviations
+//! allow). The simulator and the estimators of spatial tasks are in their
+//! own crates.
 //!
 //! It does no I/O beyond parsing the text it is handed.
 //!
@@ -57,6 +58,7 @@ pub mod error;
 pub mod formations;
 pub mod gap;
 pub mod ids;
+pub mod marginal;
 mod mesh;
 pub mod plane;
 pub mod polyhedron;
@@ -73,7 +75,7 @@ pub mod uncertainty;
 pub use contacts::{SpatialContact, SpatialContactTable};
 pub use environment::Environment;
 pub use error::{ShapeError, ShapeFault};
-pub use formations::{Formation, Formations, Search};
+pub use formations::{Formation, Formations, Occurrence, Search};
 pub use ids::{EdgeId, EnvEdgeId, EnvFaceId, EnvVertexId, FaceId, VertexId};
 pub use polyhedron::{PartEdge, PartFace, Polyhedron, PolyhedronInput};
 pub use pose::{Configuration, SAMPLE_COLUMNS};

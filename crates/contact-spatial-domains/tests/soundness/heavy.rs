@@ -52,13 +52,5 @@ fn a_million_samples_of_the_cube_and_no_exclusion() {
 #[test]
 #[ignore]
 fn ten_thousand_samples_of_the_square_peg_and_no_exclusion() {
-    heavy(
-        "square-peg",
-        Search {
-            starts: 4,
-            witnesses: 4,
-        },
-        1000,
-        samples(10_000),
-    );
+    heavy("square-peg", Search::nominal(4, 4), 1000, samples(10_000));
 }

@@ -258,14 +258,8 @@ pub fn run(case: &Case, per: usize, seed: u64, seen: Option<&UncertaintySpec>) -
     // the corners' few formations by a fuller search, the holes' many
     // by a quick one
     let search = match case.place {
-        Place::Corner(_) => Search {
-            starts: 16,
-            witnesses: 8,
-        },
-        Place::Hole { .. } => Search {
-            starts: 4,
-            witnesses: 2,
-        },
+        Place::Corner(_) => Search::nominal(16, 8),
+        Place::Hole { .. } => Search::nominal(4, 2),
     };
     let f = Formations::derive(&t, search);
     let est = SpatialAnalytic::new(&seen.map_or_else(|| t.clone(), |b| case.task(b)), &f);
@@ -521,10 +515,10 @@ fn a_subset_that_slides_off_its_formation_is_not_a_realization() {
         )),
     );
     let f = Formations {
-        list: vec![contact_spatial::Formation {
-            contacts: contacts.clone(),
-            witnesses: vec![witness],
-        }],
+        list: vec![contact_spatial::Formation::nominal(
+            contacts.clone(),
+            vec![witness],
+        )],
         contiguous: Default::default(),
     };
     let sampler = contact_spatial_sim::Sampler::new(&t, &f);

@@ -17,13 +17,7 @@ fn the_true_formation_of_the_square_peg_is_never_excluded() {
         env!("CARGO_MANIFEST_DIR")
     );
     let t = SpatialTask::from_toml_str(&std::fs::read_to_string(&path).unwrap(), &path).unwrap();
-    let f = Formations::derive(
-        &t,
-        Search {
-            starts: 4,
-            witnesses: 4,
-        },
-    );
+    let f = Formations::derive(&t, Search::nominal(4, 4));
     // the derivation's own check: each witness touches exactly its formation
     let scene = contact_spatial::scene::Scene::new(&t);
     for x in &f.list {

@@ -32,11 +32,14 @@ fn mirrored(task: &SpatialTask, c: usize) -> usize {
 
 #[test]
 fn every_formation_of_the_cube_in_the_corner_has_its_mirror_image() {
+    // the deviated scenes are drawn at random, not mirrored: the nominal
+    // formations alone
     let (t, f) = common::cube();
+    let nominal: Vec<&contact_spatial::Formation> =
+        f.list.iter().filter(|x| !x.marginal()).collect();
     let sets: std::collections::BTreeSet<&Vec<usize>> =
-        f.list.iter().map(|x| &x.contacts).collect();
-    let missing: Vec<Vec<&str>> = f
-        .list
+        nominal.iter().map(|x| &x.contacts).collect();
+    let missing: Vec<Vec<&str>> = nominal
         .iter()
         .filter_map(|x| {
             let mut m: Vec<usize> = x.contacts.iter().map(|&c| mirrored(t, c)).collect();
@@ -51,25 +54,50 @@ fn every_formation_of_the_cube_in_the_corner_has_its_mirror_image() {
         f.contiguous.len()
     );
     assert!(missing.is_empty(), "mirror images not found: {missing:?}");
-    // the seated cube: three faces flush, 12 vertex-face contacts
-    assert_eq!(f.list.last().map(|x| x.contacts.len()), Some(12));
+    // the seated cube: three faces flush, 12 vertex-face contacts, the
+    // last nominal formation
+    assert_eq!(nominal.last().map(|x| x.contacts.len()), Some(12));
     // every vertex of the three faces near the planes touches alone
     assert_eq!(f.by_count().get(&1), Some(&12));
 }
 
 /// Each formation's witnesses, every one checked again from the gaps:
-/// inside the region, no penetration, exactly its contacts touching.
-fn witnesses_touch_exactly_their_formations(
+/// inside the region, no penetration, exactly its contacts touching (a
+/// marginal formation's in the deviated scene of its draw). The marginal
+/// formations come after every nominal one.
+pub fn witnesses_touch_exactly_their_formations(
     name: &str,
     t: &SpatialTask,
     f: &Formations,
     search: Search,
 ) {
-    let scene = Scene::new(t);
+    let nominal = Scene::new(t);
+    let draws = contact_spatial::marginal::deviation_draws(t, search.deviations);
     assert!(!f.list.is_empty(), "{name}: no formation");
+    let first_marginal = f
+        .list
+        .iter()
+        .position(|x| x.marginal())
+        .unwrap_or(f.list.len());
+    assert!(
+        f.list[first_marginal..].iter().all(|x| x.marginal()),
+        "{name}"
+    );
     for x in &f.list {
         assert!(!x.witnesses.is_empty() && x.witnesses.len() <= search.witnesses);
-        for w in &x.witnesses {
+        assert_eq!(
+            x.draws.len(),
+            if x.marginal() { x.witnesses.len() } else { 0 }
+        );
+        for (i, w) in x.witnesses.iter().enumerate() {
+            let deviated;
+            let scene = match x.draws.get(i) {
+                Some(&d) => {
+                    deviated = Scene::deviated(t, &draws[d]);
+                    &deviated
+                }
+                None => &nominal,
+            };
             assert!(scene.in_region(w), "{name}: outside the region");
             assert!(!scene.penetrates(w, 1e-5), "{name}: penetrates");
             let touching: Vec<usize> = (0..scene.len())

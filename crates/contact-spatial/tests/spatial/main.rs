@@ -4,5 +4,6 @@
 mod bad_files;
 mod common;
 mod formations;
+mod marginal;
 mod props;
 mod shipped;

@@ -139,10 +139,7 @@ fn the_contiguity_matrix_has_two_cells_per_contiguous_pair() {
 fn bad_formations_are_errors() {
     let (task, _) = cube();
     let bad = |contacts: Vec<usize>, witnesses: Vec<Isometry3<f64>>| Formations {
-        list: vec![Formation {
-            contacts,
-            witnesses,
-        }],
+        list: vec![Formation::nominal(contacts, witnesses)],
         contiguous: BTreeSet::new(),
     };
     let e = formation_atlas(task, &bad(vec![0], vec![])).expect_err("no witness");
@@ -193,10 +190,7 @@ fn every_kind_of_contact_is_marked() {
         let formations = Formations {
             list: picks
                 .iter()
-                .map(|&c| Formation {
-                    contacts: vec![c],
-                    witnesses: vec![pose],
-                })
+                .map(|&c| Formation::nominal(vec![c], vec![pose]))
                 .collect(),
             contiguous: BTreeSet::from([(0, 1)]),
         };
