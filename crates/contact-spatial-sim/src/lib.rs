@@ -38,9 +38,11 @@
 //! and forces (world frame), the wrench without sensor error.
 //!
 //! Sets ([`simulate`]) are balanced over the formations (sample `i` is of
-//! formation `i mod n`) and sample `i` is drawn from ChaCha8 stream `i` of
-//! the seed: the same seed gives the same samples, bit for bit, on any
-//! number of threads.
+//! the `i mod n`-th of the `n` formations drawn, in order: every formation
+//! but those found only under deviations at the extremes of the bounds,
+//! `Occurrence::AtExtremes`, too rare to draw) and sample `i` is drawn from
+//! ChaCha8 stream `i` of the seed: the same seed gives the same samples,
+//! bit for bit, on any number of threads.
 //!
 //! [`Deviations::draw`]: contact_spatial::deviation::Deviations::draw
 //! [`Scene::deviated`]: contact_spatial::scene::Scene::deviated
@@ -74,7 +76,7 @@ pub use sample::{ContactTruth, Sample, Truth};
 pub use sampler::Sampler;
 
 use contact_core::StateIndex;
-use contact_spatial::{Formations, SpatialTask};
+use contact_spatial::{Formations, Occurrence, SpatialTask};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
@@ -113,8 +115,9 @@ pub fn stream(seed: u64, i: usize) -> ChaCha8Rng {
 }
 
 /// A balanced set: `per_formation` samples of every formation of
-/// `formations` (derived from `task`), interleaved (sample `i` of
-/// formation `i mod n`), sample `i` from [`stream`]`(seed, i)`, drawn in
+/// `formations` (derived from `task`) but those found only at the extremes
+/// of the bounds ([`Sampler::drawn`]), interleaved (sample `i` of the
+/// `i mod n`-th of those `n`), sample `i` from [`stream`]`(seed, i)`, drawn in
 /// parallel (rayon). The same bytes on any thread count; on failure the
 /// error of the lowest-numbered sample that fails (the same on any thread
 /// count: no sample before it is skipped).
@@ -130,7 +133,8 @@ pub fn simulate(
 impl Sampler<'_> {
     /// The balanced set of [`simulate`], with this sampler.
     pub fn balanced(&self, per_formation: usize, seed: u64) -> Result<Vec<Sample>, SimError> {
-        let n = self.formations().list.len();
+        let drawn = self.drawn();
+        let n = drawn.len();
         let total = per_formation * n;
         let failed = AtomicUsize::new(usize::MAX);
         let drawn: Vec<Option<Result<Sample, SimError>>> = (0..total)
@@ -139,7 +143,7 @@ impl Sampler<'_> {
                 if i > failed.load(Ordering::Relaxed) {
                     return None;
                 }
-                let s = self.sample(StateIndex(i % n), &mut stream(seed, i));
+                let s = self.sample(drawn[i % n], &mut stream(seed, i));
                 if s.is_err() {
                     failed.fetch_min(i, Ordering::Relaxed);
                 }
@@ -151,6 +155,18 @@ impl Sampler<'_> {
             return Err(e.clone());
         }
         Ok(drawn.into_iter().flatten().flatten().collect())
+    }
+}
+
+impl Sampler<'_> {
+    /// The formations a balanced set draws, ascending: all but those
+    /// found only under deviations at the extremes of the bounds
+    /// ([`Occurrence::AtExtremes`]).
+    pub fn drawn(&self) -> Vec<StateIndex> {
+        (0..self.formations().list.len())
+            .filter(|&k| self.formations().list[k].occurrence != Occurrence::AtExtremes)
+            .map(StateIndex)
+            .collect()
     }
 }
 

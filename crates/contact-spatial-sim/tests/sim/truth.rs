@@ -216,6 +216,23 @@ fn a_formation_that_is_never_realized_is_an_error_naming_it() {
     assert!(matches!(e, SimError::NoSuchFormation { .. }), "{e}");
 }
 
+/// A formation found only at the extremes of the bounds is left out of
+/// balanced sets; the others keep their order.
+#[test]
+fn balanced_sets_leave_out_formations_found_only_at_the_extremes() {
+    let (task, f) = common::cube();
+    let mut few = contact_spatial::Formations {
+        list: f.list[..3].to_vec(),
+        contiguous: Default::default(),
+    };
+    few.list[1].occurrence = contact_spatial::Occurrence::AtExtremes;
+    let s = Sampler::new(task, &few);
+    assert_eq!(s.drawn(), [StateIndex(0), StateIndex(2)]);
+    let set = s.balanced(2, 5).expect("simulates");
+    let labels: Vec<usize> = set.iter().map(|x| x.formation.0).collect();
+    assert_eq!(labels, [0, 2, 0, 2]);
+}
+
 #[test]
 fn written_samples_read_back_bit_exact() {
     let (_, f) = common::cube();
