@@ -89,8 +89,13 @@ pub fn atlas(a: &crate::atlas::Args, text: &str) -> Result<ExitCode, CliError> {
             ),
         };
         let n = f.contacts.len();
+        let found = match f.occurrence {
+            contact_spatial::Occurrence::Nominal => "nominal",
+            contact_spatial::Occurrence::UnderDeviations => "under deviations",
+            contact_spatial::Occurrence::AtExtremes => "at the extremes only",
+        };
         common::print_line(&format!(
-            "{:>4}  {n:>2} contact{}  {:<60}  nominal  {how}",
+            "{:>4}  {n:>2} contact{}  {:<60}  {found}  {how}",
             k + 1,
             if n == 1 { " " } else { "s" },
             formations.name(&task, k),

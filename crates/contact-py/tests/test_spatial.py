@@ -24,9 +24,9 @@ def cube() -> ce.SpatialTask:
 
 def test_the_cube_loads_with_its_formations(cube):
     assert cube.name == "cube-corner"
-    assert len(cube) == cube.n_states == 206
+    assert len(cube) == cube.n_states == 252
     assert list(cube.state_numbers[:3]) == [1, 2, 3]
-    assert len(cube.state_names) == 206 and all(cube.state_names)
+    assert len(cube.state_names) == 252 and all(cube.state_names)
     assert len(ce.SPATIAL_FIELDS) == 12 and ce.SPATIAL_FIELDS[3] == "rx"
 
 
@@ -43,13 +43,13 @@ def test_the_analytical_estimator_keeps_every_formation_and_matches_the_cli(
     cube, tmp_path, contact_bin
 ):
     X, y = ce.simulate_spatial(cube, 1, 4)
-    assert X.shape == (206, 12) and X.dtype == np.float64
+    assert X.shape == (252, 12) and X.dtype == np.float64
     assert list(y) == list(cube.state_numbers)
     X2, y2 = ce.simulate_spatial(cube, 1, 4)
     assert np.array_equal(X, X2) and np.array_equal(y, y2)
     est = ce.SpatialAnalyticEstimator(cube)
     decision, candidates, config = est.estimate(X)
-    assert candidates.shape == (206, 206) and config is None
+    assert candidates.shape == (252, 252) and config is None
     columns = {n: j for j, n in enumerate(cube.state_numbers)}
     assert all(candidates[i, columns[s]] for i, s in enumerate(y)), "a formation excluded"
     assert candidates.sum(axis=1).mean() < 60, "the sets are near everything"
@@ -78,7 +78,7 @@ def test_net_classifier_learns_the_twelve_columns(cube):
     X, y = ce.simulate_spatial(cube, 3, 5)
     clf = ce.NetClassifier(preset="modern", hidden=8, random_state=1).fit(X, y)
     assert clf.predict(X).shape == (len(y),)
-    assert clf.score(X, y) > 1.0 / 206 * 5, "no better than chance"
+    assert clf.score(X, y) > 1.0 / 252 * 5, "no better than chance"
 
 
 def spatial_rows(cols) -> np.ndarray:
@@ -100,7 +100,7 @@ def write_samples(path, X, y) -> None:
 def cube_cli(cube, contact_bin, tmp_path_factory):
     """Cube samples (train: 2 per formation, seed 11; test: 1 per
     formation, seed 12; `simulate_spatial`'s, which are `contact
-    simulate`'s, bit for bit) as CSV files, and a modern 12-8-206 net that
+    simulate`'s, bit for bit) as CSV files, and a modern 12-8-252 net that
     `contact train` trained on the first (seed 5). Every `contact` run
     derives the formations again (seconds), so the samples are drawn
     here."""
@@ -122,7 +122,7 @@ def test_training_here_writes_the_spatial_model_of_contact_train(cube, cube_cli)
     assert (net.preset, net.hidden) == ("modern", 8)
     assert net.history["epochs"] >= net.history["best_epoch"] > 0
     assert repr(net) == (
-        'SpatialNetEstimator(task="cube-corner", preset="modern", shape=12-8-206)'
+        'SpatialNetEstimator(task="cube-corner", preset="modern", shape=12-8-252)'
     )
 
 
@@ -142,7 +142,7 @@ def test_the_three_spatial_estimators_answer_as_contact_estimate(
         "hybrid": ce.SpatialHybridEstimator(net),
     }[method]
     decision, candidates, config = est.estimate(X)
-    assert X.shape == (206, 12) and config is None and not cli["config"].any()
+    assert X.shape == (252, 12) and config is None and not cli["config"].any()
     np.testing.assert_array_equal(decision, cli["decision"])
     np.testing.assert_array_equal(candidates, cli["candidates"])
     np.testing.assert_array_equal(est.predict(X), cli["decision"])
@@ -159,7 +159,7 @@ def test_analytic_net_and_hybrid_compare_line_by_line(cube, cube_cli, tmp_path):
     h_dec, h_sets, _ = hybrid.estimate(X)
     n_dec = net.predict(X)
     scores = net.scores(X)
-    assert scores.shape == (206, 206)
+    assert scores.shape == (252, 252)
     np.testing.assert_allclose(scores.sum(axis=1), 1.0, rtol=1e-12)  # modern: softmax
     np.testing.assert_array_equal(cube.state_numbers[scores.argmax(axis=1)], n_dec)
     np.testing.assert_array_equal(h_sets, a_sets)  # the hybrid's sets are the analytical ones

@@ -29,15 +29,15 @@ fn a_spatial_task_simulates_one_row_per_formation_the_same_on_every_run() {
     let r = simulate(&cube(), &a);
     assert!(r.status.success(), "{}", text(&r.stderr));
     assert!(
-        text(&r.stdout).contains("206 formations"),
+        text(&r.stdout).contains("252 formations"),
         "{}",
         text(&r.stdout)
     );
     let csv = std::fs::read_to_string(&a).expect("written");
     let lines: Vec<&str> = csv.lines().collect();
     assert_eq!(lines[0], "state,x,y,z,rx,ry,rz,fx,fy,fz,tx,ty,tz");
-    assert_eq!(lines.len(), 1 + 206);
-    assert!(lines[1].starts_with("1,") && lines[206].starts_with("206,"));
+    assert_eq!(lines.len(), 1 + 252);
+    assert!(lines[1].starts_with("1,") && lines[252].starts_with("252,"));
     assert!(lines[1..].iter().all(|l| l.split(',').count() == 13));
     assert!(simulate(&cube(), &b).status.success());
     assert_eq!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
@@ -75,8 +75,8 @@ fn atlas_lists_the_cube_formations_that_docs_tasks_shows() {
     ]);
     assert!(o.status.success(), "{}", text(&o.stderr));
     let listing = text(&o.stdout);
-    assert_eq!(listing.lines().count(), 206);
-    assert!(text(&o.stderr).contains("206 formations"));
+    assert_eq!(listing.lines().count(), 252);
+    assert!(text(&o.stderr).contains("252 formations"));
     let mut written: Vec<String> = std::fs::read_dir(d.path())
         .expect("lists")
         .map(|e| {
@@ -95,11 +95,12 @@ fn atlas_lists_the_cube_formations_that_docs_tasks_shows() {
             "atlas-3.svg",
             "atlas-4.svg",
             "atlas-5.svg",
+            "atlas-6.svg",
             "contiguity.svg"
         ]
     );
-    let page = std::fs::read_to_string(d.path().join("atlas-5.svg")).expect("reads");
-    assert!(page.contains("193 to 206 of 206") && page.contains("id=\"formation-206\""));
+    let page = std::fs::read_to_string(d.path().join("atlas-6.svg")).expect("reads");
+    assert!(page.contains("241 to 252 of 252") && page.contains("id=\"formation-252\""));
     let section = "## `cube-corner`\n\n```\n";
     let start = doc
         .find(section)
@@ -149,7 +150,7 @@ fn atlas_of_a_spatial_task_refuses_to_overwrite_without_force() {
     let r = run(&["--force"]);
     assert!(r.status.success(), "{}", text(&r.stderr));
     let matrix = std::fs::read_to_string(&kept).expect("reads");
-    assert!(matrix.starts_with("<svg") && matrix.contains("846 contiguous pairs"));
+    assert!(matrix.starts_with("<svg") && matrix.contains("939 contiguous pairs"));
     assert!(d.path().join("atlas-1.svg").exists());
 }
 
@@ -169,7 +170,7 @@ fn rows(csv: &str) -> Vec<std::collections::HashMap<String, String>> {
 
 /// The simulated cube samples through `contact train` and the three
 /// methods of `contact estimate`: the analytical sets keep every sample's
-/// formation and are far from all 206, the net decides one formation per
+/// formation and are far from all 252, the net decides one formation per
 /// row, the hybrid decides within the analytical set.
 #[test]
 fn a_spatial_task_trains_a_net_and_estimates_with_every_method() {
@@ -194,7 +195,7 @@ fn a_spatial_task_trains_a_net_and_estimates_with_every_method() {
     ]);
     assert!(r.status.success(), "{}", text(&r.stderr));
     assert!(
-        text(&r.stdout).contains("12-8-206 net"),
+        text(&r.stdout).contains("12-8-252 net"),
         "{}",
         text(&r.stdout)
     );
@@ -225,7 +226,7 @@ fn a_spatial_task_trains_a_net_and_estimates_with_every_method() {
     let mean = sizes as f64 / truth.len() as f64;
     assert!(
         mean < 60.0,
-        "the analytical sets are near everything: {mean:.1} of 206"
+        "the analytical sets are near everything: {mean:.1} of 252"
     );
     for r in estimate("net") {
         assert!(
@@ -293,7 +294,7 @@ fn domains_of_a_spatial_task_writes_the_estimators_domains_as_csv() {
     assert!(r.status.success(), "{}", text(&r.stderr));
     let said = text(&r.stdout);
     assert_eq!(said.lines().count(), 4, "{said}");
-    assert!(said.contains("206 formations") && said.contains("24 basic contacts"));
+    assert!(said.contains("252 formations") && said.contains("24 basic contacts"));
     let read = |name: &str| rows(&std::fs::read_to_string(out.join(name)).expect("written"));
     let (bounds, contacts) = (read("bounds.csv"), read("contacts.csv"));
     let (formations, generators) = (read("formations.csv"), read("generators.csv"));

@@ -47,10 +47,15 @@ fn every_formation_of_the_cube_in_the_corner_has_its_mirror_image() {
             (!sets.contains(&m)).then(|| m.iter().map(|&c| t.contacts().name(c)).collect())
         })
         .collect();
+    let n = nominal.len();
+    let mut by = std::collections::BTreeMap::new();
+    for x in &nominal {
+        *by.entry(x.contacts.len()).or_insert(0) += 1;
+    }
     println!(
-        "cube-corner: {} formations {:?} (contacts: formations), {} contiguous pairs",
-        f.list.len(),
-        f.by_count(),
+        "cube-corner: {n} nominal formations {by:?} (contacts: formations), {} contiguous pairs among them; {} marginal, {} pairs in all",
+        f.contiguous.iter().filter(|&&(_, b)| b < n).count(),
+        f.list.len() - n,
         f.contiguous.len()
     );
     assert!(missing.is_empty(), "mirror images not found: {missing:?}");
@@ -58,7 +63,7 @@ fn every_formation_of_the_cube_in_the_corner_has_its_mirror_image() {
     // last nominal formation
     assert_eq!(nominal.last().map(|x| x.contacts.len()), Some(12));
     // every vertex of the three faces near the planes touches alone
-    assert_eq!(f.by_count().get(&1), Some(&12));
+    assert_eq!(by.get(&1), Some(&12));
 }
 
 /// Each formation's witnesses, every one checked again from the gaps:

@@ -2,7 +2,7 @@
 //!
 //! The planar contiguity graph (nodes in rows by contact count, lines
 //! between them) stays legible at a few dozen states; the cube in the
-//! corner has 206 formations and 846 contiguous pairs, and drawn as lines
+//! corner has 252 formations and 939 contiguous pairs, and drawn as lines
 //! those cross so often that no line can be followed from one node to the
 //! other. A matrix has no crossings: row `a`, column `b` is filled when
 //! formations `a` and `b` are contiguous, every pair has a cell of its own

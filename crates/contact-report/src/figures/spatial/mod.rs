@@ -1,7 +1,8 @@
 //! A spatial task's figures: the formation atlas and the contiguity
 //! matrix, the spatial counterparts of [`super::atlas`]'s state atlas and
 //! contiguity graph, drawn to the scale of a spatial task (the cube in the
-//! corner has 206 formations and 846 contiguous pairs).
+//! corner has 252 formations, 46 of them found only under deviations, and
+//! 939 contiguous pairs).
 //!
 //! * [`view`]: the fixed axonometric projection and the window every
 //!   panel shares.
@@ -20,10 +21,10 @@
 //! let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/tasks/cube-corner.toml");
 //! let task = SpatialTask::from_toml_str(&std::fs::read_to_string(path).unwrap(), path).unwrap();
 //! let formations = Formations::derive(&task, Search::default());
-//! let pages = formation_atlas(&task, &formations).unwrap(); // 206 panels on 5 pages
-//! assert_eq!(pages.len(), 5);
+//! let pages = formation_atlas(&task, &formations).unwrap(); // 252 panels on 6 pages
+//! assert_eq!(pages.len(), 6);
 //! let matrix = formation_contiguity(&task, &formations).unwrap();
-//! assert!(matrix.contains("846 contiguous pairs"));
+//! assert!(matrix.contains("939 contiguous pairs"));
 //! ```
 
 pub mod atlas;

@@ -34,7 +34,7 @@ fn every_formation_of_the_cube_is_drawn_with_its_touching_features_marked() {
     let (task, formations) = cube();
     let n = formations.list.len();
     assert_eq!(
-        n, 206,
+        n, 252,
         "the cube's formations changed: update the figures' docs"
     );
     let pages = formation_atlas(task, formations).expect("the atlas");
@@ -130,7 +130,7 @@ fn the_contiguity_matrix_has_two_cells_per_contiguous_pair() {
     for &(a, b) in &formations.contiguous {
         assert!(cells.contains(&(a + 1, b + 1)) && cells.contains(&(b + 1, a + 1)));
     }
-    assert!(svg.contains("206 formations, 846 contiguous pairs"));
+    assert!(svg.contains("252 formations, 939 contiguous pairs"));
 }
 
 /// A formation without a witness, or with a contact outside the task's
