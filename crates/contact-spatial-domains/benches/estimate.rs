@@ -57,10 +57,7 @@ fn estimate(c: &mut Criterion) {
     g.finish();
     spread("cube", &est, &samples, CUBE_ROUNDS);
     let peg = SpatialTask::from_toml_str(PEG, "square-peg.toml").expect("the task is valid");
-    let quick = Search {
-        starts: 4,
-        witnesses: 4,
-    };
+    let quick = Search::nominal(4, 4);
     let formations = Formations::derive(&peg, quick);
     let est = SpatialAnalytic::new(&peg, &formations);
     let mut sampler = Sampler::new(&peg, &formations);

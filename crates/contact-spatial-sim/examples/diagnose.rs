@@ -181,13 +181,7 @@ fn main() {
     );
     let text = std::fs::read_to_string(path).expect("the shipped square peg");
     let task = SpatialTask::from_toml_str(&text, path).expect("a valid task");
-    let f = Formations::derive(
-        &task,
-        Search {
-            starts: 4,
-            witnesses: 4,
-        },
-    );
+    let f = Formations::derive(&task, Search::nominal(4, 4));
     let nominal = Scene::new(&task);
     // the realizations as the sampler took them before it dropped the
     // faces across an edge

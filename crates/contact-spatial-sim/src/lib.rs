@@ -42,9 +42,11 @@
 //! and forces (world frame), the wrench without sensor error.
 //!
 //! Sets ([`simulate`]) are balanced over the formations (sample `i` is of
-//! formation `i mod n`) and sample `i` is drawn from ChaCha8 stream `i` of
-//! the seed: the same seed gives the same samples, bit for bit, on any
-//! number of threads.
+//! the `i mod n`-th of the `n` formations drawn, in order: every formation
+//! but those found only under deviations at the extremes of the bounds,
+//! `Occurrence::AtExtremes`, too rare to draw) and sample `i` is drawn from
+//! ChaCha8 stream `i` of the seed: the same seed gives the same samples,
+//! bit for bit, on any number of threads.
 //!
 //! [`Deviations::draw`]: contact_spatial::deviation::Deviations::draw
 //! [`Scene::deviated`]: contact_spatial::scene::Scene::deviated
@@ -63,7 +65,7 @@
 //! use contact_spatial_sim::simulate;
 //! let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/tasks/cube-corner.toml");
 //! let task = SpatialTask::from_toml_str(&std::fs::read_to_string(path).unwrap(), path).unwrap();
-//! let formations = Formations::derive(&task, Search { starts: 8, witnesses: 4 });
+//! let formations = Formations::derive(&task, Search::nominal(8, 4));
 //! let samples = simulate(&task, &formations, 1, 7).unwrap(); // one per formation, seed 7
 //! assert_eq!(samples.len(), formations.list.len());
 //! assert_eq!(samples, simulate(&task, &formations, 1, 7).unwrap()); // same seed, same samples
@@ -78,7 +80,7 @@ pub use sample::{ContactTruth, Sample, Truth};
 pub use sampler::Sampler;
 
 use contact_core::StateIndex;
-use contact_spatial::{Formations, SpatialTask};
+use contact_spatial::{Formations, Occurrence, SpatialTask};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
@@ -117,8 +119,9 @@ pub fn stream(seed: u64, i: usize) -> ChaCha8Rng {
 }
 
 /// A balanced set: `per_formation` samples of every formation of
-/// `formations` (derived from `task`), interleaved (sample `i` of
-/// formation `i mod n`), sample `i` from [`stream`]`(seed, i)`, drawn in
+/// `formations` (derived from `task`) but those found only at the extremes
+/// of the bounds ([`Sampler::drawn`]), interleaved (sample `i` of the
+/// `i mod n`-th of those `n`), sample `i` from [`stream`]`(seed, i)`, drawn in
 /// parallel (rayon). The same bytes on any thread count; on failure the
 /// error of the lowest-numbered sample that fails (the same on any thread
 /// count: no sample before it is skipped).
@@ -134,7 +137,8 @@ pub fn simulate(
 impl Sampler<'_> {
     /// The balanced set of [`simulate`], with this sampler.
     pub fn balanced(&self, per_formation: usize, seed: u64) -> Result<Vec<Sample>, SimError> {
-        let n = self.formations().list.len();
+        let drawn = self.drawn();
+        let n = drawn.len();
         let total = per_formation * n;
         let failed = AtomicUsize::new(usize::MAX);
         let drawn: Vec<Option<Result<Sample, SimError>>> = (0..total)
@@ -143,7 +147,7 @@ impl Sampler<'_> {
                 if i > failed.load(Ordering::Relaxed) {
                     return None;
                 }
-                let s = self.sample(StateIndex(i % n), &mut stream(seed, i));
+                let s = self.sample(drawn[i % n], &mut stream(seed, i));
                 if s.is_err() {
                     failed.fetch_min(i, Ordering::Relaxed);
                 }
@@ -155,6 +159,18 @@ impl Sampler<'_> {
             return Err(e.clone());
         }
         Ok(drawn.into_iter().flatten().flatten().collect())
+    }
+}
+
+impl Sampler<'_> {
+    /// The formations a balanced set draws, ascending: all but those
+    /// found only under deviations at the extremes of the bounds
+    /// ([`Occurrence::AtExtremes`]).
+    pub fn drawn(&self) -> Vec<StateIndex> {
+        (0..self.formations().list.len())
+            .filter(|&k| self.formations().list[k].occurrence != Occurrence::AtExtremes)
+            .map(StateIndex)
+            .collect()
     }
 }
 

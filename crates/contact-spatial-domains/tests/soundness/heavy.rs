@@ -82,10 +82,7 @@ fn a_million_samples_of_the_cube_and_no_exclusion() {
 fn ten_thousand_samples_of_the_square_peg_and_no_exclusion() {
     heavy(
         "square-peg",
-        Search {
-            starts: 4,
-            witnesses: 4,
-        },
+        Search::nominal(4, 4),
         1000,
         samples("SOUNDNESS_SAMPLES_SQUARE_PEG", 10_000),
     );

@@ -34,7 +34,7 @@ fn every_formation_of_the_cube_is_drawn_with_its_touching_features_marked() {
     let (task, formations) = cube();
     let n = formations.list.len();
     assert_eq!(
-        n, 206,
+        n, 252,
         "the cube's formations changed: update the figures' docs"
     );
     let pages = formation_atlas(task, formations).expect("the atlas");
@@ -130,7 +130,7 @@ fn the_contiguity_matrix_has_two_cells_per_contiguous_pair() {
     for &(a, b) in &formations.contiguous {
         assert!(cells.contains(&(a + 1, b + 1)) && cells.contains(&(b + 1, a + 1)));
     }
-    assert!(svg.contains("206 formations, 846 contiguous pairs"));
+    assert!(svg.contains("252 formations, 939 contiguous pairs"));
 }
 
 /// A formation without a witness, or with a contact outside the task's
@@ -139,10 +139,7 @@ fn the_contiguity_matrix_has_two_cells_per_contiguous_pair() {
 fn bad_formations_are_errors() {
     let (task, _) = cube();
     let bad = |contacts: Vec<usize>, witnesses: Vec<Isometry3<f64>>| Formations {
-        list: vec![Formation {
-            contacts,
-            witnesses,
-        }],
+        list: vec![Formation::nominal(contacts, witnesses)],
         contiguous: BTreeSet::new(),
     };
     let e = formation_atlas(task, &bad(vec![0], vec![])).expect_err("no witness");
@@ -193,10 +190,7 @@ fn every_kind_of_contact_is_marked() {
         let formations = Formations {
             list: picks
                 .iter()
-                .map(|&c| Formation {
-                    contacts: vec![c],
-                    witnesses: vec![pose],
-                })
+                .map(|&c| Formation::nominal(vec![c], vec![pose]))
                 .collect(),
             contiguous: BTreeSet::from([(0, 1)]),
         };
