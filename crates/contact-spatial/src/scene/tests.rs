@@ -9,12 +9,8 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 fn square_peg() -> SpatialTask {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../data/tasks/square-peg.toml"
-    );
-    let text = std::fs::read_to_string(path).expect("the shipped square peg");
-    SpatialTask::from_toml_str(&text, path).expect("a valid task")
+    let text = include_str!("../../../../data/tasks/square-peg.toml");
+    SpatialTask::from_toml_str(text, "square-peg.toml").expect("a valid task")
 }
 
 /// Under drawn deviations the ends of every polygon edge along a convex
