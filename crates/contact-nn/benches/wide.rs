@@ -5,7 +5,9 @@
 //! allocated per estimate, outputs one dot product each: `old`), and the
 //! packed pass that runs them now (`new`), on the same net and the same
 //! inputs; then the batch form per sample (criterion's elements/s), and
-//! the probabilities (softmax) of one sample.
+//! the probabilities (softmax) of one sample. Last, the packed pass of
+//! the 12-30-252 net of the cube's formations since those under
+//! deviations were derived (206 nominal, 46 marginal).
 //!
 //! The weights are Nguyen-Widrow's (as training starts) and the inputs
 //! uniform in [-1, 1] (the scaled range): the pass costs the same for any
@@ -27,15 +29,20 @@ const SHAPE: Shape = Shape {
     n_hidden: 30,
     n_out: 206,
 };
+/// The cube-corner net since the formations under deviations: 252 outputs.
+const SHAPE_252: Shape = Shape {
+    n_out: 252,
+    ..SHAPE
+};
 /// Inputs per iteration of the one-sample benches (cycled through).
 const INPUTS: usize = 64;
 /// Rows of the batch bench.
 const ROWS: usize = 10_000;
 
-fn net(output: OutputKind) -> Mlp {
+fn net(shape: Shape, output: OutputKind) -> Mlp {
     let mut rng = ChaCha8Rng::seed_from_u64(1);
     init_net(
-        SHAPE,
+        shape,
         output,
         &[true; 12],
         &InitConfig { output_range: 1.0 },
@@ -59,7 +66,7 @@ fn old_decide(net: &Mlp, x: &[f64]) -> usize {
 }
 
 fn bench(c: &mut Criterion) {
-    let plain = net(OutputKind::Softmax);
+    let plain = net(SHAPE, OutputKind::Softmax);
     let packed = PackedMlp::new(&plain).expect("packs");
     let xs = inputs(INPUTS);
     let row = |k: usize| &xs[k * SHAPE.n_in..(k + 1) * SHAPE.n_in];
@@ -107,6 +114,16 @@ fn bench(c: &mut Criterion) {
         b.iter(|| {
             packed.argmax_batch(black_box(&big), &mut idx);
             black_box(&idx);
+        })
+    });
+    g.finish();
+
+    let packed = PackedMlp::new(&net(SHAPE_252, OutputKind::Softmax)).expect("packs");
+    let mut g = c.benchmark_group("net_12_30_252_one");
+    g.bench_function("new", |b| {
+        b.iter(|| {
+            k = (k + 1) % INPUTS;
+            black_box(packed.argmax(black_box(row(k))))
         })
     });
     g.finish();
