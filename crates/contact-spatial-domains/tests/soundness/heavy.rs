@@ -6,8 +6,8 @@
 //! 150 CPU-s); 10^4 of the square peg (65 CPU-s: 14 of them the
 //! derivation and the probe, 5 ms of CPU a sample), 0 exclusions since
 //! the configuration test takes each formation's realizations.
-//! `SOUNDNESS_SAMPLES` sets the cube's count (CI runs it on 10^5),
-//! `SOUNDNESS_SAMPLES_SQUARE_PEG` the peg's (CI runs its 10^4). Figures
+//! `SOUNDNESS_SAMPLES` sets the cube's count, `SOUNDNESS_SAMPLES_SQUARE_PEG`
+//! the peg's (CI runs both at their defaults). Figures
 //! and cost: docs/analytic.md, "Spatial tasks", "Measured".
 
 use crate::run::check;
