@@ -191,10 +191,7 @@ fn main() {
         .map(|x| realizations(&nominal, &f, x))
         .collect();
     let env = task.environment();
-    let normals: Vec<Vector3<f64>> = env
-        .face_ids()
-        .map(|x| env.face(x).plane.normal.into_inner())
-        .collect();
+    let normals = env.face_normals();
     let n = f.list.len();
     {
         use std::hash::{Hash, Hasher};

@@ -46,10 +46,7 @@ impl<'a> Sampler<'a> {
                 .iter()
                 .map(|f| realizations(&scene, formations, f))
                 .collect(),
-            normals: env
-                .face_ids()
-                .map(|f| env.face(f).plane.normal.into_inner())
-                .collect(),
+            normals: env.face_normals(),
             max_draws: 5000,
             sets: formations.list.iter().map(|f| f.contacts.clone()).collect(),
         }

@@ -241,11 +241,7 @@ mod tests {
         let task = crate::SpatialTask::from_toml_str(&std::fs::read_to_string(path).unwrap(), path)
             .unwrap();
         let u = task.uncertainty();
-        let normals: Vec<Vector3<f64>> = task
-            .environment()
-            .face_ids()
-            .map(|f| task.environment().face(f).plane.normal.into_inner())
-            .collect();
+        let normals = task.environment().face_normals();
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
         for _ in 0..200 {
             let d = Deviations::draw(u, 8, &normals, &mut rng);

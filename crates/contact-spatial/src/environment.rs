@@ -103,6 +103,14 @@ impl Environment {
         })
     }
 
+    /// Every face's unit normal into free space, in [`Self::face_ids`]
+    /// order (what `Deviations::draw` tilts the faces across).
+    pub fn face_normals(&self) -> Vec<nalgebra::Vector3<f64>> {
+        self.face_ids()
+            .map(|f| self.face(f).plane.normal.into_inner())
+            .collect()
+    }
+
     /// Every convex edge (the contact features among the edges).
     pub fn convex_edge_ids(&self) -> impl Iterator<Item = EnvEdgeId> + '_ {
         self.surfaces.iter().enumerate().flat_map(|(o, s)| {

@@ -35,7 +35,7 @@ use crate::formations::{Formation, Formations, Occurrence, REACH, Search, place_
 use crate::realize::{jacobian, rank, realizations};
 use crate::scene::Scene;
 use crate::task::SpatialTask;
-use nalgebra::{Isometry3, Vector3};
+use nalgebra::Isometry3;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use std::collections::{BTreeMap, BTreeSet};
@@ -52,10 +52,7 @@ pub const DERIVATION_SEED: u64 = 0x5EED_0FDE_71A7;
 pub fn deviation_draws(task: &SpatialTask, n: usize) -> Vec<Deviations> {
     let u = task.uncertainty();
     let env = task.environment();
-    let normals: Vec<Vector3<f64>> = env
-        .face_ids()
-        .map(|f| env.face(f).plane.normal.into_inner())
-        .collect();
+    let normals = env.face_normals();
     let nv = task.part().vertices().len();
     let mut rng = ChaCha8Rng::seed_from_u64(DERIVATION_SEED);
     (0..n)

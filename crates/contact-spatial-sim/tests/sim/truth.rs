@@ -87,10 +87,7 @@ fn every_deviation_is_within_its_bound() {
     let (task, _) = common::cube();
     let u = task.uncertainty();
     let env = task.environment();
-    let normals: Vec<Vector3<f64>> = env
-        .face_ids()
-        .map(|f| env.face(f).plane.normal.into_inner())
-        .collect();
+    let normals = env.face_normals();
     let within3 = |v: &Vector3<f64>, b: &Vector3<f64>| (0..3).all(|k| v[k].abs() <= b[k]);
     for s in samples() {
         let d = &s.truth.deviations;

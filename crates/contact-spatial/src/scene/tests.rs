@@ -4,7 +4,7 @@ use super::{ON_LINE, Scene, move_with_face};
 use crate::deviation::Deviations;
 use crate::surface::EdgeKind;
 use crate::task::SpatialTask;
-use nalgebra::{UnitQuaternion, Vector3};
+use nalgebra::UnitQuaternion;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
@@ -21,10 +21,7 @@ fn square_peg() -> SpatialTask {
 fn polygons_meet_at_convex_edges_and_the_nominal_scene_is_as_given() {
     let task = square_peg();
     let env = task.environment();
-    let normals: Vec<Vector3<f64>> = env
-        .face_ids()
-        .map(|f| env.face(f).plane.normal.into_inner())
-        .collect();
+    let normals = env.face_normals();
     let s = &env.surfaces()[0];
     let nominal = Scene::new(&task);
     for (k, poly) in s.polygons().iter().enumerate() {
