@@ -65,9 +65,10 @@ pub struct Args {
     /// Who decides the state.
     #[arg(long, value_enum)]
     pub decider: DeciderName,
-    /// Model file of the net (net, hybrid, filter).
+    /// Model file of the net (net, hybrid, filter); the filter takes it
+    /// more than once (an ensemble: the nets' mean posterior).
     #[arg(long, value_name = "FILE")]
-    pub model: Option<PathBuf>,
+    pub model: Vec<PathBuf>,
     /// How the filter is built (`--decider filter`).
     #[command(flatten)]
     pub filter: FilterOptions,
@@ -117,18 +118,26 @@ pub fn run(a: &Args) -> Result<ExitCode, CliError> {
     let quasi = quasi_static_task(&task, &motions)
         .map_err(|e| CliError::Method(format!("{}: {e}", a.motions.display())))?;
     let needs_model = !matches!(a.decider, DeciderName::Oracle | DeciderName::Analytic);
-    match (&a.model, needs_model) {
-        (None, true) => {
+    let one_model = matches!(a.decider, DeciderName::Net | DeciderName::Hybrid);
+    match (a.model.as_slice(), needs_model) {
+        ([], true) => {
             return Err(CliError::Method(format!(
                 "--decider {:?} needs --model",
                 a.decider
             )));
         }
-        (Some(m), false) => {
+        ([m, ..], false) => {
             return Err(CliError::Method(format!(
                 "--decider {:?} takes no model file (got --model {})",
                 a.decider,
                 m.display()
+            )));
+        }
+        ([_, second, ..], true) if one_model => {
+            return Err(CliError::Method(format!(
+                "--decider {:?} takes one model file (got a second --model {}); only the filter takes several",
+                a.decider,
+                second.display()
             )));
         }
         _ => {}
@@ -143,7 +152,7 @@ pub fn run(a: &Args) -> Result<ExitCode, CliError> {
         common::refuse_existing(f, a.force)?;
     }
     let n = task.states().len();
-    let net = || load_net(Method::Net, &task, a.model.as_deref());
+    let net = || load_net(Method::Net, &task, a.model.first().map(PathBuf::as_path));
     // every decider is built once up front, so that a bad file fails
     // before the engine runs; each insertion gets a fresh copy of it
     let runs: Vec<(Insertion, Episode)> = match a.decider {
@@ -168,11 +177,10 @@ pub fn run(a: &Args) -> Result<ExitCode, CliError> {
             })?
         }
         DeciderName::Filter => {
-            let model = a.model.as_deref().unwrap_or(std::path::Path::new(""));
             let filter = build_filter(
                 &task,
                 &FilterArgs {
-                    model,
+                    models: &a.model,
                     options: &a.filter,
                     mask_task: Some(&bounded),
                     prefer_task: Some(&quasi),

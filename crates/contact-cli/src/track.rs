@@ -37,9 +37,11 @@ pub struct Args {
     /// Task file (TOML).
     #[arg(long, value_name = "FILE")]
     pub task: PathBuf,
-    /// Model file of a modern-preset net trained for the task.
-    #[arg(long, value_name = "FILE")]
-    pub model: PathBuf,
+    /// Model file of a modern-preset net trained for the task; given
+    /// more than once, the nets' mean posterior is the observation (an
+    /// ensemble, e.g. of nets trained from different seeds).
+    #[arg(long, value_name = "FILE", required = true)]
+    pub model: Vec<PathBuf>,
     /// Samples to track; standard input when absent or `-`.
     #[arg(long, value_name = "FILE")]
     pub input: Option<PathBuf>,
@@ -108,8 +110,9 @@ pub struct FilterOptions {
 
 /// How the filter is built.
 pub struct FilterArgs<'a> {
-    /// Model file of a modern-preset net.
-    pub model: &'a Path,
+    /// Model files of modern-preset nets (at least one; more: an
+    /// ensemble).
+    pub models: &'a [PathBuf],
     /// The command line's options.
     pub options: &'a FilterOptions,
     /// The task the analytical mask is built from (`None`: no mask).
@@ -126,14 +129,20 @@ pub type Filter = contact_eval::filter::Filter<AnalyticEstimator>;
 /// files read here, the filter built by [`contact_eval::filter::build_filter`].
 pub fn build_filter(task: &Task, a: &FilterArgs) -> Result<Filter, CliError> {
     let o = a.options;
-    let bytes = std::fs::read(a.model).map_err(|source| CliError::Read {
-        path: a.model.to_path_buf(),
-        source,
-    })?;
-    let model = contact_nn::model_file::from_bytes(&bytes, task)
-        .map_err(|e| CliError::Method(format!("{}: {e}", a.model.display())))?;
-    let net = NetEstimator::new(model, task)
-        .map_err(|e| CliError::Method(format!("{}: {e}", a.model.display())))?;
+    let nets = a
+        .models
+        .iter()
+        .map(|path| {
+            let bytes = std::fs::read(path).map_err(|source| CliError::Read {
+                path: path.clone(),
+                source,
+            })?;
+            let model = contact_nn::model_file::from_bytes(&bytes, task)
+                .map_err(|e| CliError::Method(format!("{}: {e}", path.display())))?;
+            NetEstimator::new(model, task)
+                .map_err(|e| CliError::Method(format!("{}: {e}", path.display())))
+        })
+        .collect::<Result<Vec<_>, CliError>>()?;
     let calibration = match o.calibrate.as_deref() {
         Some(p) => Some(
             contact_sim::format::read_labelled_skipping(open(p)?, task)
@@ -155,9 +164,13 @@ pub fn build_filter(task: &Task, a: &FilterArgs) -> Result<Filter, CliError> {
     };
     let mask = a.mask_task.map(AnalyticEstimator::new);
     let preference = a.prefer_task.map(AnalyticEstimator::new);
-    build(task, net, mask, preference, &spec).map_err(|e| {
+    build(task, nets, mask, preference, &spec).map_err(|e| {
         CliError::Method(match e {
-            FilterError::NotModern { .. } => format!("{}: {e}", a.model.display()),
+            FilterError::NotModern { member, .. } => match a.models.get(member) {
+                Some(path) => format!("{}: {e}", path.display()),
+                None => e.to_string(),
+            },
+            FilterError::NoNet => format!("--model: {e}"),
             FilterError::Dwell(v) => {
                 format!("--dwell-ms {v} : a mean dwell of at least 1 ms is required")
             }
@@ -185,7 +198,7 @@ pub fn run(a: &Args) -> Result<ExitCode, CliError> {
     let mut filter = build_filter(
         &task,
         &FilterArgs {
-            model: &a.model,
+            models: &a.model,
             options: &a.filter,
             mask_task: (!a.no_mask).then_some(&mask_task),
             prefer_task: prefer_task.as_ref().filter(|_| !a.no_mask),

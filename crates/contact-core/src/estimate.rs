@@ -160,3 +160,104 @@ pub trait Scorer {
     /// whose length is the number of states.
     fn scores(&self, sample: &Self::Sample, out: &mut [f64]) -> Result<(), EstimateError>;
 }
+
+/// Several scorers of the same states as one: each state's score is the
+/// mean of the members' (for nets with a softmax, the mean posterior: an
+/// ensemble of nets trained from different seeds, whose mean varies less
+/// from one set of seeds to another than any one net does from seed to
+/// seed). Never empty; one member gives that member's scores exactly.
+#[derive(Clone, Debug)]
+pub struct Ensemble<S> {
+    members: Vec<S>,
+}
+
+impl<S: Scorer> Ensemble<S> {
+    /// The ensemble of `members`; `None` when there are none.
+    pub fn new(members: Vec<S>) -> Option<Self> {
+        (!members.is_empty()).then_some(Ensemble { members })
+    }
+
+    /// The ensemble of one scorer.
+    pub fn one(member: S) -> Self {
+        Ensemble {
+            members: vec![member],
+        }
+    }
+
+    /// The members, in the order given.
+    pub fn members(&self) -> &[S] {
+        &self.members
+    }
+}
+
+impl<S: Scorer> Scorer for Ensemble<S> {
+    type Sample = S::Sample;
+
+    fn scores(&self, sample: &Self::Sample, out: &mut [f64]) -> Result<(), EstimateError> {
+        // never empty (`Ensemble::new`, `Ensemble::one`)
+        let Some((first, rest)) = self.members.split_first() else {
+            return Ok(());
+        };
+        first.scores(sample, out)?;
+        if rest.is_empty() {
+            return Ok(());
+        }
+        let mut scratch = vec![0.0; out.len()];
+        for m in rest {
+            m.scores(sample, &mut scratch)?;
+            for (o, s) in out.iter_mut().zip(&scratch) {
+                *o += s;
+            }
+        }
+        let k = self.members.len() as f64;
+        for o in out.iter_mut() {
+            *o /= k;
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::toy::Gap;
+
+    /// Scores `[w, 1 - w, 0]` whatever the sample; fails on a NaN gap.
+    struct Fixed(f64);
+
+    impl Scorer for Fixed {
+        type Sample = Gap;
+        fn scores(&self, s: &Gap, out: &mut [f64]) -> Result<(), EstimateError> {
+            if !s.gap.is_finite() {
+                return Err(EstimateError::NotFinite {
+                    field: "gap",
+                    value: s.gap,
+                });
+            }
+            out.copy_from_slice(&[self.0, 1.0 - self.0, 0.0]);
+            Ok(())
+        }
+    }
+
+    #[test]
+    fn an_ensemble_scores_the_mean_of_its_members() {
+        let s = Gap::default();
+        let mut out = [9.0; 3];
+        let e = Ensemble::new(vec![Fixed(0.2), Fixed(0.6), Fixed(1.0)]).unwrap();
+        e.scores(&s, &mut out).unwrap();
+        for (o, want) in out.iter().zip([0.6, 0.4, 0.0]) {
+            assert!((o - want).abs() < 1e-15, "{out:?}");
+        }
+        // one member: its own scores, bit for bit
+        let third = 1.0 / 3.0;
+        Ensemble::one(Fixed(third)).scores(&s, &mut out).unwrap();
+        assert_eq!(out, [third, 1.0 - third, 0.0]);
+        assert!(Ensemble::<Fixed>::new(Vec::new()).is_none());
+        // a member's error is the ensemble's
+        let bad = Gap {
+            gap: f64::NAN,
+            force: 0.0,
+        };
+        assert!(e.scores(&bad, &mut out).is_err());
+    }
+}

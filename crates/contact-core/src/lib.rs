@@ -57,7 +57,7 @@ pub mod task;
 pub mod toml_key;
 pub mod toy;
 
-pub use estimate::{Estimate, EstimateError, Estimator, Scorer};
+pub use estimate::{Ensemble, Estimate, EstimateError, Estimator, Scorer};
 pub use record::{Commanded, Labelled, Record, Sensed, command_class};
 pub use state::{StateGraph, StateIndex, StateSet};
 pub use task::TaskSchema;

@@ -6,7 +6,7 @@
 //! samples) and hand their contents here, so every door builds the same
 //! filter from the same files.
 
-use contact_model::{Command, Estimator, LabelledSample, SensedSample, StateIndex, Task};
+use contact_model::{Command, Ensemble, Estimator, LabelledSample, SensedSample, StateIndex, Task};
 use contact_nn::NetEstimator;
 use contact_track::{HmmFilter, LabelledRun, Observer, Transitions, calibrate};
 
@@ -39,9 +39,10 @@ pub const LEARN_BACKOFF: f64 = 20.0;
 /// never impossible, so the filter recovers when the motion says so.
 pub const PREFERENCE_WEIGHT: f64 = 1e-6;
 
-/// The filter of a task: the modern net's posterior, masked by the
+/// The filter of a task: the modern nets' mean posterior (one net, or an
+/// ensemble of nets trained from different seeds), masked by the
 /// analytical estimator `E`.
-pub type Filter<E> = HmmFilter<NetEstimator<SensedSample>, E>;
+pub type Filter<E> = HmmFilter<Ensemble<NetEstimator<SensedSample>>, E>;
 
 /// The labelled steps of one motion, to learn transitions from.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -93,14 +94,19 @@ pub struct FilterSpec<'a> {
 /// Why a filter could not be built.
 #[derive(Debug, thiserror::Error)]
 pub enum FilterError {
-    /// The net gives no posterior probabilities.
+    /// A net gives no posterior probabilities.
     #[error(
         "a {preset} net; the filter needs posterior probabilities, a net of the modern preset (`contact train --preset modern`)"
     )]
     NotModern {
+        /// Which of the nets given (from 0).
+        member: usize,
         /// The net's preset.
         preset: String,
     },
+    /// No net was given.
+    #[error("no net: the filter needs at least one modern-preset net")]
+    NoNet,
     /// The mean dwell time is under 1 ms or not finite.
     #[error("mean dwell {0} ms: a mean dwell of at least 1 ms is required")]
     Dwell(f64),
@@ -112,7 +118,8 @@ pub enum FilterError {
     Calibrate(contact_model::EstimateError),
 }
 
-/// The filter of `task` from `net` (a modern-preset net for `task`),
+/// The filter of `task` from `nets` (modern-preset nets for `task`: their
+/// mean posterior is the observation; one net is the usual filter),
 /// `mask` (a sound analytical estimator: of `task`, or on engine data of
 /// [`contact_physics::engine_task`]; `None`: no mask), `preference` (a
 /// tighter one whose exclusions weigh [`PREFERENCE_WEIGHT`] instead of
@@ -121,18 +128,22 @@ pub enum FilterError {
 /// the states, transitions conditioned on the robot's command.
 pub fn build_filter<E: Estimator<Sample = SensedSample>>(
     task: &Task,
-    net: NetEstimator<SensedSample>,
+    nets: Vec<NetEstimator<SensedSample>>,
     mask: Option<E>,
     preference: Option<E>,
     spec: &FilterSpec,
 ) -> Result<Filter<E>, FilterError> {
     let n = task.states().len();
-    let preset = &net.model().preset;
-    if preset != "modern" {
-        return Err(FilterError::NotModern {
-            preset: preset.clone(),
-        });
+    for (member, net) in nets.iter().enumerate() {
+        let preset = &net.model().preset;
+        if preset != "modern" {
+            return Err(FilterError::NotModern {
+                member,
+                preset: preset.clone(),
+            });
+        }
     }
+    let net = Ensemble::new(nets).ok_or(FilterError::NoNet)?;
     if !(spec.dwell_ms.is_finite() && spec.dwell_ms >= 1.0) {
         return Err(FilterError::Dwell(spec.dwell_ms));
     }

@@ -13,7 +13,7 @@ use crate::HybridEstimator;
 use crate::closed_loop::{CommandError, Decider, Insertion, LoopSummary, insert};
 use crate::results::{TrackRow, TrackTrace};
 use crate::robustness::LearnedFilter;
-use contact_model::{Command, Estimator, SensedSample, StateIndex, Task};
+use contact_model::{Command, Ensemble, Estimator, SensedSample, StateIndex, Task};
 use contact_nn::NetEstimator;
 use contact_physics::motions::Plan;
 use contact_physics::{Episode, Motions};
@@ -218,7 +218,7 @@ pub struct Comparison {
 impl<'a, E: Estimator<Sample = SensedSample> + Clone + Sync + 'a> TrackingData<'a, E> {
     /// The filter's observation: the net with the mask and the preference
     /// ([`LearnedFilter::observer`]).
-    pub fn observer(&self) -> Observer<NetEstimator<SensedSample>, E> {
+    pub fn observer(&self) -> Observer<Ensemble<NetEstimator<SensedSample>>, E> {
         self.learned
             .observer(self.task.states().len(), self.mask, Some(self.preference))
     }

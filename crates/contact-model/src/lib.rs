@@ -72,8 +72,8 @@ pub mod tolerance;
 pub mod uncertainty;
 
 pub use contact_core::{
-    Commanded, Estimate, EstimateError, Estimator, Labelled, Record, Scorer, Sensed, StateGraph,
-    TaskSchema,
+    Commanded, Ensemble, Estimate, EstimateError, Estimator, Labelled, Record, Scorer, Sensed,
+    StateGraph, TaskSchema,
 };
 pub use contacts::{BasicContact, ContactId, ContactSet, ContactTable};
 pub use environment::Environment;

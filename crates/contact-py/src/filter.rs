@@ -159,7 +159,7 @@ impl PyFilter {
         };
         let n = net.net.clone();
         let filter = py
-            .detach(|| build_filter(t, n, mask_est, preference, &spec))
+            .detach(|| build_filter(t, vec![n], mask_est, preference, &spec))
             .map_err(|e| match e {
                 FilterError::Dwell(v) => PyValueError::new_err(format!(
                     "dwell_ms = {v}: a mean dwell of at least 1 ms is required"

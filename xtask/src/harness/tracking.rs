@@ -88,8 +88,9 @@ pub fn tracking(
     let train_eps: Vec<&Episode> = art.train.iter().chain(&plan_train).collect();
     let val_eps: Vec<&Episode> = art.validation.iter().chain(&plan_val).collect();
     // training on these correlated steps varies much from seed to seed
-    // (0.5% to 8% per step, measured): keep the best of a few seeds on the
-    // validation motions
+    // (0.5% to 8% per step, measured): the filter observes the mean of a
+    // few seeds' nets (an ensemble), the snapshot rows the best of them
+    // on the validation motions
     let learned = learn_filter(task, &train_eps, &val_eps, &recipe(quick), seed)?;
     let data = TrackingData {
         task,

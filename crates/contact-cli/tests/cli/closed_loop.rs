@@ -116,4 +116,18 @@ fn the_analytical_method_decides_in_the_loop_and_bad_arguments_are_refused() {
         "{}",
         text(&r.stderr)
     );
+    // only the filter takes several nets
+    let r = run_loop(
+        "block-corner",
+        "net",
+        "3",
+        &d.path().join("e"),
+        &["--model", "x.model", "--model", "y.model"],
+    );
+    assert_eq!(r.status.code(), Some(2));
+    assert!(
+        text(&r.stderr).contains("takes one model file"),
+        "{}",
+        text(&r.stderr)
+    );
 }

@@ -154,6 +154,12 @@ fn track_streams_a_trajectory_with_decisions_and_posteriors() {
         assert!((p - 1.0).abs() < 1e-9, "{r:?}");
         assert!(!r[2].is_empty() && r[12].is_empty());
     }
+    // the same net twice is an ensemble of one net: the same output
+    let twice = contact(&[
+        "track", "--task", ts, "--model", ms, "--model", ms, "--input", tr, "--learn", tr,
+    ]);
+    assert!(twice.status.success(), "{}", text(&twice.stderr));
+    assert_eq!(text(&twice.stdout), out);
     // a bad line: an error row, the stream goes on, exit status 1
     let bad = "episode,x,y,phi,fx,fy,tau\n0,1,1,0,0,10,0\n0,1,nan,0,0,10,0\n0,1,1,0,0,10,0\n";
     let p = d.path().join("bad.csv");
@@ -208,6 +214,24 @@ fn track_streams_a_trajectory_with_decisions_and_posteriors() {
         text(&r.stderr).contains("modern preset"),
         "{}",
         text(&r.stderr)
+    );
+    // in an ensemble, the message names the file that is not modern
+    let r = contact(&[
+        "track",
+        "--task",
+        ts,
+        "--model",
+        ms,
+        "--model",
+        paper.to_str().unwrap(),
+        "--input",
+        tr,
+    ]);
+    assert_eq!(r.status.code(), Some(2));
+    let err = text(&r.stderr);
+    assert!(
+        err.contains("p.model") && err.contains("modern preset"),
+        "{err}"
     );
 }
 

@@ -1,14 +1,17 @@
 //! The hidden-Markov filter learned from labelled engine motions, as the
 //! report's tracking section learns it (and the robustness experiment
-//! relearns it without a strategy, or with another seed): a modern net
-//! trained on every labelled step of the training motions, the best of a
-//! few seeds on the validation motions' steps, its temperature fitted on
-//! the same steps, transitions learned from the training motions.
+//! relearns it without a strategy, or with another seed): modern nets
+//! trained from a few seeds on every labelled step of the training
+//! motions, their mean posterior the filter's observation (an ensemble),
+//! its temperature fitted on the validation motions' steps, transitions
+//! learned from the training motions. The best of the nets on the
+//! validation steps is the one the snapshot rows (the net alone, the
+//! hybrid) use.
 
 use crate::EvalError;
 use crate::filter::{Filter, LEARN_BACKOFF, LEARN_DWELL_PRIOR, PREFERENCE_WEIGHT};
 use crate::metrics::evaluate_par;
-use contact_model::{Command, Estimator, LabelledSample, SensedSample, StateIndex, Task};
+use contact_model::{Command, Ensemble, Estimator, LabelledSample, SensedSample, StateIndex, Task};
 use contact_nn::{NetEstimator, Preset, train_net};
 use contact_physics::Episode;
 use contact_track::{HmmFilter, LabelledRun, Observer, Transitions, calibrate};
@@ -18,9 +21,11 @@ use contact_track::{HmmFilter, LabelledRun, Observer, Transitions, calibrate};
 pub struct FilterRecipe {
     /// Hidden neurons of the modern net.
     pub hidden: usize,
-    /// Seeds tried (`seed, seed + 1, ...`); the net with the least error
-    /// on the validation steps is kept (training on correlated steps
-    /// varies much from seed to seed). At least 1.
+    /// Nets trained (seeds `seed, seed + 1, ...`), at least 1: the
+    /// filter observes their mean posterior (training on correlated steps
+    /// varies much from seed to seed, and the mean varies less:
+    /// docs/tracking.md, "An ensemble of nets"); the one with the least
+    /// error on the validation steps is [`LearnedFilter::net`].
     pub candidates: u64,
     /// Every this many labelled steps of each training motion is a
     /// training sample (1 or 0: all). Consecutive steps of a motion are
@@ -33,9 +38,11 @@ pub struct FilterRecipe {
 /// The learned pieces of the filter.
 #[derive(Clone)]
 pub struct LearnedFilter {
-    /// The modern net.
+    /// The best of the nets on the validation steps (the snapshot rows').
     pub net: NetEstimator<SensedSample>,
-    /// Its temperature, fitted on the validation steps.
+    /// Every net trained, in seed order: the filter's observation.
+    pub ensemble: Ensemble<NetEstimator<SensedSample>>,
+    /// The ensemble's temperature, fitted on the validation steps.
     pub temperature: f64,
     /// Transitions learned from the training motions, per command class.
     pub transitions: Transitions<Command>,
@@ -86,6 +93,7 @@ pub fn learn_filter(
     let preset = Preset::Modern;
     let cfg = preset.config(task, recipe.hidden)?;
     let mut best: Option<(f64, NetEstimator<SensedSample>)> = None;
+    let mut nets = Vec::new();
     for k in 0..recipe.candidates.max(1) {
         let sets = preset.sample_sets(&train_s, Some(&val_s), None);
         let t = train_net(
@@ -100,11 +108,14 @@ pub fn learn_filter(
             .decision
             .misclassification();
         if best.as_ref().is_none_or(|(b, _)| e < *b) {
-            best = Some((e, t.estimator));
+            best = Some((e, t.estimator.clone()));
         }
+        nets.push(t.estimator);
     }
     let (_, net) = best.ok_or_else(|| EvalError::Input("no net trained".into()))?;
-    let temperature = calibrate::fit_temperature(&net, &val_s, n).map_err(EvalError::Calibrate)?;
+    let ensemble = Ensemble::new(nets).ok_or_else(|| EvalError::Input("no net trained".into()))?;
+    let temperature =
+        calibrate::fit_temperature(&ensemble, &val_s, n).map_err(EvalError::Calibrate)?;
     let runs: Vec<(Vec<Option<StateIndex>>, Vec<Command>)> = train
         .iter()
         .map(|e| {
@@ -125,6 +136,7 @@ pub fn learn_filter(
         Transitions::learn(task.states(), &labelled, LEARN_DWELL_PRIOR, LEARN_BACKOFF);
     Ok(LearnedFilter {
         net,
+        ensemble,
         temperature,
         transitions,
         train_samples: train_s.len(),
@@ -132,7 +144,7 @@ pub fn learn_filter(
 }
 
 impl LearnedFilter {
-    /// The filter's observation: the net at its temperature over a
+    /// The filter's observation: the ensemble at its temperature over a
     /// uniform prior, `mask` ruling states out and `preference`, if any,
     /// weighing those it rules out by [`PREFERENCE_WEIGHT`].
     pub fn observer<E: Estimator<Sample = SensedSample> + Clone>(
@@ -140,9 +152,9 @@ impl LearnedFilter {
         n: usize,
         mask: &E,
         preference: Option<&E>,
-    ) -> Observer<NetEstimator<SensedSample>, E> {
+    ) -> Observer<Ensemble<NetEstimator<SensedSample>>, E> {
         let mut obs = Observer::new(
-            self.net.clone(),
+            self.ensemble.clone(),
             Some(mask.clone()),
             self.temperature,
             vec![1.0 / n as f64; n],

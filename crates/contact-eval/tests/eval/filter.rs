@@ -40,17 +40,26 @@ fn the_filter_is_built_from_its_data_and_bad_options_are_refused() {
     let mask = || Some(AnalyticEstimator::new(&task));
 
     let paper = net(&task, Preset::Paper, &samples);
-    let e = build_filter(&task, paper, mask(), None, &spec())
+    let e = build_filter(&task, vec![paper.clone()], mask(), None, &spec())
         .err()
         .unwrap();
-    assert!(matches!(e, FilterError::NotModern { .. }), "{e}");
+    assert!(matches!(e, FilterError::NotModern { member: 0, .. }), "{e}");
     assert!(e.to_string().contains("modern preset"), "{e}");
+    // an ensemble names the member that is not modern; none is refused
+    let e = build_filter(&task, vec![modern.clone(), paper], mask(), None, &spec())
+        .err()
+        .unwrap();
+    assert!(matches!(e, FilterError::NotModern { member: 1, .. }), "{e}");
+    let e = build_filter(&task, Vec::new(), mask(), None, &spec())
+        .err()
+        .unwrap();
+    assert!(matches!(e, FilterError::NoNet), "{e}");
     for dwell in [0.5, f64::NAN] {
         let s = FilterSpec {
             dwell_ms: dwell,
             ..spec()
         };
-        let e = build_filter(&task, modern.clone(), mask(), None, &s)
+        let e = build_filter(&task, vec![modern.clone()], mask(), None, &s)
             .err()
             .unwrap();
         assert!(matches!(e, FilterError::Dwell(_)), "{e}");
@@ -60,7 +69,7 @@ fn the_filter_is_built_from_its_data_and_bad_options_are_refused() {
             temperature: t,
             ..spec()
         };
-        let e = build_filter(&task, modern.clone(), mask(), None, &s)
+        let e = build_filter(&task, vec![modern.clone()], mask(), None, &s)
             .err()
             .unwrap();
         assert!(matches!(e, FilterError::Temperature(_)), "{e}");
@@ -71,10 +80,10 @@ fn the_filter_is_built_from_its_data_and_bad_options_are_refused() {
         calibrate: Some(&samples),
         ..spec()
     };
-    assert!(build_filter(&task, modern.clone(), mask(), None, &s).is_ok());
+    assert!(build_filter(&task, vec![modern.clone()], mask(), None, &s).is_ok());
 
     // without runs: the dwell's transitions; with runs: learned ones
-    let dwell = build_filter(&task, modern.clone(), mask(), None, &spec()).unwrap();
+    let dwell = build_filter(&task, vec![modern.clone()], mask(), None, &spec()).unwrap();
     assert_eq!(
         dwell.transitions(),
         &Transitions::from_dwell(task.states(), 200.0)
@@ -85,9 +94,14 @@ fn the_filter_is_built_from_its_data_and_bad_options_are_refused() {
         learn: Some(&runs),
         ..spec()
     };
-    let mut learned = build_filter(&task, modern, mask(), None, &s).unwrap();
+    let mut learned = build_filter(&task, vec![modern.clone()], mask(), None, &s).unwrap();
     assert_ne!(learned.transitions(), dwell.transitions());
     let mut post = vec![0.0; n];
     learned.step(&samples[0].sensed, None, &mut post).unwrap();
     assert!((post.iter().sum::<f64>() - 1.0).abs() < 1e-12);
+    // an ensemble of one net twice is that net: the same posterior
+    let mut twice = build_filter(&task, vec![modern.clone(), modern], mask(), None, &s).unwrap();
+    let mut post2 = vec![0.0; n];
+    twice.step(&samples[0].sensed, None, &mut post2).unwrap();
+    assert_eq!(post, post2);
 }

@@ -77,7 +77,7 @@ pub(super) fn write_robustness(o: &mut String, t: Option<&RobustnessTable>) -> s
     let errors: Vec<String> = s.errors.iter().map(|e| pct2(*e)).collect();
     writeln!(
         o,
-        "\nOver {} training seeds of the net (each the best of {} candidate seeds on the validation motions, \
+        "\nOver {} training seeds of the filter (each an ensemble of {} nets from consecutive seeds, \
          as above): per-step error {} (mean {}, standard deviation {:.2} pp; target under {:.1} pp).\n",
         s.errors.len(),
         t.candidates,
