@@ -2,18 +2,25 @@
 //! cube-corner task's 206 formations (12 inputs: the spatial pose and
 //! wrench), side by side: the plain pass of `Mlp` that the estimator ran
 //! for nets of more than 64 outputs until 2026-12-24 (a scratch vector
-//! allocated per estimate, outputs one dot product each: `old`), and the
-//! packed pass that runs them now (`new`), on the same net and the same
-//! inputs; then the batch form per sample (criterion's elements/s), and
-//! the probabilities (softmax) of one sample. Last, the packed pass of
-//! the 12-30-252 net of the cube's formations since those under
-//! deviations were derived (206 nominal, 46 marginal).
+//! allocated per estimate, outputs one dot product each: `old`), the
+//! packed pass with every output summed in `f64` that ran them next
+//! (`packed_f64`, `PackedMlp::argmax_f64`), and the packed pass that
+//! runs them now (`new`, `PackedMlp::argmax`: the competitive layer
+//! screened in 16-bit integers, the close outputs summed again in `f64`,
+//! the same decisions), on the same net and the same inputs; then the
+//! batch form per sample (criterion's elements/s), and the probabilities
+//! (softmax) of one sample. Last, the 12-30-252 net of the cube's
+//! formations since those under deviations were derived (206 nominal, 46
+//! marginal), `packed_f64` and `new`.
 //!
 //! The weights are Nguyen-Widrow's (as training starts) and the inputs
-//! uniform in [-1, 1] (the scaled range): the pass costs the same for any
-//! values (no branch depends on them but `tanh`'s, the same for both).
+//! uniform in [-1, 1] (the scaled range): the `f64` pass costs the same
+//! for any values (no branch depends on them but `tanh`'s, the same for
+//! both); the screened one sums again in `f64` only where several
+//! outputs are within its rounding bound of the largest (the bench
+//! checks the decisions are the same first).
 //!
-//! `cargo bench --profile ci -p contact-nn --bench wide`
+//! `nice cargo bench --profile ci -p contact-nn --bench wide`
 
 use contact_nn::init::{InitConfig, init_net};
 use contact_nn::packed::PackedMlp;
@@ -72,7 +79,9 @@ fn bench(c: &mut Criterion) {
     let row = |k: usize| &xs[k * SHAPE.n_in..(k + 1) * SHAPE.n_in];
     // the same decisions, or the comparison means nothing
     for k in 0..INPUTS {
-        assert_eq!(old_decide(&plain, row(k)), packed.argmax(row(k)));
+        let want = old_decide(&plain, row(k));
+        assert_eq!(packed.argmax_f64(row(k)), want);
+        assert_eq!(packed.argmax(row(k)), want);
     }
     let mut g = c.benchmark_group("net_12_30_206_one");
     let mut k = 0;
@@ -80,6 +89,12 @@ fn bench(c: &mut Criterion) {
         b.iter(|| {
             k = (k + 1) % INPUTS;
             black_box(old_decide(&plain, black_box(row(k))))
+        })
+    });
+    g.bench_function("packed_f64", |b| {
+        b.iter(|| {
+            k = (k + 1) % INPUTS;
+            black_box(packed.argmax_f64(black_box(row(k))))
         })
     });
     g.bench_function("new", |b| {
@@ -118,8 +133,20 @@ fn bench(c: &mut Criterion) {
     });
     g.finish();
 
-    let packed = PackedMlp::new(&net(SHAPE_252, OutputKind::Softmax)).expect("packs");
+    let plain = net(SHAPE_252, OutputKind::Softmax);
+    let packed = PackedMlp::new(&plain).expect("packs");
+    for k in 0..INPUTS {
+        let want = old_decide(&plain, row(k));
+        assert_eq!(packed.argmax_f64(row(k)), want);
+        assert_eq!(packed.argmax(row(k)), want);
+    }
     let mut g = c.benchmark_group("net_12_30_252_one");
+    g.bench_function("packed_f64", |b| {
+        b.iter(|| {
+            k = (k + 1) % INPUTS;
+            black_box(packed.argmax_f64(black_box(row(k))))
+        })
+    });
     g.bench_function("new", |b| {
         b.iter(|| {
             k = (k + 1) % INPUTS;

@@ -17,9 +17,11 @@
 //! multiply-add), so all three give the same bits.
 
 mod batch;
+mod screen;
 
 pub use batch::{BATCH_MAX_OUT, BLOCK_ROWS, InputMap, MAX_IN};
 pub(crate) use batch::{Decisions, run};
+use screen::Screen;
 
 use crate::mlp::{Mlp, OutputKind, Shape, softmax_in_place};
 use crate::simd::Isa;
@@ -39,6 +41,10 @@ pub const MAX_OUT: usize = 4096;
 pub const MAX_PACKED_HIDDEN: usize = 128;
 /// Most hidden blocks.
 const MAX_HB: usize = MAX_PACKED_HIDDEN / LANES_H;
+/// Nets of more outputs than this decide through the integer screen of
+/// their competitive layer ([`screen`]: the same decisions as the `f64`
+/// pass); smaller ones in `f64` alone.
+pub const SCREEN_OVER: usize = 64;
 
 /// A net packed for fast one-sample evaluation (see the module docs).
 #[derive(Clone, Debug, PartialEq)]
@@ -62,6 +68,9 @@ pub struct PackedMlp {
     plain: Vec<f64>,
     /// The instruction set both passes run on, detected by [`Self::new`].
     isa: Isa,
+    /// The integer screen of the competitive layer, for nets of more than
+    /// [`SCREEN_OVER`] outputs whose weights it can place (see [`screen`]).
+    screen: Option<Screen>,
 }
 
 /// A net too large to pack.
@@ -165,6 +174,7 @@ impl PackedMlp {
             b2,
             plain: p.to_vec(),
             isa: Isa::detect(),
+            screen: (s.n_out > SCREEN_OVER).then(|| Screen::new(s, p)).flatten(),
         })
     }
 
@@ -208,12 +218,33 @@ impl PackedMlp {
 
     /// Index of the largest output (the competitive layer; as
     /// [`crate::mlp::argmax`], the first largest, and NaN never wins).
-    /// Allocation-free, and no output is stored.
+    /// Allocation-free, and no output is stored. Nets of more than
+    /// [`SCREEN_OVER`] outputs screen the outputs in integers first and
+    /// sum only the close ones in `f64` (see [`screen`]): the same index as
+    /// [`PackedMlp::argmax_f64`] on every input.
     ///
     /// # Panics
     /// If `x` is too short (a programming error).
     #[inline]
     pub fn argmax(&self, x: &[f64]) -> usize {
+        assert!(x.len() >= self.shape.n_in, "input length mismatch");
+        if let Some(screen) = &self.screen
+            && let Some(k) = screened_on(self.isa, self, screen, x)
+        {
+            return k;
+        }
+        self.argmax_f64(x)
+    }
+
+    /// [`PackedMlp::argmax`] with every output summed in `f64` (no
+    /// screen): the pass the screened decision is the same as, kept for
+    /// nets the screen does not take, samples it sends back (a hidden
+    /// output NaN) and the side-by-side bench.
+    ///
+    /// # Panics
+    /// If `x` is too short (a programming error).
+    #[inline]
+    pub fn argmax_f64(&self, x: &[f64]) -> usize {
         assert!(x.len() >= self.shape.n_in, "input length mismatch");
         let mut best = Best {
             n: self.shape.n_out,
@@ -244,8 +275,36 @@ fn logits_avx2<K: ChunkSink>(net: &PackedMlp, x: &[f64], sink: &mut K) {
     logits_impl(net, x, sink);
 }
 
+/// The screened competitive layer, in AVX2 where `isa` has it; `None`
+/// sends the sample to the `f64` pass.
 #[inline(always)]
-fn logits_impl<K: ChunkSink>(net: &PackedMlp, x: &[f64], sink: &mut K) {
+fn screened_on(isa: Isa, net: &PackedMlp, screen: &Screen, x: &[f64]) -> Option<usize> {
+    #[cfg(target_arch = "x86_64")]
+    if isa.has_avx2() {
+        // SAFETY: an `Isa` that has AVX2 exists only where the processor
+        // runs it (`contact_simd`'s contract).
+        return unsafe { screened_avx2(net, screen, x) };
+    }
+    screened_impl(net, screen, x, false)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn screened_avx2(net: &PackedMlp, screen: &Screen, x: &[f64]) -> Option<usize> {
+    screened_impl(net, screen, x, true)
+}
+
+/// `avx2`: only for a caller compiled for AVX2 on an `Isa` that has it.
+#[inline(always)]
+fn screened_impl(net: &PackedMlp, screen: &Screen, x: &[f64], avx2: bool) -> Option<usize> {
+    let hs = hidden(net, x);
+    screen.argmax(net.shape, &net.plain, hs[..net.hb].as_flattened(), avx2)
+}
+
+/// The hidden outputs, in blocks (the first `net.hb` hold them, padded
+/// with `tanh(0 + 0 x_0 + ...)`, zero for finite inputs).
+#[inline(always)]
+fn hidden(net: &PackedMlp, x: &[f64]) -> [[f64; LANES_H]; MAX_HB] {
     let n_in = net.shape.n_in;
     let x = &x[..n_in];
     let mut hs = [[0.0f64; LANES_H]; MAX_HB];
@@ -261,6 +320,12 @@ fn logits_impl<K: ChunkSink>(net: &PackedMlp, x: &[f64], sink: &mut K) {
         }
         *hb = h;
     }
+    hs
+}
+
+#[inline(always)]
+fn logits_impl<K: ChunkSink>(net: &PackedMlp, x: &[f64], sink: &mut K) {
+    let hs = hidden(net, x);
     let h = hs[..net.hb].as_flattened();
     let c = groups::<GROUP, K>(net, h, 0, sink);
     let c = groups::<4, K>(net, h, c, sink);

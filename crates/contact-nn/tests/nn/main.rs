@@ -5,5 +5,6 @@ mod batch;
 mod common;
 mod model_roundtrip;
 mod paper_net;
+mod screen;
 mod sweep;
 mod toy;
