@@ -26,6 +26,7 @@ use screen::Screen;
 use crate::mlp::{Mlp, OutputKind, Shape, softmax_in_place};
 use crate::simd::Isa;
 use crate::tanh::tanh;
+use std::mem::MaybeUninit;
 
 /// Hidden neurons per block.
 pub const LANES_H: usize = 16;
@@ -297,30 +298,55 @@ fn screened_avx2(net: &PackedMlp, screen: &Screen, x: &[f64]) -> Option<usize> {
 /// `avx2`: only for a caller compiled for AVX2 on an `Isa` that has it.
 #[inline(always)]
 fn screened_impl(net: &PackedMlp, screen: &Screen, x: &[f64], avx2: bool) -> Option<usize> {
-    let hs = hidden(net, x);
-    screen.argmax(net.shape, &net.plain, hs[..net.hb].as_flattened(), avx2)
+    let mut hs = [const { MaybeUninit::uninit() }; MAX_HB];
+    let h = hidden_into(net, x, &mut hs);
+    screen.argmax(net.shape, &net.plain, h, avx2)
+}
+
+/// Hidden block `blk`'s outputs.
+#[inline(always)]
+fn hidden_block(net: &PackedMlp, x: &[f64], blk: usize) -> [f64; LANES_H] {
+    let n_in = net.shape.n_in;
+    let mut h = net.b1[blk];
+    for (w, &xi) in net.w1[blk * n_in..(blk + 1) * n_in].iter().zip(&x[..n_in]) {
+        for l in 0..LANES_H {
+            h[l] += w[l] * xi;
+        }
+    }
+    for v in h.iter_mut() {
+        *v = tanh(*v);
+    }
+    h
 }
 
 /// The hidden outputs, in blocks (the first `net.hb` hold them, padded
 /// with `tanh(0 + 0 x_0 + ...)`, zero for finite inputs).
 #[inline(always)]
 fn hidden(net: &PackedMlp, x: &[f64]) -> [[f64; LANES_H]; MAX_HB] {
-    let n_in = net.shape.n_in;
-    let x = &x[..n_in];
     let mut hs = [[0.0f64; LANES_H]; MAX_HB];
     for (blk, hb) in hs[..net.hb].iter_mut().enumerate() {
-        let mut h = net.b1[blk];
-        for (w, &xi) in net.w1[blk * n_in..(blk + 1) * n_in].iter().zip(x) {
-            for l in 0..LANES_H {
-                h[l] += w[l] * xi;
-            }
-        }
-        for v in h.iter_mut() {
-            *v = tanh(*v);
-        }
-        *hb = h;
+        *hb = hidden_block(net, x, blk);
     }
     hs
+}
+
+/// The hidden outputs of [`hidden`] into the first `net.hb` blocks of
+/// `hs`, returned (the rest is neither written nor read: no zeroing of
+/// the 1 KB array, no copy of it).
+#[inline(always)]
+fn hidden_into<'a>(
+    net: &PackedMlp,
+    x: &[f64],
+    hs: &'a mut [MaybeUninit<[f64; LANES_H]>; MAX_HB],
+) -> &'a [f64] {
+    for (blk, hb) in hs[..net.hb].iter_mut().enumerate() {
+        hb.write(hidden_block(net, x, blk));
+    }
+    // SAFETY: the first `net.hb` blocks (at most MAX_HB, checked by the
+    // slice above) were written just above, and `MaybeUninit<T>` has the
+    // layout of `T`
+    let done = unsafe { std::slice::from_raw_parts(hs.as_ptr().cast::<[f64; LANES_H]>(), net.hb) };
+    done.as_flattened()
 }
 
 #[inline(always)]

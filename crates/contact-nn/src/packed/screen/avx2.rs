@@ -8,9 +8,10 @@
 //! AVX2). Vectors are loaded by value from arrays of their size
 //! (`[i16; 16]`, `[i32; 8]`, `[f64; 4]`: `transmute`, every bit pattern
 //! a valid vector), not through pointers, so that the `ci` profile's
-//! debug checks of pointer copies (two comparisons and a branch a load,
-//! measured: the screen's sums took 0.9 us with them) stay out of the
-//! loops.
+//! debug checks of pointer copies (`_mm256_loadu_si256` is one) stay out
+//! of the loops: with them an estimate of the 12-30-252 net took 0.93 us
+//! at load 1.2-1.9, without them 0.46 us at load 3.5-4.4
+//! (`nice cargo bench --profile ci -p contact-nn --bench wide`).
 
 use super::{LANES, MAX_OUT, MAX_PAIRS, R, Screen};
 use std::arch::x86_64::*;
@@ -40,19 +41,25 @@ impl Screen {
         let m = _mm_max_epi32(m, _mm_shuffle_epi32::<0b01_00_11_10>(m));
         let m = _mm_max_epi32(m, _mm_shuffle_epi32::<0b10_11_00_01>(m));
         let thr = _mm256_set1_epi32(_mm_cvtsi128_si32(m).saturating_sub(1));
-        for (v, u) in up[..self.nv].iter().enumerate() {
-            // SAFETY: written by the tiles (above)
-            let u = unsafe { u.assume_init() };
-            let hit = _mm256_cmpgt_epi32(u, thr);
-            let mut bits = _mm256_movemask_ps(_mm256_castsi256_ps(hit)) as u32;
+        // eight vectors' hits a word, one branch a word (most words have
+        // none)
+        for (c, us) in up[..self.nv].chunks(8).enumerate() {
+            let mut bits = 0u64;
+            for (i, u) in us.iter().enumerate() {
+                // SAFETY: written by the tiles (above)
+                let u = unsafe { u.assume_init() };
+                let hit = _mm256_cmpgt_epi32(u, thr);
+                let m = _mm256_movemask_ps(_mm256_castsi256_ps(hit)) as u32;
+                bits |= u64::from(m) << (8 * i);
+            }
             // padding lanes are never candidates (their upper end is
             // -2^30); the mask keeps that from resting on it
-            let left = self.n_out - v * LANES;
-            if left < LANES {
+            let left = self.n_out - c * 64;
+            if left < 64 {
                 bits &= (1 << left) - 1;
             }
             while bits != 0 {
-                visit(v * LANES + bits.trailing_zeros() as usize);
+                visit(c * 64 + bits.trailing_zeros() as usize);
                 bits &= bits - 1;
             }
         }

@@ -246,3 +246,31 @@ fn unplaceable_nets_get_no_screen() {
     assert!(packed.screen.is_none());
     assert_eq!(packed.argmax(&[0.1, 0.2]), packed.argmax_f64(&[0.1, 0.2]));
 }
+
+/// The bound is tight enough to pay: on Nguyen-Widrow 12-30-252 nets
+/// and inputs uniform in [-1, 1] (the wide bench's), at most 5% of the
+/// samples have more than one candidate (measured 1.9-2.4% of 30,000, printed with
+/// `--nocapture`).
+#[test]
+fn most_samples_have_a_single_candidate() {
+    for seed in [1u64, 2, 3] {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let net = random_net(12, 30, 252, &mut rng);
+        let packed = PackedMlp::new(&net).expect("packs");
+        let screen = packed.screen.as_ref().expect("a screen");
+        let rows = 30_000;
+        let mut several = 0;
+        for _ in 0..rows {
+            let x: Vec<f64> = (0..12).map(|_| 2.0 * rng.random::<f64>() - 1.0).collect();
+            let hs = super::super::hidden(&packed, &x);
+            let h = &hs[..packed.hb].as_flattened()[..30];
+            several += usize::from(candidates(screen, h, Isa::detect()).expect("finite").len() > 1);
+        }
+        let share = several as f64 / rows as f64;
+        eprintln!(
+            "seed {seed}: {:.2}% of samples with several candidates",
+            100.0 * share
+        );
+        assert!(share < 0.05, "seed {seed}: {share}");
+    }
+}
