@@ -8,7 +8,11 @@
 //!   outputs, one flat parameter vector; allocation-free forward pass.
 //! * [`packed`]: a trained net re-laid out for one-sample speed (the
 //!   estimation hot path) and a batch pass (`packed::batch`: SIMD across
-//!   samples, inputs as columns), same bits as [`mlp`].
+//!   samples, inputs as columns), same bits as [`mlp`]; for nets of more
+//!   than [`packed::SCREEN_OVER`] outputs the competitive layer is
+//!   screened in 16-bit integers under a proven rounding bound and only
+//!   the outputs close to the largest are summed again in `f64`
+//!   (`packed::screen`): the same decisions, from a quarter of the bytes.
 //! * `simd`: the vector of `f64` lanes the batch pass is written on
 //!   (AVX-512, AVX2, portable), one IEEE operation per lane; which one
 //!   runs is a `contact_simd::Isa` token, detected once by
@@ -84,7 +88,11 @@
 //! tiles its loops by 16 samples, computes its dot products with
 //! hand-written AVX2 or AVX-512 and gathers the training set into blocks
 //! of 128 once per run (on rayon's pool from 4096 samples on); the batch
-//! pass of [`packed`] runs one SIMD lane per sample. Every sum keeps the
+//! pass of [`packed`] runs one SIMD lane per sample, and its one-sample
+//! decision of a wide net reads its output layer as 16-bit integers
+//! (`vpmaddwd`) and sums in `f64` only the outputs that rounding could
+//! make the largest (12-30-252: 15 KB of weights instead of 60 KB, which
+//! stay in the first-level cache). Every sum keeps the
 //! order of the plain kernel (kept for the tests, which compare bit for
 //! bit on every instruction set the processor has and on one and two
 //! threads). What each optimisation measured, side by side, with the

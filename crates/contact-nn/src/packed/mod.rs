@@ -15,6 +15,16 @@
 //! the net). The sums run in the same order as [`Mlp::logits`] and the
 //! training kernel (bias first, then terms in index order; no fused
 //! multiply-add), so all three give the same bits.
+//!
+//! The decision ([`PackedMlp::argmax`]) of a net of more than
+//! [`SCREEN_OVER`] outputs goes through `screen` first: the output layer
+//! in 16-bit integers on one scale, exact integer sums, a rounding bound
+//! per output, and only the outputs whose interval reaches the largest
+//! lower end summed again in `f64` as above (a single output, the
+//! answer, for about 98% of the samples of a 12-30-252 net): the same
+//! index as the `f64` pass ([`PackedMlp::argmax_f64`]) on every input,
+//! ties included. The logits and probabilities are always the `f64`
+//! pass.
 
 mod batch;
 mod screen;
@@ -43,7 +53,7 @@ pub const MAX_PACKED_HIDDEN: usize = 128;
 /// Most hidden blocks.
 const MAX_HB: usize = MAX_PACKED_HIDDEN / LANES_H;
 /// Nets of more outputs than this decide through the integer screen of
-/// their competitive layer ([`screen`]: the same decisions as the `f64`
+/// their competitive layer (`screen`: the same decisions as the `f64`
 /// pass); smaller ones in `f64` alone.
 pub const SCREEN_OVER: usize = 64;
 
@@ -70,7 +80,7 @@ pub struct PackedMlp {
     /// The instruction set both passes run on, detected by [`Self::new`].
     isa: Isa,
     /// The integer screen of the competitive layer, for nets of more than
-    /// [`SCREEN_OVER`] outputs whose weights it can place (see [`screen`]).
+    /// [`SCREEN_OVER`] outputs whose weights it can place (see `screen`).
     screen: Option<Screen>,
 }
 
@@ -221,7 +231,7 @@ impl PackedMlp {
     /// [`crate::mlp::argmax`], the first largest, and NaN never wins).
     /// Allocation-free, and no output is stored. Nets of more than
     /// [`SCREEN_OVER`] outputs screen the outputs in integers first and
-    /// sum only the close ones in `f64` (see [`screen`]): the same index as
+    /// sum only the close ones in `f64` (see `screen`): the same index as
     /// [`PackedMlp::argmax_f64`] on every input.
     ///
     /// # Panics
