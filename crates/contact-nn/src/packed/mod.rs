@@ -54,7 +54,9 @@ pub const MAX_PACKED_HIDDEN: usize = 128;
 const MAX_HB: usize = MAX_PACKED_HIDDEN / LANES_H;
 /// Nets of more outputs than this decide through the integer screen of
 /// their competitive layer (`screen`: the same decisions as the `f64`
-/// pass); smaller ones in `f64` alone.
+/// pass); smaller ones in `f64` alone. Measured faster from 65 outputs
+/// on (12-30-65: 274-427 ns against 552-571 ns at load 6.3-6.7;
+/// `docs/performance.md`).
 pub const SCREEN_OVER: usize = 64;
 
 /// A net packed for fast one-sample evaluation (see the module docs).
