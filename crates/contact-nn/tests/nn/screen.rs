@@ -119,3 +119,22 @@ fn close_and_tied_outputs_are_decided_as_in_f64() {
     );
     assert!(won.contains(&77) && won.contains(&78), "{won:?}");
 }
+
+/// The heavy check (`--ignored`): 10^6 inputs of the bench's 12-30-252
+/// net shape (Nguyen-Widrow weights, inputs uniform in [-1, 1], the 2%
+/// or so with several candidates among them), a tenth of them far out:
+/// every screened decision is the `f64` pass's.
+#[test]
+#[ignore = "heavy: 10^6 decisions of a 12-30-252 net, both passes"]
+fn a_million_screened_decisions_are_the_f64_ones() {
+    let mut rng = ChaCha8Rng::seed_from_u64(33);
+    let packed = PackedMlp::new(&net(12, 30, 252, &mut rng)).unwrap();
+    let mut x = [0.0; 12];
+    for i in 0..1_000_000 {
+        let scale = if i % 10 == 0 { 20.0 } else { 1.0 };
+        for v in &mut x {
+            *v = scale * (2.0 * rng.random::<f64>() - 1.0);
+        }
+        assert_eq!(packed.argmax(&x), packed.argmax_f64(&x), "input {i}: {x:?}");
+    }
+}
