@@ -17,8 +17,10 @@
 //! uniform in [-1, 1] (the scaled range): the `f64` pass costs the same
 //! for any values (no branch depends on them but `tanh`'s, the same for
 //! both); the screened one sums again in `f64` only where several
-//! outputs are within its rounding bound of the largest (the bench
-//! checks the decisions are the same first).
+//! outputs are within its rounding bound of the largest, about 2% of
+//! such inputs (the unit test `most_samples_have_a_single_candidate`).
+//! The bench checks that every pass decides the same first. What was
+//! measured and why: `docs/performance.md`.
 //!
 //! `nice cargo bench --profile ci -p contact-nn --bench wide`
 
