@@ -15,15 +15,28 @@
 //! the net). The sums run in the same order as [`Mlp::logits`] and the
 //! training kernel (bias first, then terms in index order; no fused
 //! multiply-add), so all three give the same bits.
+//!
+//! The decision ([`PackedMlp::argmax`]) of a net of more than
+//! [`SCREEN_OVER`] outputs goes through `screen` first: the output layer
+//! in 16-bit integers on one scale, exact integer sums, a rounding bound
+//! per output, and only the outputs whose interval reaches the largest
+//! lower end summed again in `f64` as above (a single output, the
+//! answer, for about 98% of the samples of a 12-30-252 net): the same
+//! index as the `f64` pass ([`PackedMlp::argmax_f64`]) on every input,
+//! ties included. The logits and probabilities are always the `f64`
+//! pass.
 
 mod batch;
+mod screen;
 
 pub use batch::{BATCH_MAX_OUT, BLOCK_ROWS, InputMap, MAX_IN};
 pub(crate) use batch::{Decisions, run};
+use screen::Screen;
 
 use crate::mlp::{Mlp, OutputKind, Shape, softmax_in_place};
 use crate::simd::Isa;
 use crate::tanh::tanh;
+use std::mem::MaybeUninit;
 
 /// Hidden neurons per block.
 pub const LANES_H: usize = 16;
@@ -39,6 +52,12 @@ pub const MAX_OUT: usize = 4096;
 pub const MAX_PACKED_HIDDEN: usize = 128;
 /// Most hidden blocks.
 const MAX_HB: usize = MAX_PACKED_HIDDEN / LANES_H;
+/// Nets of more outputs than this decide through the integer screen of
+/// their competitive layer (`screen`: the same decisions as the `f64`
+/// pass); smaller ones in `f64` alone. Measured faster from 65 outputs
+/// on (12-30-65: 274-427 ns against 552-571 ns at load 6.3-6.7;
+/// `docs/performance.md`).
+pub const SCREEN_OVER: usize = 64;
 
 /// A net packed for fast one-sample evaluation (see the module docs).
 #[derive(Clone, Debug, PartialEq)]
@@ -62,6 +81,9 @@ pub struct PackedMlp {
     plain: Vec<f64>,
     /// The instruction set both passes run on, detected by [`Self::new`].
     isa: Isa,
+    /// The integer screen of the competitive layer, for nets of more than
+    /// [`SCREEN_OVER`] outputs whose weights it can place (see `screen`).
+    screen: Option<Screen>,
 }
 
 /// A net too large to pack.
@@ -165,6 +187,7 @@ impl PackedMlp {
             b2,
             plain: p.to_vec(),
             isa: Isa::detect(),
+            screen: (s.n_out > SCREEN_OVER).then(|| Screen::new(s, p)).flatten(),
         })
     }
 
@@ -208,12 +231,33 @@ impl PackedMlp {
 
     /// Index of the largest output (the competitive layer; as
     /// [`crate::mlp::argmax`], the first largest, and NaN never wins).
-    /// Allocation-free, and no output is stored.
+    /// Allocation-free, and no output is stored. Nets of more than
+    /// [`SCREEN_OVER`] outputs screen the outputs in integers first and
+    /// sum only the close ones in `f64` (see `screen`): the same index as
+    /// [`PackedMlp::argmax_f64`] on every input.
     ///
     /// # Panics
     /// If `x` is too short (a programming error).
     #[inline]
     pub fn argmax(&self, x: &[f64]) -> usize {
+        assert!(x.len() >= self.shape.n_in, "input length mismatch");
+        if let Some(screen) = &self.screen
+            && let Some(k) = screened_on(self.isa, self, screen, x)
+        {
+            return k;
+        }
+        self.argmax_f64(x)
+    }
+
+    /// [`PackedMlp::argmax`] with every output summed in `f64` (no
+    /// screen): the pass the screened decision is the same as, kept for
+    /// nets the screen does not take, samples it sends back (a hidden
+    /// output NaN) and the side-by-side bench.
+    ///
+    /// # Panics
+    /// If `x` is too short (a programming error).
+    #[inline]
+    pub fn argmax_f64(&self, x: &[f64]) -> usize {
         assert!(x.len() >= self.shape.n_in, "input length mismatch");
         let mut best = Best {
             n: self.shape.n_out,
@@ -244,23 +288,82 @@ fn logits_avx2<K: ChunkSink>(net: &PackedMlp, x: &[f64], sink: &mut K) {
     logits_impl(net, x, sink);
 }
 
+/// The screened competitive layer, in AVX2 where `isa` has it; `None`
+/// sends the sample to the `f64` pass.
 #[inline(always)]
-fn logits_impl<K: ChunkSink>(net: &PackedMlp, x: &[f64], sink: &mut K) {
+fn screened_on(isa: Isa, net: &PackedMlp, screen: &Screen, x: &[f64]) -> Option<usize> {
+    #[cfg(target_arch = "x86_64")]
+    if isa.has_avx2() {
+        // SAFETY: an `Isa` that has AVX2 exists only where the processor
+        // runs it (`contact_simd`'s contract).
+        return unsafe { screened_avx2(net, screen, x) };
+    }
+    screened_impl(net, screen, x, false)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn screened_avx2(net: &PackedMlp, screen: &Screen, x: &[f64]) -> Option<usize> {
+    screened_impl(net, screen, x, true)
+}
+
+/// `avx2`: only for a caller compiled for AVX2 on an `Isa` that has it.
+#[inline(always)]
+fn screened_impl(net: &PackedMlp, screen: &Screen, x: &[f64], avx2: bool) -> Option<usize> {
+    let mut hs = [const { MaybeUninit::uninit() }; MAX_HB];
+    let h = hidden_into(net, x, &mut hs);
+    screen.argmax(net.shape, &net.plain, h, avx2)
+}
+
+/// Hidden block `blk`'s outputs.
+#[inline(always)]
+fn hidden_block(net: &PackedMlp, x: &[f64], blk: usize) -> [f64; LANES_H] {
     let n_in = net.shape.n_in;
-    let x = &x[..n_in];
+    let mut h = net.b1[blk];
+    for (w, &xi) in net.w1[blk * n_in..(blk + 1) * n_in].iter().zip(&x[..n_in]) {
+        for l in 0..LANES_H {
+            h[l] += w[l] * xi;
+        }
+    }
+    for v in h.iter_mut() {
+        *v = tanh(*v);
+    }
+    h
+}
+
+/// The hidden outputs, in blocks (the first `net.hb` hold them, padded
+/// with `tanh(0 + 0 x_0 + ...)`, zero for finite inputs).
+#[inline(always)]
+fn hidden(net: &PackedMlp, x: &[f64]) -> [[f64; LANES_H]; MAX_HB] {
     let mut hs = [[0.0f64; LANES_H]; MAX_HB];
     for (blk, hb) in hs[..net.hb].iter_mut().enumerate() {
-        let mut h = net.b1[blk];
-        for (w, &xi) in net.w1[blk * n_in..(blk + 1) * n_in].iter().zip(x) {
-            for l in 0..LANES_H {
-                h[l] += w[l] * xi;
-            }
-        }
-        for v in h.iter_mut() {
-            *v = tanh(*v);
-        }
-        *hb = h;
+        *hb = hidden_block(net, x, blk);
     }
+    hs
+}
+
+/// The hidden outputs of [`hidden`] into the first `net.hb` blocks of
+/// `hs`, returned (the rest is neither written nor read: no zeroing of
+/// the 1 KB array, no copy of it).
+#[inline(always)]
+fn hidden_into<'a>(
+    net: &PackedMlp,
+    x: &[f64],
+    hs: &'a mut [MaybeUninit<[f64; LANES_H]>; MAX_HB],
+) -> &'a [f64] {
+    for (blk, hb) in hs[..net.hb].iter_mut().enumerate() {
+        hb.write(hidden_block(net, x, blk));
+    }
+    // SAFETY: the first `net.hb` blocks (at most MAX_HB, checked by the
+    // slice above) were written just above, and `MaybeUninit<T>` has the
+    // layout of `T`
+    let done = unsafe { std::slice::from_raw_parts(hs.as_ptr().cast::<[f64; LANES_H]>(), net.hb) };
+    done.as_flattened()
+}
+
+#[inline(always)]
+fn logits_impl<K: ChunkSink>(net: &PackedMlp, x: &[f64], sink: &mut K) {
+    let hs = hidden(net, x);
     let h = hs[..net.hb].as_flattened();
     let c = groups::<GROUP, K>(net, h, 0, sink);
     let c = groups::<4, K>(net, h, c, sink);
