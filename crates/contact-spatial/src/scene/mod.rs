@@ -478,6 +478,20 @@ impl Scene {
         Isometry3::from_parts((g.coords - r * self.grasp.coords).into(), r)
     }
 
+    /// Every polygon of the environment as moved by the deviations (world
+    /// frame, counter-clockwise seen from free space), obstacle after
+    /// obstacle, each in its surface's [`crate::Surface::polygons`] order:
+    /// what the rigid-body engine builds the environment's pieces from.
+    pub fn polygons(&self) -> &[Vec<Point3<f64>>] {
+        &self.polygons
+    }
+
+    /// The part's vertices as moved by the deviations, part frame (mm):
+    /// the part the engine simulates is their convex hull.
+    pub fn part_vertices(&self) -> &[Point3<f64>] {
+        &self.moved_vertices
+    }
+
     /// The point the part turns about while being placed: the grasp, part
     /// frame.
     pub fn grasp(&self) -> Point3<f64> {

@@ -1,0 +1,213 @@
+//! Labels from the engine's contact points: each touching point mapped to
+//! one of the task's basic contacts (a part feature on an environment
+//! feature of the piece it touches), the set to a derived formation.
+//!
+//! A point touches when its gap is at most `touch_distance` or it carried
+//! a normal impulse over the last engine step. Its candidates are the
+//! basic contacts whose environment feature belongs to the point's piece
+//! (a vertex on the piece's face, a part edge across a convex edge of the
+//! piece's polygon, a part face on a convex vertex of it). Each candidate
+//! has a touch point at the part's pose in the motion's deviated scene
+//! (`Scene::contact_frame`: the vertex, the edges' nearest point, the
+//! environment vertex); it is the point's contact when that touch point is
+//! within `feature_radius` of the engine's point (the middle of its two
+//! sides) and its features meet within the radius
+//! (`Scene::gap` with the radius as slack on their extents). Of several,
+//! the nearest vertex-face wins, then the nearest face-vertex, then the
+//! nearest edge-edge (the planar rule: the vertex first). A touching point
+//! with no candidate is unmapped.
+//!
+//! The set names a formation when it is the formation's contacts, one of
+//! its realizations (`contact_spatial::realize::realizations`: the subsets
+//! of an over-constraining formation that hold it, the cube on three of
+//! its four bottom vertices) or one of its deviated realizations
+//! (`Formation::deviated_realizations`: the cube rocking on a diagonal of
+//! its flush bottom face).
+
+use crate::engine::EngineContact;
+use crate::motions::LabelRules;
+use contact_spatial::realize::realizations;
+use contact_spatial::scene::Scene;
+use contact_spatial::{Formations, SpatialContact, SpatialTask};
+use nalgebra::{Isometry3, Point3};
+use serde::{Deserialize, Serialize};
+use std::collections::HashMap;
+
+/// What a recorded step is, for the estimators' bookkeeping (the planar
+/// engine's marks).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum Mark {
+    /// In contact, the set a derived formation's, quasi-static (the
+    /// contacts balance the wrist's reaction within the labels' bounds).
+    Contact,
+    /// In a derived formation, but the part's inertia carries more than
+    /// the labels' bounds: the quasi-static model does not hold.
+    Dynamic,
+    /// No contact.
+    Free,
+    /// In contact, but the set is no derived formation's, or a point maps
+    /// to no basic contact.
+    Unmapped,
+    /// In a derived formation, but outside the task's sampling region.
+    Outside,
+}
+
+impl Mark {
+    /// The name written in trajectory files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Mark::Contact => "contact",
+            Mark::Dynamic => "dynamic",
+            Mark::Free => "free",
+            Mark::Unmapped => "unmapped",
+            Mark::Outside => "outside",
+        }
+    }
+
+    /// All marks, in file order.
+    pub const ALL: [Mark; 5] = [
+        Mark::Contact,
+        Mark::Dynamic,
+        Mark::Free,
+        Mark::Unmapped,
+        Mark::Outside,
+    ];
+}
+
+/// The label of one step.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Label {
+    /// The touching basic contacts that mapped, ascending (indices into
+    /// the task's contact table).
+    pub contacts: Vec<usize>,
+    /// Touching points that map to no basic contact.
+    pub unmapped_points: usize,
+    /// The formation (an index into the formations' list) of `contacts`,
+    /// when it is one's and every point mapped.
+    pub formation: Option<usize>,
+    /// Deepest penetration of a touching point, mm (0 when none).
+    pub penetration: f64,
+}
+
+/// Which kind of candidate a basic contact is, in the order of preference.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+enum Kind {
+    VertexFace,
+    FaceVertex,
+    EdgeEdge,
+}
+
+/// What labels a task's motions: the candidates of each piece and the
+/// contact sets of the formations.
+#[derive(Clone, Debug)]
+pub struct Labeller {
+    /// Per piece (the polygons in scene order), its candidate contacts.
+    candidates: Vec<Vec<(usize, Kind)>>,
+    /// Each formation's contacts and realizations, to its index.
+    sets: HashMap<Vec<usize>, usize>,
+}
+
+impl Labeller {
+    /// The labeller of `task` with its derived `formations`.
+    pub fn new(task: &SpatialTask, formations: &Formations) -> Labeller {
+        let env = task.environment();
+        let table = task.contacts().contacts();
+        let mut candidates = Vec::new();
+        for (o, s) in env.surfaces().iter().enumerate() {
+            for poly in s.polygons() {
+                let on = |i: &usize| poly.vertices.contains(i);
+                let c: Vec<(usize, Kind)> = table
+                    .iter()
+                    .enumerate()
+                    .filter_map(|(c, k)| match *k {
+                        SpatialContact::VertexFace { face, .. } => (face.obstacle == o
+                            && face.index == poly.face)
+                            .then_some((c, Kind::VertexFace)),
+                        SpatialContact::FaceVertex { env_vertex, .. } => (env_vertex.obstacle == o
+                            && on(&env_vertex.index))
+                        .then_some((c, Kind::FaceVertex)),
+                        SpatialContact::EdgeEdge { env_edge, .. } => (env_edge.obstacle == o
+                            && env.edge(env_edge).vertices.iter().all(on))
+                        .then_some((c, Kind::EdgeEdge)),
+                    })
+                    .collect();
+                candidates.push(c);
+            }
+        }
+        let scene = Scene::new(task);
+        let mut sets = HashMap::new();
+        // a formation's own set first, so that no realization of another
+        // can take it
+        for (k, f) in formations.list.iter().enumerate() {
+            sets.insert(f.contacts.clone(), k);
+        }
+        for (k, f) in formations.list.iter().enumerate() {
+            for r in realizations(&scene, formations, f)
+                .into_iter()
+                .chain(f.deviated_realizations.iter().map(|(s, _)| s.clone()))
+            {
+                sets.entry(r).or_insert(k);
+            }
+        }
+        Labeller { candidates, sets }
+    }
+
+    /// The formation of the contact set `set` (ascending), if it names one.
+    pub fn formation_of(&self, set: &[usize]) -> Option<usize> {
+        self.sets.get(set).copied()
+    }
+
+    /// Label the engine contacts `points` of the part at `pose` in the
+    /// motion's deviated scene `scene` (the pieces' indices are the
+    /// scene's polygons', as [`crate::pieces::pieces`] makes them).
+    pub fn label(
+        &self,
+        scene: &Scene,
+        pose: &Isometry3<f64>,
+        points: &[EngineContact],
+        rules: &LabelRules,
+    ) -> Label {
+        let r = rules.feature_radius;
+        let mut contacts: Vec<usize> = Vec::new();
+        let mut unmapped = 0;
+        let mut penetration: f64 = 0.0;
+        for c in points {
+            if c.dist > rules.touch_distance && c.impulse <= 0.0 {
+                continue;
+            }
+            penetration = penetration.max(-c.dist);
+            let p = Point3::from((c.on_part.coords + c.on_piece.coords) * 0.5);
+            let best = self.candidates[c.piece]
+                .iter()
+                .filter_map(|&(k, kind)| {
+                    let (at, _) = scene.contact_frame(k, pose)?;
+                    let d = (at - p).norm();
+                    if d > r {
+                        return None;
+                    }
+                    let g = scene.gap(k, pose, -r)?;
+                    (g.on_features && g.distance.abs() <= r).then_some((kind, d, k))
+                })
+                .min_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)));
+            match best {
+                Some((_, _, k)) => {
+                    if let Err(at) = contacts.binary_search(&k) {
+                        contacts.insert(at, k);
+                    }
+                }
+                None => unmapped += 1,
+            }
+        }
+        let formation = if unmapped == 0 && !contacts.is_empty() {
+            self.formation_of(&contacts)
+        } else {
+            None
+        };
+        Label {
+            contacts,
+            unmapped_points: unmapped,
+            formation,
+            penetration,
+        }
+    }
+}
