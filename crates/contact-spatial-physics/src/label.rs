@@ -15,18 +15,33 @@
 //! (`Scene::gap` with the radius as slack on their extents). Of several,
 //! the nearest vertex-face wins, then the nearest face-vertex, then the
 //! nearest edge-edge (the planar rule: the vertex first). A touching point
-//! with no candidate is unmapped.
+//! with no candidate is unmapped, unless it lies within `feature_radius`
+//! of the plane of a part face one of whose vertices the step maps onto
+//! the point's piece's face: the engine reports points inside a face
+//! flush on a face, along an edge on a face, or where a face crosses the
+//! end of a polygon at a seam (where the deviations tilt two faces of a
+//! concave edge apart, [`crate::pieces`]), besides those at the vertices,
+//! and they are that face-on-face or edge-on-face contact, a set of the
+//! vertex-face contacts already found (`contact_spatial::contacts`).
 //!
 //! The set names a formation when it is the formation's contacts, one of
 //! its realizations (`contact_spatial::realize::realizations`: the subsets
 //! of an over-constraining formation that hold it, the cube on three of
 //! its four bottom vertices) or one of its deviated realizations
 //! (`Formation::deviated_realizations`: the cube rocking on a diagonal of
-//! its flush bottom face).
+//! its flush bottom face); else when it lies between a realization and
+//! its formation (all four bottom vertices and one of a flush side's, the
+//! simulator's rule), or else when one over-constraining formation is the
+//! smallest holding it (how `contact_spatial::marginal` classifies a set
+//! found only under deviations: the seated cube rocking against a wall on
+//! a diagonal of its side, held by the wrist): [`Labeller::formation_of`].
+//! A set no rule names is unmapped (a formation the derivation's search,
+//! an inner approximation, did not find).
 
 use crate::engine::EngineContact;
 use crate::motions::LabelRules;
-use contact_spatial::realize::realizations;
+use contact_spatial::plane::newell;
+use contact_spatial::realize::{jacobian, rank, realizations};
 use contact_spatial::scene::Scene;
 use contact_spatial::{Formations, SpatialContact, SpatialTask};
 use nalgebra::{Isometry3, Point3};
@@ -103,8 +118,20 @@ enum Kind {
 pub struct Labeller {
     /// Per piece (the polygons in scene order), its candidate contacts.
     candidates: Vec<Vec<(usize, Kind)>>,
+    /// Per piece, each part vertex's contact on the piece's face.
+    vertex_on: Vec<Vec<Option<usize>>>,
+    /// The part's faces' vertices.
+    faces: Vec<Vec<usize>>,
     /// Each formation's contacts and realizations, to its index.
     sets: HashMap<Vec<usize>, usize>,
+    /// Every realization (deviated ones included) with its formation and
+    /// that formation's contacts.
+    realized: Vec<(Vec<usize>, usize)>,
+    /// Each formation's contacts.
+    contacts: Vec<Vec<usize>>,
+    /// The nominal formations that over-constrain the part (their gaps'
+    /// Jacobian at their witness of rank below their contact count).
+    over: Vec<usize>,
 }
 
 impl Labeller {
@@ -113,6 +140,7 @@ impl Labeller {
         let env = task.environment();
         let table = task.contacts().contacts();
         let mut candidates = Vec::new();
+        let mut vertex_on = Vec::new();
         for (o, s) in env.surfaces().iter().enumerate() {
             for poly in s.polygons() {
                 let on = |i: &usize| poly.vertices.contains(i);
@@ -131,6 +159,15 @@ impl Labeller {
                         .then_some((c, Kind::EdgeEdge)),
                     })
                     .collect();
+                let mut on = vec![None; task.part().vertices().len()];
+                for &(k, kind) in &c {
+                    if let (Kind::VertexFace, SpatialContact::VertexFace { vertex, .. }) =
+                        (kind, table[k])
+                    {
+                        on[vertex.0] = Some(k);
+                    }
+                }
+                vertex_on.push(on);
                 candidates.push(c);
             }
         }
@@ -141,20 +178,82 @@ impl Labeller {
         for (k, f) in formations.list.iter().enumerate() {
             sets.insert(f.contacts.clone(), k);
         }
+        let mut realized = Vec::new();
         for (k, f) in formations.list.iter().enumerate() {
             for r in realizations(&scene, formations, f)
                 .into_iter()
                 .chain(f.deviated_realizations.iter().map(|(s, _)| s.clone()))
             {
-                sets.entry(r).or_insert(k);
+                sets.entry(r.clone()).or_insert(k);
+                realized.push((r, k));
             }
         }
-        Labeller { candidates, sets }
+        let over = (0..formations.list.len())
+            .filter(|&k| {
+                let f = &formations.list[k];
+                !f.marginal()
+                    && jacobian(&scene, &f.contacts, f.witness())
+                        .is_some_and(|j| rank(&j) < f.contacts.len())
+            })
+            .collect();
+        let faces = task
+            .part()
+            .faces()
+            .iter()
+            .map(|f| f.vertices.iter().map(|v| v.0).collect())
+            .collect();
+        Labeller {
+            candidates,
+            vertex_on,
+            faces,
+            sets,
+            realized,
+            contacts: formations.list.iter().map(|f| f.contacts.clone()).collect(),
+            over,
+        }
     }
 
-    /// The formation of the contact set `set` (ascending), if it names one.
+    /// The formation of the contact set `set` (ascending), if it names
+    /// one (the module docs): the formation whose contacts, realization or
+    /// recorded deviated realization it is; else the formation with the
+    /// fewest contacts (then the first) that holds the set and one of whose
+    /// realizations the set holds (the simulator's rule: the realization
+    /// touches, and perhaps more of the formation's contacts,
+    /// `contact-spatial-sim`'s sampler); else, as
+    /// `contact_spatial::marginal` classifies a set found under deviations,
+    /// the smallest over-constraining nominal formation holding it, when
+    /// exactly one is smallest.
     pub fn formation_of(&self, set: &[usize]) -> Option<usize> {
-        self.sets.get(set).copied()
+        if let Some(&k) = self.sets.get(set) {
+            return Some(k);
+        }
+        let within =
+            |small: &[usize], big: &[usize]| small.iter().all(|c| big.binary_search(c).is_ok());
+        let between = self
+            .realized
+            .iter()
+            .filter(|(r, k)| within(r, set) && within(set, &self.contacts[*k]))
+            .map(|(_, k)| *k)
+            .min_by_key(|&k| (self.contacts[k].len(), k));
+        if between.is_some() {
+            return between;
+        }
+        let proper = |a: &[usize], b: &[usize]| a.len() < b.len() && within(a, b);
+        let containing: Vec<usize> = self
+            .over
+            .iter()
+            .copied()
+            .filter(|&k| proper(set, &self.contacts[k]))
+            .collect();
+        let mut minimal = containing.iter().copied().filter(|&k| {
+            !containing
+                .iter()
+                .any(|&j| j != k && proper(&self.contacts[j], &self.contacts[k]))
+        });
+        match (minimal.next(), minimal.next()) {
+            (Some(k), None) => Some(k),
+            _ => None,
+        }
     }
 
     /// Label the engine contacts `points` of the part at `pose` in the
@@ -169,7 +268,10 @@ impl Labeller {
     ) -> Label {
         let r = rules.feature_radius;
         let mut contacts: Vec<usize> = Vec::new();
-        let mut unmapped = 0;
+        // the touching points' contacts and the points that did not map,
+        // by piece
+        let mut mapped: Vec<(usize, usize)> = Vec::new();
+        let mut open: Vec<(usize, Point3<f64>)> = Vec::new();
         let mut penetration: f64 = 0.0;
         for c in points {
             if c.dist > rules.touch_distance && c.impulse <= 0.0 {
@@ -194,8 +296,30 @@ impl Labeller {
                     if let Err(at) = contacts.binary_search(&k) {
                         contacts.insert(at, k);
                     }
+                    mapped.push((c.piece, k));
                 }
-                None => unmapped += 1,
+                None => open.push((c.piece, p)),
+            }
+        }
+        // a point on a part face one of whose vertices is on the point's
+        // piece's face (the middle of a face flush on a face, of an edge on
+        // a face, a face rocking on a diagonal, a face over the end of a
+        // polygon at a seam) is that face on the face: the set of those
+        // vertex-face contacts, already in the set
+        let mut unmapped = 0;
+        for (piece, p) in &open {
+            let on_face =
+                |v: usize| self.vertex_on[*piece][v].is_some_and(|k| mapped.contains(&(*piece, k)));
+            let explained = self.faces.iter().any(|f| {
+                f.iter().any(|&v| on_face(v)) && {
+                    let posed: Vec<Point3<f64>> =
+                        f.iter().map(|&v| pose * scene.part_vertices()[v]).collect();
+                    let n = newell(&posed);
+                    n.norm() > 0.0 && (n.normalize().dot(&(p - posed[0]))).abs() <= r
+                }
+            });
+            if !explained {
+                unmapped += 1;
             }
         }
         let formation = if unmapped == 0 && !contacts.is_empty() {

@@ -33,9 +33,40 @@ pub struct Setup {
 
 /// The part pose whose grasp point (part frame `grasp`) is at `at` with
 /// the rotation vector `r` from the nominal orientation.
-fn pose_of(grasp: &Point3<f64>, at: &Vector3<f64>, r: &Vector3<f64>) -> Isometry3<f64> {
+pub fn pose_of(grasp: &Point3<f64>, at: &Vector3<f64>, r: &Vector3<f64>) -> Isometry3<f64> {
     let q = UnitQuaternion::from_scaled_axis(*r);
     Isometry3::from_parts((at - q * grasp.coords).into(), q)
+}
+
+impl Setup {
+    /// The world of `task` under the deviations `dev` (their positioning
+    /// and sensor errors are not part of the scene) with the part at
+    /// `pose`, whatever its clearance (a test's or a caller's own start).
+    pub fn at(
+        task: &SpatialTask,
+        motions: &Motions,
+        dev: Deviations,
+        pose: &Isometry3<f64>,
+    ) -> Result<Setup, EpisodeError> {
+        let scene = Scene::deviated(task, &dev);
+        let pieces = pieces(task, &scene, motions.engine.piece_thickness)?;
+        let world = World::new(
+            scene.part_vertices(),
+            &pieces,
+            pose,
+            dev.friction,
+            &motions.robot,
+            &motions.engine,
+            1e-3 / motions.engine.steps_per_ms as f64,
+        )?;
+        Ok(Setup {
+            deviations: dev,
+            scene,
+            pieces,
+            world,
+            start: *pose,
+        })
+    }
 }
 
 /// Draw the deviations of a motion of `strategy` from `task`'s bounds
@@ -54,13 +85,10 @@ pub fn setup(
     dev.position = Vector3::zeros();
     dev.orientation = Vector3::zeros();
     dev.sensor = [0.0; 6];
-    let scene = Scene::deviated(task, &dev);
-    let pieces = pieces(task, &scene, motions.engine.piece_thickness)?;
-    let dt = 1e-3 / motions.engine.steps_per_ms as f64;
     let grasp = task.grasp();
     let s = &strategy.start;
     let clearance = motions.robot.start_clearance;
-    let mut world: Option<World> = None;
+    let mut setup: Option<Setup> = None;
     for _ in 0..START_TRIES {
         let at = Vector3::new(
             uniform(rng, s.position[0]),
@@ -73,31 +101,18 @@ pub fn setup(
             uniform(rng, s.rotation[2]),
         );
         let pose = pose_of(&grasp, &at, &r);
-        let w = match world.take() {
+        let here = match setup.take() {
             Some(mut w) => {
-                w.place(&pose);
+                w.world.place(&pose);
+                w.start = pose;
                 w
             }
-            None => World::new(
-                scene.part_vertices(),
-                &pieces,
-                &pose,
-                dev.friction,
-                &motions.robot,
-                &motions.engine,
-                dt,
-            )?,
+            None => Setup::at(task, motions, dev.clone(), &pose)?,
         };
-        if w.clearance() >= clearance {
-            return Ok(Setup {
-                deviations: dev,
-                scene,
-                pieces,
-                world: w,
-                start: pose,
-            });
+        if here.world.clearance() >= clearance {
+            return Ok(here);
         }
-        world = Some(w);
+        setup = Some(here);
     }
     Err(EpisodeError::NoStart {
         clearance,

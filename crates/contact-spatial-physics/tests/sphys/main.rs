@@ -1,0 +1,8 @@
+//! Integration tests of spatial motions in the rapier3d engine: one test
+//! binary, a module per concern.
+
+mod common;
+mod determinism;
+mod labels;
+mod motions_file;
+mod runs;
