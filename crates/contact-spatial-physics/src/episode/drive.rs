@@ -51,8 +51,9 @@ struct Sensed {
     /// The sample: the sensed part pose's configuration and the sensed
     /// wrench in the gripper frame.
     sample: SpatialSample,
-    /// The sensed wrench in the world frame (by the flange's sensed
-    /// orientation): what the next millisecond's force control reads.
+    /// The sensed wrench in the world frame (turned by the flange's
+    /// orientation, which the robot knows): what the next millisecond's
+    /// force control reads.
     world: (Vector3<f64>, Vector3<f64>),
 }
 
