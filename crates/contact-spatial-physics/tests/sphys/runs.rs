@@ -89,3 +89,34 @@ fn four_motions_are_labelled_derived_formations_without_unmapped_steps() {
 fn sixty_four_motions_are_labelled_derived_formations_without_unmapped_steps() {
     check(64, 5);
 }
+
+/// Two engine steps per millisecond are past the explicit wrist's limit
+/// on the cube: the motion blows up, and the run is an error naming it,
+/// never a trajectory.
+#[test]
+fn a_wrist_step_past_its_limit_is_a_blow_up_error() {
+    use contact_spatial_physics::{BlowUp, EpisodeError};
+    let mut m = motions().clone();
+    m.engine.steps_per_ms = 2;
+    let e = simulate(task(), labeller(), &m, 2, 5).expect_err("unstable");
+    let EpisodeError::Motion {
+        motion,
+        failed,
+        source,
+        ..
+    } = e
+    else {
+        panic!("{e:?}")
+    };
+    assert_eq!((motion, failed), (0, 2));
+    assert!(
+        matches!(
+            *source,
+            EpisodeError::BlowUp {
+                why: BlowUp::Force { .. },
+                ..
+            }
+        ),
+        "{source:?}"
+    );
+}
