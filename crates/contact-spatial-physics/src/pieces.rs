@@ -17,9 +17,12 @@
 //! [`pieces`] refuses a task with a sharper convex edge
 //! ([`PieceError::SharpEdge`]) rather than put material into free space.
 //! At a concave edge (a seam) two pieces overlap behind the surface, which
-//! fixed bodies may. Where the deviations tilt two faces of a seam apart,
-//! their polygons leave a crevice at most a few tenths of a millimetre wide
-//! (what the deviated scene gives; the labels' feature radius spans it).
+//! fixed bodies may. The deviated scene moves each polygon with its face,
+//! so at a seam two polygons can part or overlap: each moves along its
+//! normal by at most `face_offset` plus `face_tilt` times the distance from
+//! its face's centre (on the cube's corner, 0.1 mm + 0.1 degrees x 141 mm
+//! = 0.35 mm at the corner point); a part face over such a polygon's end is
+//! labelled by [`crate::label`]'s face rule.
 
 use contact_spatial::plane::newell;
 use contact_spatial::scene::Scene;
