@@ -15,6 +15,7 @@ mod motions;
 mod simulate;
 mod spatial;
 mod spatial_domains;
+mod spatial_motions;
 mod track;
 mod train;
 

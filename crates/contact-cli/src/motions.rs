@@ -14,7 +14,10 @@ One row per recorded millisecond: episode, t (s), then the sample columns state,
 fx, fy, tau (the state empty where the step has no derived state), the commanded motion \
 cmd_vx, cmd_vy (mm/s), cmd_w (rad/s), cmd_fx, cmd_fy (N), cmd_tau (N mm), strategy, mark \
 (contact, dynamic, free, unmapped, outside) and the truth columns (docs/physics.md). Every sample-file \
-reader accepts the file.
+reader accepts the file. A spatial task (kind = \"spatial\", e.g. data/tasks/cube-corner.toml \
+with data/motions/cube-corner.toml) runs in rapier3d and writes its 44 columns: the 12 sensed \
+x, y, z, rx, ry, rz, fx, fy, fz, tx, ty, tz, the 12 commanded cmd_vx .. cmd_tz, then strategy, \
+mark and the truth.
 
 Motion k uses strategy k mod (number of strategies); the same task, motions file, count and \
 seed give the same bytes on any number of threads. An existing output file is never replaced \
@@ -83,6 +86,9 @@ pub fn engine_tasks(
 
 /// Run `contact motions`.
 pub fn run(a: &Args) -> Result<ExitCode, CliError> {
+    if let Some(text) = crate::spatial::spatial_text(&a.task)? {
+        return crate::spatial_motions::run(a, &text);
+    }
     let task = load_task(&a.task)?;
     let motions = load_motions(&a.motions)?;
     check_task(&task, &motions, &a.motions.display().to_string())

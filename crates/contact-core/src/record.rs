@@ -84,6 +84,12 @@ pub trait Sensed: Record {
     }
 }
 
+/// Commanded speed below this is no motion, mm/s: a command's class 0
+/// (asks for nothing) needs it and [`STILL_FORCE`], in any dimension.
+pub const STILL_SPEED: f64 = 0.5;
+/// Commanded reaction below this is no push, N.
+pub const STILL_FORCE: f64 = 0.5;
+
 /// What the robot asked for at a step (a commanded twist and reaction
 /// wrench), as a [`Record`] with a coarse class: the tracker's transition
 /// model learns its moves per class.

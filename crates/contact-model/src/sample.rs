@@ -129,10 +129,7 @@ impl Record for Command {
     }
 }
 
-/// Commanded speed below this is no motion, mm/s.
-pub const STILL_SPEED: f64 = 0.5;
-/// Commanded reaction below this is no push, N.
-pub const STILL_FORCE: f64 = 0.5;
+pub use contact_core::record::{STILL_FORCE, STILL_SPEED};
 /// Direction sectors of the commanded drive (45 degrees each).
 pub const SECTORS: usize = 8;
 

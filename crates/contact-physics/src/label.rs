@@ -21,49 +21,8 @@ use crate::motions::LabelRules;
 use contact_model::cspace::{Geometry, Pose};
 use contact_model::{BasicContact, ContactSet, StateIndex, Task};
 use nalgebra::Point2;
-use serde::{Deserialize, Serialize};
 
-/// What a recorded step is, for the estimators' bookkeeping.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
-pub enum Mark {
-    /// In contact, the set a derived state's, quasi-static (the contact
-    /// wrench balances the coupling within `dynamic_force`).
-    Contact,
-    /// In a derived state, but the part's inertia carries more than
-    /// `dynamic_force` (an impact or a fast change): the quasi-static model
-    /// does not hold.
-    Dynamic,
-    /// No contact.
-    Free,
-    /// In contact, but the set is not a derived state's, or a point maps to
-    /// no feature.
-    Unmapped,
-    /// In a derived state, but outside the task's sampling region (where
-    /// the states and the domains are defined).
-    Outside,
-}
-
-impl Mark {
-    /// The name written in trajectory files.
-    pub fn name(self) -> &'static str {
-        match self {
-            Mark::Contact => "contact",
-            Mark::Dynamic => "dynamic",
-            Mark::Free => "free",
-            Mark::Unmapped => "unmapped",
-            Mark::Outside => "outside",
-        }
-    }
-
-    /// All marks, in file order.
-    pub const ALL: [Mark; 5] = [
-        Mark::Contact,
-        Mark::Dynamic,
-        Mark::Free,
-        Mark::Unmapped,
-        Mark::Outside,
-    ];
-}
+pub use contact_engine::Mark;
 
 /// The label of one step.
 #[derive(Clone, Debug, PartialEq)]

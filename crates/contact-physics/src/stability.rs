@@ -75,7 +75,7 @@ pub const MARGIN: f64 = 0.5;
 pub const WARN_FRACTION: f64 = 0.8;
 
 /// Most engine steps per millisecond (`engine.steps_per_ms` allows 1-100).
-pub const MAX_STEPS_PER_MS: usize = 100;
+pub use contact_engine::tables::MAX_STEPS_PER_MS;
 
 /// The mass properties and the wrist of one part: what the coupling's
 /// stability depends on.

@@ -50,7 +50,9 @@ pub struct World {
     pieces: Vec<ColliderHandle>,
     dt: f64,
     mass: f64,
-    inertia: Vector3<f64>,
+    /// The part's inertia tensor about its centre of mass, part frame,
+    /// t mm^2.
+    inertia: Matrix3<f64>,
     /// What the last step started from and applied: linear and angular
     /// velocity, the force and the torque about the centre of mass.
     last: [Vector3<f64>; 4],
@@ -67,8 +69,9 @@ fn na(p: Vector) -> Vector3<f64> {
 impl World {
     /// The world of the part with vertices `part` (part frame, moved by
     /// the deviations) at `pose`, among the fixed `pieces`, with Coulomb
-    /// coefficient `friction` on every contact, the robot's part mass and
-    /// inertia, stepping `dt` seconds at a time.
+    /// coefficient `friction` on every contact, the robot's part mass (the
+    /// inertia the hull's, of uniform density), stepping `dt` seconds at a
+    /// time.
     pub fn new(
         part: &[Point3<f64>],
         pieces: &[Piece],
@@ -96,15 +99,17 @@ impl World {
 
         let pts: Vec<Vector> = part.iter().map(|q| v(q.coords)).collect();
         let shape = SharedShape::convex_hull(&pts).ok_or(EngineError::Part)?;
-        let com = shape.mass_properties(1.0).local_com;
-        let inertia = Vector3::from(robot.inertia);
+        let mut mass_properties = shape.mass_properties(1.0);
+        mass_properties.set_mass(robot.mass, true);
+        let i = mass_properties.reconstruct_inertia_matrix();
+        let inertia = Matrix3::from_fn(|r, c| i.col(c)[r]);
         let iso: rapier3d_f64::math::Pose = (*pose).into();
         let body = RigidBodyBuilder::dynamic()
             .pose(iso)
             .can_sleep(false)
             .build();
         let collider = ColliderBuilder::new(shape)
-            .mass_properties(MassProperties::new(com, robot.mass, v(inertia)))
+            .mass_properties(mass_properties)
             .friction(friction)
             .friction_combine_rule(CoefficientCombineRule::Min)
             .restitution(0.0)
@@ -156,11 +161,17 @@ impl World {
         Point3::from(na(self.world.bodies[self.part].mass_properties().world_com))
     }
 
+    /// The part's largest principal moment of inertia about its centre of
+    /// mass, t mm^2.
+    pub fn largest_moment(&self) -> f64 {
+        self.inertia.symmetric_eigenvalues().max()
+    }
+
     /// The part's inertia tensor about its centre of mass, world frame,
     /// t mm^2.
     fn world_inertia(&self) -> Matrix3<f64> {
         let r = self.pose().rotation.to_rotation_matrix();
-        r.matrix() * Matrix3::from_diagonal(&self.inertia) * r.matrix().transpose()
+        r.matrix() * self.inertia * r.matrix().transpose()
     }
 
     /// One engine step with the force `force` (N, world frame) applied at

@@ -45,49 +45,9 @@ use contact_spatial::realize::{jacobian, rank, realizations};
 use contact_spatial::scene::Scene;
 use contact_spatial::{Formations, SpatialContact, SpatialTask};
 use nalgebra::{Isometry3, Point3};
-use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
 
-/// What a recorded step is, for the estimators' bookkeeping (the planar
-/// engine's marks).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
-pub enum Mark {
-    /// In contact, the set a derived formation's, quasi-static (the
-    /// contacts balance the wrist's reaction within the labels' bounds).
-    Contact,
-    /// In a derived formation, but the part's inertia carries more than
-    /// the labels' bounds: the quasi-static model does not hold.
-    Dynamic,
-    /// No contact.
-    Free,
-    /// In contact, but the set is no derived formation's, or a point maps
-    /// to no basic contact.
-    Unmapped,
-    /// In a derived formation, but outside the task's sampling region.
-    Outside,
-}
-
-impl Mark {
-    /// The name written in trajectory files.
-    pub fn name(self) -> &'static str {
-        match self {
-            Mark::Contact => "contact",
-            Mark::Dynamic => "dynamic",
-            Mark::Free => "free",
-            Mark::Unmapped => "unmapped",
-            Mark::Outside => "outside",
-        }
-    }
-
-    /// All marks, in file order.
-    pub const ALL: [Mark; 5] = [
-        Mark::Contact,
-        Mark::Dynamic,
-        Mark::Free,
-        Mark::Unmapped,
-        Mark::Outside,
-    ];
-}
+pub use contact_engine::Mark;
 
 /// The label of one step.
 #[derive(Clone, Debug, PartialEq)]

@@ -6,7 +6,7 @@
 //! Each polygon of an obstacle's boundary surface (convex and flat by the
 //! task file's rules, counter-clockwise seen from free space) becomes one
 //! convex piece: the prism between the polygon and its copy moved
-//! [`crate::motions::EngineSettings::piece_thickness`] behind it, along
+//! [`crate::Motions::piece_thickness`] behind it, along
 //! minus its unit normal (into the obstacle). No convex hull is ever taken
 //! of a concave surface: the cube's corner is three slabs (floor and two
 //! walls), the square peg's hole one piece per polygon (four trapezoids of

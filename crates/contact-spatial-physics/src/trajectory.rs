@@ -16,12 +16,10 @@
 //! frame), `friction`, `contacts` (names joined by `+`) and `penetration`
 //! (mm): the 44 columns of [`HEADER`].
 //!
-//! The spatial sample's `Sensed::Command` is still `()` (spatial sample
-//! files have no command), so the command's columns are written here, as
-//! the first of the step's own; the header is the one a spatial command
-//! type would give.
+//! So every spatial sample-file reader reads a trajectory file, the
+//! command included ([`contact_spatial::SpatialCommand`]).
 
-use crate::episode::{COMMAND_COLUMNS, Episode, Step};
+use crate::episode::{Episode, Step};
 use crate::motions::Motions;
 use contact_formats::sample_csv::FormatError;
 use contact_formats::trajectory_csv::{TrajectoryStep, TrajectoryWriter};
@@ -77,8 +75,8 @@ pub const HEADER: [&str; 44] = [
     "penetration",
 ];
 
-/// What a spatial trajectory row holds after the sample: the command, the
-/// strategy's name, the step's mark and the engine's truth.
+/// What a spatial trajectory row holds after the sample and the command:
+/// the strategy's name, the step's mark and the engine's truth.
 pub struct StepColumns<'a> {
     /// The task the motion is of (contact names, the grasp).
     pub task: &'a SpatialTask,
@@ -90,14 +88,8 @@ pub struct StepColumns<'a> {
     pub step: &'a Step,
 }
 
-const NAMES: [&str; 29] = {
-    let mut n = [""; 29];
-    let mut i = 0;
-    while i < 12 {
-        n[i] = COMMAND_COLUMNS[i];
-        i += 1;
-    }
-    let rest = [
+impl Columns for StepColumns<'_> {
+    const NAMES: &'static [&'static str] = &[
         "strategy",
         "mark",
         "true_x",
@@ -116,22 +108,9 @@ const NAMES: [&str; 29] = {
         "contacts",
         "penetration",
     ];
-    let mut j = 0;
-    while j < rest.len() {
-        n[12 + j] = rest[j];
-        j += 1;
-    }
-    n
-};
-
-impl Columns for StepColumns<'_> {
-    const NAMES: &'static [&'static str] = &NAMES;
 
     fn fields(&self, field: &mut dyn FnMut(Field<'_>)) {
         let s = self.step;
-        for v in s.command.values() {
-            field(Field::Number(v));
-        }
         field(Field::Text(self.strategy));
         field(Field::Text(s.mark.name()));
         let c = Configuration::of_pose(&s.pose, &self.task.grasp());
@@ -176,7 +155,7 @@ pub fn write_trajectories<W: Write>(
                 t: step.t,
                 state: step.formation.map(contact_core::StateIndex),
                 sensed: &step.sensed,
-                command: &(),
+                command: &step.command,
                 columns: &columns,
             };
             w.write(k, &row)?;

@@ -51,6 +51,7 @@
 //! ```
 
 pub mod clip;
+pub mod command;
 pub mod contacts;
 pub mod deviation;
 pub mod environment;
@@ -72,6 +73,7 @@ pub mod surface;
 pub mod task;
 pub mod uncertainty;
 
+pub use command::SpatialCommand;
 pub use contacts::{SpatialContact, SpatialContactTable};
 pub use environment::Environment;
 pub use error::{ShapeError, ShapeFault};

@@ -70,8 +70,8 @@ impl Record for SpatialSample {
 impl Sensed for SpatialSample {
     /// `x, y, z, rx, ry, rz`; then the wrench.
     const CONFIGURATION: usize = 6;
-    /// Spatial motions have no command yet.
-    type Command = ();
+    /// The flange's twist and the force control's wrench.
+    type Command = crate::SpatialCommand;
 
     /// The rotation vector brought to an angle of at most pi (a sample
     /// within is returned bit for bit).

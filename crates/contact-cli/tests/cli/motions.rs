@@ -297,3 +297,65 @@ fn a_blow_up_fails_loudly_and_the_chosen_steps_run() {
     );
     assert!(text(&r.stderr).is_empty(), "{}", text(&r.stderr));
 }
+
+#[test]
+fn a_spatial_task_runs_in_rapier3d_and_its_trajectory_is_a_sample_file() {
+    let d = tempfile::tempdir().unwrap();
+    let run = |out: &Path| {
+        let t = data("tasks/cube-corner.toml");
+        let m = data("motions/cube-corner.toml");
+        contact(&[
+            "motions",
+            "--task",
+            t.to_str().unwrap(),
+            "--motions",
+            m.to_str().unwrap(),
+            "--count",
+            "2",
+            "--seed",
+            "3",
+            "--out",
+            out.to_str().unwrap(),
+        ])
+    };
+    let (a, b) = (d.path().join("a.csv"), d.path().join("b.csv"));
+    let r = run(&a);
+    assert!(r.status.success(), "{}", text(&r.stderr));
+    let said = text(&r.stdout);
+    assert!(
+        said.contains("wrote 2 motions") && said.contains("of spatial task cube-corner"),
+        "{said}"
+    );
+    assert!(run(&b).status.success());
+    let (ta, tb) = (std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
+    assert_eq!(ta, tb, "same seed, same bytes");
+    let csv = String::from_utf8(ta).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert_eq!(header.len(), 44);
+    assert_eq!(&header[..4], ["episode", "t", "state", "x"]);
+    assert_eq!(&header[15..18], ["cmd_vx", "cmd_vy", "cmd_vz"]);
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert!(rows.iter().all(|r| r.len() == 44));
+    assert!(rows.iter().any(|r| r[2].is_empty() && r[28] == "free"));
+    assert!(rows.iter().any(|r| !r[2].is_empty() && r[28] == "contact"));
+    // the command columns hold the strategy's commands (the approach
+    // pushes down: a reaction force up the z axis)
+    assert!(rows.iter().any(|r| r[23].parse::<f64>().unwrap() > 0.0));
+    // never replaced unasked
+    assert!(!run(&a).status.success());
+
+    // the analytical method reads it as a spatial sample file
+    let t = data("tasks/cube-corner.toml");
+    let e = contact(&[
+        "estimate",
+        "--task",
+        t.to_str().unwrap(),
+        "--method",
+        "analytic",
+        "--input",
+        a.to_str().unwrap(),
+    ]);
+    assert!(e.status.success(), "{}", text(&e.stderr));
+    assert_eq!(text(&e.stdout).lines().count(), rows.len() + 1);
+}

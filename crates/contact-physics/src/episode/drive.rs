@@ -168,19 +168,14 @@ fn sense(
 /// What a recorded step is: free, unmapped, outside the sampling region,
 /// dynamic (the contacts do not balance the wrench) or in contact.
 fn mark_of(lab: &Label, dynamic: bool, region: &SamplingRegion, pose: &Pose) -> Mark {
-    if lab.contacts.is_empty() && lab.unmapped_points == 0 {
-        Mark::Free
-    } else if lab.state.is_none() {
-        Mark::Unmapped
-    } else if !region.contains_phi(pose.rotation.angle())
-        || !region.contains_point(&Point2::from(pose.translation.vector))
-    {
-        Mark::Outside
-    } else if dynamic {
-        Mark::Dynamic
-    } else {
-        Mark::Contact
-    }
+    let inside = region.contains_phi(pose.rotation.angle())
+        && region.contains_point(&Point2::from(pose.translation.vector));
+    Mark::of_step(
+        !(lab.contacts.is_empty() && lab.unmapped_points == 0),
+        lab.state.is_some(),
+        inside,
+        dynamic,
+    )
 }
 
 /// [`drive`] with the sensor error `sensor` ([`crate::perturb`]).

@@ -1,8 +1,9 @@
 //! The motions file as written: the TOML tables and keys, before any
 //! check ([`super::validate`] turns them into [`super::Motions`]).
 
-use super::{DEFAULT_MAX_FORCE, DEFAULT_MAX_TORQUE};
+use contact_engine::{EngineSpec, LabelSpec, RobotSpec};
 use serde::Deserialize;
+
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(super) struct Spec {
@@ -79,59 +80,6 @@ pub(super) struct PlanStateSpec {
 pub(super) enum TaskNames {
     One(String),
     Many(Vec<String>),
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-pub(super) struct EngineSpec {
-    #[serde(default)]
-    pub(super) steps_per_ms: Option<usize>,
-    #[serde(default)]
-    pub(super) max_penetration: Option<f64>,
-    pub(super) length_unit: f64,
-    pub(super) allowed_error: f64,
-    pub(super) prediction_distance: f64,
-    pub(super) max_corrective_velocity: f64,
-    pub(super) solver_iterations: usize,
-    pub(super) contact_hz: f64,
-    pub(super) contact_damping: f64,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-pub(super) struct RobotSpec {
-    pub(super) mass_kg: f64,
-    pub(super) wrist_stiffness: f64,
-    pub(super) wrist_torsion: f64,
-    pub(super) wrist_damping_ratio: f64,
-    pub(super) admittance: f64,
-    pub(super) admittance_turn_deg: f64,
-    pub(super) max_speed: f64,
-    pub(super) max_turn_deg: f64,
-    pub(super) start_clearance: f64,
-    #[serde(default = "default_max_force")]
-    pub(super) max_force: f64,
-    #[serde(default = "default_max_torque")]
-    pub(super) max_torque: f64,
-}
-
-fn default_max_force() -> f64 {
-    DEFAULT_MAX_FORCE
-}
-
-fn default_max_torque() -> f64 {
-    DEFAULT_MAX_TORQUE
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-pub(super) struct LabelSpec {
-    pub(super) touch_distance: f64,
-    pub(super) feature_radius: f64,
-    pub(super) dynamic_force: f64,
-    pub(super) dynamic_torque: f64,
-    #[serde(default)]
-    pub(super) penetration: f64,
 }
 
 #[derive(Deserialize)]

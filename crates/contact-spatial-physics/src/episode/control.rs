@@ -3,6 +3,7 @@
 //! ([`SpatialCommand`]).
 
 use crate::motions::{Range, Segment};
+pub use contact_spatial::SpatialCommand;
 use nalgebra::Vector3;
 use rand::{Rng, RngExt};
 
@@ -38,43 +39,6 @@ fn uniform3(rng: &mut (impl Rng + ?Sized), r: &[Range; 3]) -> Vector3<f64> {
     let y = uniform(rng, r[1]);
     let z = uniform(rng, r[2]);
     Vector3::new(x, y, z)
-}
-
-/// What the robot commands, world frame: the flange's twist and the
-/// reaction wrench asked of the force control (torque about the gripper
-/// origin). In trajectory files the columns
-/// `cmd_vx,cmd_vy,cmd_vz` (mm/s), `cmd_wx,cmd_wy,cmd_wz` (rad/s),
-/// `cmd_fx,cmd_fy,cmd_fz` (N), `cmd_tx,cmd_ty,cmd_tz` (N mm).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct SpatialCommand {
-    /// Commanded velocity, mm/s.
-    pub velocity: Vector3<f64>,
-    /// Commanded angular velocity, rad/s.
-    pub turn: Vector3<f64>,
-    /// Commanded reaction force, N.
-    pub force: Vector3<f64>,
-    /// Commanded reaction torque about the gripper origin, N mm.
-    pub torque: Vector3<f64>,
-}
-
-/// The command's column names, in file order.
-pub const COMMAND_COLUMNS: [&str; 12] = [
-    "cmd_vx", "cmd_vy", "cmd_vz", "cmd_wx", "cmd_wy", "cmd_wz", "cmd_fx", "cmd_fy", "cmd_fz",
-    "cmd_tx", "cmd_ty", "cmd_tz",
-];
-
-impl SpatialCommand {
-    /// The twelve values in the order of [`COMMAND_COLUMNS`].
-    pub fn values(&self) -> [f64; 12] {
-        let mut v = [0.0; 12];
-        for (k, x) in [self.velocity, self.turn, self.force, self.torque]
-            .iter()
-            .enumerate()
-        {
-            v[3 * k..3 * k + 3].copy_from_slice(x.as_slice());
-        }
-        v
-    }
 }
 
 /// What the robot does for a while: a command and the complying axes.

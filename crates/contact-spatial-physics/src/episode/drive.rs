@@ -98,17 +98,12 @@ fn sense(
 /// What a recorded step is: free, unmapped, outside the sampling region,
 /// dynamic or in contact.
 fn mark_of(lab: &Label, dynamic: bool, inside: bool) -> Mark {
-    if lab.contacts.is_empty() && lab.unmapped_points == 0 {
-        Mark::Free
-    } else if lab.formation.is_none() {
-        Mark::Unmapped
-    } else if !inside {
-        Mark::Outside
-    } else if dynamic {
-        Mark::Dynamic
-    } else {
-        Mark::Contact
-    }
+    Mark::of_step(
+        !(lab.contacts.is_empty() && lab.unmapped_points == 0),
+        lab.formation.is_some(),
+        inside,
+        dynamic,
+    )
 }
 
 fn finite(v: &Vector3<f64>) -> bool {
@@ -130,12 +125,13 @@ pub fn drive(
 ) -> Result<Vec<Step>, EpisodeError> {
     let robot = &motions.robot;
     let rules = &motions.labels;
-    let sub = motions.engine.steps_per_ms;
+    let max_penetration = motions.engine.penetration_bound(rules);
+    let sub = motions.steps_per_ms;
     let grasp = task.grasp();
     let dev = &setup.deviations;
     let world = &mut setup.world;
     let dt = world.dt();
-    let i_max = robot.inertia.iter().copied().fold(0.0, f64::max);
+    let i_max = world.largest_moment();
     let damp = 2.0 * robot.damping_ratio * (robot.stiffness * robot.mass).sqrt();
     let damp_r = 2.0 * robot.damping_ratio * (robot.torsion * i_max).sqrt();
     // the flange starts where the gripper is: no deflection
@@ -202,10 +198,10 @@ pub fn drive(
             && lab.penetration.is_finite())
         {
             Some(BlowUp::NotFinite)
-        } else if lab.penetration > motions.engine.max_penetration {
+        } else if lab.penetration > max_penetration {
             Some(BlowUp::Penetration {
                 depth: lab.penetration,
-                bound: motions.engine.max_penetration,
+                bound: max_penetration,
             })
         } else if coupling.0.norm() > robot.max_force {
             Some(BlowUp::Force {

@@ -51,7 +51,7 @@ pub mod drive;
 pub mod error;
 pub mod start;
 
-pub use control::{COMMAND_COLUMNS, Control, SpatialCommand, draw_segment};
+pub use control::{Control, SpatialCommand, draw_segment};
 pub use drive::drive;
 pub use error::{BlowUp, EpisodeError};
 pub use start::{Setup, setup};

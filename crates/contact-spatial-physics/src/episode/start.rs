@@ -49,7 +49,7 @@ impl Setup {
         pose: &Isometry3<f64>,
     ) -> Result<Setup, EpisodeError> {
         let scene = Scene::deviated(task, &dev);
-        let pieces = pieces(task, &scene, motions.engine.piece_thickness)?;
+        let pieces = pieces(task, &scene, motions.piece_thickness)?;
         let world = World::new(
             scene.part_vertices(),
             &pieces,
@@ -57,7 +57,7 @@ impl Setup {
             dev.friction,
             &motions.robot,
             &motions.engine,
-            1e-3 / motions.engine.steps_per_ms as f64,
+            1e-3 / motions.steps_per_ms as f64,
         )?;
         Ok(Setup {
             deviations: dev,

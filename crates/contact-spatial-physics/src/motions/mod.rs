@@ -1,12 +1,14 @@
 //! The motions file of a spatial task (`data/motions/*.toml` with a
-//! spatial `task`): the engine's settings, the robot (the part's mass and
-//! inertia, the 6-DOF wrist, the force-control gains), how engine contacts
-//! become labels, and the strategies, each a start region and a list of
-//! segments whose commands are drawn per motion from ranges.
+//! spatial `task`): the engine's settings, how the scene's pieces are
+//! made, the robot (the part's mass, the 6-DOF wrist, the force-control
+//! gains), how engine contacts become labels, and the strategies, each a
+//! start region and a list of segments whose commands are drawn per
+//! motion from ranges. The `[engine]`, `[robot]` and `[labels]` tables
+//! are the planar engine's (`contact_engine::tables`).
 //!
 //! Units as in task files: mm, N, N mm, s; angles in degrees only in keys
-//! ending in `_deg`; masses in kg (inertia kg mm^2) in the file, tonnes
-//! (t mm^2) in the code, so that the engine's forces are newtons. Every
+//! ending in `_deg`; masses in kg in the file, tonnes in the code, so that
+//! the engine's forces are newtons. Every
 //! range is `[lo, hi]`, drawn uniformly once per motion. Triples are the
 //! world axes `x, y, z`.
 //!
@@ -17,113 +19,8 @@
 mod spec;
 mod validate;
 
-/// A motions file that cannot be used. Messages name the file and the key.
-#[derive(Debug, thiserror::Error)]
-pub enum MotionsError {
-    /// Not valid TOML for a motions file (a missing or unknown key).
-    #[error("{file}: {message}")]
-    Syntax {
-        /// File name.
-        file: String,
-        /// Parser message (line and key).
-        message: String,
-    },
-    /// A value out of its allowed range.
-    #[error("{file}: `{key}` {message}")]
-    Invalid {
-        /// File name.
-        file: String,
-        /// Dotted key.
-        key: String,
-        /// What is wrong and what is allowed.
-        message: String,
-    },
-}
-
-/// Most engine steps per recorded millisecond a file may ask for.
-pub const MAX_STEPS_PER_MS: usize = 64;
-
-/// The engine's settings (validated).
-#[derive(Clone, Debug, PartialEq)]
-pub struct EngineSettings {
-    /// Engine steps per recorded millisecond.
-    pub steps_per_ms: usize,
-    /// A contact overlap deeper than this stops the motion as a blow-up,
-    /// mm (default [`DEFAULT_MAX_PENETRATION`]).
-    pub max_penetration: f64,
-    /// Millimetres per engine length unit (rapier scales its internal
-    /// thresholds by it).
-    pub length_unit: f64,
-    /// Penetration the solver does not push out, mm.
-    pub allowed_error: f64,
-    /// Distance at which speculative contacts are generated, mm.
-    pub prediction_distance: f64,
-    /// Fastest speed at which the solver pushes penetration out, mm/s.
-    pub max_corrective_velocity: f64,
-    /// Solver iterations per step.
-    pub solver_iterations: usize,
-    /// Natural frequency of the contact constraints' softness, Hz.
-    pub contact_hz: f64,
-    /// Damping ratio of the contact constraints' softness.
-    pub contact_damping: f64,
-    /// How far each environment polygon is extruded behind itself into a
-    /// fixed convex piece, mm ([`crate::pieces`]).
-    pub piece_thickness: f64,
-}
-
-/// `engine.max_penetration` when the file leaves it out, mm.
-pub const DEFAULT_MAX_PENETRATION: f64 = 0.5;
-
-/// The robot (validated, code units).
-#[derive(Clone, Debug, PartialEq)]
-pub struct Robot {
-    /// The part's mass, t.
-    pub mass: f64,
-    /// The part's principal moments of inertia about its centre of mass,
-    /// about axes parallel to the part frame's, t mm^2.
-    pub inertia: [f64; 3],
-    /// Translational wrist stiffness, N/mm.
-    pub stiffness: f64,
-    /// Rotational wrist stiffness, N mm/rad.
-    pub torsion: f64,
-    /// Damping ratio of the wrist (against the part's mass and its largest
-    /// moment of inertia).
-    pub damping_ratio: f64,
-    /// Force-control admittance, mm/s per N of force error.
-    pub admittance: f64,
-    /// Rotational admittance, rad/s per N mm of torque error.
-    pub admittance_turn: f64,
-    /// Speed limit of the flange, mm/s.
-    pub max_speed: f64,
-    /// Turn-rate limit of the flange, rad/s.
-    pub max_turn: f64,
-    /// Least distance of the start pose from every piece, mm.
-    pub start_clearance: f64,
-    /// The wrist force's protective limit, N (magnitude): a motion past it
-    /// stops with an error.
-    pub max_force: f64,
-    /// The wrist torque's protective limit, N mm.
-    pub max_torque: f64,
-}
-
-/// How engine contacts become labels (validated, mm, N, N mm).
-#[derive(Clone, Debug, PartialEq)]
-pub struct LabelRules {
-    /// A contact point counts when its gap is at most this, mm (or when it
-    /// carried a normal impulse over the last engine step).
-    pub touch_distance: f64,
-    /// A contact point maps to a basic contact when the contact's touch
-    /// point is within this of it, mm ([`crate::label`]).
-    pub feature_radius: f64,
-    /// A step is dynamic when the wrist's reaction differs from the
-    /// contacts' wrench by more than this in a force component, N.
-    pub dynamic_force: f64,
-    /// The same on the torque components, N mm.
-    pub dynamic_torque: f64,
-}
-
-/// A range `[lo, hi]`, drawn uniformly once per motion.
-pub type Range = [f64; 2];
+pub use contact_engine::check::{MotionsError, Range};
+pub use contact_engine::tables::{EngineSettings, LabelRules, Robot};
 
 /// Where a strategy's motions start: the grasp point's world position and
 /// the part's rotation vector from the nominal orientation, each component
@@ -177,7 +74,16 @@ pub struct Motions {
     pub task: String,
     /// Engine settings.
     pub engine: EngineSettings,
-    /// The robot.
+    /// Engine steps per recorded millisecond: the file's
+    /// `engine.steps_per_ms`, which spatial files must give (the planar
+    /// engine's stability rule, `contact_physics::stability`, is not yet
+    /// derived for a body in space).
+    pub steps_per_ms: usize,
+    /// How far each environment polygon is extruded behind itself into a
+    /// fixed convex piece, mm (`scene.piece_thickness`, [`crate::pieces`]).
+    pub piece_thickness: f64,
+    /// The robot (the part's inertia is its deviated shape's, uniform
+    /// density, [`crate::engine::World`]).
     pub robot: Robot,
     /// Labelling rules.
     pub labels: LabelRules,

@@ -1,6 +1,7 @@
 //! The motions file as written: the TOML tables and keys, before any
 //! check ([`super::validate`] turns them into [`super::Motions`]).
 
+use contact_engine::{EngineSpec, LabelSpec, RobotSpec};
 use serde::Deserialize;
 
 #[derive(Deserialize)]
@@ -8,6 +9,7 @@ use serde::Deserialize;
 pub(super) struct Spec {
     pub(super) task: String,
     pub(super) engine: EngineSpec,
+    pub(super) scene: SceneSpec,
     pub(super) robot: RobotSpec,
     pub(super) labels: LabelSpec,
     #[serde(rename = "strategy")]
@@ -16,44 +18,8 @@ pub(super) struct Spec {
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
-pub(super) struct EngineSpec {
-    pub(super) steps_per_ms: usize,
-    #[serde(default)]
-    pub(super) max_penetration: Option<f64>,
-    pub(super) length_unit: f64,
-    pub(super) allowed_error: f64,
-    pub(super) prediction_distance: f64,
-    pub(super) max_corrective_velocity: f64,
-    pub(super) solver_iterations: usize,
-    pub(super) contact_hz: f64,
-    pub(super) contact_damping: f64,
+pub(super) struct SceneSpec {
     pub(super) piece_thickness: f64,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-pub(super) struct RobotSpec {
-    pub(super) mass_kg: f64,
-    pub(super) inertia_kg_mm2: [f64; 3],
-    pub(super) wrist_stiffness: f64,
-    pub(super) wrist_torsion: f64,
-    pub(super) wrist_damping_ratio: f64,
-    pub(super) admittance: f64,
-    pub(super) admittance_turn_deg: f64,
-    pub(super) max_speed: f64,
-    pub(super) max_turn_deg: f64,
-    pub(super) start_clearance: f64,
-    pub(super) max_force: f64,
-    pub(super) max_torque: f64,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-pub(super) struct LabelSpec {
-    pub(super) touch_distance: f64,
-    pub(super) feature_radius: f64,
-    pub(super) dynamic_force: f64,
-    pub(super) dynamic_torque: f64,
 }
 
 #[derive(Deserialize)]

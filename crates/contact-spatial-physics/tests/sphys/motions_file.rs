@@ -45,9 +45,12 @@ fn a_value_out_of_range_names_the_file_the_key_and_the_range() {
     let text = motions_text().replacen("steps_per_ms = 4", "steps_per_ms = 0", 1);
     let e = error_of(&text).to_string();
     assert!(
-        e.contains("`engine.steps_per_ms` is 0; a whole number in [1, 64]"),
+        e.contains("`engine.steps_per_ms` is 0; a whole number in [1, 100]"),
         "{e}"
     );
+    let text = motions_text().replacen("steps_per_ms = 4", "", 1);
+    let e = error_of(&text).to_string();
+    assert!(e.contains("`engine.steps_per_ms` is missing"), "{e}");
 }
 
 #[test]
@@ -57,9 +60,9 @@ fn an_unknown_or_missing_key_is_a_syntax_error_naming_it() {
     assert!(matches!(e, MotionsError::Syntax { .. }), "{e:?}");
     assert!(e.to_string().contains("mystery_kg"), "{e}");
 
-    let text = motions_text().replacen("inertia_kg_mm2 = [140.6, 140.6, 140.6]\n", "", 1);
+    let text = motions_text().replacen("piece_thickness = 20.0", "", 1);
     let e = error_of(&text).to_string();
-    assert!(e.contains("inertia_kg_mm2"), "{e}");
+    assert!(e.contains("piece_thickness"), "{e}");
 
     // a planar motions file is not a spatial one
     let planar = std::fs::read_to_string(crate::common::data("motions/block-corner.toml")).unwrap();

@@ -97,7 +97,7 @@ fn sixty_four_motions_are_labelled_derived_formations_without_unmapped_steps() {
 fn a_wrist_step_past_its_limit_is_a_blow_up_error() {
     use contact_spatial_physics::{BlowUp, EpisodeError};
     let mut m = motions().clone();
-    m.engine.steps_per_ms = 2;
+    m.steps_per_ms = 2;
     let e = simulate(task(), labeller(), &m, 2, 5).expect_err("unstable");
     let EpisodeError::Motion {
         motion,

@@ -1,0 +1,58 @@
+//! `contact motions` of a spatial task: motions of the part in rapier3d
+//! (`contact-spatial-physics`), written as a spatial trajectory file.
+
+use crate::common::{self, CliError};
+use crate::motions::Args;
+use contact_formats::files;
+use contact_spatial::{Search, SpatialStates, SpatialTask};
+use contact_spatial_physics::{Labeller, Mark, MotionStats, Motions, check_task, simulate};
+use std::process::ExitCode;
+
+/// Read and validate the spatial motions file of `a`.
+fn load(a: &Args) -> Result<Motions, CliError> {
+    let text = std::fs::read_to_string(&a.motions).map_err(|source| CliError::Read {
+        path: a.motions.clone(),
+        source,
+    })?;
+    Motions::from_toml_str(&text, &a.motions.display().to_string())
+        .map_err(|e| CliError::Method(e.to_string()))
+}
+
+/// Run `contact motions` on the spatial task whose file's text is `text`.
+pub fn run(a: &Args, text: &str) -> Result<ExitCode, CliError> {
+    let task = SpatialTask::from_toml_str(text, &a.task.display().to_string())?;
+    let motions = load(a)?;
+    let file = a.motions.display().to_string();
+    check_task(&task, &motions, &file).map_err(|e| CliError::Method(e.to_string()))?;
+    common::refuse_existing(&a.out, a.force)?;
+    let states = SpatialStates::derive(&task, Search::default());
+    let formations = states.formations();
+    let labeller = Labeller::new(&task, formations);
+    let episodes = simulate(&task, &labeller, &motions, a.count as usize, a.seed)
+        .map_err(|e| CliError::Method(format!("{file}: {e}")))?;
+    files::write_atomic_with(&a.out, a.force, |w| {
+        contact_spatial_physics::trajectory::write_trajectories(
+            w, &task, formations, &motions, &episodes,
+        )
+        .map(|_| ())
+        .map_err(std::io::Error::other)
+    })?;
+    let st = MotionStats::of(&episodes);
+    common::print_line(&format!(
+        "wrote {} motions ({} steps: {} in contact, {} dynamic, {} free, {} unmapped, {} outside the sampling region; {} of {} formations visited) of spatial task {} with seed {} to {}; deepest penetration {:.4} mm",
+        episodes.len(),
+        st.steps,
+        st.count(Mark::Contact),
+        st.count(Mark::Dynamic),
+        st.count(Mark::Free),
+        st.count(Mark::Unmapped),
+        st.count(Mark::Outside),
+        st.formations.len(),
+        formations.list.len(),
+        task.name(),
+        a.seed,
+        a.out.display(),
+        st.deepest,
+    ))?;
+    Ok(ExitCode::SUCCESS)
+}
