@@ -12,6 +12,11 @@
 //!   a 6-DOF compliant wrist, recorded per millisecond.
 //! * [`label`]: engine contact points to basic contacts and formations,
 //!   and the steps' marks.
+//! * [`bound`]: the largest wrench a recorded step's contacts can leave
+//!   unbalanced, from the robot and the part.
+//! * [`soundness`]: the analytical method's task for engine steps (the
+//!   bound added to the sensor error) and the check of an estimator on
+//!   every labelled step.
 //! * [`stats`]: what a set of motions holds.
 //! * [`trajectory`]: trajectory files (CSV, readable as sample files).
 //!
@@ -35,17 +40,21 @@
 //! assert_eq!(episodes.len(), 4);
 //! ```
 
+pub mod bound;
 pub mod engine;
 pub mod episode;
 pub mod label;
 pub mod motions;
 pub mod pieces;
+pub mod soundness;
 pub mod stats;
 pub mod trajectory;
 
+pub use bound::{UnbalancedBound, bound_of, unbalanced_bound};
 pub use episode::{BlowUp, Episode, EpisodeError, SpatialCommand, Step};
 pub use label::{Labeller, Mark};
 pub use motions::{Motions, MotionsError};
+pub use soundness::{EngineTaskError, Soundness, engine_task, soundness};
 pub use stats::MotionStats;
 
 use contact_spatial::SpatialTask;

@@ -6,3 +6,4 @@ mod determinism;
 mod labels;
 mod motions_file;
 mod runs;
+mod soundness;

@@ -1,0 +1,124 @@
+//! The 6-D analytical method on every labelled step inside the region of N
+//! cube-corner motions in the rapier3d engine, built from the task as it
+//! is, from the task with the labels' quasi-static threshold as the
+//! unbalanced-wrench bound, and from the engine task (the derived bound,
+//! `contact_spatial_physics::engine_task`):
+//!
+//! ```text
+//! cargo run --profile ci -p contact-spatial-physics --example soundness -- N SEED [TASK MOTIONS]
+//! ```
+//!
+//! Prints, per task and mark (contact: quasi-static; dynamic), the steps
+//! checked, exclusions (true formation not in the answer; empty answers),
+//! the single-answer share and the mean answer size, the bound, the
+//! largest measured unbalanced wrench, and each excluded step.
+
+use contact_core::{Estimate, EstimateError, Estimator};
+use contact_spatial::{Formations, Search, SpatialSample, SpatialTask};
+use contact_spatial_domains::SpatialAnalytic;
+use contact_spatial_physics::soundness::{MarkTally, with_unbalanced};
+use contact_spatial_physics::{Labeller, Motions, check_task, engine_task, simulate, soundness};
+
+/// The configuration stage alone: what no wrench bound can go below.
+struct ConfigOnly(SpatialAnalytic, nalgebra::Point3<f64>);
+
+impl Estimator for ConfigOnly {
+    type Sample = SpatialSample;
+    fn name(&self) -> &str {
+        "configuration"
+    }
+    fn estimate(&self, s: &SpatialSample) -> Result<Estimate, EstimateError> {
+        let candidates = self.0.config_candidates(&s.pose(&self.1));
+        let decision = candidates.single_state();
+        Ok(Estimate {
+            candidates,
+            decision,
+        })
+    }
+}
+
+fn row(what: &str, mark: &str, t: &MarkTally) {
+    println!(
+        "  {what:<34} {mark:<8} {:>8} steps  {:>5} excluded ({:>4} empty)  single {:>5.1}%  mean {:.2}",
+        t.steps,
+        t.excluded,
+        t.empty,
+        100.0 * t.single_share(),
+        t.mean_size()
+    );
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let a: Vec<String> = std::env::args().collect();
+    if a.len() != 3 && a.len() != 5 {
+        return Err("usage: soundness N SEED [TASK MOTIONS]".into());
+    }
+    let n: usize = a[1].parse()?;
+    let seed: u64 = a[2].parse()?;
+    let data = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data");
+    let (tp, mp) = if a.len() == 5 {
+        (a[3].clone(), a[4].clone())
+    } else {
+        (
+            format!("{data}/tasks/cube-corner.toml"),
+            format!("{data}/motions/cube-corner.toml"),
+        )
+    };
+    let task = SpatialTask::from_toml_str(&std::fs::read_to_string(&tp)?, &tp)?;
+    let motions = Motions::from_toml_str(&std::fs::read_to_string(&mp)?, &mp)?;
+    check_task(&task, &motions, &mp)?;
+    let formations = Formations::derive(&task, Search::default());
+    let labeller = Labeller::new(&task, &formations);
+    let episodes = simulate(&task, &labeller, &motions, n, seed)?;
+    let (engine, b) = engine_task(&task, &motions)?;
+    println!(
+        "{n} motions, seed {seed}; bound {:.1} N, {:.0} N mm (impact {:.1} N, release {:.1} N, lever {:.3} mm, step {} s)",
+        b.force, b.torque, b.impact_force, b.release_force, b.lever, b.step
+    );
+    let l = &motions.labels;
+    let threshold = with_unbalanced(
+        &task,
+        l.dynamic_force,
+        l.dynamic_torque,
+        "the labels' quasi-static threshold",
+    )?;
+    let label_what = format!(
+        "threshold ({} N, {} N mm)",
+        l.dynamic_force, l.dynamic_torque
+    );
+    let engine_what = format!("derived ({:.0} N, {:.0} N mm)", b.force, b.torque);
+    for (what, t) in [
+        ("none (the task as it is)", &task),
+        (label_what.as_str(), &threshold),
+        (engine_what.as_str(), &engine),
+    ] {
+        let est = SpatialAnalytic::new(t, &formations);
+        let s = soundness(&est, &episodes)?;
+        row(what, "contact", &s.contact);
+        row("", "dynamic", &s.dynamic);
+        if what == engine_what {
+            println!(
+                "  largest unbalanced component on those steps: {:.2} N, {:.1} N mm; deepest penetration {:.4} mm",
+                s.max_unbalanced_force, s.max_unbalanced_torque, s.deepest
+            );
+            let c = ConfigOnly(SpatialAnalytic::new(&task, &formations), task.grasp());
+            let s = soundness(&c, &episodes)?;
+            row("configuration alone", "contact", &s.contact);
+            row("", "dynamic", &s.dynamic);
+        }
+        for x in &s.exclusions {
+            let ans: Vec<String> = x.answer.iter().map(|&k| (k + 1).to_string()).collect();
+            println!(
+                "    motion {} t {:.3} s {} truth {} ({}) answer [{}] unbalanced {:?}",
+                x.motion,
+                x.t,
+                x.mark.name(),
+                x.formation + 1,
+                formations.name(&task, x.formation),
+                ans.join(","),
+                x.unbalanced.map(|v| (v * 100.0).round() / 100.0)
+            );
+        }
+    }
+    Ok(())
+}
