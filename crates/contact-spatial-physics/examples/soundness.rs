@@ -5,8 +5,12 @@
 //! `contact_spatial_physics::engine_task`):
 //!
 //! ```text
-//! cargo run --profile ci -p contact-spatial-physics --example soundness -- N SEED [TASK MOTIONS]
+//! cargo run --profile ci -p contact-spatial-physics --example soundness -- N SEED [TASK MOTIONS] [--sweep]
 //! ```
+//!
+//! With `--sweep`, also from the task with constant unbalanced-wrench
+//! boxes between the threshold and the derived bound: where the method
+//! stops losing formations on these steps.
 //!
 //! Prints, per task and mark (contact: quasi-static; dynamic), the steps
 //! checked, exclusions (true formation not in the answer; empty answers),
@@ -17,7 +21,9 @@ use contact_core::{Estimate, EstimateError, Estimator};
 use contact_spatial::{Formations, Search, SpatialSample, SpatialTask};
 use contact_spatial_domains::SpatialAnalytic;
 use contact_spatial_physics::soundness::{MarkTally, with_unbalanced};
-use contact_spatial_physics::{Labeller, Motions, check_task, engine_task, simulate, soundness};
+use contact_spatial_physics::{
+    Labeller, Mark, Motions, check_task, engine_task, simulate, soundness,
+};
 
 /// The configuration stage alone: what no wrench bound can go below.
 struct ConfigOnly(SpatialAnalytic, nalgebra::Point3<f64>);
@@ -37,6 +43,43 @@ impl Estimator for ConfigOnly {
     }
 }
 
+/// Per mark: steps, and the largest component of the unbalanced force
+/// (N) and torque (N mm): max, 99.9% and 99% quantiles.
+fn unbalanced_by_mark(episodes: &[contact_spatial_physics::Episode]) {
+    println!("unbalanced wrench per mark (larger gripper-frame component): max, 99.9%, 99%");
+    for m in Mark::ALL {
+        let mut f: Vec<f64> = Vec::new();
+        let mut t: Vec<f64> = Vec::new();
+        for s in episodes
+            .iter()
+            .flat_map(|e| &e.steps)
+            .filter(|s| s.mark == m)
+        {
+            let u = &s.unbalanced;
+            f.push(u[..3].iter().fold(0.0f64, |a, x| a.max(x.abs())));
+            t.push(u[3..].iter().fold(0.0f64, |a, x| a.max(x.abs())));
+        }
+        if f.is_empty() {
+            continue;
+        }
+        let q = |v: &mut Vec<f64>, p: f64| {
+            v.sort_by(f64::total_cmp);
+            v[((v.len() - 1) as f64 * p).round() as usize]
+        };
+        println!(
+            "  {:<8} {:>8} steps  force {:.2}, {:.2}, {:.2} N  torque {:.1}, {:.1}, {:.1} N mm",
+            m.name(),
+            f.len(),
+            q(&mut f, 1.0),
+            q(&mut f, 0.999),
+            q(&mut f, 0.99),
+            q(&mut t, 1.0),
+            q(&mut t, 0.999),
+            q(&mut t, 0.99)
+        );
+    }
+}
+
 fn row(what: &str, mark: &str, t: &MarkTally) {
     println!(
         "  {what:<34} {mark:<8} {:>8} steps  {:>5} excluded ({:>4} empty)  single {:>5.1}%  mean {:.2}",
@@ -49,9 +92,13 @@ fn row(what: &str, mark: &str, t: &MarkTally) {
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let a: Vec<String> = std::env::args().collect();
+    let mut a: Vec<String> = std::env::args().collect();
+    let sweep = a.last().is_some_and(|x| x == "--sweep");
+    if sweep {
+        a.pop();
+    }
     if a.len() != 3 && a.len() != 5 {
-        return Err("usage: soundness N SEED [TASK MOTIONS]".into());
+        return Err("usage: soundness N SEED [TASK MOTIONS] [--sweep]".into());
     }
     let n: usize = a[1].parse()?;
     let seed: u64 = a[2].parse()?;
@@ -75,6 +122,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "{n} motions, seed {seed}; bound {:.1} N, {:.0} N mm (impact {:.1} N, release {:.1} N, lever {:.3} mm, step {} s)",
         b.force, b.torque, b.impact_force, b.release_force, b.lever, b.step
     );
+    unbalanced_by_mark(&episodes);
     let l = &motions.labels;
     let threshold = with_unbalanced(
         &task,
@@ -118,6 +166,22 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 ans.join(","),
                 x.unbalanced.map(|v| (v * 100.0).round() / 100.0)
             );
+        }
+    }
+    if sweep {
+        println!("constant boxes:");
+        for (f, t) in [
+            (1.0, 25.0),
+            (2.0, 50.0),
+            (5.0, 100.0),
+            (10.0, 250.0),
+            (20.0, 500.0),
+            (50.0, 1000.0),
+        ] {
+            let boxed = with_unbalanced(&task, f, t, "a constant box")?;
+            let s = soundness(&SpatialAnalytic::new(&boxed, &formations), &episodes)?;
+            row(&format!("box ({f} N, {t} N mm)"), "contact", &s.contact);
+            row("", "dynamic", &s.dynamic);
         }
     }
     Ok(())

@@ -41,7 +41,7 @@ fn check(episodes: &[Episode]) -> Soundness {
     let est = SpatialAnalytic::new(&engine, formations());
     let s = soundness(&est, episodes).expect("every sample is finite");
     println!(
-        "derived bound {:.1} N, {:.0} N mm: {} steps ({} quasi-static, {} dynamic), {} excluded; single {:.1}%, mean {:.2}",
+        "derived bound {:.1} N, {:.0} N mm: {} steps ({} quasi-static, {} dynamic), {} excluded; single {:.1}%, mean {:.2}; deepest penetration {:.4} mm",
         b.force,
         b.torque,
         s.steps(),
@@ -49,7 +49,8 @@ fn check(episodes: &[Episode]) -> Soundness {
         s.dynamic.steps,
         s.exclusions.len(),
         100.0 * s.contact.single_share(),
-        s.contact.mean_size()
+        s.contact.mean_size(),
+        s.deepest
     );
     assert!(
         s.exclusions.is_empty(),
