@@ -1,6 +1,6 @@
 //! The analytical method's task for engine data, and the check that no
 //! labelled engine step loses its formation (docs/physics.md, "Spatial
-//! motions", "Soundness on spatial engine steps").
+//! motions", "Spatial: the bound for a rigid body in space").
 //!
 //! * [`engine_task`]: the spatial task with the [`crate::bound`] added to
 //!   the sensor error of every force and torque component: the wrench a

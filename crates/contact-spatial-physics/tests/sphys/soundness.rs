@@ -89,7 +89,8 @@ fn no_labelled_step_of_two_motions_loses_its_formation_under_the_derived_bound()
 /// The check, heavy: 40 motions (20 per strategy, seed 23, about
 /// 10^5 labelled steps inside the region): 0 excluded under the derived
 /// bound, every unbalanced wrench under it; under the labels' threshold
-/// some dynamic steps lose their formation (the check can fail).
+/// some dynamic steps of the first ten motions lose their formation (the
+/// check can fail).
 #[test]
 #[ignore = "heavy: 40 engine motions and two analytical passes (CPU cost in docs/physics.md)"]
 fn no_labelled_step_of_forty_motions_loses_its_formation_under_the_derived_bound() {
@@ -98,5 +99,6 @@ fn no_labelled_step_of_forty_motions_loses_its_formation_under_the_derived_bound
     println!("largest unbalanced wrench {f:.2} N, {t:.1} N mm");
     let s = check(&episodes);
     assert!(s.steps() >= 100_000, "{} steps", s.steps());
-    assert!(threshold_exclusions(&episodes) > 0);
+    // the first ten motions suffice to show it (5 of the 40 motions' 21)
+    assert!(threshold_exclusions(&episodes[..10]) > 0);
 }
