@@ -14,7 +14,7 @@
 //!   and the steps' marks.
 //! * [`bound`]: the largest wrench a recorded step's contacts can leave
 //!   unbalanced, from the robot and the part.
-//! * [`soundness`]: the analytical method's task for engine steps (the
+//! * [`soundness`](mod@soundness): the analytical method's task for engine steps (the
 //!   bound added to the sensor error) and the check of an estimator on
 //!   every labelled step.
 //! * [`stats`]: what a set of motions holds.
