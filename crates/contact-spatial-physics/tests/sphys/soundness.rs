@@ -12,7 +12,7 @@ use contact_spatial_physics::soundness::with_unbalanced;
 use contact_spatial_physics::{Episode, Soundness, engine_task, simulate, soundness};
 
 /// Every recorded step's unbalanced wrench (every mark) is under the
-/// derived bound, componentwise and in magnitude.
+/// derived bound in magnitude (so componentwise).
 fn assert_under_bound(episodes: &[Episode]) -> (f64, f64) {
     let (_, b) = engine_task(task(), motions()).expect("the engine task validates");
     let (mut fmax, mut tmax) = (0.0f64, 0.0f64);
@@ -73,6 +73,29 @@ fn threshold_exclusions(episodes: &[Episode]) -> usize {
         s.dynamic.excluded
     );
     s.exclusions.len()
+}
+
+/// The engine task is the task with the bound on every sensor component,
+/// nothing else changed.
+#[test]
+fn the_engine_task_adds_the_bound_to_every_sensor_component() {
+    let (e, b) = engine_task(task(), motions()).expect("the engine task validates");
+    let (u, v) = (task().uncertainty(), e.uncertainty());
+    for k in 0..3 {
+        assert!((v.sensor_force[k] - u.sensor_force[k] - b.force).abs() < 1e-9);
+        assert!((v.sensor_torque[k] - u.sensor_torque[k] - b.torque).abs() < 1e-9);
+    }
+    assert_eq!(v.position, u.position);
+    assert_eq!(v.friction, u.friction);
+    assert_eq!(v.vertex_radius, u.vertex_radius);
+    assert!(e.name().starts_with("cube-corner with"), "{}", e.name());
+    // cube-corner: 25 mm from the centroid to the top face's middle, plus
+    // |slip| = 0.2 sqrt(3) and the vertices' 0.1 mm
+    assert!(
+        (b.lever - (25.0 + 0.2 * 3f64.sqrt() + 0.1)).abs() < 1e-9,
+        "{b:?}"
+    );
+    assert!((b.step - 2.5e-4).abs() < 1e-15, "{b:?}");
 }
 
 /// Two motions (one per strategy, seed 11): every labelled step keeps
