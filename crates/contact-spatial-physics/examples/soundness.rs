@@ -15,7 +15,10 @@
 //! Prints, per task and mark (contact: quasi-static; dynamic), the steps
 //! checked, exclusions (true formation not in the answer; empty answers),
 //! the single-answer share and the mean answer size, the bound, the
-//! largest measured unbalanced wrench, and each excluded step.
+//! largest measured unbalanced wrench, and each excluded step; then the
+//! single-answer share of each on snapshots of the task (20 per drawn
+//! formation from `contact_spatial_sim::simulate`, seed SEED), where the
+//! quasi-static model holds by construction.
 
 use contact_core::{Estimate, EstimateError, Estimator};
 use contact_spatial::{Formations, Search, SpatialSample, SpatialTask};
@@ -135,11 +138,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         l.dynamic_force, l.dynamic_torque
     );
     let engine_what = format!("derived ({:.0} N, {:.0} N mm)", b.force, b.torque);
-    for (what, t) in [
+    let tasks = [
         ("none (the task as it is)", &task),
         (label_what.as_str(), &threshold),
         (engine_what.as_str(), &engine),
-    ] {
+    ];
+    for (what, t) in tasks {
         let est = SpatialAnalytic::new(t, &formations);
         let s = soundness(&est, &episodes)?;
         row(what, "contact", &s.contact);
@@ -167,6 +171,24 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 x.unbalanced.map(|v| (v * 100.0).round() / 100.0)
             );
         }
+    }
+    let snapshots = contact_spatial_sim::simulate(&task, &formations, 20, seed)?;
+    println!("snapshots of the task: {}", snapshots.len());
+    for (what, t) in tasks {
+        let est = SpatialAnalytic::new(t, &formations);
+        let (mut single, mut size, mut lost) = (0, 0, 0);
+        for s in &snapshots {
+            let e = est.estimate(&s.sensed)?;
+            single += usize::from(e.candidates.len() == 1);
+            size += e.candidates.len();
+            lost += usize::from(!e.candidates.contains(s.formation));
+        }
+        let n = snapshots.len().max(1) as f64;
+        println!(
+            "  {what:<34} single {:>5.1}%  mean {:.2}  excluded {lost}",
+            100.0 * single as f64 / n,
+            size as f64 / n
+        );
     }
     if sweep {
         println!("constant boxes:");
