@@ -65,7 +65,9 @@ With --motions (analytic and hybrid), the analytical method is built with the mo
 engine bounds (the unbalanced-wrench bound derived from its robot and the part, and its labels' \
 contact penetration, docs/physics.md), as `contact track` and `contact loop` build their masks: \
 the model under which every labelled step of the engine inside the task's region (marks \
-`contact` and `dynamic` in a trajectory file) is drawn. The motions file must name the task.
+`contact` and `dynamic` in a trajectory file) is drawn. The motions file must name the task. \
+On a spatial task the spatial motions file's bound is added to the sensor error (no penetration \
+allowance).
 
 Exit status: 0 every line estimated; 1 some lines gave error rows; 2 the command could not \
 run (bad task file, unreadable input or header, method not available).")]

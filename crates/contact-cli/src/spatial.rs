@@ -121,14 +121,15 @@ pub fn atlas(a: &crate::atlas::Args, text: &str) -> Result<ExitCode, CliError> {
 /// hybrid of both, on a sample file of its 12 columns.
 pub fn estimate(a: &estimate::Args, text: &str) -> Result<ExitCode, CliError> {
     let task = SpatialTask::from_toml_str(text, &a.task.display().to_string())?;
-    if let Some(m) = &a.motions {
-        return Err(CliError::Method(format!(
-            "--motions {} is a planar motions file; spatial tasks have no engine motions yet",
-            m.display()
-        )));
-    }
     let states = SpatialStates::derive(&task, Search::default());
-    let analytic = || contact_spatial_domains::SpatialAnalytic::new(&task, states.formations());
+    // on engine steps, the task with the engine's unbalanced-wrench bound
+    // (the formations are the task's: the bound widens the sensor error)
+    let model_task = match &a.motions {
+        Some(m) => crate::spatial_motions::bounded_task(&task, m)?,
+        None => task.clone(),
+    };
+    let analytic =
+        || contact_spatial_domains::SpatialAnalytic::new(&model_task, states.formations());
     let model = a.model.as_deref();
     match a.method {
         Method::Analytic => {
@@ -141,6 +142,11 @@ pub fn estimate(a: &estimate::Args, text: &str) -> Result<ExitCode, CliError> {
             estimate::stream_and_report(a, &states, &analytic())
         }
         Method::Net => {
+            if a.motions.is_some() {
+                return Err(CliError::Method(
+                    "method `net` takes no motions file: the engine bounds are the analytical method's (--method analytic or hybrid)".into(),
+                ));
+            }
             let net = estimate::load_net(a.method, &states, model)?;
             estimate::stream_and_report(a, &states, &net)
         }

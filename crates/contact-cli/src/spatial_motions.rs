@@ -6,22 +6,37 @@ use crate::motions::Args;
 use contact_formats::files;
 use contact_spatial::{Search, SpatialStates, SpatialTask};
 use contact_spatial_physics::{Labeller, Mark, MotionStats, Motions, check_task, simulate};
+use std::path::Path;
 use std::process::ExitCode;
 
-/// Read and validate the spatial motions file of `a`.
-fn load(a: &Args) -> Result<Motions, CliError> {
-    let text = std::fs::read_to_string(&a.motions).map_err(|source| CliError::Read {
-        path: a.motions.clone(),
+/// Read and validate the spatial motions file at `path`.
+fn load(path: &Path) -> Result<Motions, CliError> {
+    let text = std::fs::read_to_string(path).map_err(|source| CliError::Read {
+        path: path.to_path_buf(),
         source,
     })?;
-    Motions::from_toml_str(&text, &a.motions.display().to_string())
+    Motions::from_toml_str(&text, &path.display().to_string())
         .map_err(|e| CliError::Method(e.to_string()))
+}
+
+/// `task` with the engine bound of the spatial motions file at `path`
+/// ([`contact_spatial_physics::engine_task`]: the unbalanced-wrench bound
+/// from its robot and the part added to the sensor error), the model the
+/// analytical method needs on the engine's steps. The motions file must
+/// name the task.
+pub fn bounded_task(task: &SpatialTask, path: &Path) -> Result<SpatialTask, CliError> {
+    let motions = load(path)?;
+    let file = path.display().to_string();
+    check_task(task, &motions, &file).map_err(|e| CliError::Method(e.to_string()))?;
+    contact_spatial_physics::engine_task(task, &motions)
+        .map(|(t, _)| t)
+        .map_err(|e| CliError::Method(format!("{file}: {e}")))
 }
 
 /// Run `contact motions` on the spatial task whose file's text is `text`.
 pub fn run(a: &Args, text: &str) -> Result<ExitCode, CliError> {
     let task = SpatialTask::from_toml_str(text, &a.task.display().to_string())?;
-    let motions = load(a)?;
+    let motions = load(&a.motions)?;
     let file = a.motions.display().to_string();
     check_task(&task, &motions, &file).map_err(|e| CliError::Method(e.to_string()))?;
     common::refuse_existing(&a.out, a.force)?;

@@ -141,3 +141,68 @@ fn a_motions_file_for_another_task_or_the_net_is_refused_by_estimate_and_track()
         text(&r.stderr)
     );
 }
+
+/// Two cube-corner motions in rapier3d (seed 3): with the spatial motions
+/// file's engine bound (docs/physics.md, "Spatial: the bound ..."), the
+/// analytical method keeps the true formation of every labelled step
+/// (built from the bare task it loses 2 dynamic steps' there); the net
+/// takes no motions file.
+#[test]
+fn the_spatial_engine_bound_keeps_every_labelled_steps_formation() {
+    let d = tempfile::tempdir().unwrap();
+    let traj = d.path().join("cube.csv");
+    let (task, motions) = (
+        data("tasks/cube-corner.toml"),
+        data("motions/cube-corner.toml"),
+    );
+    let (ts, ms, tr) = (
+        task.to_str().unwrap(),
+        motions.to_str().unwrap(),
+        traj.to_str().unwrap(),
+    );
+    let r = contact(&[
+        "motions",
+        "--task",
+        ts,
+        "--motions",
+        ms,
+        "--count",
+        "2",
+        "--seed",
+        "3",
+        "--out",
+        tr,
+    ]);
+    assert!(r.status.success(), "{}", text(&r.stderr));
+    let estimate = |extra: &[&str]| {
+        let mut args = vec![
+            "estimate", "--task", ts, "--method", "analytic", "--input", tr,
+        ];
+        args.extend_from_slice(extra);
+        let e = contact(&args);
+        assert!(e.status.success(), "{}", text(&e.stderr));
+        text(&e.stdout)
+    };
+    let t = std::fs::read_to_string(&traj).unwrap();
+    let bare = excluded(&t, &estimate(&[]));
+    let bounded = excluded(&t, &estimate(&["--motions", ms]));
+    eprintln!("excluded (quasi-static, all): bare {bare:?}, bounded {bounded:?}");
+    assert_eq!(bounded, (0, 0));
+    // the bare task loses dynamic steps' formations: the check can fail
+    assert!(bare.1 > 0, "{bare:?}");
+    let net = contact(&[
+        "estimate",
+        "--task",
+        ts,
+        "--method",
+        "net",
+        "--model",
+        tr,
+        "--motions",
+        ms,
+        "--input",
+        tr,
+    ]);
+    assert_eq!(net.status.code(), Some(2));
+    assert!(text(&net.stderr).contains("takes no motions file"));
+}

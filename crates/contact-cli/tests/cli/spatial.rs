@@ -241,7 +241,7 @@ fn a_spatial_task_trains_a_net_and_estimates_with_every_method() {
 }
 
 #[test]
-fn a_planar_motions_file_is_refused_for_a_spatial_task() {
+fn a_planar_motions_file_is_refused_for_a_spatial_task_naming_the_file() {
     let task = cube();
     let motions = crate::common::data("motions/block-corner.toml");
     let r = contact(&[
@@ -256,11 +256,8 @@ fn a_planar_motions_file_is_refused_for_a_spatial_task() {
         "-",
     ]);
     assert_eq!(r.status.code(), Some(2));
-    assert!(
-        text(&r.stderr).contains("spatial tasks have no engine motions"),
-        "{}",
-        text(&r.stderr)
-    );
+    let e = text(&r.stderr);
+    assert!(e.contains("block-corner.toml") && e.contains("goal"), "{e}");
 }
 
 /// `v` turned by the rotation vector `r` (Rodrigues' formula).
