@@ -121,6 +121,11 @@ pub fn atlas(a: &crate::atlas::Args, text: &str) -> Result<ExitCode, CliError> {
 /// hybrid of both, on a sample file of its 12 columns.
 pub fn estimate(a: &estimate::Args, text: &str) -> Result<ExitCode, CliError> {
     let task = SpatialTask::from_toml_str(text, &a.task.display().to_string())?;
+    if a.method == Method::Net && a.motions.is_some() {
+        return Err(CliError::Method(
+            "method `net` takes no motions file: the engine bounds are the analytical method's (--method analytic or hybrid)".into(),
+        ));
+    }
     let states = SpatialStates::derive(&task, Search::default());
     // on engine steps, the task with the engine's unbalanced-wrench bound
     // (the formations are the task's: the bound widens the sensor error)
@@ -142,11 +147,6 @@ pub fn estimate(a: &estimate::Args, text: &str) -> Result<ExitCode, CliError> {
             estimate::stream_and_report(a, &states, &analytic())
         }
         Method::Net => {
-            if a.motions.is_some() {
-                return Err(CliError::Method(
-                    "method `net` takes no motions file: the engine bounds are the analytical method's (--method analytic or hybrid)".into(),
-                ));
-            }
             let net = estimate::load_net(a.method, &states, model)?;
             estimate::stream_and_report(a, &states, &net)
         }

@@ -3,12 +3,12 @@
 //! row per input line with the decision and the posterior.
 
 use crate::common::{CliError, EXIT_SOME_FAILED, load_task};
+use contact_core::{Estimator, Sensed, StateIndex, TaskSchema};
 use contact_domains::AnalyticEstimator;
 use contact_eval::filter::{FilterError, FilterSpec, Run, build_filter as build, runs_of};
 use contact_formats::numbers;
+use contact_formats::sample_csv::{self, SampleReader};
 use contact_model::{SensedSample, Task};
-use contact_nn::NetEstimator;
-use contact_sim::format::sample_reader;
 use contact_track::Tracker;
 use std::io::{BufReader, BufWriter, Read, Write};
 use std::path::{Path, PathBuf};
@@ -32,7 +32,13 @@ The filter: transitions learned from --learn (labelled trajectory files, e.g. fr
 `contact motions`), or else from a mean dwell time (--dwell-ms); the observation is the \
 model's posterior (a modern-preset net: softmax outputs) with temperature --temperature or \
 fitted on --calibrate (a labelled file), times the analytical candidate set (--no-mask: \
-without), built from the task with --motions' unbalanced-wrench bounds when given.")]
+without), built from the task with --motions' unbalanced-wrench bounds when given.
+
+A spatial task (kind = \"spatial\") is filtered over its formations: the input has its 12 sensed \
+columns (x, y, z, rx, ry, rz, fx, fy, fz, tx, ty, tz) and optionally the 12 cmd_ columns of a \
+spatial trajectory file; the mask is the spatial analytical method (with --motions: of the task \
+with the spatial engine's unbalanced-wrench bound, preferring the answers under the labels' \
+quasi-static threshold).")]
 pub struct Args {
     /// Task file (TOML).
     #[arg(long, value_name = "FILE")]
@@ -76,12 +82,18 @@ fn format_err(path: &Path) -> impl Fn(contact_formats::sample_csv::FormatError) 
     }
 }
 
+/// The commands of a task's samples.
+type CommandOf<T> = <<T as TaskSchema>::Sample as Sensed>::Command;
+
 /// The runs of labelled trajectory files, each file a stream of its own
 /// (a new run where the episode changes).
-fn learn_runs(task: &Task, files: &[PathBuf]) -> Result<Vec<Run>, CliError> {
+fn learn_runs<T: TaskSchema>(
+    task: &T,
+    files: &[PathBuf],
+) -> Result<Vec<Run<CommandOf<T>>>, CliError> {
     let mut runs = Vec::new();
     for f in files {
-        let steps = sample_reader(open(f)?, task)
+        let steps = SampleReader::<_, T::Sample>::with_states(open(f)?, task)
             .map_err(format_err(f))?
             .map(|r| r.map(|r| (r.episode, r.state, r.command)))
             .collect::<Result<Vec<_>, _>>()
@@ -122,15 +134,38 @@ pub struct FilterArgs<'a> {
     pub prefer_task: Option<&'a Task>,
 }
 
-/// The hidden-Markov filter of `task` that `contact track` runs.
-pub type Filter = contact_eval::filter::Filter<AnalyticEstimator>;
+/// The hidden-Markov filter of a planar task that `contact track` runs.
+pub type Filter = contact_eval::filter::Filter<SensedSample, AnalyticEstimator>;
 
-/// Build the filter from its files (`contact track`, `contact loop`): the
-/// files read here, the filter built by [`contact_eval::filter::build_filter`].
+/// Build the filter of a planar task from its files (`contact track`,
+/// `contact loop`): [`build_filter_of`] with the analytical estimators of
+/// `a`'s mask and preference tasks.
 pub fn build_filter(task: &Task, a: &FilterArgs) -> Result<Filter, CliError> {
-    let o = a.options;
-    let nets = a
-        .models
+    build_filter_of(
+        task,
+        a.models,
+        a.options,
+        a.mask_task.map(AnalyticEstimator::new),
+        a.prefer_task.map(AnalyticEstimator::new),
+    )
+}
+
+/// Build the filter of `task` (a planar task or a spatial task's
+/// formations) from the files of `models` and `o`, masked by `mask` and
+/// preferring `preference`: the files read here, the filter built by
+/// [`contact_eval::filter::build_filter`].
+pub fn build_filter_of<T, E>(
+    task: &T,
+    models: &[PathBuf],
+    o: &FilterOptions,
+    mask: Option<E>,
+    preference: Option<E>,
+) -> Result<contact_eval::filter::Filter<T::Sample, E>, CliError>
+where
+    T: TaskSchema,
+    E: Estimator<Sample = T::Sample>,
+{
+    let nets = models
         .iter()
         .map(|path| {
             let bytes = std::fs::read(path).map_err(|source| CliError::Read {
@@ -139,13 +174,13 @@ pub fn build_filter(task: &Task, a: &FilterArgs) -> Result<Filter, CliError> {
             })?;
             let model = contact_nn::model_file::from_bytes(&bytes, task)
                 .map_err(|e| CliError::Method(format!("{}: {e}", path.display())))?;
-            NetEstimator::new(model, task)
+            contact_nn::NetEstimator::new(model, task)
                 .map_err(|e| CliError::Method(format!("{}: {e}", path.display())))
         })
         .collect::<Result<Vec<_>, CliError>>()?;
     let calibration = match o.calibrate.as_deref() {
         Some(p) => Some(
-            contact_sim::format::read_labelled_skipping(open(p)?, task)
+            sample_csv::read_labelled_skipping::<T::Sample, _>(open(p)?, task)
                 .map_err(format_err(p))?
                 .0,
         ),
@@ -162,11 +197,9 @@ pub fn build_filter(task: &Task, a: &FilterArgs) -> Result<Filter, CliError> {
         temperature: o.temperature,
         calibrate: calibration.as_deref(),
     };
-    let mask = a.mask_task.map(AnalyticEstimator::new);
-    let preference = a.prefer_task.map(AnalyticEstimator::new);
     build(task, nets, mask, preference, &spec).map_err(|e| {
         CliError::Method(match e {
-            FilterError::NotModern { member, .. } => match a.models.get(member) {
+            FilterError::NotModern { member, .. } => match models.get(member) {
                 Some(path) => format!("{}: {e}", path.display()),
                 None => e.to_string(),
             },
@@ -187,6 +220,9 @@ pub fn build_filter(task: &Task, a: &FilterArgs) -> Result<Filter, CliError> {
 
 /// Run `contact track`.
 pub fn run(a: &Args) -> Result<ExitCode, CliError> {
+    if let Some(text) = crate::spatial::spatial_text(&a.task)? {
+        return crate::spatial_motions::track(a, &text);
+    }
     let task = load_task(&a.task)?;
     let (mask_task, prefer_task) = match &a.motions {
         Some(p) => {
@@ -204,14 +240,24 @@ pub fn run(a: &Args) -> Result<ExitCode, CliError> {
             prefer_task: prefer_task.as_ref().filter(|_| !a.no_mask),
         },
     )?;
+    track_input(a, &task, &mut filter)
+}
+
+/// Track `a`'s input (a file or standard input) with `filter`, rows to
+/// standard output; the exit status says whether every line was tracked.
+pub fn track_input<T: TaskSchema>(
+    a: &Args,
+    task: &T,
+    filter: &mut dyn Tracker<Sample = T::Sample>,
+) -> Result<ExitCode, CliError> {
     let out = BufWriter::new(std::io::stdout().lock());
     let (summary, name) = match a.input.as_deref() {
         Some(p) if p != Path::new("-") => (
             track_stream(
                 open(p)?,
                 out,
-                &task,
-                &mut filter,
+                task,
+                filter,
                 a.strict,
                 &p.display().to_string(),
             )?,
@@ -221,8 +267,8 @@ pub fn run(a: &Args) -> Result<ExitCode, CliError> {
             track_stream(
                 std::io::stdin().lock(),
                 out,
-                &task,
-                &mut filter,
+                task,
+                filter,
                 a.strict,
                 "standard input",
             )?,
@@ -264,21 +310,24 @@ pub struct Summary {
 /// the same text as `{}`) and written 8 KiB at a time (as often as
 /// the standard output's buffer wrote them before, for a reader that
 /// follows the stream).
-pub fn track_stream<R: Read, W: Write>(
+pub fn track_stream<R: Read, W: Write, T: TaskSchema>(
     input: R,
     output: W,
-    task: &Task,
-    tracker: &mut dyn Tracker<Sample = SensedSample>,
+    task: &T,
+    tracker: &mut dyn Tracker<Sample = T::Sample>,
     strict: bool,
     input_name: &str,
 ) -> Result<Summary, CliError> {
-    let records = sample_reader(input, task).map_err(|source| CliError::Format {
-        context: input_name.to_string(),
-        source,
+    let records = SampleReader::<_, T::Sample>::with_states(input, task).map_err(|source| {
+        CliError::Format {
+            context: input_name.to_string(),
+            source,
+        }
     })?;
-    let states = task.states();
-    let n = states.len();
-    let numbers: Vec<String> = states.iter().map(|(_, s)| s.number.to_string()).collect();
+    let n = task.n_states();
+    let numbers: Vec<String> = (0..n)
+        .map(|i| task.number(StateIndex(i)).to_string())
+        .collect();
     let mut out = output;
     let io = CliError::Output;
     let mut text: Vec<u8> = Vec::with_capacity(FLUSH_AT + 1024);

@@ -6,7 +6,8 @@
 //! samples) and hand their contents here, so every door builds the same
 //! filter from the same files.
 
-use contact_model::{Command, Ensemble, Estimator, LabelledSample, SensedSample, StateIndex, Task};
+use contact_model::{Ensemble, Estimator, StateIndex};
+use contact_model::{Labelled, Sensed, StateGraph};
 use contact_nn::NetEstimator;
 use contact_track::{HmmFilter, LabelledRun, Observer, Transitions, calibrate};
 
@@ -39,29 +40,39 @@ pub const LEARN_BACKOFF: f64 = 20.0;
 /// never impossible, so the filter recovers when the motion says so.
 pub const PREFERENCE_WEIGHT: f64 = 1e-6;
 
-/// The filter of a task: the modern nets' mean posterior (one net, or an
-/// ensemble of nets trained from different seeds), masked by the
-/// analytical estimator `E`.
-pub type Filter<E> = HmmFilter<Ensemble<NetEstimator<SensedSample>>, E>;
+/// The filter of a task whose samples are `S` (planar or spatial): the
+/// modern nets' mean posterior (one net, or an ensemble of nets trained
+/// from different seeds), masked by the analytical estimator `E`.
+pub type Filter<S, E> = HmmFilter<Ensemble<NetEstimator<S>>, E>;
 
-/// The labelled steps of one motion, to learn transitions from.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct Run {
+/// The labelled steps of one motion, to learn transitions from, with the
+/// robot's commands `C` (the sample type's `Sensed::Command`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Run<C> {
     /// The state of each step (`None`: a step without one).
     pub states: Vec<Option<StateIndex>>,
     /// The robot's command of each step (zero where the stream has none).
-    pub commands: Vec<Command>,
+    pub commands: Vec<C>,
+}
+
+impl<C> Default for Run<C> {
+    fn default() -> Self {
+        Run {
+            states: Vec::new(),
+            commands: Vec::new(),
+        }
+    }
 }
 
 /// The runs of one labelled stream (a trajectory file's rows, in order):
 /// `(episode, state, command)` per step, a new run wherever the episode
 /// changes. Each file is a stream of its own, so that the runs of two
 /// files never join.
-pub fn runs_of<I>(steps: I) -> Vec<Run>
+pub fn runs_of<C: Default, I>(steps: I) -> Vec<Run<C>>
 where
-    I: IntoIterator<Item = (Option<u64>, Option<StateIndex>, Option<Command>)>,
+    I: IntoIterator<Item = (Option<u64>, Option<StateIndex>, Option<C>)>,
 {
-    let mut runs: Vec<Run> = Vec::new();
+    let mut runs: Vec<Run<C>> = Vec::new();
     let mut episode = None;
     for (e, state, command) in steps {
         if runs.is_empty() || e != episode {
@@ -76,20 +87,28 @@ where
     runs
 }
 
-/// How the filter is built, beside its net and mask.
-#[derive(Clone, Copy, Debug)]
-pub struct FilterSpec<'a> {
+/// How the filter of samples `S` is built, beside its net and mask.
+#[derive(Debug)]
+pub struct FilterSpec<'a, S: Sensed> {
     /// Labelled runs to learn the transitions from; `None`: transitions
     /// from [`FilterSpec::dwell_ms`] alone.
-    pub learn: Option<&'a [Run]>,
+    pub learn: Option<&'a [Run<S::Command>]>,
     /// Mean dwell time of a state, ms (steps of 1 ms), at least 1.
     pub dwell_ms: f64,
     /// Temperature of the net's posterior, positive; unused when
     /// [`FilterSpec::calibrate`] is given.
     pub temperature: f64,
     /// Labelled samples to fit the temperature on instead.
-    pub calibrate: Option<&'a [LabelledSample]>,
+    pub calibrate: Option<&'a [Labelled<S>]>,
 }
+
+impl<S: Sensed> Clone for FilterSpec<'_, S> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+
+impl<S: Sensed> Copy for FilterSpec<'_, S> {}
 
 /// Why a filter could not be built.
 #[derive(Debug, thiserror::Error)]
@@ -118,7 +137,8 @@ pub enum FilterError {
     Calibrate(contact_model::EstimateError),
 }
 
-/// The filter of `task` from `nets` (modern-preset nets for `task`: their
+/// The filter over the states `states` (a task's derived states or
+/// formations) from `nets` (modern-preset nets for them: their
 /// mean posterior is the observation; one net is the usual filter),
 /// `mask` (a sound analytical estimator: of `task`, or on engine data of
 /// [`contact_physics::engine_task`]; `None`: no mask), `preference` (a
@@ -126,14 +146,19 @@ pub enum FilterError {
 /// ruling out: on engine data that of
 /// [`contact_physics::quasi_static_task`]) and `spec`: a uniform prior over
 /// the states, transitions conditioned on the robot's command.
-pub fn build_filter<E: Estimator<Sample = SensedSample>>(
-    task: &Task,
-    nets: Vec<NetEstimator<SensedSample>>,
+pub fn build_filter<S, G, E>(
+    states: &G,
+    nets: Vec<NetEstimator<S>>,
     mask: Option<E>,
     preference: Option<E>,
-    spec: &FilterSpec,
-) -> Result<Filter<E>, FilterError> {
-    let n = task.states().len();
+    spec: &FilterSpec<S>,
+) -> Result<Filter<S, E>, FilterError>
+where
+    S: Sensed,
+    G: StateGraph + ?Sized,
+    E: Estimator<Sample = S>,
+{
+    let n = states.n_states();
     for (member, net) in nets.iter().enumerate() {
         let preset = &net.model().preset;
         if preset != "modern" {
@@ -155,16 +180,16 @@ pub fn build_filter<E: Estimator<Sample = SensedSample>>(
         None => return Err(FilterError::Temperature(spec.temperature)),
     };
     let trans = match spec.learn {
-        None => Transitions::from_dwell(task.states(), spec.dwell_ms),
+        None => Transitions::from_dwell(states, spec.dwell_ms),
         Some(runs) => {
-            let labelled: Vec<LabelledRun<Command>> = runs
+            let labelled: Vec<LabelledRun<S::Command>> = runs
                 .iter()
                 .map(|r| LabelledRun {
                     states: &r.states,
                     commands: Some(&r.commands),
                 })
                 .collect();
-            Transitions::learn(task.states(), &labelled, LEARN_DWELL_PRIOR, LEARN_BACKOFF)
+            Transitions::learn(states, &labelled, LEARN_DWELL_PRIOR, LEARN_BACKOFF)
         }
     };
     let mut obs = Observer::new(net, mask, temperature, vec![1.0 / n as f64; n]);
@@ -177,6 +202,7 @@ pub fn build_filter<E: Estimator<Sample = SensedSample>>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use contact_model::Command;
 
     fn cmd(vx: f64) -> Option<Command> {
         Some(Command {
@@ -200,7 +226,10 @@ mod tests {
         assert_eq!(runs[1].states, vec![s(2)]);
         assert_eq!(runs[2].commands, vec![cmd(3.0).unwrap()]);
         // a stream without episodes is one run
-        assert_eq!(runs_of([(None, s(0), None), (None, s(1), None)]).len(), 1);
-        assert!(runs_of([]).is_empty());
+        assert_eq!(
+            runs_of([(None, s(0), None::<Command>), (None, s(1), None)]).len(),
+            1
+        );
+        assert!(runs_of::<Command, _>([]).is_empty());
     }
 }

@@ -224,7 +224,7 @@ impl<'a, E: Estimator<Sample = SensedSample> + Clone + Sync + 'a> TrackingData<'
     }
 
     /// A fresh filter named `name` (the commands shown when `commands`).
-    pub fn filter(&self, commands: bool, name: &str) -> crate::filter::Filter<E> {
+    pub fn filter(&self, commands: bool, name: &str) -> crate::filter::Filter<SensedSample, E> {
         self.learned.filter(
             self.task.states().len(),
             self.mask,

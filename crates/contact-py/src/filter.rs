@@ -20,7 +20,11 @@ use pyo3::prelude::*;
 
 /// The runs of the labelled trajectory files `paths`, each file a stream
 /// of its own.
-fn learn_runs(py: Python<'_>, task: &Task, paths: &[Bound<'_, PyAny>]) -> PyResult<Vec<Run>> {
+fn learn_runs(
+    py: Python<'_>,
+    task: &Task,
+    paths: &[Bound<'_, PyAny>],
+) -> PyResult<Vec<Run<Command>>> {
     let mut runs = Vec::new();
     for p in paths {
         let (name, bytes) = input::read_path(py, p)?;
@@ -75,7 +79,7 @@ fn checked_command(r: &[f64], what: &str) -> PyResult<Command> {
 pub struct PyFilter {
     task: Py<PyTask>,
     numbers: Vec<i64>,
-    filter: Filter<AnalyticEstimator>,
+    filter: Filter<SensedSample, AnalyticEstimator>,
 }
 
 impl PyFilter {

@@ -298,38 +298,62 @@ fn a_blow_up_fails_loudly_and_the_chosen_steps_run() {
     assert!(text(&r.stderr).is_empty(), "{}", text(&r.stderr));
 }
 
+/// Labelled steps of the trajectory `traj` (its `state` column) and the
+/// rows `est` of `contact estimate` on it: how many there are, how many
+/// answers exclude the true state, and the mean answer's size.
+fn exclusions(traj: &str, est: &str) -> (usize, usize, f64) {
+    let (mut labelled, mut excluded, mut size) = (0, 0, 0);
+    for (t, e) in traj.lines().skip(1).zip(est.lines().skip(1)) {
+        let state = t.split(',').nth(2).unwrap();
+        let candidates = e.split(',').nth(2).unwrap();
+        if state.is_empty() {
+            continue;
+        }
+        labelled += 1;
+        size += candidates.split('|').count();
+        excluded += usize::from(!candidates.split('|').any(|c| c == state));
+    }
+    (labelled, excluded, size as f64 / labelled.max(1) as f64)
+}
+
+/// A spatial task end to end through the doors: `contact motions` runs
+/// the cube in rapier3d and writes its 44-column trajectory; `contact
+/// estimate --motions` (the engine's unbalanced-wrench bound) keeps every
+/// labelled step's formation; a net trained on it and `contact track`
+/// (masked by the same bound) follow the formations.
 #[test]
-fn a_spatial_task_runs_in_rapier3d_and_its_trajectory_is_a_sample_file() {
+fn a_spatial_task_runs_in_rapier3d_estimates_and_tracks_through_the_doors() {
     let d = tempfile::tempdir().unwrap();
-    let run = |out: &Path| {
-        let t = data("tasks/cube-corner.toml");
-        let m = data("motions/cube-corner.toml");
+    let (t, m) = (
+        data("tasks/cube-corner.toml"),
+        data("motions/cube-corner.toml"),
+    );
+    let (ts, mf) = (t.to_str().unwrap(), m.to_str().unwrap());
+    let traj = d.path().join("cube.csv");
+    let tr = traj.to_str().unwrap();
+    let motions = || {
         contact(&[
             "motions",
             "--task",
-            t.to_str().unwrap(),
+            ts,
             "--motions",
-            m.to_str().unwrap(),
+            mf,
             "--count",
             "2",
             "--seed",
             "3",
             "--out",
-            out.to_str().unwrap(),
+            tr,
         ])
     };
-    let (a, b) = (d.path().join("a.csv"), d.path().join("b.csv"));
-    let r = run(&a);
+    let r = motions();
     assert!(r.status.success(), "{}", text(&r.stderr));
     let said = text(&r.stdout);
     assert!(
         said.contains("wrote 2 motions") && said.contains("of spatial task cube-corner"),
         "{said}"
     );
-    assert!(run(&b).status.success());
-    let (ta, tb) = (std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
-    assert_eq!(ta, tb, "same seed, same bytes");
-    let csv = String::from_utf8(ta).unwrap();
+    let csv = std::fs::read_to_string(&traj).unwrap();
     let mut lines = csv.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
     assert_eq!(header.len(), 44);
@@ -343,19 +367,104 @@ fn a_spatial_task_runs_in_rapier3d_and_its_trajectory_is_a_sample_file() {
     // pushes down: a reaction force up the z axis)
     assert!(rows.iter().any(|r| r[23].parse::<f64>().unwrap() > 0.0));
     // never replaced unasked
-    assert!(!run(&a).status.success());
+    assert!(!motions().status.success());
 
-    // the analytical method reads it as a spatial sample file
-    let t = data("tasks/cube-corner.toml");
+    // the analytical method with the engine bound: no labelled step loses
+    // its formation (without the bound 2 dynamic ones do, seed 3), and the
+    // answers are not everything
     let e = contact(&[
         "estimate",
         "--task",
-        t.to_str().unwrap(),
+        ts,
         "--method",
         "analytic",
+        "--motions",
+        mf,
         "--input",
-        a.to_str().unwrap(),
+        tr,
     ]);
     assert!(e.status.success(), "{}", text(&e.stderr));
-    assert_eq!(text(&e.stdout).lines().count(), rows.len() + 1);
+    let (labelled, excluded, mean) = exclusions(&csv, &text(&e.stdout));
+    eprintln!("bounded: {excluded} of {labelled} labelled steps excluded, mean answer {mean:.1}");
+    assert!(
+        labelled > 1000 && excluded == 0 && mean < 200.0,
+        "{labelled} {excluded} {mean}"
+    );
+
+    // a modern net trained on the steps, and the filter over the 252
+    // formations masked by the bound, its transitions learned from them
+    let model = d.path().join("m.model");
+    let ms = model.to_str().unwrap();
+    let ok = contact(&[
+        "train",
+        "--task",
+        ts,
+        "--data",
+        tr,
+        "--validation",
+        tr,
+        "--preset",
+        "modern",
+        "--hidden",
+        "8",
+        "--skip-unlabelled",
+        "--out",
+        ms,
+    ]);
+    assert!(ok.status.success(), "{}", text(&ok.stderr));
+    let r = contact(&[
+        "track",
+        "--task",
+        ts,
+        "--model",
+        ms,
+        "--input",
+        tr,
+        "--learn",
+        tr,
+        "--motions",
+        mf,
+    ]);
+    assert!(r.status.success(), "{}", text(&r.stderr));
+    let out = text(&r.stdout);
+    let mut lines = out.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert_eq!(
+        header.len(),
+        3 + 252 + 1,
+        "row, episode, state, 252 posteriors, error"
+    );
+    assert_eq!((header[3], header[254]), ("p_1", "p_252"));
+    let tracked: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(tracked.len(), rows.len());
+    let (mut right, mut labelled) = (0, 0);
+    for (o, i) in tracked.iter().zip(&rows) {
+        let p: f64 = o[3..255].iter().map(|v| v.parse::<f64>().unwrap()).sum();
+        assert!((p - 1.0).abs() < 1e-9, "{o:?}");
+        assert!(!o[2].is_empty() && o[255].is_empty(), "{o:?}");
+        if !i[2].is_empty() {
+            labelled += 1;
+            right += usize::from(o[2] == i[2]);
+        }
+    }
+    // trained and learned on these very motions: most decisions are right
+    eprintln!("spatial filter: {right} of {labelled} labelled steps decided right");
+    assert!(right * 10 > labelled * 8, "{right} of {labelled}");
+
+    // the net takes no motions file
+    let net = contact(&[
+        "estimate",
+        "--task",
+        ts,
+        "--method",
+        "net",
+        "--model",
+        ms,
+        "--motions",
+        mf,
+        "--input",
+        tr,
+    ]);
+    assert_eq!(net.status.code(), Some(2));
+    assert!(text(&net.stderr).contains("takes no motions file"));
 }

@@ -174,7 +174,7 @@ impl LearnedFilter {
         preference: Option<&E>,
         commands: bool,
         name: &str,
-    ) -> Filter<E> {
+    ) -> Filter<SensedSample, E> {
         HmmFilter::new(
             self.transitions.clone(),
             self.observer(n, mask, preference),

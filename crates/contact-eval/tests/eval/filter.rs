@@ -17,7 +17,7 @@ fn net(task: &Task, preset: Preset, samples: &[LabelledSample]) -> NetEstimator<
         .estimator
 }
 
-fn spec() -> FilterSpec<'static> {
+fn spec() -> FilterSpec<'static, SensedSample> {
     FilterSpec {
         learn: None,
         dwell_ms: 200.0,
