@@ -11,6 +11,8 @@
 //! - [`tables`]: the `[engine]`, `[robot]` and `[labels]` tables as
 //!   written ([`EngineSpec`], [`RobotSpec`], [`LabelSpec`]) and validated
 //!   ([`EngineSettings`], [`Robot`], [`LabelRules`]).
+//! - [`bound`]: the unbalanced wrench's bound from the robot and the part
+//!   (one derivation for the plane and space), [`bound::bound_of`].
 //! - [`mark`]: [`Mark`], what a recorded step is for the estimators'
 //!   bookkeeping (contact, dynamic, free, unmapped, outside), written in
 //!   trajectory files' `mark` column.
@@ -43,6 +45,7 @@
 //! assert_eq!(e, "m.toml: `labels.touch_distance` is 2; a number in [0, 1] mm is required");
 //! ```
 
+pub mod bound;
 pub mod check;
 pub mod mark;
 pub mod tables;
