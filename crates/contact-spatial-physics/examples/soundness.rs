@@ -5,8 +5,11 @@
 //! `contact_spatial_physics::engine_task`):
 //!
 //! ```text
-//! cargo run --profile ci -p contact-spatial-physics --example soundness -- N SEED [TASK MOTIONS] [--sweep]
+//! cargo run --profile ci -p contact-spatial-physics --example soundness -- N SEED [TASK MOTIONS] [--sweep] [--no-snapshots]
 //! ```
+//!
+//! (`SEARCH=STARTS,WITNESSES` in the environment: the formations from the
+//! nominal search alone with those, in place of `Search::default()`.)
 //!
 //! With `--sweep`, also from the task with constant unbalanced-wrench
 //! boxes between the threshold and the derived bound: where the method
@@ -18,7 +21,8 @@
 //! largest measured unbalanced wrench, and each excluded step; then the
 //! single-answer share of each on snapshots of the task (20 per drawn
 //! formation from `contact_spatial_sim::simulate`, seed SEED), where the
-//! quasi-static model holds by construction.
+//! quasi-static model holds by construction (left out with
+//! `--no-snapshots`).
 
 use contact_core::{Estimate, EstimateError, Estimator};
 use contact_spatial::{Formations, Search, SpatialSample, SpatialTask};
@@ -94,14 +98,29 @@ fn row(what: &str, mark: &str, t: &MarkTally) {
     );
 }
 
+/// The formations' search: `Search::default()` (what the CLI derives),
+/// or with `SEARCH=STARTS,WITNESSES` in the environment the nominal search
+/// alone with those (square-peg's default search takes minutes).
+fn search() -> Result<Search, Box<dyn std::error::Error>> {
+    let Ok(v) = std::env::var("SEARCH") else {
+        return Ok(Search::default());
+    };
+    let Some((s, w)) = v.split_once(',') else {
+        return Err(format!("SEARCH={v}: STARTS,WITNESSES expected").into());
+    };
+    Ok(Search::nominal(s.trim().parse()?, w.trim().parse()?))
+}
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut a: Vec<String> = std::env::args().collect();
+    let no_snapshots = a.iter().any(|x| x == "--no-snapshots");
+    a.retain(|x| x != "--no-snapshots");
     let sweep = a.last().is_some_and(|x| x == "--sweep");
     if sweep {
         a.pop();
     }
     if a.len() != 3 && a.len() != 5 {
-        return Err("usage: soundness N SEED [TASK MOTIONS] [--sweep]".into());
+        return Err("usage: soundness N SEED [TASK MOTIONS] [--sweep] [--no-snapshots]".into());
     }
     let n: usize = a[1].parse()?;
     let seed: u64 = a[2].parse()?;
@@ -117,7 +136,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let task = SpatialTask::from_toml_str(&std::fs::read_to_string(&tp)?, &tp)?;
     let motions = Motions::from_toml_str(&std::fs::read_to_string(&mp)?, &mp)?;
     check_task(&task, &motions, &mp)?;
-    let formations = Formations::derive(&task, Search::default());
+    let formations = Formations::derive(&task, search()?);
     let labeller = Labeller::new(&task, &formations);
     let episodes = simulate(&task, &labeller, &motions, n, seed)?;
     let (engine, b) = engine_task(&task, &motions)?;
@@ -172,9 +191,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             );
         }
     }
-    let snapshots = contact_spatial_sim::simulate(&task, &formations, 20, seed)?;
-    println!("snapshots of the task: {}", snapshots.len());
-    for (what, t) in tasks {
+    let snapshots = if no_snapshots {
+        Vec::new()
+    } else {
+        contact_spatial_sim::simulate(&task, &formations, 20, seed)?
+    };
+    if !no_snapshots {
+        println!("snapshots of the task: {}", snapshots.len());
+    }
+    for (what, t) in tasks.iter().filter(|_| !no_snapshots) {
         let est = SpatialAnalytic::new(t, &formations);
         let (mut single, mut size, mut lost) = (0, 0, 0);
         for s in &snapshots {
