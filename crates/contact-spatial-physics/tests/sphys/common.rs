@@ -49,3 +49,31 @@ pub fn formation_named(names: &str) -> usize {
         .find(|&k| f.name(task(), k) == names)
         .unwrap_or_else(|| panic!("no formation {names}"))
 }
+
+/// The shipped square-peg task and its motions file, built once per test
+/// binary (as cube-corner's above; no formations: square-peg's default
+/// derivation costs minutes).
+pub mod square {
+    use super::data;
+    use contact_spatial::SpatialTask;
+    use contact_spatial_physics::Motions;
+    use std::sync::OnceLock;
+
+    pub fn task() -> &'static SpatialTask {
+        static T: OnceLock<SpatialTask> = OnceLock::new();
+        T.get_or_init(|| {
+            let p = data("tasks/square-peg.toml");
+            SpatialTask::from_toml_str(&std::fs::read_to_string(&p).expect("reads"), &p)
+                .expect("the shipped task validates")
+        })
+    }
+
+    pub fn motions() -> &'static Motions {
+        static M: OnceLock<Motions> = OnceLock::new();
+        M.get_or_init(|| {
+            let p = data("motions/square-peg.toml");
+            Motions::from_toml_str(&std::fs::read_to_string(&p).expect("reads"), &p)
+                .expect("the shipped motions file validates")
+        })
+    }
+}

@@ -7,3 +7,4 @@ mod labels;
 mod motions_file;
 mod runs;
 mod soundness;
+mod square_peg;
