@@ -80,6 +80,10 @@ pub struct Labeller {
     candidates: Vec<Vec<(usize, Kind)>>,
     /// Per piece, each part vertex's contact on the piece's face.
     vertex_on: Vec<Vec<Option<usize>>>,
+    /// Per piece, its edge-edge candidates: the contact, the part edge's
+    /// two faces, and the environment edge's ends as positions in the
+    /// piece's polygon.
+    edge_on: Vec<Vec<(usize, [usize; 2], [usize; 2])>>,
     /// The part's faces' vertices.
     faces: Vec<Vec<usize>>,
     /// Each formation's contacts and realizations, to its index.
@@ -101,6 +105,7 @@ impl Labeller {
         let table = task.contacts().contacts();
         let mut candidates = Vec::new();
         let mut vertex_on = Vec::new();
+        let mut edge_on = Vec::new();
         for (o, s) in env.surfaces().iter().enumerate() {
             for poly in s.polygons() {
                 let on = |i: &usize| poly.vertices.contains(i);
@@ -127,6 +132,19 @@ impl Labeller {
                         on[vertex.0] = Some(k);
                     }
                 }
+                let at = |i: usize| poly.vertices.iter().position(|&v| v == i);
+                let edges = c
+                    .iter()
+                    .filter_map(|&(k, _)| match table[k] {
+                        SpatialContact::EdgeEdge { edge, env_edge } => {
+                            let [a, b] = env.edge(env_edge).vertices;
+                            let faces = task.part().edges()[edge.0].faces;
+                            Some((k, [faces[0].0, faces[1].0], [at(a)?, at(b)?]))
+                        }
+                        _ => None,
+                    })
+                    .collect();
+                edge_on.push(edges);
                 vertex_on.push(on);
                 candidates.push(c);
             }
@@ -165,6 +183,7 @@ impl Labeller {
         Labeller {
             candidates,
             vertex_on,
+            edge_on,
             faces,
             sets,
             realized,
@@ -278,7 +297,27 @@ impl Labeller {
                     n.norm() > 0.0 && (n.normalize().dot(&(p - posed[0]))).abs() <= r
                 }
             });
-            if !explained {
+            // a point on the environment edge of an edge-edge contact of
+            // the step, in the plane of one of the part edge's faces (a
+            // part face across a convex edge: the engine's points along the
+            // edge inside the face) is that face on the edge, the set of
+            // the edge-edge contacts of the face's edges, already in it
+            let across = || {
+                let poly = &scene.polygons()[*piece];
+                self.edge_on[*piece].iter().any(|&(k, faces, [i, j])| {
+                    contacts.binary_search(&k).is_ok()
+                        && segment_distance(p, &poly[i], &poly[j]) <= r
+                        && faces.iter().any(|&f| {
+                            let posed: Vec<Point3<f64>> = self.faces[f]
+                                .iter()
+                                .map(|&v| pose * scene.part_vertices()[v])
+                                .collect();
+                            let n = newell(&posed);
+                            n.norm() > 0.0 && (n.normalize().dot(&(p - posed[0]))).abs() <= r
+                        })
+                })
+            };
+            if !explained && !across() {
                 unmapped += 1;
             }
         }
@@ -294,4 +333,16 @@ impl Labeller {
             penetration,
         }
     }
+}
+
+/// The distance from `p` to the segment from `a` to `b`, mm.
+fn segment_distance(p: &Point3<f64>, a: &Point3<f64>, b: &Point3<f64>) -> f64 {
+    let d = b - a;
+    let len2 = d.norm_squared();
+    let t = if len2 > 0.0 {
+        ((p - a).dot(&d) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    (p - (a + d * t)).norm()
 }

@@ -7,7 +7,20 @@
 
 use crate::common::square::{motions, task};
 use contact_spatial::Formations;
+use contact_spatial::scene::Scene;
+use contact_spatial_physics::engine::EngineContact;
 use contact_spatial_physics::{Labeller, Mark, check_task, simulate};
+use nalgebra::{Isometry3, Point3, UnitQuaternion, Vector3};
+
+/// A labeller of square-peg without formations: it maps engine points to
+/// basic contacts, and names no formation.
+fn bare_labeller() -> Labeller {
+    let none = Formations {
+        list: Vec::new(),
+        contiguous: Default::default(),
+    };
+    Labeller::new(task(), &none)
+}
 
 #[test]
 fn the_shipped_square_peg_file_validates_in_code_units() {
@@ -35,11 +48,7 @@ const BOTTOM_SLACK: f64 = 0.5;
 /// times `engine.allowed_error`; measured in docs/physics.md).
 #[test]
 fn one_motion_of_each_strategy_ends_at_the_bottom_of_the_hole() {
-    let none = Formations {
-        list: Vec::new(),
-        contiguous: Default::default(),
-    };
-    let labeller = Labeller::new(task(), &none);
+    let labeller = bare_labeller();
     let episodes = simulate(task(), &labeller, motions(), 3, 5).expect("no blow-up");
     let c = task().contacts();
     for (k, e) in episodes.iter().enumerate() {
@@ -69,4 +78,62 @@ fn one_motion_of_each_strategy_ends_at_the_bottom_of_the_hole() {
             ));
         }
     }
+}
+
+/// The peg's side face `side_px` leaning on the +x lip edge (tilted 1
+/// degree about y, the point 10 mm above its tip on the lip at
+/// (10.2, 0, -2)), as the engine reports it: a point where each of its
+/// edges BF and CG crosses the lip, and one between them inside the face.
+/// The ends are the two edge-edge contacts; the middle is that face on the
+/// edge, the same set, not an unmapped point (before the labeller's
+/// face-across-an-edge rule it was one: the square peg's motions had
+/// thousands of such steps).
+#[test]
+fn a_peg_face_across_the_lip_is_its_two_edges_contacts_with_no_unmapped_point() {
+    let scene = Scene::new(task());
+    let q = UnitQuaternion::from_scaled_axis(Vector3::new(0.0, 1f64.to_radians(), 0.0));
+    let on_lip = Point3::new(10.2, 0.0, -2.0);
+    let pose = Isometry3::from_parts(
+        (on_lip.coords - q * Vector3::new(10.0, 0.0, 10.0)).into(),
+        q,
+    );
+    // the pieces are the hole's polygons in face order: wall_px is 9
+    let wall_px = 9;
+    let point = |y: f64| EngineContact {
+        piece: wall_px,
+        on_part: Point3::new(10.2, y, -2.0),
+        on_piece: Point3::new(10.2, y, -2.0),
+        dist: 0.0,
+        impulse: 1e-3,
+    };
+    let labeller = bare_labeller();
+    let rules = &motions().labels;
+    let c = task().contacts();
+    let mut edges = vec![
+        c.index_of("BF-lip_pm_lip_pp").expect("a contact"),
+        c.index_of("CG-lip_pm_lip_pp").expect("a contact"),
+    ];
+    edges.sort();
+    let ends = labeller.label(&scene, &pose, &[point(-10.0), point(10.0)], rules);
+    assert_eq!(
+        (ends.contacts.clone(), ends.unmapped_points),
+        (edges.clone(), 0)
+    );
+    let all = labeller.label(
+        &scene,
+        &pose,
+        &[point(-10.0), point(0.0), point(10.0)],
+        rules,
+    );
+    assert_eq!((all.contacts, all.unmapped_points), (edges, 0));
+    // a point in the face's plane 1.5 mm below the lip (farther than
+    // `labels.feature_radius` from it) is not explained by the edge
+    let below = pose * Point3::new(10.0, 0.0, 10.0 - 1.5);
+    let off = EngineContact {
+        on_part: below,
+        on_piece: below,
+        ..point(0.0)
+    };
+    let beyond = labeller.label(&scene, &pose, &[point(-10.0), off, point(10.0)], rules);
+    assert_eq!(beyond.unmapped_points, 1);
 }
