@@ -72,6 +72,11 @@ enum Kind {
     EdgeEdge,
 }
 
+/// An edge-edge candidate of a piece: the contact, the part edge's two
+/// faces, and the environment edge's ends as positions in the piece's
+/// polygon.
+type EdgeOn = (usize, [usize; 2], [usize; 2]);
+
 /// What labels a task's motions: the candidates of each piece and the
 /// contact sets of the formations.
 #[derive(Clone, Debug)]
@@ -80,10 +85,8 @@ pub struct Labeller {
     candidates: Vec<Vec<(usize, Kind)>>,
     /// Per piece, each part vertex's contact on the piece's face.
     vertex_on: Vec<Vec<Option<usize>>>,
-    /// Per piece, its edge-edge candidates: the contact, the part edge's
-    /// two faces, and the environment edge's ends as positions in the
-    /// piece's polygon.
-    edge_on: Vec<Vec<(usize, [usize; 2], [usize; 2])>>,
+    /// Per piece, its edge-edge candidates.
+    edge_on: Vec<Vec<EdgeOn>>,
     /// The part's faces' vertices.
     faces: Vec<Vec<usize>>,
     /// Each formation's contacts and realizations, to its index.

@@ -51,12 +51,13 @@ pub fn formation_named(names: &str) -> usize {
 }
 
 /// The shipped square-peg task and its motions file, built once per test
-/// binary (as cube-corner's above; no formations: square-peg's default
-/// derivation costs minutes).
+/// binary (as cube-corner's above), and the formations of the quick
+/// nominal search (4 starts, 4 witnesses: 333 formations; the default
+/// search's 2,538 take minutes to derive).
 pub mod square {
     use super::data;
-    use contact_spatial::SpatialTask;
-    use contact_spatial_physics::Motions;
+    use contact_spatial::{Formations, Search, SpatialTask};
+    use contact_spatial_physics::{Labeller, Motions};
     use std::sync::OnceLock;
 
     pub fn task() -> &'static SpatialTask {
@@ -75,5 +76,15 @@ pub mod square {
             Motions::from_toml_str(&std::fs::read_to_string(&p).expect("reads"), &p)
                 .expect("the shipped motions file validates")
         })
+    }
+
+    pub fn quick_formations() -> &'static Formations {
+        static F: OnceLock<Formations> = OnceLock::new();
+        F.get_or_init(|| Formations::derive(task(), Search::nominal(4, 4)))
+    }
+
+    pub fn quick_labeller() -> &'static Labeller {
+        static L: OnceLock<Labeller> = OnceLock::new();
+        L.get_or_init(|| Labeller::new(task(), quick_formations()))
     }
 }

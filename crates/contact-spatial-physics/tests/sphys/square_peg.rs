@@ -5,11 +5,12 @@
 //! docs/physics.md "Spatial motions"): every touching step is then
 //! unmapped, and the test reads the mapped basic contacts alone.
 
-use crate::common::square::{motions, task};
+use crate::common::square::{motions, quick_formations, quick_labeller, task};
 use contact_spatial::Formations;
 use contact_spatial::scene::Scene;
+use contact_spatial_domains::SpatialAnalytic;
 use contact_spatial_physics::engine::EngineContact;
-use contact_spatial_physics::{Labeller, Mark, check_task, simulate};
+use contact_spatial_physics::{Labeller, Mark, check_task, engine_task, simulate, soundness};
 use nalgebra::{Isometry3, Point3, UnitQuaternion, Vector3};
 
 /// A labeller of square-peg without formations: it maps engine points to
@@ -136,4 +137,44 @@ fn a_peg_face_across_the_lip_is_its_two_edges_contacts_with_no_unmapped_point() 
     };
     let beyond = labeller.label(&scene, &pose, &[point(-10.0), off, point(10.0)], rules);
     assert_eq!(beyond.unmapped_points, 1);
+}
+
+/// The analytical method built from the engine task (the derived bound on
+/// the sensor error) keeps the true formation on every labelled step
+/// inside the region of 6 motions (2 per strategy, seed 23), with the
+/// quick search's 333 formations (steps whose set they do not name are
+/// unmapped, so not checked); every step's unbalanced wrench is under the
+/// bound. Heavy: CPU cost in docs/physics.md ("Spatial motions").
+#[test]
+#[ignore = "heavy: 6 square-peg motions, the quick derivation and an analytical pass (CPU cost in docs/physics.md)"]
+fn no_labelled_square_peg_step_loses_its_formation_under_the_derived_bound() {
+    let (engine, b) = engine_task(task(), motions()).expect("the engine task validates");
+    let episodes = simulate(task(), quick_labeller(), motions(), 6, 23).expect("no blow-up");
+    for (k, e) in episodes.iter().enumerate() {
+        for s in &e.steps {
+            let u = &s.unbalanced;
+            let f = (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]).sqrt();
+            let t = (u[3] * u[3] + u[4] * u[4] + u[5] * u[5]).sqrt();
+            assert!(
+                f <= b.force && t <= b.torque,
+                "motion {k} at {} s: unbalanced {u:?} over {} N, {} N mm",
+                s.t,
+                b.force,
+                b.torque
+            );
+        }
+    }
+    let est = SpatialAnalytic::new(&engine, quick_formations());
+    let s = soundness(&est, &episodes).expect("every sample is finite");
+    println!(
+        "derived bound {:.1} N, {:.0} N mm: {} labelled steps ({} quasi-static, {} dynamic), {} excluded",
+        b.force,
+        b.torque,
+        s.steps(),
+        s.contact.steps,
+        s.dynamic.steps,
+        s.exclusions.len()
+    );
+    assert!(s.exclusions.is_empty(), "{:?}", s.exclusions);
+    assert!(s.steps() >= 1_000, "{} labelled steps", s.steps());
 }
