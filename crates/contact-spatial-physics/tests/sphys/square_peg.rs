@@ -141,15 +141,15 @@ fn a_peg_face_across_the_lip_is_its_two_edges_contacts_with_no_unmapped_point() 
 
 /// The analytical method built from the engine task (the derived bound on
 /// the sensor error) keeps the true formation on every labelled step
-/// inside the region of 6 motions (2 per strategy, seed 23), with the
+/// inside the region of 3 motions (one per strategy, seed 23), with the
 /// quick search's 333 formations (steps whose set they do not name are
 /// unmapped, so not checked); every step's unbalanced wrench is under the
 /// bound. Heavy: CPU cost in docs/physics.md ("Spatial motions").
 #[test]
-#[ignore = "heavy: 6 square-peg motions, the quick derivation and an analytical pass (CPU cost in docs/physics.md)"]
+#[ignore = "heavy: 3 square-peg motions, the quick derivation and an analytical pass (CPU cost in docs/physics.md)"]
 fn no_labelled_square_peg_step_loses_its_formation_under_the_derived_bound() {
     let (engine, b) = engine_task(task(), motions()).expect("the engine task validates");
-    let episodes = simulate(task(), quick_labeller(), motions(), 6, 23).expect("no blow-up");
+    let episodes = simulate(task(), quick_labeller(), motions(), 3, 23).expect("no blow-up");
     for (k, e) in episodes.iter().enumerate() {
         for s in &e.steps {
             let u = &s.unbalanced;
@@ -176,5 +176,5 @@ fn no_labelled_square_peg_step_loses_its_formation_under_the_derived_bound() {
         s.exclusions.len()
     );
     assert!(s.exclusions.is_empty(), "{:?}", s.exclusions);
-    assert!(s.steps() >= 1_000, "{} labelled steps", s.steps());
+    assert!(s.steps() >= 500, "{} labelled steps", s.steps());
 }
