@@ -23,6 +23,13 @@
 //! concave edge apart, [`crate::pieces`]), besides those at the vertices,
 //! and they are that face-on-face or edge-on-face contact, a set of the
 //! vertex-face contacts already found (`contact_spatial::contacts`).
+//! Likewise a touching point with no candidate that lies within
+//! `feature_radius` of the environment edge of an edge-edge contact the
+//! step maps (an edge of the point's piece) and of the plane of one of
+//! that part edge's two faces: a part face across a convex edge (the
+//! square peg's side on a lip), whose engine points run along the edge
+//! inside the face; it is the set of the edge-edge contacts of the face's
+//! edges crossing it.
 //!
 //! The set names a formation when it is the formation's contacts, one of
 //! its realizations (`contact_spatial::realize::realizations`: the subsets
