@@ -24,12 +24,13 @@
 //! and they are that face-on-face or edge-on-face contact, a set of the
 //! vertex-face contacts already found (`contact_spatial::contacts`).
 //! Likewise a touching point with no candidate that lies within
-//! `feature_radius` of the environment edge of an edge-edge contact the
-//! step maps (an edge of the point's piece) and of the plane of one of
-//! that part edge's two faces: a part face across a convex edge (the
-//! square peg's side on a lip), whose engine points run along the edge
-//! inside the face; it is the set of the edge-edge contacts of the face's
-//! edges crossing it.
+//! `feature_radius` of a convex edge of the point's piece and of the plane
+//! of a part face: the face across the edge (the square peg's side on a
+//! lip), whose engine points run along the edge inside the face, or lie
+//! at the fold alone where the deviated face is two triangles; it is the
+//! set of the edge-edge contacts of the face's edges with that edge that
+//! the step maps or that meet within the radius (`Scene::gap`), which
+//! the set then holds.
 //!
 //! The set names a formation when it is the formation's contacts, one of
 //! its realizations (`contact_spatial::realize::realizations`: the subsets
@@ -296,6 +297,7 @@ impl Labeller {
         // polygon at a seam) is that face on the face: the set of those
         // vertex-face contacts, already in the set
         let mut unmapped = 0;
+        let mut inferred: Vec<usize> = Vec::new();
         for (piece, p) in &open {
             let on_face =
                 |v: usize| self.vertex_on[*piece][v].is_some_and(|k| mapped.contains(&(*piece, k)));
@@ -307,28 +309,46 @@ impl Labeller {
                     n.norm() > 0.0 && (n.normalize().dot(&(p - posed[0]))).abs() <= r
                 }
             });
-            // a point on the environment edge of an edge-edge contact of
-            // the step, in the plane of one of the part edge's faces (a
-            // part face across a convex edge: the engine's points along the
-            // edge inside the face) is that face on the edge, the set of
-            // the edge-edge contacts of the face's edges, already in it
-            let across = || {
-                let poly = &scene.polygons()[*piece];
-                self.edge_on[*piece].iter().any(|&(k, faces, [i, j])| {
-                    contacts.binary_search(&k).is_ok()
-                        && segment_distance(p, &poly[i], &poly[j]) <= r
-                        && faces.iter().any(|&f| {
-                            let posed: Vec<Point3<f64>> = self.faces[f]
-                                .iter()
-                                .map(|&v| pose * scene.part_vertices()[v])
-                                .collect();
-                            let n = newell(&posed);
-                            n.norm() > 0.0 && (n.normalize().dot(&(p - posed[0]))).abs() <= r
-                        })
-                })
+            // a point on an environment edge of the piece, in the plane of
+            // a part face (a part face across a convex edge: the engine's
+            // points along the edge inside the face, or, the deviated
+            // face folded along a diagonal, at the fold alone) is that face
+            // on the edge: the set of the edge-edge contacts of the face's
+            // edges that meet the environment edge within the radius (the
+            // mapped ones, and those the engine reported no point of)
+            if explained {
+                continue;
+            }
+            let poly = &scene.polygons()[*piece];
+            let in_plane = |f: usize| {
+                let posed: Vec<Point3<f64>> = self.faces[f]
+                    .iter()
+                    .map(|&v| pose * scene.part_vertices()[v])
+                    .collect();
+                let n = newell(&posed);
+                n.norm() > 0.0 && (n.normalize().dot(&(p - posed[0]))).abs() <= r
             };
-            if !explained && !across() {
+            let across: Vec<usize> = self.edge_on[*piece]
+                .iter()
+                .filter(|&&(k, faces, [i, j])| {
+                    segment_distance(p, &poly[i], &poly[j]) <= r
+                        && faces.iter().any(|&f| in_plane(f))
+                        && (contacts.binary_search(&k).is_ok()
+                            || scene
+                                .gap(k, pose, -r)
+                                .is_some_and(|g| g.on_features && g.distance.abs() <= r))
+                })
+                .map(|&(k, ..)| k)
+                .collect();
+            if across.is_empty() {
                 unmapped += 1;
+            } else {
+                inferred.extend(across);
+            }
+        }
+        for k in inferred {
+            if let Err(at) = contacts.binary_search(&k) {
+                contacts.insert(at, k);
             }
         }
         let formation = if unmapped == 0 && !contacts.is_empty() {
