@@ -126,7 +126,11 @@ fn a_peg_face_across_the_lip_is_its_two_edges_contacts_with_no_unmapped_point() 
         &[point(-10.0), point(0.0), point(10.0)],
         rules,
     );
-    assert_eq!((all.contacts, all.unmapped_points), (edges, 0));
+    assert_eq!((all.contacts, all.unmapped_points), (edges.clone(), 0));
+    // the middle point alone (a deviated face touching at its fold): the
+    // face on the edge, its edges' contacts meeting the lip added
+    let fold = labeller.label(&scene, &pose, &[point(0.0)], rules);
+    assert_eq!((fold.contacts, fold.unmapped_points), (edges, 0));
     // a point in the face's plane 1.5 mm below the lip (farther than
     // `labels.feature_radius` from it) is not explained by the edge
     let below = pose * Point3::new(10.0, 0.0, 10.0 - 1.5);
