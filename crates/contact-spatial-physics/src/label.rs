@@ -23,6 +23,14 @@
 //! concave edge apart, [`crate::pieces`]), besides those at the vertices,
 //! and they are that face-on-face or edge-on-face contact, a set of the
 //! vertex-face contacts already found (`contact_spatial::contacts`).
+//! Likewise a touching point with no candidate that lies within
+//! `feature_radius` of a convex edge of the point's piece and of the plane
+//! of a part face: the face across the edge (the square peg's side on a
+//! lip), whose engine points run along the edge inside the face, or lie
+//! at the fold alone where the deviated face is two triangles; it is the
+//! set of the edge-edge contacts of the face's edges with that edge that
+//! the step maps or that meet within the radius (`Scene::gap`), which
+//! the set then holds.
 //!
 //! The set names a formation when it is the formation's contacts, one of
 //! its realizations (`contact_spatial::realize::realizations`: the subsets
@@ -72,6 +80,11 @@ enum Kind {
     EdgeEdge,
 }
 
+/// An edge-edge candidate of a piece: the contact, the part edge's two
+/// faces, and the environment edge's ends as positions in the piece's
+/// polygon.
+type EdgeOn = (usize, [usize; 2], [usize; 2]);
+
 /// What labels a task's motions: the candidates of each piece and the
 /// contact sets of the formations.
 #[derive(Clone, Debug)]
@@ -80,6 +93,8 @@ pub struct Labeller {
     candidates: Vec<Vec<(usize, Kind)>>,
     /// Per piece, each part vertex's contact on the piece's face.
     vertex_on: Vec<Vec<Option<usize>>>,
+    /// Per piece, its edge-edge candidates.
+    edge_on: Vec<Vec<EdgeOn>>,
     /// The part's faces' vertices.
     faces: Vec<Vec<usize>>,
     /// Each formation's contacts and realizations, to its index.
@@ -101,6 +116,7 @@ impl Labeller {
         let table = task.contacts().contacts();
         let mut candidates = Vec::new();
         let mut vertex_on = Vec::new();
+        let mut edge_on = Vec::new();
         for (o, s) in env.surfaces().iter().enumerate() {
             for poly in s.polygons() {
                 let on = |i: &usize| poly.vertices.contains(i);
@@ -127,6 +143,19 @@ impl Labeller {
                         on[vertex.0] = Some(k);
                     }
                 }
+                let at = |i: usize| poly.vertices.iter().position(|&v| v == i);
+                let edges = c
+                    .iter()
+                    .filter_map(|&(k, _)| match table[k] {
+                        SpatialContact::EdgeEdge { edge, env_edge } => {
+                            let [a, b] = env.edge(env_edge).vertices;
+                            let faces = task.part().edges()[edge.0].faces;
+                            Some((k, [faces[0].0, faces[1].0], [at(a)?, at(b)?]))
+                        }
+                        _ => None,
+                    })
+                    .collect();
+                edge_on.push(edges);
                 vertex_on.push(on);
                 candidates.push(c);
             }
@@ -165,6 +194,7 @@ impl Labeller {
         Labeller {
             candidates,
             vertex_on,
+            edge_on,
             faces,
             sets,
             realized,
@@ -267,6 +297,7 @@ impl Labeller {
         // polygon at a seam) is that face on the face: the set of those
         // vertex-face contacts, already in the set
         let mut unmapped = 0;
+        let mut inferred: Vec<usize> = Vec::new();
         for (piece, p) in &open {
             let on_face =
                 |v: usize| self.vertex_on[*piece][v].is_some_and(|k| mapped.contains(&(*piece, k)));
@@ -278,8 +309,46 @@ impl Labeller {
                     n.norm() > 0.0 && (n.normalize().dot(&(p - posed[0]))).abs() <= r
                 }
             });
-            if !explained {
+            // a point on an environment edge of the piece, in the plane of
+            // a part face (a part face across a convex edge: the engine's
+            // points along the edge inside the face, or, the deviated
+            // face folded along a diagonal, at the fold alone) is that face
+            // on the edge: the set of the edge-edge contacts of the face's
+            // edges that meet the environment edge within the radius (the
+            // mapped ones, and those the engine reported no point of)
+            if explained {
+                continue;
+            }
+            let poly = &scene.polygons()[*piece];
+            let in_plane = |f: usize| {
+                let posed: Vec<Point3<f64>> = self.faces[f]
+                    .iter()
+                    .map(|&v| pose * scene.part_vertices()[v])
+                    .collect();
+                let n = newell(&posed);
+                n.norm() > 0.0 && (n.normalize().dot(&(p - posed[0]))).abs() <= r
+            };
+            let across: Vec<usize> = self.edge_on[*piece]
+                .iter()
+                .filter(|&&(k, faces, [i, j])| {
+                    segment_distance(p, &poly[i], &poly[j]) <= r
+                        && faces.iter().any(|&f| in_plane(f))
+                        && (contacts.binary_search(&k).is_ok()
+                            || scene
+                                .gap(k, pose, -r)
+                                .is_some_and(|g| g.on_features && g.distance.abs() <= r))
+                })
+                .map(|&(k, ..)| k)
+                .collect();
+            if across.is_empty() {
                 unmapped += 1;
+            } else {
+                inferred.extend(across);
+            }
+        }
+        for k in inferred {
+            if let Err(at) = contacts.binary_search(&k) {
+                contacts.insert(at, k);
             }
         }
         let formation = if unmapped == 0 && !contacts.is_empty() {
@@ -294,4 +363,16 @@ impl Labeller {
             penetration,
         }
     }
+}
+
+/// The distance from `p` to the segment from `a` to `b`, mm.
+fn segment_distance(p: &Point3<f64>, a: &Point3<f64>, b: &Point3<f64>) -> f64 {
+    let d = b - a;
+    let len2 = d.norm_squared();
+    let t = if len2 > 0.0 {
+        ((p - a).dot(&d) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    (p - (a + d * t)).norm()
 }
