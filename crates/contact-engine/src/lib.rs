@@ -17,12 +17,16 @@
 //!   bookkeeping (contact, dynamic, free, unmapped, outside), written in
 //!   trajectory files' `mark` column.
 //!
+//! - [`runs`]: [`runs::run_seeded`], a set of seeded motions in parallel
+//!   (motion `k` on ChaCha8 stream `k` of the seed, the same on any
+//!   thread count), its failure the first failing motion's.
+//!
 //! Units as in task files: mm, N, N mm, s; angles in degrees only in keys
 //! ending in `_deg` (radians in code); masses in kg in the file, tonnes in
 //! the code, so that the engines' forces are newtons (1 t mm/s^2 = 1 N).
 //!
 //! **Architecture invariant:** no engine, no geometry, no file system: a
-//! motions file's text comes in, validated values go out.
+//! motions file's text comes in, validated values go out; runs are seeded.
 //!
 //! # Example
 //!
@@ -48,6 +52,7 @@
 pub mod bound;
 pub mod check;
 pub mod mark;
+pub mod runs;
 pub mod tables;
 
 pub use check::{Check, MotionsError, Range};

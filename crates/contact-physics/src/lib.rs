@@ -39,9 +39,6 @@ pub use stability::{EngineSteps, EngineWarning, StabilityError, engine_steps};
 pub use stats::MotionStats;
 
 use contact_model::Task;
-use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
-use rayon::prelude::*;
 
 /// Whether the motions file `motions` is written for `task` (by name), and
 /// its goal and its plan's commands name states of the task.
@@ -167,31 +164,15 @@ pub fn simulate(
 ) -> Result<Vec<Episode>, EpisodeError> {
     // steps or no engine: one answer for every motion
     engine_steps(task, motions).map_err(EpisodeError::from)?;
-    let runs: Vec<Result<Episode, EpisodeError>> = (0..count)
-        .into_par_iter()
-        .map(|k| {
-            let mut rng = ChaCha8Rng::seed_from_u64(seed);
-            rng.set_stream(k as u64);
-            episode::run(task, motions, k % motions.strategies.len(), &mut rng)
-        })
-        .collect();
-    let failed = runs.iter().filter(|r| r.is_err()).count();
-    let mut episodes = Vec::with_capacity(count);
-    for (k, r) in runs.into_iter().enumerate() {
-        match r {
-            Ok(e) => episodes.push(e),
-            Err(source) => {
-                return Err(EpisodeError::Motion {
-                    motion: k,
-                    strategy: motions.strategies[k % motions.strategies.len()]
-                        .name
-                        .clone(),
-                    failed,
-                    count,
-                    source: Box::new(source),
-                });
-            }
-        }
-    }
-    Ok(episodes)
+    let n = motions.strategies.len();
+    contact_engine::runs::run_seeded(count, seed, |k, rng| {
+        episode::run(task, motions, k % n, rng)
+    })
+    .map_err(|f| EpisodeError::Motion {
+        motion: f.index,
+        strategy: motions.strategies[f.index % n].name.clone(),
+        failed: f.failed,
+        count,
+        source: Box::new(f.error),
+    })
 }

@@ -58,9 +58,6 @@ pub use soundness::{EngineTaskError, Soundness, engine_task, soundness};
 pub use stats::MotionStats;
 
 use contact_spatial::SpatialTask;
-use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
-use rayon::prelude::*;
 
 /// Whether the motions file `motions` (named `file` in messages) is
 /// written for `task` (by name).
@@ -92,29 +89,14 @@ pub fn simulate(
     seed: u64,
 ) -> Result<Vec<Episode>, EpisodeError> {
     let n = motions.strategies.len();
-    let runs: Vec<Result<Episode, EpisodeError>> = (0..count)
-        .into_par_iter()
-        .map(|k| {
-            let mut rng = ChaCha8Rng::seed_from_u64(seed);
-            rng.set_stream(k as u64);
-            episode::run(task, motions, labeller, k % n, &mut rng)
-        })
-        .collect();
-    let failed = runs.iter().filter(|r| r.is_err()).count();
-    let mut episodes = Vec::with_capacity(count);
-    for (k, r) in runs.into_iter().enumerate() {
-        match r {
-            Ok(e) => episodes.push(e),
-            Err(source) => {
-                return Err(EpisodeError::Motion {
-                    motion: k,
-                    strategy: motions.strategies[k % n].name.clone(),
-                    failed,
-                    count,
-                    source: Box::new(source),
-                });
-            }
-        }
-    }
-    Ok(episodes)
+    contact_engine::runs::run_seeded(count, seed, |k, rng| {
+        episode::run(task, motions, labeller, k % n, rng)
+    })
+    .map_err(|f| EpisodeError::Motion {
+        motion: f.index,
+        strategy: motions.strategies[f.index % n].name.clone(),
+        failed: f.failed,
+        count,
+        source: Box::new(f.error),
+    })
 }
